@@ -1,0 +1,77 @@
+#include "CliSupport.h"
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <unistd.h>
+
+#include <fmt/core.h>
+
+namespace lucent::cli {
+
+int ReportError(std::string_view message) {
+    fmt::print(stderr, "lucent: {}\n", message);
+    return 1;
+}
+
+void Warn(std::string_view message) { fmt::print(stderr, "lucent: warning: {}\n", message); }
+
+ProgressFn TerminalProgress(bool quiet) {
+    if (quiet || !isatty(STDERR_FILENO)) return {};
+    struct State {
+        std::mutex mutex;
+        std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+        std::chrono::steady_clock::time_point lastDraw{};
+        std::string stage;
+        bool drawn = false;
+    };
+    auto state = std::make_shared<State>();
+    return [state](std::string_view stage, double fraction) {
+        std::lock_guard lock(state->mutex);
+        const auto now = std::chrono::steady_clock::now();
+        if (stage != state->stage) {
+            if (state->drawn) fmt::print(stderr, "\n");
+            state->stage = stage;
+            state->start = now;
+            state->drawn = false;
+        }
+        const bool finished = fraction >= 1.0;
+        if (now - state->start < std::chrono::seconds(1)) return;  // quick: stay silent
+        if (!finished && now - state->lastDraw < std::chrono::milliseconds(100)) return;
+        state->lastDraw = now;
+        const int width = 30;
+        const int filled = int(std::clamp(fraction, 0.0, 1.0) * width);
+        fmt::print(stderr, "\r{:<28.28} [{:=<{}}{:<{}}] {:5.1f}%", stage, "", filled, "", width - filled,
+                   100.0 * std::clamp(fraction, 0.0, 1.0));
+        state->drawn = true;
+        if (finished) {
+            fmt::print(stderr, "\n");
+            state->drawn = false;
+            state->stage.clear();
+        }
+        std::fflush(stderr);
+    };
+}
+
+Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option) {
+    Eigen::Vector3d v;
+    std::string_view rest = text;
+    for (int i = 0; i < 3; ++i) {
+        const std::size_t comma = rest.find(',');
+        std::string_view item = rest.substr(0, comma);
+        while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+        while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+        double value = 0;
+        auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
+        if (ec != std::errc() || end != item.data() + item.size() || item.empty() || (i < 2 && comma == std::string_view::npos) ||
+            (i == 2 && comma != std::string_view::npos))
+            return Fail(fmt::format("{}: expected three comma-separated numbers x,y,z, got '{}'", option, text));
+        v[i] = value;
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    return v;
+}
+
+}  // namespace lucent::cli

@@ -1,0 +1,25 @@
+#pragma once
+// What every subcommand shares: error printing, the progress bar, option parsing helpers.
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "lucent/core/Progress.h"
+#include "lucent/core/Result.h"
+
+namespace lucent::cli {
+
+// Prints "lucent: <message>" on one line of stderr and returns the exit code 1.
+int ReportError(std::string_view message);
+// Prints "lucent: warning: <message>" on stderr.
+void Warn(std::string_view message);
+
+// A progress bar on stderr that appears only once an operation has run for a second
+// (so quick commands print nothing) and never when `quiet` or stderr is not a terminal.
+ProgressFn TerminalProgress(bool quiet);
+
+// "x,y,z" -> vector; error names the option.
+Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option);
+
+}  // namespace lucent::cli

@@ -1,0 +1,12 @@
+#pragma once
+// Each subcommand lives in its own file and registers itself here. `run` is set to the
+// subcommand's action when CLI11 selects it; it returns the process exit code.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace lucent::cli {
+
+using Action = std::function<int()>;
+
+}  // namespace lucent::cli

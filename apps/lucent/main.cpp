@@ -1,0 +1,14 @@
+// lucent: transparent visualization of scanned point clouds (SPBR with shading as
+// opacity control). Each subcommand is registered from its own file.
+#include <CLI/CLI.hpp>
+
+#include "Commands.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"Lucent: transparent, depth-correct rendering of scanned point clouds"};
+    app.require_subcommand(1);
+    lucent::cli::Action action;
+    // Subcommands register here.
+    CLI11_PARSE(app, argc, argv);
+    return action ? action() : 0;
+}

@@ -1,0 +1,1 @@
+# Google Benchmark binaries, one per module; bench/run.sh prints the figures we report.

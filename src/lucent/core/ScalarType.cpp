@@ -1,0 +1,19 @@
+#include "lucent/core/ScalarType.h"
+
+namespace lucent {
+
+std::string_view Name(ScalarType t) {
+    switch (t) {
+        case ScalarType::Int8: return "int8";
+        case ScalarType::UInt8: return "uint8";
+        case ScalarType::Int16: return "int16";
+        case ScalarType::UInt16: return "uint16";
+        case ScalarType::Int32: return "int32";
+        case ScalarType::UInt32: return "uint32";
+        case ScalarType::Float32: return "float32";
+        case ScalarType::Float64: return "float64";
+    }
+    return "?";
+}
+
+}  // namespace lucent

@@ -1,0 +1,1 @@
+# module render_cpu

@@ -1,0 +1,17 @@
+# One GoogleTest binary per module: lucent_<module>_tests.
+# Real scans live beside the checkout in ../shared/data; tests that read them skip when
+# the folder is absent (a user's clone does not have it).
+set(LUCENT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of real scans for tests")
+
+function(lucent_add_test module)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  set(target lucent_${module}_tests)
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest_main lucent_warnings lucent_opt)
+  target_compile_definitions(${target} PRIVATE
+    LUCENT_SHARED_DATA_DIR="${LUCENT_SHARED_DATA_DIR}"
+    LUCENT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
