@@ -1,0 +1,44 @@
+#pragma once
+// Reading and writing point clouds by file extension. io/ReadPointCloud.cpp holds the
+// only list of formats: a new format is one reader file, one table row, one test file.
+#include <filesystem>
+#include <functional>
+#include <string_view>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Progress.h"
+#include "lucent/core/Result.h"
+
+namespace lucent::io {
+
+struct ReadOptions {
+    std::function<void(std::string_view)> warn;  // non-fatal notes ("... skipped"); may be empty
+    ProgressFn progress;                         // may be empty
+};
+
+struct WriteOptions {
+    bool binary = true;  // PLY: binary_little_endian (false: ascii)
+    ProgressFn progress;
+};
+
+using ReaderFn = Result<PointCloud> (*)(const std::filesystem::path&, const ReadOptions&);
+using WriterFn = Result<void> (*)(const PointCloud&, const std::filesystem::path&, const WriteOptions&);
+
+// Picks the reader by extension (case-insensitive). Errors name the file.
+Result<PointCloud> ReadPointCloud(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// Reads several files into one cloud (the first file's origin); the scene they form
+// renders together.
+Result<PointCloud> ReadPointClouds(std::span<const std::filesystem::path> paths, const ReadOptions& options = {});
+
+// Picks the writer by extension. Writes to a temporary file beside `path`, then renames,
+// so a failed write never leaves a half file. (Refusing to write over an input is the
+// caller's check: only it knows the inputs.)
+Result<void> WritePointCloud(const PointCloud& cloud, const std::filesystem::path& path,
+                             const WriteOptions& options = {});
+
+// Extensions with a reader / writer, e.g. {".ply", ...}, for help texts.
+std::vector<std::string_view> ReadableExtensions();
+std::vector<std::string_view> WritableExtensions();
+
+}  // namespace lucent::io
