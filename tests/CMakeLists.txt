@@ -15,3 +15,6 @@ function(lucent_add_test module)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(camera)
+add_subdirectory(shading)
+add_subdirectory(render_cpu)

@@ -1,9 +1,11 @@
 # One static library per module; a dependency that breaks the layering is a link error.
 #   core  <- io, index, camera, scene
-#   render_cpu <- core, camera, index
+#   shading <- core, camera
+#   render_cpu <- core, camera, shading, index
 add_subdirectory(core)
+add_subdirectory(camera)
+add_subdirectory(shading)
 add_subdirectory(io)
 add_subdirectory(index)
-add_subdirectory(camera)
 add_subdirectory(scene)
 add_subdirectory(render_cpu)

@@ -1,0 +1,31 @@
+#pragma once
+// Counter-based randomness: a value is a pure function of (seed, index, stream), so
+// results do not depend on how work is split between threads or in which order it runs.
+#include <cstdint>
+
+namespace lucent {
+
+// SplitMix64's finaliser: a bijective mix of 64 bits with good avalanche.
+constexpr std::uint64_t Mix64(std::uint64_t v) {
+    v ^= v >> 30;
+    v *= 0xBF58476D1CE4E5B9ull;
+    v ^= v >> 27;
+    v *= 0x94D049BB133111EBull;
+    v ^= v >> 31;
+    return v;
+}
+
+// A random 64-bit value for element `index` of stream `stream` under `seed`.
+constexpr std::uint64_t HashIndex(std::uint64_t seed, std::uint64_t index, std::uint64_t stream = 0) {
+    return Mix64(Mix64(seed ^ (stream * 0xD6E8FEB86659FD93ull)) + index * 0x9E3779B97F4A7C15ull);
+}
+
+// Uniform in [0, 1) from the top 24 bits (exact in float).
+constexpr float UnitFloat(std::uint64_t bits) { return float(bits >> 40) * (1.0f / 16777216.0f); }
+
+// Uniform integer in [0, n) without modulo bias worth noticing for n << 2^32.
+constexpr std::uint32_t UniformBelow(std::uint64_t bits, std::uint32_t n) {
+    return std::uint32_t(((bits >> 32) * std::uint64_t(n)) >> 32);
+}
+
+}  // namespace lucent

@@ -1,0 +1,56 @@
+#pragma once
+// Opacity control by point density (the paper's Eq. 1).
+//
+// A surface patch of area S holding n points, drawn in L_R subsets with points of
+// cross-section s, is covered in a given pixel with probability
+//     alpha = 1 - (1 - s/S)^(n/L_R)                                    (Eq. 1)
+// because each subset holds n/L_R of the points and each lands on the pixel with
+// probability s/S. Drawing every point in m distinct subsets multiplies the per-subset
+// count by m. Where the patch is large compared with one point (s << S, the case Eq. 1
+// describes) this is alpha = 1 - exp(-m s / (L_R a)), with a = S/n the surface area per
+// point. So a target opacity A needs
+//     m = -L_R ln(1 - A) a / s.
+//
+// Where s and a come from: s is the render's world-space cross-section (one pixel's
+// area at the look-at distance by default, see DefaultCrossSection); a is estimated per
+// point from its k nearest neighbours as pi r_k^2 / k, with r_k the distance to the
+// k-th nearest other point, which is unbiased for 1/density on a sampled surface. Using
+// the density where the point is matters: scans are much denser near the scanner, and
+// one global factor (as the original SPBR tool uses) leaves near regions too opaque.
+//
+// m is rounded at random to floor(m) or ceil(m) so that its expectation is exact
+// (m < 1 thins the cloud, m > 1 duplicates by drawing in more subsets), and capped at
+// L_R: a point cannot be in more subsets than there are.
+#include <cstdint>
+#include <vector>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Progress.h"
+#include "lucent/core/Result.h"
+
+namespace lucent::render_cpu {
+
+// Surface area per point, pi r_k^2 / k, for every point (k nearest other points).
+std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 8, int threads = 0,
+                                        const ProgressFn& progress = {});
+
+struct OpacityOptions {
+    double opacity = 0.5;       // target alpha in (0, 1) of a surface seen face-on
+    double crossSection = 0;    // s, world units squared
+    int repeat = 100;           // L_R
+    std::uint64_t seed = 1;
+};
+
+struct Multiplicities {
+    std::vector<std::uint16_t> perPoint;  // in [0, L_R]
+    std::size_t capped = 0;               // points that wanted more than L_R subsets
+    double mean = 0;                      // mean of the unrounded m
+};
+
+// m for every point from its area per point; errors on an opacity outside (0, 1).
+Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& options);
+
+// Eq. 1 itself, for tests and tools.
+double SpbrOpacity(double crossSection, double surfaceArea, double points, int repeat);
+
+}  // namespace lucent::render_cpu

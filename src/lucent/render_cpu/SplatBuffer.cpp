@@ -1,0 +1,134 @@
+#include "lucent/render_cpu/SplatBuffer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <omp.h>
+
+#include "lucent/core/Check.h"
+#include "lucent/core/Random.h"
+
+namespace lucent::render_cpu {
+namespace {
+
+// Spreads the low 21 bits of v so that two zero bits follow each bit.
+std::uint64_t Spread3(std::uint64_t v) {
+    v &= 0x1FFFFF;
+    v = (v | v << 32) & 0x1F00000000FFFFull;
+    v = (v | v << 16) & 0x1F0000FF0000FFull;
+    v = (v | v << 8) & 0x100F00F00F00F00Full;
+    v = (v | v << 4) & 0x10C30C30C30C30C3ull;
+    v = (v | v << 2) & 0x1249249249249249ull;
+    return v;
+}
+
+std::int16_t ToSnorm16(float v) {
+    return std::int16_t(std::lround(std::clamp(v, -1.f, 1.f) * 32767.f));
+}
+
+}  // namespace
+
+std::size_t SplatBuffer::DrawCount() const {
+    std::size_t draws = 0;
+    for (const auto& g : groups) draws += std::size_t(g.multiplicity) * (g.bucketStart.back() - g.bucketStart.front());
+    return draws;
+}
+
+SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint16_t> multiplicity, int repeat,
+                             std::uint64_t seed, const ProgressFn& progress) {
+    LUCENT_CHECK(repeat >= 1);
+    LUCENT_CHECK(multiplicity.empty() || multiplicity.size() == cloud.Size());
+    LUCENT_CHECK(cloud.Size() < std::numeric_limits<std::uint32_t>::max());
+    const std::size_t n = cloud.Size();
+    const std::size_t lr = std::size_t(repeat);
+    auto multiplicityOf = [&](std::size_t i) -> int {
+        return multiplicity.empty() ? 1 : std::min<int>(multiplicity[i], repeat);
+    };
+    auto firstSubsetOf = [&](std::size_t i) { return UniformBelow(HashIndex(seed, i, 1), std::uint32_t(repeat)); };
+
+    SplatBuffer buffer;
+    buffer.origin = cloud.origin;
+    buffer.repeat = repeat;
+    buffer.hasNormals = cloud.HasNormals();
+
+    // One group per multiplicity present (usually just m = 1).
+    std::vector<std::size_t> pointsWithMultiplicity(lr + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++pointsWithMultiplicity[std::size_t(multiplicityOf(i))];
+    std::vector<int> groupOfMultiplicity(lr + 1, -1);
+    for (std::size_t m = 1; m <= lr; ++m) {
+        if (!pointsWithMultiplicity[m]) continue;
+        groupOfMultiplicity[m] = int(buffer.groups.size());
+        buffer.groups.push_back({int(m), {}});
+    }
+    ReportProgress(progress, "ordering points", 0.1);
+
+    // Counting sort by bucket (group, first subset); stable, so deterministic.
+    const std::size_t bucketCount = buffer.groups.size() * lr;
+    std::vector<std::size_t> bucketStart(bucketCount + 1, 0);
+    auto bucketOf = [&](std::size_t i) -> std::size_t {
+        const int g = groupOfMultiplicity[std::size_t(multiplicityOf(i))];
+        return g < 0 ? bucketCount : std::size_t(g) * lr + firstSubsetOf(i);
+    };
+    std::vector<std::uint32_t> bucketOfPoint(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) bucketOfPoint[i] = std::uint32_t(bucketOf(i));
+    for (std::size_t i = 0; i < n; ++i)
+        if (bucketOfPoint[i] < bucketCount) ++bucketStart[bucketOfPoint[i] + 1];
+    for (std::size_t b = 0; b < bucketCount; ++b) bucketStart[b + 1] += bucketStart[b];
+    const std::size_t stored = bucketStart[bucketCount];
+    std::vector<std::uint32_t> order(stored);
+    {
+        std::vector<std::size_t> cursor(bucketStart.begin(), bucketStart.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            if (bucketOfPoint[i] < bucketCount) order[cursor[bucketOfPoint[i]]++] = std::uint32_t(i);
+    }
+    std::vector<std::uint32_t>().swap(bucketOfPoint);
+    ReportProgress(progress, "ordering points", 0.4);
+
+    // Morton order within each bucket: nearby points, nearby pixels, warm cache lines.
+    const Bounds bounds = ComputeBounds(cloud);
+    const Eigen::Vector3f lo = bounds.Empty() ? Eigen::Vector3f::Zero() : bounds.min;
+    const float extent = bounds.Empty() ? 1.f : std::max(bounds.Extent().maxCoeff(), 1e-30f);
+    const float scale = float((1u << 21) - 1) / extent;
+    auto mortonOf = [&](std::uint32_t i) {
+        const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale, 0.f, 2097151.f)); };
+        return Spread3(q(cloud.x[i], lo.x())) | Spread3(q(cloud.y[i], lo.y())) << 1 | Spread3(q(cloud.z[i], lo.z())) << 2;
+    };
+#pragma omp parallel
+    {
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+#pragma omp for schedule(dynamic, 1)
+        for (std::ptrdiff_t b = 0; b < std::ptrdiff_t(bucketCount); ++b) {
+            const std::size_t begin = bucketStart[std::size_t(b)], end = bucketStart[std::size_t(b) + 1];
+            keyed.clear();
+            for (std::size_t k = begin; k < end; ++k) keyed.emplace_back(mortonOf(order[k]), order[k]);
+            std::sort(keyed.begin(), keyed.end());
+            for (std::size_t k = begin; k < end; ++k) order[k] = keyed[k - begin].second;
+        }
+    }
+    ReportProgress(progress, "ordering points", 0.8);
+
+    buffer.splats.resize(stored);
+    const bool colour = cloud.HasColour(), normals = cloud.HasNormals();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < stored; ++k) {
+        const std::uint32_t i = order[k];
+        Splat& s = buffer.splats[k];
+        s.x = cloud.x[i], s.y = cloud.y[i], s.z = cloud.z[i];
+        s.rgba = colour ? cloud.rgba[i] : PackRgb(255, 255, 255);
+        if (normals) {
+            s.n[0] = ToSnorm16(cloud.nx[i]), s.n[1] = ToSnorm16(cloud.ny[i]), s.n[2] = ToSnorm16(cloud.nz[i]);
+        } else {
+            s.n[0] = s.n[1] = s.n[2] = 0;
+        }
+        s.unused = 0;
+    }
+    for (std::size_t g = 0; g < buffer.groups.size(); ++g)
+        buffer.groups[g].bucketStart.assign(bucketStart.begin() + std::ptrdiff_t(g * lr),
+                                            bucketStart.begin() + std::ptrdiff_t((g + 1) * lr + 1));
+    ReportProgress(progress, "ordering points", 1.0);
+    return buffer;
+}
+
+}  // namespace lucent::render_cpu

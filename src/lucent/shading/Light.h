@@ -1,0 +1,34 @@
+#pragma once
+// Where the light comes from: a direction toward the light, in view space (it turns with
+// the camera: "front" always lights what faces the viewer) or world space (fixed to the
+// scene: "top" lights floors and roofs whatever the viewpoint).
+//
+// View space: x right, y up, z toward the viewer. View presets: front (0,0,1),
+// back (0,0,-1), right, left, top, bottom, and normalised sums joined by '-', such as
+// front-left. World presets: top = +up, bottom = -up, and the axes +x -x +y -y +z -z.
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "lucent/camera/Camera.h"
+#include "lucent/core/Result.h"
+
+namespace lucent::shading {
+
+enum class LightSpace { View, World };
+
+struct Light {
+    Eigen::Vector3d direction{0, 0, 1};  // unit, toward the light, in `space`
+    LightSpace space = LightSpace::View;
+};
+
+Result<LightSpace> ParseLightSpace(std::string_view text);
+
+// "x,y,z" (normalised; zero is an error) or a preset of `space`. `up` is the world up,
+// used by the world presets top and bottom.
+Result<Light> ParseLight(std::string_view text, LightSpace space, const Eigen::Vector3d& up);
+
+// The light direction in world space for a camera.
+Eigen::Vector3d WorldLightDirection(const Light& light, const camera::Camera& camera);
+
+}  // namespace lucent::shading

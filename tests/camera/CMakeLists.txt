@@ -1,0 +1,1 @@
+lucent_add_test(camera SOURCES CameraTest.cpp LIBS lucent::camera)

@@ -1,0 +1,93 @@
+#include "lucent/render_cpu/OpacityControl.h"
+
+#include <cmath>
+#include <numeric>
+
+#include <gtest/gtest.h>
+
+#include "TestScenes.h"
+
+namespace lucent::render_cpu {
+namespace {
+
+using testing::AddHorizontalRect;
+using testing::MeanChannel;
+using testing::TopDownOrtho;
+
+TEST(OpacityControl, AreaPerPointIsTheInverseDensity) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 40000, 0, 10, 0, 10, 0.f, PackRgb(255, 255, 255), 1);  // 400 / m^2
+    const std::vector<float> area = EstimateAreaPerPoint(cloud, 8);
+    // Away from the edges, where the neighbourhood is cut off.
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < cloud.Size(); ++i)
+        if (cloud.x[i] > 1 && cloud.x[i] < 9 && cloud.y[i] > 1 && cloud.y[i] < 9) sum += area[i], ++count;
+    EXPECT_NEAR(sum / double(count), 1.0 / 400.0, 0.03 / 400.0);
+}
+
+TEST(OpacityControl, MultiplicityHasTheExactExpectation) {
+    const std::vector<float> area(100000, 0.002f);
+    OpacityOptions o;
+    o.opacity = 0.6, o.crossSection = 0.001, o.repeat = 50;
+    const auto m = MultiplicitiesForOpacity(area, o);
+    ASSERT_TRUE(m);
+    const double expected = -50.0 * std::log(0.4) * 0.002 / 0.001;  // 91.6 -> capped at 50
+    EXPECT_NEAR(m->mean, expected, 1e-6 * expected);
+    EXPECT_EQ(m->capped, area.size());
+    o.repeat = 200;  // now 366.5 is within reach? no: 2 * 200 * 0.916 = 366.5 > 200
+    o.opacity = 0.2;  // -200 ln(0.8) * 2 = 89.26
+    const auto m2 = MultiplicitiesForOpacity(area, o);
+    const double mean = std::accumulate(m2->perPoint.begin(), m2->perPoint.end(), 0.0) / double(area.size());
+    EXPECT_NEAR(mean, -200.0 * std::log(0.8) * 2.0, 0.01);
+    EXPECT_EQ(m2->capped, 0u);
+}
+
+TEST(OpacityControl, RejectsOpacityOutsideTheOpenInterval) {
+    const std::vector<float> area(10, 1.f);
+    OpacityOptions o;
+    o.crossSection = 1;
+    o.opacity = 1.0;
+    EXPECT_EQ(MultiplicitiesForOpacity(area, o).error(), "--opacity must lie in (0, 1), got 1");
+    o.opacity = 0;
+    EXPECT_FALSE(MultiplicitiesForOpacity(area, o));
+}
+
+// A scan is denser near the scanner: here the left half has 4x the density of the
+// right. With --opacity both halves reach the target; without, they differ.
+TEST(OpacityControl, RegionsOfDifferentDensityBothReachTheTarget) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 160000, -5, 0, -5, 5, 0.f, PackRgb(255, 255, 255), 1);
+    AddHorizontalRect(cloud, 40000, 0, 5, -5, 5, 0.f, PackRgb(255, 255, 255), 2);
+    FrameSettings f;
+    f.camera = TopDownOrtho(12, 128);
+    f.crossSection = DefaultCrossSection(f.camera, 1.0);
+    f.shading.enabled = false;  // pixel value = coverage
+    constexpr int kRepeat = 32;
+    auto coverage = [&](const SplatBuffer& buffer) {
+        StochasticRenderer renderer(buffer);
+        const ImageRGB img = renderer.Render(f);
+        // Pixels 16..60 lie on the dense half, 68..112 on the sparse one (x = -5..5 maps to 10.7..117.3).
+        return std::pair{MeanChannel(img, 0, 16, 60, 16, 112), MeanChannel(img, 0, 68, 112, 16, 112)};
+    };
+    const auto plain = coverage(BuildSplatBuffer(cloud, {}, kRepeat, 3));
+    EXPECT_GT(plain.first, plain.second + 0.2);
+
+    for (double target : {0.3, 0.6}) {
+        OpacityOptions o;
+        o.opacity = target, o.crossSection = f.crossSection, o.repeat = kRepeat, o.seed = 3;
+        const auto m = MultiplicitiesForOpacity(EstimateAreaPerPoint(cloud, 8), o);
+        ASSERT_TRUE(m);
+        const auto controlled = coverage(BuildSplatBuffer(cloud, m->perPoint, kRepeat, 3));
+        EXPECT_NEAR(controlled.first, target, 0.02) << "dense half, target " << target;
+        EXPECT_NEAR(controlled.second, target, 0.02) << "sparse half, target " << target;
+    }
+}
+
+TEST(OpacityControl, Eq1MatchesItsDefinition) {
+    EXPECT_NEAR(SpbrOpacity(1.0, 100.0, 69.0 * 10, 10), 1.0 - std::pow(0.99, 69.0), 1e-12);
+    EXPECT_DOUBLE_EQ(SpbrOpacity(1.0, 4.0, 0.0, 10), 0.0);
+}
+
+}  // namespace
+}  // namespace lucent::render_cpu

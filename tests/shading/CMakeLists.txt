@@ -1,0 +1,1 @@
+lucent_add_test(shading SOURCES ShadingTest.cpp LightTest.cpp LIBS lucent::shading)
