@@ -2,6 +2,7 @@
 #   core  <- io, index, camera, scene
 #   shading <- core, camera
 #   render_cpu <- core, camera, shading, index
+#   pipelines  <- everything above: whole jobs (render a cloud) for the CLI and viewer
 add_subdirectory(core)
 add_subdirectory(camera)
 add_subdirectory(shading)
@@ -9,3 +10,4 @@ add_subdirectory(io)
 add_subdirectory(index)
 add_subdirectory(scene)
 add_subdirectory(render_cpu)
+add_subdirectory(pipelines)

@@ -1,0 +1,2 @@
+add_executable(lucent_render_cpu_bench StochasticRendererBench.cpp)
+target_link_libraries(lucent_render_cpu_bench PRIVATE lucent::render_cpu benchmark::benchmark lucent_opt)

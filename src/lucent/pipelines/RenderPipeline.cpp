@@ -1,0 +1,147 @@
+#include "lucent/pipelines/RenderPipeline.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/core.h>
+
+#include "lucent/render_cpu/OpacityControl.h"
+#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/render_cpu/StochasticRenderer.h"
+#include "lucent/shading/Shading.h"
+
+namespace lucent::pipelines {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string Vec(const Eigen::Vector3d& v) { return fmt::format("{:.9g},{:.9g},{:.9g}", v.x(), v.y(), v.z()); }
+std::string Vecf(const Eigen::Vector3f& v) { return fmt::format("{:.6g},{:.6g},{:.6g}", v.x(), v.y(), v.z()); }
+
+std::string LightText(const RenderRequest& r) {
+    if (!r.light.empty()) return r.light;
+    return r.lightSpace == shading::LightSpace::View ? "front" : "top";
+}
+
+}  // namespace
+
+Result<void> Validate(const RenderRequest& r) {
+    if (r.width < 1 || r.height < 1 || r.width > 32768 || r.height > 32768 ||
+        std::int64_t(r.width) * r.height > (std::int64_t(1) << 28))
+        return Fail(fmt::format("--size {}x{} is out of range (each side 1..32768, at most 268M pixels)", r.width,
+                                r.height));
+    if (r.repeat < 1 || r.repeat > 65536) return Fail(fmt::format("--repeat must lie in [1, 65536], got {}", r.repeat));
+    LUCENT_TRY(shading::ValidateCoefficients(r.kd, r.ka));
+    if (!(r.fovYDegrees > 0 && r.fovYDegrees < 180)) return Fail(fmt::format("--fov must lie in (0, 180), got {}", r.fovYDegrees));
+    if (r.orthoHeight && !(*r.orthoHeight > 0)) return Fail(fmt::format("--ortho-height must be positive, got {}", *r.orthoHeight));
+    if (r.opacity && !(*r.opacity > 0 && *r.opacity < 1)) return Fail(fmt::format("--opacity must lie in (0, 1), got {}", *r.opacity));
+    if (!(r.pointSizePx > 0 && r.pointSizePx <= 64)) return Fail(fmt::format("--point-size must lie in (0, 64], got {}", r.pointSizePx));
+    if (!(r.up.norm() > 0) || !r.up.allFinite()) return Fail("--up must be a non-zero direction");
+    if (r.threads < 0) return Fail(fmt::format("--threads must be >= 0, got {}", r.threads));
+    if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("--eye and --look-at are the same point");
+    LUCENT_TRY(shading::ParseLight(LightText(r), r.lightSpace, r.up));
+    return {};
+}
+
+camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
+    Bounds b = ComputeBounds(cloud);
+    if (b.Empty()) b.Extend(Eigen::Vector3f::Zero());
+    const Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
+    camera::Camera c = camera::FrameBounds(lo, hi, r.up, r.fovYDegrees, r.orthographic, r.width, r.height);
+    if (r.lookAt) {
+        const Eigen::Vector3d offset = c.eye - c.lookAt;
+        c.lookAt = *r.lookAt;
+        if (!r.eye) c.eye = c.lookAt + offset;  // same direction and distance from the new target
+    }
+    if (r.eye) c.eye = *r.eye;
+    if (r.orthoHeight) c.orthoHeight = *r.orthoHeight;
+    return c;
+}
+
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
+                                 const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
+    LUCENT_TRY(Validate(r));
+    auto note = [&](std::string_view text) { if (warn) warn(text); };
+    const auto start = std::chrono::steady_clock::now();
+    RenderResult result;
+    RenderReport& report = result.report;
+    report.points = cloud.Size();
+    report.camera = ResolveCamera(r, cloud);
+
+    const shading::Light light = *shading::ParseLight(LightText(r), r.lightSpace, r.up);
+    report.lightWorld = shading::WorldLightDirection(light, report.camera);
+    if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) note(*w);
+
+    render_cpu::FrameSettings frame;
+    frame.camera = report.camera;
+    frame.shading.kd = r.kd, frame.shading.ka = r.ka;
+    frame.shading.background = r.background;
+    frame.shading.lightWorld = report.lightWorld.cast<float>();
+    frame.shading.enabled = r.shading;
+    frame.seed = r.seed;
+    frame.threads = r.threads;
+    frame.crossSection = render_cpu::DefaultCrossSection(report.camera, r.pointSizePx);
+    report.crossSection = frame.crossSection;
+    if (r.shading && !cloud.HasNormals())
+        note("the cloud has no normals: rendering unshaded (K = 1); run `lucent normals` first to shade it");
+
+    std::vector<std::uint16_t> multiplicity;
+    if (r.opacity) {
+        render_cpu::OpacityOptions o;
+        o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
+        const std::vector<float> area = render_cpu::EstimateAreaPerPoint(cloud, 8, r.threads, progress);
+        auto m = render_cpu::MultiplicitiesForOpacity(area, o);
+        LUCENT_TRY(m);
+        report.meanMultiplicity = m->mean;
+        if (m->capped)
+            note(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise --repeat "
+                             "or --point-size for full opacity there",
+                             m->capped, cloud.Size(), r.repeat, *r.opacity));
+        multiplicity = std::move(m->perPoint);
+    }
+    const render_cpu::SplatBuffer buffer = render_cpu::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, progress);
+    std::vector<std::uint16_t>().swap(multiplicity);
+    cloud = PointCloud();  // the buffer holds everything the renderer reads
+    report.storedSplats = buffer.splats.size();
+    report.bufferBytes = buffer.MemoryBytes();
+    report.secondsPrepare = SecondsSince(start);
+
+    const auto renderStart = std::chrono::steady_clock::now();
+    render_cpu::StochasticRenderer renderer(buffer);
+    result.image = renderer.Render(frame, progress);
+    report.draws = renderer.Stats().draws;
+    report.secondsRender = SecondsSince(renderStart);
+    return result;
+}
+
+std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& r, const RenderReport& report) {
+    std::vector<std::pair<std::string, std::string>> kv;
+    kv.emplace_back("Software", "Lucent (SPBR, shading as opacity control)");
+    kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(r, report.camera));
+    kv.emplace_back("lucent:points", std::to_string(report.points));
+    kv.emplace_back("lucent:repeat", std::to_string(r.repeat));
+    kv.emplace_back("lucent:kd", fmt::format("{}", r.kd));
+    kv.emplace_back("lucent:ka", fmt::format("{}", r.ka));
+    kv.emplace_back("lucent:light-world", Vec(report.lightWorld));
+    kv.emplace_back("lucent:background", Vecf(r.background));
+    kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
+    kv.emplace_back("lucent:seed", std::to_string(r.seed));
+    return kv;
+}
+
+std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
+    std::string s = fmt::format(" --size {}x{} --repeat {} --bg {} --kd {} --ka {} --light {} --light-space {}", r.width,
+                                r.height, r.repeat, Vecf(r.background), r.kd, r.ka, LightText(r),
+                                r.lightSpace == shading::LightSpace::View ? "view" : "world");
+    s += fmt::format(" --eye {} --look-at {} --up {}", Vec(c.eye), Vec(c.lookAt), Vec(r.up));
+    if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
+    else s += fmt::format(" --fov {}", c.fovYDegrees);
+    if (r.opacity) s += fmt::format(" --opacity {}", *r.opacity);
+    s += fmt::format(" --point-size {} --seed {}", r.pointSizePx, r.seed);
+    if (!r.shading) s += " --no-shading";
+    return s;
+}
+
+}  // namespace lucent::pipelines
