@@ -1,2 +1,2 @@
 add_executable(lucent_render_cpu_bench StochasticRendererBench.cpp)
-target_link_libraries(lucent_render_cpu_bench PRIVATE lucent::render_cpu benchmark::benchmark lucent_opt)
+target_link_libraries(lucent_render_cpu_bench PRIVATE lucent::render_cpu benchmark::benchmark OpenMP::OpenMP_CXX lucent_opt)

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 
 #include "lucent/camera/Camera.h"
