@@ -3,7 +3,9 @@
 // only list of formats: a new format is one reader file, one table row, one test file.
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string_view>
+#include <vector>
 
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
@@ -24,7 +26,8 @@ struct WriteOptions {
 using ReaderFn = Result<PointCloud> (*)(const std::filesystem::path&, const ReadOptions&);
 using WriterFn = Result<void> (*)(const PointCloud&, const std::filesystem::path&, const WriteOptions&);
 
-// Picks the reader by extension (case-insensitive). Errors name the file.
+// Picks the reader by extension (case-insensitive). Errors name the file; an unknown
+// extension lists the known ones.
 Result<PointCloud> ReadPointCloud(const std::filesystem::path& path, const ReadOptions& options = {});
 
 // Reads several files into one cloud (the first file's origin); the scene they form

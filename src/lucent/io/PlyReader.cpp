@@ -1,0 +1,656 @@
+#include "lucent/io/PlyReader.h"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lucent/io/MappedFile.h"
+#include "lucent/io/PlyFormat.h"
+
+namespace lucent::io {
+namespace {
+
+enum class Encoding { Ascii, BinaryLittleEndian, BinaryBigEndian };
+
+struct Property {
+    std::string name;
+    ScalarType type = ScalarType::Float32;  // the value type, or a list's item type
+    std::optional<ScalarType> listCount;    // the count type of a list property
+    bool IsList() const { return listCount.has_value(); }
+};
+
+struct Element {
+    std::string name;
+    std::uint64_t count = 0;
+    std::vector<Property> properties;
+
+    bool HasLists() const {
+        return std::any_of(properties.begin(), properties.end(), [](const Property& p) { return p.IsList(); });
+    }
+    // Bytes of the scalar properties plus the count fields of the lists: the least a
+    // binary record can take.
+    std::size_t MinimumBinarySize() const {
+        std::size_t size = 0;
+        for (const Property& p : properties) size += SizeOf(p.IsList() ? *p.listCount : p.type);
+        return size;
+    }
+};
+
+struct Header {
+    Encoding encoding = Encoding::Ascii;
+    std::vector<Element> elements;
+    std::size_t bodyOffset = 0;  // first byte after "end_header\n"
+    std::size_t bodyLine = 0;    // 1-based number of the first body line (for ascii errors)
+};
+
+std::vector<std::string_view> SplitWords(std::string_view text) {
+    std::vector<std::string_view> words;
+    std::size_t i = 0;
+    while (i < text.size()) {
+        while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+        const std::size_t start = i;
+        while (i < text.size() && text[i] != ' ' && text[i] != '\t') ++i;
+        if (i > start) words.push_back(text.substr(start, i - start));
+    }
+    return words;
+}
+
+// Quotes a piece of the input for an error message, cut short and made printable.
+std::string Quote(std::string_view text) {
+    std::string out = "'";
+    for (char c : text.substr(0, 40)) out += (c >= 32 && c < 127) ? c : '?';
+    if (text.size() > 40) out += "...";
+    return out + "'";
+}
+
+std::string Plural(const Element& e) {
+    if (e.name == "vertex") return "vertices";
+    if (e.name == "face") return "faces";
+    return "'" + e.name + "' elements";
+}
+
+Error Truncated(const std::string& file, const Element& e, std::uint64_t found) {
+    return Fail(file + ": header promises " + std::to_string(e.count) + " " + Plural(e) + ", file ends after " +
+                std::to_string(found));
+}
+
+Result<Header> ParseHeader(std::string_view text, const std::string& file) {
+    if (!(text.starts_with("ply\n") || text.starts_with("ply\r\n")))
+        return Fail(file + ": not a ply file (missing \"ply\" magic)");
+    Header header;
+    bool haveFormat = false;
+    std::size_t pos = 0, line = 0;
+    while (pos < text.size()) {
+        const std::size_t newline = text.find('\n', pos);
+        if (newline == std::string_view::npos) break;  // a header line always ends in '\n'
+        std::string_view content = text.substr(pos, newline - pos);
+        pos = newline + 1;
+        ++line;
+        if (!content.empty() && content.back() == '\r') content.remove_suffix(1);
+        if (line == 1) continue;  // "ply"
+        const std::string at = file + ":" + std::to_string(line) + ": ";
+        const std::vector<std::string_view> words = SplitWords(content);
+        if (words.empty()) continue;
+        const std::string_view keyword = words[0];
+        if (keyword == "comment" || keyword == "obj_info") continue;
+        if (keyword == "end_header") {
+            if (!haveFormat) return Fail(file + ": missing format line");
+            header.bodyOffset = pos;
+            header.bodyLine = line + 1;
+            return header;
+        }
+        if (keyword == "format") {
+            if (words.size() != 3) return Fail(at + "expected 'format <encoding> 1.0'");
+            if (words[1] == "ascii") header.encoding = Encoding::Ascii;
+            else if (words[1] == "binary_little_endian") header.encoding = Encoding::BinaryLittleEndian;
+            else if (words[1] == "binary_big_endian") header.encoding = Encoding::BinaryBigEndian;
+            else
+                return Fail(at + "unknown format " + Quote(words[1]) +
+                            " (expected ascii, binary_little_endian or binary_big_endian)");
+            haveFormat = true;
+        } else if (keyword == "element") {
+            if (words.size() != 3) return Fail(at + "expected 'element <name> <count>'");
+            Element e;
+            e.name = std::string(words[1]);
+            const auto [end, ec] = std::from_chars(words[2].data(), words[2].data() + words[2].size(), e.count);
+            if (ec != std::errc() || end != words[2].data() + words[2].size())
+                return Fail(at + "bad count " + Quote(words[2]) + " for element '" + e.name + "'");
+            header.elements.push_back(std::move(e));
+        } else if (keyword == "property") {
+            if (header.elements.empty()) return Fail(at + "property before any element");
+            Element& e = header.elements.back();
+            Property p;
+            if (words.size() >= 2 && words[1] == "list") {
+                if (words.size() != 5) return Fail(at + "expected 'property list <count type> <item type> <name>'");
+                const auto countType = ply::ParseType(words[2]);
+                if (!countType) return Fail(at + "unknown property type " + Quote(words[2]));
+                if (IsFloatingPoint(*countType)) return Fail(at + "list count type must be an integer type");
+                const auto itemType = ply::ParseType(words[3]);
+                if (!itemType) return Fail(at + "unknown property type " + Quote(words[3]));
+                p.listCount = *countType;
+                p.type = *itemType;
+                p.name = std::string(words[4]);
+            } else {
+                if (words.size() != 3) return Fail(at + "expected 'property <type> <name>'");
+                const auto type = ply::ParseType(words[1]);
+                if (!type) return Fail(at + "unknown property type " + Quote(words[1]));
+                p.type = *type;
+                p.name = std::string(words[2]);
+            }
+            for (const Property& other : e.properties)
+                if (other.name == p.name)
+                    return Fail(at + "property '" + p.name + "' appears twice in element '" + e.name + "'");
+            e.properties.push_back(std::move(p));
+        } else {
+            return Fail(at + "unexpected header line " + Quote(content));
+        }
+    }
+    return Fail(file + ": missing end_header");
+}
+
+// ---- Binary values -------------------------------------------------------------------
+
+template <class T, bool Swap>
+inline T Load(const std::byte* p) {
+    if constexpr (!Swap || sizeof(T) == 1) {
+        T v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    } else {
+        using U = std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                                     std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>;
+        U u;
+        std::memcpy(&u, p, sizeof u);
+        if constexpr (sizeof(T) == 2) u = __builtin_bswap16(u);
+        else if constexpr (sizeof(T) == 4) u = __builtin_bswap32(u);
+        else u = __builtin_bswap64(u);
+        T v;
+        std::memcpy(&v, &u, sizeof v);
+        return v;
+    }
+}
+
+// Calls f.operator()<T, Swap>() for the C++ type of `type`; the per-property loops are
+// instantiated once per (type, byte order), so no branch runs per value.
+template <class F>
+void Dispatch(ScalarType type, bool swap, F&& f) {
+    auto withType = [&]<class T>() {
+        if (swap) f.template operator()<T, true>();
+        else f.template operator()<T, false>();
+    };
+    switch (type) {
+        case ScalarType::Int8: withType.template operator()<std::int8_t>(); break;
+        case ScalarType::UInt8: withType.template operator()<std::uint8_t>(); break;
+        case ScalarType::Int16: withType.template operator()<std::int16_t>(); break;
+        case ScalarType::UInt16: withType.template operator()<std::uint16_t>(); break;
+        case ScalarType::Int32: withType.template operator()<std::int32_t>(); break;
+        case ScalarType::UInt32: withType.template operator()<std::uint32_t>(); break;
+        case ScalarType::Float32: withType.template operator()<float>(); break;
+        case ScalarType::Float64: withType.template operator()<double>(); break;
+    }
+}
+
+double LoadAsDouble(ScalarType type, bool swap, const std::byte* p) {
+    double v = 0;
+    Dispatch(type, swap, [&]<class T, bool Swap>() { v = double(Load<T, Swap>(p)); });
+    return v;
+}
+
+// An 8-bit channel from a colour value: 8-bit as is, 16-bit scaled (round(v / 257)),
+// floating point as [0, 1]; anything else clamped to [0, 255].
+template <class T>
+inline std::uint32_t ColourByte(T v) {
+    if constexpr (std::is_same_v<T, std::uint8_t>) {
+        return v;
+    } else if constexpr (std::is_floating_point_v<T>) {
+        if (!(v > T(0))) return 0;  // also NaN
+        if (v >= T(1)) return 255;
+        return std::uint32_t(v * T(255) + T(0.5));
+    } else if constexpr (sizeof(T) == 2) {
+        const std::int32_t w = std::max<std::int32_t>(std::int32_t(v), 0);
+        return std::uint32_t(w + 128) / 257u;
+    } else {
+        return std::uint32_t(std::clamp<std::int64_t>(std::int64_t(v), 0, 255));
+    }
+}
+
+// ---- The vertex element as columns -------------------------------------------------
+
+enum class Role { PositionFloat, PositionOffset, Normal, Colour, Attribute };
+
+// One scalar vertex property: where it sits in a compact record (lists removed), and
+// which column it fills.
+struct Column {
+    std::size_t offset = 0;
+    ScalarType type = ScalarType::Float32;
+    Role role = Role::Attribute;
+    int axis = 0;              // x/y/z, nx/ny/nz or red/green/blue
+    std::size_t attribute = 0;  // index into cloud.attributes
+};
+
+struct VertexLayout {
+    std::vector<Column> columns;        // in file order
+    std::vector<std::size_t> compactOffset;  // per property; for lists unused
+    std::size_t compactStride = 0;      // bytes of the scalar properties
+    bool positionsDouble = false;       // any of x/y/z is not float32
+    bool hasColour = false, hasNormals = false;
+    std::size_t xColumn = 0, yColumn = 0, zColumn = 0;
+};
+
+// Finds the first scalar property named one of `names`; -1 if none.
+template <class Names>
+int FindProperty(const Element& e, const Names& names) {
+    for (std::size_t i = 0; i < e.properties.size(); ++i)
+        if (!e.properties[i].IsList() &&
+            std::find(names.begin(), names.end(), e.properties[i].name) != names.end())
+            return int(i);
+    return -1;
+}
+
+Result<VertexLayout> PlanVertexColumns(const Element& vertex, const std::string& file, const ReadOptions& options,
+                                       PointCloud& cloud) {
+    VertexLayout layout;
+    int position[3], colour[3], normal[3];
+    for (int a = 0; a < 3; ++a) {
+        const std::string_view name = ply::kPosition[std::size_t(a)];
+        position[a] = FindProperty(vertex, std::array{name});
+        if (position[a] < 0) {
+            for (const Property& p : vertex.properties)
+                if (p.name == name) return Fail(file + ": vertex property '" + p.name + "' is a list, not a coordinate");
+            return Fail(file + ": vertex element has no '" + std::string(name) + "' property");
+        }
+        if (vertex.properties[std::size_t(position[a])].type != ScalarType::Float32) layout.positionsDouble = true;
+        colour[a] = FindProperty(vertex, ply::kColour[std::size_t(a)]);
+        normal[a] = FindProperty(vertex, ply::kNormal[std::size_t(a)]);
+    }
+    layout.hasColour = colour[0] >= 0 && colour[1] >= 0 && colour[2] >= 0;
+    layout.hasNormals = normal[0] >= 0 && normal[1] >= 0 && normal[2] >= 0;
+
+    layout.compactOffset.assign(vertex.properties.size(), 0);
+    for (std::size_t i = 0; i < vertex.properties.size(); ++i) {
+        const Property& p = vertex.properties[i];
+        if (p.IsList()) {
+            if (options.warn) options.warn(file + ": vertex list property '" + p.name + "' skipped");
+            continue;
+        }
+        Column c;
+        c.offset = layout.compactStride;
+        c.type = p.type;
+        layout.compactOffset[i] = layout.compactStride;
+        layout.compactStride += SizeOf(p.type);
+        const int index = int(i);
+        bool assigned = false;
+        for (int a = 0; a < 3 && !assigned; ++a) {
+            if (index == position[a]) {
+                c.role = layout.positionsDouble ? Role::PositionOffset : Role::PositionFloat;
+                c.axis = a;
+                (a == 0 ? layout.xColumn : a == 1 ? layout.yColumn : layout.zColumn) = layout.columns.size();
+                assigned = true;
+            } else if (layout.hasColour && index == colour[a]) {
+                c.role = Role::Colour, c.axis = a, assigned = true;
+            } else if (layout.hasNormals && index == normal[a]) {
+                c.role = Role::Normal, c.axis = a, assigned = true;
+            }
+        }
+        if (!assigned) {
+            c.role = Role::Attribute;
+            c.attribute = cloud.attributes.size();
+            cloud.attributes.emplace_back(p.name, p.type);
+        }
+        layout.columns.push_back(c);
+    }
+    return layout;
+}
+
+void ResizeColumns(PointCloud& cloud, const VertexLayout& layout, std::size_t n) {
+    cloud.x.resize(n), cloud.y.resize(n), cloud.z.resize(n);
+    if (layout.hasColour) cloud.rgba.resize(n, 0xFF000000u);  // channels are OR-ed in
+    if (layout.hasNormals) cloud.nx.resize(n), cloud.ny.resize(n), cloud.nz.resize(n);
+    for (Attribute& a : cloud.attributes) a.Resize(n);
+}
+
+void ReserveColumns(PointCloud& cloud, const VertexLayout& layout, std::size_t n) {
+    cloud.x.reserve(n), cloud.y.reserve(n), cloud.z.reserve(n);
+    if (layout.hasColour) cloud.rgba.reserve(n);
+    if (layout.hasNormals) cloud.nx.reserve(n), cloud.ny.reserve(n), cloud.nz.reserve(n);
+    for (Attribute& a : cloud.attributes) std::visit([n](auto& v) { v.reserve(n); }, a.values);
+}
+
+std::vector<float>& Axis(std::vector<float>& x, std::vector<float>& y, std::vector<float>& z, int axis) {
+    return axis == 0 ? x : axis == 1 ? y : z;
+}
+
+// Decodes n records at `records` (stride bytes apart, properties at the columns'
+// offsets) into points [first, first + n) of the cloud, one tight loop per column.
+void DecodeRecords(const std::byte* records, std::size_t stride, std::size_t n, bool swap,
+                   const VertexLayout& layout, PointCloud& cloud, std::size_t first) {
+    for (const Column& c : layout.columns) {
+        const std::byte* src = records + c.offset;
+        Dispatch(c.type, swap, [&]<class T, bool Swap>() {
+            switch (c.role) {
+                case Role::PositionFloat: {
+                    float* dst = Axis(cloud.x, cloud.y, cloud.z, c.axis).data() + first;
+                    for (std::size_t i = 0; i < n; ++i) dst[i] = float(Load<T, Swap>(src + i * stride));
+                    break;
+                }
+                case Role::PositionOffset: {
+                    float* dst = Axis(cloud.x, cloud.y, cloud.z, c.axis).data() + first;
+                    const double origin = cloud.origin[c.axis];
+                    for (std::size_t i = 0; i < n; ++i)
+                        dst[i] = float(double(Load<T, Swap>(src + i * stride)) - origin);
+                    break;
+                }
+                case Role::Normal: {
+                    float* dst = Axis(cloud.nx, cloud.ny, cloud.nz, c.axis).data() + first;
+                    for (std::size_t i = 0; i < n; ++i) dst[i] = float(Load<T, Swap>(src + i * stride));
+                    break;
+                }
+                case Role::Colour: {
+                    std::uint32_t* dst = cloud.rgba.data() + first;
+                    const int shift = 8 * c.axis;
+                    for (std::size_t i = 0; i < n; ++i) dst[i] |= ColourByte(Load<T, Swap>(src + i * stride)) << shift;
+                    break;
+                }
+                case Role::Attribute: {
+                    T* dst = cloud.attributes[c.attribute].As<T>().data() + first;
+                    for (std::size_t i = 0; i < n; ++i) dst[i] = Load<T, Swap>(src + i * stride);
+                    break;
+                }
+            }
+        });
+    }
+}
+
+// The double origin: the first point rounded to whole units, so offsets of a cloud a
+// few kilometres across stay exact to a fraction of a millimetre.
+void ChooseOrigin(const std::byte* record, bool swap, const VertexLayout& layout, PointCloud& cloud) {
+    if (!layout.positionsDouble) return;
+    const std::size_t index[3] = {layout.xColumn, layout.yColumn, layout.zColumn};
+    for (int a = 0; a < 3; ++a) {
+        const Column& c = layout.columns[index[a]];
+        const double v = std::round(LoadAsDouble(c.type, swap, record + c.offset));
+        cloud.origin[a] = std::isfinite(v) ? v : 0.0;
+    }
+}
+
+// Records per block: a block's bytes stay in cache while each column loop runs over it.
+std::size_t BlockRecords(std::size_t stride) { return std::max<std::size_t>(1, (std::size_t(256) << 10) / std::max<std::size_t>(stride, 1)); }
+
+// ---- Binary bodies -------------------------------------------------------------------
+
+// Walks one binary record with list properties; returns its end, or null if it runs
+// past `end`. If `compact` is given, copies the scalar properties there.
+const std::byte* WalkRecord(const Element& e, const std::byte* p, const std::byte* end, bool swap,
+                            const std::vector<std::size_t>* compactOffset, std::byte* compact) {
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const Property& prop = e.properties[k];
+        if (prop.IsList()) {
+            const std::size_t countSize = SizeOf(*prop.listCount);
+            if (std::size_t(end - p) < countSize) return nullptr;
+            const double count = LoadAsDouble(*prop.listCount, swap, p);
+            p += countSize;
+            if (count < 0) return nullptr;
+            const std::size_t itemSize = SizeOf(prop.type);
+            if (count > double(std::size_t(end - p) / itemSize)) return nullptr;
+            p += std::size_t(count) * itemSize;
+        } else {
+            const std::size_t size = SizeOf(prop.type);
+            if (std::size_t(end - p) < size) return nullptr;
+            if (compact) std::memcpy(compact + (*compactOffset)[k], p, size);
+            p += size;
+        }
+    }
+    return p;
+}
+
+Result<const std::byte*> SkipBinaryElement(const Element& e, const std::byte* p, const std::byte* end, bool swap,
+                                           const std::string& file) {
+    if (!e.HasLists()) {
+        const std::size_t size = e.MinimumBinarySize();
+        if (size == 0) return p;
+        const std::uint64_t available = std::uint64_t(end - p) / size;
+        if (e.count > available) return Truncated(file, e, available);
+        return p + e.count * size;
+    }
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+        p = WalkRecord(e, p, end, swap, nullptr, nullptr);
+        if (!p) return Truncated(file, e, i);
+    }
+    return p;
+}
+
+Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const std::byte* end, bool swap,
+                                const VertexLayout& layout, const std::string& file, const std::string& stage,
+                                const ReadOptions& options, std::size_t fileSize, const std::byte* fileStart,
+                                PointCloud& cloud) {
+    const std::size_t block = BlockRecords(layout.compactStride);
+    auto progress = [&](const std::byte* at) {
+        ReportProgress(options.progress, stage, double(at - fileStart) / double(std::max<std::size_t>(fileSize, 1)));
+    };
+    if (!vertex.HasLists()) {
+        // Fixed-size records decode straight from the mapping; the count is checked
+        // against the file's size before anything is allocated.
+        const std::size_t stride = layout.compactStride;
+        const std::uint64_t available = std::uint64_t(end - p) / stride;
+        if (vertex.count > available) return Truncated(file, vertex, available);
+        const std::size_t n = std::size_t(vertex.count);
+        ResizeColumns(cloud, layout, n);
+        if (n > 0) ChooseOrigin(p, swap, layout, cloud);
+        for (std::size_t first = 0; first < n; first += block) {
+            const std::size_t count = std::min(block, n - first);
+            DecodeRecords(p + first * stride, stride, count, swap, layout, cloud, first);
+            progress(p + (first + count) * stride);
+        }
+        return {};
+    }
+    // Records with lists: copy each record's scalars into a compact block, then decode
+    // the block as above. Reserve only what the remaining bytes can hold.
+    const std::size_t minimum = std::max<std::size_t>(vertex.MinimumBinarySize(), 1);
+    ReserveColumns(cloud, layout, std::size_t(std::min<std::uint64_t>(vertex.count, std::size_t(end - p) / minimum)));
+    std::vector<std::byte> compact(block * layout.compactStride);
+    std::uint64_t done = 0;
+    while (done < vertex.count) {
+        const std::size_t count = std::size_t(std::min<std::uint64_t>(block, vertex.count - done));
+        for (std::size_t i = 0; i < count; ++i) {
+            p = WalkRecord(vertex, p, end, swap, &layout.compactOffset, compact.data() + i * layout.compactStride);
+            if (!p) return Truncated(file, vertex, done + i);
+        }
+        if (done == 0) ChooseOrigin(compact.data(), swap, layout, cloud);
+        ResizeColumns(cloud, layout, std::size_t(done) + count);
+        DecodeRecords(compact.data(), layout.compactStride, count, swap, layout, cloud, std::size_t(done));
+        done += count;
+        progress(p);
+    }
+    return {};
+}
+
+// ---- Ascii bodies --------------------------------------------------------------------
+
+// Reads the body line by line over the mapped text: one record per line (as every PLY
+// writer does), blank lines skipped.
+class AsciiCursor {
+public:
+    AsciiCursor(std::string_view text, std::size_t firstLine) : text_(text), line_(firstLine - 1) {}
+
+    // The next non-blank line; false at the end of the file.
+    bool NextLine(std::string_view& out) {
+        while (pos_ < text_.size()) {
+            const std::size_t newline = text_.find('\n', pos_);
+            const std::size_t stop = newline == std::string_view::npos ? text_.size() : newline;
+            out = text_.substr(pos_, stop - pos_);
+            pos_ = stop == text_.size() ? stop : stop + 1;
+            ++line_;
+            if (out.find_first_not_of(" \t\r\f\v") != std::string_view::npos) return true;
+        }
+        return false;
+    }
+    std::size_t Line() const { return line_; }
+    std::size_t Offset() const { return pos_; }
+
+private:
+    std::string_view text_;
+    std::size_t pos_ = 0;
+    std::size_t line_;
+};
+
+inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// Next whitespace-separated token of `line` from `pos`; empty at the end.
+inline std::string_view NextToken(std::string_view line, std::size_t& pos) {
+    while (pos < line.size() && IsSpace(line[pos])) ++pos;
+    const std::size_t start = pos;
+    while (pos < line.size() && !IsSpace(line[pos])) ++pos;
+    return line.substr(start, pos - start);
+}
+
+// Parses a token as T; false if it is not a number of that type (or out of its range).
+template <class T>
+bool ParseToken(std::string_view token, T& value) {
+    const char* begin = token.data();
+    const char* end = begin + token.size();
+    if (begin != end && *begin == '+') ++begin;  // from_chars rejects a leading '+'
+    if constexpr (std::is_floating_point_v<T>) {
+        const auto [stop, ec] = std::from_chars(begin, end, value);
+        // Out-of-range values (1e999) are errors for from_chars; they are not numbers here either.
+        return ec == std::errc() && stop == end;
+    } else {
+        std::int64_t wide = 0;
+        const auto [stop, ec] = std::from_chars(begin, end, wide);
+        if (ec != std::errc() || stop != end) return false;
+        if (wide < std::int64_t(std::numeric_limits<T>::min()) || wide > std::int64_t(std::numeric_limits<T>::max()))
+            return false;
+        value = T(wide);
+        return true;
+    }
+}
+
+Result<void> SkipAsciiElement(const Element& e, AsciiCursor& cursor, const std::string& file) {
+    std::string_view line;
+    for (std::uint64_t i = 0; i < e.count; ++i)
+        if (!cursor.NextLine(line)) return Truncated(file, e, i);
+    return {};
+}
+
+Result<void> ParseAsciiRecord(const Element& vertex, const VertexLayout& layout, std::string_view line,
+                              std::size_t lineNumber, const std::string& file, std::byte* compact) {
+    const std::string at = file + ":" + std::to_string(lineNumber) + ": ";
+    const bool hasLists = vertex.HasLists();
+    std::size_t pos = 0, values = 0;
+    for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
+        const Property& prop = vertex.properties[k];
+        const std::string_view token = NextToken(line, pos);
+        if (token.empty()) {
+            if (hasLists) return Fail(at + "line ends before property '" + prop.name + "'");
+            return Fail(at + "expected " + std::to_string(vertex.properties.size()) + " values, got " +
+                        std::to_string(values));
+        }
+        ++values;
+        if (prop.IsList()) {
+            std::uint32_t count = 0;
+            if (!ParseToken(token, count)) return Fail(at + "bad list length " + Quote(token) + " for '" + prop.name + "'");
+            for (std::uint32_t j = 0; j < count; ++j)
+                if (NextToken(line, pos).empty())
+                    return Fail(at + "list '" + prop.name + "' has fewer than " + std::to_string(count) + " items");
+            continue;
+        }
+        bool ok = false;
+        Dispatch(prop.type, false, [&]<class T, bool>() {
+            T v{};
+            ok = ParseToken(token, v);
+            if (ok) std::memcpy(compact + layout.compactOffset[k], &v, sizeof v);
+        });
+        if (!ok)
+            return Fail(at + "bad value " + Quote(token) + " for " + std::string(ply::TypeName(prop.type)) +
+                        " property '" + prop.name + "'");
+    }
+    if (!NextToken(line, pos).empty()) {
+        if (hasLists) return Fail(at + "extra values after the last property");
+        std::size_t total = values + 1;
+        while (!NextToken(line, pos).empty()) ++total;
+        return Fail(at + "expected " + std::to_string(vertex.properties.size()) + " values, got " +
+                    std::to_string(total));
+    }
+    return {};
+}
+
+Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::size_t bytesLeft,
+                               const VertexLayout& layout, const std::string& file, const std::string& stage,
+                               const ReadOptions& options, std::size_t bodyOffset, std::size_t fileSize,
+                               PointCloud& cloud) {
+    // Each value takes at least two bytes (a digit and a separator), which bounds what
+    // a lying count can make us reserve.
+    const std::size_t minimumLine = 2 * std::max<std::size_t>(vertex.properties.size(), 1);
+    ReserveColumns(cloud, layout, std::size_t(std::min<std::uint64_t>(vertex.count, bytesLeft / minimumLine + 1)));
+    const std::size_t block = BlockRecords(layout.compactStride);
+    std::vector<std::byte> compact(block * layout.compactStride);
+    std::uint64_t done = 0;
+    std::string_view line;
+    while (done < vertex.count) {
+        const std::size_t count = std::size_t(std::min<std::uint64_t>(block, vertex.count - done));
+        for (std::size_t i = 0; i < count; ++i) {
+            if (!cursor.NextLine(line)) return Truncated(file, vertex, done + i);
+            LUCENT_TRY(ParseAsciiRecord(vertex, layout, line, cursor.Line(), file,
+                                        compact.data() + i * layout.compactStride));
+        }
+        if (done == 0) ChooseOrigin(compact.data(), false, layout, cloud);
+        ResizeColumns(cloud, layout, std::size_t(done) + count);
+        DecodeRecords(compact.data(), layout.compactStride, count, false, layout, cloud, std::size_t(done));
+        done += count;
+        ReportProgress(options.progress, stage,
+                       double(bodyOffset + cursor.Offset()) / double(std::max<std::size_t>(fileSize, 1)));
+    }
+    return {};
+}
+
+}  // namespace
+
+Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions& options) {
+    const std::string file = path.string();
+    auto mapped = MappedFile::Open(path);
+    if (!mapped) return Fail(mapped.error());
+    const std::span<const std::byte> bytes = mapped->Bytes();
+    const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    auto header = ParseHeader(text, file);
+    if (!header) return Fail(header.error());
+
+    const auto vertexIt = std::find_if(header->elements.begin(), header->elements.end(),
+                                       [](const Element& e) { return e.name == "vertex"; });
+    if (vertexIt == header->elements.end()) return Fail(file + ": no vertex element");
+    const Element& vertex = *vertexIt;
+
+    PointCloud cloud;
+    auto layout = PlanVertexColumns(vertex, file, options, cloud);
+    if (!layout) return Fail(layout.error());
+    const std::string stage = "reading " + path.filename().string();
+    ReportProgress(options.progress, stage, 0.0);
+
+    if (header->encoding == Encoding::Ascii) {
+        AsciiCursor cursor(text.substr(header->bodyOffset), header->bodyLine);
+        for (auto e = header->elements.begin(); e != vertexIt; ++e) LUCENT_TRY(SkipAsciiElement(*e, cursor, file));
+        LUCENT_TRY(ReadAsciiVertices(vertex, cursor, bytes.size() - header->bodyOffset - cursor.Offset(), *layout,
+                                     file, stage, options, header->bodyOffset, bytes.size(), cloud));
+    } else {
+        // Swap when the file's byte order is not the machine's.
+        const bool fileBig = header->encoding == Encoding::BinaryBigEndian;
+        const bool swap = fileBig != (std::endian::native == std::endian::big);
+        const std::byte* p = bytes.data() + header->bodyOffset;
+        const std::byte* end = bytes.data() + bytes.size();
+        for (auto e = header->elements.begin(); e != vertexIt; ++e) {
+            auto next = SkipBinaryElement(*e, p, end, swap, file);
+            if (!next) return Fail(next.error());
+            p = *next;
+        }
+        LUCENT_TRY(ReadBinaryVertices(vertex, p, end, swap, *layout, file, stage, options, bytes.size(), bytes.data(),
+                                      cloud));
+    }
+    ReportProgress(options.progress, stage, 1.0);
+    return cloud;
+}
+
+}  // namespace lucent::io

@@ -1,0 +1,180 @@
+#include "lucent/io/PlyWriter.h"
+
+#include <bit>
+#include <charconv>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "lucent/io/AtomicFile.h"
+#include "lucent/io/PlyFormat.h"
+
+namespace lucent::io {
+namespace {
+
+// Writes v little endian at p.
+template <class T>
+inline void StoreLittle(std::byte* p, T v) {
+    if constexpr (std::endian::native == std::endian::big && sizeof(T) > 1) {
+        std::byte tmp[sizeof(T)];
+        std::memcpy(tmp, &v, sizeof v);
+        for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = tmp[sizeof(T) - 1 - i];
+    } else {
+        std::memcpy(p, &v, sizeof v);
+    }
+}
+
+// Appends v as shortest round-trip text (integers as integers).
+template <class T>
+inline void AppendText(std::string& out, T v) {
+    char buffer[32];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+    out.append(buffer, end);
+}
+
+Result<void> CheckAttributeNames(const PointCloud& cloud, const std::string& file) {
+    for (const Attribute& a : cloud.attributes) {
+        if (a.name.empty()) return Fail(file + ": cannot write an attribute without a name");
+        for (char c : a.name)
+            if (c <= ' ' || c >= 127)
+                return Fail(file + ": attribute name '" + a.name + "' is not a ply property name (space or control character)");
+        if (ply::IsReservedName(a.name))
+            return Fail(file + ": attribute '" + a.name + "' would be read back as a position, colour or normal");
+    }
+    return {};
+}
+
+std::string MakeHeader(const PointCloud& cloud, bool binary, bool positionsDouble) {
+    std::string h = "ply\nformat ";
+    h += binary ? "binary_little_endian" : "ascii";
+    h += " 1.0\ncomment written by lucent\nelement vertex " + std::to_string(cloud.Size()) + "\n";
+    const char* positionType = positionsDouble ? "double" : "float";
+    for (const char* axis : {"x", "y", "z"}) h += std::string("property ") + positionType + " " + axis + "\n";
+    if (cloud.HasColour()) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    if (cloud.HasNormals()) h += "property float nx\nproperty float ny\nproperty float nz\n";
+    for (const Attribute& a : cloud.attributes)
+        h += "property " + std::string(ply::TypeName(a.Type())) + " " + a.name + "\n";
+    h += "end_header\n";
+    return h;
+}
+
+constexpr std::size_t kBlockPoints = std::size_t(1) << 14;
+
+// Fills a block of binary records column by column: points [first, first + n).
+void FillBinaryBlock(const PointCloud& cloud, bool positionsDouble, std::size_t stride, std::size_t first,
+                     std::size_t n, std::byte* out) {
+    std::size_t offset = 0;
+    const std::vector<float>* axes[3] = {&cloud.x, &cloud.y, &cloud.z};
+    for (int a = 0; a < 3; ++a) {
+        const float* src = axes[a]->data() + first;
+        if (positionsDouble) {
+            const double origin = cloud.origin[a];
+            for (std::size_t i = 0; i < n; ++i) StoreLittle(out + i * stride + offset, origin + double(src[i]));
+            offset += 8;
+        } else {
+            for (std::size_t i = 0; i < n; ++i) StoreLittle(out + i * stride + offset, src[i]);
+            offset += 4;
+        }
+    }
+    if (cloud.HasColour()) {
+        const std::uint32_t* src = cloud.rgba.data() + first;
+        for (std::size_t i = 0; i < n; ++i) {
+            std::byte* p = out + i * stride + offset;
+            p[0] = std::byte(Red(src[i])), p[1] = std::byte(Green(src[i])), p[2] = std::byte(Blue(src[i]));
+        }
+        offset += 3;
+    }
+    if (cloud.HasNormals()) {
+        for (const std::vector<float>* column : {&cloud.nx, &cloud.ny, &cloud.nz}) {
+            const float* src = column->data() + first;
+            for (std::size_t i = 0; i < n; ++i) StoreLittle(out + i * stride + offset, src[i]);
+            offset += 4;
+        }
+    }
+    for (const Attribute& a : cloud.attributes) {
+        std::visit(
+            [&](const auto& values) {
+                const auto* src = values.data() + first;
+                for (std::size_t i = 0; i < n; ++i) StoreLittle(out + i * stride + offset, src[i]);
+                offset += sizeof(src[0]);
+            },
+            a.values);
+    }
+}
+
+void AppendAsciiRecord(const PointCloud& cloud, bool positionsDouble, std::size_t i, std::string& out) {
+    const float local[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
+    for (int a = 0; a < 3; ++a) {
+        if (a > 0) out += ' ';
+        if (positionsDouble) AppendText(out, cloud.origin[a] + double(local[a]));
+        else AppendText(out, local[a]);
+    }
+    if (cloud.HasColour()) {
+        const std::uint32_t c = cloud.rgba[i];
+        for (unsigned channel : {unsigned(Red(c)), unsigned(Green(c)), unsigned(Blue(c))}) {
+            out += ' ';
+            AppendText(out, channel);
+        }
+    }
+    if (cloud.HasNormals()) {
+        for (float v : {cloud.nx[i], cloud.ny[i], cloud.nz[i]}) {
+            out += ' ';
+            AppendText(out, v);
+        }
+    }
+    for (const Attribute& a : cloud.attributes) {
+        out += ' ';
+        std::visit(
+            [&](const auto& values) {
+                using T = std::decay_t<decltype(values[0])>;
+                // int8/uint8 would print as characters; widen them.
+                if constexpr (sizeof(T) == 1) AppendText(out, int(values[i]));
+                else AppendText(out, values[i]);
+            },
+            a.values);
+    }
+    out += '\n';
+}
+
+}  // namespace
+
+Result<void> WritePly(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
+    const std::string file = path.string();
+    if (auto valid = cloud.Validate(); !valid) return Fail(file + ": cannot write: " + valid.error());
+    LUCENT_TRY(CheckAttributeNames(cloud, file));
+    // Double positions carry the origin; a cloud at the zero origin loses nothing as float.
+    const bool positionsDouble = !cloud.origin.isZero();
+
+    auto out = AtomicFile::Create(path);
+    if (!out) return Fail(out.error());
+    LUCENT_TRY(out->Write(MakeHeader(cloud, options.binary, positionsDouble)));
+
+    const std::string stage = "writing " + path.filename().string();
+    const std::size_t n = cloud.Size();
+    ReportProgress(options.progress, stage, 0.0);
+    if (options.binary) {
+        std::size_t stride = (positionsDouble ? 8 : 4) * 3 + (cloud.HasColour() ? 3 : 0) + (cloud.HasNormals() ? 12 : 0);
+        for (const Attribute& a : cloud.attributes) stride += SizeOf(a.Type());
+        std::vector<std::byte> block(kBlockPoints * stride);
+        for (std::size_t first = 0; first < n; first += kBlockPoints) {
+            const std::size_t count = std::min(kBlockPoints, n - first);
+            FillBinaryBlock(cloud, positionsDouble, stride, first, count, block.data());
+            LUCENT_TRY(out->Write(std::span(block.data(), count * stride)));
+            ReportProgress(options.progress, stage, double(first + count) / double(n));
+        }
+    } else {
+        std::string text;
+        for (std::size_t first = 0; first < n; first += kBlockPoints) {
+            const std::size_t count = std::min(kBlockPoints, n - first);
+            text.clear();
+            for (std::size_t i = first; i < first + count; ++i) AppendAsciiRecord(cloud, positionsDouble, i, text);
+            LUCENT_TRY(out->Write(text));
+            ReportProgress(options.progress, stage, double(first + count) / double(n));
+        }
+    }
+    LUCENT_TRY(out->Commit());
+    ReportProgress(options.progress, stage, 1.0);
+    return {};
+}
+
+}  // namespace lucent::io

@@ -1,0 +1,147 @@
+#include "lucent/io/PlyWriter.h"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "TestFiles.h"
+#include "lucent/io/PlyReader.h"
+
+namespace lucent::io {
+namespace {
+
+// A cloud with every column: colour, normals and one attribute of each type holding
+// that type's extremes, plus seeded random positions.
+PointCloud EveryColumn(std::size_t n, Eigen::Vector3d origin = Eigen::Vector3d::Zero()) {
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<float> position(-1000.f, 1000.f), unit(-1.f, 1.f);
+    PointCloud c;
+    c.origin = origin;
+    for (std::size_t i = 0; i < n; ++i) {
+        c.x.push_back(position(rng)), c.y.push_back(position(rng)), c.z.push_back(position(rng) * 1e-3f);
+        c.rgba.push_back(PackRgb(std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng())));
+        c.nx.push_back(unit(rng)), c.ny.push_back(unit(rng)), c.nz.push_back(unit(rng));
+    }
+    for (ScalarType type : test::kTypes) {
+        Attribute a("value_" + std::string(Name(type)), type, n);
+        std::visit(
+            [&](auto& values) {
+                using T = typename std::decay_t<decltype(values)>::value_type;
+                for (std::size_t i = 0; i < n; ++i) {
+                    switch (i % 4) {
+                        case 0: values[i] = std::numeric_limits<T>::lowest(); break;
+                        case 1: values[i] = std::numeric_limits<T>::max(); break;
+                        case 2: values[i] = std::is_floating_point_v<T> ? T(std::uniform_real_distribution<double>(-1, 1)(rng)) : T(rng()); break;
+                        default: values[i] = std::is_floating_point_v<T> ? std::numeric_limits<T>::denorm_min() : T(1);
+                    }
+                }
+            },
+            a.values);
+        c.attributes.push_back(std::move(a));
+    }
+    return c;
+}
+
+void ExpectSameColumns(const PointCloud& a, const PointCloud& b) {
+    ASSERT_EQ(a.Size(), b.Size());
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+    EXPECT_EQ(a.z, b.z);
+    EXPECT_EQ(a.rgba, b.rgba);
+    EXPECT_EQ(a.nx, b.nx);
+    EXPECT_EQ(a.ny, b.ny);
+    EXPECT_EQ(a.nz, b.nz);
+    ASSERT_EQ(a.attributes.size(), b.attributes.size());
+    for (std::size_t k = 0; k < a.attributes.size(); ++k) {
+        EXPECT_EQ(a.attributes[k].name, b.attributes[k].name);
+        EXPECT_EQ(a.attributes[k].values, b.attributes[k].values) << a.attributes[k].name;
+    }
+}
+
+TEST(PlyWriter, RoundTripsEveryColumnExactlyInBinaryAndAscii) {
+    const auto dir = test::TestDir();
+    const PointCloud cloud = EveryColumn(1000);
+    for (bool binary : {true, false}) {
+        SCOPED_TRACE(binary ? "binary" : "ascii");
+        WriteOptions options;
+        options.binary = binary;
+        ASSERT_TRUE(WritePly(cloud, dir / "all.ply", options));
+        auto back = ReadPly(dir / "all.ply");
+        ASSERT_TRUE(back) << back.error();
+        EXPECT_TRUE(back->origin.isZero());
+        ExpectSameColumns(cloud, *back);
+    }
+}
+
+TEST(PlyWriter, WritesTheHeaderItDocuments) {
+    const auto dir = test::TestDir();
+    PointCloud cloud;
+    cloud.x = {1}, cloud.y = {2}, cloud.z = {3};
+    cloud.rgba = {PackRgb(1, 2, 3)};
+    cloud.attributes.emplace_back("intensity", ScalarType::UInt16, 1);
+    WriteOptions ascii;
+    ascii.binary = false;
+    ASSERT_TRUE(WritePly(cloud, dir / "h.ply", ascii));
+    EXPECT_EQ(test::ReadBytes(dir / "h.ply"),
+              "ply\nformat ascii 1.0\ncomment written by lucent\nelement vertex 1\nproperty float x\n"
+              "property float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+              "property ushort intensity\nend_header\n1 2 3 1 2 3 0\n");
+}
+
+TEST(PlyWriter, UtmOriginIsWrittenAsDoubleAndKeepsMillimetres) {
+    const auto dir = test::TestDir();
+    const Eigen::Vector3d origin(512345.0, 5412345.0, 300.0);
+    const PointCloud cloud = EveryColumn(500, origin);
+    for (bool binary : {true, false}) {
+        SCOPED_TRACE(binary ? "binary" : "ascii");
+        WriteOptions options;
+        options.binary = binary;
+        ASSERT_TRUE(WritePly(cloud, dir / "utm.ply", options));
+        EXPECT_NE(test::ReadBytes(dir / "utm.ply").find("property double x\n"), std::string::npos);
+        auto back = ReadPly(dir / "utm.ply");
+        ASSERT_TRUE(back) << back.error();
+        EXPECT_FALSE(back->origin.isZero());
+        for (std::size_t i = 0; i < cloud.Size(); ++i)
+            for (int a = 0; a < 3; ++a) ASSERT_NEAR(back->World(i)[a], cloud.World(i)[a], 1e-4) << i;
+        EXPECT_EQ(back->rgba, cloud.rgba);
+        EXPECT_EQ(back->attributes[3].values, cloud.attributes[3].values);
+    }
+}
+
+TEST(PlyWriter, RefusesAttributesItCouldNotReadBack) {
+    const auto dir = test::TestDir();
+    PointCloud cloud;
+    cloud.x = {1}, cloud.y = {2}, cloud.z = {3};
+    cloud.attributes.emplace_back("red", ScalarType::UInt8, 1);
+    auto r = WritePly(cloud, dir / "a.ply");
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error(), (dir / "a.ply").string() + ": attribute 'red' would be read back as a position, colour or normal");
+    cloud.attributes[0].name = "two words";
+    r = WritePly(cloud, dir / "a.ply");
+    ASSERT_FALSE(r);
+    EXPECT_TRUE(r.error().ends_with("attribute name 'two words' is not a ply property name (space or control character)"));
+    EXPECT_TRUE(test::FilesIn(dir).empty());
+}
+
+TEST(PlyWriter, RefusesAnInconsistentCloud) {
+    const auto dir = test::TestDir();
+    PointCloud cloud;
+    cloud.x = {1, 2}, cloud.y = {2, 3}, cloud.z = {3, 4};
+    cloud.rgba = {PackRgb(1, 2, 3)};
+    auto r = WritePly(cloud, dir / "bad.ply");
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error(), (dir / "bad.ply").string() + ": cannot write: colour column has 1 values for 2 points");
+}
+
+TEST(PlyWriter, RoundTripsAnEmptyCloud) {
+    const auto dir = test::TestDir();
+    ASSERT_TRUE(WritePly(PointCloud{}, dir / "empty.ply"));
+    auto back = ReadPly(dir / "empty.ply");
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back->Size(), 0u);
+}
+
+}  // namespace
+}  // namespace lucent::io
