@@ -85,13 +85,26 @@ Camera FrameBounds(const Eigen::Vector3d& boundsMin, const Eigen::Vector3d& boun
     HorizontalAxes(c.up, h1, h2);
     const Eigen::Vector3d toEye = (0.55 * h1 - 1.0 * h2 + 0.8 * c.up).normalized();
 
-    // Fit the bounding sphere in the narrower of the two fields of view, with 5% margin.
+    // Fit the box's eight corners in both fields of view, with a 5% margin: a corner at
+    // lateral offsets (x, y) and depth offset z from the look-at point needs an eye
+    // distance D with |x| <= (D + z) tan(halfX) and |y| <= (D + z) tan(halfY).
+    c.eye = c.lookAt + toEye;  // unit distance: only the basis matters here
+    const Eigen::Vector3d right = c.Right(), trueUp = c.TrueUp(), forward = c.Forward();
     const double aspect = double(width) / double(height);
-    const double halfY = 0.5 * Radians(fovYDegrees);
-    const double halfX = std::atan(std::tan(halfY) * aspect);
-    const double distance = 1.05 * radius / std::sin(std::min(halfX, halfY));
+    const double tanY = std::tan(0.5 * Radians(fovYDegrees)), tanX = tanY * aspect;
+    double distance = 0, halfHeight = 0;
+    for (int i = 0; i < 8; ++i) {
+        const Eigen::Vector3d corner(i & 1 ? boundsMax.x() : boundsMin.x(), i & 2 ? boundsMax.y() : boundsMin.y(),
+                                     i & 4 ? boundsMax.z() : boundsMin.z());
+        const Eigen::Vector3d d = corner - c.lookAt;
+        const double x = std::abs(d.dot(right)), y = std::abs(d.dot(trueUp)), z = d.dot(forward);
+        distance = std::max({distance, x / tanX - z, y / tanY - z});
+        halfHeight = std::max({halfHeight, y, x / aspect});
+    }
+    // Keep the eye outside the box's bounding sphere, so near points are not huge.
+    distance = std::max(1.05 * distance, 1.1 * radius);
     c.eye = c.lookAt + distance * toEye;
-    c.orthoHeight = 2.1 * radius / std::min(1.0, aspect);
+    c.orthoHeight = 2.1 * std::max(halfHeight, 1e-6);
     return c;
 }
 

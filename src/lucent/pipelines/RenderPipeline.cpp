@@ -1,10 +1,13 @@
 #include "lucent/pipelines/RenderPipeline.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
 #include <fmt/core.h>
 
+#include "lucent/core/Random.h"
 #include "lucent/render_cpu/OpacityControl.h"
 #include "lucent/render_cpu/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
@@ -45,8 +48,33 @@ Result<void> Validate(const RenderRequest& r) {
     return {};
 }
 
+// Bounds of the bulk of the cloud: per axis the 0.1% and 99.9% quantiles of a seeded
+// sample. Scans carry stray points (birds, reflections, a passer-by) far from the
+// subject; framing the full box would leave the subject small in the middle.
+Bounds FramingBounds(const PointCloud& cloud) {
+    const std::size_t n = cloud.Size();
+    if (n < 1000) return ComputeBounds(cloud);
+    const std::size_t samples = std::min<std::size_t>(n, 200000);
+    std::array<std::vector<float>, 3> axis{std::vector<float>(samples), std::vector<float>(samples),
+                                           std::vector<float>(samples)};
+    for (std::size_t k = 0; k < samples; ++k) {
+        const std::size_t i = samples == n ? k : std::size_t(HashIndex(0x5eed, k) % n);
+        axis[0][k] = cloud.x[i], axis[1][k] = cloud.y[i], axis[2][k] = cloud.z[i];
+    }
+    Bounds b;
+    for (int d = 0; d < 3; ++d) {
+        auto& a = axis[std::size_t(d)];
+        const std::size_t lo = samples / 1000, hi = samples - 1 - samples / 1000;
+        std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(lo), a.end());
+        b.min[d] = a[lo];
+        std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(hi), a.end());
+        b.max[d] = a[hi];
+    }
+    return b;
+}
+
 camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
-    Bounds b = ComputeBounds(cloud);
+    Bounds b = FramingBounds(cloud);
     if (b.Empty()) b.Extend(Eigen::Vector3f::Zero());
     const Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
     camera::Camera c = camera::FrameBounds(lo, hi, r.up, r.fovYDegrees, r.orthographic, r.width, r.height);

@@ -43,8 +43,9 @@ struct RenderRequest {
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the option.
 Result<void> Validate(const RenderRequest& request);
 
-// The camera the request asks for: FrameBounds over the cloud's bounds, with each
-// given option replacing its default.
+// The camera the request asks for: FrameBounds over the bounds of the bulk of the
+// cloud (0.1% of stray points per axis and side left out), with each given option
+// replacing its default.
 camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud);
 
 struct RenderReport {
