@@ -1,3 +1,3 @@
 # The `lucent` command: a thin front end, one file per subcommand, over the library.
-add_executable(lucent main.cpp CliSupport.cpp RenderCommand.cpp)
+add_executable(lucent main.cpp CliSupport.cpp RenderCommand.cpp RenderOptions.cpp)
 target_link_libraries(lucent PRIVATE lucent::core lucent::io lucent::pipelines lucent::shading CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)

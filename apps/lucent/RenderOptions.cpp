@@ -1,0 +1,86 @@
+#include "RenderOptions.h"
+
+#include <fmt/core.h>
+
+#include "CliSupport.h"
+#include "lucent/shading/Shading.h"
+
+namespace lucent::cli {
+namespace {
+
+Result<void> ParseSize(const std::string& text, int& width, int& height) {
+    const std::size_t x = text.find('x');
+    try {
+        std::size_t used = 0;
+        if (x == std::string::npos) throw std::invalid_argument(text);
+        width = std::stoi(text.substr(0, x), &used);
+        if (used != x) throw std::invalid_argument(text);
+        height = std::stoi(text.substr(x + 1), &used);
+        if (used != text.size() - x - 1) throw std::invalid_argument(text);
+    } catch (const std::exception&) {
+        return Fail(fmt::format("--size: expected WxH such as 1920x1080, got '{}'", text));
+    }
+    return {};
+}
+
+}  // namespace
+
+void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
+    auto& r = a.request;
+    cmd.add_option("--size", a.size, "Image size WxH")->capture_default_str();
+    cmd.add_option("--repeat", r.repeat, "L_R, the number of random subsets averaged")->capture_default_str();
+    cmd.add_option("--bg", a.bg, "Background: black | white | #rrggbb | r,g,b (floats in [0,1])")->capture_default_str();
+    cmd.add_option("--kd", r.kd, "Diffuse coefficient k_d in [0,1]")->capture_default_str();
+    cmd.add_option("--ka", r.ka, "Ambient coefficient k_a in [0,1]")->capture_default_str();
+    cmd.add_option("--light", a.light,
+                   "Direction toward the light, x,y,z or a preset (view: front back left right top bottom and sums "
+                   "like front-left; world: top bottom +x -x +y -y +z -z). Default: front (view), top (world)");
+    cmd.add_option("--light-space", a.lightSpace, "view (turns with the camera) or world (fixed to the scene)")
+        ->capture_default_str();
+    cmd.add_option("--eye", a.eye, "Camera position x,y,z (default: above one corner of the bounds)");
+    cmd.add_option("--look-at", a.lookAt, "Point looked at x,y,z (default: centre of the bounds)");
+    cmd.add_option("--up", a.up, "World up direction")->capture_default_str();
+    cmd.add_option("--fov", r.fovYDegrees, "Vertical field of view in degrees")->capture_default_str();
+    cmd.add_flag("--ortho", r.orthographic, "Orthographic projection");
+    cmd.add_option("--ortho-height", r.orthoHeight, "Visible height of the orthographic view, world units");
+    cmd.add_option("--opacity", a.opacity,
+                   "Target opacity in (0,1) of every surface seen face-on (Eq. 1), reached by drawing each point in "
+                   "as many subsets as its local density needs")
+        ->capture_default_str();
+    cmd.add_flag("--natural-density", a.naturalDensity,
+                 "No opacity control: each point in one subset, so opacity follows the scan's own density (Eq. 1)");
+    cmd.add_option("--point-size", r.pointSizePx, "Side of a point in pixels at the look-at distance")->capture_default_str();
+    cmd.add_flag("--no-shading", [&r](std::int64_t) { r.shading = false; }, "Draw every point with its colour (K = 1)");
+    cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
+    cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
+}
+
+Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
+    pipelines::RenderRequest r = a.request;
+    LUCENT_TRY(ParseSize(a.size, r.width, r.height));
+    auto bg = shading::ParseColour(a.bg);
+    LUCENT_TRY(bg);
+    r.background = *bg;
+    auto space = shading::ParseLightSpace(a.lightSpace);
+    LUCENT_TRY(space);
+    r.lightSpace = *space;
+    r.light = a.light;
+    auto up = ParseVec3(a.up, "--up");
+    LUCENT_TRY(up);
+    r.up = *up;
+    if (!a.eye.empty()) {
+        auto v = ParseVec3(a.eye, "--eye");
+        LUCENT_TRY(v);
+        r.eye = *v;
+    }
+    if (!a.lookAt.empty()) {
+        auto v = ParseVec3(a.lookAt, "--look-at");
+        LUCENT_TRY(v);
+        r.lookAt = *v;
+    }
+    if (!a.naturalDensity) r.opacity = a.opacity;
+    LUCENT_TRY(pipelines::Validate(r));
+    return r;
+}
+
+}  // namespace lucent::cli

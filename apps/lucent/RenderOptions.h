@@ -1,0 +1,27 @@
+#pragma once
+// The camera, light, shading, size and opacity options of `lucent render`, registered
+// once so that every command that renders (render, view --headless) accepts them under
+// the same names.
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "lucent/core/Result.h"
+#include "lucent/pipelines/RenderPipeline.h"
+
+namespace lucent::cli {
+
+struct RenderOptionArgs {
+    std::string size = "1024x1024", bg = "black", lightSpace = "view", light;
+    std::string eye, lookAt, up = "0,0,1";
+    double opacity = 0.5;
+    bool naturalDensity = false;
+    pipelines::RenderRequest request;  // numeric options are parsed straight into it
+};
+
+void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& args);
+
+// Parses the text options and validates the whole request; errors name the option.
+Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& args);
+
+}  // namespace lucent::cli
