@@ -192,13 +192,13 @@ TEST(BuildingScene, SpansItsFootprintAndRidgeHeight) {
     const PointCloud cloud = Generate(SceneKind::Building, 200'000, 7, false, 0, 0.0);
     const Bounds b = ComputeBounds(cloud);
     // The roof overhangs the 20 m x 12 m walls by 0.3 m at the gables and 0.5 m at the
-    // eaves; the chimney tops out at 9 m, the ground floor is at 0.
+    // eaves; the chimney tops out at 9.5 m, the ground floor is at 0.
     EXPECT_NEAR(b.min.x(), -0.3f, 0.01f);
     EXPECT_NEAR(b.max.x(), 20.3f, 0.01f);
     EXPECT_NEAR(b.min.y(), -0.5f, 0.01f);
     EXPECT_NEAR(b.max.y(), 12.5f, 0.01f);
     EXPECT_EQ(b.min.z(), 0.f);
-    EXPECT_NEAR(b.max.z(), 9.0f, 0.01f);
+    EXPECT_NEAR(b.max.z(), 9.5f, 0.01f);
 }
 
 TEST(BuildingScene, HasPointsOnFloorsWallsRoofAndStairs) {

@@ -5,7 +5,7 @@
 //                 door (middle, x 8..14), two rooms (E)
 //   upper floor   four bedrooms around a landing hall with the stair opening
 //   levels        ground floor z = 0, slab 2.8..3.0, upper ceiling 5.5 = eaves,
-//                 gable roof to the ridge at z = 8 (along x), chimney to z = 9
+//                 gable roof (1:2 pitch) to the ridge at z = 8.5 along x, chimney to 9.5
 #include <algorithm>
 #include <vector>
 
@@ -19,7 +19,7 @@ using Eigen::Vector3d;
 
 constexpr double kLengthM = 20.0, kDepthM = 12.0;
 constexpr double kOuterWallM = 0.3, kPartitionM = 0.12;
-constexpr double kCeilingM = 2.8, kUpperFloorM = 3.0, kEavesM = 5.5, kRidgeM = 8.0;
+constexpr double kCeilingM = 2.8, kUpperFloorM = 3.0, kEavesM = 5.5, kRidgeM = 8.5;
 constexpr double kEavesOverhangM = 0.5, kGableOverhangM = 0.3;
 constexpr double kStairStartXM = 8.5, kStairGoingM = 0.27, kStairY0M = 10.5;
 constexpr int kRisers = 16;  // 16 x 0.1875 m = 3.0 m from floor to floor
@@ -131,8 +131,9 @@ SceneDescription DescribeBuilding() {
     const Material wood = MakeMaterial(PackRgb(156, 106, 62), Part::Floor, Pattern::Planks, kY, 0.2);
     const Material slabEdge = MakeMaterial(PackRgb(165, 160, 150), Part::Floor);
     const Material ceiling = MakeMaterial(PackRgb(242, 240, 234), Part::Ceiling);
-    const Material tread = MakeMaterial(PackRgb(172, 168, 158), Part::Stairs);
-    const Material riser = MakeMaterial(PackRgb(142, 138, 130), Part::Stairs);
+    // Blue-grey granite: unlike the plaster and the wood, so the flight stands out.
+    const Material tread = MakeMaterial(PackRgb(150, 158, 176), Part::Stairs);
+    const Material riser = MakeMaterial(PackRgb(118, 125, 142), Part::Stairs);
     const Material brick = MakeMaterial(PackRgb(136, 62, 48), Part::Roof);
 
     const double t = kOuterWallM, in0x = t, in1x = kLengthM - t, in0y = t, in1y = kDepthM - t;
@@ -235,10 +236,11 @@ SceneDescription DescribeBuilding() {
                        MakeMaterial(PackRgb(170, 74, 50), Part::Roof, Pattern::Courses, upSouth.normalized(), 0.33)));
     out.push_back(Quad({-kGableOverhangM, kDepthM + kEavesOverhangM, eaveZ}, roofLengthM * kX, upNorth, {0, 1, 1},
                        MakeMaterial(PackRgb(170, 74, 50), Part::Roof, Pattern::Courses, upNorth.normalized(), 0.33)));
-    AddBox(out, {15.5, 7.0, 7.2}, {16.2, 7.7, 9.0}, brick, /*skipBottom=*/true);
+    AddBox(out, {15.5, 7.0, 7.5}, {16.2, 7.7, 9.5}, brick, /*skipBottom=*/true);
 
-    // Scanner stations: one per room at tripod height, six around the house.
-    for (const Vector2d& room : {Vector2d(4.15, 3.6), Vector2d(4.15, 9.35), Vector2d(11.0, 5.0),
+    // Scanner stations: one per room at tripod height (two in the hall, one of them at
+    // the foot of the stairs), six around the house.
+    for (const Vector2d& room : {Vector2d(4.15, 3.6), Vector2d(4.15, 9.35), Vector2d(11.0, 4.0), Vector2d(10.0, 9.0),
                                  Vector2d(16.9, 3.15), Vector2d(16.9, 8.85)})
         scene.density.stationsM.emplace_back(room.x(), room.y(), 1.6);
     for (const Vector2d& room : {Vector2d(4.15, 3.15), Vector2d(4.15, 8.85), Vector2d(11.0, 5.0),

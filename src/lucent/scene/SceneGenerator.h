@@ -3,7 +3,7 @@
 //   cube      the paper's Fig. 3: a 1 m cube centred on the origin, [-0.5, 0.5]^3, with an
 //             internal horizontal plate at z = 0, a vertical wall at x = 0 below it and a
 //             small box standing on it; uniform density, no noise by default.
-//   building  a two-storey house on the footprint [0, 20] x [0, 12], ridge at z = 8:
+//   building  a two-storey house on the footprint [0, 20] x [0, 12], ridge at z = 8.5:
 //             floors, slabs, outer walls with windows and doors, partitions making rooms,
 //             a gable roof with overhangs and a stone staircase; density falls off with
 //             distance from scanner stations in every room and around the house, and

@@ -9,15 +9,10 @@
 #include <fmt/core.h>
 #include <omp.h>
 
+#include "lucent/core/Random.h"
+
 namespace lucent::scene {
 namespace {
-
-std::uint64_t SplitMix64(std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
 
 // The standard's distributions are implementation-defined; these are not, so a seed
 // gives the same cloud with any standard library.
@@ -73,7 +68,7 @@ private:
 
 // A tone in [-1, 1] fixed by an integer (the index of a floor board).
 double HashTone(std::int64_t i) {
-    return double(SplitMix64(std::uint64_t(i)) >> 11) * 0x1.0p-52 - 1.0;
+    return double(HashIndex(0x51A4B5ull, std::uint64_t(i)) >> 11) * 0x1.0p-52 - 1.0;
 }
 
 double PatternTone(const Material& m, const Eigen::Vector3d& p) {
@@ -153,7 +148,7 @@ Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOpt
     ReportProgress(progress, stage, 0.0);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (std::int64_t c = 0; c < chunks; ++c) {
-        Random random(SplitMix64(options.seed ^ SplitMix64(std::uint64_t(c))));
+        Random random(HashIndex(options.seed, std::uint64_t(c)));
         const std::size_t begin = std::size_t(c) * kChunkPoints, end = std::min(n, begin + kChunkPoints);
         for (std::size_t i = begin; i < end; ++i) {
             // Rejection sampling: propose a surface by area x weight bound and a uniform
