@@ -227,18 +227,34 @@ TEST(BuildingScene, StairTreadsClimbFromTheGroundFloorToTheUpperFloor) {
 }
 
 TEST(BuildingScene, IsDenserNearAScannerStationThanFarFromAll) {
-    // The ground floor (z = 0) under the living-room station (4.15, 3.6) against the
-    // ground floor in the hall's far corner (13.5, 0.6), 1 m x 1 m each.
+    // Two 1 m x 1 m patches of the ground floor (z = 0): under the living-room station
+    // and in the far corner of the south-east room. Their density ratio must follow the
+    // documented weight, floor + sum min(1, (R / d)^2), at the patch centres.
+    const ScanDensity density = DescribeBuilding().density;
+    const auto weight = [&](const Eigen::Vector3d& p) {
+        double w = density.floorWeight;
+        for (const auto& s : density.stationsM)
+            w += std::min(1.0, density.fullDensityRadiusM * density.fullDensityRadiusM / (p - s).squaredNorm());
+        return w;
+    };
+    const Eigen::Vector3d nearCentre(4.15, 3.6, 0.0), farCentre(19.1, 0.9, 0.0);
+    const double expectedRatio = weight(nearCentre) / weight(farCentre);
+    ASSERT_GT(expectedRatio, 2.0);
+
     const PointCloud cloud = Generate(SceneKind::Building, 1'000'000, 7, false, 0, 0.0);
     const auto& part = Parts(cloud);
-    std::size_t nearStation = 0, far = 0;
+    const auto inPatch = [&](std::size_t i, const Eigen::Vector3d& c) {
+        return std::abs(cloud.x[i] - float(c.x())) < 0.5f && std::abs(cloud.y[i] - float(c.y())) < 0.5f;
+    };
+    double nearCount = 0, farCount = 0;
     for (std::size_t i = 0; i < cloud.Size(); ++i) {
         if (part[i] != std::uint8_t(Part::Floor) || cloud.z[i] != 0.f) continue;
-        nearStation += std::abs(cloud.x[i] - 4.15f) < 0.5f && std::abs(cloud.y[i] - 3.6f) < 0.5f;
-        far += std::abs(cloud.x[i] - 13.4f) < 0.5f && std::abs(cloud.y[i] - 0.9f) < 0.5f;
+        nearCount += inPatch(i, nearCentre);
+        farCount += inPatch(i, farCentre);
     }
-    ASSERT_GT(far, 50u);
-    EXPECT_GT(double(nearStation), 2.0 * double(far)) << nearStation << " vs " << far;
+    ASSERT_GT(farCount, 100);
+    // The weight varies over a patch, so allow 15% (counting noise alone is ~6%).
+    EXPECT_NEAR(nearCount / farCount, expectedRatio, 0.15 * expectedRatio) << nearCount << " vs " << farCount;
 }
 
 TEST(SceneKind, ParsesNamesAndRejectsUnknownOnes) {
