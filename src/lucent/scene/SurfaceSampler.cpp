@@ -14,6 +14,10 @@
 namespace lucent::scene {
 namespace {
 
+// Where density varies, surfaces are proposed in tiles of at most this edge: within a
+// metre the 1/d^2 weight changes little, so most proposals are kept.
+constexpr double kTileEdgeM = 1.0;
+
 // The standard's distributions are implementation-defined; these are not, so a seed
 // gives the same cloud with any standard library.
 struct Random {
@@ -32,13 +36,82 @@ double DistanceSquaredToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
     return d.squaredNorm();
 }
 
-// What the hot loop needs per surface, precomputed once.
-struct PreparedSurface {
-    Eigen::Vector3d corner, edgeU, edgeV, normal;
+// A piece of a surface as the hot loop proposes it: the surface itself, or one tile of
+// it where the density varies (a tight weight bound per tile keeps rejections rare).
+struct Piece {
+    Eigen::Vector3d corner, edgeU, edgeV;
     bool triangle;
-    double maxWeight;  // upper bound of the density weight over the surface
-    Material material;
+    double maxWeight;      // upper bound of the density weight over the piece
+    std::uint32_t surface; // index into the scene's surfaces
 };
+
+// Cuts a parallelogram into a grid, a triangle into four by its edge midpoints, until no
+// edge is longer than maxEdgeM.
+void Tile(const Surface& s, std::uint32_t index, double maxEdgeM, std::vector<Piece>& out) {
+    if (s.shape == Shape::Parallelogram) {
+        const int nu = std::max(1, int(std::ceil(s.edgeU.norm() / maxEdgeM)));
+        const int nv = std::max(1, int(std::ceil(s.edgeV.norm() / maxEdgeM)));
+        const Eigen::Vector3d du = s.edgeU / nu, dv = s.edgeV / nv;
+        for (int i = 0; i < nu; ++i)
+            for (int j = 0; j < nv; ++j) out.push_back({s.corner + i * du + j * dv, du, dv, false, 0.0, index});
+        return;
+    }
+    const auto split = [&](auto&& self, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) -> void {
+        if (std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}) <= maxEdgeM) {
+            out.push_back({a, b - a, c - a, true, 0.0, index});
+            return;
+        }
+        const Eigen::Vector3d ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+        self(self, a, ab, ca), self(self, ab, b, bc), self(self, ca, bc, c), self(self, ab, bc, ca);
+    };
+    split(split, s.corner, s.corner + s.edgeU, s.corner + s.edgeV);
+}
+
+// Walker's alias table (Vose's construction): draws index i with probability
+// weight[i] / sum in O(1) from one uniform number, where a binary search over thousands
+// of tiles cost more than everything else per point.
+class AliasTable {
+public:
+    explicit AliasTable(const std::vector<double>& weight) : entries_(weight.size()) {
+        const std::size_t n = weight.size();
+        double total = 0.0;
+        for (double w : weight) total += w;
+        std::vector<double> scaled(n);
+        std::vector<std::uint32_t> small, large;
+        for (std::size_t i = 0; i < n; ++i) {
+            scaled[i] = weight[i] * double(n) / total;
+            (scaled[i] < 1.0 ? small : large).push_back(std::uint32_t(i));
+        }
+        while (!small.empty() && !large.empty()) {
+            const std::uint32_t s = small.back(), l = large.back();
+            small.pop_back();
+            entries_[s] = {scaled[s], l};
+            scaled[l] += scaled[s] - 1.0;
+            if (scaled[l] < 1.0) large.pop_back(), small.push_back(l);
+        }
+        for (std::uint32_t i : large) entries_[i] = {1.0, i};
+        for (std::uint32_t i : small) entries_[i] = {1.0, i};  // left over by rounding
+    }
+
+    // u uniform in [0, 1): its integer part picks a column, the fraction tosses the coin.
+    std::size_t Draw(double u) const {
+        const double x = u * double(entries_.size());
+        const std::size_t i = std::min(std::size_t(x), entries_.size() - 1);
+        return x - double(i) < entries_[i].keep ? i : entries_[i].alias;
+    }
+
+private:
+    struct Entry {
+        double keep = 1.0;
+        std::uint32_t alias = 0;
+    };
+    std::vector<Entry> entries_;
+};
+
+double PieceArea(const Piece& p) {
+    const double a = p.edgeU.cross(p.edgeV).norm();
+    return p.triangle ? 0.5 * a : a;
+}
 
 class DensityWeight {
 public:
@@ -103,28 +176,34 @@ Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOpt
         return Fail(fmt::format("{}: thread count must be 0 (all) or positive, got {}", name, options.threads));
 
     const DensityWeight weight(scene.density);
-    std::vector<PreparedSurface> prepared;
-    std::vector<double> cumulative;  // proposal: area x weight bound, running sum
-    prepared.reserve(scene.surfaces.size());
-    cumulative.reserve(scene.surfaces.size());
-    double total = 0.0;
+    std::vector<Eigen::Vector3d> normals;
+    normals.reserve(scene.surfaces.size());
+    std::vector<Piece> pieces;
     for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
         const Surface& s = scene.surfaces[i];
         const double area = s.Area();
-        if (!(area > 1e-12) || !std::isfinite(area))
-            return Fail(fmt::format("{}: surface {} has no area", name, i));
-        const bool triangle = s.shape == Shape::Triangle;
-        Eigen::Vector3d lo = s.corner.cwiseMin(s.corner + s.edgeU).cwiseMin(s.corner + s.edgeV);
-        Eigen::Vector3d hi = s.corner.cwiseMax(s.corner + s.edgeU).cwiseMax(s.corner + s.edgeV);
-        if (!triangle) {
-            lo = lo.cwiseMin(s.corner + s.edgeU + s.edgeV);
-            hi = hi.cwiseMax(s.corner + s.edgeU + s.edgeV);
-        }
-        const double maxWeight = weight.Uniform() ? 1.0 : weight.Bound(lo, hi);
-        prepared.push_back({s.corner, s.edgeU, s.edgeV, s.Normal(), triangle, maxWeight, s.material});
-        total += area * maxWeight;
-        cumulative.push_back(total);
+        if (!(area > 1e-12) || !std::isfinite(area)) return Fail(fmt::format("{}: surface {} has no area", name, i));
+        normals.push_back(s.Normal());
+        if (weight.Uniform())
+            pieces.push_back({s.corner, s.edgeU, s.edgeV, s.shape == Shape::Triangle, 1.0, std::uint32_t(i)});
+        else
+            Tile(s, std::uint32_t(i), kTileEdgeM, pieces);
     }
+    std::vector<double> proposal;  // area x weight bound
+    proposal.reserve(pieces.size());
+    for (Piece& p : pieces) {
+        if (!weight.Uniform()) {
+            Eigen::Vector3d lo = p.corner.cwiseMin(p.corner + p.edgeU).cwiseMin(p.corner + p.edgeV);
+            Eigen::Vector3d hi = p.corner.cwiseMax(p.corner + p.edgeU).cwiseMax(p.corner + p.edgeV);
+            if (!p.triangle) {
+                lo = lo.cwiseMin(p.corner + p.edgeU + p.edgeV);
+                hi = hi.cwiseMax(p.corner + p.edgeU + p.edgeV);
+            }
+            p.maxWeight = weight.Bound(lo, hi);
+        }
+        proposal.push_back(PieceArea(p) * p.maxWeight);
+    }
+    const AliasTable pickPiece(proposal);
 
     const std::size_t n = options.points;
     PointCloud cloud;
@@ -143,7 +222,7 @@ Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOpt
     std::atomic<std::int64_t> chunksDone{0};
     const bool uniform = weight.Uniform();
     const double sigma = options.noiseSigmaM, jitter = scene.colourJitter;
-    const bool normals = options.normals;
+    const bool wantNormals = options.normals;
 
     ReportProgress(progress, stage, 0.0);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -153,24 +232,24 @@ Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOpt
         for (std::size_t i = begin; i < end; ++i) {
             // Rejection sampling: propose a surface by area x weight bound and a uniform
             // point on it, keep it with probability weight / bound.
-            const PreparedSurface* s;
+            const Piece* piece;
             Eigen::Vector3d p;
             for (;;) {
-                const double pick = random.Uniform() * total;
-                const std::size_t k = std::size_t(std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
-                s = &prepared[std::min(k, prepared.size() - 1)];
+                piece = &pieces[pickPiece.Draw(random.Uniform())];
                 double a = random.Uniform(), b = random.Uniform();
-                if (s->triangle && a + b > 1.0) a = 1.0 - a, b = 1.0 - b;  // fold into the triangle
-                p = s->corner + a * s->edgeU + b * s->edgeV;
-                if (uniform || random.Uniform() * s->maxWeight < weight.At(p)) break;
+                if (piece->triangle && a + b > 1.0) a = 1.0 - a, b = 1.0 - b;  // fold into the triangle
+                p = piece->corner + a * piece->edgeU + b * piece->edgeV;
+                if (uniform || random.Uniform() * piece->maxWeight < weight.At(p)) break;
             }
-            double tone = PatternTone(s->material, p);
-            if (sigma > 0.0) p += (sigma * random.Gaussian()) * s->normal;
+            const Material& material = scene.surfaces[piece->surface].material;
+            const Eigen::Vector3d& normal = normals[piece->surface];
+            double tone = PatternTone(material, p);
+            if (sigma > 0.0) p += (sigma * random.Gaussian()) * normal;
             if (jitter > 0.0) tone *= 1.0 + jitter * (2.0 * random.Uniform() - 1.0);
             x[i] = float(p.x()), y[i] = float(p.y()), z[i] = float(p.z());
-            rgba[i] = tone == 1.0 ? s->material.rgba : Shade(s->material.rgba, tone);
-            part[i] = std::uint8_t(s->material.part);
-            if (normals) nx[i] = float(s->normal.x()), ny[i] = float(s->normal.y()), nz[i] = float(s->normal.z());
+            rgba[i] = tone == 1.0 ? material.rgba : Shade(material.rgba, tone);
+            part[i] = std::uint8_t(material.part);
+            if (wantNormals) nx[i] = float(normal.x()), ny[i] = float(normal.y()), nz[i] = float(normal.z());
         }
         const std::int64_t done = chunksDone.fetch_add(1) + 1;
         if (omp_get_thread_num() == 0) ReportProgress(progress, stage, double(done) / double(chunks));
