@@ -9,4 +9,6 @@ namespace lucent::cli {
 
 using Action = std::function<int()>;
 
+void AddGenerateCommand(CLI::App& app, Action& action);
+
 }  // namespace lucent::cli
