@@ -1,0 +1,373 @@
+#include "lucent/index/NeighbourGrid.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <fmt/core.h>
+#include <omp.h>
+
+namespace lucent::index {
+namespace {
+
+constexpr std::uint32_t kEmptySlot = 0xFFFFFFFFu;
+
+// Spreads the low 21 bits of v so that bit i lands on bit 3i.
+std::uint64_t SpreadBits(std::uint64_t v) {
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffull;
+    v = (v | v << 16) & 0x1f0000ff0000ffull;
+    v = (v | v << 8) & 0x100f00f00f00f00full;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+    v = (v | v << 2) & 0x1249249249249249ull;
+    return v;
+}
+
+std::uint64_t CompactBits(std::uint64_t v) {
+    v &= 0x1249249249249249ull;
+    v = (v ^ (v >> 2)) & 0x10c30c30c30c30c3ull;
+    v = (v ^ (v >> 4)) & 0x100f00f00f00f00full;
+    v = (v ^ (v >> 8)) & 0x1f0000ff0000ffull;
+    v = (v ^ (v >> 16)) & 0x1f00000000ffffull;
+    v = (v ^ (v >> 32)) & 0x1fffffull;
+    return v;
+}
+
+std::uint64_t Morton(CellCoord c) {
+    return SpreadBits(std::uint64_t(c.x)) | SpreadBits(std::uint64_t(c.y)) << 1 |
+           SpreadBits(std::uint64_t(c.z)) << 2;
+}
+
+std::size_t HashSlot(std::uint64_t key, int bits) {
+    return std::size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+}
+
+int BitsFor(std::int32_t count) {  // bits needed for values 0 .. count - 1
+    int bits = 0;
+    while ((std::int64_t(1) << bits) < count) ++bits;
+    return bits;
+}
+
+// Stable parallel LSD radix sort of (key, value) pairs by the low keyBits of key, 11
+// bits per pass. Passes where every key has the same digit are skipped.
+void RadixSortPairs(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values, int keyBits,
+                    int threads) {
+    constexpr int kDigitBits = 11;
+    constexpr std::size_t kBuckets = std::size_t(1) << kDigitBits;
+    const std::size_t n = keys.size();
+    std::vector<std::uint64_t> keysOut(n);
+    std::vector<std::uint32_t> valuesOut(n);
+    std::vector<std::size_t> offsets(std::size_t(threads) * kBuckets);
+    for (int shift = 0; shift < keyBits; shift += kDigitBits) {
+        bool skip = false;
+#pragma omp parallel num_threads(threads)
+        {
+            const std::size_t t = std::size_t(omp_get_thread_num());
+            const std::size_t teamSize = std::size_t(omp_get_num_threads());
+            const std::size_t begin = n * t / teamSize, end = n * (t + 1) / teamSize;
+            std::size_t* count = &offsets[t * kBuckets];
+            std::fill(count, count + kBuckets, 0);
+            for (std::size_t i = begin; i < end; ++i) ++count[(keys[i] >> shift) & (kBuckets - 1)];
+#pragma omp barrier
+#pragma omp single
+            {
+                std::size_t offset = 0;
+                for (std::size_t b = 0; b < kBuckets; ++b)
+                    for (std::size_t tt = 0; tt < teamSize; ++tt) {
+                        const std::size_t c = offsets[tt * kBuckets + b];
+                        if (c == n) skip = true;  // one digit value for all keys
+                        offsets[tt * kBuckets + b] = offset;
+                        offset += c;
+                    }
+            }
+            if (!skip)
+                for (std::size_t i = begin; i < end; ++i) {
+                    const std::size_t pos = count[(keys[i] >> shift) & (kBuckets - 1)]++;
+                    keysOut[pos] = keys[i];
+                    valuesOut[pos] = values[i];
+                }
+        }
+        if (!skip) keys.swap(keysOut), values.swap(valuesOut);
+    }
+}
+
+}  // namespace
+
+Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellSize, int threads,
+                                           const ProgressFn& progress) {
+    if (!(cellSize > 0) || !std::isfinite(cellSize))
+        return Fail(fmt::format("cell size must be positive and finite, got {}", cellSize));
+    const std::size_t n = cloud.Size();
+    if (n >= std::size_t(kEmptySlot))
+        return Fail(fmt::format("{} points is more than one index holds (4294967294)", n));
+    if (threads <= 0) threads = omp_get_max_threads();
+
+    NeighbourGrid grid;
+    grid.x_ = cloud.x.data(), grid.y_ = cloud.y.data(), grid.z_ = cloud.z.data();
+    grid.cellSize_ = cellSize;
+    const std::string_view stage = "indexing";
+    ReportProgress(progress, stage, 0.0);
+
+    // Bounds of the finite points, and how many finite points each thread's chunk holds
+    // (so that the key array can be filled in parallel, in input order).
+    std::vector<std::size_t> finiteInChunk(std::size_t(threads) + 1, 0);
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+    Eigen::Vector3f hi = -lo;
+#pragma omp parallel num_threads(threads)
+    {
+        const std::size_t t = std::size_t(omp_get_thread_num());
+        const std::size_t teamSize = std::size_t(omp_get_num_threads());
+        const std::size_t begin = n * t / teamSize, end = n * (t + 1) / teamSize;
+        Eigen::Vector3f myLo = lo, myHi = hi;
+        std::size_t finite = 0;
+        for (std::size_t i = begin; i < end; ++i) {
+            const Eigen::Vector3f p(cloud.x[i], cloud.y[i], cloud.z[i]);
+            if (!p.allFinite()) continue;
+            myLo = myLo.cwiseMin(p), myHi = myHi.cwiseMax(p);
+            ++finite;
+        }
+        finiteInChunk[t + 1] = finite;
+#pragma omp critical
+        lo = lo.cwiseMin(myLo), hi = hi.cwiseMax(myHi);
+    }
+    for (int t = 0; t < threads; ++t) finiteInChunk[std::size_t(t) + 1] += finiteInChunk[std::size_t(t)];
+    const std::size_t indexed = finiteInChunk[std::size_t(threads)];
+    grid.skippedPoints_ = n - indexed;
+    if (indexed == 0) {
+        grid.cellStart_ = {0};
+        grid.hashBits_ = 4;
+        grid.hashSlots_.assign(16, kEmptySlot);
+        ReportProgress(progress, stage, 1.0);
+        return grid;
+    }
+
+    grid.min_ = lo.cast<double>();
+    const double invCell = 1.0 / cellSize;
+    std::int32_t* perAxis[3] = {&grid.cellsPerAxis_.x, &grid.cellsPerAxis_.y, &grid.cellsPerAxis_.z};
+    for (int a = 0; a < 3; ++a) {
+        const double cells = std::floor((double(hi[a]) - double(lo[a])) * invCell) + 1;
+        if (cells > kMaxCellsPerAxis)
+            return Fail(fmt::format("cell size {} is too small for an extent of {} (more than {} cells along an axis)",
+                                    cellSize, double(hi[a]) - double(lo[a]), kMaxCellsPerAxis));
+        *perAxis[a] = std::int32_t(cells);
+    }
+    const CellCoord cellsPerAxis = grid.cellsPerAxis_;
+    const int keyBits = 3 * std::max({BitsFor(cellsPerAxis.x), BitsFor(cellsPerAxis.y), BitsFor(cellsPerAxis.z), 1});
+
+    // Morton keys of the finite points, in input order.
+    std::vector<std::uint64_t> keys(indexed);
+    std::vector<std::uint32_t> order(indexed);
+    const auto cellOf = [&](std::size_t i) {
+        CellCoord c = grid.CellOf({cloud.x[i], cloud.y[i], cloud.z[i]});
+        // The largest coordinate may round onto the far boundary.
+        c.x = std::clamp(c.x, 0, cellsPerAxis.x - 1);
+        c.y = std::clamp(c.y, 0, cellsPerAxis.y - 1);
+        c.z = std::clamp(c.z, 0, cellsPerAxis.z - 1);
+        return c;
+    };
+#pragma omp parallel num_threads(threads)
+    {
+        const std::size_t t = std::size_t(omp_get_thread_num());
+        const std::size_t teamSize = std::size_t(omp_get_num_threads());
+        const std::size_t begin = n * t / teamSize, end = n * (t + 1) / teamSize;
+        std::size_t k = finiteInChunk[t];
+        for (std::size_t i = begin; i < end; ++i) {
+            if (!(std::isfinite(cloud.x[i]) && std::isfinite(cloud.y[i]) && std::isfinite(cloud.z[i]))) continue;
+            keys[k] = Morton(cellOf(i));
+            order[k] = std::uint32_t(i);
+            ++k;
+        }
+    }
+    ReportProgress(progress, stage, 0.2);
+    RadixSortPairs(keys, order, keyBits, threads);
+    ReportProgress(progress, stage, 0.6);
+
+    // Cells: runs of equal keys.
+    std::size_t cellCount = 1;
+    for (std::size_t s = 1; s < indexed; ++s) cellCount += keys[s] != keys[s - 1];
+    grid.cellKeys_.reserve(cellCount);
+    grid.cellStart_.reserve(cellCount + 1);
+    for (std::size_t s = 0; s < indexed; ++s)
+        if (s == 0 || keys[s] != keys[s - 1]) {
+            grid.cellKeys_.push_back(keys[s]);
+            grid.cellStart_.push_back(std::uint32_t(s));
+        }
+    grid.cellStart_.push_back(std::uint32_t(indexed));
+    std::vector<std::uint64_t>().swap(keys);
+
+    grid.hashBits_ = std::max(4, BitsFor(std::int32_t(std::min<std::size_t>(2 * cellCount, std::size_t(1) << 30))));
+    grid.hashSlots_.assign(std::size_t(1) << grid.hashBits_, kEmptySlot);
+    const std::size_t mask = grid.hashSlots_.size() - 1;
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        std::size_t slot = HashSlot(grid.cellKeys_[c], grid.hashBits_);
+        while (grid.hashSlots_[slot] != kEmptySlot) slot = (slot + 1) & mask;
+        grid.hashSlots_[slot] = std::uint32_t(c);
+    }
+    ReportProgress(progress, stage, 0.7);
+
+    // Quantised positions within each cell, in sorted order.
+    grid.qx_.resize(indexed), grid.qy_.resize(indexed), grid.qz_.resize(indexed);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096)
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        const CellCoord coord = grid.Coord(c);
+        const double base[3] = {double(coord.x), double(coord.y), double(coord.z)};
+        for (std::uint32_t s = grid.cellStart_[c]; s < grid.cellStart_[c + 1]; ++s) {
+            const std::uint32_t i = order[s];
+            const float p[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
+            std::uint16_t q[3];
+            for (int a = 0; a < 3; ++a) {
+                const double u = (double(p[a]) - grid.min_[a]) * invCell - base[a];
+                q[a] = std::uint16_t(std::clamp(std::floor(u * double(kQuantSteps)), 0.0, double(kQuantSteps) - 1));
+            }
+            grid.qx_[s] = q[0], grid.qy_[s] = q[1], grid.qz_[s] = q[2];
+        }
+    }
+    grid.sortedToOriginal_ = std::move(order);
+    ReportProgress(progress, stage, 1.0);
+    return grid;
+}
+
+std::size_t NeighbourGrid::MemoryBytes() const {
+    return sortedToOriginal_.size() * (sizeof(std::uint32_t) + 3 * sizeof(std::uint16_t)) +
+           cellKeys_.size() * sizeof(std::uint64_t) + cellStart_.size() * sizeof(std::uint32_t) +
+           hashSlots_.size() * sizeof(std::uint32_t);
+}
+
+CellCoord NeighbourGrid::Coord(std::size_t cell) const {
+    const std::uint64_t key = cellKeys_[cell];
+    return {std::int32_t(CompactBits(key)), std::int32_t(CompactBits(key >> 1)), std::int32_t(CompactBits(key >> 2))};
+}
+
+CellCoord NeighbourGrid::CellOf(const Eigen::Vector3f& p) const {
+    const double invCell = 1.0 / cellSize_;
+    const auto axis = [&](float v, double lo) {
+        const double c = std::floor((double(v) - lo) * invCell);
+        return std::int32_t(std::clamp(c, -2.0 * kMaxCellsPerAxis, 2.0 * kMaxCellsPerAxis));
+    };
+    return {axis(p.x(), min_.x()), axis(p.y(), min_.y()), axis(p.z(), min_.z())};
+}
+
+std::int64_t NeighbourGrid::FindCell(CellCoord c) const {
+    if (c.x < 0 || c.y < 0 || c.z < 0 || c.x >= cellsPerAxis_.x || c.y >= cellsPerAxis_.y || c.z >= cellsPerAxis_.z)
+        return -1;
+    const std::uint64_t key = Morton(c);
+    const std::size_t mask = hashSlots_.size() - 1;
+    for (std::size_t slot = HashSlot(key, hashBits_);; slot = (slot + 1) & mask) {
+        const std::uint32_t cell = hashSlots_[slot];
+        if (cell == kEmptySlot) return -1;
+        if (cellKeys_[cell] == key) return cell;
+    }
+}
+
+void NeighbourGrid::VisitCellsInBox(CellCoord lo, CellCoord hi, std::vector<std::int64_t>& cells) const {
+    cells.clear();
+    lo.x = std::max(lo.x, 0), lo.y = std::max(lo.y, 0), lo.z = std::max(lo.z, 0);
+    hi.x = std::min(hi.x, cellsPerAxis_.x - 1), hi.y = std::min(hi.y, cellsPerAxis_.y - 1),
+    hi.z = std::min(hi.z, cellsPerAxis_.z - 1);
+    if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) return;
+    const double boxCells = double(hi.x - lo.x + 1) * double(hi.y - lo.y + 1) * double(hi.z - lo.z + 1);
+    if (boxCells > double(CellCount())) {  // cheaper to test every occupied cell
+        for (std::size_t c = 0; c < CellCount(); ++c) {
+            const CellCoord k = Coord(c);
+            if (k.x >= lo.x && k.x <= hi.x && k.y >= lo.y && k.y <= hi.y && k.z >= lo.z && k.z <= hi.z)
+                cells.push_back(std::int64_t(c));
+        }
+        return;
+    }
+    for (std::int32_t cz = lo.z; cz <= hi.z; ++cz)
+        for (std::int32_t cy = lo.y; cy <= hi.y; ++cy)
+            for (std::int32_t cx = lo.x; cx <= hi.x; ++cx)
+                if (const std::int64_t c = FindCell({cx, cy, cz}); c >= 0) cells.push_back(c);
+}
+
+void NeighbourGrid::Gather(const Eigen::Vector3f& p, std::span<const std::int64_t> cells,
+                           std::vector<Neighbour>& out) const {
+    for (const std::int64_t c : cells)
+        for (std::uint32_t s = cellStart_[std::size_t(c)]; s < cellStart_[std::size_t(c) + 1]; ++s) {
+            const std::uint32_t i = sortedToOriginal_[s];
+            const float dx = x_[i] - p.x(), dy = y_[i] - p.y(), dz = z_[i] - p.z();
+            out.push_back({i, dx * dx + dy * dy + dz * dz});
+        }
+}
+
+void NeighbourGrid::RadiusQuery(const Eigen::Vector3f& p, float radius, std::vector<Neighbour>& out) const {
+    out.clear();
+    if (!(radius >= 0) || IndexedPoints() == 0 || !p.allFinite()) return;
+    // A point accepted in float arithmetic may lie a rounding error beyond the radius;
+    // the margin keeps its cell inside the visited box.
+    const float reach = radius * (1 + 1e-5f) + float(cellSize_) * 1e-6f;
+    std::vector<std::int64_t> cells;
+    VisitCellsInBox(CellOf(p - Eigen::Vector3f::Constant(reach)), CellOf(p + Eigen::Vector3f::Constant(reach)), cells);
+    const float radiusSquared = radius * radius;
+    for (const std::int64_t c : cells)
+        for (std::uint32_t s = cellStart_[std::size_t(c)]; s < cellStart_[std::size_t(c) + 1]; ++s) {
+            const std::uint32_t i = sortedToOriginal_[s];
+            const float dx = x_[i] - p.x(), dy = y_[i] - p.y(), dz = z_[i] - p.z();
+            const float d2 = dx * dx + dy * dy + dz * dz;
+            if (d2 <= radiusSquared) out.push_back({i, d2});
+        }
+}
+
+void NeighbourGrid::KnnQuery(const Eigen::Vector3f& p, int k, std::vector<Neighbour>& out) const {
+    out.clear();
+    if (k <= 0 || IndexedPoints() == 0 || !p.allFinite()) return;
+    const auto nearer = [](const Neighbour& a, const Neighbour& b) {
+        return a.distanceSquared < b.distanceSquared || (a.distanceSquared == b.distanceSquared && a.index < b.index);
+    };
+    const std::size_t want = std::size_t(k);
+    std::vector<std::int64_t> cells;
+    if (want >= IndexedPoints()) {
+        VisitCellsInBox({0, 0, 0}, {cellsPerAxis_.x - 1, cellsPerAxis_.y - 1, cellsPerAxis_.z - 1}, cells);
+        Gather(p, cells, out);
+        std::sort(out.begin(), out.end(), nearer);
+        return;
+    }
+    CellCoord centre = CellOf(p);
+    centre.x = std::clamp(centre.x, 0, cellsPerAxis_.x - 1);
+    centre.y = std::clamp(centre.y, 0, cellsPerAxis_.y - 1);
+    centre.z = std::clamp(centre.z, 0, cellsPerAxis_.z - 1);
+    const std::int32_t centreA[3] = {centre.x, centre.y, centre.z};
+    const std::int32_t perAxis[3] = {cellsPerAxis_.x, cellsPerAxis_.y, cellsPerAxis_.z};
+    const float inf = std::numeric_limits<float>::infinity();
+    for (std::int32_t ring = 0;; ++ring) {
+        // Add the shell of cells at Chebyshev distance `ring` from the centre cell.
+        const double blockCells = std::pow(2.0 * ring + 1, 3);
+        if (blockCells > 8.0 * double(CellCount())) {  // far from everything: scan all points
+            out.clear();
+            VisitCellsInBox({0, 0, 0}, {perAxis[0] - 1, perAxis[1] - 1, perAxis[2] - 1}, cells);
+            Gather(p, cells, out);
+            break;
+        }
+        cells.clear();
+        for (std::int32_t dz = -ring; dz <= ring; ++dz)
+            for (std::int32_t dy = -ring; dy <= ring; ++dy) {
+                const bool fullRow = std::abs(dz) == ring || std::abs(dy) == ring;
+                for (std::int32_t dx = -ring; dx <= ring; dx += (fullRow || ring == 0) ? 1 : 2 * ring)
+                    if (const std::int64_t c = FindCell({centre.x + dx, centre.y + dy, centre.z + dz}); c >= 0)
+                        cells.push_back(c);
+            }
+        Gather(p, cells, out);
+        // Distance from p within which every point has been seen: to the nearest face of
+        // the block that still has cells beyond it. Shrunk a little for rounding.
+        float covered = inf;
+        for (int a = 0; a < 3; ++a) {
+            if (centreA[a] - ring > 0)
+                covered = std::min(covered, float(double(p[a]) - (min_[a] + double(centreA[a] - ring) * cellSize_)));
+            if (centreA[a] + ring < perAxis[a] - 1)
+                covered = std::min(covered, float(min_[a] + double(centreA[a] + ring + 1) * cellSize_ - double(p[a])));
+        }
+        if (covered == inf) break;  // the block holds the whole grid
+        covered = std::max(0.f, covered * (1 - 1e-5f));
+        if (out.size() >= want) {
+            std::nth_element(out.begin(), out.begin() + std::ptrdiff_t(want - 1), out.end(), nearer);
+            if (out[want - 1].distanceSquared <= covered * covered) break;
+        }
+    }
+    const std::size_t keep = std::min(want, out.size());
+    std::partial_sort(out.begin(), out.begin() + std::ptrdiff_t(keep), out.end(), nearer);
+    out.resize(keep);
+}
+
+}  // namespace lucent::index

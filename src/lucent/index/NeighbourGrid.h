@@ -1,0 +1,110 @@
+#pragma once
+// A voxel grid made for fixed-radius neighbourhoods on scanned surfaces.
+//
+// Points are sorted by the Morton code of their cell (cell size h, chosen about the
+// query radius), so the points of a cell, and mostly those of its neighbours, lie
+// next to each other in memory. Each indexed point keeps a 16-bit-per-axis position
+// inside its cell (resolution h / 65536) in that sorted order; that compact copy is
+// what the normal kernel reads. Exact queries (RadiusQuery, KnnQuery) read the
+// caller's float columns instead, so they match brute force bit for bit.
+//
+// Memory: 10 bytes per indexed point (4 for the sorted-to-original index, 6 for the
+// quantised position) plus about 20 bytes per occupied cell. Building needs 24 bytes
+// per point more for the sort, released before Build returns.
+//
+// Lifetime: the grid reads the cloud's x, y, z columns; the cloud must outlive the
+// grid and its positions must not change. Queries are const and may run concurrently.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Progress.h"
+#include "lucent/core/Result.h"
+
+namespace lucent::index {
+
+struct Neighbour {
+    std::uint32_t index;    // into the cloud's columns
+    float distanceSquared;  // in the cloud's units squared, computed in float as (x - px)^2 + ...
+};
+
+// Integer coordinates of a cell; cell (i, j, k) covers [min + i h, min + (i + 1) h) on each axis.
+struct CellCoord {
+    std::int32_t x = 0, y = 0, z = 0;
+};
+
+class NeighbourGrid {
+public:
+    static constexpr int kMaxCellsPerAxis = 1 << 21;  // 63-bit Morton codes
+    static constexpr float kQuantSteps = 65536.f;      // positions within a cell, per axis
+
+    NeighbourGrid() = default;
+
+    // Indexes every point with finite coordinates (the others are left out and counted).
+    // cellSize is in the cloud's units; threads = 0 uses OpenMP's default. Fails when
+    // cellSize is not positive or the cloud would need more than kMaxCellsPerAxis cells
+    // along an axis, or holds 2^32 points or more.
+    static Result<NeighbourGrid> Build(const PointCloud& cloud, double cellSize, int threads = 0,
+                                       const ProgressFn& progress = {});
+
+    // Every indexed point within `radius` of p (distance <= radius), in grid order.
+    void RadiusQuery(const Eigen::Vector3f& p, float radius, std::vector<Neighbour>& out) const;
+    // The k nearest indexed points to p, nearest first (ties by index). Fewer when the
+    // grid holds fewer than k points.
+    void KnnQuery(const Eigen::Vector3f& p, int k, std::vector<Neighbour>& out) const;
+
+    double CellSize() const { return cellSize_; }
+    std::size_t IndexedPoints() const { return sortedToOriginal_.size(); }
+    std::size_t SkippedPoints() const { return skippedPoints_; }  // non-finite coordinates
+    std::size_t CellCount() const { return cellKeys_.size(); }
+    std::size_t MemoryBytes() const;
+
+    // The layout the normal kernel walks. Cell c holds sorted points
+    // [CellBegin(c), CellBegin(c + 1)); cells are in Morton order.
+    std::uint32_t CellBegin(std::size_t cell) const { return cellStart_[cell]; }
+    CellCoord Coord(std::size_t cell) const;
+    // Index of the cell at `coord`, or -1 when that cell holds no point.
+    std::int64_t FindCell(CellCoord coord) const;
+    // Local position of sorted point s within its cell, in units of the cell size, [0, 1).
+    Eigen::Vector3f LocalPosition(std::size_t s) const {
+        return {(float(qx_[s]) + 0.5f) / kQuantSteps, (float(qy_[s]) + 0.5f) / kQuantSteps,
+                (float(qz_[s]) + 0.5f) / kQuantSteps};
+    }
+    std::span<const std::uint16_t> QuantX() const { return qx_; }
+    std::span<const std::uint16_t> QuantY() const { return qy_; }
+    std::span<const std::uint16_t> QuantZ() const { return qz_; }
+    std::uint32_t OriginalIndex(std::size_t s) const { return sortedToOriginal_[s]; }
+    std::span<const std::uint32_t> SortedToOriginal() const { return sortedToOriginal_; }
+    // Cell coordinates of a point (may lie outside the grid's cell range).
+    CellCoord CellOf(const Eigen::Vector3f& p) const;
+    // Cells along each axis; the grid's cell coordinates run from 0 to this minus 1.
+    CellCoord CellsPerAxis() const { return cellsPerAxis_; }
+    // Lower corner of cell (0, 0, 0), in the cloud's local frame.
+    const Eigen::Vector3d& Min() const { return min_; }
+
+private:
+    void VisitCellsInBox(CellCoord lo, CellCoord hi, std::vector<std::int64_t>& cells) const;
+    void Gather(const Eigen::Vector3f& p, std::span<const std::int64_t> cells,
+                std::vector<Neighbour>& out) const;
+
+    const float* x_ = nullptr;  // the cloud's columns
+    const float* y_ = nullptr;
+    const float* z_ = nullptr;
+    double cellSize_ = 0;
+    Eigen::Vector3d min_ = Eigen::Vector3d::Zero();
+    CellCoord cellsPerAxis_{};
+    std::size_t skippedPoints_ = 0;
+
+    std::vector<std::uint32_t> sortedToOriginal_;
+    std::vector<std::uint16_t> qx_, qy_, qz_;
+    std::vector<std::uint64_t> cellKeys_;   // Morton codes, ascending
+    std::vector<std::uint32_t> cellStart_;  // CellCount() + 1 entries
+    std::vector<std::uint32_t> hashSlots_;  // open addressing: cell index, or kEmpty
+    int hashBits_ = 0;
+};
+
+}  // namespace lucent::index

@@ -1,0 +1,73 @@
+#pragma once
+// Step 1 of SPBR: a normal per point by PCA over its neighbourhood (by default a ball
+// of radius R, as in the paper). The normal is the eigenvector of the smallest
+// eigenvalue of the neighbourhood's covariance; its sign is left open (the renderer
+// flips it per view).
+//
+// Results depend only on the cloud and the options, never on the thread count: each
+// point's neighbourhood is read in grid order and reduced in a fixed order.
+//
+// The pass is local: a point's normal depends only on points within R of it (within
+// its K nearest in knn mode). A cloud larger than memory can therefore be processed tile
+// by tile, each tile loaded with a halo of R around it (a halo of the K-th neighbour
+// distance in knn mode), keeping the normals of the tile's own points.
+//
+// Memory: the cloud's normal columns (12 bytes/point), the curvature column when asked
+// (4), and the NeighbourGrid (10 bytes/point plus ~20 per occupied cell; 24 more during
+// its sort, before the normal columns are allocated).
+#include <cstddef>
+#include <cstdint>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Progress.h"
+#include "lucent/core/Result.h"
+#include "lucent/index/NeighbourGrid.h"
+
+namespace lucent::index {
+
+inline constexpr std::uint64_t kDefaultNormalSeed = 0x5eed'0001;
+// The default radius is the median, over a seeded sample of kDefaultRadiusSamples
+// points, of the distance to the kDefaultRadiusNeighbour-th nearest other point.
+inline constexpr int kDefaultRadiusNeighbour = 20;
+inline constexpr std::size_t kDefaultRadiusSamples = 10000;
+
+struct NormalOptions {
+    double radius = 0;            // ball radius in the cloud's units; 0 with knn == 0: DefaultRadius
+    int knn = 0;                  // > 0: the knn nearest points instead of a ball (radius must be 0)
+    int maxNeighbours = 0;        // ball mode: keep only the M nearest of the ball; 0 = all
+    bool curvature = false;       // also fill attribute "curvature" (float32)
+    int threads = 0;              // 0: OpenMP's default
+    std::uint64_t seed = kDefaultNormalSeed;  // picks the DefaultRadius sample
+};
+
+struct NormalSummary {
+    std::size_t points = 0;        // normals written (the cloud's size)
+    std::size_t zeroNormals = 0;   // fewer than 3 neighbours, all coincident, or non-finite point
+    std::size_t nonFinite = 0;     // points with NaN/Inf coordinates: not indexed, zero normal
+    double radius = 0;             // ball radius used (0 in knn mode)
+    bool defaultRadius = false;    // radius was chosen by DefaultRadius
+    int knn = 0;                   // neighbour count used in knn mode
+    double meanNeighbours = 0;     // average neighbourhood size, the point itself included
+    double cellSize = 0;           // of the grid used
+    std::size_t gridBytes = 0;     // memory held by the grid during the pass
+};
+
+// Fills cloud.nx, ny, nz (unit, or zero where undefined), and attribute "curvature" =
+// lambda0 / (lambda0 + lambda1 + lambda2) when options.curvature (0 where the normal
+// is zero). A point's neighbourhood includes the point itself. Fails only on invalid
+// options or a cloud the grid cannot index (see NeighbourGrid::Build).
+// progress is called from the calling thread only.
+Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& options = {},
+                                      const ProgressFn& progress = {});
+
+// The radius EstimateNormals uses when none is given. 0 for fewer than two finite points
+// or when all sampled neighbours coincide. Deterministic for a given cloud and seed.
+double DefaultRadius(const PointCloud& cloud, std::uint64_t seed = kDefaultNormalSeed, int threads = 0);
+// The same on an existing grid over `cloud` (any cell size gives the same answer).
+double DefaultRadius(const NeighbourGrid& grid, const PointCloud& cloud, std::uint64_t seed = kDefaultNormalSeed);
+
+// Removes points with a NaN or infinite coordinate (every column follows), keeping the
+// order of the rest; returns how many were removed.
+std::size_t DropNonFinitePoints(PointCloud& cloud);
+
+}  // namespace lucent::index

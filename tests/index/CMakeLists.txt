@@ -1,0 +1,3 @@
+lucent_add_test(index
+  SOURCES NeighbourGridTest.cpp SymmetricEigenTest.cpp NormalEstimationTest.cpp
+  LIBS lucent::index)
