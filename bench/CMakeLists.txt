@@ -1,2 +1,3 @@
 # Google Benchmark binaries, one per module; bench/run.sh prints the figures we report.
 add_subdirectory(render_cpu)
+add_subdirectory(index)

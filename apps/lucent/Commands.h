@@ -9,4 +9,6 @@ namespace lucent::cli {
 
 using Action = std::function<int()>;
 
+void AddNormalsCommand(CLI::App& app, Action& action);
+
 }  // namespace lucent::cli

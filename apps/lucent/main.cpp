@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     lucent::cli::Action action;
     // Subcommands register here.
+    lucent::cli::AddNormalsCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
 }

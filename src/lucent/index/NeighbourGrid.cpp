@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,6 +14,27 @@ namespace lucent::index {
 namespace {
 
 constexpr std::uint32_t kEmptySlot = 0xFFFFFFFFu;
+
+// An allocator whose resize leaves new elements uninitialised: the sort's buffers are
+// written in full before they are read, and zeroing 24 bytes/point costs a pass.
+template <class T>
+struct DefaultInit : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = DefaultInit<U>;
+    };
+    DefaultInit() = default;
+    template <class U>
+    DefaultInit(const DefaultInit<U>&) {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
 
 // Spreads the low 21 bits of v so that bit i lands on bit 3i.
 std::uint64_t SpreadBits(std::uint64_t v) {
@@ -52,13 +74,14 @@ int BitsFor(std::int32_t count) {  // bits needed for values 0 .. count - 1
 
 // Stable parallel LSD radix sort of (key, value) pairs by the low keyBits of key, 11
 // bits per pass. Passes where every key has the same digit are skipped.
-void RadixSortPairs(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values, int keyBits,
+template <class Keys, class Values>
+void RadixSortPairs(Keys& keys, Values& values, int keyBits,
                     int threads) {
     constexpr int kDigitBits = 11;
     constexpr std::size_t kBuckets = std::size_t(1) << kDigitBits;
     const std::size_t n = keys.size();
-    std::vector<std::uint64_t> keysOut(n);
-    std::vector<std::uint32_t> valuesOut(n);
+    std::vector<std::uint64_t, DefaultInit<std::uint64_t>> keysOut(n);
+    std::vector<std::uint32_t, DefaultInit<std::uint32_t>> valuesOut(n);
     std::vector<std::size_t> offsets(std::size_t(threads) * kBuckets);
     for (int shift = 0; shift < keyBits; shift += kDigitBits) {
         bool skip = false;
@@ -138,7 +161,7 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     if (indexed == 0) {
         grid.cellStart_ = {0};
         grid.hashBits_ = 4;
-        grid.hashSlots_.assign(16, kEmptySlot);
+        grid.brickSlots_.assign(16, kEmptySlot);
         ReportProgress(progress, stage, 1.0);
         return grid;
     }
@@ -157,8 +180,8 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     const int keyBits = 3 * std::max({BitsFor(cellsPerAxis.x), BitsFor(cellsPerAxis.y), BitsFor(cellsPerAxis.z), 1});
 
     // Morton keys of the finite points, in input order.
-    std::vector<std::uint64_t> keys(indexed);
-    std::vector<std::uint32_t> order(indexed);
+    std::vector<std::uint64_t, DefaultInit<std::uint64_t>> keys(indexed);
+    std::vector<std::uint32_t, DefaultInit<std::uint32_t>> order(indexed);
     const auto cellOf = [&](std::size_t i) {
         CellCoord c = grid.CellOf({cloud.x[i], cloud.y[i], cloud.z[i]});
         // The largest coordinate may round onto the far boundary.
@@ -195,15 +218,24 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
             grid.cellStart_.push_back(std::uint32_t(s));
         }
     grid.cellStart_.push_back(std::uint32_t(indexed));
-    std::vector<std::uint64_t>().swap(keys);
+    decltype(keys)().swap(keys);
 
-    grid.hashBits_ = std::max(4, BitsFor(std::int32_t(std::min<std::size_t>(2 * cellCount, std::size_t(1) << 30))));
-    grid.hashSlots_.assign(std::size_t(1) << grid.hashBits_, kEmptySlot);
-    const std::size_t mask = grid.hashSlots_.size() - 1;
     for (std::size_t c = 0; c < cellCount; ++c) {
-        std::size_t slot = HashSlot(grid.cellKeys_[c], grid.hashBits_);
-        while (grid.hashSlots_[slot] != kEmptySlot) slot = (slot + 1) & mask;
-        grid.hashSlots_[slot] = std::uint32_t(c);
+        const std::uint64_t key = grid.cellKeys_[c];
+        if (grid.bricks_.empty() || grid.bricks_.back().key != key >> 9) {
+            grid.bricks_.emplace_back();
+            grid.bricks_.back().key = key >> 9;
+            grid.bricks_.back().firstCell = std::uint32_t(c);
+        }
+        grid.bricks_.back().occupied[(key >> 6) & 7] |= std::uint64_t(1) << (key & 63);
+    }
+    grid.hashBits_ = std::max(4, BitsFor(std::int32_t(2 * grid.bricks_.size())));
+    grid.brickSlots_.assign(std::size_t(1) << grid.hashBits_, kEmptySlot);
+    const std::size_t mask = grid.brickSlots_.size() - 1;
+    for (std::size_t b = 0; b < grid.bricks_.size(); ++b) {
+        std::size_t slot = HashSlot(grid.bricks_[b].key, grid.hashBits_);
+        while (grid.brickSlots_[slot] != kEmptySlot) slot = (slot + 1) & mask;
+        grid.brickSlots_[slot] = std::uint32_t(b);
     }
     ReportProgress(progress, stage, 0.7);
 
@@ -224,7 +256,7 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
             grid.qx_[s] = q[0], grid.qy_[s] = q[1], grid.qz_[s] = q[2];
         }
     }
-    grid.sortedToOriginal_ = std::move(order);
+    grid.sortedToOriginal_.assign(order.begin(), order.end());
     ReportProgress(progress, stage, 1.0);
     return grid;
 }
@@ -232,7 +264,7 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
 std::size_t NeighbourGrid::MemoryBytes() const {
     return sortedToOriginal_.size() * (sizeof(std::uint32_t) + 3 * sizeof(std::uint16_t)) +
            cellKeys_.size() * sizeof(std::uint64_t) + cellStart_.size() * sizeof(std::uint32_t) +
-           hashSlots_.size() * sizeof(std::uint32_t);
+           bricks_.size() * sizeof(Brick) + brickSlots_.size() * sizeof(std::uint32_t);
 }
 
 CellCoord NeighbourGrid::Coord(std::size_t cell) const {
@@ -253,11 +285,20 @@ std::int64_t NeighbourGrid::FindCell(CellCoord c) const {
     if (c.x < 0 || c.y < 0 || c.z < 0 || c.x >= cellsPerAxis_.x || c.y >= cellsPerAxis_.y || c.z >= cellsPerAxis_.z)
         return -1;
     const std::uint64_t key = Morton(c);
-    const std::size_t mask = hashSlots_.size() - 1;
-    for (std::size_t slot = HashSlot(key, hashBits_);; slot = (slot + 1) & mask) {
-        const std::uint32_t cell = hashSlots_[slot];
-        if (cell == kEmptySlot) return -1;
-        if (cellKeys_[cell] == key) return cell;
+    const std::uint64_t brickKey = key >> 9;
+    const std::size_t mask = brickSlots_.size() - 1;
+    for (std::size_t slot = HashSlot(brickKey, hashBits_);; slot = (slot + 1) & mask) {
+        const std::uint32_t b = brickSlots_[slot];
+        if (b == kEmptySlot) return -1;
+        const Brick& brick = bricks_[b];
+        if (brick.key != brickKey) continue;
+        const unsigned word = unsigned(key >> 6) & 7, bit = unsigned(key & 63);
+        const std::uint64_t bits = brick.occupied[word];
+        if (!((bits >> bit) & 1)) return -1;
+        // Rank among the brick's cells = occupied cells before it in Morton order.
+        int rank = std::popcount(bits & ((std::uint64_t(1) << bit) - 1));
+        for (unsigned w = 0; w < word; ++w) rank += std::popcount(brick.occupied[w]);
+        return std::int64_t(brick.firstCell) + rank;
     }
 }
 

@@ -8,9 +8,15 @@
 // what the normal kernel reads. Exact queries (RadiusQuery, KnnQuery) read the
 // caller's float columns instead, so they match brute force bit for bit.
 //
+// Cells are found through bricks of 8x8x8 cells (a Morton prefix): a small hash table
+// of bricks, each with a 512-bit occupancy mask whose popcount ranks a cell among the
+// brick's cells, which are contiguous in Morton order. The table stays in cache even
+// for 10^8 points, unlike a hash of cells.
+//
 // Memory: 10 bytes per indexed point (4 for the sorted-to-original index, 6 for the
-// quantised position) plus about 20 bytes per occupied cell. Building needs 24 bytes
-// per point more for the sort, released before Build returns.
+// quantised position) plus 12 bytes per occupied cell and ~90 per brick (on scans,
+// about 2 bytes per point in all). Building needs 24 bytes per point more for the sort,
+// released before Build returns.
 //
 // Lifetime: the grid reads the cloud's x, y, z columns; the cloud must outlive the
 // grid and its positions must not change. Queries are const and may run concurrently.
@@ -101,9 +107,15 @@ private:
 
     std::vector<std::uint32_t> sortedToOriginal_;
     std::vector<std::uint16_t> qx_, qy_, qz_;
+    struct Brick {
+        std::uint64_t key = 0;          // cell Morton code >> 9
+        std::uint32_t firstCell = 0;    // index of the brick's first occupied cell
+        std::uint64_t occupied[8] = {};  // bit (cell Morton code & 511)
+    };
     std::vector<std::uint64_t> cellKeys_;   // Morton codes, ascending
     std::vector<std::uint32_t> cellStart_;  // CellCount() + 1 entries
-    std::vector<std::uint32_t> hashSlots_;  // open addressing: cell index, or kEmpty
+    std::vector<Brick> bricks_;             // in Morton order
+    std::vector<std::uint32_t> brickSlots_; // open addressing: brick index, or empty
     int hashBits_ = 0;
 };
 

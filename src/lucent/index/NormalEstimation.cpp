@@ -97,7 +97,12 @@ struct Moments {
     }
 };
 
-// The hot loop: every candidate within radiusSquared of q.
+// The hot loop: every candidate within radiusSquared of q. Compiled for AVX-512 and
+// AVX2 too, picked at load time (one machine always runs the same variant, so results
+// stay deterministic).
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
 Moments BallMoments(const float* px, const float* py, const float* pz, std::size_t count, float qx, float qy,
                     float qz, float radiusSquared) {
     float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
@@ -140,7 +145,13 @@ PointNormal NormalFromMoments(const Moments& m) {
     return out;
 }
 
+struct BlockCell {
+    std::size_t cell;
+    int dx, dy, dz;  // offset from the query cell
+};
+
 struct Scratch {
+    std::vector<BlockCell> cells;                        // the block's occupied cells
     std::vector<float> px, py, pz;                       // candidates, relative to the cell's corner
     std::vector<std::pair<float, std::uint32_t>> ranked; // (distance^2, candidate) for capped / knn
     std::vector<Neighbour> exact;                        // knn fallback
@@ -177,33 +188,42 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
 #pragma omp for schedule(dynamic, 64)
         for (std::size_t cell = 0; cell < cellCount; ++cell) {
             const CellCoord coord = grid.Coord(cell);
-            scratch.px.clear(), scratch.py.clear(), scratch.pz.clear();
-            std::size_t ownBegin = 0, ownEnd = 0;
+            // Find the block's cells first, so the candidate arrays are sized once.
+            scratch.cells.clear();
+            std::size_t capacity = 0, ownBegin = 0, ownEnd = 0;
             for (int dz = -block; dz <= block; ++dz)
                 for (int dy = -block; dy <= block; ++dy)
                     for (int dx = -block; dx <= block; ++dx) {
                         const std::int64_t other = grid.FindCell({coord.x + dx, coord.y + dy, coord.z + dz});
                         if (other < 0) continue;
-                        const float ox = float(dx) * h + 0.5f * quantToLocal, oy = float(dy) * h + 0.5f * quantToLocal,
-                                    oz = float(dz) * h + 0.5f * quantToLocal;
-                        const bool own = dx == 0 && dy == 0 && dz == 0;
-                        if (own) ownBegin = scratch.px.size();
-                        for (std::uint32_t s = grid.CellBegin(std::size_t(other)); s < grid.CellBegin(std::size_t(other) + 1); ++s) {
-                            const float lx = float(qx[s]) * quantToLocal + ox, ly = float(qy[s]) * quantToLocal + oy,
-                                        lz = float(qz[s]) * quantToLocal + oz;
-                            if (!knnMode && !own) {  // too far from every point of this cell
-                                const float bx = std::max({0.f, -lx, lx - h}), by = std::max({0.f, -ly, ly - h}),
-                                            bz = std::max({0.f, -lz, lz - h});
-                                if (bx * bx + by * by + bz * bz > radiusSquared) continue;
-                            }
-                            scratch.px.push_back(lx), scratch.py.push_back(ly), scratch.pz.push_back(lz);
-                        }
-                        if (own) ownEnd = scratch.px.size();
+                        scratch.cells.push_back({std::size_t(other), dx, dy, dz});
+                        capacity += grid.CellBegin(std::size_t(other) + 1) - grid.CellBegin(std::size_t(other));
                     }
-            const float* px = scratch.px.data();
-            const float* py = scratch.py.data();
-            const float* pz = scratch.pz.data();
-            const std::size_t count = scratch.px.size();
+            if (scratch.px.size() < capacity) scratch.px.resize(capacity), scratch.py.resize(capacity), scratch.pz.resize(capacity);
+            float* px = scratch.px.data();
+            float* py = scratch.py.data();
+            float* pz = scratch.pz.data();
+            std::size_t count = 0;
+            for (const BlockCell& b : scratch.cells) {
+                const float ox = float(b.dx) * h + 0.5f * quantToLocal, oy = float(b.dy) * h + 0.5f * quantToLocal,
+                            oz = float(b.dz) * h + 0.5f * quantToLocal;
+                const bool own = b.dx == 0 && b.dy == 0 && b.dz == 0;
+                if (own) ownBegin = count;
+                const std::uint32_t end = grid.CellBegin(b.cell + 1);
+                for (std::uint32_t s = grid.CellBegin(b.cell); s < end; ++s) {
+                    const float lx = float(qx[s]) * quantToLocal + ox, ly = float(qy[s]) * quantToLocal + oy,
+                                lz = float(qz[s]) * quantToLocal + oz;
+                    px[count] = lx, py[count] = ly, pz[count] = lz;
+                    if (!knnMode && !own) {  // keep only points within the radius of this cell's box
+                        const float bx = std::max({0.f, -lx, lx - h}), by = std::max({0.f, -ly, ly - h}),
+                                    bz = std::max({0.f, -lz, lz - h});
+                        count += bx * bx + by * by + bz * bz <= radiusSquared;
+                    } else {
+                        ++count;
+                    }
+                }
+                if (own) ownEnd = count;
+            }
             const std::uint32_t firstSorted = grid.CellBegin(cell);
 
             for (std::size_t own = ownBegin; own < ownEnd; ++own) {

@@ -1,18 +1,25 @@
 #pragma once
-// The eigenvector of the smallest eigenvalue of a 3x3 symmetric matrix: the normal of
-// a neighbourhood's covariance. Closed form (Eigen's computeDirect, which shifts and
-// scales the matrix and extracts eigenvectors by cross products) with a check of the
-// residual; when the check fails, Eigen's iterative QL solver decides. Accurate for
-// nearly planar (lambda0 ~ 0) and nearly isotropic (lambda0 ~ lambda2) matrices alike;
-// in the isotropic case any unit vector is a correct answer. Pure function, thread-safe.
+// The eigenvector of the smallest eigenvalue of a 3x3 symmetric positive semidefinite
+// matrix: the normal of a neighbourhood's covariance.
+//
+// Fast path: the smallest root of the characteristic cubic by Newton's method from 0
+// (for a cubic with real roots this converges monotonically, without overshoot, to the
+// smallest one), then the eigenvector as the largest cross product of two rows of
+// A - lambda0 I. That is accurate whenever lambda0 is separated from lambda1, which
+// includes nearly planar neighbourhoods (lambda0 ~ 0). When the gap is small (nearly
+// isotropic or linear neighbourhoods, where the direction is ill-defined anyway),
+// Eigen's SelfAdjointEigenSolver decides: its closed form, checked by its residual,
+// then its iterative QL solver. Pure function, thread-safe.
 #include <Eigen/Core>
 
 namespace lucent::index {
 
 struct SymmetricEigen {
-    Eigen::Vector3d smallestVector = Eigen::Vector3d::Zero();  // unit length; sign arbitrary
-    Eigen::Vector3d values = Eigen::Vector3d::Zero();          // ascending, clamped at 0 below
-    bool usedFallback = false;                                  // the closed form was rejected
+    Eigen::Vector3d smallestVector = Eigen::Vector3d::UnitZ();  // unit length; sign arbitrary
+    // Ascending, clamped at 0. values[0] is accurate to rounding; values[1] and [2] to
+    // about 1e-8 of the trace on the fast path (they only feed the curvature).
+    Eigen::Vector3d values = Eigen::Vector3d::Zero();
+    bool usedFallback = false;  // Eigen's solver decided
 };
 
 // covariance: symmetric (only the lower triangle is read), finite, positive semidefinite.

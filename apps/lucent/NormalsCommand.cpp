@@ -1,0 +1,120 @@
+// lucent normals: paper Step 1 as a command. Reads one or more clouds (as one scene),
+// drops points with NaN/Inf coordinates, estimates a PCA normal per point and writes
+// every input column plus nx, ny, nz (and curvature) as binary PLY.
+//
+// The progress bar goes to stderr; the summary (what was chosen and counted, and the
+// time of each step) goes to stdout, since the result itself goes to a file.
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "CliSupport.h"
+#include "Commands.h"
+#include "lucent/index/NormalEstimation.h"
+#include "lucent/io/ReadPointCloud.h"
+
+namespace lucent::cli {
+namespace {
+
+struct NormalsArgs {
+    std::vector<std::string> inputs;
+    std::string output;
+    double radius = 0;
+    int knn = 0;
+    int maxNeighbours = 0;
+    bool curvature = false;
+    int threads = 0;
+    std::uint64_t seed = index::kDefaultNormalSeed;
+    bool quiet = false;
+};
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Refuses an output that is one of the inputs (by file identity, not by spelling).
+Result<void> CheckNotAnInput(const std::filesystem::path& output, const std::vector<std::string>& inputs) {
+    std::error_code ec;
+    if (!std::filesystem::exists(output, ec)) return {};
+    for (const std::string& input : inputs)
+        if (std::filesystem::equivalent(output, input, ec))
+            return Fail(output.string() + ": output would overwrite the input " + input);
+    return {};
+}
+
+int RunNormals(const NormalsArgs& args) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::filesystem::path output(args.output);
+    if (auto same = CheckNotAnInput(output, args.inputs); !same) return ReportError(same.error());
+
+    const ProgressFn progress = TerminalProgress(args.quiet);
+    io::ReadOptions readOptions;
+    readOptions.warn = Warn;
+    readOptions.progress = progress;
+    std::vector<std::filesystem::path> paths(args.inputs.begin(), args.inputs.end());
+    auto cloud = io::ReadPointClouds(paths, readOptions);
+    if (!cloud) return ReportError(cloud.error());
+    const double readSeconds = SecondsSince(start);
+
+    const std::size_t dropped = index::DropNonFinitePoints(*cloud);
+    index::NormalOptions options;
+    options.radius = args.radius;
+    options.knn = args.knn;
+    options.maxNeighbours = args.maxNeighbours;
+    options.curvature = args.curvature;
+    options.threads = args.threads;
+    options.seed = args.seed;
+    const auto normalsStart = std::chrono::steady_clock::now();
+    auto summary = index::EstimateNormals(*cloud, options, progress);
+    if (!summary) return ReportError(output.string() + ": " + summary.error());
+    const double normalsSeconds = SecondsSince(normalsStart);
+
+    const auto writeStart = std::chrono::steady_clock::now();
+    io::WriteOptions writeOptions;
+    writeOptions.progress = progress;
+    if (auto written = io::WritePointCloud(*cloud, output, writeOptions); !written) return ReportError(written.error());
+    const double writeSeconds = SecondsSince(writeStart);
+
+    const index::NormalSummary& s = *summary;
+    std::string neighbourhood;
+    if (s.knn > 0) neighbourhood = fmt::format("{} nearest points", s.knn);
+    else
+        neighbourhood = fmt::format("radius {:.6g}{}", s.radius,
+                                    s.defaultRadius ? " (default: median distance to the 20th nearest neighbour)" : "");
+    if (s.knn == 0 && args.maxNeighbours > 0) neighbourhood += fmt::format(", at most {} points", args.maxNeighbours);
+    fmt::print("{}: {} points, {}, {:.1f} neighbours on average\n", output.string(), s.points, neighbourhood,
+               s.meanNeighbours);
+    fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
+               s.zeroNormals, dropped);
+    fmt::print("time: read {:.2f} s, normals {:.2f} s, write {:.2f} s, total {:.2f} s\n", readSeconds, normalsSeconds,
+               writeSeconds, SecondsSince(start));
+    return 0;
+}
+
+}  // namespace
+
+void AddNormalsCommand(CLI::App& app, Action& action) {
+    auto args = std::make_shared<NormalsArgs>();
+    CLI::App* cmd = app.add_subcommand("normals", "Estimate a PCA normal per point (paper Step 1) and write binary PLY");
+    cmd->add_option("inputs", args->inputs, "Point cloud files, read as one scene")->required()->check(CLI::ExistingFile);
+    cmd->add_option("-o,--output", args->output, "Output .ply (every input column plus nx, ny, nz)")->required();
+    auto* radius = cmd->add_option("--radius", args->radius,
+                                   "Ball radius in the cloud's units (default: median distance to the 20th nearest neighbour)")
+                       ->check(CLI::PositiveNumber);
+    auto* knn = cmd->add_option("--knn", args->knn, "Use the K nearest points (the point included) instead of a ball")
+                    ->check(CLI::PositiveNumber);
+    radius->excludes(knn);
+    cmd->add_option("--max-nn", args->maxNeighbours, "Keep at most the M nearest points of the ball (0: no cap)")
+        ->check(CLI::NonNegativeNumber)
+        ->excludes(knn);
+    cmd->add_flag("--curvature", args->curvature, "Add property 'curvature' = l0 / (l0 + l1 + l2)");
+    cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--seed", args->seed, "Seed of the sample that picks the default radius");
+    cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+    cmd->callback([args, &action] { action = [args] { return RunNormals(*args); }; });
+}
+
+}  // namespace lucent::cli
