@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "lucent/core/Random.h"
+#include "lucent/index/NormalEstimation.h"
 #include "lucent/render_cpu/OpacityControl.h"
 #include "lucent/render_cpu/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
@@ -95,6 +96,8 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     RenderReport& report = result.report;
+    if (const std::size_t dropped = index::DropNonFinitePoints(cloud))
+        note(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
     report.points = cloud.Size();
     report.camera = ResolveCamera(r, cloud);
 
@@ -112,14 +115,22 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
     frame.threads = r.threads;
     frame.crossSection = render_cpu::DefaultCrossSection(report.camera, r.pointSizePx);
     report.crossSection = frame.crossSection;
-    if (r.shading && !cloud.HasNormals())
-        note("the cloud has no normals: rendering unshaded (K = 1); run `lucent normals` first to shade it");
+    if (r.shading && !cloud.HasNormals()) {
+        // Step 1 on the fly, with the defaults of `lucent normals`: the image is the one
+        // that rendering its output would give.
+        auto normals = index::EstimateNormals(cloud, {.threads = r.threads}, progress);
+        LUCENT_TRY(normals);
+        report.estimatedNormals = true;
+        note(fmt::format("the cloud has no normals: estimated them by PCA over a radius of {:.6g} ({:.1f} neighbours "
+                         "on average, {} points without a normal); save them with `lucent normals` to skip this",
+                         normals->radius, normals->meanNeighbours, normals->zeroNormals));
+    }
 
     std::vector<std::uint16_t> multiplicity;
     if (r.opacity) {
         render_cpu::OpacityOptions o;
         o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
-        const std::vector<float> area = render_cpu::EstimateAreaPerPoint(cloud, 8, r.threads, progress);
+        const std::vector<float> area = render_cpu::EstimateAreaPerPoint(cloud, 16, r.threads, progress);
         auto m = render_cpu::MultiplicitiesForOpacity(area, o);
         LUCENT_TRY(m);
         report.meanMultiplicity = m->mean;

@@ -56,6 +56,7 @@ struct RenderReport {
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
     std::size_t draws = 0;            // point draws over all subsets
     double meanMultiplicity = 1;
+    bool estimatedNormals = false;    // the cloud had none: Step 1 ran first
     std::size_t bufferBytes = 0;
     double secondsPrepare = 0, secondsRender = 0;
 };

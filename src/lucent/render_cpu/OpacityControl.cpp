@@ -6,57 +6,51 @@
 #include <numbers>
 
 #include <fmt/core.h>
-#include <nanoflann.hpp>
 #include <omp.h>
 
 #include "lucent/core/Random.h"
+#include "lucent/index/NeighbourGrid.h"
+#include "lucent/index/NormalEstimation.h"
 
 namespace lucent::render_cpu {
-namespace {
-
-// nanoflann reads the cloud's columns in place.
-struct CloudAdaptor {
-    const PointCloud& cloud;
-    std::size_t kdtree_get_point_count() const { return cloud.Size(); }
-    float kdtree_get_pt(std::size_t i, std::size_t dim) const {
-        return dim == 0 ? cloud.x[i] : dim == 1 ? cloud.y[i] : cloud.z[i];
-    }
-    template <class Box>
-    bool kdtree_get_bbox(Box&) const { return false; }
-};
-
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3,
-                                                   std::uint32_t>;
-
-}  // namespace
-
 std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
                                         const ProgressFn& progress) {
     const std::size_t n = cloud.Size();
     std::vector<float> area(n, 0.f);
     if (n < 2) return area;
-    const std::size_t k = std::min<std::size_t>(std::size_t(std::max(neighbours, 1)), n - 1);
-    CloudAdaptor adaptor{cloud};
-    ReportProgress(progress, "estimating point density", 0.0);
-    KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
-    ReportProgress(progress, "estimating point density", 0.2);
-    std::atomic<std::size_t> done{0};
+    const int k = int(std::min<std::size_t>(std::size_t(std::max(neighbours, 1)), n - 1));
     const int threadCount = threads > 0 ? threads : omp_get_max_threads();
+    ReportProgress(progress, "estimating point density", 0.0);
+    // Cells about the size of a k-neighbourhood: R20 (the 20-neighbour radius) scaled by
+    // sqrt(k / 20), as on a surface the count grows with the square of the radius.
+    const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount);
+    const double extent = double(ComputeBounds(cloud).Extent().maxCoeff());
+    double cell = r20 > 0 ? r20 * std::sqrt(double(k) / 20.0) : extent / 1000;
+    auto grid = index::NeighbourGrid::Build(cloud, std::max(cell, extent * 1e-6), threadCount);
+    if (!grid) grid = index::NeighbourGrid::Build(cloud, std::max(extent / 1000, 1e-6), threadCount);
+    if (!grid) return area;  // nothing indexable: callers then draw every point once
+    ReportProgress(progress, "estimating point density", 0.2);
+    // One estimate per grid cell, from the cell's first point, shared by the cell's
+    // points: density varies over metres, a cell spans centimetres, and this costs one
+    // neighbour query per cell instead of one per point.
+    const std::size_t cells = grid->CellCount();
+    std::atomic<std::size_t> done{0};
 #pragma omp parallel num_threads(threadCount)
     {
-        std::vector<std::uint32_t> index(k + 1);
-        std::vector<float> distSquared(k + 1);
-#pragma omp for schedule(dynamic, 4096)
-        for (std::size_t i = 0; i < n; ++i) {
-            const float query[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
+        std::vector<index::Neighbour> found;
+#pragma omp for schedule(dynamic, 1024)
+        for (std::size_t c = 0; c < cells; ++c) {
+            const std::uint32_t begin = grid->CellBegin(c), end = grid->CellBegin(c + 1);
             // k + 1: the point itself comes back first (distance 0).
-            const std::size_t found = tree.knnSearch(query, k + 1, index.data(), distSquared.data());
-            const float rk2 = found ? distSquared[found - 1] : 0.f;
-            area[i] = float(std::numbers::pi) * rk2 / float(std::max<std::size_t>(found - 1, 1));
-            if (progress && (i & 0xFFFF) == 0 && omp_get_thread_num() == 0)
-                progress("estimating point density", 0.2 + 0.8 * double(done.load()) / double(n));
-            if ((i & 0xFFF) == 0) done += 0x1000;
+            grid->KnnQuery(cloud.Local(grid->OriginalIndex(begin)), k + 1, found);
+            const float rk2 = found.empty() ? 0.f : found.back().distanceSquared;
+            const float a = float(std::numbers::pi) * rk2 / float(std::max<std::size_t>(found.size(), 2) - 1);
+            for (std::uint32_t s = begin; s < end; ++s) area[grid->OriginalIndex(s)] = a;
+            if ((c & 0xFFF) == 0) {
+                done += 0x1000;
+                if (progress && omp_get_thread_num() == 0)
+                    progress("estimating point density", 0.2 + 0.8 * double(done.load()) / double(cells));
+            }
         }
     }
     ReportProgress(progress, "estimating point density", 1.0);

@@ -14,7 +14,8 @@
 // Where s and a come from: s is the render's world-space cross-section (one pixel's
 // area at the look-at distance by default, see DefaultCrossSection); a is estimated per
 // point from its k nearest neighbours as pi r_k^2 / k, with r_k the distance to the
-// k-th nearest other point, which is unbiased for 1/density on a sampled surface. Using
+// k-th nearest other point, which is unbiased for 1/density on a sampled surface (one
+// estimate per cell of a grid about a neighbourhood wide, shared by its points). Using
 // the density where the point is matters: scans are much denser near the scanner, and
 // one global factor (as the original SPBR tool uses) leaves near regions too opaque.
 //
@@ -31,7 +32,8 @@
 namespace lucent::render_cpu {
 
 // Surface area per point, pi r_k^2 / k, for every point (k nearest other points).
-std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 8, int threads = 0,
+// Points with non-finite coordinates get 0.
+std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 16, int threads = 0,
                                         const ProgressFn& progress = {});
 
 struct OpacityOptions {
