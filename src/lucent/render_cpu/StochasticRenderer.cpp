@@ -93,10 +93,11 @@ struct Target {
     }
 };
 
-// Draws splats [begin, end) of the buffer as drawn in `subset` into `t`.
+// Draws splats [begin, end) of the buffer as drawn in `subset` into `t`. `preshaded`
+// holds each splat's shaded colour for this frame, or is null to shade here.
 template <bool kPerspective>
 void DrawRange(const SplatBuffer& buffer, std::size_t begin, std::size_t end, int subset, const SplatConstants& c,
-               Target& t) {
+               const std::uint64_t* preshaded, Target& t) {
     const auto& pr = c.proj;
     const Eigen::Vector3f viewDir = pr.forward;
     const std::size_t width = std::size_t(c.width);
@@ -126,7 +127,7 @@ void DrawRange(const SplatBuffer& buffer, std::size_t begin, std::size_t end, in
         const int xa = std::max(x0, 0), xb = std::min(x0 + k, c.width);
         const int ya = std::max(y0, 0), yb = std::min(y0 + k, c.height);
         if (xa >= xb || ya >= yb) continue;
-        const std::uint64_t colour = ShadedColour(p, d, viewDir, kPerspective, c);
+        const std::uint64_t colour = preshaded ? preshaded[idx] : ShadedColour(p, d, viewDir, kPerspective, c);
         for (int yy = ya; yy < yb; ++yy) {
             const std::size_t row = std::size_t(yy) * width;
             for (int xx = xa; xx < xb; ++xx) {
@@ -143,9 +144,21 @@ void DrawRange(const SplatBuffer& buffer, std::size_t begin, std::size_t end, in
 }
 
 void DrawRangeAnyCamera(const SplatBuffer& buffer, std::size_t begin, std::size_t end, int subset,
-                        const SplatConstants& c, Target& t) {
-    if (c.proj.orthographic) DrawRange<false>(buffer, begin, end, subset, c, t);
-    else DrawRange<true>(buffer, begin, end, subset, c, t);
+                        const SplatConstants& c, const std::uint64_t* preshaded, Target& t) {
+    if (c.proj.orthographic) DrawRange<false>(buffer, begin, end, subset, c, preshaded, t);
+    else DrawRange<true>(buffer, begin, end, subset, c, preshaded, t);
+}
+
+// Every splat's shaded colour for one frame: shading depends on the point, the eye and
+// the light, not on the subset, so a point drawn in m subsets is shaded once, not m times.
+void ShadeAll(const SplatBuffer& buffer, const SplatConstants& c, int threads, std::vector<std::uint64_t>& out) {
+    out.resize(buffer.splats.size());
+    const bool perspective = !c.proj.orthographic;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < buffer.splats.size(); ++i) {
+        const Splat& p = buffer.splats[i];
+        out[i] = ShadedColour(p, Eigen::Vector3f(p.x, p.y, p.z) - c.proj.eye, c.proj.forward, perspective, c);
+    }
 }
 
 int ThreadCount(int requested) { return requested > 0 ? requested : omp_get_max_threads(); }
@@ -177,6 +190,10 @@ void StochasticRenderer::Begin(const FrameSettings& settings) {
     }
     subsetsDone_ = 0;
     stats_ = {};
+    // Pre-shading pays when points are drawn in several subsets on average.
+    shaded_.clear();
+    if (double(buffer_.DrawCount()) > 1.5 * double(buffer_.splats.size()))
+        ShadeAll(buffer_, MakeConstants(buffer_, settings_), int(scratch_.size()), shaded_);
 }
 
 void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& progress) {
@@ -195,7 +212,7 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
 #pragma omp for schedule(dynamic, 1)
         for (int j = first; j < last; ++j) {
             buffer_.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) {
-                DrawRangeAnyCamera(buffer_, b, e, j, c, s.target);
+                DrawRangeAnyCamera(buffer_, b, e, j, c, shaded_.empty() ? nullptr : shaded_.data(), s.target);
                 myDraws += e - b;
             });
             // Sum and clear only the pixels this subset wrote.
@@ -264,7 +281,7 @@ ImageRGB RenderOpaque(const SplatBuffer& buffer, const FrameSettings& settings, 
         // Contiguous slices keep the Morton order within each thread's share.
         const std::size_t begin = n * std::size_t(t) / std::size_t(threads);
         const std::size_t end = n * std::size_t(t + 1) / std::size_t(threads);
-        DrawRangeAnyCamera(buffer, begin, end, 0, c, target);
+        DrawRangeAnyCamera(buffer, begin, end, 0, c, nullptr, target);
     }
     // Nearest wins across threads; ties go to the smaller colour so the result does not
     // depend on the thread count.

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Prints the figures we report. Usage: bench/run.sh [render|render-e2e|all] [sizes]
+#   render      Google Benchmark: SPBR L_R=100 vs one opaque z-buffer pass, 1920x1080,
+#               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M)
+#   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
+#               peak RSS per stage via /usr/bin/time (sizes: E2E_POINTS, default 10000000)
+# Threads: all cores unless OMP_NUM_THREADS is set. Builds first if needed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+what=${1:-all}
+[ -x build/apps/lucent/lucent ] || bash scripts/build.sh > /dev/null
+command -v /usr/bin/time > /dev/null || { apt-get install -y -qq time > /dev/null; }
+lucent=build/apps/lucent/lucent
+threads=${OMP_NUM_THREADS:-$(nproc)}
+echo "machine: $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB; threads: $threads; $(date -u +%FT%TZ)"
+
+if [[ $what == render || $what == all ]]; then
+  echo "== SPBR (L_R = 100) vs one opaque pass, 1920x1080; median of 5"
+  build/bench/render_cpu/lucent_render_cpu_bench --benchmark_repetitions=5 \
+    --benchmark_report_aggregates_only=true --benchmark_filter='Opaque|Spbr' 2>/dev/null |
+    awk '/_median/ {print; t[$1]=$2} END {
+      for (k in t) if (k ~ /Spbr/) { o=k; sub(/BM_SpbrRepeat100/, "BM_OpaquePass", o);
+        if (o in t) printf "ratio SPBR/opaque %s: %.2f\n", k, t[k]/t[o] } }'
+fi
+
+if [[ $what == render-e2e || $what == all ]]; then
+  tmp=${TMPDIR:-/tmp}/lucent-bench; mkdir -p "$tmp"
+  for n in ${E2E_POINTS:-10000000}; do
+    ply=$tmp/building-$n.ply
+    measure() {  # label, command...
+      local label=$1; shift
+      /usr/bin/time -f "%e %M" -o "$tmp/time" "$@" > /dev/null 2> "$tmp/log" || { cat "$tmp/log"; return 1; }
+      read -r secs kb < "$tmp/time"
+      awk -v l="$label" -v s="$secs" -v kb="$kb" -v n="$n" \
+        'BEGIN { printf "%-38s %8.2f s  peak %7.0f MiB  %5.1f B/point\n", l, s, kb/1024, kb*1024/n }'
+    }
+    echo "== $n points, building scene"
+    [ -f "$ply" ] || measure "generate --normals" $lucent generate building --points "$n" --normals -o "$ply" --quiet
+    measure "render natural density" $lucent render "$ply" -o "$tmp/natural.png" --size 1920x1080 --repeat 100 --natural-density -q
+    measure "render --opacity 0.5 (default)" $lucent render "$ply" -o "$tmp/opacity.png" --size 1920x1080 --repeat 100 -q
+  done
+fi
