@@ -15,3 +15,4 @@ function(lucent_add_test module)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(io)

@@ -54,6 +54,29 @@ void Attribute::Set(std::size_t i, double value) {
                values);
 }
 
+std::string CoordinateSystem::Describe() const {
+    // GeoKeyDirectory: a 4-short header (version, revision, minor, key count), then
+    // 4 shorts per key (id, location, count, value). ProjectedCSTypeGeoKey = 3072,
+    // GeographicTypeGeoKey = 2048; location 0 means the value is inline.
+    if (geoKeys.size() >= 4) {
+        const std::size_t keys = std::min<std::size_t>(geoKeys[3], (geoKeys.size() - 4) / 4);
+        for (std::uint16_t wanted : {std::uint16_t(3072), std::uint16_t(2048)})
+            for (std::size_t k = 0; k < keys; ++k) {
+                const std::uint16_t* key = &geoKeys[4 + 4 * k];
+                if (key[0] == wanted && key[1] == 0 && key[3] != 0 && key[3] != 32767)
+                    return "EPSG:" + std::to_string(key[3]);
+            }
+    }
+    if (!wkt.empty()) {
+        const std::size_t open = wkt.find('"');
+        const std::size_t close = open == std::string::npos ? open : wkt.find('"', open + 1);
+        if (close != std::string::npos) return wkt.substr(open + 1, close - open - 1);
+        return wkt.substr(0, 80);
+    }
+    if (!geoKeys.empty()) return "GeoTIFF keys (no EPSG code)";
+    return "";
+}
+
 Attribute* PointCloud::FindAttribute(std::string_view name) {
     for (auto& a : attributes)
         if (a.name == name) return &a;

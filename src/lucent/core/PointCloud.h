@@ -54,12 +54,27 @@ struct Attribute {
     template <class T> const std::vector<T>& As() const { return std::get<std::vector<T>>(values); }
 };
 
+// The coordinate reference system as the source file stated it, kept so that writers
+// can put it back (LAS VLRs). Either part may be empty; both empty means unknown.
+struct CoordinateSystem {
+    std::string wkt;                      // OGC WKT (LAS 1.4 VLR 2112, E57 coordinateMetadata)
+    std::vector<std::uint16_t> geoKeys;   // GeoTIFF GeoKeyDirectory (LAS VLR 34735), as stored
+    std::vector<double> geoDoubles;       // GeoDoubleParams (34736)
+    std::string geoAscii;                 // GeoAsciiParams (34737)
+
+    bool Empty() const { return wkt.empty() && geoKeys.empty(); }
+    // One line for `lucent info`: "EPSG:26910" from the GeoTIFF keys when they name a
+    // code, else the WKT's first name ("NAD83 / UTM zone 10N"), else "" when unknown.
+    std::string Describe() const;
+};
+
 struct PointCloud {
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     std::vector<float> x, y, z;          // offsets from origin
     std::vector<std::uint32_t> rgba;     // empty if the source had no colour
     std::vector<float> nx, ny, nz;       // empty if the source had no normals; unit or zero
     std::vector<Attribute> attributes;   // each of Size() values
+    CoordinateSystem crs;                // of origin + offsets; Append keeps this cloud's
 
     std::size_t Size() const { return x.size(); }
     bool Empty() const { return x.empty(); }

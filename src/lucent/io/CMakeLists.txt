@@ -1,1 +1,6 @@
-# module io
+# module io: readers and writers by file extension (ReadPointCloud.cpp holds the table).
+add_library(lucent_io STATIC
+  MappedFile.cpp
+  LasReader.cpp LasWriter.cpp)
+add_library(lucent::io ALIAS lucent_io)
+target_link_libraries(lucent_io PUBLIC lucent::core PRIVATE OpenMP::OpenMP_CXX lucent_warnings lucent_opt)

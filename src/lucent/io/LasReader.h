@@ -1,0 +1,49 @@
+#pragma once
+// ASPRS LAS 1.0-1.4, point formats 0-10 (uncompressed; LAZ is refused with a hint).
+//
+// Positions: X * scale + offset in double, minus the cloud's origin (the header's bounds
+// centre, rounded to a metre), stored as float offsets, so UTM coordinates keep their
+// millimetres. Colour: 16-bit RGB shifted to 8 bits, unless no value exceeds 255 (writers
+// that store 8-bit values in the 16-bit fields). The coordinate system VLRs/EVLRs
+// (GeoTIFF keys 34735-34737, WKT 2112) go to cloud.crs. Extra bytes and waveform packets
+// are skipped.
+//
+// Attribute columns (memory per point): intensity uint16 (2), return_number uint8,
+// number_of_returns uint8, classification uint8 (class value without the flag bits),
+// user_data uint8, point_source_id uint16, scan_angle float32 degrees (4); gps_time
+// float64 (8) for formats 1 and 3-10; nir uint16 for 8 and 10. Format 3 thus takes
+// 12 + 4 (rgb) + 14 + 8 = 38 bytes per point.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/io/ReadPointCloud.h"
+
+namespace lucent::io {
+
+// What the LAS header says, for `lucent info` and tests; read without the points.
+struct LasHeader {
+    int versionMajor = 1, versionMinor = 0;
+    int pointFormat = 0;
+    std::size_t recordLength = 0;
+    std::uint64_t pointCount = 0;       // the extended count in LAS 1.4 when set
+    std::uint64_t pointDataOffset = 0;
+    std::array<double, 3> scale{}, offset{}, min{}, max{};
+    std::string systemId, software;
+    std::uint16_t globalEncoding = 0;
+};
+
+// Reads a LAS file; thread-parallel decode (OpenMP). Errors name the file.
+Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options);
+
+// The same from bytes in memory (tests, fuzzing); `name` prefixes error messages.
+Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::string& name,
+                             const ReadOptions& options);
+
+Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
+Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name);
+
+}  // namespace lucent::io

@@ -1,0 +1,188 @@
+#include "lucent/io/LasWriter.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "lucent/io/LasFormat.h"
+#include "lucent/io/MappedFile.h"
+
+namespace lucent::io {
+namespace {
+
+template <class T>
+void Put(std::uint8_t* p, T v) {
+    std::memcpy(p, &v, sizeof(T));
+}
+
+void PutString(std::uint8_t* p, std::string_view s, std::size_t width) {
+    std::memcpy(p, s.data(), std::min(s.size(), width));
+}
+
+struct Vlr {
+    std::uint16_t recordId;
+    std::vector<std::uint8_t> data;
+};
+
+std::vector<Vlr> CrsRecords(const CoordinateSystem& crs) {
+    std::vector<Vlr> vlrs;
+    auto add = [&](std::uint16_t id, const void* data, std::size_t size) {
+        const auto* p = static_cast<const std::uint8_t*>(data);
+        vlrs.push_back({id, std::vector<std::uint8_t>(p, p + size)});
+    };
+    if (!crs.geoKeys.empty()) add(34735, crs.geoKeys.data(), crs.geoKeys.size() * 2);
+    if (!crs.geoDoubles.empty()) add(34736, crs.geoDoubles.data(), crs.geoDoubles.size() * 8);
+    if (!crs.geoAscii.empty()) add(34737, crs.geoAscii.c_str(), crs.geoAscii.size() + 1);
+    if (!crs.wkt.empty()) add(2112, crs.wkt.c_str(), crs.wkt.size() + 1);
+    return vlrs;
+}
+
+// An attribute by name, read as double; null when the cloud lacks it.
+struct Source {
+    const Attribute* attribute = nullptr;
+    double Get(std::size_t i, double fallback = 0) const { return attribute ? attribute->Get(i) : fallback; }
+};
+
+struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+}  // namespace
+
+Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
+    const std::string name = DisplayName(path);
+    LUCENT_TRY(cloud.Validate());
+    const std::size_t n = cloud.Size();
+    const Bounds bounds = ComputeBounds(cloud);
+
+    const bool wktOnly = !cloud.crs.wkt.empty() && cloud.crs.geoKeys.empty();
+    const bool v14 = wktOnly || n > std::numeric_limits<std::uint32_t>::max();
+    const bool gps = cloud.FindAttribute("gps_time") != nullptr;
+    const bool rgb = cloud.HasColour();
+    const int format = v14 ? (rgb ? 7 : 6) : (gps ? (rgb ? 3 : 1) : (rgb ? 2 : 0));
+    const LasLayout layout = LasLayout::For(format);
+    const std::size_t headerSize = v14 ? 375 : 227;
+
+    // 0.1 mm steps around the origin, coarser by tens while the extent overflows int32.
+    std::array<double, 3> scale{}, offset{};
+    for (int a = 0; a < 3; ++a) {
+        offset[a] = cloud.origin[a];
+        const double reach = bounds.Empty() ? 0.0 : std::max(std::abs(double(bounds.min[a])), std::abs(double(bounds.max[a])));
+        scale[a] = 1e-4;
+        while (reach / scale[a] > 2.0e9) scale[a] *= 10;
+    }
+
+    const std::vector<Vlr> vlrs = CrsRecords(cloud.crs);
+    std::size_t vlrBytes = 0;
+    for (const auto& v : vlrs) {
+        if (v.data.size() > 65535) return Fail(name + ": coordinate system record of " + std::to_string(v.data.size()) + " bytes does not fit a LAS VLR");
+        vlrBytes += 54 + v.data.size();
+    }
+
+    std::vector<std::uint8_t> header(headerSize + vlrBytes, 0);
+    std::uint8_t* h = header.data();
+    std::memcpy(h, "LASF", 4);
+    if (v14 && !cloud.crs.wkt.empty()) Put<std::uint16_t>(h + 6, 1u << 4);  // WKT bit
+    h[24] = 1, h[25] = v14 ? 4 : 2;
+    PutString(h + 26, "lucent", 32);
+    PutString(h + 58, "lucent", 32);
+    Put<std::uint16_t>(h + 94, std::uint16_t(headerSize));
+    Put<std::uint32_t>(h + 96, std::uint32_t(headerSize + vlrBytes));
+    Put<std::uint32_t>(h + 100, std::uint32_t(vlrs.size()));
+    h[104] = std::uint8_t(format);
+    Put<std::uint16_t>(h + 105, std::uint16_t(layout.size));
+    if (n <= std::numeric_limits<std::uint32_t>::max() && format < 6) Put<std::uint32_t>(h + 107, std::uint32_t(n));
+    for (int a = 0; a < 3; ++a) {
+        Put<double>(h + 131 + 8 * a, scale[a]);
+        Put<double>(h + 155 + 8 * a, offset[a]);
+        Put<double>(h + 179 + 16 * a, bounds.Empty() ? 0.0 : offset[a] + double(bounds.max[a]));
+        Put<double>(h + 187 + 16 * a, bounds.Empty() ? 0.0 : offset[a] + double(bounds.min[a]));
+    }
+    if (v14) Put<std::uint64_t>(h + 247, n);
+    std::size_t at = headerSize;
+    for (const auto& v : vlrs) {
+        PutString(h + at + 2, "LASF_Projection", 16);
+        Put<std::uint16_t>(h + at + 18, v.recordId);
+        Put<std::uint16_t>(h + at + 20, std::uint16_t(v.data.size()));
+        std::memcpy(h + at + 54, v.data.data(), v.data.size());
+        at += 54 + v.data.size();
+    }
+
+    // Per-return counts (legacy: 5 slots, 1.4: 15) are filled while encoding.
+    std::array<std::uint64_t, 15> byReturn{};
+
+    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
+    if (!file) return Fail(name + ": cannot create (" + std::strerror(errno) + ")");
+    if (std::fwrite(header.data(), 1, header.size(), file.get()) != header.size())
+        return Fail(name + ": write failed (" + std::strerror(errno) + ")");
+
+    const Source intensity{cloud.FindAttribute("intensity")}, returnNumber{cloud.FindAttribute("return_number")},
+        numberOfReturns{cloud.FindAttribute("number_of_returns")}, classification{cloud.FindAttribute("classification")},
+        userData{cloud.FindAttribute("user_data")}, pointSourceId{cloud.FindAttribute("point_source_id")},
+        scanAngle{cloud.FindAttribute("scan_angle")}, gpsTime{cloud.FindAttribute("gps_time")};
+    constexpr std::size_t kChunk = 1 << 16;
+    std::vector<std::uint8_t> buffer(kChunk * layout.size);
+    for (std::size_t begin = 0; begin < n; begin += kChunk) {
+        const std::size_t end = std::min(n, begin + kChunk);
+        std::fill(buffer.begin(), buffer.end(), 0);
+        for (std::size_t i = begin; i < end; ++i) {
+            std::uint8_t* r = buffer.data() + (i - begin) * layout.size;
+            const float local[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
+            for (int a = 0; a < 3; ++a)
+                Put<std::int32_t>(r + 4 * a, std::int32_t(std::llround(double(local[a]) / scale[a])));
+            Put<std::uint16_t>(r + 12, std::uint16_t(std::clamp(intensity.Get(i), 0.0, 65535.0)));
+            const int ret = int(std::clamp(returnNumber.Get(i, 1), 0.0, 15.0));
+            const int rets = int(std::clamp(numberOfReturns.Get(i, 1), 0.0, 15.0));
+            if (ret >= 1) ++byReturn[std::size_t(std::min(ret, layout.extended ? 15 : 5) - 1)];
+            const int cls = int(std::clamp(classification.Get(i), 0.0, 255.0));
+            if (layout.extended) {
+                r[14] = std::uint8_t(ret | (rets << 4));
+                r[16] = std::uint8_t(cls);
+                r[17] = std::uint8_t(std::clamp(userData.Get(i), 0.0, 255.0));
+                Put<std::int16_t>(r + 18, std::int16_t(std::clamp(std::round(scanAngle.Get(i) / 0.006), -30000.0, 30000.0)));
+                Put<std::uint16_t>(r + 20, std::uint16_t(std::clamp(pointSourceId.Get(i), 0.0, 65535.0)));
+            } else {
+                r[14] = std::uint8_t(std::min(ret, 7) | (std::min(rets, 7) << 3));
+                r[15] = std::uint8_t(std::min(cls, 31));
+                r[16] = std::uint8_t(std::int8_t(std::clamp(std::round(scanAngle.Get(i)), -90.0, 90.0)));
+                r[17] = std::uint8_t(std::clamp(userData.Get(i), 0.0, 255.0));
+                Put<std::uint16_t>(r + 18, std::uint16_t(std::clamp(pointSourceId.Get(i), 0.0, 65535.0)));
+            }
+            if (layout.gpsTime >= 0) Put<double>(r + layout.gpsTime, gpsTime.Get(i));
+            if (layout.rgb >= 0) {
+                // 8 -> 16 bits by repeating the byte, so 255 becomes 65535.
+                const std::uint32_t c = cloud.rgba[i];
+                Put<std::uint16_t>(r + layout.rgb, std::uint16_t(Red(c) * 257));
+                Put<std::uint16_t>(r + layout.rgb + 2, std::uint16_t(Green(c) * 257));
+                Put<std::uint16_t>(r + layout.rgb + 4, std::uint16_t(Blue(c) * 257));
+            }
+        }
+        const std::size_t bytes = (end - begin) * layout.size;
+        if (std::fwrite(buffer.data(), 1, bytes, file.get()) != bytes)
+            return Fail(name + ": write failed (" + std::strerror(errno) + ")");
+        ReportProgress(options.progress, "writing " + name, double(end) / double(n));
+    }
+
+    // Patch the per-return counts into the header.
+    std::uint8_t counts[15 * 8] = {};
+    long countsAt = 0;
+    std::size_t countsBytes = 0;
+    if (v14) {
+        for (int k = 0; k < 15; ++k) Put<std::uint64_t>(counts + 8 * k, byReturn[std::size_t(k)]);
+        countsAt = 255, countsBytes = 15 * 8;
+    } else {
+        for (int k = 0; k < 5; ++k) Put<std::uint32_t>(counts + 4 * k, std::uint32_t(std::min<std::uint64_t>(byReturn[std::size_t(k)], 0xFFFFFFFFu)));
+        countsAt = 111, countsBytes = 5 * 4;
+    }
+    if (std::fseek(file.get(), countsAt, SEEK_SET) != 0 || std::fwrite(counts, 1, countsBytes, file.get()) != countsBytes)
+        return Fail(name + ": write failed (" + std::strerror(errno) + ")");
+    if (std::fflush(file.get()) != 0) return Fail(name + ": write failed (" + std::strerror(errno) + ")");
+    return {};
+}
+
+}  // namespace lucent::io

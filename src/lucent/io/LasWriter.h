@@ -1,0 +1,18 @@
+#pragma once
+// Writes LAS: version 1.2 (formats 0-3) normally, 1.4 (formats 6/7) when the cloud's
+// coordinate system is WKT only (LAS carries WKT from 1.4 on) or it has over 2^32 - 1
+// points. Format: with gps_time -> 1/3/6, with colour -> 2/3/7. Coordinates are
+// quantised to 0.1 mm (coarser only when the extent would overflow int32) with the
+// cloud's origin as offset. The LAS attribute columns the reader makes (intensity,
+// classification, ...) are written back under the same names; others are dropped.
+#include <filesystem>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/io/ReadPointCloud.h"
+
+namespace lucent::io {
+
+// Writes to `path` directly (WritePointCloud adds the temporary file and rename).
+Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options);
+
+}  // namespace lucent::io

@@ -1,0 +1,3 @@
+lucent_add_test(io SOURCES
+  LasReaderTest.cpp
+  LIBS lucent::io)
