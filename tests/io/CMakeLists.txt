@@ -1,3 +1,5 @@
+find_package(liblzf CONFIG REQUIRED)
 lucent_add_test(io SOURCES
   LasReaderTest.cpp
-  LIBS lucent::io)
+  PcdReaderTest.cpp
+  LIBS lucent::io liblzf::liblzf)

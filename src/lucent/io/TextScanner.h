@@ -1,0 +1,80 @@
+#pragma once
+// Line and field scanning over mapped text, for the ASCII readers (PCD ascii, PTS, PTX,
+// XYZ, SPBR ascii). Numbers go through std::from_chars: no locale, no allocation, no
+// iostream, and several hundred MB/s.
+#include <charconv>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <system_error>
+
+namespace lucent::io {
+
+class TextScanner {
+public:
+    explicit TextScanner(std::span<const std::uint8_t> bytes)
+        : text_(reinterpret_cast<const char*>(bytes.data()), bytes.size()) {}
+    explicit TextScanner(std::string_view text) : text_(text) {}
+
+    bool AtEnd() const { return pos_ >= text_.size(); }
+    std::size_t Offset() const { return pos_; }
+    std::size_t LineNumber() const { return line_; }  // 1-based number of the last line read
+    std::size_t Size() const { return text_.size(); }
+
+    // The next line without its "\n" or "\r\n"; false at the end.
+    bool NextLine(std::string_view& line) {
+        if (pos_ >= text_.size()) return false;
+        const std::size_t end = text_.find('\n', pos_);
+        const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
+        line = text_.substr(pos_, stop - pos_);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        pos_ = stop == text_.size() ? stop : stop + 1;
+        ++line_;
+        return true;
+    }
+
+    // What follows the current position (e.g. the binary block after a PCD header).
+    std::string_view Rest() const { return text_.substr(pos_); }
+
+private:
+    std::string_view text_;
+    std::size_t pos_ = 0;
+    std::size_t line_ = 0;
+};
+
+constexpr bool IsFieldSeparator(char c) { return c == ' ' || c == '\t' || c == ',' || c == ';' || c == '\r'; }
+
+// Splits `line` into at most `max` fields separated by blanks, tabs, commas or
+// semicolons; returns how many there were (counting past `max`).
+inline std::size_t SplitFields(std::string_view line, std::string_view* fields, std::size_t max) {
+    std::size_t count = 0, i = 0;
+    const std::size_t n = line.size();
+    while (true) {
+        while (i < n && IsFieldSeparator(line[i])) ++i;
+        if (i >= n) break;
+        const std::size_t start = i;
+        while (i < n && !IsFieldSeparator(line[i])) ++i;
+        if (count < max) fields[count] = line.substr(start, i - start);
+        ++count;
+    }
+    return count;
+}
+
+// Parses a whole field as a number ("nan" and "inf" included); false if any of it is not.
+template <class T>
+inline bool ParseNumber(std::string_view field, T& value) {
+    const char* first = field.data();
+    const char* last = field.data() + field.size();
+    if (first != last && *first == '+') ++first;  // from_chars rejects a leading '+'
+    const auto [end, ec] = std::from_chars(first, last, value);
+    return ec == std::errc() && end == last;
+}
+
+inline std::string_view Trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    return s;
+}
+
+}  // namespace lucent::io
