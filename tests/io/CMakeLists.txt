@@ -2,4 +2,5 @@ find_package(liblzf CONFIG REQUIRED)
 lucent_add_test(io SOURCES
   LasReaderTest.cpp
   PcdReaderTest.cpp
+  TextReadersTest.cpp
   LIBS lucent::io liblzf::liblzf)

@@ -3,6 +3,7 @@ find_package(liblzf CONFIG REQUIRED)
 add_library(lucent_io STATIC
   MappedFile.cpp
   LasReader.cpp LasWriter.cpp
-  PcdReader.cpp)
+  PcdReader.cpp
+  TextReaders.cpp)
 add_library(lucent::io ALIAS lucent_io)
 target_link_libraries(lucent_io PUBLIC lucent::core PRIVATE liblzf::liblzf OpenMP::OpenMP_CXX lucent_warnings lucent_opt)

@@ -34,6 +34,9 @@ public:
         return true;
     }
 
+    // Goes back to a position Offset() and LineNumber() returned earlier.
+    void Seek(std::size_t offset, std::size_t lineNumber) { pos_ = offset, line_ = lineNumber; }
+
     // What follows the current position (e.g. the binary block after a PCD header).
     std::string_view Rest() const { return text_.substr(pos_); }
 

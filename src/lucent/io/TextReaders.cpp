@@ -1,0 +1,411 @@
+#include "lucent/io/TextReaders.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+
+#include "lucent/io/MappedFile.h"
+#include "lucent/io/TextScanner.h"
+
+namespace lucent::io {
+namespace {
+
+using Role = TextColumns::Role;
+constexpr std::size_t kMaxFields = 64;
+
+std::string Num(std::uint64_t v) { return std::to_string(v); }
+
+std::string Lower(std::string_view s) {
+    std::string out(s);
+    for (auto& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+}
+
+std::optional<Role> RoleOf(std::string_view word) {
+    const std::string w = Lower(word);
+    if (w == "x") return Role::X;
+    if (w == "y") return Role::Y;
+    if (w == "z") return Role::Z;
+    if (w == "r" || w == "red") return Role::Red;
+    if (w == "g" || w == "green") return Role::Green;
+    if (w == "b" || w == "blue") return Role::Blue;
+    if (w == "i" || w == "intensity") return Role::Intensity;
+    if (w == "nx" || w == "normal_x") return Role::NormalX;
+    if (w == "ny" || w == "normal_y") return Role::NormalY;
+    if (w == "nz" || w == "normal_z") return Role::NormalZ;
+    if (w == "-" || w == "_") return Role::Skip;
+    return std::nullopt;
+}
+
+bool IsComment(std::string_view line) {
+    line = Trim(line);
+    return line.empty() || line[0] == '#' || line.substr(0, 2) == "//";
+}
+
+// Fills the cloud one line at a time. Columns that the layout names are created up
+// front, so every row fills each of them.
+class RowSink {
+public:
+    RowSink(PointCloud& cloud, const std::string& name, const ReadOptions& options) : cloud_(cloud), name_(name), options_(options) {}
+
+    Result<void> SetColumns(const TextColumns& layout) {
+        roles_.clear();
+        bool have[3] = {}, rgb[3] = {}, normal[3] = {};
+        for (const auto& c : layout.columns) {
+            Slot slot{c.role, 0};
+            switch (c.role) {
+                case Role::X: case Role::Y: case Role::Z: have[int(c.role)] = true; break;
+                case Role::Red: case Role::Green: case Role::Blue: rgb[int(c.role) - int(Role::Red)] = true; break;
+                case Role::NormalX: case Role::NormalY: case Role::NormalZ: normal[int(c.role) - int(Role::NormalX)] = true; break;
+                case Role::Intensity: slot.attribute = AttributeSlot("intensity"); break;
+                case Role::Attribute: slot.attribute = AttributeSlot(c.name); break;
+                case Role::Skip: break;
+            }
+            roles_.push_back(slot);
+        }
+        if (!have[0] || !have[1] || !have[2]) return Fail(name_ + ": the columns must name x, y and z");
+        colour_ = rgb[0] && rgb[1] && rgb[2];
+        normals_ = normal[0] && normal[1] && normal[2];
+        if ((rgb[0] || rgb[1] || rgb[2]) && !colour_) return Fail(name_ + ": the columns name only part of r, g, b");
+        if ((normal[0] || normal[1] || normal[2]) && !normals_) return Fail(name_ + ": the columns name only part of nx, ny, nz");
+        // A later block may bring colour or normals an earlier one lacked: fill the gap.
+        const std::size_t n = cloud_.Size();
+        if (colour_ && cloud_.rgba.size() < n) cloud_.rgba.resize(n, PackRgb(128, 128, 128));
+        if (normals_ && cloud_.nx.size() < n) cloud_.nx.resize(n, 0.f), cloud_.ny.resize(n, 0.f), cloud_.nz.resize(n, 0.f);
+        return {};
+    }
+
+    std::size_t FieldCount() const { return roles_.size(); }
+    void Reserve(std::size_t n) { cloud_.Reserve(cloud_.Size() + n); }
+    void SetTransform(const std::array<double, 16>& rowVector) { transform_ = rowVector, transformed_ = true; }
+    void ClearTransform() { transformed_ = false; }
+    void DropZeroPoints(bool drop) { dropZero_ = drop; }
+    std::size_t ZeroPointsDropped() const { return zeroDropped_; }
+    bool ColourClamped() const { return clamped_; }
+
+    // Parses the fields of one line (already split); `line` numbers the error.
+    Result<void> Add(const std::string_view* fields, std::size_t count, std::size_t line) {
+        if (count != roles_.size())
+            return Fail(name_ + ":" + Num(line) + ": expected " + Num(roles_.size()) + " fields, got " + Num(count));
+        double p[3] = {}, rgb[3] = {}, normal[3] = {};
+        for (std::size_t k = 0; k < count; ++k) {
+            const Slot& slot = roles_[k];
+            if (slot.role == Role::Skip) continue;
+            double v;
+            if (!ParseNumber(fields[k], v))
+                return Fail(name_ + ":" + Num(line) + ": field " + Num(k + 1) + " '" + std::string(fields[k].substr(0, 40)) + "' is not a number");
+            switch (slot.role) {
+                case Role::X: case Role::Y: case Role::Z: p[int(slot.role)] = v; break;
+                case Role::Red: case Role::Green: case Role::Blue: rgb[int(slot.role) - int(Role::Red)] = v; break;
+                case Role::NormalX: case Role::NormalY: case Role::NormalZ: normal[int(slot.role) - int(Role::NormalX)] = v; break;
+                default: values_[k] = v; break;
+            }
+        }
+        if (dropZero_ && p[0] == 0 && p[1] == 0 && p[2] == 0) {
+            ++zeroDropped_;
+            return {};
+        }
+        if (transformed_) {
+            const auto& m = transform_;  // row vector times matrix: rows 0-2 rotate, row 3 translates
+            const double q[3] = {p[0] * m[0] + p[1] * m[4] + p[2] * m[8] + m[12],
+                                 p[0] * m[1] + p[1] * m[5] + p[2] * m[9] + m[13],
+                                 p[0] * m[2] + p[1] * m[6] + p[2] * m[10] + m[14]};
+            std::copy(q, q + 3, p);
+            if (normals_) {
+                const double r[3] = {normal[0] * m[0] + normal[1] * m[4] + normal[2] * m[8],
+                                     normal[0] * m[1] + normal[1] * m[5] + normal[2] * m[9],
+                                     normal[0] * m[2] + normal[1] * m[6] + normal[2] * m[10]};
+                std::copy(r, r + 3, normal);
+            }
+        }
+        if (!originSet_) {
+            for (int a = 0; a < 3; ++a) cloud_.origin[a] = std::isfinite(p[a]) ? std::round(p[a]) : 0.0;
+            originSet_ = true;
+        }
+        cloud_.x.push_back(float(p[0] - cloud_.origin[0]));
+        cloud_.y.push_back(float(p[1] - cloud_.origin[1]));
+        cloud_.z.push_back(float(p[2] - cloud_.origin[2]));
+        if (colour_) {
+            std::uint8_t c[3];
+            for (int a = 0; a < 3; ++a) {
+                const double v = std::isfinite(rgb[a]) ? rgb[a] : 0.0;
+                if (v > 255.0 || v < 0.0) clamped_ = true;
+                c[a] = std::uint8_t(std::lround(std::clamp(v, 0.0, 255.0)));
+            }
+            cloud_.rgba.push_back(PackRgb(c[0], c[1], c[2]));
+        } else if (!cloud_.rgba.empty()) {
+            cloud_.rgba.push_back(PackRgb(128, 128, 128));
+        }
+        if (normals_) {
+            cloud_.nx.push_back(float(normal[0])), cloud_.ny.push_back(float(normal[1])), cloud_.nz.push_back(float(normal[2]));
+        } else if (!cloud_.nx.empty()) {
+            cloud_.nx.push_back(0.f), cloud_.ny.push_back(0.f), cloud_.nz.push_back(0.f);
+        }
+        // Attributes: the ones this layout names get their value, the others 0.
+        for (auto& a : cloud_.attributes) a.As<float>().push_back(0.f);
+        const std::size_t row = cloud_.Size() - 1;
+        for (std::size_t k = 0; k < count; ++k)
+            if (roles_[k].role == Role::Intensity || roles_[k].role == Role::Attribute)
+                cloud_.attributes[roles_[k].attribute].As<float>()[row] = float(values_[k]);
+        return {};
+    }
+
+private:
+    struct Slot {
+        Role role;
+        std::size_t attribute;
+    };
+
+    std::size_t AttributeSlot(const std::string& attributeName) {
+        for (std::size_t i = 0; i < cloud_.attributes.size(); ++i)
+            if (cloud_.attributes[i].name == attributeName) return i;
+        cloud_.attributes.emplace_back(attributeName, ScalarType::Float32, cloud_.Size());
+        return cloud_.attributes.size() - 1;
+    }
+
+    PointCloud& cloud_;
+    const std::string& name_;
+    const ReadOptions& options_;
+    std::vector<Slot> roles_;
+    std::array<double, kMaxFields> values_{};
+    std::array<double, 16> transform_{};
+    bool transformed_ = false, colour_ = false, normals_ = false, originSet_ = false, clamped_ = false, dropZero_ = false;
+    std::size_t zeroDropped_ = 0;
+};
+
+void Warn(const ReadOptions& options, const std::string& message) {
+    if (options.warn) options.warn(message);
+}
+
+void WarnClamped(const RowSink& sink, const std::string& name, const ReadOptions& options) {
+    if (sink.ColourClamped()) Warn(options, name + ": colour values outside 0-255 clamped");
+}
+
+// A line holding one whole number: a PTS/PTX count line.
+bool IsCountLine(const std::string_view* fields, std::size_t k, std::uint64_t& count) {
+    return k == 1 && ParseNumber(fields[0], count);
+}
+
+void ReportRows(const ReadOptions& options, const std::string& name, const TextScanner& text, std::size_t rows) {
+    if ((rows & 0xFFFF) == 0) ReportProgress(options.progress, "reading " + name, double(text.Offset()) / double(std::max<std::size_t>(1, text.Size())));
+}
+
+}  // namespace
+
+Result<TextColumns> TextColumns::Parse(std::string_view spec) {
+    TextColumns out;
+    std::string_view fields[kMaxFields + 1];
+    const std::size_t k = SplitFields(spec, fields, kMaxFields + 1);
+    if (k > kMaxFields) return Fail("--columns: more than " + Num(kMaxFields) + " columns");
+    for (std::size_t i = 0; i < k; ++i) {
+        const auto role = RoleOf(fields[i]);
+        out.columns.push_back({role.value_or(Role::Attribute), role ? "" : Lower(fields[i])});
+    }
+    return out;
+}
+
+TextColumns TextColumns::Guess(std::span<const std::string_view> fields) {
+    auto isByte = [&](std::size_t i) {
+        int v;
+        return i < fields.size() && ParseNumber(fields[i], v) && v >= 0 && v <= 255;
+    };
+    const std::size_t k = fields.size();
+    std::vector<Role> roles = {Role::X, Role::Y, Role::Z};
+    if (k == 4 || k == 5) roles.push_back(Role::Intensity);
+    else if (k == 6 && isByte(3) && isByte(4) && isByte(5)) roles.insert(roles.end(), {Role::Red, Role::Green, Role::Blue});
+    else if (k == 6) roles.insert(roles.end(), {Role::NormalX, Role::NormalY, Role::NormalZ});
+    else if (k == 7 || k == 8) roles.insert(roles.end(), {Role::Intensity, Role::Red, Role::Green, Role::Blue});
+    else if (k >= 9) roles.insert(roles.end(), {Role::Red, Role::Green, Role::Blue, Role::NormalX, Role::NormalY, Role::NormalZ});
+    TextColumns out;
+    for (std::size_t i = 0; i < k; ++i)
+        out.columns.push_back({i < roles.size() ? roles[i] : Role::Attribute, i < roles.size() ? "" : "field_" + Num(i + 1)});
+    return out;
+}
+
+Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+    TextScanner text(bytes);
+    PointCloud cloud;
+    RowSink sink(cloud, name, options);
+    std::string_view line, fields[kMaxFields];
+    std::uint64_t promised = 0;   // count line of the current block
+    std::size_t blockStart = 0;   // cloud size when the block began
+    bool inBlock = false;
+    auto closeBlock = [&] {
+        const std::size_t got = cloud.Size() - blockStart;
+        if (inBlock && got != promised)
+            Warn(options, name + ": a count line says " + Num(promised) + " points, the block holds " + Num(got) + "; using " + Num(got));
+    };
+    while (text.NextLine(line)) {
+        if (IsComment(line)) continue;
+        const std::size_t k = SplitFields(line, fields, kMaxFields);
+        std::uint64_t count;
+        if (IsCountLine(fields, k, count)) {
+            closeBlock();
+            promised = count, blockStart = cloud.Size(), inBlock = true;
+            continue;
+        }
+        if (k > kMaxFields) return Fail(name + ":" + Num(text.LineNumber()) + ": more than " + Num(kMaxFields) + " fields");
+        if (k != sink.FieldCount()) {
+            if (k != 3 && k != 4 && k != 6 && k != 7)
+                return Fail(name + ":" + Num(text.LineNumber()) + ": expected 3, 4, 6 or 7 fields, got " + Num(k));
+            // PTS is x y z [i [r g b]]; a 6-field line is x y z r g b.
+            TextColumns layout;
+            for (Role r : {Role::X, Role::Y, Role::Z}) layout.columns.push_back({r, ""});
+            if (k == 4 || k == 7) layout.columns.push_back({Role::Intensity, ""});
+            if (k >= 6) for (Role r : {Role::Red, Role::Green, Role::Blue}) layout.columns.push_back({r, ""});
+            if (auto ok = sink.SetColumns(layout); !ok) return Fail(ok.error());
+            if (cloud.Empty()) sink.Reserve(std::min<std::size_t>(promised, (text.Size() - text.Offset()) / 6 + 1));
+        }
+        if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) return Fail(ok.error());
+        ReportRows(options, name, text, cloud.Size());
+    }
+    closeBlock();
+    WarnClamped(sink, name, options);
+    return cloud;
+}
+
+Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+    TextScanner text(bytes);
+    PointCloud cloud;
+    RowSink sink(cloud, name, options);
+    sink.DropZeroPoints(true);
+    std::string_view line, fields[kMaxFields];
+    auto nextData = [&]() -> std::size_t {  // fields of the next non-empty line, 0 at the end
+        while (text.NextLine(line))
+            if (!IsComment(line)) return SplitFields(line, fields, kMaxFields);
+        return 0;
+    };
+    std::size_t scan = 0;
+    while (true) {
+        std::size_t k = nextData();
+        if (k == 0) break;
+        ++scan;
+        std::uint64_t columns = 0, rows = 0;
+        if (!IsCountLine(fields, k, columns) || nextData() != 1 || !ParseNumber(fields[0], rows))
+            return Fail(name + ":" + Num(text.LineNumber()) + ": scan " + Num(scan) + " must start with its column and row counts");
+        // Scanner position and axes (4 lines of 3), then the 4x4 transform (4 lines of 4).
+        std::array<double, 16> m{};
+        for (int l = 0; l < 8; ++l) {
+            const std::size_t want = l < 4 ? 3 : 4;
+            k = nextData();
+            if (k != want)
+                return Fail(name + ":" + Num(text.LineNumber()) + ": scan " + Num(scan) + " header line " + Num(std::size_t(l) + 3) +
+                            " needs " + Num(want) + " numbers, got " + Num(k));
+            for (std::size_t j = 0; j < want; ++j) {
+                double v;
+                if (!ParseNumber(fields[j], v) || !std::isfinite(v))
+                    return Fail(name + ":" + Num(text.LineNumber()) + ": '" + std::string(fields[j].substr(0, 40)) + "' is not a number");
+                if (l >= 4) m[std::size_t(l - 4) * 4 + j] = v;
+            }
+        }
+        sink.SetTransform(m);
+        const std::uint64_t promised = columns * rows;
+        sink.Reserve(std::min<std::uint64_t>(promised, (text.Size() - text.Offset()) / 6 + 1));
+        std::uint64_t got = 0;
+        // Points until the next scan header (a one-number line) or the end.
+        while (true) {
+            const std::size_t offset = text.Offset(), lineNumber = text.LineNumber();
+            k = nextData();
+            if (k == 0) break;
+            std::uint64_t count;
+            if (IsCountLine(fields, k, count)) {  // the next scan: step back to its first line
+                text.Seek(offset, lineNumber);
+                break;
+            }
+            if (k != sink.FieldCount()) {
+                if (k != 4 && k != 7) return Fail(name + ":" + Num(text.LineNumber()) + ": expected 4 or 7 fields, got " + Num(k));
+                TextColumns layout;
+                for (Role r : {Role::X, Role::Y, Role::Z, Role::Intensity}) layout.columns.push_back({r, ""});
+                if (k == 7) for (Role r : {Role::Red, Role::Green, Role::Blue}) layout.columns.push_back({r, ""});
+                if (auto ok = sink.SetColumns(layout); !ok) return Fail(ok.error());
+            }
+            if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) return Fail(ok.error());
+            ++got;
+            ReportRows(options, name, text, cloud.Size());
+        }
+        if (got != promised)
+            Warn(options, name + ": scan " + Num(scan) + " promises " + Num(columns) + " x " + Num(rows) + " = " + Num(promised) +
+                              " points, holds " + Num(got) + "; using " + Num(got));
+    }
+    if (sink.ZeroPointsDropped() > 0) Warn(options, name + ": " + Num(sink.ZeroPointsDropped()) + " points without a return (0 0 0) dropped");
+    WarnClamped(sink, name, options);
+    return cloud;
+}
+
+Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options,
+                             const TextColumns* columns) {
+    TextScanner text(bytes);
+    PointCloud cloud;
+    RowSink sink(cloud, name, options);
+    std::string_view line, fields[kMaxFields + 1];
+    bool configured = false;
+    while (text.NextLine(line)) {
+        // CloudCompare names the columns in a comment: "//X,Y,Z,R,G,B".
+        if (!configured && !columns && Trim(line).substr(0, 2) == "//") {
+            auto named = TextColumns::Parse(Trim(line).substr(2));
+            PointCloud probe;
+            RowSink check(probe, name, options);
+            if (named && check.SetColumns(*named)) {
+                if (auto ok = sink.SetColumns(*named); !ok) return Fail(ok.error());
+                configured = true;
+            }
+            continue;
+        }
+        if (IsComment(line)) continue;
+        const std::size_t k = SplitFields(line, fields, kMaxFields + 1);
+        if (k > kMaxFields) return Fail(name + ":" + Num(text.LineNumber()) + ": more than " + Num(kMaxFields) + " fields");
+        if (!configured) {
+            double v;
+            TextColumns layout;
+            if (columns) {
+                layout = *columns;
+            } else if (!ParseNumber(fields[0], v)) {
+                // A header line of names: "X,Y,Z,Red,Green,Blue" or "//X Y Z".
+                std::string spec;
+                for (std::size_t i = 0; i < k; ++i) spec += std::string(fields[i]) + ",";
+                auto named = TextColumns::Parse(spec);
+                if (!named) return Fail(named.error());
+                if (auto ok = sink.SetColumns(*named); !ok)
+                    return Fail(name + ":" + Num(text.LineNumber()) + ": header line does not name x, y and z");
+                configured = true;
+                continue;
+            } else {
+                layout = TextColumns::Guess(std::span(fields, k));
+            }
+            if (auto ok = sink.SetColumns(layout); !ok) return Fail(ok.error());
+            configured = true;
+            // Lines look alike: estimate the count from the first one, but never beyond
+            // what the bytes could hold.
+            sink.Reserve((text.Size() - text.Offset()) / std::max<std::size_t>(line.size(), 6) + 1);
+        }
+        if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) return Fail(ok.error());
+        ReportRows(options, name, text, cloud.Size());
+    }
+    WarnClamped(sink, name, options);
+    return cloud;
+}
+
+namespace {
+template <class Decode>
+Result<PointCloud> ReadMapped(const std::filesystem::path& path, Decode decode) {
+    auto file = MappedFile::Open(path);
+    if (!file) return Fail(file.error());
+    return decode(file->Bytes(), DisplayName(path));
+}
+}  // namespace
+
+Result<PointCloud> ReadPts(const std::filesystem::path& path, const ReadOptions& options) {
+    return ReadMapped(path, [&](auto bytes, const std::string& name) { return DecodePts(bytes, name, options); });
+}
+Result<PointCloud> ReadPtx(const std::filesystem::path& path, const ReadOptions& options) {
+    return ReadMapped(path, [&](auto bytes, const std::string& name) { return DecodePtx(bytes, name, options); });
+}
+Result<PointCloud> ReadXyz(const std::filesystem::path& path, const ReadOptions& options) {
+    return ReadMapped(path, [&](auto bytes, const std::string& name) { return DecodeXyz(bytes, name, options); });
+}
+Result<PointCloud> ReadXyzColumns(const std::filesystem::path& path, const ReadOptions& options, const TextColumns& columns) {
+    return ReadMapped(path, [&](auto bytes, const std::string& name) { return DecodeXyz(bytes, name, options, &columns); });
+}
+
+}  // namespace lucent::io
