@@ -3,4 +3,5 @@ lucent_add_test(io SOURCES
   LasReaderTest.cpp
   PcdReaderTest.cpp
   TextReadersTest.cpp
+  SpbrReaderTest.cpp
   LIBS lucent::io liblzf::liblzf)
