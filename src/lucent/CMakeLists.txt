@@ -1,9 +1,13 @@
 # One static library per module; a dependency that breaks the layering is a link error.
 #   core  <- io, index, camera, scene
-#   render_cpu <- core, camera, index
+#   shading <- core, camera
+#   render_cpu <- core, camera, shading, index
+#   pipelines  <- everything above: whole jobs (render a cloud) for the CLI and viewer
 add_subdirectory(core)
+add_subdirectory(camera)
+add_subdirectory(shading)
 add_subdirectory(io)
 add_subdirectory(index)
-add_subdirectory(camera)
 add_subdirectory(scene)
 add_subdirectory(render_cpu)
+add_subdirectory(pipelines)

@@ -1,7 +1,6 @@
 find_package(liblzf CONFIG REQUIRED)
-lucent_add_test(io SOURCES
-  LasReaderTest.cpp
-  PcdReaderTest.cpp
-  TextReadersTest.cpp
-  SpbrReaderTest.cpp
+lucent_add_test(io
+  SOURCES AllocationProbe.cpp AtomicFileTest.cpp ImageFileTest.cpp PlyReaderErrorsTest.cpp PlyReaderTest.cpp
+          PlyWriterTest.cpp ReadPointCloudTest.cpp RealDataTest.cpp
+          LasReaderTest.cpp PcdReaderTest.cpp SpbrReaderTest.cpp TextReadersTest.cpp
   LIBS lucent::io liblzf::liblzf)

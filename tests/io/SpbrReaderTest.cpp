@@ -1,5 +1,7 @@
 #include "lucent/io/SpbrReader.h"
 
+#include "lucent/io/ReadPointCloud.h"
+
 #include <cstring>
 #include <filesystem>
 
@@ -184,6 +186,29 @@ TEST(SpbrWriter, RoundTripsUtmCoordinatesNormalsColourAndSettings) {
     EXPECT_EQ(back->settings.background, settings.background);
     EXPECT_EQ(back->settings.cameraPosition, settings.cameraPosition);
     EXPECT_FLOAT_EQ(back->settings.lambert->ka, 0.5f);
+}
+
+}  // namespace
+}  // namespace lucent::io
+
+namespace lucent::io {
+namespace {
+
+TEST(ReadPointCloud, ReadsAndWritesLasAndSpbrByExtension) {
+    PointCloud cloud;
+    cloud.origin = {637000.0, 849000.0, 400.0};
+    cloud.x = {1.25f, -3.5f}, cloud.y = {0.f, 2.f}, cloud.z = {10.f, 20.f};
+    cloud.rgba = {PackRgb(255, 0, 0), PackRgb(0, 0, 255)};
+    for (const char* name : {"t.las", "t.spbr", "T.LAS"}) {
+        SCOPED_TRACE(name);
+        const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / name;
+        ASSERT_TRUE(WritePointCloud(cloud, path));
+        auto back = ReadPointCloud(path);
+        ASSERT_TRUE(back) << back.error();
+        ASSERT_EQ(back->Size(), 2u);
+        EXPECT_NEAR(back->World(1).x(), 636996.5, 1e-4);
+        EXPECT_EQ(back->rgba, cloud.rgba);
+    }
 }
 
 }  // namespace

@@ -12,6 +12,11 @@ namespace lucent::io {
 
 static_assert(std::endian::native == std::endian::little, "readers assume a little-endian host");
 
+// The mapped file's bytes as unsigned chars, for arithmetic on them.
+inline std::span<const std::uint8_t> AsUnsigned(std::span<const std::byte> bytes) {
+    return {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()};
+}
+
 template <class T>
 inline T Load(const std::uint8_t* p) {
     T v;

@@ -182,7 +182,7 @@ Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std
 Result<LasHeader> ReadLasHeader(const std::filesystem::path& path) {
     auto file = MappedFile::Open(path);
     if (!file) return Fail(file.error());
-    return DecodeLasHeader(file->Bytes(), DisplayName(path));
+    return DecodeLasHeader(AsUnsigned(file->Bytes()), path.string());
 }
 
 Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::string& name,
@@ -303,13 +303,13 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
 }
 
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {
-    const std::string name = DisplayName(path);
+    const std::string name = path.string();
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
     auto file = MappedFile::Open(path);
     if (!file) return Fail(file.error());
     if (ext == ".laz") return Fail(LazHint(name));
-    return DecodeLas(file->Bytes(), name, options);
+    return DecodeLas(AsUnsigned(file->Bytes()), name, options);
 }
 
 }  // namespace lucent::io

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "lucent/io/LasFormat.h"
-#include "lucent/io/MappedFile.h"
+#include "lucent/io/AtomicFile.h"
 
 namespace lucent::io {
 namespace {
@@ -48,14 +48,10 @@ struct Source {
     double Get(std::size_t i, double fallback = 0) const { return attribute ? attribute->Get(i) : fallback; }
 };
 
-struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
 }  // namespace
 
 Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
-    const std::string name = DisplayName(path);
+    const std::string name = path.string();
     LUCENT_TRY(cloud.Validate());
     const std::size_t n = cloud.Size();
     const Bounds bounds = ComputeBounds(cloud);
@@ -113,18 +109,28 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
         at += 54 + v.data.size();
     }
 
-    // Per-return counts (legacy: 5 slots, 1.4: 15) are filled while encoding.
-    std::array<std::uint64_t, 15> byReturn{};
-
-    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-    if (!file) return Fail(name + ": cannot create (" + std::strerror(errno) + ")");
-    if (std::fwrite(header.data(), 1, header.size(), file.get()) != header.size())
-        return Fail(name + ": write failed (" + std::strerror(errno) + ")");
-
     const Source intensity{cloud.FindAttribute("intensity")}, returnNumber{cloud.FindAttribute("return_number")},
         numberOfReturns{cloud.FindAttribute("number_of_returns")}, classification{cloud.FindAttribute("classification")},
         userData{cloud.FindAttribute("user_data")}, pointSourceId{cloud.FindAttribute("point_source_id")},
         scanAngle{cloud.FindAttribute("scan_angle")}, gpsTime{cloud.FindAttribute("gps_time")};
+
+    // Per-return counts (legacy: 5 slots, 1.4: 15) go in the header, before the points.
+    std::array<std::uint64_t, 15> byReturn{};
+    for (std::size_t i = 0; i < n; ++i) {
+        const int ret = int(std::clamp(returnNumber.Get(i, 1), 0.0, 15.0));
+        if (ret >= 1) ++byReturn[std::size_t(std::min(ret, layout.extended ? 15 : 5) - 1)];
+    }
+    if (v14) {
+        for (int k = 0; k < 15; ++k) Put<std::uint64_t>(h + 255 + 8 * k, byReturn[std::size_t(k)]);
+    } else {
+        for (int k = 0; k < 5; ++k)
+            Put<std::uint32_t>(h + 111 + 4 * k, std::uint32_t(std::min<std::uint64_t>(byReturn[std::size_t(k)], 0xFFFFFFFFu)));
+    }
+
+    auto out = AtomicFile::Create(path);
+    if (!out) return Fail(out.error());
+    LUCENT_TRY(out->Write(std::as_bytes(std::span(header))));
+
     constexpr std::size_t kChunk = 1 << 16;
     std::vector<std::uint8_t> buffer(kChunk * layout.size);
     for (std::size_t begin = 0; begin < n; begin += kChunk) {
@@ -138,7 +144,6 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
             Put<std::uint16_t>(r + 12, std::uint16_t(std::clamp(intensity.Get(i), 0.0, 65535.0)));
             const int ret = int(std::clamp(returnNumber.Get(i, 1), 0.0, 15.0));
             const int rets = int(std::clamp(numberOfReturns.Get(i, 1), 0.0, 15.0));
-            if (ret >= 1) ++byReturn[std::size_t(std::min(ret, layout.extended ? 15 : 5) - 1)];
             const int cls = int(std::clamp(classification.Get(i), 0.0, 255.0));
             if (layout.extended) {
                 r[14] = std::uint8_t(ret | (rets << 4));
@@ -162,27 +167,11 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
                 Put<std::uint16_t>(r + layout.rgb + 4, std::uint16_t(Blue(c) * 257));
             }
         }
-        const std::size_t bytes = (end - begin) * layout.size;
-        if (std::fwrite(buffer.data(), 1, bytes, file.get()) != bytes)
-            return Fail(name + ": write failed (" + std::strerror(errno) + ")");
+        LUCENT_TRY(out->Write(std::as_bytes(std::span(buffer.data(), (end - begin) * layout.size))));
         ReportProgress(options.progress, "writing " + name, double(end) / double(n));
     }
 
-    // Patch the per-return counts into the header.
-    std::uint8_t counts[15 * 8] = {};
-    long countsAt = 0;
-    std::size_t countsBytes = 0;
-    if (v14) {
-        for (int k = 0; k < 15; ++k) Put<std::uint64_t>(counts + 8 * k, byReturn[std::size_t(k)]);
-        countsAt = 255, countsBytes = 15 * 8;
-    } else {
-        for (int k = 0; k < 5; ++k) Put<std::uint32_t>(counts + 4 * k, std::uint32_t(std::min<std::uint64_t>(byReturn[std::size_t(k)], 0xFFFFFFFFu)));
-        countsAt = 111, countsBytes = 5 * 4;
-    }
-    if (std::fseek(file.get(), countsAt, SEEK_SET) != 0 || std::fwrite(counts, 1, countsBytes, file.get()) != countsBytes)
-        return Fail(name + ": write failed (" + std::strerror(errno) + ")");
-    if (std::fflush(file.get()) != 0) return Fail(name + ": write failed (" + std::strerror(errno) + ")");
-    return {};
+    return out->Commit();
 }
 
 }  // namespace lucent::io

@@ -12,7 +12,7 @@
 
 namespace lucent::io {
 
-// Writes to `path` directly (WritePointCloud adds the temporary file and rename).
+// Writes atomically (temporary file beside `path`, then rename).
 Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options);
 
 }  // namespace lucent::io

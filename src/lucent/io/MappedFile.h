@@ -1,12 +1,14 @@
 #pragma once
-// A read-only memory map of a whole file. Readers decode straight from the mapped pages:
-// nothing is copied into the heap, and the kernel reads ahead as the decoder streams.
-// Move-only; the bytes live as long as the MappedFile.
+// A read-only memory map of a whole file, for readers that decode straight from the
+// page cache (no copy, no line-by-line stream). The kernel reads ahead and drops pages
+// behind a sequential scan, so a file larger than memory still streams.
+//
+// The bytes live as long as the MappedFile. If another process truncates the file while
+// it is mapped, touching the lost pages raises SIGBUS; readers accept that risk, as
+// every mmap-based tool does.
 #include <cstddef>
-#include <cstdint>
 #include <filesystem>
 #include <span>
-#include <string>
 
 #include "lucent/core/Result.h"
 
@@ -14,24 +16,24 @@ namespace lucent::io {
 
 class MappedFile {
 public:
-    // Errors read "path: cannot open (No such file or directory)".
+    // Errors name the file: "scan.ply: cannot open (No such file or directory)".
     static Result<MappedFile> Open(const std::filesystem::path& path);
 
-    MappedFile() = default;
     MappedFile(MappedFile&& other) noexcept;
     MappedFile& operator=(MappedFile&& other) noexcept;
     MappedFile(const MappedFile&) = delete;
     MappedFile& operator=(const MappedFile&) = delete;
     ~MappedFile();
 
-    std::span<const std::uint8_t> Bytes() const { return {data_, size_}; }
+    std::span<const std::byte> Bytes() const { return {data_, size_}; }
+    std::size_t Size() const { return size_; }
 
 private:
-    const std::uint8_t* data_ = nullptr;
+    MappedFile(const std::byte* data, std::size_t size) : data_(data), size_(size) {}
+    void Unmap();
+
+    const std::byte* data_ = nullptr;  // null for an empty file
     std::size_t size_ = 0;
 };
-
-// The file's name for error messages: "scan.las" style, as the user typed it.
-inline std::string DisplayName(const std::filesystem::path& path) { return path.string(); }
 
 }  // namespace lucent::io

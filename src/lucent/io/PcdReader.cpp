@@ -477,7 +477,7 @@ Result<PointCloud> DecodePcd(std::span<const std::uint8_t> bytes, const std::str
 Result<PointCloud> ReadPcd(const std::filesystem::path& path, const ReadOptions& options) {
     auto file = MappedFile::Open(path);
     if (!file) return Fail(file.error());
-    return DecodePcd(file->Bytes(), DisplayName(path), options);
+    return DecodePcd(AsUnsigned(file->Bytes()), path.string(), options);
 }
 
 }  // namespace lucent::io

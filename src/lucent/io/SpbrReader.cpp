@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "lucent/io/AtomicFile.h"
 #include "lucent/io/ByteReader.h"
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/TextScanner.h"
@@ -246,7 +247,7 @@ Result<SpbrFile> DecodeSpbr(std::span<const std::uint8_t> bytes, const std::stri
 Result<SpbrFile> ReadSpbrFile(const std::filesystem::path& path, const ReadOptions& options) {
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());
-    return DecodeSpbr(mapped->Bytes(), DisplayName(path), options);
+    return DecodeSpbr(AsUnsigned(mapped->Bytes()), path.string(), options);
 }
 
 Result<PointCloud> ReadSpbr(const std::filesystem::path& path, const ReadOptions& options) {
@@ -256,10 +257,6 @@ Result<PointCloud> ReadSpbr(const std::filesystem::path& path, const ReadOptions
 }
 
 namespace {
-struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
 std::string Directives(const SpbrSettings& s) {
     std::string out;
     char buf[256];
@@ -302,7 +299,7 @@ std::string Directives(const SpbrSettings& s) {
 
 Result<void> WriteSpbrFile(const PointCloud& cloud, const SpbrSettings& settings, const std::filesystem::path& path,
                            const WriteOptions& options) {
-    const std::string name = DisplayName(path);
+    const std::string name = path.string();
     LUCENT_TRY(cloud.Validate());
     const std::size_t n = cloud.Size();
     std::string head = "#/SPBR_Binary_Data\n";
@@ -313,13 +310,9 @@ Result<void> WriteSpbrFile(const PointCloud& cloud, const SpbrSettings& settings
     head += Directives(settings);
     head += "#/NumParticles " + std::to_string(n) + "\n#/EndHeader\n";
 
-    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-    if (!file) return Fail(name + ": cannot create (" + std::strerror(errno) + ")");
-    auto write = [&](const void* data, std::size_t size) -> Result<void> {
-        if (std::fwrite(data, 1, size, file.get()) != size) return Fail(name + ": write failed (" + std::strerror(errno) + ")");
-        return {};
-    };
-    LUCENT_TRY(write(head.data(), head.size()));
+    auto out = AtomicFile::Create(path);
+    if (!out) return Fail(out.error());
+    LUCENT_TRY(out->Write(head));
     constexpr std::size_t kChunk = 1 << 16;
     std::vector<std::uint8_t> buffer(kChunk * kRecordBytes);
     for (std::size_t begin = 0; begin < n; begin += kChunk) {
@@ -332,11 +325,10 @@ Result<void> WriteSpbrFile(const PointCloud& cloud, const SpbrSettings& settings
             const std::uint32_t c = cloud.HasColour() ? cloud.rgba[i] : PackRgb(128, 128, 128);
             r[24] = Red(c), r[25] = Green(c), r[26] = Blue(c);
         }
-        LUCENT_TRY(write(buffer.data(), (end - begin) * kRecordBytes));
+        LUCENT_TRY(out->Write(std::as_bytes(std::span(buffer.data(), (end - begin) * kRecordBytes))));
         ReportProgress(options.progress, "writing " + name, double(end) / double(n));
     }
-    if (std::fflush(file.get()) != 0) return Fail(name + ": write failed (" + std::strerror(errno) + ")");
-    return {};
+    return out->Commit();
 }
 
 Result<void> WriteSpbr(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {

@@ -59,7 +59,7 @@ Result<PointCloud> ReadSpbr(const std::filesystem::path& path, const ReadOptions
 Result<SpbrFile> ReadSpbrFile(const std::filesystem::path& path, const ReadOptions& options);
 Result<SpbrFile> DecodeSpbr(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options);
 
-// Writes SPBR binary: #/Origin (the cloud's, so offsets stay float-precise), the given
+// Writes SPBR binary atomically: #/Origin (the cloud's, so offsets stay float-precise), the given
 // settings as directives, #/NumParticles, then records. Missing normals are written as
 // zero, missing colour as mid grey (128).
 Result<void> WriteSpbr(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options);

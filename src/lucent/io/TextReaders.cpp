@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "lucent/io/ByteReader.h"
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/TextScanner.h"
 
@@ -391,7 +392,7 @@ template <class Decode>
 Result<PointCloud> ReadMapped(const std::filesystem::path& path, Decode decode) {
     auto file = MappedFile::Open(path);
     if (!file) return Fail(file.error());
-    return decode(file->Bytes(), DisplayName(path));
+    return decode(AsUnsigned(file->Bytes()), path.string());
 }
 }  // namespace
 
