@@ -6,7 +6,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libnanoflann-dev libcli11-dev libfmt-dev libpng-dev libtbb-dev libomp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  liblzf-dev libpugixml-dev
+  liblzf-dev libpugixml-dev libboost-dev
 )
 missing=()
 for p in "${packages[@]}"; do

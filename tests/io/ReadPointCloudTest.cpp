@@ -25,10 +25,10 @@ TEST(ReadPointCloud, PicksTheReaderByExtensionIgnoringCase) {
 TEST(ReadPointCloud, UnknownExtensionListsTheKnownOnes) {
     auto r = ReadPointCloud("scan.obj");
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error(), "scan.obj: no point cloud reader for '.obj' (known: .ply, .las, .laz, .pcd, .pts, .ptx, .xyz, .txt, .csv, .spbr)");
+    EXPECT_EQ(r.error(), "scan.obj: no point cloud reader for '.obj' (known: .ply, .las, .laz, .pcd, .pts, .ptx, .xyz, .txt, .csv, .spbr, .e57)");
     r = ReadPointCloud("scan");
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error(), "scan: no file extension to pick a reader by (known: .ply, .las, .laz, .pcd, .pts, .ptx, .xyz, .txt, .csv, .spbr)");
+    EXPECT_EQ(r.error(), "scan: no file extension to pick a reader by (known: .ply, .las, .laz, .pcd, .pts, .ptx, .xyz, .txt, .csv, .spbr, .e57)");
     auto w = WritePointCloud(PointCloud{}, "out.obj");
     ASSERT_FALSE(w);
     EXPECT_EQ(w.error(), "out.obj: no point cloud writer for '.obj' (known: .ply, .las, .spbr)");
@@ -36,7 +36,7 @@ TEST(ReadPointCloud, UnknownExtensionListsTheKnownOnes) {
 
 TEST(ReadPointCloud, ListsExtensionsForHelpTexts) {
     EXPECT_EQ(ReadableExtensions(), (std::vector<std::string_view>{".ply", ".las", ".laz", ".pcd", ".pts", ".ptx",
-                                                                  ".xyz", ".txt", ".csv", ".spbr"}));
+                                                                  ".xyz", ".txt", ".csv", ".spbr", ".e57"}));
     EXPECT_EQ(WritableExtensions(), (std::vector<std::string_view>{".ply", ".las", ".spbr"}));
 }
 

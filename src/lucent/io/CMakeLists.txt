@@ -1,8 +1,11 @@
 # module io: point cloud files by extension (ReadPointCloud.cpp holds the table), PLY,
 # LAS, PCD, PTS/PTX/XYZ, SPBR, image files (PNG, PFM), atomic writes.
 find_package(liblzf CONFIG REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(Boost REQUIRED)  # header-only: Boost.CRC for E57 page checksums
 add_library(lucent_io STATIC
   AtomicFile.cpp
+  E57Reader.cpp
   LasReader.cpp
   LasWriter.cpp
   MappedFile.cpp
@@ -16,4 +19,4 @@ add_library(lucent_io STATIC
   TextReaders.cpp)
 add_library(lucent::io ALIAS lucent_io)
 target_link_libraries(lucent_io PUBLIC lucent::core
-  PRIVATE PNG::PNG liblzf::liblzf OpenMP::OpenMP_CXX lucent_warnings lucent_opt)
+  PRIVATE PNG::PNG liblzf::liblzf pugixml::pugixml Boost::headers OpenMP::OpenMP_CXX lucent_warnings lucent_opt)

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <string>
 
+#include "lucent/io/E57Reader.h"
 #include "lucent/io/LasReader.h"
 #include "lucent/io/LasWriter.h"
 #include "lucent/io/PcdReader.h"
@@ -28,7 +29,7 @@ struct WriterRow {
 constexpr ReaderRow kReaders[] = {
     {".ply", ReadPly},   {".las", ReadLas},   {".laz", ReadLas},  // ReadLas explains that LAZ needs decompressing
     {".pcd", ReadPcd},   {".pts", ReadPts},   {".ptx", ReadPtx},   {".xyz", ReadXyz},
-    {".txt", ReadXyz},   {".csv", ReadXyz},   {".spbr", ReadSpbr},
+    {".txt", ReadXyz},   {".csv", ReadXyz},   {".spbr", ReadSpbr}, {".e57", ReadE57},
 };
 constexpr WriterRow kWriters[] = {
     {".ply", WritePly},
