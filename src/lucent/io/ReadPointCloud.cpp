@@ -4,8 +4,14 @@
 #include <cctype>
 #include <string>
 
+#include "lucent/io/E57Reader.h"
+#include "lucent/io/LasReader.h"
+#include "lucent/io/LasWriter.h"
+#include "lucent/io/PcdReader.h"
 #include "lucent/io/PlyReader.h"
 #include "lucent/io/PlyWriter.h"
+#include "lucent/io/SpbrReader.h"
+#include "lucent/io/TextReaders.h"
 
 namespace lucent::io {
 namespace {
@@ -21,10 +27,14 @@ struct WriterRow {
 
 // The only list of formats. A new format is one row here (plus its reader file).
 constexpr ReaderRow kReaders[] = {
-    {".ply", ReadPly},
+    {".ply", ReadPly},   {".las", ReadLas},   {".laz", ReadLas},  // ReadLas explains that LAZ needs decompressing
+    {".pcd", ReadPcd},   {".pts", ReadPts},   {".ptx", ReadPtx},   {".xyz", ReadXyz},
+    {".txt", ReadXyz},   {".csv", ReadXyz},   {".spbr", ReadSpbr}, {".e57", ReadE57},
 };
 constexpr WriterRow kWriters[] = {
     {".ply", WritePly},
+    {".las", WriteLas},
+    {".spbr", WriteSpbr},
 };
 
 std::string LowerExtension(const std::filesystem::path& path) {
