@@ -51,6 +51,9 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                  "No opacity control: each point in one subset, so opacity follows the scan's own density (Eq. 1)");
     cmd.add_option("--point-size", r.pointSizePx, "Side of a point in pixels at the look-at distance")->capture_default_str();
     cmd.add_flag("--no-shading", [&r](std::int64_t) { r.shading = false; }, "Draw every point with its colour (K = 1)");
+    cmd.add_option("--color", a.colour,
+                   "Colour points by rgb | intensity | height | class | uniform (default: rgb when the file has "
+                   "colour, else intensity, else uniform grey)");
     cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
 }
@@ -79,6 +82,11 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
         r.lookAt = *v;
     }
     if (!a.naturalDensity) r.opacity = a.opacity;
+    if (!a.colour.empty()) {
+        auto mode = ParseColourMode(a.colour);
+        LUCENT_TRY(mode);
+        r.colour = *mode;
+    }
     LUCENT_TRY(pipelines::Validate(r));
     return r;
 }

@@ -13,8 +13,8 @@ namespace lucent::cli {
 
 struct RenderOptionArgs {
     std::string size = "1024x1024", bg = "black", lightSpace = "view", light;
-    std::string eye, lookAt, up = "0,0,1";
-    double opacity = 0.5;
+    std::string eye, lookAt, up = "0,0,1", colour;
+    double opacity = 0.25;
     bool naturalDensity = false;
     pipelines::RenderRequest request;  // numeric options are parsed straight into it
 };

@@ -99,6 +99,8 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
     if (const std::size_t dropped = index::DropNonFinitePoints(cloud))
         note(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
     report.points = cloud.Size();
+    report.colour = r.colour.value_or(DefaultColourMode(cloud));
+    LUCENT_TRY(Colourize(cloud, report.colour));
     report.camera = ResolveCamera(r, cloud);
 
     const shading::Light light = *shading::ParseLight(LightText(r), r.lightSpace, r.up);
@@ -180,6 +182,7 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     if (r.opacity) s += fmt::format(" --opacity {}", *r.opacity);
     s += fmt::format(" --point-size {} --seed {}", r.pointSizePx, r.seed);
     if (!r.shading) s += " --no-shading";
+    if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));
     return s;
 }
 

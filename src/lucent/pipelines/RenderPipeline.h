@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lucent/camera/Camera.h"
+#include "lucent/core/Colourize.h"
 #include "lucent/core/Image.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
@@ -36,6 +37,7 @@ struct RenderRequest {
     std::optional<double> opacity;                     // target surface opacity (Eq. 1)
     double pointSizePx = 1;                            // side at the look-at distance
     bool shading = true;
+    std::optional<ColourMode> colour;                  // unset: rgb if present, else intensity, else grey
     std::uint64_t seed = 1;
     int threads = 0;
 };
@@ -56,7 +58,8 @@ struct RenderReport {
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
     std::size_t draws = 0;            // point draws over all subsets
     double meanMultiplicity = 1;
-    bool estimatedNormals = false;    // the cloud had none: Step 1 ran first
+    bool estimatedNormals = false;
+    ColourMode colour = ColourMode::Rgb;  // what the points were coloured by    // the cloud had none: Step 1 ran first
     std::size_t bufferBytes = 0;
     double secondsPrepare = 0, secondsRender = 0;
 };
