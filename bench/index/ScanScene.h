@@ -32,7 +32,9 @@ struct Crown {
 };
 }  // namespace detail
 
-inline ScanScene MakeScanScene(std::size_t points, std::uint64_t seed = 1) {
+// withNormals: also fill nx, ny, nz with the true normals (zero on tree crowns, whose
+// foliage has none).
+inline ScanScene MakeScanScene(std::size_t points, std::uint64_t seed = 1, bool withNormals = false) {
     using detail::Crown;
     using detail::Patch;
     std::vector<Patch> patches{{{-60, -40, 0}, {120, 0, 0}, {0, 80, 0}}};  // ground
@@ -64,6 +66,7 @@ inline ScanScene MakeScanScene(std::size_t points, std::uint64_t seed = 1) {
     const float noise = 0.002f, crownNoise = 0.3f;  // metres: a scanner; foliage
     PointCloud& cloud = scene.cloud;
     cloud.Resize(points);
+    if (withNormals) cloud.nx.assign(points, 0.f), cloud.ny.assign(points, 0.f), cloud.nz.assign(points, 0.f);
     const auto gauss = [&](std::size_t i, std::uint64_t stream) {  // Box-Muller
         const float u1 = std::max(UnitFloat(HashIndex(seed, i, stream)), 1e-7f);
         const float u2 = UnitFloat(HashIndex(seed, i, stream + 1));
@@ -78,6 +81,7 @@ inline ScanScene MakeScanScene(std::size_t points, std::uint64_t seed = 1) {
                 const Patch& patch = patches[s];
                 const Eigen::Vector3f normal = patch.u.cross(patch.v).normalized();
                 p = patch.corner + a * patch.u + b * patch.v + noise * gauss(i, 3) * normal;
+                if (withNormals) cloud.nx[i] = normal.x(), cloud.ny[i] = normal.y(), cloud.nz[i] = normal.z();
             } else {
                 const Crown& crown = crowns[s - patches.size()];
                 const float z = 2 * a - 1, phi = 2 * std::numbers::pi_v<float> * b, r = std::sqrt(1 - z * z);
