@@ -1,3 +1,3 @@
 lucent_add_test(index
   SOURCES NeighbourGridTest.cpp SymmetricEigenTest.cpp NormalEstimationTest.cpp
-  LIBS lucent::index)
+  LIBS lucent::index lucent::io)

@@ -1,6 +1,8 @@
 #include "lucent/index/NormalEstimation.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <random>
 
@@ -8,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "TestScenes.h"
+#include "lucent/io/ReadPointCloud.h"
 
 namespace lucent::index {
 namespace {
@@ -347,6 +350,56 @@ TEST(NormalEstimation, DropNonFinitePointsKeepsColumnsAligned) {
     EXPECT_EQ(cloud.x, (std::vector<float>{0, 2}));
     EXPECT_EQ(cloud.rgba, (std::vector<std::uint32_t>{1, 3}));
     EXPECT_EQ(cloud.attributes[0].Get(1), 12.0);
+}
+
+}  // namespace
+}  // namespace lucent::index
+
+namespace lucent::index {
+namespace {
+
+// The lion statue ships normals (decoded from Potree's 16-bit octahedral encoding);
+// ours should agree with them. The shipped ones match a ball of about 5 cm (~70
+// neighbours) far better than the default radius (~20), so both are measured; the
+// distributions are printed for the record.
+struct LionErrors {
+    double mean = 0, median = 0, p90 = 0, p99 = 0, neighbours = 0, radius = 0;
+};
+
+LionErrors CompareWithLionNormals(const PointCloud& shipped, const NormalOptions& options) {
+    NormalSummary summary;
+    const PointCloud ours = Estimate(shipped, options, &summary);
+    std::vector<double> errors;
+    for (std::size_t i = 0; i < shipped.Size(); ++i) {
+        const Eigen::Vector3f a(shipped.nx[i], shipped.ny[i], shipped.nz[i]), b(ours.nx[i], ours.ny[i], ours.nz[i]);
+        if (a.squaredNorm() > 0.5f && b.squaredNorm() > 0.5f) errors.push_back(test::AngleDegrees(a, b));
+    }
+    EXPECT_GT(errors.size(), shipped.Size() * 9 / 10);
+    std::sort(errors.begin(), errors.end());
+    LionErrors e;
+    for (double v : errors) e.mean += v;
+    e.mean /= double(errors.size());
+    const auto at = [&](double q) { return errors[std::size_t(q * double(errors.size() - 1))]; };
+    e.median = at(0.5), e.p90 = at(0.9), e.p99 = at(0.99);
+    e.neighbours = summary.meanNeighbours, e.radius = summary.radius;
+    std::printf("lion, radius %.4g (%.1f neighbours): angle to shipped normals in degrees: mean %.2f, median %.2f, "
+                "p90 %.2f, p99 %.2f\n", e.radius, e.neighbours, e.mean, e.median, e.p90, e.p99);
+    return e;
+}
+
+TEST(NormalEstimation, AgreesWithTheNormalsShippedWithTheLionScan) {
+    const std::filesystem::path path =
+        std::filesystem::path(LUCENT_SHARED_DATA_DIR) / "potree_lion_takanawa" / "lion_takanawa_normals.ply";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (real scans are not in the repository)";
+    auto read = io::ReadPointCloud(path);
+    ASSERT_TRUE(read) << read.error();
+    ASSERT_TRUE(read->HasNormals());
+    const LionErrors byDefault = CompareWithLionNormals(*read, {});
+    EXPECT_LT(byDefault.median, 8.0);
+    EXPECT_LT(byDefault.mean, 13.0);
+    const LionErrors fiveCm = CompareWithLionNormals(*read, {.radius = 0.05});
+    EXPECT_LT(fiveCm.median, 2.0);
+    EXPECT_LT(fiveCm.mean, 4.0);
 }
 
 }  // namespace
