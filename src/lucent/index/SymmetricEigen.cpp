@@ -29,18 +29,19 @@ SymmetricEigen SolveWithEigen(const Eigen::Matrix3d& a) {
 }  // namespace
 
 SymmetricEigen SolveSymmetricEigen(const Eigen::Matrix3d& covariance) {
-    const Eigen::Matrix3d raw = covariance.selfadjointView<Eigen::Lower>();
-    const double trace = raw.trace();
+    // Plain doubles: this runs once per point, and Eigen's temporaries cost here.
+    const double trace = covariance(0, 0) + covariance(1, 1) + covariance(2, 2);
     SymmetricEigen result;
     if (!(trace > 0)) return result;  // zero matrix: every direction is an eigenvector
-    const Eigen::Matrix3d a = raw / trace;  // eigenvalues now sum to 1
+    const double inv = 1 / trace;     // scaled so that the eigenvalues sum to 1
+    const double a00 = covariance(0, 0) * inv, a11 = covariance(1, 1) * inv, a22 = covariance(2, 2) * inv;
+    const double a10 = covariance(1, 0) * inv, a20 = covariance(2, 0) * inv, a21 = covariance(2, 1) * inv;
 
-    // f(l) = det(l I - A) = l^3 - c2 l^2 + c1 l - c0, with c2 = 1.
-    const double c1 = a(0, 0) * a(1, 1) - a(1, 0) * a(1, 0) + a(0, 0) * a(2, 2) - a(2, 0) * a(2, 0) +
-                      a(1, 1) * a(2, 2) - a(2, 1) * a(2, 1);
-    const double c0 = a.determinant();
+    // f(l) = det(l I - A) = l^3 - l^2 + c1 l - c0.
+    const double c1 = a00 * a11 - a10 * a10 + a00 * a22 - a20 * a20 + a11 * a22 - a21 * a21;
+    const double c0 = a00 * (a11 * a22 - a21 * a21) - a10 * (a10 * a22 - a21 * a20) + a20 * (a10 * a21 - a11 * a20);
     double lambda0 = 0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
+    for (int iteration = 0; iteration < 64; ++iteration) {
         const double f = ((lambda0 - 1) * lambda0 + c1) * lambda0 - c0;
         const double slope = (3 * lambda0 - 2) * lambda0 + c1;
         if (!(slope > 0)) break;  // a multiple root, or rounding past it
@@ -49,14 +50,17 @@ SymmetricEigen SolveSymmetricEigen(const Eigen::Matrix3d& covariance) {
         if (std::abs(step) <= 1e-16) break;
     }
 
-    const Eigen::Matrix3d m = a - lambda0 * Eigen::Matrix3d::Identity();
-    const Eigen::Vector3d c01 = m.row(0).cross(m.row(1)), c02 = m.row(0).cross(m.row(2)), c12 = m.row(1).cross(m.row(2));
+    // Rows of A - lambda0 I; the normal is perpendicular to all of them.
+    const double m00 = a00 - lambda0, m11 = a11 - lambda0, m22 = a22 - lambda0;
+    const Eigen::Vector3d r0(m00, a10, a20), r1(a10, m11, a21), r2(a20, a21, m22);
+    const Eigen::Vector3d c01 = r0.cross(r1), c02 = r0.cross(r2), c12 = r1.cross(r2);
     const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
     const double best = std::max({n01, n02, n12});
     // |cross| ~ (lambda1 - lambda0)(lambda2 - lambda0): a small gap makes it small and
     // rounding in lambda0 large relative to it.
-    if (!(best > 1e-12) || !std::isfinite(lambda0)) return SolveWithEigen(raw);
-    const Eigen::Vector3d v = best == n01 ? c01 : best == n02 ? c02 : c12;
+    if (!(best > 1e-12) || !std::isfinite(lambda0))
+        return SolveWithEigen(covariance.selfadjointView<Eigen::Lower>());
+    const Eigen::Vector3d& v = best == n01 ? c01 : best == n02 ? c02 : c12;
     result.smallestVector = v / std::sqrt(best);
 
     // The other two from their sum and product: l1 + l2 = 1 - l0, l1 l2 = c1 - l0 (l1 + l2).
