@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     lucent::cli::Action action;
     // Subcommands register here.
+    lucent::cli::AddRenderCommand(app, action);
+    lucent::cli::AddGenerateCommand(app, action);
     lucent::cli::AddNormalsCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
