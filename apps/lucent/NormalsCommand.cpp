@@ -20,6 +20,9 @@ namespace lucent::cli {
 namespace {
 
 struct NormalsArgs {
+    CLI::Option* radiusOption = nullptr;
+    CLI::Option* knnOption = nullptr;
+    CLI::Option* maxNeighboursOption = nullptr;
     std::vector<std::string> inputs;
     std::string output;
     double radius = 0;
@@ -45,8 +48,21 @@ Result<void> CheckNotAnInput(const std::filesystem::path& output, const std::vec
     return {};
 }
 
+Result<void> CheckArgs(const NormalsArgs& args) {
+    const bool radiusGiven = args.radiusOption->count() > 0, knnGiven = args.knnOption->count() > 0;
+    if (radiusGiven && !(args.radius > 0) )
+        return Fail(fmt::format("--radius: must be a positive length, got {}", args.radius));
+    if (knnGiven && args.knn <= 0) return Fail(fmt::format("--knn: must be a positive number of points, got {}", args.knn));
+    if (radiusGiven && knnGiven) return Fail("--radius and --knn exclude each other");
+    if (args.maxNeighbours < 0) return Fail(fmt::format("--max-nn: must be 0 (no cap) or positive, got {}", args.maxNeighbours));
+    if (knnGiven && args.maxNeighboursOption->count() > 0) return Fail("--max-nn caps a radius neighbourhood; it does not apply to --knn");
+    if (args.threads < 0) return Fail(fmt::format("--threads: must be 0 (all) or positive, got {}", args.threads));
+    return {};
+}
+
 int RunNormals(const NormalsArgs& args) {
     const auto start = std::chrono::steady_clock::now();
+    if (auto valid = CheckArgs(args); !valid) return ReportError(valid.error());
     const std::filesystem::path output(args.output);
     if (auto same = CheckNotAnInput(output, args.inputs); !same) return ReportError(same.error());
 
@@ -69,7 +85,7 @@ int RunNormals(const NormalsArgs& args) {
     options.seed = args.seed;
     const auto normalsStart = std::chrono::steady_clock::now();
     auto summary = index::EstimateNormals(*cloud, options, progress);
-    if (!summary) return ReportError(output.string() + ": " + summary.error());
+    if (!summary) return ReportError(args.inputs.front() + ": " + summary.error());
     const double normalsSeconds = SecondsSince(normalsStart);
 
     const auto writeStart = std::chrono::steady_clock::now();
@@ -99,19 +115,15 @@ int RunNormals(const NormalsArgs& args) {
 void AddNormalsCommand(CLI::App& app, Action& action) {
     auto args = std::make_shared<NormalsArgs>();
     CLI::App* cmd = app.add_subcommand("normals", "Estimate a PCA normal per point (paper Step 1) and write binary PLY");
-    cmd->add_option("inputs", args->inputs, "Point cloud files, read as one scene")->required()->check(CLI::ExistingFile);
+    cmd->add_option("inputs", args->inputs, "Point cloud files, read as one scene")->required();
     cmd->add_option("-o,--output", args->output, "Output .ply (every input column plus nx, ny, nz)")->required();
-    auto* radius = cmd->add_option("--radius", args->radius,
-                                   "Ball radius in the cloud's units (default: median distance to the 20th nearest neighbour)")
-                       ->check(CLI::PositiveNumber);
-    auto* knn = cmd->add_option("--knn", args->knn, "Use the K nearest points (the point included) instead of a ball")
-                    ->check(CLI::PositiveNumber);
-    radius->excludes(knn);
-    cmd->add_option("--max-nn", args->maxNeighbours, "Keep at most the M nearest points of the ball (0: no cap)")
-        ->check(CLI::NonNegativeNumber)
-        ->excludes(knn);
+    args->radiusOption = cmd->add_option(
+        "--radius", args->radius, "Ball radius in the cloud's units (default: median distance to the 20th nearest neighbour)");
+    args->knnOption = cmd->add_option("--knn", args->knn, "Use the K nearest points (the point included) instead of a ball");
+    args->maxNeighboursOption =
+        cmd->add_option("--max-nn", args->maxNeighbours, "Keep at most the M nearest points of the ball (0: no cap)");
     cmd->add_flag("--curvature", args->curvature, "Add property 'curvature' = l0 / (l0 + l1 + l2)");
-    cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", args->threads, "Worker threads (0: all cores); the result is the same for any");
     cmd->add_option("--seed", args->seed, "Seed of the sample that picks the default radius");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunNormals(*args); }; });
