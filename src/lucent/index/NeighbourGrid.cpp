@@ -281,10 +281,19 @@ CellCoord NeighbourGrid::CellOf(const Eigen::Vector3f& p) const {
     return {axis(p.x(), min_.x()), axis(p.y(), min_.y()), axis(p.z(), min_.z())};
 }
 
+std::uint64_t NeighbourGrid::MortonKey(CellCoord c) { return Morton(c); }
+
 std::int64_t NeighbourGrid::FindCell(CellCoord c) const {
     if (c.x < 0 || c.y < 0 || c.z < 0 || c.x >= cellsPerAxis_.x || c.y >= cellsPerAxis_.y || c.z >= cellsPerAxis_.z)
         return -1;
-    const std::uint64_t key = Morton(c);
+    return FindCellByKey(Morton(c));
+}
+
+// The popcnt instruction where the CPU has it (x86-64 baseline lacks it).
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("popcnt", "default")))
+#endif
+std::int64_t NeighbourGrid::FindCellByKey(std::uint64_t key) const {
     const std::uint64_t brickKey = key >> 9;
     const std::size_t mask = brickSlots_.size() - 1;
     for (std::size_t slot = HashSlot(brickKey, hashBits_);; slot = (slot + 1) & mask) {

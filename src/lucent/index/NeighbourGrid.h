@@ -75,6 +75,18 @@ public:
     CellCoord Coord(std::size_t cell) const;
     // Index of the cell at `coord`, or -1 when that cell holds no point.
     std::int64_t FindCell(CellCoord coord) const;
+    // The same by Morton code, for walks that step codes with MortonStep instead of
+    // encoding each coordinate; the coordinate must lie inside CellsPerAxis().
+    std::int64_t FindCellByKey(std::uint64_t key) const;
+    static std::uint64_t MortonKey(CellCoord coord);
+    // The code of the cell one step (+1 or -1) along axis 0, 1 or 2; modular, so a step
+    // below 0 and back returns to the same code.
+    static std::uint64_t MortonStep(std::uint64_t key, int axis, int step) {
+        const std::uint64_t mask = 0x1249249249249249ull << axis;
+        const std::uint64_t bits = step > 0 ? ((key | ~mask) + 1) & mask : ((key & mask) - 1) & mask;
+        return (key & ~mask) | bits;
+    }
+    std::uint64_t CellKey(std::size_t cell) const { return cellKeys_[cell]; }
     // Local position of sorted point s within its cell, in units of the cell size, [0, 1).
     Eigen::Vector3f LocalPosition(std::size_t s) const {
         return {(float(qx_[s]) + 0.5f) / kQuantSteps, (float(qy_[s]) + 0.5f) / kQuantSteps,

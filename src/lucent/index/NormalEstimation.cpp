@@ -191,14 +191,25 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
             // Find the block's cells first, so the candidate arrays are sized once.
             scratch.cells.clear();
             std::size_t capacity = 0, ownBegin = 0, ownEnd = 0;
-            for (int dz = -block; dz <= block; ++dz)
-                for (int dy = -block; dy <= block; ++dy)
-                    for (int dx = -block; dx <= block; ++dx) {
-                        const std::int64_t other = grid.FindCell({coord.x + dx, coord.y + dy, coord.z + dz});
+            // Walk the block by stepping Morton codes (cheaper than encoding each cell).
+            std::uint64_t keyZ = grid.CellKey(cell);
+            for (int i = 0; i < block; ++i) keyZ = NeighbourGrid::MortonStep(keyZ, 2, -1);
+            for (int dz = -block; dz <= block; ++dz, keyZ = NeighbourGrid::MortonStep(keyZ, 2, +1)) {
+                std::uint64_t keyY = keyZ;
+                for (int i = 0; i < block; ++i) keyY = NeighbourGrid::MortonStep(keyY, 1, -1);
+                for (int dy = -block; dy <= block; ++dy, keyY = NeighbourGrid::MortonStep(keyY, 1, +1)) {
+                    std::uint64_t key = keyY;
+                    for (int i = 0; i < block; ++i) key = NeighbourGrid::MortonStep(key, 0, -1);
+                    const bool rowInside = unsigned(coord.z + dz) < unsigned(perAxis.z) && unsigned(coord.y + dy) < unsigned(perAxis.y);
+                    for (int dx = -block; dx <= block; ++dx, key = NeighbourGrid::MortonStep(key, 0, +1)) {
+                        if (!rowInside || unsigned(coord.x + dx) >= unsigned(perAxis.x)) continue;
+                        const std::int64_t other = grid.FindCellByKey(key);
                         if (other < 0) continue;
                         scratch.cells.push_back({std::size_t(other), dx, dy, dz});
                         capacity += grid.CellBegin(std::size_t(other) + 1) - grid.CellBegin(std::size_t(other));
                     }
+                }
+            }
             if (scratch.px.size() < capacity) scratch.px.resize(capacity), scratch.py.resize(capacity), scratch.pz.resize(capacity);
             float* px = scratch.px.data();
             float* py = scratch.py.data();
@@ -209,19 +220,15 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
                             oz = float(b.dz) * h + 0.5f * quantToLocal;
                 const bool own = b.dx == 0 && b.dy == 0 && b.dz == 0;
                 if (own) ownBegin = count;
-                const std::uint32_t end = grid.CellBegin(b.cell + 1);
-                for (std::uint32_t s = grid.CellBegin(b.cell); s < end; ++s) {
-                    const float lx = float(qx[s]) * quantToLocal + ox, ly = float(qy[s]) * quantToLocal + oy,
-                                lz = float(qz[s]) * quantToLocal + oz;
-                    px[count] = lx, py[count] = ly, pz[count] = lz;
-                    if (!knnMode && !own) {  // keep only points within the radius of this cell's box
-                        const float bx = std::max({0.f, -lx, lx - h}), by = std::max({0.f, -ly, ly - h}),
-                                    bz = std::max({0.f, -lz, lz - h});
-                        count += bx * bx + by * by + bz * bz <= radiusSquared;
-                    } else {
-                        ++count;
-                    }
+                const std::uint32_t begin = grid.CellBegin(b.cell), end = grid.CellBegin(b.cell + 1);
+                // All of the cell's points: a plain loop the compiler vectorises beats
+                // filtering here, since BallMoments tests the distance anyway.
+                for (std::uint32_t s = begin; s < end; ++s) {
+                    px[count + (s - begin)] = float(qx[s]) * quantToLocal + ox;
+                    py[count + (s - begin)] = float(qy[s]) * quantToLocal + oy;
+                    pz[count + (s - begin)] = float(qz[s]) * quantToLocal + oz;
                 }
+                count += end - begin;
                 if (own) ownEnd = count;
             }
             const std::uint32_t firstSorted = grid.CellBegin(cell);
