@@ -15,27 +15,6 @@ namespace {
 
 constexpr std::uint32_t kEmptySlot = 0xFFFFFFFFu;
 
-// An allocator whose resize leaves new elements uninitialised: the sort's buffers are
-// written in full before they are read, and zeroing 24 bytes/point costs a pass.
-template <class T>
-struct DefaultInit : std::allocator<T> {
-    template <class U>
-    struct rebind {
-        using other = DefaultInit<U>;
-    };
-    DefaultInit() = default;
-    template <class U>
-    DefaultInit(const DefaultInit<U>&) {}
-    template <class U>
-    void construct(U* p) noexcept {
-        ::new (static_cast<void*>(p)) U;
-    }
-    template <class U, class... Args>
-    void construct(U* p, Args&&... args) {
-        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-    }
-};
-
 // Spreads the low 21 bits of v so that bit i lands on bit 3i.
 std::uint64_t SpreadBits(std::uint64_t v) {
     v &= 0x1fffff;
@@ -80,8 +59,8 @@ void RadixSortPairs(Keys& keys, Values& values, int keyBits,
     constexpr int kDigitBits = 11;
     constexpr std::size_t kBuckets = std::size_t(1) << kDigitBits;
     const std::size_t n = keys.size();
-    std::vector<std::uint64_t, DefaultInit<std::uint64_t>> keysOut(n);
-    std::vector<std::uint32_t, DefaultInit<std::uint32_t>> valuesOut(n);
+    std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> keysOut(n);
+    std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> valuesOut(n);
     std::vector<std::size_t> offsets(std::size_t(threads) * kBuckets);
     for (int shift = 0; shift < keyBits; shift += kDigitBits) {
         bool skip = false;
@@ -180,8 +159,8 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     const int keyBits = 3 * std::max({BitsFor(cellsPerAxis.x), BitsFor(cellsPerAxis.y), BitsFor(cellsPerAxis.z), 1});
 
     // Morton keys of the finite points, in input order.
-    std::vector<std::uint64_t, DefaultInit<std::uint64_t>> keys(indexed);
-    std::vector<std::uint32_t, DefaultInit<std::uint32_t>> order(indexed);
+    std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> keys(indexed);
+    std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> order(indexed);
     const auto cellOf = [&](std::size_t i) {
         CellCoord c = grid.CellOf({cloud.x[i], cloud.y[i], cloud.z[i]});
         // The largest coordinate may round onto the far boundary.
@@ -256,7 +235,7 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
             grid.qx_[s] = q[0], grid.qy_[s] = q[1], grid.qz_[s] = q[2];
         }
     }
-    grid.sortedToOriginal_.assign(order.begin(), order.end());
+    grid.sortedToOriginal_ = std::move(order);
     ReportProgress(progress, stage, 1.0);
     return grid;
 }

@@ -30,6 +30,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/index/HugePageAllocator.h"
 
 namespace lucent::index {
 
@@ -117,15 +118,15 @@ private:
     CellCoord cellsPerAxis_{};
     std::size_t skippedPoints_ = 0;
 
-    std::vector<std::uint32_t> sortedToOriginal_;
-    std::vector<std::uint16_t> qx_, qy_, qz_;
+    LargeVector<std::uint32_t> sortedToOriginal_;
+    LargeVector<std::uint16_t> qx_, qy_, qz_;
     struct Brick {
         std::uint64_t key = 0;          // cell Morton code >> 9
         std::uint32_t firstCell = 0;    // index of the brick's first occupied cell
         std::uint64_t occupied[8] = {};  // bit (cell Morton code & 511)
     };
-    std::vector<std::uint64_t> cellKeys_;   // Morton codes, ascending
-    std::vector<std::uint32_t> cellStart_;  // CellCount() + 1 entries
+    LargeVector<std::uint64_t> cellKeys_;   // Morton codes, ascending
+    LargeVector<std::uint32_t> cellStart_;  // CellCount() + 1 entries
     std::vector<Brick> bricks_;             // in Morton order
     std::vector<std::uint32_t> brickSlots_; // open addressing: brick index, or empty
     int hashBits_ = 0;

@@ -117,6 +117,11 @@ Moments BallMoments(const float* px, const float* py, const float* pz, std::size
     return {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
 }
 
+// Quantised cell positions to floats relative to the query cell's corner.
+void Decode(const std::uint16_t* __restrict q, std::size_t count, float scale, float offset, float* __restrict out) {
+    for (std::size_t i = 0; i < count; ++i) out[i] = float(q[i]) * scale + offset;
+}
+
 struct PointNormal {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();
     float curvature = 0;
@@ -185,6 +190,7 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
     {
         Scratch scratch;
         const bool reporter = omp_get_thread_num() == 0;
+        std::size_t cellsSinceReport = 0;
 #pragma omp for schedule(dynamic, 64)
         for (std::size_t cell = 0; cell < cellCount; ++cell) {
             const CellCoord coord = grid.Coord(cell);
@@ -223,11 +229,9 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
                 const std::uint32_t begin = grid.CellBegin(b.cell), end = grid.CellBegin(b.cell + 1);
                 // All of the cell's points: a plain loop the compiler vectorises beats
                 // filtering here, since BallMoments tests the distance anyway.
-                for (std::uint32_t s = begin; s < end; ++s) {
-                    px[count + (s - begin)] = float(qx[s]) * quantToLocal + ox;
-                    py[count + (s - begin)] = float(qy[s]) * quantToLocal + oy;
-                    pz[count + (s - begin)] = float(qz[s]) * quantToLocal + oz;
-                }
+                Decode(qx.data() + begin, end - begin, quantToLocal, ox, px + count);
+                Decode(qy.data() + begin, end - begin, quantToLocal, oy, py + count);
+                Decode(qz.data() + begin, end - begin, quantToLocal, oz, pz + count);
                 count += end - begin;
                 if (own) ownEnd = count;
             }
@@ -285,8 +289,11 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
                 cloud.nz[original] = result.normal.z();
                 if (curvature) curvature[original] = result.curvature;
             }
-            const std::size_t done = cellsDone.fetch_add(1, std::memory_order_relaxed) + 1;
-            if (reporter && progress && (done & 1023) == 0) ReportProgress(progress, stage, double(done) / double(cellCount));
+            // One shared counter update per 256 cells keeps its cache line from bouncing.
+            if ((++cellsSinceReport & 255) == 0) {
+                const std::size_t done = cellsDone.fetch_add(256, std::memory_order_relaxed) + 256;
+                if (reporter && progress) ReportProgress(progress, stage, double(done) / double(cellCount));
+            }
         }
     }
     ReportProgress(progress, stage, 1.0);
