@@ -40,12 +40,16 @@ SymmetricEigen SolveSymmetricEigen(const Eigen::Matrix3d& covariance) {
     // f(l) = det(l I - A) = l^3 - l^2 + c1 l - c0.
     const double c1 = a00 * a11 - a10 * a10 + a00 * a22 - a20 * a20 + a11 * a22 - a21 * a21;
     const double c0 = a00 * (a11 * a22 - a21 * a21) - a10 * (a10 * a22 - a21 * a20) + a20 * (a10 * a21 - a11 * a20);
-    double lambda0 = 0;
-    for (int iteration = 0; iteration < 64; ++iteration) {
+    // Newton's first step from 0 is c0 / c1, still left of the smallest root; Halley's
+    // steps (cubic convergence) finish in one or two more.
+    double lambda0 = c1 > 0 ? c0 / c1 : 0;
+    for (int iteration = 0; iteration < 16; ++iteration) {
         const double f = ((lambda0 - 1) * lambda0 + c1) * lambda0 - c0;
         const double slope = (3 * lambda0 - 2) * lambda0 + c1;
-        if (!(slope > 0)) break;  // a multiple root, or rounding past it
-        const double step = f / slope;
+        const double curve = 6 * lambda0 - 2;
+        const double denominator = 2 * slope * slope - f * curve;
+        if (!(slope > 0) || !(denominator > 0)) break;  // a multiple root, or rounding past it
+        const double step = 2 * f * slope / denominator;
         lambda0 -= step;
         if (std::abs(step) <= 1e-16) break;
     }

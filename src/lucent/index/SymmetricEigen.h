@@ -2,9 +2,9 @@
 // The eigenvector of the smallest eigenvalue of a 3x3 symmetric positive semidefinite
 // matrix: the normal of a neighbourhood's covariance.
 //
-// Fast path: the smallest root of the characteristic cubic by Newton's method from 0
-// (for a cubic with real roots this converges monotonically, without overshoot, to the
-// smallest one), then the eigenvector as the largest cross product of two rows of
+// Fast path: the smallest root of the characteristic cubic, starting from Newton's
+// first step from 0 (for a cubic with real roots that lands left of the smallest root,
+// never past it) and refined by Halley's method, then the eigenvector as the largest cross product of two rows of
 // A - lambda0 I. That is accurate whenever lambda0 is separated from lambda1, which
 // includes nearly planar neighbourhoods (lambda0 ~ 0). When the gap is small (nearly
 // isotropic or linear neighbourhoods, where the direction is ill-defined anyway),
