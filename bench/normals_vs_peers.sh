@@ -4,6 +4,7 @@
 # when missing (apt-get) and built here, never by Lucent's own build.
 #
 #   bench/normals_vs_peers.sh [POINTS] [THREADS] [RUNS]     (defaults 1000000 2 3)
+#   PEER_RUNS=1 bench/normals_vs_peers.sh 10000000           (peers take minutes per run)
 #
 # Input: a scanned-building-like cloud from build/bench/index/lucent_make_scan_cloud,
 # cached in $LUCENT_BENCH_DIR (default build/bench-data), with the radius R that gives
@@ -17,6 +18,7 @@ cd "$(dirname "$0")/.."
 POINTS=${1:-1000000}
 THREADS=${2:-2}
 RUNS=${3:-3}
+PEER_RUNS=${PEER_RUNS:-$RUNS}
 WORK=${LUCENT_BENCH_DIR:-build/bench-data}
 PY=/usr/bin/python3   # Debian's python, where python3-open3d lives
 mkdir -p "$WORK" build/peers
@@ -55,7 +57,7 @@ if [ ! -f "$IN" ] || [ ! -f "$IN.radius" ] || { [ -n "$TRUTH" ] && [ ! -f "$TRUT
 fi
 R=$(cat "$IN.radius")
 OUT="$WORK/lucent_out_$POINTS.ply"
-echo "input: $IN ($POINTS points, R = $R), $THREADS threads, median of $RUNS runs, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "input: $IN ($POINTS points, R = $R), $THREADS threads, median of $RUNS runs (peers $PEER_RUNS), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 
 median() { sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 
@@ -65,8 +67,9 @@ ORDER=()
 # seconds from the second field the peer prints.
 run() {
   local name=$1 kind=$2; shift 2
-  local times=() rss=() line
-  for ((i = 0; i < RUNS; ++i)); do
+  local times=() rss=() line runs=$RUNS
+  [ "$kind" = peer ] && runs=$PEER_RUNS
+  for ((i = 0; i < runs; ++i)); do
     line=$( { /usr/bin/time -f "TIME %e %M" "$@" > "$WORK/run.out"; } 2>&1 | grep '^TIME' || true)
     [ -n "$line" ] || { echo "$name failed"; return; }
     rss+=("$(echo "$line" | cut -d' ' -f3)")
@@ -109,4 +112,4 @@ for name in "${ORDER[@]}"; do
         printf "%-24s %9.2f %12.0f %10.1f %11.2fx %11s\n", n, s, p / s, r * 1024 / p, f / s, (e == "-" ? "-" : e "°")
       }'
 done
-echo "fastest peer: $fastest; 'vs fastest' = its seconds / this tool's seconds"
+echo "fastest peer: $fastest; 'vs fastest' = its seconds / this tool's seconds; load now $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -4,9 +4,9 @@
 //
 // Fast path: the smallest root of the characteristic cubic, starting from Newton's
 // first step from 0 (for a cubic with real roots that lands left of the smallest root,
-// never past it) and refined by Halley's method, then the eigenvector as the largest cross product of two rows of
-// A - lambda0 I. That is accurate whenever lambda0 is separated from lambda1, which
-// includes nearly planar neighbourhoods (lambda0 ~ 0). When the gap is small (nearly
+// never past it) and refined by Halley's method; then the eigenvector as the largest
+// cross product of two rows of A - lambda0 I. That is accurate whenever lambda0 is
+// separated from lambda1, which includes nearly planar neighbourhoods (lambda0 ~ 0). When the gap is small (nearly
 // isotropic or linear neighbourhoods, where the direction is ill-defined anyway),
 // Eigen's SelfAdjointEigenSolver decides: its closed form, checked by its residual,
 // then its iterative QL solver. Pure function, thread-safe.
