@@ -57,6 +57,8 @@ struct NormalSummary {
 // is zero). A point's neighbourhood includes the point itself. Fails only on invalid
 // options or a cloud the grid cannot index (see NeighbourGrid::Build).
 // progress is called from the calling thread only.
+// `lucent normals` calls DropNonFinitePoints first; do the same to get identical normals
+// (the default radius samples by point index, so removed points shift the sample).
 Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& options = {},
                                       const ProgressFn& progress = {});
 
