@@ -75,6 +75,28 @@ TEST(PlyWriter, RoundTripsEveryColumnExactlyInBinaryAndAscii) {
     }
 }
 
+TEST(PlyWriter, RoundTripsTheCommonLayoutsExactly) {
+    // xyz, xyz+rgb, xyz+normals, xyz+rgb+normals: the reader's one-pass fast path.
+    const auto dir = test::TestDir();
+    for (bool colour : {false, true}) {
+        for (bool normals : {false, true}) {
+            SCOPED_TRACE(std::string(colour ? "colour " : "") + (normals ? "normals" : ""));
+            PointCloud cloud = EveryColumn(70000);  // more than one block of records
+            cloud.attributes.clear();
+            if (!colour) cloud.rgba.clear();
+            if (!normals) cloud.nx.clear(), cloud.ny.clear(), cloud.nz.clear();
+            for (bool binary : {true, false}) {
+                WriteOptions options;
+                options.binary = binary;
+                ASSERT_TRUE(WritePly(cloud, dir / "c.ply", options));
+                auto back = ReadPly(dir / "c.ply");
+                ASSERT_TRUE(back) << back.error();
+                ExpectSameColumns(cloud, *back);
+            }
+        }
+    }
+}
+
 TEST(PlyWriter, WritesTheHeaderItDocuments) {
     const auto dir = test::TestDir();
     PointCloud cloud;

@@ -1,0 +1,106 @@
+// PLY read (and write) speed in MB/s of file bytes. Each input is written once into a
+// temporary folder outside the timed loop; the file is then in the page cache, so the
+// figure is decoding speed, not disk speed.
+#include <filesystem>
+#include <map>
+#include <random>
+#include <string>
+
+#include <unistd.h>
+
+#include <benchmark/benchmark.h>
+
+#include "lucent/io/PlyReader.h"
+#include "lucent/io/PlyWriter.h"
+
+namespace lucent::io {
+namespace {
+
+// xyz float, rgb uchar, normals float: 27 bytes per point in binary.
+PointCloud MakeCloud(std::size_t n) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> position(-50.f, 50.f), unit(-1.f, 1.f);
+    PointCloud c;
+    c.x.resize(n), c.y.resize(n), c.z.resize(n), c.rgba.resize(n), c.nx.resize(n), c.ny.resize(n), c.nz.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        c.x[i] = position(rng), c.y[i] = position(rng), c.z[i] = position(rng);
+        c.rgba[i] = PackRgb(std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng()));
+        c.nx[i] = unit(rng), c.ny[i] = unit(rng), c.nz[i] = unit(rng);
+    }
+    return c;
+}
+
+class TempFiles {
+public:
+    TempFiles() : dir_(std::filesystem::temp_directory_path() / ("lucent_io_bench_" + std::to_string(::getpid()))) {
+        std::filesystem::create_directories(dir_);
+    }
+    ~TempFiles() { std::filesystem::remove_all(dir_); }
+
+    // The PLY file of n points in the given encoding, written on first use.
+    const std::filesystem::path& Ply(std::size_t n, bool binary) {
+        auto& path = files_[{n, binary}];
+        if (path.empty()) {
+            path = dir_ / ((binary ? "binary_" : "ascii_") + std::to_string(n) + ".ply");
+            WriteOptions options;
+            options.binary = binary;
+            if (!WritePly(MakeCloud(n), path, options)) std::abort();
+        }
+        return path;
+    }
+    const std::filesystem::path& Dir() const { return dir_; }
+
+private:
+    std::filesystem::path dir_;
+    std::map<std::pair<std::size_t, bool>, std::filesystem::path> files_;
+};
+
+TempFiles& Files() {
+    static TempFiles files;
+    return files;
+}
+
+void Read(benchmark::State& state, bool binary) {
+    const std::size_t n = std::size_t(state.range(0));
+    const auto& path = Files().Ply(n, binary);
+    const auto bytes = std::filesystem::file_size(path);
+    for (auto _ : state) {
+        auto cloud = ReadPly(path);
+        if (!cloud || cloud->Size() != n) {
+            state.SkipWithError("read failed");
+            break;
+        }
+        benchmark::DoNotOptimize(cloud->x.data());
+    }
+    state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(bytes));
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(n));
+}
+
+void BM_PlyReadBinary(benchmark::State& state) { Read(state, true); }
+void BM_PlyReadAscii(benchmark::State& state) { Read(state, false); }
+
+void Write(benchmark::State& state, bool binary) {
+    const std::size_t n = std::size_t(state.range(0));
+    const PointCloud cloud = MakeCloud(n);
+    const auto path = Files().Dir() / "written.ply";
+    WriteOptions options;
+    options.binary = binary;
+    for (auto _ : state)
+        if (!WritePly(cloud, path, options)) {
+            state.SkipWithError("write failed");
+            break;
+        }
+    state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(std::filesystem::file_size(path)));
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(n));
+}
+
+void BM_PlyWriteBinary(benchmark::State& state) { Write(state, true); }
+void BM_PlyWriteAscii(benchmark::State& state) { Write(state, false); }
+
+BENCHMARK(BM_PlyReadBinary)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlyReadAscii)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlyWriteBinary)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlyWriteAscii)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace lucent::io
