@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(LUCENT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LUCENT_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(LUCENT_BUILD_VIEWER "Build the GLFW/ImGui viewer and the GL renderer" OFF)
+option(LUCENT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -27,6 +28,15 @@ target_compile_options(lucent_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 add_library(lucent_opt INTERFACE)
 target_compile_options(lucent_opt INTERFACE $<$<CONFIG:Release>:-O3>)
 
+if(LUCENT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LUCENT_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # Every library gets coverage instrumentation and the sanitizers the fuzzers rely on.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src/lucent)
 add_subdirectory(apps/lucent)
 
@@ -39,4 +49,7 @@ endif()
 if(LUCENT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(LUCENT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -609,6 +609,7 @@ bool ParseToken(std::string_view token, T& value) {
 }
 
 Result<void> SkipAsciiElement(const Element& e, AsciiCursor& cursor, const std::string& file) {
+    if (e.properties.empty()) return {};  // its records are empty lines, which we skip anyway
     std::string_view line;
     for (std::uint64_t i = 0; i < e.count; ++i)
         if (!cursor.NextLine(line)) return Truncated(file, e, i);
@@ -691,10 +692,12 @@ Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::
 }  // namespace
 
 Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions& options) {
-    const std::string file = path.string();
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());
-    const std::span<const std::byte> bytes = mapped->Bytes();
+    return ReadPlyBytes(mapped->Bytes(), path.string(), options);
+}
+
+Result<PointCloud> ReadPlyBytes(std::span<const std::byte> bytes, const std::string& file, const ReadOptions& options) {
     const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     auto header = ParseHeader(text, file);
     if (!header) return Fail(header.error());
@@ -707,7 +710,7 @@ Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions&
     PointCloud cloud;
     auto layout = PlanVertexColumns(vertex, file, options, cloud);
     if (!layout) return Fail(layout.error());
-    const std::string stage = "reading " + path.filename().string();
+    const std::string stage = "reading " + std::filesystem::path(file).filename().string();
     ReportProgress(options.progress, stage, 0.0);
 
     if (header->encoding == Encoding::Ascii) {

@@ -13,6 +13,8 @@
 // Memory: the cloud's columns (see PointCloud.h); nothing is reserved beyond what the
 // file's size can hold, whatever the header claims.
 #include <filesystem>
+#include <span>
+#include <string>
 
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Result.h"
@@ -23,5 +25,10 @@ namespace lucent::io {
 // Errors are one line naming the file (and the line for ascii bodies), e.g.
 // "scan.ply: header promises 12000000 vertices, file ends after 8400113".
 Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// The same from bytes in memory (a fuzzer's input, an embedded file); `file` names them
+// in messages.
+Result<PointCloud> ReadPlyBytes(std::span<const std::byte> bytes, const std::string& file,
+                                const ReadOptions& options = {});
 
 }  // namespace lucent::io
