@@ -13,10 +13,6 @@ using test::Encoding;
 using test::MakePly;
 using test::XyzVertices;
 
-constexpr std::string_view kXyzHeader =
-    "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-    "property float z\nend_header\n";
-
 // Writes `bytes` to a fresh file and returns the reader's error ("" if it succeeded).
 std::string ErrorFor(std::string_view bytes, const std::string& name = "bad.ply") {
     const auto path = test::TestDir() / name;

@@ -134,17 +134,48 @@ TEST(PlyWriter, UtmOriginIsWrittenAsDoubleAndKeepsMillimetres) {
 
 TEST(PlyWriter, RefusesAttributesItCouldNotReadBack) {
     const auto dir = test::TestDir();
+    const std::string file = (dir / "a.ply").string();
     PointCloud cloud;
     cloud.x = {1}, cloud.y = {2}, cloud.z = {3};
-    cloud.attributes.emplace_back("red", ScalarType::UInt8, 1);
+    cloud.attributes.emplace_back("x", ScalarType::UInt8, 1);
     auto r = WritePly(cloud, dir / "a.ply");
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error(), (dir / "a.ply").string() + ": attribute 'red' would be read back as a position, colour or normal");
+    EXPECT_EQ(r.error(), file + ": attribute 'x' has the name of a position, colour or normal column");
     cloud.attributes[0].name = "two words";
     r = WritePly(cloud, dir / "a.ply");
     ASSERT_FALSE(r);
-    EXPECT_TRUE(r.error().ends_with("attribute name 'two words' is not a ply property name (space or control character)"));
+    EXPECT_EQ(r.error(), file + ": attribute name 'two words' is not a ply property name (space or control character)");
+    cloud.attributes[0].name = "r";
+    cloud.attributes.emplace_back("diffuse_green", ScalarType::UInt8, 1);
+    cloud.attributes.emplace_back("b", ScalarType::UInt8, 1);
+    r = WritePly(cloud, dir / "a.ply");
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error(), file + ": attributes would be read back as colour (one per channel of red/green/blue or an alias)");
     EXPECT_TRUE(test::FilesIn(dir).empty());
+}
+
+TEST(PlyWriter, WritesAttributesNamedLikeAnIncompleteColour) {
+    // A lone "r" (say, a radius) is an attribute both ways; so is "red" beside a real colour.
+    const auto dir = test::TestDir();
+    PointCloud cloud;
+    cloud.x = {1}, cloud.y = {2}, cloud.z = {3};
+    cloud.attributes.emplace_back("r", ScalarType::Float32, 1);
+    cloud.attributes[0].Set(0, 0.25);
+    ASSERT_TRUE(WritePly(cloud, dir / "r.ply"));
+    auto back = ReadPly(dir / "r.ply");
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_FALSE(back->HasColour());
+    ASSERT_NE(back->FindAttribute("r"), nullptr);
+    EXPECT_EQ(back->FindAttribute("r")->Get(0), 0.25);
+
+    cloud.rgba = {PackRgb(1, 2, 3)};
+    cloud.attributes.emplace_back("g", ScalarType::UInt8, 1);
+    cloud.attributes.emplace_back("b", ScalarType::UInt8, 1);
+    ASSERT_TRUE(WritePly(cloud, dir / "rgb.ply"));
+    back = ReadPly(dir / "rgb.ply");
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back->rgba, cloud.rgba);
+    EXPECT_EQ(back->attributes.size(), 3u);
 }
 
 TEST(PlyWriter, RefusesAnInconsistentCloud) {

@@ -45,15 +45,10 @@ inline constexpr std::array<std::array<std::string_view, 3>, 3> kColour = {{
 inline constexpr std::array<std::array<std::string_view, 2>, 3> kNormal = {{
     {"nx", "normal_x"}, {"ny", "normal_y"}, {"nz", "normal_z"}}};
 
-// True for a name the reader would take as a position, colour or normal.
-inline bool IsReservedName(std::string_view name) {
-    auto in = [&](const auto& names) { return std::find(names.begin(), names.end(), name) != names.end(); };
-    if (in(kPosition)) return true;
-    for (const auto& channel : kColour)
-        if (in(channel)) return true;
-    for (const auto& channel : kNormal)
-        if (in(channel)) return true;
-    return false;
+// True if `name` is one of `names`.
+template <class Names>
+bool IsOneOf(std::string_view name, const Names& names) {
+    return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 }  // namespace lucent::io::ply

@@ -1,5 +1,6 @@
 #include "lucent/io/PlyWriter.h"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -32,15 +33,33 @@ inline void AppendText(std::string& out, T v) {
     out.append(buffer, end);
 }
 
+// Attributes must read back as attributes: no clash with a written column's name, and
+// no set of attribute names that the reader would take as colour or normals (a lone
+// "r" is fine, "r", "g" and "b" together are not).
 Result<void> CheckAttributeNames(const PointCloud& cloud, const std::string& file) {
+    std::vector<std::string_view> written = {"x", "y", "z"};
+    if (cloud.HasColour()) written.insert(written.end(), {"red", "green", "blue"});
+    if (cloud.HasNormals()) written.insert(written.end(), {"nx", "ny", "nz"});
     for (const Attribute& a : cloud.attributes) {
         if (a.name.empty()) return Fail(file + ": cannot write an attribute without a name");
         for (char c : a.name)
             if (c <= ' ' || c >= 127)
                 return Fail(file + ": attribute name '" + a.name + "' is not a ply property name (space or control character)");
-        if (ply::IsReservedName(a.name))
-            return Fail(file + ": attribute '" + a.name + "' would be read back as a position, colour or normal");
+        if (ply::IsOneOf(a.name, written))
+            return Fail(file + ": attribute '" + a.name + "' has the name of a position, colour or normal column");
     }
+    auto completes = [&](const auto& channels) {
+        for (const auto& aliases : channels) {
+            const bool found = std::any_of(cloud.attributes.begin(), cloud.attributes.end(),
+                                           [&](const Attribute& a) { return ply::IsOneOf(a.name, aliases); });
+            if (!found) return false;
+        }
+        return true;
+    };
+    if (!cloud.HasColour() && completes(ply::kColour))
+        return Fail(file + ": attributes would be read back as colour (one per channel of red/green/blue or an alias)");
+    if (!cloud.HasNormals() && completes(ply::kNormal))
+        return Fail(file + ": attributes would be read back as normals (one per axis of nx/ny/nz or an alias)");
     return {};
 }
 
