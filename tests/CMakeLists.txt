@@ -15,4 +15,8 @@ function(lucent_add_test module)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(camera)
+add_subdirectory(shading)
+add_subdirectory(render_cpu)
 add_subdirectory(io)
+add_subdirectory(scene)
