@@ -1,5 +1,7 @@
 // One test per malformed-input message: each names the file (and the line for ascii
 // bodies) and says what is wrong, and none crashes or allocates what the header claims.
+#include <chrono>
+
 #include <gtest/gtest.h>
 
 #include "AllocationProbe.h"
@@ -149,6 +151,23 @@ TEST(PlyReaderErrors, HostileTrillionVertexHeaderAllocatesNothingBig) {
             EXPECT_LT(test::LargestAllocation(), std::size_t(1) << 20);
         }
     }
+}
+
+TEST(PlyReaderErrors, HeaderWithAHundredThousandPropertiesIsReadInLinearTime) {
+    std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                        "property float z\n";
+    constexpr int kProperties = 100000;
+    for (int i = 0; i < kProperties; ++i) bytes += "property uchar p" + std::to_string(i) + "\n";
+    bytes += "end_header\n" + std::string(12 + kProperties, '\x01');
+    const auto path = test::TestDir() / "wide.ply";
+    test::WriteBytes(path, bytes);
+    const auto start = std::chrono::steady_clock::now();
+    auto cloud = ReadPly(path);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_TRUE(cloud) << cloud.error();
+    EXPECT_EQ(cloud->attributes.size(), std::size_t(kProperties));
+    EXPECT_EQ(cloud->attributes.back().Get(0), 1.0);
+    EXPECT_LT(seconds, 10.0);  // a scan of the earlier names would make 5e9 comparisons
 }
 
 TEST(PlyReaderErrors, BadAsciiTokenNamesLineAndProperty) {

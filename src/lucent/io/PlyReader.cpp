@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_set>
 #include <vector>
 
 #include <sys/mman.h>
@@ -87,6 +88,7 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
         return Fail(file + ": not a ply file (missing \"ply\" magic)");
     Header header;
     bool haveFormat = false;
+    std::unordered_set<std::string> propertyNames;  // of the current element
     std::size_t pos = 0, line = 0;
     while (pos < text.size()) {
         const std::size_t newline = text.find('\n', pos);
@@ -124,6 +126,7 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
             if (ec != std::errc() || end != words[2].data() + words[2].size())
                 return Fail(at + "bad count " + Quote(words[2]) + " for element '" + e.name + "'");
             header.elements.push_back(std::move(e));
+            propertyNames.clear();
         } else if (keyword == "property") {
             if (header.elements.empty()) return Fail(at + "property before any element");
             Element& e = header.elements.back();
@@ -145,9 +148,9 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
                 p.type = *type;
                 p.name = std::string(words[2]);
             }
-            for (const Property& other : e.properties)
-                if (other.name == p.name)
-                    return Fail(at + "property '" + p.name + "' appears twice in element '" + e.name + "'");
+            // A set, not a scan of the earlier names: a hostile header may list millions.
+            if (!propertyNames.insert(p.name).second)
+                return Fail(at + "property '" + p.name + "' appears twice in element '" + e.name + "'");
             e.properties.push_back(std::move(p));
         } else {
             return Fail(at + "unexpected header line " + Quote(content));
