@@ -553,113 +553,165 @@ Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const
 
 // ---- Ascii bodies --------------------------------------------------------------------
 
-// Reads the body line by line over the mapped text: one record per line (as every PLY
-// writer does), blank lines skipped.
+// Separators within a line; '\n' ends the line (and the record).
+inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool EndsToken(char c) { return IsSpace(c) || c == '\n'; }
+
+// Walks the body over the mapped text: one record per line (as every PLY writer does),
+// blank lines skipped. Records are parsed in place, up to their '\n', so the text is
+// scanned once.
 class AsciiCursor {
 public:
-    AsciiCursor(std::string_view text, std::size_t firstLine) : text_(text), line_(firstLine - 1) {}
+    AsciiCursor(std::string_view text, std::size_t firstLine)
+        : p_(text.data()), end_(text.data() + text.size()), begin_(text.data()), line_(firstLine) {}
 
-    // The next non-blank line; false at the end of the file.
-    bool NextLine(std::string_view& out) {
-        while (pos_ < text_.size()) {
-            const std::size_t newline = text_.find('\n', pos_);
-            const std::size_t stop = newline == std::string_view::npos ? text_.size() : newline;
-            out = text_.substr(pos_, stop - pos_);
-            pos_ = stop == text_.size() ? stop : stop + 1;
+    // Moves to the start of the next non-blank line; false at the end of the file.
+    bool SkipBlankLines() {
+        while (p_ != end_) {
+            const char* q = p_;
+            while (q != end_ && IsSpace(*q)) ++q;
+            if (q == end_) break;
+            if (*q != '\n') return true;
+            p_ = q + 1;
             ++line_;
-            if (out.find_first_not_of(" \t\r\f\v") != std::string_view::npos) return true;
         }
+        p_ = end_;
         return false;
     }
-    std::size_t Line() const { return line_; }
-    std::size_t Offset() const { return pos_; }
+    // Skips the rest of the current line and its '\n'.
+    void SkipLine() {
+        const void* newline = std::memchr(p_, '\n', std::size_t(end_ - p_));
+        p_ = newline ? static_cast<const char*>(newline) + 1 : end_;
+        if (newline) ++line_;
+    }
+    // After a record parsed up to `at` (its '\n' or the end of the file).
+    void FinishLine(const char* at) {
+        p_ = at;
+        if (p_ != end_) ++p_, ++line_;
+    }
+    const char* Here() const { return p_; }
+    const char* End() const { return end_; }
+    std::size_t Line() const { return line_; }  // the line Here() is on, 1-based
+    std::size_t Offset() const { return std::size_t(p_ - begin_); }
 
 private:
-    std::string_view text_;
-    std::size_t pos_ = 0;
+    const char* p_;
+    const char* end_;
+    const char* begin_;
     std::size_t line_;
 };
 
-inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-// Next whitespace-separated token of `line` from `pos`; empty at the end.
-inline std::string_view NextToken(std::string_view line, std::size_t& pos) {
-    while (pos < line.size() && IsSpace(line[pos])) ++pos;
-    const std::size_t start = pos;
-    while (pos < line.size() && !IsSpace(line[pos])) ++pos;
-    return line.substr(start, pos - start);
-}
-
-// Parses a token as T; false if it is not a number of that type (or out of its range).
+// Parses the number at p (not at a separator, before end) as T into dst and moves p
+// past it; false if the token there is not a number of that type or is out of range.
 template <class T>
-bool ParseToken(std::string_view token, T& value) {
-    const char* begin = token.data();
-    const char* end = begin + token.size();
-    if (begin != end && *begin == '+') ++begin;  // from_chars rejects a leading '+'
+bool ParseValue(const char*& p, const char* end, std::byte* dst) {
+    const char* begin = p + (*p == '+');  // from_chars rejects a leading '+'
+    T value;
+    std::from_chars_result r;
     if constexpr (std::is_floating_point_v<T>) {
-        const auto [stop, ec] = std::from_chars(begin, end, value);
-        // Out-of-range values (1e999) are errors for from_chars; they are not numbers here either.
-        return ec == std::errc() && stop == end;
+        r = std::from_chars(begin, end, value);  // 1e999 is an error here, as it should be
     } else {
         std::int64_t wide = 0;
-        const auto [stop, ec] = std::from_chars(begin, end, wide);
-        if (ec != std::errc() || stop != end) return false;
-        if (wide < std::int64_t(std::numeric_limits<T>::min()) || wide > std::int64_t(std::numeric_limits<T>::max()))
+        r = std::from_chars(begin, end, wide);
+        if (r.ec == std::errc() &&
+            (wide < std::int64_t(std::numeric_limits<T>::min()) || wide > std::int64_t(std::numeric_limits<T>::max())))
             return false;
         value = T(wide);
-        return true;
     }
+    if (r.ec != std::errc() || (r.ptr != end && !EndsToken(*r.ptr))) return false;
+    std::memcpy(dst, &value, sizeof value);
+    p = r.ptr;
+    return true;
+}
+
+using ParseFn = bool (*)(const char*&, const char*, std::byte*);
+
+ParseFn ParserFor(ScalarType type) {
+    ParseFn fn = nullptr;
+    Dispatch(type, false, [&]<class T, bool>() { fn = &ParseValue<T>; });
+    return fn;
 }
 
 Result<void> SkipAsciiElement(const Element& e, AsciiCursor& cursor, const std::string& file) {
     if (e.properties.empty()) return {};  // its records are empty lines, which we skip anyway
-    std::string_view line;
-    for (std::uint64_t i = 0; i < e.count; ++i)
-        if (!cursor.NextLine(line)) return Truncated(file, e, i);
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+        if (!cursor.SkipBlankLines()) return Truncated(file, e, i);
+        cursor.SkipLine();
+    }
     return {};
 }
 
-Result<void> ParseAsciiRecord(const Element& vertex, const VertexLayout& layout, std::string_view line,
-                              std::size_t lineNumber, const std::string& file, std::byte* compact) {
+// The per-property parsers, chosen once per file.
+struct AsciiParsers {
+    std::vector<ParseFn> parse;  // per property; null for lists
+    bool hasLists = false;
+};
+
+AsciiParsers MakeAsciiParsers(const Element& vertex) {
+    AsciiParsers parsers;
+    for (const Property& p : vertex.properties) parsers.parse.push_back(p.IsList() ? nullptr : ParserFor(p.type));
+    parsers.hasLists = vertex.HasLists();
+    return parsers;
+}
+
+// Parses the record on the cursor's line into `compact`; on success returns where the
+// line ends (its '\n' or the end of the file).
+Result<const char*> ParseAsciiRecord(const Element& vertex, const VertexLayout& layout, const AsciiParsers& parsers,
+                                     const AsciiCursor& cursor, const std::string& file, std::byte* compact) {
     // Built only for an error: this runs once per line.
-    auto at = [&]() { return file + ":" + std::to_string(lineNumber) + ": "; };
-    const bool hasLists = vertex.HasLists();
-    std::size_t pos = 0, values = 0;
-    for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
-        const Property& prop = vertex.properties[k];
-        const std::string_view token = NextToken(line, pos);
-        if (token.empty()) {
-            if (hasLists) return Fail(at() + "line ends before property '" + prop.name + "'");
-            return Fail(at() + "expected " + std::to_string(vertex.properties.size()) + " values, got " +
-                        std::to_string(values));
+    auto at = [&]() { return file + ":" + std::to_string(cursor.Line()) + ": "; };
+    const char* p = cursor.Here();
+    const char* const end = cursor.End();
+    auto skipSpaces = [&]() {
+        while (p != end && IsSpace(*p)) ++p;
+    };
+    auto lineEnds = [&]() { return p == end || *p == '\n'; };
+    auto tokenAt = [&](const char* start) {
+        const char* stop = start;
+        while (stop != end && !EndsToken(*stop)) ++stop;
+        return std::string_view(start, std::size_t(stop - start));
+    };
+    auto countRest = [&]() {
+        std::size_t n = 0;
+        for (skipSpaces(); !lineEnds(); skipSpaces()) p += tokenAt(p).size(), ++n;
+        return n;
+    };
+    const std::size_t properties = vertex.properties.size();
+    for (std::size_t k = 0; k < properties; ++k) {
+        skipSpaces();
+        if (lineEnds()) {
+            if (parsers.hasLists) return Fail(at() + "line ends before property '" + vertex.properties[k].name + "'");
+            return Fail(at() + "expected " + std::to_string(properties) + " values, got " + std::to_string(k));
         }
-        ++values;
-        if (prop.IsList()) {
+        const char* start = p;
+        if (!parsers.parse[k]) {  // a list: its length, then that many items
+            const Property& prop = vertex.properties[k];
             std::uint32_t count = 0;
-            if (!ParseToken(token, count)) return Fail(at() + "bad list length " + Quote(token) + " for '" + prop.name + "'");
-            for (std::uint32_t j = 0; j < count; ++j)
-                if (NextToken(line, pos).empty())
+            std::byte lengthBytes[4];
+            if (!ParseValue<std::uint32_t>(p, end, lengthBytes))
+                return Fail(at() + "bad list length " + Quote(tokenAt(start)) + " for '" + prop.name + "'");
+            std::memcpy(&count, lengthBytes, 4);
+            for (std::uint32_t j = 0; j < count; ++j) {
+                skipSpaces();
+                if (lineEnds())
                     return Fail(at() + "list '" + prop.name + "' has fewer than " + std::to_string(count) + " items");
+                p += tokenAt(p).size();
+            }
             continue;
         }
-        bool ok = false;
-        Dispatch(prop.type, false, [&]<class T, bool>() {
-            T v{};
-            ok = ParseToken(token, v);
-            if (ok) std::memcpy(compact + layout.compactOffset[k], &v, sizeof v);
-        });
-        if (!ok)
-            return Fail(at() + "bad value " + Quote(token) + " for " + std::string(ply::TypeName(prop.type)) +
+        if (!parsers.parse[k](p, end, compact + layout.compactOffset[k])) {
+            const Property& prop = vertex.properties[k];
+            return Fail(at() + "bad value " + Quote(tokenAt(start)) + " for " + std::string(ply::TypeName(prop.type)) +
                         " property '" + prop.name + "'");
+        }
     }
-    if (!NextToken(line, pos).empty()) {
-        if (hasLists) return Fail(at() + "extra values after the last property");
-        std::size_t total = values + 1;
-        while (!NextToken(line, pos).empty()) ++total;
-        return Fail(at() + "expected " + std::to_string(vertex.properties.size()) + " values, got " +
-                    std::to_string(total));
+    skipSpaces();
+    if (!lineEnds()) {
+        if (parsers.hasLists) return Fail(at() + "extra values after the last property");
+        return Fail(at() + "expected " + std::to_string(properties) + " values, got " +
+                    std::to_string(properties + countRest()));
     }
-    return {};
+    return p;
 }
 
 Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::size_t bytesLeft,
@@ -673,14 +725,15 @@ Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::
     const std::size_t block = BlockRecords(layout.compactStride);
     std::vector<std::byte> compact(block * layout.compactStride);
     const CommonLayout common = DetectCommonLayout(layout, false);
+    const AsciiParsers parsers = MakeAsciiParsers(vertex);
     std::uint64_t done = 0;
-    std::string_view line;
     while (done < vertex.count) {
         const std::size_t count = std::size_t(std::min<std::uint64_t>(block, vertex.count - done));
         for (std::size_t i = 0; i < count; ++i) {
-            if (!cursor.NextLine(line)) return Truncated(file, vertex, done + i);
-            LUCENT_TRY(ParseAsciiRecord(vertex, layout, line, cursor.Line(), file,
-                                        compact.data() + i * layout.compactStride));
+            if (!cursor.SkipBlankLines()) return Truncated(file, vertex, done + i);
+            auto lineEnd = ParseAsciiRecord(vertex, layout, parsers, cursor, file, compact.data() + i * layout.compactStride);
+            if (!lineEnd) return Fail(lineEnd.error());
+            cursor.FinishLine(*lineEnd);
         }
         if (done == 0) ChooseOrigin(compact.data(), false, layout, cloud);
         ResizeColumns(cloud, layout, std::size_t(done) + count);
