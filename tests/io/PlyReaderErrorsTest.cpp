@@ -177,6 +177,13 @@ TEST(PlyReaderErrors, BadAsciiTokenNamesLineAndProperty) {
     EXPECT_EQ(ErrorFor(bytes), "bad.ply:13: bad value 'abc' for float property 'y'");
 }
 
+TEST(PlyReaderErrors, AsciiLineNumbersCountSkippedElementsAndCrlf) {
+    const std::string bytes = "ply\r\nformat ascii 1.0\r\nelement face 2\r\nproperty list uchar int vertex_indices\r\n"
+                              "element vertex 2\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\n"
+                              "end_header\r\n3 0 1 2\r\n\r\n4 0 1 2 3\r\n1 2 3\r\n4 5 6.5.1\r\n";
+    EXPECT_EQ(ErrorFor(bytes), "bad.ply:14: bad value '6.5.1' for float property 'z'");
+}
+
 TEST(PlyReaderErrors, OutOfRangeAsciiIntegerIsRejected) {
     const std::string bytes = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                               "property float z\nproperty uchar red\nend_header\n1 2 3 256\n";

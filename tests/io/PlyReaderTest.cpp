@@ -228,6 +228,24 @@ TEST(PlyReader, AcceptsCrlfHeadersAndEmptyClouds) {
     EXPECT_EQ(cloud->Size(), 0u);
 }
 
+TEST(PlyReader, ReadsAsciiWithCrlfCommentsSignsAndNoFinalNewline) {
+    const auto dir = test::TestDir();
+    auto cloud = ReadText(dir / "w.ply",
+                          "ply\r\nformat ascii 1.0\r\ncomment a\r\nobj_info scanner\r\nelement empty 3\r\n"
+                          "element vertex 3\r\nproperty float x\r\ncomment between properties\r\nproperty float y\r\n"
+                          "property float z\r\nproperty float normal_x\r\nproperty float normal_y\r\n"
+                          "property float normal_z\r\nend_header\r\n"
+                          "  1\t2 3 0 0 1 \r\n\r\n   \r\n+4 -5e0 6.5 1 0 0\r\n7 8 9 0 1 0");
+    ASSERT_TRUE(cloud) << cloud.error();
+    ASSERT_EQ(cloud->Size(), 3u);
+    EXPECT_EQ(cloud->Local(1), Eigen::Vector3f(4, -5, 6.5f));
+    EXPECT_EQ(cloud->Local(2), Eigen::Vector3f(7, 8, 9));
+    ASSERT_TRUE(cloud->HasNormals());
+    EXPECT_EQ(cloud->nz[0], 1.f);
+    EXPECT_EQ(cloud->nx[1], 1.f);
+    EXPECT_EQ(cloud->ny[2], 1.f);
+}
+
 TEST(PlyReader, ReportsProgressUpToOne) {
     const auto dir = test::TestDir();
     std::vector<std::vector<double>> rows(100000, {1, 2, 3});
