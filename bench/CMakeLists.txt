@@ -2,3 +2,4 @@
 add_subdirectory(io)
 add_subdirectory(render_cpu)
 add_subdirectory(scene)
+add_subdirectory(index)

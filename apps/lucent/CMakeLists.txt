@@ -5,10 +5,12 @@ add_executable(lucent
   RenderOptions.cpp
   RenderCommand.cpp
   GenerateCommand.cpp
+  NormalsCommand.cpp
 )
 target_link_libraries(lucent PRIVATE
   lucent::core
   lucent::io
+  lucent::index
   lucent::shading
   lucent::pipelines
   lucent::scene

@@ -11,5 +11,6 @@ using Action = std::function<int()>;
 
 void AddRenderCommand(CLI::App& app, Action& action);
 void AddGenerateCommand(CLI::App& app, Action& action);
+void AddNormalsCommand(CLI::App& app, Action& action);
 
 }  // namespace lucent::cli

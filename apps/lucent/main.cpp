@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
     // Subcommands register here.
     lucent::cli::AddRenderCommand(app, action);
     lucent::cli::AddGenerateCommand(app, action);
+    lucent::cli::AddNormalsCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
 }
