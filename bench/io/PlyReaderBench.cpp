@@ -5,6 +5,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include <unistd.h>
 
@@ -16,8 +17,9 @@
 namespace lucent::io {
 namespace {
 
-// xyz float, rgb uchar, normals float: 27 bytes per point in binary.
-PointCloud MakeCloud(std::size_t n) {
+// xyz float, rgb uchar, normals float: 27 bytes per point in binary. With an intensity
+// attribute (29 bytes) the reader leaves its one-pass path for the per-column loops.
+PointCloud MakeCloud(std::size_t n, bool intensity = false) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> position(-50.f, 50.f), unit(-1.f, 1.f);
     PointCloud c;
@@ -26,6 +28,11 @@ PointCloud MakeCloud(std::size_t n) {
         c.x[i] = position(rng), c.y[i] = position(rng), c.z[i] = position(rng);
         c.rgba[i] = PackRgb(std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng()));
         c.nx[i] = unit(rng), c.ny[i] = unit(rng), c.nz[i] = unit(rng);
+    }
+    if (intensity) {
+        Attribute a("intensity", ScalarType::UInt16, n);
+        for (auto& v : a.As<std::uint16_t>()) v = std::uint16_t(rng());
+        c.attributes.push_back(std::move(a));
     }
     return c;
 }
@@ -38,13 +45,13 @@ public:
     ~TempFiles() { std::filesystem::remove_all(dir_); }
 
     // The PLY file of n points in the given encoding, written on first use.
-    const std::filesystem::path& Ply(std::size_t n, bool binary) {
-        auto& path = files_[{n, binary}];
+    const std::filesystem::path& Ply(std::size_t n, bool binary, bool intensity) {
+        auto& path = files_[{n, binary, intensity}];
         if (path.empty()) {
-            path = dir_ / ((binary ? "binary_" : "ascii_") + std::to_string(n) + ".ply");
+            path = dir_ / ((binary ? "binary_" : "ascii_") + std::to_string(n) + (intensity ? "_i" : "") + ".ply");
             WriteOptions options;
             options.binary = binary;
-            if (!WritePly(MakeCloud(n), path, options)) std::abort();
+            if (!WritePly(MakeCloud(n, intensity), path, options)) std::abort();
         }
         return path;
     }
@@ -52,7 +59,7 @@ public:
 
 private:
     std::filesystem::path dir_;
-    std::map<std::pair<std::size_t, bool>, std::filesystem::path> files_;
+    std::map<std::tuple<std::size_t, bool, bool>, std::filesystem::path> files_;
 };
 
 TempFiles& Files() {
@@ -60,9 +67,9 @@ TempFiles& Files() {
     return files;
 }
 
-void Read(benchmark::State& state, bool binary) {
+void Read(benchmark::State& state, bool binary, bool intensity = false) {
     const std::size_t n = std::size_t(state.range(0));
-    const auto& path = Files().Ply(n, binary);
+    const auto& path = Files().Ply(n, binary, intensity);
     const auto bytes = std::filesystem::file_size(path);
     for (auto _ : state) {
         auto cloud = ReadPly(path);
@@ -77,6 +84,7 @@ void Read(benchmark::State& state, bool binary) {
 }
 
 void BM_PlyReadBinary(benchmark::State& state) { Read(state, true); }
+void BM_PlyReadBinaryWithAttribute(benchmark::State& state) { Read(state, true, true); }
 void BM_PlyReadAscii(benchmark::State& state) { Read(state, false); }
 
 void Write(benchmark::State& state, bool binary) {
@@ -98,6 +106,7 @@ void BM_PlyWriteBinary(benchmark::State& state) { Write(state, true); }
 void BM_PlyWriteAscii(benchmark::State& state) { Write(state, false); }
 
 BENCHMARK(BM_PlyReadBinary)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlyReadBinaryWithAttribute)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlyReadAscii)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlyWriteBinary)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlyWriteAscii)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();

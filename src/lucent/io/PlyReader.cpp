@@ -159,8 +159,6 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
     return Fail(file + ": missing end_header");
 }
 
-// ---- Binary values -------------------------------------------------------------------
-
 template <class T, bool Swap>
 inline T Load(const std::byte* p) {
     if constexpr (!Swap || sizeof(T) == 1) {
@@ -224,8 +222,6 @@ inline std::uint32_t ColourByte(T v) {
         return std::uint32_t(std::clamp<std::int64_t>(std::int64_t(v), 0, 255));
     }
 }
-
-// ---- The vertex element as columns -------------------------------------------------
 
 enum class Role { PositionFloat, PositionOffset, Normal, Colour, Attribute };
 
@@ -460,8 +456,6 @@ void ChooseOrigin(const std::byte* record, bool swap, const VertexLayout& layout
 // Records per block: a block's bytes stay in cache while each column loop runs over it.
 std::size_t BlockRecords(std::size_t stride) { return std::max<std::size_t>(1, (std::size_t(256) << 10) / std::max<std::size_t>(stride, 1)); }
 
-// ---- Binary bodies -------------------------------------------------------------------
-
 // Walks one binary record with list properties; returns its end, or null if it runs
 // past `end`. If `compact` is given, copies the scalar properties there.
 const std::byte* WalkRecord(const Element& e, const std::byte* p, const std::byte* end, bool swap,
@@ -550,8 +544,6 @@ Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const
     }
     return {};
 }
-
-// ---- Ascii bodies --------------------------------------------------------------------
 
 // Separators within a line; '\n' ends the line (and the record).
 inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
