@@ -6,6 +6,8 @@ add_executable(lucent
   RenderCommand.cpp
   GenerateCommand.cpp
   NormalsCommand.cpp
+  InfoCommand.cpp
+  ConvertCommand.cpp
 )
 target_link_libraries(lucent PRIVATE
   lucent::core

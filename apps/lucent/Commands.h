@@ -12,5 +12,7 @@ using Action = std::function<int()>;
 void AddRenderCommand(CLI::App& app, Action& action);
 void AddGenerateCommand(CLI::App& app, Action& action);
 void AddNormalsCommand(CLI::App& app, Action& action);
+void AddInfoCommand(CLI::App& app, Action& action);
+void AddConvertCommand(CLI::App& app, Action& action);
 
 }  // namespace lucent::cli

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
     lucent::cli::AddRenderCommand(app, action);
     lucent::cli::AddGenerateCommand(app, action);
     lucent::cli::AddNormalsCommand(app, action);
+    lucent::cli::AddInfoCommand(app, action);
+    lucent::cli::AddConvertCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
 }

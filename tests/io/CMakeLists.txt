@@ -4,3 +4,20 @@ lucent_add_test(io
           PlyWriterTest.cpp ReadPointCloudTest.cpp RealDataTest.cpp
           E57ReaderTest.cpp LasReaderTest.cpp PcdReaderTest.cpp SpbrReaderTest.cpp TextReadersTest.cpp
   LIBS lucent::io liblzf::liblzf)
+
+# The CLI over the readers: convert round trips and info, on a real scan when present.
+if(TARGET lucent AND EXISTS "${LUCENT_SHARED_DATA_DIR}/pdal_autzen/autzen_trim.las")
+  add_test(NAME lucent_convert.RoundTripsLasThroughSpbrAndPly
+           COMMAND ${CMAKE_COMMAND} -DLUCENT=$<TARGET_FILE:lucent> -DINPUT=${LUCENT_SHARED_DATA_DIR}/pdal_autzen/autzen_trim.las
+                   -DPOINTS=110000 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/convert -P ${CMAKE_CURRENT_SOURCE_DIR}/ConvertRoundTrip.cmake)
+endif()
+function(lucent_io_cli_error name expect)
+  add_test(NAME lucent_io_cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DLUCENT=$<TARGET_FILE:lucent> "-DARGS=${ARGN}" "-DEXPECT=${expect}"
+                   -DWORKDIR=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${PROJECT_SOURCE_DIR}/tests/scene/ExpectCliError.cmake)
+endfunction()
+if(TARGET lucent)
+  lucent_io_cli_error(ConvertRefusesToOverwriteItsInput "^lucent: not_las.las: output would overwrite the input not_las.las"
+                      convert not_las.las -o not_las.las)
+  lucent_io_cli_error(InfoNamesABrokenFile "^lucent: not_las.las: not a LAS file \\(no LASF signature\\)" info not_las.las)
+endif()

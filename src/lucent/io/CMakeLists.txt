@@ -6,6 +6,7 @@ find_package(Boost REQUIRED)  # header-only: Boost.CRC for E57 page checksums
 add_library(lucent_io STATIC
   AtomicFile.cpp
   E57Reader.cpp
+  FileDescription.cpp
   LasReader.cpp
   LasWriter.cpp
   MappedFile.cpp
