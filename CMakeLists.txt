@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LUCENT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LUCENT_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(LUCENT_BUILD_FUZZERS "Build libFuzzer targets for the readers (clang; instruments the whole build)" OFF)
 option(LUCENT_BUILD_VIEWER "Build the GLFW/ImGui viewer and the GL renderer" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -27,6 +28,17 @@ target_compile_options(lucent_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 add_library(lucent_opt INTERFACE)
 target_compile_options(lucent_opt INTERFACE $<$<CONFIG:Release>:-O3>)
 
+if(LUCENT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LUCENT_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage for libFuzzer and address/undefined checks everywhere; page CRCs are not
+  # enforced (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION) so mutations reach the decoders.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g
+                      -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src/lucent)
 add_subdirectory(apps/lucent)
 
@@ -35,6 +47,9 @@ if(LUCENT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(LUCENT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 if(LUCENT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -2,3 +2,4 @@
 add_subdirectory(render_cpu)
 add_subdirectory(scene)
 add_subdirectory(index)
+add_subdirectory(io)

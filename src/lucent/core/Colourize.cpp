@@ -105,8 +105,8 @@ Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniform
         case ColourMode::Intensity: {
             const Attribute* a = cloud.FindAttribute("intensity");
             if (!a) return Fail("no intensity column to colour by");
-            const auto [lo, hi] = Percentiles(n, [&](std::size_t i) { return a->Get(i); });
-            const double k = 255.0 / (hi - lo);
+            const auto range = Percentiles(n, [&](std::size_t i) { return a->Get(i); });
+            const double lo = range.first, k = 255.0 / (range.second - range.first);
             cloud.rgba.resize(n);
             std::visit([&](const auto& values) {
                 for (std::size_t i = 0; i < n; ++i) {

@@ -445,11 +445,15 @@ Result<PointCloud> DecodeE57(std::span<const std::uint8_t> bytes, const std::str
         const std::uint32_t computed = Crc32c({p, std::size_t(pageSize) - kCrcBytes});
         const std::uint8_t* s = p + pageSize - kCrcBytes;
         const std::uint32_t stored = (std::uint32_t(s[0]) << 24) | (std::uint32_t(s[1]) << 16) | (std::uint32_t(s[2]) << 8) | s[3];
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // fuzzers mutate bytes without fixing CRCs
         if (computed != stored) {
             char buf[96];
             std::snprintf(buf, sizeof buf, ": page %zu fails its CRC check (stored %08x, computed %08x)", page, stored, computed);
             return Fail(name + buf);
         }
+#else
+        (void)computed, (void)stored;
+#endif
         if ((page & 0x3FFF) == 0) ReportProgress(options.progress, "checking " + name, double(page) / double(pageCount));
     }
 

@@ -48,7 +48,7 @@ bool IsComment(std::string_view line) {
 // front, so every row fills each of them.
 class RowSink {
 public:
-    RowSink(PointCloud& cloud, const std::string& name, const ReadOptions& options) : cloud_(cloud), name_(name), options_(options) {}
+    RowSink(PointCloud& cloud, const std::string& name) : cloud_(cloud), name_(name) {}
 
     Result<void> SetColumns(const TextColumns& layout) {
         roles_.clear();
@@ -167,7 +167,6 @@ private:
 
     PointCloud& cloud_;
     const std::string& name_;
-    const ReadOptions& options_;
     std::vector<Slot> roles_;
     std::array<double, kMaxFields> values_{};
     std::array<double, 16> transform_{};
@@ -227,7 +226,7 @@ TextColumns TextColumns::Guess(std::span<const std::string_view> fields) {
 Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
     TextScanner text(bytes);
     PointCloud cloud;
-    RowSink sink(cloud, name, options);
+    RowSink sink(cloud, name);
     std::string_view line, fields[kMaxFields];
     std::uint64_t promised = 0;   // count line of the current block
     std::size_t blockStart = 0;   // cloud size when the block began
@@ -269,7 +268,7 @@ Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::str
 Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
     TextScanner text(bytes);
     PointCloud cloud;
-    RowSink sink(cloud, name, options);
+    RowSink sink(cloud, name);
     sink.DropZeroPoints(true);
     std::string_view line, fields[kMaxFields];
     auto nextData = [&]() -> std::size_t {  // fields of the next non-empty line, 0 at the end
@@ -338,7 +337,7 @@ Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::str
                              const TextColumns* columns) {
     TextScanner text(bytes);
     PointCloud cloud;
-    RowSink sink(cloud, name, options);
+    RowSink sink(cloud, name);
     std::string_view line, fields[kMaxFields + 1];
     bool configured = false;
     while (text.NextLine(line)) {
@@ -346,7 +345,7 @@ Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::str
         if (!configured && !columns && Trim(line).substr(0, 2) == "//") {
             auto named = TextColumns::Parse(Trim(line).substr(2));
             PointCloud probe;
-            RowSink check(probe, name, options);
+            RowSink check(probe, name);
             if (named && check.SetColumns(*named)) {
                 if (auto ok = sink.SetColumns(*named); !ok) return Fail(ok.error());
                 configured = true;

@@ -1,0 +1,9 @@
+# libFuzzer targets, one per reader: fuzz_las, fuzz_pcd, fuzz_pts, fuzz_ptx, fuzz_xyz,
+# fuzz_spbr, fuzz_e57. Needs clang (-DLUCENT_BUILD_FUZZERS=ON sets the sanitizer flags
+# for the whole build, see the top CMakeLists.txt). scripts/fuzz.sh builds and runs them.
+foreach(reader las pcd pts ptx xyz spbr e57)
+  add_executable(fuzz_${reader} ReaderFuzzer.cpp)
+  target_compile_definitions(fuzz_${reader} PRIVATE LUCENT_FUZZ_READER="${reader}")
+  target_link_libraries(fuzz_${reader} PRIVATE lucent::io)
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+endforeach()
