@@ -12,8 +12,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LUCENT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LUCENT_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(LUCENT_BUILD_FUZZERS "Build libFuzzer targets for the readers (clang; instruments the whole build)" OFF)
 option(LUCENT_BUILD_VIEWER "Build the GLFW/ImGui viewer and the GL renderer" OFF)
-option(LUCENT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -30,10 +30,12 @@ target_compile_options(lucent_opt INTERFACE $<$<CONFIG:Release>:-O3>)
 
 if(LUCENT_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "LUCENT_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+    message(FATAL_ERROR "LUCENT_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
   endif()
-  # Every library gets coverage instrumentation and the sanitizers the fuzzers rely on.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  # Coverage for libFuzzer and address/undefined checks everywhere; page CRCs are not
+  # enforced (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION) so mutations reach the decoders.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g
+                      -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -46,10 +48,10 @@ if(LUCENT_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+if(LUCENT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 if(LUCENT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
-endif()
-if(LUCENT_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
 endif()
