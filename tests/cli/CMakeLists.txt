@@ -1,0 +1,26 @@
+# The `lucent` command as a user runs it: end-to-end renders and one-line errors.
+if(NOT TARGET lucent)
+  return()
+endif()
+set(expect_error ${PROJECT_SOURCE_DIR}/tests/scene/ExpectCliError.cmake)
+function(lucent_render_error name expect)
+  add_test(NAME lucent_render.${name}
+           COMMAND ${CMAKE_COMMAND} -DLUCENT=$<TARGET_FILE:lucent> "-DARGS=${ARGN}" "-DEXPECT=${expect}"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/errors -P ${expect_error})
+endfunction()
+lucent_render_error(RejectsAMissingInput "^lucent: missing.ply: cannot open" render missing.ply -o out.png)
+lucent_render_error(RejectsAnUnknownImageType "^lucent: out.jpg: output must end in .png or .pfm"
+                    render missing.ply -o out.jpg)
+lucent_render_error(RejectsKdAboveOne "^lucent: --kd must lie in \\[0, 1\\], got 1.5" render missing.ply -o out.png --kd 1.5)
+lucent_render_error(RejectsABadSize "^lucent: --size: expected WxH such as 1920x1080, got '640'"
+                    render missing.ply -o out.png --size 640)
+lucent_render_error(RejectsBackgroundAboveOne "^lucent: --bg: components are floats in \\[0, 1\\], got 1.2"
+                    render missing.ply -o out.png --bg 0.5,1.2,0)
+lucent_render_error(RejectsAViewPresetInWorldSpace "^lucent: --light: 'front' is not a world-space preset"
+                    render missing.ply -o out.png --light-space world --light front)
+lucent_render_error(RejectsOpacityOne "^lucent: --opacity must lie in \\(0, 1\\), got 1" render missing.ply -o out.png --opacity 1)
+lucent_render_error(RejectsAnUnknownColourMode "^lucent: --color: expected rgb, intensity, height, class or uniform"
+                    render missing.ply -o out.png --color sepia)
+
+add_test(NAME lucent_render.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/e2e)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# generate -> render as a user would: PNG and PFM written, parameters in the PNG, the
+# same image for 1 and 2 threads, inputs never overwritten, unshaded when asked.
+set -euo pipefail
+lucent=$1 dir=$2
+rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$lucent" generate cube -o cube.ply --points 60000 --normals --quiet
+"$lucent" render cube.ply -o a.png --size 160x120 --repeat 16 --threads 1 -q
+"$lucent" render cube.ply -o b.png --size 160x120 --repeat 16 --threads 2 -q
+cmp -s a.png b.png || fail "1 and 2 threads gave different images"
+grep -aq "lucent render --size 160x120 --repeat 16" a.png || fail "PNG lacks the equivalent command"
+
+"$lucent" render cube.ply -o a.pfm --size 160x120 --repeat 16 -q
+[ "$(head -c 3 a.pfm | od -An -c | tr -d ' ')" = 'PF\n' ] || fail "PFM magic"
+size=$(stat -c %s a.pfm)
+header=$(head -c 20 a.pfm | head -n 3 | wc -c)
+[ "$size" -eq $((header + 160 * 120 * 12)) ] || fail "PFM size $size"
+
+before=$(md5sum cube.ply)
+if "$lucent" render cube.ply -o cube.ply 2> err.txt; then fail "wrote over the input"; fi
+[ "$(md5sum cube.ply)" = "$before" ] || fail "input changed"
+
+# Without normals and with --no-shading the render still succeeds; with normals missing
+# Lucent estimates them and says so.
+"$lucent" generate plane -o plane.ply --points 20000 --quiet
+"$lucent" render plane.ply -o plane.png --size 64x64 --repeat 4 2> log.txt
+grep -q "estimated them by PCA" log.txt || fail "no note about estimated normals"
+"$lucent" render plane.ply -o plane2.png --size 64x64 --repeat 4 --no-shading -q
+echo "render end to end: ok"
