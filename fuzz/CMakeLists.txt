@@ -1,8 +1,8 @@
-# libFuzzer targets, built only with clang and -DLUCENT_BUILD_FUZZERS=ON (the top-level
-# CMakeLists.txt then instruments every library with the fuzzer and sanitizers).
-add_executable(lucent_ply_fuzz PlyReaderFuzz.cpp)
-target_link_libraries(lucent_ply_fuzz PRIVATE lucent::io lucent_warnings)
-target_link_options(lucent_ply_fuzz PRIVATE -fsanitize=fuzzer)
+# fuzz_ply: the PLY reader straight from memory (ReadPlyBytes); dictionary ply.dict,
+# seeds in corpus/.
+add_executable(fuzz_ply PlyReaderFuzz.cpp)
+target_link_libraries(fuzz_ply PRIVATE lucent::io lucent_warnings)
+target_link_options(fuzz_ply PRIVATE -fsanitize=fuzzer)
 # libFuzzer targets, one per reader: fuzz_las, fuzz_pcd, fuzz_pts, fuzz_ptx, fuzz_xyz,
 # fuzz_spbr, fuzz_e57. Needs clang (-DLUCENT_BUILD_FUZZERS=ON sets the sanitizer flags
 # for the whole build, see the top CMakeLists.txt). scripts/fuzz.sh builds and runs them.

@@ -1,9 +1,8 @@
 // libFuzzer target: any bytes given to the PLY reader either read as a valid cloud or
 // fail with a message naming the file; never a crash, a hang or a huge allocation
 // (run with -rss_limit_mb and -malloc_limit_mb to hold it to that).
-//   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DLUCENT_BUILD_FUZZERS=ON
-//   ninja -C build-fuzz lucent_ply_fuzz
-//   build-fuzz/fuzz/lucent_ply_fuzz -dict=fuzz/ply.dict -max_total_time=60 fuzz/corpus
+//   scripts/fuzz.sh 60 ply      (or by hand:)
+//   build-fuzz/fuzz/fuzz_ply -dict=fuzz/ply.dict -max_total_time=60 <scratch folder> fuzz/corpus
 #include <cstddef>
 #include <cstdint>
 

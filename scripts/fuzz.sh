@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-20}"
 shift || true
 readers=("$@")
-((${#readers[@]})) || readers=(las pcd pts ptx xyz spbr e57)
+((${#readers[@]})) || readers=(ply las pcd pts ptx xyz spbr e57)
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ is needed (apt-get install clang libclang-rt-dev)"; exit 1; }
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLUCENT_BUILD_FUZZERS=ON \
@@ -29,14 +29,17 @@ for r in "${readers[@]}"; do
     find "$data" -name "$pattern" -size -1024k -exec cp -n {} "$corpus/" \; 2>/dev/null || true
   fi
   case "$r" in
+    ply) cp fuzz/corpus/*.ply "$corpus/" ;;
     pts) printf '2\n1 2 3 4 5 6 7\n1.5 2.5 3.5 -4 0 0 255\n' > "$corpus/seed.pts" ;;
     ptx) printf '1\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n10 20 30 1\n1 2 3 0.5\n0 0 0 0.5\n' > "$corpus/seed.ptx" ;;
     xyz) printf 'x,y,z,r,g,b\n1,2,3,4,5,6\n7,8,9,10,11,12\n' > "$corpus/seed.xyz" ;;
     spbr) printf '#/SPBR_ASCII_Data\n#/RepeatLevel 10\n#/NumParticles 2\n#/EndHeader\n1 2 3 0 0 1 255 0 0\n4 5 6 1 0 0 0 255 0\n' > "$corpus/seed.spbr" ;;
     pcd) printf 'VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3 255\n4 5 6 65280\n' > "$corpus/seed.pcd" ;;
   esac
+  dict=()
+  [ -f "fuzz/$r.dict" ] && dict=(-dict="fuzz/$r.dict")
   echo "== fuzz_$r: ${seconds}s, $(ls "$corpus" | wc -l) seeds"
-  if ! ASAN_OPTIONS=allocator_may_return_null=0:detect_leaks=1 build-fuzz/fuzz/fuzz_$r "$corpus" -max_total_time="$seconds" \
+  if ! ASAN_OPTIONS=allocator_may_return_null=0:detect_leaks=1 build-fuzz/fuzz/fuzz_$r "$corpus" "${dict[@]}" -max_total_time="$seconds" \
       -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 -max_len=1048576 -print_final_stats=1 \
       -artifact_prefix=build-fuzz/crashes/"$r"- 2>build-fuzz/fuzz_$r.log; then
     echo "fuzz_$r FAILED: see build-fuzz/fuzz_$r.log and build-fuzz/crashes/"; tail -30 build-fuzz/fuzz_$r.log; status=1
