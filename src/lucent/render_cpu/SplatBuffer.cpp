@@ -7,21 +7,11 @@
 #include <omp.h>
 
 #include "lucent/core/Check.h"
+#include "lucent/core/Morton.h"
 #include "lucent/core/Random.h"
 
 namespace lucent::render_cpu {
 namespace {
-
-// Spreads the low 21 bits of v so that two zero bits follow each bit.
-std::uint64_t Spread3(std::uint64_t v) {
-    v &= 0x1FFFFF;
-    v = (v | v << 32) & 0x1F00000000FFFFull;
-    v = (v | v << 16) & 0x1F0000FF0000FFull;
-    v = (v | v << 8) & 0x100F00F00F00F00Full;
-    v = (v | v << 4) & 0x10C30C30C30C30C3ull;
-    v = (v | v << 2) & 0x1249249249249249ull;
-    return v;
-}
 
 std::int16_t ToSnorm16(float v) {
     return std::int16_t(std::lround(std::clamp(v, -1.f, 1.f) * 32767.f));
@@ -93,7 +83,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     const float scale = float((1u << 21) - 1) / extent;
     auto mortonOf = [&](std::uint32_t i) {
         const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale, 0.f, 2097151.f)); };
-        return Spread3(q(cloud.x[i], lo.x())) | Spread3(q(cloud.y[i], lo.y())) << 1 | Spread3(q(cloud.z[i], lo.z())) << 2;
+        return MortonCode3(q(cloud.x[i], lo.x()), q(cloud.y[i], lo.y()), q(cloud.z[i], lo.z()));
     };
 #pragma omp parallel
     {
