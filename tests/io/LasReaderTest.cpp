@@ -152,6 +152,22 @@ TEST(LasReader, ReadsEightBitValuesStoredInSixteenBitFields) {
     EXPECT_EQ(warning, "test.las: colour values are all below 256; read as 8-bit");
 }
 
+TEST(LasReader, SwitchesToSixteenBitColourInALaterBlock) {
+    // More points than one 8 MiB read block holds; only the last has a 16-bit value, so
+    // the blocks before it are re-read with the 16-bit shift.
+    std::vector<TestPoint> points(400000, UtmPoints()[1]);
+    for (auto& p : points) p.r = 200, p.g = 100, p.b = 50;
+    points.back().r = 65535;
+    const std::vector<std::uint8_t> bytes = MakeLas(2, 2, points);
+    const fs::path path = fs::path(::testing::TempDir()) / "late_sixteen_bit.las";
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    auto cloud = ReadLas(path, {});
+    ASSERT_TRUE(cloud) << cloud.error();
+    ASSERT_EQ(cloud->Size(), 400000u);
+    EXPECT_EQ(cloud->rgba[0], PackRgb(0, 0, 0));  // 200 >> 8
+    EXPECT_EQ(cloud->rgba.back(), PackRgb(255, 0, 0));
+}
+
 TEST(LasReader, SkipsExtraBytes) {
     auto cloud = Decode(MakeLas(4, 7, UtmPoints(), 11));
     ASSERT_TRUE(cloud) << cloud.error();

@@ -5,6 +5,7 @@ find_package(pugixml REQUIRED)
 find_package(Boost REQUIRED)  # header-only: Boost.CRC for E57 page checksums
 add_library(lucent_io STATIC
   AtomicFile.cpp
+  ByteSource.cpp
   E57Reader.cpp
   FileDescription.cpp
   LasReader.cpp

@@ -5,8 +5,8 @@
 #include <cstring>
 
 #include "lucent/io/ByteReader.h"
+#include "lucent/io/ByteSource.h"
 #include "lucent/io/LasFormat.h"
-#include "lucent/io/MappedFile.h"
 
 namespace lucent::io {
 namespace {
@@ -39,7 +39,7 @@ void DecodeRange(const std::uint8_t* records, std::size_t stride, const LasLayou
                  const Transform& t, int rgbShift, const Columns& c, std::size_t begin,
                  std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-        const std::uint8_t* r = records + i * stride;
+        const std::uint8_t* r = records + (i - begin) * stride;  // records: the record of row `begin`
         c.x[i] = float(double(Load<std::int32_t>(r + 0)) * t.scale[0] + t.shift[0]);
         c.y[i] = float(double(Load<std::int32_t>(r + 4)) * t.scale[1] + t.shift[1]);
         c.z[i] = float(double(Load<std::int32_t>(r + 8)) * t.scale[2] + t.shift[2]);
@@ -127,12 +127,15 @@ std::string LazHint(const std::string& name) {
 
 }  // namespace
 
-Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name) {
-    if (bytes.size() < 4 || std::memcmp(bytes.data(), "LASF", 4) != 0)
+namespace {
+
+// The header from its first bytes (`head`, up to 375 of them) and the file's size.
+Result<LasHeader> ParseHeader(std::span<const std::uint8_t> head, std::uint64_t fileSize, const std::string& name) {
+    if (head.size() < 4 || std::memcmp(head.data(), "LASF", 4) != 0)
         return Fail(name + ": not a LAS file (no LASF signature)");
-    if (bytes.size() < kMinHeaderSize)
-        return Fail(name + ": file is " + Num(bytes.size()) + " bytes, too short for a LAS header (227)");
-    const std::uint8_t* h = bytes.data();
+    if (fileSize < kMinHeaderSize)
+        return Fail(name + ": file is " + Num(fileSize) + " bytes, too short for a LAS header (227)");
+    const std::uint8_t* h = head.data();
     LasHeader header;
     header.globalEncoding = Load<std::uint16_t>(h + 6);
     header.versionMajor = h[24];
@@ -154,16 +157,20 @@ Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std
         header.max[a] = Load<double>(h + 179 + 16 * a);
         header.min[a] = Load<double>(h + 187 + 16 * a);
     }
-    if (headerSize < kMinHeaderSize || headerSize > bytes.size())
-        return Fail(name + ": header size " + Num(headerSize) + " is outside 227.." + Num(bytes.size()));
+    if (headerSize < kMinHeaderSize || headerSize > fileSize)
+        return Fail(name + ": header size " + Num(headerSize) + " is outside 227.." + Num(fileSize));
+    header.headerSize = headerSize;
+    header.vlrCount = Load<std::uint32_t>(h + 100);
     if (header.versionMinor >= 4) {
-        if (headerSize < 375) return Fail(name + ": LAS 1.4 header size " + Num(headerSize) + " is below 375");
+        if (headerSize < 375 || head.size() < 375) return Fail(name + ": LAS 1.4 header size " + Num(headerSize) + " is below 375");
+        header.evlrOffset = Load<std::uint64_t>(h + 235);
+        header.evlrCount = Load<std::uint32_t>(h + 243);
         const std::uint64_t extended = Load<std::uint64_t>(h + 247);
         if (extended != 0) header.pointCount = extended;
     }
-    if (header.pointDataOffset < headerSize || header.pointDataOffset > bytes.size())
+    if (header.pointDataOffset < headerSize || header.pointDataOffset > fileSize)
         return Fail(name + ": point data offset " + Num(header.pointDataOffset) + " is outside " + Num(headerSize) +
-                    ".." + Num(bytes.size()));
+                    ".." + Num(fileSize));
     if (header.pointFormat > 10) return Fail(name + ": unsupported point format " + Num(header.pointFormat));
     const LasLayout layout = LasLayout::For(header.pointFormat);
     if (header.recordLength < layout.size)
@@ -179,67 +186,70 @@ Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std
     return header;
 }
 
-Result<LasHeader> ReadLasHeader(const std::filesystem::path& path) {
-    auto file = MappedFile::Open(path);
-    if (!file) return Fail(file.error());
-    return DecodeLasHeader(AsUnsigned(file->Bytes()), path.string());
+Result<LasHeader> ReadHeader(ByteSource& source, const std::string& name) {
+    auto head = source.View(0, std::size_t(std::min<std::uint64_t>(source.Size(), 375)), name);
+    if (!head) return Fail(head.error());
+    return ParseHeader(*head, source.Size(), name);
 }
 
-Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::string& name,
-                             const ReadOptions& options) {
-    auto parsed = DecodeLasHeader(bytes, name);
+Result<PointCloud> Decode(ByteSource& source, const std::string& name, const ReadOptions& options) {
+    auto parsed = ReadHeader(source, name);
     if (!parsed) return Fail(parsed.error());
-    const LasHeader& header = *parsed;
-    const std::uint8_t* h = bytes.data();
-    const std::size_t headerSize = Load<std::uint16_t>(h + 94);
+    const LasHeader header = *parsed;
 
     PointCloud cloud;
-    // VLRs sit between the header and the point data.
-    const std::uint32_t vlrCount = Load<std::uint32_t>(h + 100);
-    std::size_t at = headerSize;
-    for (std::uint32_t v = 0; v < vlrCount; ++v) {
-        if (at + kVlrHeaderSize > header.pointDataOffset) {
-            if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(vlrCount) + " runs into the point data; rest ignored");
-            break;
+    {
+        // VLRs sit between the header and the point data.
+        auto preamble = source.View(0, std::size_t(header.pointDataOffset), name);
+        if (!preamble) return Fail(preamble.error());
+        const std::uint8_t* h = preamble->data();
+        std::size_t at = header.headerSize;
+        for (std::uint32_t v = 0; v < header.vlrCount; ++v) {
+            if (at + kVlrHeaderSize > header.pointDataOffset) {
+                if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
+                break;
+            }
+            const std::string_view userId = FixedString(h + at + 2, 16);
+            const std::uint16_t recordId = Load<std::uint16_t>(h + at + 18);
+            const std::size_t length = Load<std::uint16_t>(h + at + 20);
+            if (userId == "laszip encoded") return Fail(LazHint(name));
+            at += kVlrHeaderSize;
+            if (at + length > header.pointDataOffset) {
+                if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
+                break;
+            }
+            KeepCrsRecord(userId, recordId, h + at, length, cloud.crs);
+            at += length;
         }
-        const std::string_view userId = FixedString(h + at + 2, 16);
-        const std::uint16_t recordId = Load<std::uint16_t>(h + at + 18);
-        const std::size_t length = Load<std::uint16_t>(h + at + 20);
-        if (userId == "laszip encoded") return Fail(LazHint(name));
-        at += kVlrHeaderSize;
-        if (at + length > header.pointDataOffset) {
-            if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(vlrCount) + " runs into the point data; rest ignored");
-            break;
-        }
-        KeepCrsRecord(userId, recordId, h + at, length, cloud.crs);
-        at += length;
     }
 
-    const std::uint64_t available = (bytes.size() - header.pointDataOffset) / header.recordLength;
+    const std::uint64_t available = (source.Size() - header.pointDataOffset) / header.recordLength;
     if (header.pointCount > available)
         return Fail(name + ": header promises " + Num(header.pointCount) + " points, file ends after " + Num(available));
     const std::size_t n = std::size_t(header.pointCount);
-    const std::uint8_t* records = h + header.pointDataOffset;
 
     // LAS 1.4 EVLRs after the point data may carry the WKT.
-    if (header.versionMinor >= 4) {
-        std::uint64_t evlrAt = Load<std::uint64_t>(h + 235);
-        const std::uint32_t evlrCount = Load<std::uint32_t>(h + 243);
-        for (std::uint32_t v = 0; v < evlrCount && evlrAt != 0; ++v) {
-            if (evlrAt > bytes.size() || bytes.size() - evlrAt < kEvlrHeaderSize) {
-                if (options.warn) options.warn(name + ": EVLR " + Num(v) + " lies past the end of the file; ignored");
-                break;
-            }
-            const std::uint8_t* e = h + evlrAt;
-            const std::uint64_t length = Load<std::uint64_t>(e + 20);
-            if (length > bytes.size() - evlrAt - kEvlrHeaderSize) {
-                if (options.warn) options.warn(name + ": EVLR " + Num(v) + " runs past the end of the file; ignored");
-                break;
-            }
-            KeepCrsRecord(FixedString(e + 2, 16), Load<std::uint16_t>(e + 18), e + kEvlrHeaderSize,
-                          std::size_t(length), cloud.crs);
-            evlrAt += kEvlrHeaderSize + length;
+    std::uint64_t evlrAt = header.evlrOffset;
+    for (std::uint32_t v = 0; v < header.evlrCount && evlrAt != 0; ++v) {
+        if (evlrAt > source.Size() || source.Size() - evlrAt < kEvlrHeaderSize) {
+            if (options.warn) options.warn(name + ": EVLR " + Num(v) + " lies past the end of the file; ignored");
+            break;
         }
+        auto e = source.View(evlrAt, kEvlrHeaderSize, name);
+        if (!e) return Fail(e.error());
+        const std::uint64_t length = Load<std::uint64_t>(e->data() + 20);
+        const std::string userId(FixedString(e->data() + 2, 16));
+        const std::uint16_t recordId = Load<std::uint16_t>(e->data() + 18);
+        if (length > source.Size() - evlrAt - kEvlrHeaderSize) {
+            if (options.warn) options.warn(name + ": EVLR " + Num(v) + " runs past the end of the file; ignored");
+            break;
+        }
+        if (userId == "LASF_Projection") {
+            auto data = source.View(evlrAt + kEvlrHeaderSize, std::size_t(length), name);
+            if (!data) return Fail(data.error());
+            KeepCrsRecord(userId, recordId, data->data(), data->size(), cloud.crs);
+        }
+        evlrAt += kEvlrHeaderSize + length;
     }
 
     const LasLayout layout = LasLayout::For(header.pointFormat);
@@ -250,9 +260,13 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
     for (int a = 0; a < 3; ++a)
         boundsSane = boundsSane && std::isfinite(header.min[a]) && std::isfinite(header.max[a]) &&
                      header.min[a] <= header.max[a] && std::abs(header.min[a]) < 1e12 && std::abs(header.max[a]) < 1e12;
-    for (int a = 0; a < 3; ++a) {
-        if (boundsSane) origin[a] = std::round(0.5 * (header.min[a] + header.max[a]));
-        else if (n > 0) origin[a] = std::round(double(Load<std::int32_t>(records + 4 * a)) * header.scale[a] + header.offset[a]);
+    if (boundsSane) {
+        for (int a = 0; a < 3; ++a) origin[a] = std::round(0.5 * (header.min[a] + header.max[a]));
+    } else if (n > 0) {
+        auto first = source.View(header.pointDataOffset, 12, name);
+        if (!first) return Fail(first.error());
+        for (int a = 0; a < 3; ++a)
+            origin[a] = std::round(double(Load<std::int32_t>(first->data() + 4 * a)) * header.scale[a] + header.offset[a]);
     }
     cloud.origin = origin;
     Transform t;
@@ -276,40 +290,78 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
     c.scanAngle = column("scan_angle", ScalarType::Float32)->As<float>().data();
     if (layout.gpsTime >= 0) c.gpsTime = column("gps_time", ScalarType::Float64)->As<double>().data();
     if (layout.nir >= 0) c.nir = column("nir", ScalarType::UInt16)->As<std::uint16_t>().data();
-    int rgbShift = 0;
     if (layout.rgb >= 0) {
         cloud.rgba.resize(n);
         c.rgba = cloud.rgba.data();
-        rgbShift = UsesSixteenBitColour(records, header.recordLength, n, layout.rgb) ? 8 : 0;
-        if (rgbShift == 0 && n > 0 && options.warn)
-            options.warn(name + ": colour values are all below 256; read as 8-bit");
     }
 
-    // Blocks of a few million points: progress between blocks, threads within one.
+    // Blocks of ~8 MiB read in turn, each decoded by all threads. Colour starts as
+    // 8-bit-in-16; the first value above 255 switches to 16-bit and re-reads the colour
+    // of earlier blocks (in practice none: 16-bit files show it in their first block).
     const DecodeFn decode = PickDecoder(layout);
-    constexpr std::size_t kBlock = std::size_t(1) << 22;
-    constexpr std::size_t kSlice = std::size_t(1) << 16;
-    for (std::size_t block = 0; block < n; block += kBlock) {
-        const std::size_t blockEnd = std::min(n, block + kBlock);
-        const std::int64_t slices = std::int64_t((blockEnd - block + kSlice - 1) / kSlice);
-#pragma omp parallel for schedule(static)
-        for (std::int64_t s = 0; s < slices; ++s) {
-            const std::size_t begin = block + std::size_t(s) * kSlice;
-            decode(records, header.recordLength, layout, t, rgbShift, c, begin, std::min(blockEnd, begin + kSlice));
+    const std::size_t stride = header.recordLength;
+    const std::size_t blockRecords = BlockRecords(stride);
+    constexpr std::size_t kSlice = std::size_t(1) << 14;
+    int rgbShift = 0;
+    for (std::size_t block = 0; block < n; block += blockRecords) {
+        const std::size_t count = std::min(n - block, blockRecords);
+        auto bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
+        if (!bytes) return Fail(bytes.error());
+        const std::uint8_t* records = bytes->data();
+        if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
+            rgbShift = 8;
+            for (std::size_t earlier = 0; earlier < block; earlier += blockRecords) {
+                const std::size_t m = std::min(block - earlier, blockRecords);
+                auto again = source.View(header.pointDataOffset + std::uint64_t(earlier) * stride, m * stride, name);
+                if (!again) return Fail(again.error());
+                for (std::size_t i = 0; i < m; ++i) {
+                    const std::uint8_t* p = again->data() + i * stride + layout.rgb;
+                    c.rgba[earlier + i] = PackRgb(std::uint8_t(Load<std::uint16_t>(p) >> 8), std::uint8_t(Load<std::uint16_t>(p + 2) >> 8),
+                                                  std::uint8_t(Load<std::uint16_t>(p + 4) >> 8));
+                }
+            }
+            bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
+            if (!bytes) return Fail(bytes.error());
+            records = bytes->data();
         }
-        ReportProgress(options.progress, "reading " + name, double(blockEnd) / double(n));
+        const std::int64_t slices = std::int64_t((count + kSlice - 1) / kSlice);
+#pragma omp parallel for schedule(static)
+        for (std::int64_t sl = 0; sl < slices; ++sl) {
+            const std::size_t begin = std::size_t(sl) * kSlice, end = std::min(count, begin + kSlice);
+            decode(records + begin * stride, stride, layout, t, rgbShift, c, block + begin, block + end);
+        }
+        ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
     }
+    if (layout.rgb >= 0 && rgbShift == 0 && n > 0 && options.warn)
+        options.warn(name + ": colour values are all below 256; read as 8-bit");
     return cloud;
+}
+
+}  // namespace
+
+Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name) {
+    return ParseHeader(bytes, bytes.size(), name);
+}
+
+Result<LasHeader> ReadLasHeader(const std::filesystem::path& path) {
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
+    return ReadHeader(*source, path.string());
+}
+
+Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+    ByteSource source = ByteSource::Memory(bytes);
+    return Decode(source, name, options);
 }
 
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {
     const std::string name = path.string();
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-    auto file = MappedFile::Open(path);
-    if (!file) return Fail(file.error());
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
     if (ext == ".laz") return Fail(LazHint(name));
-    return DecodeLas(AsUnsigned(file->Bytes()), name, options);
+    return Decode(*source, name, options);
 }
 
 }  // namespace lucent::io

@@ -34,9 +34,14 @@ struct LasHeader {
     std::array<double, 3> scale{}, offset{}, min{}, max{};
     std::string systemId, software;
     std::uint16_t globalEncoding = 0;
+    std::size_t headerSize = 0;
+    std::uint32_t vlrCount = 0;
+    std::uint64_t evlrOffset = 0;  // LAS 1.4; 0 when none
+    std::uint32_t evlrCount = 0;
 };
 
-// Reads a LAS file; thread-parallel decode (OpenMP). Errors name the file.
+// Reads a LAS file in ~8 MiB blocks (pread), each decoded by all threads (OpenMP).
+// Errors name the file.
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options);
 
 // The same from bytes in memory (tests, fuzzing); `name` prefixes error messages.

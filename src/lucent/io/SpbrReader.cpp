@@ -12,6 +12,7 @@
 
 #include "lucent/io/AtomicFile.h"
 #include "lucent/io/ByteReader.h"
+#include "lucent/io/ByteSource.h"
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/TextScanner.h"
 
@@ -134,7 +135,11 @@ void Warn(const ReadOptions& options, const std::string& message) {
 
 }  // namespace
 
-Result<SpbrFile> DecodeSpbr(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+namespace {
+
+// `bytes` holds the file, or for a binary file read through `source` at least its header
+// (then the records come from `source`, which reads the whole file).
+Result<SpbrFile> Decode(std::span<const std::uint8_t> bytes, ByteSource& source, const std::string& name, const ReadOptions& options) {
     TextScanner text(bytes);
     SpbrFile file;
     HeaderParser header(name, options, file.settings);
@@ -165,30 +170,36 @@ Result<SpbrFile> DecodeSpbr(std::span<const std::uint8_t> bytes, const std::stri
             }
         }
         if (!ended) return Fail(name + ": binary SPBR header has no #/EndHeader");
-        const std::string_view data = text.Rest();
-        const std::uint64_t available = data.size() / kRecordBytes;
+        const std::uint64_t dataStart = text.Offset(), dataBytes = source.Size() - dataStart;
+        const std::uint64_t available = dataBytes / kRecordBytes;
         std::uint64_t n = available;
         if (!file.settings.numParticles) {
             Warn(options, name + ": no #/NumParticles; reading the " + Num(available) + " records the file holds");
-        } else if (*file.settings.numParticles != available || data.size() % kRecordBytes != 0) {
+        } else if (*file.settings.numParticles != available || dataBytes % kRecordBytes != 0) {
             n = std::min(*file.settings.numParticles, available);
             Warn(options, name + ": #/NumParticles says " + Num(*file.settings.numParticles) + ", the file holds " + Num(available) +
-                              " records" + (data.size() % kRecordBytes ? " and a partial one" : "") + "; using " + Num(n));
+                              " records" + (dataBytes % kRecordBytes ? " and a partial one" : "") + "; using " + Num(n));
         }
         const std::size_t count = std::size_t(n);
         cloud.x.resize(count), cloud.y.resize(count), cloud.z.resize(count);
         cloud.nx.resize(count), cloud.ny.resize(count), cloud.nz.resize(count);
         cloud.rgba.resize(count);
-        const auto* r = reinterpret_cast<const std::uint8_t*>(data.data());
-        constexpr std::size_t kBlock = 1 << 20;
-        for (std::size_t begin = 0; begin < count; begin += kBlock) {
-            const std::size_t end = std::min(count, begin + kBlock);
-            for (std::size_t i = begin; i < end; ++i, r += kRecordBytes) {
+        // ~8 MiB blocks read in turn, each split between the threads.
+        const std::size_t blockRecords = BlockRecords(kRecordBytes);
+        for (std::size_t block = 0; block < count; block += blockRecords) {
+            const std::size_t m = std::min(count - block, blockRecords);
+            auto view = source.View(dataStart + std::uint64_t(block) * kRecordBytes, m * kRecordBytes, name);
+            if (!view) return Fail(view.error());
+            const std::uint8_t* records = view->data();
+#pragma omp parallel for schedule(static)
+            for (std::int64_t j = 0; j < std::int64_t(m); ++j) {
+                const std::uint8_t* r = records + std::size_t(j) * kRecordBytes;
+                const std::size_t i = block + std::size_t(j);
                 cloud.x[i] = Load<float>(r), cloud.y[i] = Load<float>(r + 4), cloud.z[i] = Load<float>(r + 8);
                 cloud.nx[i] = Load<float>(r + 12), cloud.ny[i] = Load<float>(r + 16), cloud.nz[i] = Load<float>(r + 20);
                 cloud.rgba[i] = PackRgb(r[24], r[25], r[26]);
             }
-            ReportProgress(options.progress, "reading " + name, double(end) / double(count));
+            ReportProgress(options.progress, "reading " + name, double(block + m) / double(count));
         }
     } else {
         // Directives may sit anywhere in ASCII files; data lines have 3, 6 or 9 fields.
@@ -244,10 +255,30 @@ Result<SpbrFile> DecodeSpbr(std::span<const std::uint8_t> bytes, const std::stri
     return file;
 }
 
+}  // namespace
+
+Result<SpbrFile> DecodeSpbr(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+    ByteSource source = ByteSource::Memory(bytes);
+    return Decode(bytes, source, name, options);
+}
+
 Result<SpbrFile> ReadSpbrFile(const std::filesystem::path& path, const ReadOptions& options) {
+    const std::string name = path.string();
+    // Binary files stream their records with pread; ASCII ones are scanned from a map.
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
+    constexpr std::string_view kBinary = "#/SPBR_Binary_Data";
+    auto head = source->View(0, std::size_t(std::min<std::uint64_t>(source->Size(), 1 << 20)), name);
+    if (!head) return Fail(head.error());
+    const std::string_view start(reinterpret_cast<const char*>(head->data()), head->size());
+    if (Trim(start.substr(0, 64)).starts_with(kBinary)) {
+        const std::vector<std::uint8_t> header(head->begin(), head->end());  // View is reused for records
+        return Decode(header, *source, name, options);
+    }
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());
-    return DecodeSpbr(AsUnsigned(mapped->Bytes()), path.string(), options);
+    ByteSource memory = ByteSource::Memory(AsUnsigned(mapped->Bytes()));
+    return Decode(AsUnsigned(mapped->Bytes()), memory, name, options);
 }
 
 Result<PointCloud> ReadSpbr(const std::filesystem::path& path, const ReadOptions& options) {

@@ -1,0 +1,68 @@
+#include "lucent/io/ByteSource.h"
+
+#include <cerrno>
+#include <cstring>
+#include <utility>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace lucent::io {
+
+ByteSource ByteSource::Memory(std::span<const std::uint8_t> bytes) {
+    ByteSource s;
+    s.memory_ = bytes;
+    s.size_ = bytes.size();
+    return s;
+}
+
+Result<ByteSource> ByteSource::File(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return Fail(path.string() + ": cannot open (" + std::strerror(errno) + ")");
+    struct stat info {};
+    if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+        ::close(fd);
+        return Fail(path.string() + ": not a regular file");
+    }
+    ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+    ByteSource s;
+    s.fd_ = fd;
+    s.size_ = std::uint64_t(info.st_size);
+    return s;
+}
+
+ByteSource::ByteSource(ByteSource&& other) noexcept
+    : memory_(other.memory_), fd_(std::exchange(other.fd_, -1)), size_(other.size_), buffer_(std::move(other.buffer_)) {}
+
+ByteSource& ByteSource::operator=(ByteSource&& other) noexcept {
+    if (this != &other) {
+        if (fd_ >= 0) ::close(fd_);
+        memory_ = other.memory_, fd_ = std::exchange(other.fd_, -1), size_ = other.size_, buffer_ = std::move(other.buffer_);
+    }
+    return *this;
+}
+
+ByteSource::~ByteSource() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+Result<std::span<const std::uint8_t>> ByteSource::View(std::uint64_t offset, std::size_t n, const std::string& name) {
+    if (offset > size_ || n > size_ - offset)
+        return Fail(name + ": " + std::to_string(n) + " bytes at offset " + std::to_string(offset) + " lie past the end (" +
+                    std::to_string(size_) + " bytes)");
+    if (fd_ < 0) return memory_.subspan(std::size_t(offset), n);
+    if (buffer_.size() < n) buffer_.resize(n);
+    std::size_t done = 0;
+    while (done < n) {
+        const ssize_t got = ::pread(fd_, buffer_.data() + done, n - done, off_t(offset + done));
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0)
+            return Fail(name + ": read failed at offset " + std::to_string(offset + done) + " (" +
+                        (got < 0 ? std::strerror(errno) : "file shrank while reading") + ")");
+        done += std::size_t(got);
+    }
+    return std::span<const std::uint8_t>(buffer_.data(), n);
+}
+
+}  // namespace lucent::io
