@@ -2,6 +2,7 @@
 // and writes them in the format the output's extension names (.ply, .las, .spbr). A
 // single SPBR input written as SPBR keeps its render directives.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "Commands.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/SpbrReader.h"
+#include "lucent/io/TextReaders.h"
 
 namespace lucent::cli {
 namespace {
@@ -18,6 +20,7 @@ namespace {
 struct ConvertArgs {
     std::vector<std::string> inputs;
     std::string output;
+    std::string columns;  // for .xyz/.txt/.csv inputs
     bool ascii = false;
     bool quiet = false;
 };
@@ -26,6 +29,26 @@ std::string LowerExtension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     return ext;
+}
+
+// Reads the inputs as one scene; text inputs use `columns` when it is given.
+Result<PointCloud> ReadInputs(const std::vector<std::string>& inputs, const std::string& columns, const io::ReadOptions& options) {
+    std::optional<io::TextColumns> layout;
+    if (!columns.empty()) {
+        auto parsed = io::TextColumns::Parse(columns);
+        if (!parsed) return Fail(parsed.error());
+        layout = *parsed;
+    }
+    PointCloud merged;
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const std::string ext = LowerExtension(inputs[i]);
+        const bool text = ext == ".xyz" || ext == ".txt" || ext == ".csv";
+        auto cloud = layout && text ? io::ReadXyzColumns(inputs[i], options, *layout) : io::ReadPointCloud(inputs[i], options);
+        if (!cloud) return Fail(cloud.error());
+        if (i == 0) merged = std::move(*cloud);
+        else merged.Append(*cloud);
+    }
+    return merged;
 }
 
 int RunConvert(const ConvertArgs& args) {
@@ -51,8 +74,7 @@ int RunConvert(const ConvertArgs& args) {
         if (auto ok = io::WriteSpbrFile(file->cloud, file->settings, output, writeOptions); !ok) return ReportError(ok.error());
         return 0;
     }
-    std::vector<std::filesystem::path> paths(args.inputs.begin(), args.inputs.end());
-    auto cloud = io::ReadPointClouds(paths, readOptions);
+    auto cloud = ReadInputs(args.inputs, args.columns, readOptions);
     if (!cloud) return ReportError(cloud.error());
     if (!cloud->crs.Empty() && outExt != ".las")
         Warn(output.string() + ": the coordinate system (" + cloud->crs.Describe() + ") is not kept; only LAS stores it");
@@ -68,6 +90,7 @@ void AddConvertCommand(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("convert", "Convert point clouds between PLY, LAS and SPBR binary (by extension)");
     cmd->add_option("inputs", args->inputs, "Point cloud files, merged into one")->required()->check(CLI::ExistingFile);
     cmd->add_option("-o,--output", args->output, "Output file: .ply, .las or .spbr")->required();
+    cmd->add_option("--columns", args->columns, "Columns of .xyz/.txt/.csv inputs, e.g. x,y,z,r,g,b,i (default: detected)");
     cmd->add_flag("--ascii", args->ascii, "PLY: write ascii instead of binary_little_endian");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");
     cmd->callback([args, &action] { action = [args] { return RunConvert(*args); }; });

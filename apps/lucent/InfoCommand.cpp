@@ -22,12 +22,14 @@
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/FileDescription.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/TextReaders.h"
 
 namespace lucent::cli {
 namespace {
 
 struct InfoArgs {
     std::vector<std::string> inputs;
+    std::string columns;  // for .xyz/.txt/.csv inputs
     bool json = false;
     bool quiet = false;
 };
@@ -86,6 +88,12 @@ std::vector<std::string> AttributeNames(const PointCloud& cloud) {
 
 int RunInfo(const InfoArgs& args) {
     int status = 0;
+    std::optional<io::TextColumns> layout;
+    if (!args.columns.empty()) {
+        auto parsed = io::TextColumns::Parse(args.columns);
+        if (!parsed) return ReportError(parsed.error());
+        layout = *parsed;
+    }
     for (const std::string& input : args.inputs) {
         const std::filesystem::path path(input);
         auto description = io::DescribeFile(path);
@@ -96,7 +104,9 @@ int RunInfo(const InfoArgs& args) {
         io::ReadOptions options;
         options.warn = Warn;
         options.progress = TerminalProgress(args.quiet);
-        auto cloud = io::ReadPointCloud(path, options);
+        const std::string ext = path.extension().string();
+        const bool text = ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".XYZ" || ext == ".TXT" || ext == ".CSV";
+        auto cloud = layout && text ? io::ReadXyzColumns(path, options, *layout) : io::ReadPointCloud(path, options);
         if (!cloud) {
             status = ReportError(cloud.error());
             continue;
@@ -143,6 +153,7 @@ void AddInfoCommand(CLI::App& app, Action& action) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* cmd = app.add_subcommand("info", "Format, point count, attributes, bounds, coordinate system and spacing of files");
     cmd->add_option("inputs", args->inputs, "Point cloud files")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--columns", args->columns, "Columns of .xyz/.txt/.csv inputs, e.g. x,y,z,r,g,b,i (default: detected)");
     cmd->add_flag("--json", args->json, "One JSON object per file, one per line");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunInfo(*args); }; });
