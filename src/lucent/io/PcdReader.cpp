@@ -349,8 +349,11 @@ Result<PointCloud> DecodePcd(std::span<const std::uint8_t> bytes, const std::str
             if (got != rawSize) return Fail(name + ": corrupt LZF data (" + Num(got) + " of " + Num(rawSize) + " bytes decoded)");
         }
     } else {
-        // ascii: at least two bytes ("0\n") per value line; reserve no more than that allows.
-        n = std::min<std::uint64_t>(n, dataBytes / 2 + 1);
+        // ascii: every value takes at least two bytes ("0 "), so a line at least two per
+        // value; reserve no more rows than the bytes can hold, whatever POINTS says.
+        std::uint64_t values = 0;
+        for (const auto& f : h.fields) values += f.count;
+        n = std::min<std::uint64_t>(n, dataBytes / (2 * std::max<std::uint64_t>(1, values)) + 1);
     }
 
     PointCloud cloud;
