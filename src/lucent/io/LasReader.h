@@ -12,7 +12,7 @@
 // number_of_returns uint8, classification uint8 (class value without the flag bits),
 // user_data uint8, point_source_id uint16, scan_angle float32 degrees (4); gps_time
 // float64 (8) for formats 1 and 3-10; nir uint16 for 8 and 10. Format 3 thus takes
-// 12 + 4 (rgb) + 14 + 8 = 38 bytes per point.
+// 12 (position) + 4 (rgb) + 12 + 8 = 36 bytes per point.
 #include <array>
 #include <cstdint>
 #include <filesystem>
