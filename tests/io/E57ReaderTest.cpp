@@ -219,6 +219,14 @@ TEST(E57Reader, RejectsUnsupportedFieldTypes) {
               "t.e57: scan 1 (s): field cartesianX: unsupported type 'String'");
 }
 
+TEST(E57Reader, KeepsErrorMessagesOnOneLine) {
+    // Found by fuzz_e57: a scan name from the XML with a newline in it.
+    E57Builder b;
+    const auto offset = b.AddSection({{Raw<float>({1.f})}});
+    EXPECT_EQ(ErrorOf(b.Finish(RootXml(ScanXml("a\nb", offset, 1, "<cartesianX type=\"Str\ting\"/>")))),
+              "t.e57: scan 1 (a?b): field cartesianX: unsupported type 'Str ing'");  // pugixml turns the tab into a space
+}
+
 TEST(E57Reader, RejectsScansWithoutCoordinates) {
     E57Builder b;
     const auto offset = b.AddSection({{Raw<float>({1.f})}});

@@ -25,6 +25,15 @@ namespace {
 
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
+// Text from the XML, made safe for a one-line message: control characters become '?',
+// and it is cut to 60 bytes.
+std::string Quoted(std::string_view text) {
+    std::string out(text.substr(0, 60));
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+    return out;
+}
+
 #if defined(__x86_64__)
 __attribute__((target("sse4.2"))) std::uint32_t Crc32cHardware(const std::uint8_t* p, std::size_t n) {
     std::uint64_t crc = 0xFFFFFFFFu;
@@ -111,7 +120,7 @@ Result<std::int64_t> IntegerAttribute(const pugi::xml_node& node, const char* na
     std::int64_t v = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
     if (ec != std::errc() || end != text.data() + text.size())
-        return Fail(where + ": " + name + " '" + std::string(text.substr(0, 40)) + "' is not an integer");
+        return Fail(where + ": " + name + " '" + Quoted(text) + "' is not an integer");
     return v;
 }
 
@@ -126,7 +135,7 @@ struct Scan {
 Result<Scan> ParseScan(const pugi::xml_node& child, std::size_t index, const std::string& name) {
     Scan scan;
     scan.name = child.child("name").child_value();
-    const std::string where = name + ": scan " + Num(index + 1) + (scan.name.empty() ? "" : " (" + scan.name + ")");
+    const std::string where = name + ": scan " + Num(index + 1) + (scan.name.empty() ? "" : " (" + Quoted(scan.name) + ")");
     const pugi::xml_node points = child.child("points");
     if (!points || std::string_view(points.attribute("type").value()) != "CompressedVector")
         return Fail(where + ": no points CompressedVector");
@@ -154,7 +163,7 @@ Result<Scan> ParseScan(const pugi::xml_node& child, std::size_t index, const std
         field.name = f.name();
         field.target = TargetOf(field.name);
         const std::string_view type = f.attribute("type").value();
-        const std::string fieldWhere = where + ": field " + field.name;
+        const std::string fieldWhere = where + ": field " + Quoted(field.name);
         if (type == "Float") {
             field.encoding = std::string_view(f.attribute("precision").value()) == "single" ? Field::Encoding::Float32 : Field::Encoding::Float64;
         } else if (type == "Integer" || type == "ScaledInteger") {
@@ -173,7 +182,7 @@ Result<Scan> ParseScan(const pugi::xml_node& child, std::size_t index, const std
                     return Fail(fieldWhere + ": scale or offset is not usable");
             }
         } else {
-            return Fail(fieldWhere + ": unsupported type '" + std::string(type) + "'");
+            return Fail(fieldWhere + ": unsupported type '" + Quoted(type) + "'");
         }
         if (field.target == Target::Red || field.target == Target::Green || field.target == Target::Blue) {
             // Colour limits scale to 8 bits; without them, the prototype's range does.
@@ -479,7 +488,7 @@ Result<PointCloud> DecodeE57(std::span<const std::uint8_t> bytes, const std::str
     for (const pugi::xml_node& child : data3D.children("vectorChild")) {
         auto scan = ParseScan(child, index, name);
         if (!scan) return Fail(scan.error());
-        const std::string where = name + ": scan " + Num(index + 1) + (scan->name.empty() ? "" : " (" + scan->name + ")");
+        const std::string where = name + ": scan " + Num(index + 1) + (scan->name.empty() ? "" : " (" + Quoted(scan->name) + ")");
         auto cloud = DecodeScan(pages, *scan, where, packet, droppedInvalid);
         if (!cloud) return Fail(cloud.error());
         total += cloud->Size();
