@@ -1,3 +1,8 @@
+# fuzz_ply: the PLY reader straight from memory (ReadPlyBytes); dictionary ply.dict,
+# seeds in corpus/.
+add_executable(fuzz_ply PlyReaderFuzz.cpp)
+target_link_libraries(fuzz_ply PRIVATE lucent::io lucent_warnings)
+target_link_options(fuzz_ply PRIVATE -fsanitize=fuzzer)
 # libFuzzer targets, one per reader: fuzz_las, fuzz_pcd, fuzz_pts, fuzz_ptx, fuzz_xyz,
 # fuzz_spbr, fuzz_e57. Needs clang (-DLUCENT_BUILD_FUZZERS=ON sets the sanitizer flags
 # for the whole build, see the top CMakeLists.txt). scripts/fuzz.sh builds and runs them.
