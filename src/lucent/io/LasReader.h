@@ -12,7 +12,7 @@
 // number_of_returns uint8, classification uint8 (class value without the flag bits),
 // user_data uint8, point_source_id uint16, scan_angle float32 degrees (4); gps_time
 // float64 (8) for formats 1 and 3-10; nir uint16 for 8 and 10. Format 3 thus takes
-// 12 + 4 (rgb) + 14 + 8 = 38 bytes per point.
+// 12 (position) + 4 (rgb) + 12 + 8 = 36 bytes per point.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -34,9 +34,14 @@ struct LasHeader {
     std::array<double, 3> scale{}, offset{}, min{}, max{};
     std::string systemId, software;
     std::uint16_t globalEncoding = 0;
+    std::size_t headerSize = 0;
+    std::uint32_t vlrCount = 0;
+    std::uint64_t evlrOffset = 0;  // LAS 1.4; 0 when none
+    std::uint32_t evlrCount = 0;
 };
 
-// Reads a LAS file; thread-parallel decode (OpenMP). Errors name the file.
+// Reads a LAS file in ~8 MiB blocks (pread), each decoded by all threads (OpenMP).
+// Errors name the file.
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options);
 
 // The same from bytes in memory (tests, fuzzing); `name` prefixes error messages.
