@@ -1,4 +1,6 @@
 // lucent render INPUT... -o OUT.{png,pfm}: the transparent image of one or more clouds.
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "lucent/io/PfmFile.h"
 #include "lucent/io/PngFile.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/SpbrReader.h"
 
 namespace lucent::cli {
 namespace {
@@ -30,18 +33,45 @@ int Run(const RenderArgs& a) {
     for (const auto& in : a.inputs)
         if (fs::exists(a.output) && fs::equivalent(in, a.output, ec))
             return ReportError(fmt::format("{}: refusing to write the image over an input", a.output.string()));
-    auto request = ToRenderRequest(a.options);
-    if (!request) return ReportError(request.error());
+    if (auto checked = ToRenderRequest(a.options); !checked) return ReportError(checked.error());
 
     const ProgressFn progress = TerminalProgress(a.quiet);
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = progress;
-    auto cloud = io::ReadPointClouds(a.inputs, readOptions);
-    if (!cloud) return ReportError(cloud.error());
-    if (cloud->Empty()) return ReportError(fmt::format("{}: no points to render", a.inputs.front().string()));
+    // Read the inputs one by one: an SPBR file's header carries render settings.
+    RenderOptionArgs options = a.options;
+    PointCloud cloud;
+    bool settingsApplied = false;
+    for (const auto& path : a.inputs) {
+        std::string inputExt = path.extension().string();
+        std::transform(inputExt.begin(), inputExt.end(), inputExt.begin(),
+                       [](unsigned char c) { return char(std::tolower(c)); });
+        Result<PointCloud> next = Fail("");
+        if (inputExt == ".spbr") {
+            auto file = io::ReadSpbrFile(path, readOptions);
+            if (!file) return ReportError(file.error());
+            if (!settingsApplied) {
+                for (const auto& note : ApplySpbrSettings(file->settings, options)) Warn(path.string() + ": " + note);
+                if (file->settings.forcedColour) {
+                    const auto& c = *file->settings.forcedColour;
+                    file->cloud.rgba.assign(file->cloud.Size(), PackRgb(c[0], c[1], c[2]));
+                }
+                settingsApplied = true;
+            }
+            next = std::move(file->cloud);
+        } else {
+            next = io::ReadPointCloud(path, readOptions);
+        }
+        if (!next) return ReportError(next.error());
+        if (cloud.Empty() && !cloud.HasColour()) cloud = std::move(*next);
+        else cloud.Append(*next);
+    }
+    if (cloud.Empty()) return ReportError(fmt::format("{}: no points to render", a.inputs.front().string()));
+    auto request = ToRenderRequest(options);
+    if (!request) return ReportError(request.error());
 
-    auto result = pipelines::RenderCloud(std::move(*cloud), *request, [](std::string_view w) { Warn(w); }, progress);
+    auto result = pipelines::RenderCloud(std::move(cloud), *request, [](std::string_view w) { Warn(w); }, progress);
     if (!result) return ReportError(result.error());
     const auto& report = result->report;
     const Result<void> written = ext == ".png"

@@ -27,6 +27,7 @@ Result<void> ParseSize(const std::string& text, int& width, int& height) {
 
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     auto& r = a.request;
+    a.command = &cmd;
     cmd.add_option("--size", a.size, "Image size WxH")->capture_default_str();
     cmd.add_option("--repeat", r.repeat, "L_R, the number of random subsets averaged")->capture_default_str();
     cmd.add_option("--bg", a.bg, "Background: black | white | #rrggbb | r,g,b (floats in [0,1])")->capture_default_str();
@@ -56,6 +57,32 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                    "colour, else intensity, else uniform grey)");
     cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
+}
+
+std::vector<std::string> ApplySpbrSettings(const io::SpbrSettings& f, RenderOptionArgs& a) {
+    auto given = [&](const char* option) { return a.command && a.command->count(option) > 0; };
+    auto vec = [](const Eigen::Vector3d& v) { return fmt::format("{:.17g},{:.17g},{:.17g}", v.x(), v.y(), v.z()); };
+    auto& r = a.request;
+    std::vector<std::string> notes;
+    // The file's author set opacity through its point density and repeat level (SPBR's
+    // own model), so keep it unless --opacity asks otherwise.
+    if (f.repeatLevel && !given("--repeat")) r.repeat = *f.repeatLevel;
+    if (f.repeatLevel && !given("--opacity")) a.naturalDensity = true;
+    if (f.imageResolutionPx && !given("--size")) a.size = fmt::format("{0}x{0}", *f.imageResolutionPx);
+    if (f.background && !given("--bg"))
+        a.bg = fmt::format("#{:02x}{:02x}{:02x}", (*f.background)[0], (*f.background)[1], (*f.background)[2]);
+    if (f.shading && !*f.shading && !given("--no-shading")) r.shading = false;
+    if (f.lambert && !given("--kd")) r.kd = f.lambert->kd;
+    if (f.lambert && !given("--ka")) r.ka = f.lambert->ka;
+    if (f.phong) notes.emplace_back("#/PhongShading: Lucent shades with Eqs. 6-7 (Lambert); using its kd and ka");
+    if (f.phong && !f.lambert && !given("--kd")) r.kd = f.phong->kd;
+    if (f.phong && !f.lambert && !given("--ka")) r.ka = f.phong->ka;
+    if (f.cameraPosition && !given("--eye")) a.eye = vec(*f.cameraPosition);
+    if (f.lookAt && !given("--look-at")) a.lookAt = vec(*f.lookAt);
+    if (f.viewAngleDeg && !given("--fov")) r.fovYDegrees = *f.viewAngleDeg;
+    if (f.orthographic && !given("--ortho")) r.orthographic = *f.orthographic;
+    if (f.cameraZoom) notes.emplace_back("#/CameraZoom is ignored: set --eye or --fov instead");
+    return notes;
 }
 
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {

@@ -28,4 +28,10 @@ if "$lucent" render cube.ply -o cube.ply 2> err.txt; then fail "wrote over the i
 "$lucent" render plane.ply -o plane.png --size 64x64 --repeat 4 2> log.txt
 grep -q "estimated them by PCA" log.txt || fail "no note about estimated normals"
 "$lucent" render plane.ply -o plane2.png --size 64x64 --repeat 4 --no-shading -q
+# An SPBR file's header sets the defaults; the command line overrides them.
+printf '#/SPBR_ASCII_Data\n#/RepeatLevel 4\n#/ImageResolution 48\n#/BGColorRGBByte 255 255 255\n#/LambertShading 0.5 0.5\n#/NumParticles 3\n#/EndHeader\n0 0 0 0 0 1 255 0 0\n1 0 0 0 0 1 0 255 0\n0 1 0 0 0 1 0 0 255\n' > tri.spbr
+"$lucent" render tri.spbr -o tri.png -q
+grep -aq "lucent render --size 48x48 --repeat 4 --bg 1,1,1 --kd 0.5 --ka 0.5" tri.png || fail "SPBR directives not applied"
+"$lucent" render tri.spbr -o tri2.png --size 32x16 --kd 0.9 -q
+grep -aq "lucent render --size 32x16 --repeat 4 --bg 1,1,1 --kd 0.9 --ka 0.5" tri2.png || fail "options do not override SPBR"
 echo "render end to end: ok"
