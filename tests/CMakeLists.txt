@@ -4,14 +4,18 @@
 set(LUCENT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of real scans for tests")
 
 function(lucent_add_test module)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   set(target lucent_${module}_tests)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest_main lucent_warnings lucent_opt)
   target_compile_definitions(${target} PRIVATE
     LUCENT_SHARED_DATA_DIR="${LUCENT_SHARED_DATA_DIR}"
     LUCENT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+  if(ARG_LABELS)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(core)
@@ -19,3 +23,6 @@ add_subdirectory(camera)
 add_subdirectory(shading)
 add_subdirectory(render_cpu)
 add_subdirectory(io)
+if(LUCENT_VIEWER)
+  add_subdirectory(render_gpu)
+endif()

@@ -3,6 +3,7 @@
 #   shading <- core, camera
 #   render_cpu <- core, camera, shading, index
 #   pipelines  <- everything above: whole jobs (render a cloud) for the CLI and viewer
+#   render_gpu <- core, camera, render_cpu (its SplatBuffer); viewer <- all, GLFW, ImGui
 add_subdirectory(core)
 add_subdirectory(camera)
 add_subdirectory(shading)
@@ -11,3 +12,6 @@ add_subdirectory(index)
 add_subdirectory(scene)
 add_subdirectory(render_cpu)
 add_subdirectory(pipelines)
+if(LUCENT_VIEWER)
+  add_subdirectory(render_gpu)
+endif()

@@ -88,29 +88,35 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
     return c;
 }
 
-Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
-                                 const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
-    LUCENT_TRY(Validate(r));
-    auto note = [&](std::string_view text) { if (warn) warn(text); };
-    const auto start = std::chrono::steady_clock::now();
-    RenderResult result;
-    RenderReport& report = result.report;
-    report.points = cloud.Size();
-    report.camera = ResolveCamera(r, cloud);
+shading::Light RequestLight(const RenderRequest& r) { return *shading::ParseLight(LightText(r), r.lightSpace, r.up); }
 
-    const shading::Light light = *shading::ParseLight(LightText(r), r.lightSpace, r.up);
-    report.lightWorld = shading::WorldLightDirection(light, report.camera);
-    if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) note(*w);
-
+render_cpu::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Camera& camera, double crossSection) {
     render_cpu::FrameSettings frame;
-    frame.camera = report.camera;
+    frame.camera = camera;
     frame.shading.kd = r.kd, frame.shading.ka = r.ka;
     frame.shading.background = r.background;
-    frame.shading.lightWorld = report.lightWorld.cast<float>();
+    frame.shading.lightWorld = shading::WorldLightDirection(RequestLight(r), camera).cast<float>();
     frame.shading.enabled = r.shading;
     frame.seed = r.seed;
     frame.threads = r.threads;
-    frame.crossSection = render_cpu::DefaultCrossSection(report.camera, r.pointSizePx);
+    frame.crossSection = crossSection;
+    return frame;
+}
+
+Result<PreparedRender> PrepareRender(const PointCloud& cloud, const RenderRequest& r,
+                                     const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
+    LUCENT_TRY(Validate(r));
+    auto note = [&](std::string_view text) { if (warn) warn(text); };
+    const auto start = std::chrono::steady_clock::now();
+    PreparedRender prepared;
+    RenderReport& report = prepared.report;
+    report.points = cloud.Size();
+    report.camera = ResolveCamera(r, cloud);
+    report.lightWorld = shading::WorldLightDirection(RequestLight(r), report.camera);
+    if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) note(*w);
+
+    prepared.frame = MakeFrameSettings(r, report.camera, render_cpu::DefaultCrossSection(report.camera, r.pointSizePx));
+    const render_cpu::FrameSettings& frame = prepared.frame;
     report.crossSection = frame.crossSection;
     if (r.shading && !cloud.HasNormals())
         note("the cloud has no normals: rendering unshaded (K = 1); run `lucent normals` first to shade it");
@@ -129,18 +135,26 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
                              m->capped, cloud.Size(), r.repeat, *r.opacity));
         multiplicity = std::move(m->perPoint);
     }
-    const render_cpu::SplatBuffer buffer = render_cpu::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, progress);
-    std::vector<std::uint16_t>().swap(multiplicity);
-    cloud = PointCloud();  // the buffer holds everything the renderer reads
-    report.storedSplats = buffer.splats.size();
-    report.bufferBytes = buffer.MemoryBytes();
+    prepared.buffer = render_cpu::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, progress);
+    report.storedSplats = prepared.buffer.splats.size();
+    report.draws = prepared.buffer.DrawCount();
+    report.bufferBytes = prepared.buffer.MemoryBytes();
     report.secondsPrepare = SecondsSince(start);
+    return prepared;
+}
 
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
+                                 const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
+    auto prepared = PrepareRender(cloud, r, warn, progress);
+    LUCENT_TRY(prepared);
+    cloud = PointCloud();  // the buffer holds everything the renderer reads
+    RenderResult result;
+    result.report = prepared->report;
     const auto renderStart = std::chrono::steady_clock::now();
-    render_cpu::StochasticRenderer renderer(buffer);
-    result.image = renderer.Render(frame, progress);
-    report.draws = renderer.Stats().draws;
-    report.secondsRender = SecondsSince(renderStart);
+    render_cpu::StochasticRenderer renderer(prepared->buffer);
+    result.image = renderer.Render(prepared->frame, progress);
+    result.report.draws = renderer.Stats().draws;
+    result.report.secondsRender = SecondsSince(renderStart);
     return result;
 }
 

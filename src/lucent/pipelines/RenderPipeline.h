@@ -15,6 +15,8 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/shading/Light.h"
 
 namespace lucent::pipelines {
@@ -64,6 +66,29 @@ struct RenderResult {
     ImageRGB image;
     RenderReport report;
 };
+
+// The light of the request (its text or the default preset of its space).
+shading::Light RequestLight(const RenderRequest& request);
+
+// The per-frame settings of the request for `camera`: shading with the light turned
+// into world space for that camera, seed, threads, and the fixed cross-section s.
+render_cpu::FrameSettings MakeFrameSettings(const RenderRequest& request, const camera::Camera& camera,
+                                            double crossSection);
+
+// Everything a renderer (CPU or GPU) needs for a request: the subset-ordered splats with
+// the opacity-control multiplicities, and the frame settings of the request's camera.
+// The cross-section s is fixed here, from the request's camera, so a viewer that then
+// moves the camera keeps the opacity (Eq. 1 depends on s, not on the zoom).
+struct PreparedRender {
+    render_cpu::SplatBuffer buffer;
+    render_cpu::FrameSettings frame;
+    RenderReport report;  // camera, light, s, counts, buffer size, secondsPrepare
+};
+
+// The one preparation path shared by `lucent render`, the viewer and headless mode.
+Result<PreparedRender> PrepareRender(const PointCloud& cloud, const RenderRequest& request,
+                                     const std::function<void(std::string_view)>& warn = {},
+                                     const ProgressFn& progress = {});
 
 // Renders the cloud. `warn` receives non-fatal notes (e.g. "no normals: unshaded").
 // The cloud is taken by value so a caller that moves it in lets the pipeline free it
