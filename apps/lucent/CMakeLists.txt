@@ -1,3 +1,7 @@
 # The `lucent` command: a thin front end, one file per subcommand, over the library.
-add_executable(lucent main.cpp CliSupport.cpp RenderCommand.cpp RenderOptions.cpp)
+add_executable(lucent main.cpp CliSupport.cpp RenderCommand.cpp RenderOptions.cpp ViewCommand.cpp)
 target_link_libraries(lucent PRIVATE lucent::core lucent::io lucent::pipelines lucent::shading CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
+if(LUCENT_VIEWER)
+  target_link_libraries(lucent PRIVATE lucent::viewer lucent::render_gpu)
+  target_compile_definitions(lucent PRIVATE LUCENT_HAVE_VIEWER)
+endif()

@@ -10,5 +10,6 @@ namespace lucent::cli {
 using Action = std::function<int()>;
 
 void AddRenderCommand(CLI::App& app, Action& action);
+void AddViewCommand(CLI::App& app, Action& action);
 
 }  // namespace lucent::cli

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     lucent::cli::Action action;
     // Subcommands register here.
     lucent::cli::AddRenderCommand(app, action);
+    lucent::cli::AddViewCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
 }

@@ -146,7 +146,7 @@ Result<PreparedRender> PrepareRender(const PointCloud& cloud, const RenderReques
 Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
                                  const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
     auto prepared = PrepareRender(cloud, r, warn, progress);
-    LUCENT_TRY(prepared);
+    if (!prepared) return Fail(prepared.error());
     cloud = PointCloud();  // the buffer holds everything the renderer reads
     RenderResult result;
     result.report = prepared->report;

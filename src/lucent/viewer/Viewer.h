@@ -1,0 +1,46 @@
+#pragma once
+// `lucent view`: the interactive window (GLFW, OpenGL 3.3 core, Dear ImGui panel).
+//
+// Two back ends show the same progressive SPBR image: "gpu" draws with GlRenderer,
+// "cpu" shows StochasticRenderer's image as a texture (for software-only OpenGL, remote
+// desktops); "auto" picks cpu when GL_RENDERER is llvmpipe, softpipe or swrast.
+//
+// Mouse (CloudCompare / MeshLab conventions): left drag orbits about the look-at
+// point, right or middle drag pans, the wheel zooms; Shift + left drag turns the light;
+// Ctrl + click picks the surface under the cursor and lights it (again, or Ctrl + wheel:
+// the next depth layer).
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Result.h"
+#include "lucent/pipelines/RenderPipeline.h"
+
+namespace lucent::viewer {
+
+enum class Backend { Gpu, Cpu, Auto };
+
+Result<Backend> ParseBackend(std::string_view text);
+
+struct ViewerOptions {
+    Backend backend = Backend::Auto;
+    std::vector<std::filesystem::path> inputs;  // for "copy as command"
+    std::filesystem::path viewFile;             // JSON view to load at start; may be empty
+    std::filesystem::path outputDir = ".";      // screenshots, sweeps, saved views
+    // Run without a user: after `autoFrames` frames, save a screenshot of the window to
+    // `autoScreenshot` and close (for tests under Xvfb). 0: interactive.
+    int autoFrames = 0;
+    std::filesystem::path autoScreenshot;
+};
+
+// Opens the window and runs until it is closed. `log` receives one-line messages the
+// user should see outside the window too (commands copied, files written); `warn` the
+// preparation's notes. Fails with one line when no window or GL 3.3 context can be made.
+Result<void> RunViewer(const PointCloud& cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
+                       const std::function<void(std::string_view)>& log,
+                       const std::function<void(std::string_view)>& warn);
+
+}  // namespace lucent::viewer
