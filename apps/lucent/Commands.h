@@ -10,6 +10,8 @@ namespace lucent::cli {
 using Action = std::function<int()>;
 
 void AddRenderCommand(CLI::App& app, Action& action);
+void AddGenerateCommand(CLI::App& app, Action& action);
+void AddNormalsCommand(CLI::App& app, Action& action);
 void AddViewCommand(CLI::App& app, Action& action);
 
 }  // namespace lucent::cli

@@ -100,7 +100,7 @@ int Run(const ViewArgs& a) {
     options.autoFrames = a.autoFrames;
     options.autoScreenshot = a.autoScreenshot;
     if (options.autoFrames > 0 && options.autoScreenshot.empty()) return ReportError("--auto-frames needs --auto-screenshot");
-    const auto shown = viewer::RunViewer(*cloud, *request, options, [](std::string_view line) { fmt::print("{}\n", line); },
+    const auto shown = viewer::RunViewer(std::move(*cloud), *request, options, [](std::string_view line) { fmt::print("{}\n", line); },
                                          [](std::string_view w) { Warn(w); });
     if (!shown) return ReportError(shown.error());
     return 0;

@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
     lucent::cli::Action action;
     // Subcommands register here.
     lucent::cli::AddRenderCommand(app, action);
+    lucent::cli::AddGenerateCommand(app, action);
+    lucent::cli::AddNormalsCommand(app, action);
     lucent::cli::AddViewCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;

@@ -58,6 +58,7 @@ struct RenderReport {
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
     std::size_t draws = 0;            // point draws over all subsets
     double meanMultiplicity = 1;
+    bool estimatedNormals = false;    // the cloud had none: Step 1 ran first
     std::size_t bufferBytes = 0;
     double secondsPrepare = 0, secondsRender = 0;
 };
@@ -86,7 +87,10 @@ struct PreparedRender {
 };
 
 // The one preparation path shared by `lucent render`, the viewer and headless mode.
-Result<PreparedRender> PrepareRender(const PointCloud& cloud, const RenderRequest& request,
+// Cleans the cloud in place first (drops non-finite points; estimates normals when
+// shading needs them and it has none), so a caller that keeps it (the viewer, to rebuild
+// after a change of L_R or opacity) does that work once.
+Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& request,
                                      const std::function<void(std::string_view)>& warn = {},
                                      const ProgressFn& progress = {});
 

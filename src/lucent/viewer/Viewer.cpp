@@ -133,9 +133,9 @@ constexpr const char* kWorldPresets[] = {"top", "bottom", "+x", "-x", "+y", "-y"
 
 class App {
 public:
-    App(const PointCloud& cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
+    App(PointCloud cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
         const std::function<void(std::string_view)>& log, const std::function<void(std::string_view)>& warn)
-        : cloud_(cloud), request_(request), options_(options), log_(log), warn_(warn) {}
+        : cloud_(std::move(cloud)), request_(request), options_(options), log_(log), warn_(warn) {}
 
     ~App() {
         backend_.reset();
@@ -170,7 +170,7 @@ private:
     }
     std::string Command() const;
 
-    const PointCloud& cloud_;
+    PointCloud cloud_;  // cleaned by the first PrepareRender (normals estimated if absent)
     pipelines::RenderRequest request_;  // the current parameters (light as x,y,z text)
     ViewerOptions options_;
     std::function<void(std::string_view)> log_, warn_;
@@ -682,10 +682,10 @@ Result<Backend> ParseBackend(std::string_view text) {
     return Fail(fmt::format("--backend must be gpu, cpu or auto, got '{}'", text));
 }
 
-Result<void> RunViewer(const PointCloud& cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
+Result<void> RunViewer(PointCloud cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
                        const std::function<void(std::string_view)>& log,
                        const std::function<void(std::string_view)>& warn) {
-    App app(cloud, request, options, log, warn);
+    App app(std::move(cloud), request, options, log, warn);
     return app.Run();
 }
 

@@ -38,8 +38,9 @@ struct ViewerOptions {
 
 // Opens the window and runs until it is closed. `log` receives one-line messages the
 // user should see outside the window too (commands copied, files written); `warn` the
-// preparation's notes. Fails with one line when no window or GL 3.3 context can be made.
-Result<void> RunViewer(const PointCloud& cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
+// preparation's notes. The viewer keeps the cloud (to rebuild after a change of L_R,
+// opacity or point size) besides the splat buffer. Fails with one line when no window or GL 3.3 context can be made.
+Result<void> RunViewer(PointCloud cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
                        const std::function<void(std::string_view)>& log,
                        const std::function<void(std::string_view)>& warn);
 
