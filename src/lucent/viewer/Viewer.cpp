@@ -664,8 +664,8 @@ Result<void> App::Run() {
                 std::copy_n(&rows[std::size_t(fh - 1 - y) * std::size_t(fw) * 3], std::size_t(fw) * 3,
                             &shot.rgb[std::size_t(y) * std::size_t(fw) * 3]);
             LUCENT_TRY(io::WritePng(shot, options_.autoScreenshot));
-            Note(fmt::format("window after {} frames ({} back end) -> {}", frames, backend_->Name(),
-                             options_.autoScreenshot.string()));
+            Note(fmt::format("window {}x{} after {} frames ({} back end) -> {}; view: {}", fw, fh, frames, backend_->Name(),
+                             options_.autoScreenshot.string(), Command()));
             glfwSetWindowShouldClose(window_, GLFW_TRUE);
         }
         glfwSwapBuffers(window_);
