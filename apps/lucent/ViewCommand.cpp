@@ -28,6 +28,7 @@ struct ViewArgs {
     std::string backend = "auto";
     bool headless = false, quiet = false;
     int autoFrames = 0;
+    std::vector<std::string> autoActions;
     RenderOptionArgs options;
 };
 
@@ -99,6 +100,7 @@ int Run(const ViewArgs& a) {
     options.outputDir = a.outputDir;
     options.autoFrames = a.autoFrames;
     options.autoScreenshot = a.autoScreenshot;
+    options.autoActions = a.autoActions;
     if (options.autoFrames > 0 && options.autoScreenshot.empty()) return ReportError("--auto-frames needs --auto-screenshot");
     const auto shown = viewer::RunViewer(std::move(*cloud), *request, options, [](std::string_view line) { fmt::print("{}\n", line); },
                                          [](std::string_view w) { Warn(w); });
@@ -121,6 +123,9 @@ void AddViewCommand(CLI::App& app, Action& action) {
     cmd->add_option("--output-dir", args->outputDir, "Where screenshots, sweeps and views are written")->capture_default_str();
     cmd->add_option("--auto-frames", args->autoFrames, "Testing: after N frames and convergence, save the window and quit");
     cmd->add_option("--auto-screenshot", args->autoScreenshot, "Testing: the PNG --auto-frames writes");
+    cmd->add_option("--auto-actions", args->autoActions,
+                    "Testing: panel actions run once converged: pick screenshot sweep save-view load-view copy-command")
+        ->delimiter(',');
     AddRenderOptions(*cmd, args->options);
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");
     cmd->callback([&action, args] { action = [args] { return Run(*args); }; });

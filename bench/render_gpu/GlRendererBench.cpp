@@ -45,6 +45,7 @@ HeadlessContext* Context() {
 }
 
 Fixture& Get(std::size_t n) {
+    Context();  // first, so the context outlives the fixtures' GL objects at exit
     static std::map<std::size_t, Fixture> cache;
     auto it = cache.find(n);
     if (it != cache.end()) return it->second;
@@ -53,7 +54,12 @@ Fixture& Get(std::size_t n) {
     options.kind = scene::SceneKind::Building;
     options.points = n;
     options.normals = true;
-    PointCloud cloud = *scene::GenerateScene(options);
+    auto generated = scene::GenerateScene(options);
+    if (!generated) {
+        std::fprintf(stderr, "%s\n", generated.error().c_str());
+        std::abort();
+    }
+    PointCloud cloud = std::move(*generated);
     const Bounds b = ComputeBounds(cloud);
     const auto [w, h] = WindowSize();
     fx.frame.camera = camera::FrameBounds(cloud.origin + b.min.cast<double>(), cloud.origin + b.max.cast<double>(),
@@ -61,7 +67,14 @@ Fixture& Get(std::size_t n) {
     fx.frame.crossSection = render_cpu::DefaultCrossSection(fx.frame.camera, 1.0);
     fx.frame.shading.lightWorld = Eigen::Vector3f(0.3f, -0.4f, 0.85f).normalized();
     fx.buffer = render_cpu::BuildSplatBuffer(cloud, {}, kRepeat, 1);
-    if (Context()) fx.gpu = std::move(*GlRenderer::Create(fx.buffer));
+    if (Context()) {
+        auto gpu = GlRenderer::Create(fx.buffer);
+        if (!gpu) {
+            std::fprintf(stderr, "%s\n", gpu.error().c_str());
+            std::abort();
+        }
+        fx.gpu = std::move(*gpu);
+    }
     return fx;
 }
 

@@ -56,5 +56,23 @@ TEST(Picking, NothingUnderAnEmptyPixel) {
     EXPECT_EQ(pick.mostContributing, -1);
 }
 
+// A sparse cloud: the pixel itself is rarely covered, a few pixels of slack find it.
+TEST(Picking, SlackFindsASparseSurfaceNearTheCursor) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 300, -5, 5, -5, 5, 0, PackRgb(0, 0, 255), 4);
+    const render_cpu::SplatBuffer buffer = render_cpu::BuildSplatBuffer(cloud, {}, 4, 3);
+    render_cpu::FrameSettings frame;
+    frame.camera = render_cpu::testing::TopDownOrtho(10, 100);
+    frame.crossSection = render_cpu::DefaultCrossSection(frame.camera, 1.0);
+    int exact = 0, withSlack = 0;
+    for (int y = 10; y < 90; y += 8)
+        for (int x = 10; x < 90; x += 8) {
+            exact += !PickLayers(buffer, frame, x, y).layers.empty();
+            withSlack += !PickLayers(buffer, frame, x, y, 0, 6).layers.empty();
+        }
+    EXPECT_LT(exact, 20);         // 300 points of 10000 pixels: about 3% covered
+    EXPECT_GT(withSlack, 2 * exact + 20);  // a 13 x 13 window holds one point on average
+}
+
 }  // namespace
 }  // namespace lucent::viewer

@@ -17,7 +17,7 @@ struct Hit {
 }  // namespace
 
 PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::FrameSettings& frame, int px, int py,
-                      double neighbourRadius) {
+                      double neighbourRadius, int slackPx) {
     PickResult result;
     const auto pr = camera::MakePixelProjection(frame.camera, buffer.origin);
     const double side = std::sqrt(std::max(frame.crossSection, 0.0));
@@ -45,7 +45,8 @@ PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::F
                     sx = pr.cx + pr.focalPx * d.dot(pr.right) * inv, sy = pr.cy - pr.focalPx * d.dot(pr.up) * inv;
                     a = sideScale * inv;
                 }
-                if (std::abs(sx - (float(px) + 0.5f)) > float(maxSplat) || std::abs(sy - (float(py) + 0.5f)) > float(maxSplat))
+                const float reach = float(maxSplat + slackPx);
+                if (std::abs(sx - (float(px) + 0.5f)) > reach || std::abs(sy - (float(py) + 0.5f)) > reach)
                     continue;
                 int k = maxSplat;
                 if (a < float(maxSplat)) {  // the CPU renderer's rule, same hash
@@ -56,7 +57,8 @@ PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::F
                 if (k == 0) continue;
                 const int x0 = int(std::floor(sx - 0.5f * float(k) + 0.5f));
                 const int y0 = int(std::floor(sy - 0.5f * float(k) + 0.5f));
-                if (px >= x0 && px < x0 + k && py >= y0 && py < y0 + k) best = {depth, i};
+                if (px + slackPx >= x0 && px - slackPx < x0 + k && py + slackPx >= y0 && py - slackPx < y0 + k)
+                    best = {depth, i};
             }
         });
         hits[std::size_t(j)] = best;

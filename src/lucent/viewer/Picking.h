@@ -32,7 +32,9 @@ struct PickResult {
 // Same projection, splat sizes and subsets as render_cpu (a point counts where its k x k
 // square covers the pixel). `neighbourRadius` (world units; 0: 8 sqrt(s)) is the radius
 // over which normals are averaged. Cost: one pass over the draws, threaded.
+// `slackPx` > 0 also counts points whose square comes within that many pixels of the
+// pixel (a click on a sparse surface rarely hits a covered pixel exactly).
 PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::FrameSettings& frame, int px, int py,
-                      double neighbourRadius = 0);
+                      double neighbourRadius = 0, int slackPx = 0);
 
 }  // namespace lucent::viewer

@@ -205,7 +205,38 @@ private:
     std::string status_, command_;
     char viewPath_[512] = "view.json";
     Clock::time_point lastFrame_ = Clock::now();
+    bool autoActionsDone_ = false;
+
+    Result<void> RunAutoActions(int fw, int fh);
 };
+
+Result<void> App::RunAutoActions(int fw, int fh) {
+    for (const std::string& action : options_.autoActions) {
+        if (action == "pick") {
+            Pick(fw / 2, fh / 2);
+            if (pickLayer_ < 0) return Fail("auto pick: no point at the window centre");
+        } else if (action == "screenshot") {
+            Screenshot(2);
+        } else if (action == "sweep") {
+            sweepFrames_ = 4;
+            ExportSweep();
+        } else if (action == "save-view") {
+            ViewState v{camera_, request_};
+            v.request.light = LightText(lightDir_);
+            LUCENT_TRY(SaveView(v, options_.outputDir / viewPath_));
+        } else if (action == "load-view") {
+            auto v = LoadView(options_.outputDir / viewPath_, ViewState{camera_, request_});
+            if (!v) return Fail(v.error());
+            Note("view loaded");
+        } else if (action == "copy-command") {
+            Note(Command());
+        } else {
+            return Fail("unknown auto action '" + action + "'");
+        }
+    }
+    haveShown_ = false;  // render the window image again after the actions
+    return {};
+}
 
 Result<void> App::OpenWindow() {
     if (!glfwInit()) return Fail("no window system (glfwInit failed; no DISPLAY?): use `lucent render`, or `lucent view --headless`");
@@ -331,6 +362,7 @@ void App::Pick(int px, int py) {
         int fw = 0, fh = 0;
         glfwGetFramebufferSize(window_, &fw, &fh);
         pick_ = PickLayers(prepared_.buffer, CurrentFrame(fw, fh), px, py);
+        if (pick_.layers.empty()) pick_ = PickLayers(prepared_.buffer, CurrentFrame(fw, fh), px, py, 0, 3);
         pickPx_ = px, pickPy_ = py;
         pickLayer_ = pick_.mostContributing;
     }
@@ -655,7 +687,12 @@ Result<void> App::Run() {
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         ++frames;
-        if (options_.autoFrames > 0 && frames >= options_.autoFrames && backend_->SubsetsDone() >= request_.repeat) {
+        const bool autoConverged =
+            options_.autoFrames > 0 && frames >= options_.autoFrames && backend_->SubsetsDone() >= request_.repeat;
+        if (autoConverged && !autoActionsDone_) {
+            autoActionsDone_ = true;
+            if (auto ok = RunAutoActions(fw, fh); !ok) return ok;
+        } else if (autoConverged) {
             ImageRGB shot(fw, fh);
             std::vector<float> rows(std::size_t(fw) * std::size_t(fh) * 3);
             glPixelStorei(GL_PACK_ALIGNMENT, 4);

@@ -34,6 +34,10 @@ struct ViewerOptions {
     // `autoScreenshot` and close (for tests under Xvfb). 0: interactive.
     int autoFrames = 0;
     std::filesystem::path autoScreenshot;
+    // Testing: run these panel actions once the image first converges, then wait for it
+    // to converge again before the screenshot: pick (the window centre), screenshot (2x),
+    // sweep (4 frames), save-view, load-view, copy-command.
+    std::vector<std::string> autoActions;
 };
 
 // Opens the window and runs until it is closed. `log` receives one-line messages the
