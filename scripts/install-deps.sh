@@ -7,7 +7,8 @@ packages=(
   libeigen3-dev libnanoflann-dev libcli11-dev libfmt-dev libpng-dev libtbb-dev libomp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # GL renderer and viewer (built by default when present; CI tests them on llvmpipe)
-  libepoxy-dev libegl-dev libegl1-mesa-dev libgl1-mesa-dri libglfw3-dev libimgui-dev nlohmann-json3-dev xvfb xauth
+  libepoxy-dev libegl-dev libegl1-mesa-dev libegl-mesa0 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev
+  nlohmann-json3-dev xvfb xauth
   liblzf-dev libpugixml-dev libboost-dev
 )
 missing=()

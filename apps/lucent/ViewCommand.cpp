@@ -38,10 +38,9 @@ double SecondsSince(std::chrono::steady_clock::time_point t) {
 }
 
 // Headless: the GPU path at full L_R, no window, no X server (EGL).
-int RunHeadless(const ViewArgs& a, PointCloud cloud, const pipelines::RenderRequest& request) {
+int RunHeadless(const ViewArgs& a, const std::unique_ptr<render_gpu::HeadlessContext>& context, PointCloud cloud,
+                const pipelines::RenderRequest& request) {
     const std::string ext = a.output.extension().string();
-    auto context = render_gpu::HeadlessContext::Create();
-    if (!context) return ReportError(context.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
     auto prepared = pipelines::PrepareRender(cloud, request, [](std::string_view w) { Warn(w); }, progress);
     if (!prepared) return ReportError(prepared.error());
@@ -62,7 +61,7 @@ int RunHeadless(const ViewArgs& a, PointCloud cloud, const pipelines::RenderRequ
                    "lucent: {} points ({} draws over L_R = {}), {}x{} on {} ({}): prepared in {:.2f} s, uploaded {:.0f} MB "
                    "in {:.2f} s, rendered in {:.2f} s -> {}\n",
                    report.points, report.draws, request.repeat, request.width, request.height,
-                   render_gpu::CurrentRenderer(), (*context)->Platform(), report.secondsPrepare,
+                   render_gpu::CurrentRenderer(), context->Platform(), report.secondsPrepare,
                    double((*renderer)->PointBytes()) / 1e6, upload, render, a.output.string());
     return 0;
 }
@@ -85,13 +84,20 @@ int Run(const ViewArgs& a) {
     if (!backend) return ReportError(backend.error());
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
+    // Headless: find out about OpenGL before reading what may be gigabytes of points.
+    std::unique_ptr<render_gpu::HeadlessContext> context;
+    if (a.headless) {
+        auto created = render_gpu::HeadlessContext::Create();
+        if (!created) return ReportError(created.error());
+        context = std::move(*created);
+    }
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(a.quiet);
     auto cloud = io::ReadPointClouds(a.inputs, readOptions);
     if (!cloud) return ReportError(cloud.error());
     if (cloud->Empty()) return ReportError(fmt::format("{}: no points to show", a.inputs.front().string()));
-    if (a.headless) return RunHeadless(a, std::move(*cloud), *request);
+    if (a.headless) return RunHeadless(a, context, std::move(*cloud), *request);
 
     viewer::ViewerOptions options;
     options.backend = *backend;

@@ -7,6 +7,7 @@
 
 #include "../render_cpu/TestScenes.h"
 #include "GlTestContext.h"
+#include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 
 namespace lucent::render_gpu {
@@ -146,6 +147,36 @@ TEST(GlRenderer, NearerPlaneHidesTheFartherInEachSubset) {
     EXPECT_NEAR(mean.x(), (1 - c) * c, 0.01);
     EXPECT_NEAR(mean.x(), cpu.x(), 0.01);
     EXPECT_NEAR(mean.y(), cpu.y(), 0.01);
+}
+
+// `lucent view --headless` and `lucent render` for the same request (opacity control,
+// world light, framing from the cloud): the same image within the noise of the seed.
+TEST(GlRenderer, HeadlessRequestMatchesLucentRender) {
+    LUCENT_GL_CONTEXT_OR_SKIP(context);
+    pipelines::RenderRequest request;
+    request.width = 192, request.height = 144, request.repeat = 24;
+    request.opacity = 0.5;
+    request.light = "top";
+    request.lightSpace = shading::LightSpace::World;
+    request.background = {0.2f, 0.2f, 0.2f};
+    auto cpu = pipelines::RenderCloud(LayeredScene(), request);
+    ASSERT_TRUE(cpu) << cpu.error();
+    pipelines::RenderRequest other = request;
+    other.seed = 77;
+    auto cpuOther = pipelines::RenderCloud(LayeredScene(), other);
+    ASSERT_TRUE(cpuOther) << cpuOther.error();
+    PointCloud cloud = LayeredScene();
+    auto prepared = pipelines::PrepareRender(cloud, request);
+    ASSERT_TRUE(prepared) << prepared.error();
+    EXPECT_GT(prepared->report.meanMultiplicity, 1.0);  // opacity control is at work
+    auto gpu = GlRenderer::Create(prepared->buffer);
+    ASSERT_TRUE(gpu) << gpu.error();
+    const ImageRGB gpuImage = (*gpu)->Render(prepared->frame);
+    const double noise = MeanAbsoluteDifference(cpu->image, cpuOther->image);
+    EXPECT_LT(MeanAbsoluteDifference(gpuImage, cpu->image), 1.25 * noise + 2e-3) << "noise " << noise;
+    const Eigen::Vector3d meanGpu = MeanColour(gpuImage, 0, 192, 0, 144);
+    const Eigen::Vector3d meanCpu = MeanColour(cpu->image, 0, 192, 0, 144);
+    EXPECT_LT((meanGpu - meanCpu).cwiseAbs().maxCoeff(), 0.005);
 }
 
 TEST(GlRenderer, ProgressiveSubsetsAddUpToTheFullRender) {
