@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include <benchmark/benchmark.h>
+#include <epoxy/gl.h>
 
 #include "lucent/camera/Camera.h"
 #include "lucent/render_cpu/SplatBuffer.h"
@@ -90,17 +91,35 @@ void BM_GpuConverged(benchmark::State& state) {
     state.counters["GPU_MB"] = double(fx.gpu->PointBytes()) / 1e6;
 }
 
+// A window-sized RGBA8 target standing in for the window (a surfaceless context has none).
+GLuint WindowStandIn(int w, int h) {
+    static GLuint fbo = 0;
+    if (fbo) return fbo;
+    GLuint colour = 0;
+    glGenRenderbuffers(1, &colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return fbo;
+}
+
 void BM_GpuSubsets(benchmark::State& state) {
     if (!Context()) return state.SkipWithError("no GL context");
     Fixture& fx = Get(std::size_t(state.range(0)));
     const int k = int(state.range(1));
     const auto [w, h] = WindowSize();
+    const GLuint window = WindowStandIn(w, h);
     for (auto _ : state) {
         fx.gpu->Begin(fx.frame);
         fx.gpu->RenderSubsets(0, k);
+        glBindFramebuffer(GL_FRAMEBUFFER, window);
         fx.gpu->DrawResolved(0, 0, w, h);
         fx.gpu->Finish();
     }
+    if (glGetError() != GL_NO_ERROR) state.SkipWithError("GL error while drawing");
     state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(fx.buffer.DrawCount()) * k / kRepeat);
 }
 

@@ -72,6 +72,7 @@ Result<std::unique_ptr<GlRenderer>> GlRenderer::Create(const render_cpu::SplatBu
         return Fail("gl: OpenGL 3.3 is needed, the context has " + std::to_string(epoxy_gl_version() / 10) + "." +
                     std::to_string(epoxy_gl_version() % 10));
     LUCENT_CHECK(buffer.splats.size() < std::size_t(std::numeric_limits<GLint>::max()));
+    while (glGetError() != GL_NO_ERROR) {}  // earlier errors of the context are not ours
     std::unique_ptr<GlRenderer> r(new GlRenderer);
     auto splat = LinkProgram(shaders::kSplatVertex, shaders::kSplatFragment, "splat");
     LUCENT_TRY(splat);
