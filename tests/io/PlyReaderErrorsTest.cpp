@@ -1,5 +1,7 @@
 // One test per malformed-input message: each names the file (and the line for ascii
 // bodies) and says what is wrong, and none crashes or allocates what the header claims.
+#include <chrono>
+
 #include <gtest/gtest.h>
 
 #include "AllocationProbe.h"
@@ -12,10 +14,6 @@ namespace {
 using test::Encoding;
 using test::MakePly;
 using test::XyzVertices;
-
-constexpr std::string_view kXyzHeader =
-    "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-    "property float z\nend_header\n";
 
 // Writes `bytes` to a fresh file and returns the reader's error ("" if it succeeded).
 std::string ErrorFor(std::string_view bytes, const std::string& name = "bad.ply") {
@@ -155,11 +153,35 @@ TEST(PlyReaderErrors, HostileTrillionVertexHeaderAllocatesNothingBig) {
     }
 }
 
+TEST(PlyReaderErrors, HeaderWithAHundredThousandPropertiesIsReadInLinearTime) {
+    std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                        "property float z\n";
+    constexpr int kProperties = 100000;
+    for (int i = 0; i < kProperties; ++i) bytes += "property uchar p" + std::to_string(i) + "\n";
+    bytes += "end_header\n" + std::string(12 + kProperties, '\x01');
+    const auto path = test::TestDir() / "wide.ply";
+    test::WriteBytes(path, bytes);
+    const auto start = std::chrono::steady_clock::now();
+    auto cloud = ReadPly(path);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_TRUE(cloud) << cloud.error();
+    EXPECT_EQ(cloud->attributes.size(), std::size_t(kProperties));
+    EXPECT_EQ(cloud->attributes.back().Get(0), 1.0);
+    EXPECT_LT(seconds, 10.0);  // a scan of the earlier names would make 5e9 comparisons
+}
+
 TEST(PlyReaderErrors, BadAsciiTokenNamesLineAndProperty) {
     const std::string bytes = "ply\nformat ascii 1.0\ncomment two good lines follow\nelement vertex 3\n"
                               "property float x\nproperty float y\nproperty uchar red\nproperty float z\n"
                               "end_header\n1 2 3 4\n\n5 6 7 8\n9 abc 10 11\n";
     EXPECT_EQ(ErrorFor(bytes), "bad.ply:13: bad value 'abc' for float property 'y'");
+}
+
+TEST(PlyReaderErrors, AsciiLineNumbersCountSkippedElementsAndCrlf) {
+    const std::string bytes = "ply\r\nformat ascii 1.0\r\nelement face 2\r\nproperty list uchar int vertex_indices\r\n"
+                              "element vertex 2\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\n"
+                              "end_header\r\n3 0 1 2\r\n\r\n4 0 1 2 3\r\n1 2 3\r\n4 5 6.5.1\r\n";
+    EXPECT_EQ(ErrorFor(bytes), "bad.ply:14: bad value '6.5.1' for float property 'z'");
 }
 
 TEST(PlyReaderErrors, OutOfRangeAsciiIntegerIsRejected) {

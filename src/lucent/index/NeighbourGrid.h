@@ -30,6 +30,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/index/HugePageAllocator.h"
 
 namespace lucent::index {
 
@@ -75,6 +76,18 @@ public:
     CellCoord Coord(std::size_t cell) const;
     // Index of the cell at `coord`, or -1 when that cell holds no point.
     std::int64_t FindCell(CellCoord coord) const;
+    // The same by Morton code, for walks that step codes with MortonStep instead of
+    // encoding each coordinate; the coordinate must lie inside CellsPerAxis().
+    std::int64_t FindCellByKey(std::uint64_t key) const;
+    static std::uint64_t MortonKey(CellCoord coord);
+    // The code of the cell one step (+1 or -1) along axis 0, 1 or 2; modular, so a step
+    // below 0 and back returns to the same code.
+    static std::uint64_t MortonStep(std::uint64_t key, int axis, int step) {
+        const std::uint64_t mask = 0x1249249249249249ull << axis;
+        const std::uint64_t bits = step > 0 ? ((key | ~mask) + 1) & mask : ((key & mask) - 1) & mask;
+        return (key & ~mask) | bits;
+    }
+    std::uint64_t CellKey(std::size_t cell) const { return cellKeys_[cell]; }
     // Local position of sorted point s within its cell, in units of the cell size, [0, 1).
     Eigen::Vector3f LocalPosition(std::size_t s) const {
         return {(float(qx_[s]) + 0.5f) / kQuantSteps, (float(qy_[s]) + 0.5f) / kQuantSteps,
@@ -105,15 +118,15 @@ private:
     CellCoord cellsPerAxis_{};
     std::size_t skippedPoints_ = 0;
 
-    std::vector<std::uint32_t> sortedToOriginal_;
-    std::vector<std::uint16_t> qx_, qy_, qz_;
+    LargeVector<std::uint32_t> sortedToOriginal_;
+    LargeVector<std::uint16_t> qx_, qy_, qz_;
     struct Brick {
         std::uint64_t key = 0;          // cell Morton code >> 9
         std::uint32_t firstCell = 0;    // index of the brick's first occupied cell
         std::uint64_t occupied[8] = {};  // bit (cell Morton code & 511)
     };
-    std::vector<std::uint64_t> cellKeys_;   // Morton codes, ascending
-    std::vector<std::uint32_t> cellStart_;  // CellCount() + 1 entries
+    LargeVector<std::uint64_t> cellKeys_;   // Morton codes, ascending
+    LargeVector<std::uint32_t> cellStart_;  // CellCount() + 1 entries
     std::vector<Brick> bricks_;             // in Morton order
     std::vector<std::uint32_t> brickSlots_; // open addressing: brick index, or empty
     int hashBits_ = 0;

@@ -114,6 +114,8 @@ Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
     if (const std::size_t dropped = index::DropNonFinitePoints(cloud))
         note(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
     report.points = cloud.Size();
+    report.colour = r.colour.value_or(DefaultColourMode(cloud));
+    LUCENT_TRY(Colourize(cloud, report.colour));
     report.camera = ResolveCamera(r, cloud);
     report.lightWorld = shading::WorldLightDirection(RequestLight(r), report.camera);
     if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) note(*w);
@@ -194,6 +196,7 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     if (r.opacity) s += fmt::format(" --opacity {}", *r.opacity);
     s += fmt::format(" --point-size {} --seed {}", r.pointSizePx, r.seed);
     if (!r.shading) s += " --no-shading";
+    if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));
     return s;
 }
 
