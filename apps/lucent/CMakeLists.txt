@@ -8,6 +8,7 @@ add_executable(lucent
   NormalsCommand.cpp
   InfoCommand.cpp
   ConvertCommand.cpp
+  ViewCommand.cpp
 )
 target_link_libraries(lucent PRIVATE
   lucent::core
@@ -17,3 +18,7 @@ target_link_libraries(lucent PRIVATE
   lucent::pipelines
   lucent::scene
   CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
+if(LUCENT_VIEWER)
+  target_link_libraries(lucent PRIVATE lucent::viewer lucent::render_gpu)
+  target_compile_definitions(lucent PRIVATE LUCENT_HAVE_VIEWER)
+endif()

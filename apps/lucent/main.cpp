@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     lucent::cli::AddNormalsCommand(app, action);
     lucent::cli::AddInfoCommand(app, action);
     lucent::cli::AddConvertCommand(app, action);
+    lucent::cli::AddViewCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
 }
