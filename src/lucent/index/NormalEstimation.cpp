@@ -155,17 +155,115 @@ struct BlockCell {
     int dx, dy, dz;  // offset from the query cell
 };
 
+// Candidates gathered for one query cell, as floats relative to its lower corner.
+struct Candidates {
+    std::vector<float> px, py, pz;
+    std::size_t count = 0, ownBegin = 0, ownEnd = 0;  // [ownBegin, ownEnd): the cell's own points
+};
+
 struct Scratch {
-    std::vector<BlockCell> cells;                        // the block's occupied cells
-    std::vector<float> px, py, pz;                       // candidates, relative to the cell's corner
-    std::vector<std::pair<float, std::uint32_t>> ranked; // (distance^2, candidate) for capped / knn
-    std::vector<Neighbour> exact;                        // knn fallback
+    std::vector<BlockCell> cells;                         // the block's occupied cells
+    Candidates block, wide;                               // reach 1 (or the radius), and wider for knn
+    std::vector<std::pair<float, std::uint32_t>> ranked;  // (distance^2, candidate) for capped / knn
+    std::vector<std::uint32_t> pending;                   // knn: own points not settled yet
+    std::vector<Neighbour> exact;                         // knn fallback
 };
 
 struct PassTotals {
     std::size_t zeroNormals = 0;
     std::uint64_t neighbours = 0;
 };
+
+// Gathers the points of every cell within `reach` cells of `cell` (a block of
+// (2 reach + 1)^3 cells) into `out`, decoded relative to the cell's lower corner.
+void GatherBlock(const NeighbourGrid& grid, std::size_t cell, int reach, Scratch& scratch, Candidates& out) {
+    const CellCoord coord = grid.Coord(cell);
+    const CellCoord perAxis = grid.CellsPerAxis();
+    const float h = float(grid.CellSize());
+    const float quantToLocal = h / NeighbourGrid::kQuantSteps;
+    // Find the block's cells first, so the candidate arrays are sized once. The walk
+    // steps Morton codes, cheaper than encoding each cell.
+    scratch.cells.clear();
+    std::size_t capacity = 0;
+    std::uint64_t keyZ = grid.CellKey(cell);
+    for (int i = 0; i < reach; ++i) keyZ = NeighbourGrid::MortonStep(keyZ, 2, -1);
+    for (int dz = -reach; dz <= reach; ++dz, keyZ = NeighbourGrid::MortonStep(keyZ, 2, +1)) {
+        std::uint64_t keyY = keyZ;
+        for (int i = 0; i < reach; ++i) keyY = NeighbourGrid::MortonStep(keyY, 1, -1);
+        for (int dy = -reach; dy <= reach; ++dy, keyY = NeighbourGrid::MortonStep(keyY, 1, +1)) {
+            std::uint64_t key = keyY;
+            for (int i = 0; i < reach; ++i) key = NeighbourGrid::MortonStep(key, 0, -1);
+            const bool rowInside =
+                unsigned(coord.z + dz) < unsigned(perAxis.z) && unsigned(coord.y + dy) < unsigned(perAxis.y);
+            for (int dx = -reach; dx <= reach; ++dx, key = NeighbourGrid::MortonStep(key, 0, +1)) {
+                if (!rowInside || unsigned(coord.x + dx) >= unsigned(perAxis.x)) continue;
+                const std::int64_t other = grid.FindCellByKey(key);
+                if (other < 0) continue;
+                scratch.cells.push_back({std::size_t(other), dx, dy, dz});
+                capacity += grid.CellBegin(std::size_t(other) + 1) - grid.CellBegin(std::size_t(other));
+            }
+        }
+    }
+    if (out.px.size() < capacity) out.px.resize(capacity), out.py.resize(capacity), out.pz.resize(capacity);
+    const auto qx = grid.QuantX(), qy = grid.QuantY(), qz = grid.QuantZ();
+    out.count = 0;
+    for (const BlockCell& b : scratch.cells) {
+        const float ox = float(b.dx) * h + 0.5f * quantToLocal, oy = float(b.dy) * h + 0.5f * quantToLocal,
+                    oz = float(b.dz) * h + 0.5f * quantToLocal;
+        const bool own = b.dx == 0 && b.dy == 0 && b.dz == 0;
+        if (own) out.ownBegin = out.count;
+        const std::uint32_t begin = grid.CellBegin(b.cell), end = grid.CellBegin(b.cell + 1);
+        // Every point of the cell: a plain loop the compiler vectorises beats filtering
+        // here, since the kernels test the distance anyway.
+        Decode(qx.data() + begin, end - begin, quantToLocal, ox, out.px.data() + out.count);
+        Decode(qy.data() + begin, end - begin, quantToLocal, oy, out.py.data() + out.count);
+        Decode(qz.data() + begin, end - begin, quantToLocal, oz, out.pz.data() + out.count);
+        out.count += end - begin;
+        if (own) out.ownEnd = out.count;
+    }
+}
+
+// Distance from a point of the cell (local position, relative to its lower corner)
+// within which a block of `reach` cells around the cell holds every point: to the
+// nearest block face that has grid cells beyond it.
+float CoveredDistance(const NeighbourGrid& grid, CellCoord coord, const float local[3], int reach) {
+    const float h = float(grid.CellSize());
+    const CellCoord perAxis = grid.CellsPerAxis();
+    const std::int32_t c[3] = {coord.x, coord.y, coord.z}, n[3] = {perAxis.x, perAxis.y, perAxis.z};
+    float covered = std::numeric_limits<float>::infinity();
+    for (int a = 0; a < 3; ++a) {
+        if (c[a] - reach > 0) covered = std::min(covered, local[a] + float(reach) * h);
+        if (c[a] + reach < n[a] - 1) covered = std::min(covered, float(reach + 1) * h - local[a]);
+    }
+    return covered;
+}
+
+// Ranks the candidates within `limit` of (x0, y0, z0) (and within ballSquared, if
+// finite) by (distance, position in grid order), so the chosen set is deterministic,
+// and keeps the `keep` nearest at the front. Returns how many were within the limits.
+std::size_t RankNearest(const Candidates& c, float x0, float y0, float z0, float limitSquared, std::size_t keep,
+                        std::vector<std::pair<float, std::uint32_t>>& ranked) {
+    ranked.clear();
+    for (std::size_t j = 0; j < c.count; ++j) {
+        const float dx = c.px[j] - x0, dy = c.py[j] - y0, dz = c.pz[j] - z0;
+        const float d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 <= limitSquared) ranked.emplace_back(d2, std::uint32_t(j));
+    }
+    if (ranked.size() > keep)
+        std::nth_element(ranked.begin(), ranked.begin() + std::ptrdiff_t(keep - 1), ranked.end());
+    return ranked.size();
+}
+
+Moments RankedMoments(const Candidates& c, float x0, float y0, float z0, std::size_t keep,
+                      const std::vector<std::pair<float, std::uint32_t>>& ranked) {
+    Moments m;
+    const std::size_t n = std::min(keep, ranked.size());
+    for (std::size_t r = 0; r < n; ++r) {
+        const std::uint32_t j = ranked[r].second;
+        m.Add(c.px[j] - x0, c.py[j] - y0, c.pz[j] - z0);
+    }
+    return m;
+}
 
 // One pass over the grid's cells. The candidates of a cell (points of the cells within
 // `block` cells of it) are gathered once into contiguous float arrays, relative to the
@@ -177,9 +275,8 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
     const int block = knnMode ? 1 : std::max(1, int(std::ceil(radius / grid.CellSize() - 1e-9)));
     const float radiusF = float(radius), radiusSquared = radiusF * radiusF;
     const std::size_t cap = knnMode ? std::size_t(options.knn) : std::size_t(options.maxNeighbours);
-    const CellCoord perAxis = grid.CellsPerAxis();
-    const auto qx = grid.QuantX(), qy = grid.QuantY(), qz = grid.QuantZ();
-    const float quantToLocal = h / NeighbourGrid::kQuantSteps;
+    // knn: blocks widen up to this reach before an exact query takes over.
+    const int maxReach = 4;
     const std::size_t cellCount = grid.CellCount();
     std::atomic<std::size_t> cellsDone{0};
     const std::string_view stage = "estimating normals";
@@ -194,93 +291,11 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
 #pragma omp for schedule(dynamic, 64)
         for (std::size_t cell = 0; cell < cellCount; ++cell) {
             const CellCoord coord = grid.Coord(cell);
-            // Find the block's cells first, so the candidate arrays are sized once.
-            scratch.cells.clear();
-            std::size_t capacity = 0, ownBegin = 0, ownEnd = 0;
-            // Walk the block by stepping Morton codes (cheaper than encoding each cell).
-            std::uint64_t keyZ = grid.CellKey(cell);
-            for (int i = 0; i < block; ++i) keyZ = NeighbourGrid::MortonStep(keyZ, 2, -1);
-            for (int dz = -block; dz <= block; ++dz, keyZ = NeighbourGrid::MortonStep(keyZ, 2, +1)) {
-                std::uint64_t keyY = keyZ;
-                for (int i = 0; i < block; ++i) keyY = NeighbourGrid::MortonStep(keyY, 1, -1);
-                for (int dy = -block; dy <= block; ++dy, keyY = NeighbourGrid::MortonStep(keyY, 1, +1)) {
-                    std::uint64_t key = keyY;
-                    for (int i = 0; i < block; ++i) key = NeighbourGrid::MortonStep(key, 0, -1);
-                    const bool rowInside = unsigned(coord.z + dz) < unsigned(perAxis.z) && unsigned(coord.y + dy) < unsigned(perAxis.y);
-                    for (int dx = -block; dx <= block; ++dx, key = NeighbourGrid::MortonStep(key, 0, +1)) {
-                        if (!rowInside || unsigned(coord.x + dx) >= unsigned(perAxis.x)) continue;
-                        const std::int64_t other = grid.FindCellByKey(key);
-                        if (other < 0) continue;
-                        scratch.cells.push_back({std::size_t(other), dx, dy, dz});
-                        capacity += grid.CellBegin(std::size_t(other) + 1) - grid.CellBegin(std::size_t(other));
-                    }
-                }
-            }
-            if (scratch.px.size() < capacity) scratch.px.resize(capacity), scratch.py.resize(capacity), scratch.pz.resize(capacity);
-            float* px = scratch.px.data();
-            float* py = scratch.py.data();
-            float* pz = scratch.pz.data();
-            std::size_t count = 0;
-            for (const BlockCell& b : scratch.cells) {
-                const float ox = float(b.dx) * h + 0.5f * quantToLocal, oy = float(b.dy) * h + 0.5f * quantToLocal,
-                            oz = float(b.dz) * h + 0.5f * quantToLocal;
-                const bool own = b.dx == 0 && b.dy == 0 && b.dz == 0;
-                if (own) ownBegin = count;
-                const std::uint32_t begin = grid.CellBegin(b.cell), end = grid.CellBegin(b.cell + 1);
-                // All of the cell's points: a plain loop the compiler vectorises beats
-                // filtering here, since BallMoments tests the distance anyway.
-                Decode(qx.data() + begin, end - begin, quantToLocal, ox, px + count);
-                Decode(qy.data() + begin, end - begin, quantToLocal, oy, py + count);
-                Decode(qz.data() + begin, end - begin, quantToLocal, oz, pz + count);
-                count += end - begin;
-                if (own) ownEnd = count;
-            }
+            GatherBlock(grid, cell, block, scratch, scratch.block);
+            const Candidates& c = scratch.block;
             const std::uint32_t firstSorted = grid.CellBegin(cell);
-
-            for (std::size_t own = ownBegin; own < ownEnd; ++own) {
-                const float x0 = px[own], y0 = py[own], z0 = pz[own];
-                const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - ownBegin));
-                Moments m;
-                if (!knnMode) m = BallMoments(px, py, pz, count, x0, y0, z0, radiusSquared);
-                if (knnMode || (cap > 0 && m.n > float(cap))) {
-                    // Rank the candidates (ball members only, in ball mode) by distance; ties by
-                    // position in grid order, so the chosen set is deterministic.
-                    scratch.ranked.clear();
-                    for (std::size_t j = 0; j < count; ++j) {
-                        const float dx = px[j] - x0, dy = py[j] - y0, dz = pz[j] - z0;
-                        const float d2 = dx * dx + dy * dy + dz * dz;
-                        if (knnMode || d2 <= radiusSquared) scratch.ranked.emplace_back(d2, std::uint32_t(j));
-                    }
-                    bool complete = scratch.ranked.size() >= cap;
-                    if (complete) {
-                        std::nth_element(scratch.ranked.begin(), scratch.ranked.begin() + std::ptrdiff_t(cap - 1),
-                                         scratch.ranked.end());
-                        if (knnMode) {
-                            // The block is complete within this distance of the point.
-                            float covered = std::numeric_limits<float>::infinity();
-                            const float local[3] = {x0, y0, z0};
-                            const std::int32_t c[3] = {coord.x, coord.y, coord.z}, n[3] = {perAxis.x, perAxis.y, perAxis.z};
-                            for (int a = 0; a < 3; ++a) {
-                                if (c[a] - block > 0) covered = std::min(covered, local[a] + float(block) * h);
-                                if (c[a] + block < n[a] - 1) covered = std::min(covered, float(block + 1) * h - local[a]);
-                            }
-                            complete = scratch.ranked[cap - 1].first <= covered * covered;
-                        }
-                    }
-                    m = Moments{};
-                    if (complete || !knnMode) {
-                        const std::size_t keep = std::min(cap, scratch.ranked.size());
-                        for (std::size_t r = 0; r < keep; ++r) {
-                            const std::uint32_t j = scratch.ranked[r].second;
-                            m.Add(px[j] - x0, py[j] - y0, pz[j] - z0);
-                        }
-                    } else {  // sparse region: an exact query on the cloud's own positions
-                        const Eigen::Vector3f p = cloud.Local(original);
-                        grid.KnnQuery(p, options.knn, scratch.exact);
-                        for (const Neighbour& nb : scratch.exact)
-                            m.Add(cloud.x[nb.index] - p.x(), cloud.y[nb.index] - p.y(), cloud.z[nb.index] - p.z());
-                    }
-                }
+            const auto finish = [&](std::size_t own, const Moments& m) {
+                const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - c.ownBegin));
                 neighbours += std::uint64_t(m.n);
                 const PointNormal result = NormalFromMoments(m);
                 zeroNormals += result.zero;
@@ -288,6 +303,55 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
                 cloud.ny[original] = result.normal.y();
                 cloud.nz[original] = result.normal.z();
                 if (curvature) curvature[original] = result.curvature;
+            };
+
+            scratch.pending.clear();
+            for (std::size_t own = c.ownBegin; own < c.ownEnd; ++own) {
+                const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
+                if (!knnMode) {
+                    Moments m = BallMoments(c.px.data(), c.py.data(), c.pz.data(), c.count, x0, y0, z0, radiusSquared);
+                    if (cap > 0 && m.n > float(cap)) {  // capped: the nearest of the ball
+                        RankNearest(c, x0, y0, z0, radiusSquared, cap, scratch.ranked);
+                        m = RankedMoments(c, x0, y0, z0, cap, scratch.ranked);
+                    }
+                    finish(own, m);
+                    continue;
+                }
+                // knn: the K nearest are settled once K candidates lie within the
+                // distance the block is known to be complete.
+                const float local[3] = {x0, y0, z0};
+                const float covered = CoveredDistance(grid, coord, local, 1);
+                if (RankNearest(c, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap)
+                    finish(own, RankedMoments(c, x0, y0, z0, cap, scratch.ranked));
+                else
+                    scratch.pending.push_back(std::uint32_t(own));
+            }
+            // knn in sparse places: widen the block for the points still unsettled, once
+            // per cell, then fall back to an exact query.
+            for (int reach = 2; reach <= maxReach && !scratch.pending.empty(); ++reach) {
+                if (std::pow(2.0 * reach + 1, 3) > 8.0 * double(cellCount)) break;
+                GatherBlock(grid, cell, reach, scratch, scratch.wide);
+                const Candidates& w = scratch.wide;
+                std::size_t stillPending = 0;
+                for (const std::uint32_t own : scratch.pending) {
+                    const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
+                    const float local[3] = {x0, y0, z0};
+                    const float covered = CoveredDistance(grid, coord, local, reach);
+                    if (RankNearest(w, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap)
+                        finish(own, RankedMoments(w, x0, y0, z0, cap, scratch.ranked));
+                    else
+                        scratch.pending[stillPending++] = own;
+                }
+                scratch.pending.resize(stillPending);
+            }
+            for (const std::uint32_t own : scratch.pending) {  // an exact query on the cloud's positions
+                const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - c.ownBegin));
+                const Eigen::Vector3f p = cloud.Local(original);
+                grid.KnnQuery(p, options.knn, scratch.exact);
+                Moments m;
+                for (const Neighbour& nb : scratch.exact)
+                    m.Add(cloud.x[nb.index] - p.x(), cloud.y[nb.index] - p.y(), cloud.z[nb.index] - p.z());
+                finish(own, m);
             }
             // One shared counter update per 256 cells keeps its cache line from bouncing.
             if ((++cellsSinceReport & 255) == 0) {
@@ -297,6 +361,7 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
         }
     }
     ReportProgress(progress, stage, 1.0);
+    (void)h;
     return {zeroNormals, neighbours};
 }
 
