@@ -5,6 +5,7 @@
 #
 #   bench/normals_vs_peers.sh [POINTS] [THREADS] [RUNS]     (defaults 1000000 2 3)
 #   PEER_RUNS=1 bench/normals_vs_peers.sh 10000000           (peers take minutes per run)
+#   PEERS="open3d knn 16" ...   only the peer modes named (comma-separated); PEERS=none: Lucent only
 #
 # Input: a scanned-building-like cloud from build/bench/index/lucent_make_scan_cloud,
 # cached in $LUCENT_BENCH_DIR (default build/bench-data), with the radius R that gives
@@ -92,11 +93,13 @@ run "lucent hybrid(R, 30)" lucent "$LUCENT" normals "$IN" -o "$OUT" --radius "$R
 run "lucent knn 16" lucent "$LUCENT" normals "$IN" -o "$OUT" --knn 16 --threads "$THREADS" --quiet
 [ -n "$TRUTH" ] && ERROR_OF["lucent knn 16"]=$($PY bench/peers/open3d_normals.py error "$OUT" "$TRUTH" | cut -d' ' -f2)
 rm -f "$OUT"
+PEERS=${PEERS:-all}
+wanted() { [ "$PEERS" = all ] || [[ ",$PEERS," == *",$1,"* ]]; }
 export OMP_NUM_THREADS=$THREADS
-run "open3d knn 16" peer $PY bench/peers/open3d_normals.py estimate "$IN" knn 16 $TRUTH
-run "open3d hybrid(R, 30)" peer $PY bench/peers/open3d_normals.py estimate "$IN" hybrid "$R" 30 $TRUTH
-run "pcl knn 16" peer "$PCL" "$IN" knn 16 "$THREADS"
-run "pcl radius R" peer "$PCL" "$IN" radius "$R" "$THREADS"
+wanted "open3d knn 16" && run "open3d knn 16" peer $PY bench/peers/open3d_normals.py estimate "$IN" knn 16 $TRUTH
+wanted "open3d hybrid(R, 30)" && run "open3d hybrid(R, 30)" peer $PY bench/peers/open3d_normals.py estimate "$IN" hybrid "$R" 30 $TRUTH
+wanted "pcl knn 16" && run "pcl knn 16" peer "$PCL" "$IN" knn 16 "$THREADS"
+wanted "pcl radius R" && run "pcl radius R" peer "$PCL" "$IN" radius "$R" "$THREADS"
 unset OMP_NUM_THREADS
 
 fastest=""
@@ -107,9 +110,9 @@ done
 echo
 printf '%-24s %9s %12s %10s %12s %12s\n' tool seconds points/s "RSS B/pt" "vs fastest" "mean error"
 for name in "${ORDER[@]}"; do
-  awk -v n="$name" -v s="${SECONDS_OF[$name]}" -v r="${RSS_OF[$name]}" -v f="${SECONDS_OF[$fastest]}" \
+  awk -v n="$name" -v s="${SECONDS_OF[$name]}" -v r="${RSS_OF[$name]}" -v f="${SECONDS_OF[${fastest:-$name}]}" \
       -v p="$POINTS" -v e="${ERROR_OF[$name]:--}" 'BEGIN {
         printf "%-24s %9.2f %12.0f %10.1f %11.2fx %11s\n", n, s, p / s, r * 1024 / p, f / s, (e == "-" ? "-" : e "°")
       }'
 done
-echo "fastest peer: $fastest; 'vs fastest' = its seconds / this tool's seconds; load now $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "fastest peer: ${fastest:-none run}; 'vs fastest' = its seconds / this tool's seconds; load now $(cut -d' ' -f1-3 /proc/loadavg)"

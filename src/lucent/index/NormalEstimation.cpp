@@ -270,7 +270,6 @@ Moments RankedMoments(const Candidates& c, float x0, float y0, float z0, std::si
 // cell's corner, and shared by all its points.
 PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOptions& options, double radius,
                    float* curvature, int threads, const ProgressFn& progress) {
-    const float h = float(grid.CellSize());
     const bool knnMode = options.knn > 0;
     const int block = knnMode ? 1 : std::max(1, int(std::ceil(radius / grid.CellSize() - 1e-9)));
     const float radiusF = float(radius), radiusSquared = radiusF * radiusF;
@@ -361,7 +360,6 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
         }
     }
     ReportProgress(progress, stage, 1.0);
-    (void)h;
     return {zeroNormals, neighbours};
 }
 

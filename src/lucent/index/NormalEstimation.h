@@ -13,8 +13,9 @@
 // distance in knn mode), keeping the normals of the tile's own points.
 //
 // Memory: the cloud's normal columns (12 bytes/point), the curvature column when asked
-// (4), and the NeighbourGrid (10 bytes/point plus ~20 per occupied cell; 24 more during
-// its sort, before the normal columns are allocated).
+// (4), and the NeighbourGrid (about 12 bytes/point on scans; 24 more during its sort,
+// before the normal columns are allocated). With an x, y, z cloud (12) the peak is
+// about 36 bytes/point either way: 36.6 measured (peak RSS) at 10^8 points.
 #include <cstddef>
 #include <cstdint>
 
