@@ -8,7 +8,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_set>
 #include <vector>
+
+#include <sys/mman.h>
 
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/PlyFormat.h"
@@ -85,6 +88,7 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
         return Fail(file + ": not a ply file (missing \"ply\" magic)");
     Header header;
     bool haveFormat = false;
+    std::unordered_set<std::string> propertyNames;  // of the current element
     std::size_t pos = 0, line = 0;
     while (pos < text.size()) {
         const std::size_t newline = text.find('\n', pos);
@@ -122,6 +126,7 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
             if (ec != std::errc() || end != words[2].data() + words[2].size())
                 return Fail(at + "bad count " + Quote(words[2]) + " for element '" + e.name + "'");
             header.elements.push_back(std::move(e));
+            propertyNames.clear();
         } else if (keyword == "property") {
             if (header.elements.empty()) return Fail(at + "property before any element");
             Element& e = header.elements.back();
@@ -143,9 +148,9 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
                 p.type = *type;
                 p.name = std::string(words[2]);
             }
-            for (const Property& other : e.properties)
-                if (other.name == p.name)
-                    return Fail(at + "property '" + p.name + "' appears twice in element '" + e.name + "'");
+            // A set, not a scan of the earlier names: a hostile header may list millions.
+            if (!propertyNames.insert(p.name).second)
+                return Fail(at + "property '" + p.name + "' appears twice in element '" + e.name + "'");
             e.properties.push_back(std::move(p));
         } else {
             return Fail(at + "unexpected header line " + Quote(content));
@@ -153,8 +158,6 @@ Result<Header> ParseHeader(std::string_view text, const std::string& file) {
     }
     return Fail(file + ": missing end_header");
 }
-
-// ---- Binary values -------------------------------------------------------------------
 
 template <class T, bool Swap>
 inline T Load(const std::byte* p) {
@@ -219,8 +222,6 @@ inline std::uint32_t ColourByte(T v) {
         return std::uint32_t(std::clamp<std::int64_t>(std::int64_t(v), 0, 255));
     }
 }
-
-// ---- The vertex element as columns -------------------------------------------------
 
 enum class Role { PositionFloat, PositionOffset, Normal, Colour, Attribute };
 
@@ -315,11 +316,25 @@ void ResizeColumns(PointCloud& cloud, const VertexLayout& layout, std::size_t n)
     for (Attribute& a : cloud.attributes) a.Resize(n);
 }
 
+// Reserves a column and asks for transparent huge pages on it before anything touches
+// it: first-touch page faults on fresh memory were most of the read time (one fault per
+// 4 KiB; with 2 MiB pages, 512 times fewer).
+template <class T>
+void ReserveColumn(std::vector<T>& column, std::size_t n) {
+    column.reserve(n);
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(column.data()) + kHuge - 1) & ~(kHuge - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(column.data() + column.capacity())) & ~(kHuge - 1);
+    if (column.empty() && end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
+
 void ReserveColumns(PointCloud& cloud, const VertexLayout& layout, std::size_t n) {
-    cloud.x.reserve(n), cloud.y.reserve(n), cloud.z.reserve(n);
-    if (layout.hasColour) cloud.rgba.reserve(n);
-    if (layout.hasNormals) cloud.nx.reserve(n), cloud.ny.reserve(n), cloud.nz.reserve(n);
-    for (Attribute& a : cloud.attributes) std::visit([n](auto& v) { v.reserve(n); }, a.values);
+    ReserveColumn(cloud.x, n), ReserveColumn(cloud.y, n), ReserveColumn(cloud.z, n);
+    if (layout.hasColour) ReserveColumn(cloud.rgba, n);
+    if (layout.hasNormals) ReserveColumn(cloud.nx, n), ReserveColumn(cloud.ny, n), ReserveColumn(cloud.nz, n);
+    for (Attribute& a : cloud.attributes) std::visit([n](auto& v) { ReserveColumn(v, n); }, a.values);
 }
 
 std::vector<float>& Axis(std::vector<float>& x, std::vector<float>& y, std::vector<float>& z, int axis) {
@@ -367,6 +382,65 @@ void DecodeRecords(const std::byte* records, std::size_t stride, std::size_t n, 
     }
 }
 
+// The layout most point PLY files have: float x y z, then optionally uchar red green
+// blue, then optionally float nx ny nz, nothing else, in the machine's byte order. One
+// pass per record instead of one per column: about twice as fast on it.
+enum class CommonLayout { None, Xyz, XyzRgb, XyzNormals, XyzRgbNormals };
+
+CommonLayout DetectCommonLayout(const VertexLayout& layout, bool swap) {
+    if (swap || layout.positionsDouble) return CommonLayout::None;
+    struct Expected { Role role; ScalarType type; int axis; std::size_t offset; };
+    std::vector<Expected> expected;
+    std::size_t offset = 0;
+    for (int a = 0; a < 3; ++a, offset += 4) expected.push_back({Role::PositionFloat, ScalarType::Float32, a, offset});
+    if (layout.hasColour)
+        for (int a = 0; a < 3; ++a, offset += 1) expected.push_back({Role::Colour, ScalarType::UInt8, a, offset});
+    if (layout.hasNormals)
+        for (int a = 0; a < 3; ++a, offset += 4) expected.push_back({Role::Normal, ScalarType::Float32, a, offset});
+    if (layout.columns.size() != expected.size()) return CommonLayout::None;
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+        const Column& c = layout.columns[k];
+        const Expected& e = expected[k];
+        if (c.role != e.role || c.type != e.type || c.axis != e.axis || c.offset != e.offset) return CommonLayout::None;
+    }
+    if (layout.hasColour) return layout.hasNormals ? CommonLayout::XyzRgbNormals : CommonLayout::XyzRgb;
+    return layout.hasNormals ? CommonLayout::XyzNormals : CommonLayout::Xyz;
+}
+
+template <bool Colour, bool Normals>
+void DecodeCommon(const std::byte* records, std::size_t stride, std::size_t n, PointCloud& cloud, std::size_t first) {
+    float* x = cloud.x.data() + first;
+    float* y = cloud.y.data() + first;
+    float* z = cloud.z.data() + first;
+    std::uint32_t* rgba = Colour ? cloud.rgba.data() + first : nullptr;
+    float* nx = Normals ? cloud.nx.data() + first : nullptr;
+    float* ny = Normals ? cloud.ny.data() + first : nullptr;
+    float* nz = Normals ? cloud.nz.data() + first : nullptr;
+    constexpr std::size_t kNormalOffset = Colour ? 15 : 12;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::byte* p = records + i * stride;
+        std::memcpy(x + i, p, 4), std::memcpy(y + i, p + 4, 4), std::memcpy(z + i, p + 8, 4);
+        if constexpr (Colour)
+            rgba[i] = PackRgb(std::uint8_t(p[12]), std::uint8_t(p[13]), std::uint8_t(p[14]));
+        if constexpr (Normals) {
+            std::memcpy(nx + i, p + kNormalOffset, 4);
+            std::memcpy(ny + i, p + kNormalOffset + 4, 4);
+            std::memcpy(nz + i, p + kNormalOffset + 8, 4);
+        }
+    }
+}
+
+void DecodeBlock(const std::byte* records, std::size_t stride, std::size_t n, bool swap, const VertexLayout& layout,
+                 CommonLayout common, PointCloud& cloud, std::size_t first) {
+    switch (common) {
+        case CommonLayout::Xyz: return DecodeCommon<false, false>(records, stride, n, cloud, first);
+        case CommonLayout::XyzRgb: return DecodeCommon<true, false>(records, stride, n, cloud, first);
+        case CommonLayout::XyzNormals: return DecodeCommon<false, true>(records, stride, n, cloud, first);
+        case CommonLayout::XyzRgbNormals: return DecodeCommon<true, true>(records, stride, n, cloud, first);
+        case CommonLayout::None: return DecodeRecords(records, stride, n, swap, layout, cloud, first);
+    }
+}
+
 // The double origin: the first point rounded to whole units, so offsets of a cloud a
 // few kilometres across stay exact to a fraction of a millimetre.
 void ChooseOrigin(const std::byte* record, bool swap, const VertexLayout& layout, PointCloud& cloud) {
@@ -381,8 +455,6 @@ void ChooseOrigin(const std::byte* record, bool swap, const VertexLayout& layout
 
 // Records per block: a block's bytes stay in cache while each column loop runs over it.
 std::size_t BlockRecords(std::size_t stride) { return std::max<std::size_t>(1, (std::size_t(256) << 10) / std::max<std::size_t>(stride, 1)); }
-
-// ---- Binary bodies -------------------------------------------------------------------
 
 // Walks one binary record with list properties; returns its end, or null if it runs
 // past `end`. If `compact` is given, copies the scalar properties there.
@@ -440,11 +512,13 @@ Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const
         const std::uint64_t available = std::uint64_t(end - p) / stride;
         if (vertex.count > available) return Truncated(file, vertex, available);
         const std::size_t n = std::size_t(vertex.count);
+        ReserveColumns(cloud, layout, n);
         ResizeColumns(cloud, layout, n);
         if (n > 0) ChooseOrigin(p, swap, layout, cloud);
+        const CommonLayout common = DetectCommonLayout(layout, swap);
         for (std::size_t first = 0; first < n; first += block) {
             const std::size_t count = std::min(block, n - first);
-            DecodeRecords(p + first * stride, stride, count, swap, layout, cloud, first);
+            DecodeBlock(p + first * stride, stride, count, swap, layout, common, cloud, first);
             progress(p + (first + count) * stride);
         }
         return {};
@@ -454,6 +528,7 @@ Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const
     const std::size_t minimum = std::max<std::size_t>(vertex.MinimumBinarySize(), 1);
     ReserveColumns(cloud, layout, std::size_t(std::min<std::uint64_t>(vertex.count, std::size_t(end - p) / minimum)));
     std::vector<std::byte> compact(block * layout.compactStride);
+    const CommonLayout common = DetectCommonLayout(layout, swap);
     std::uint64_t done = 0;
     while (done < vertex.count) {
         const std::size_t count = std::size_t(std::min<std::uint64_t>(block, vertex.count - done));
@@ -463,120 +538,172 @@ Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const
         }
         if (done == 0) ChooseOrigin(compact.data(), swap, layout, cloud);
         ResizeColumns(cloud, layout, std::size_t(done) + count);
-        DecodeRecords(compact.data(), layout.compactStride, count, swap, layout, cloud, std::size_t(done));
+        DecodeBlock(compact.data(), layout.compactStride, count, swap, layout, common, cloud, std::size_t(done));
         done += count;
         progress(p);
     }
     return {};
 }
 
-// ---- Ascii bodies --------------------------------------------------------------------
+// Separators within a line; '\n' ends the line (and the record).
+inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool EndsToken(char c) { return IsSpace(c) || c == '\n'; }
 
-// Reads the body line by line over the mapped text: one record per line (as every PLY
-// writer does), blank lines skipped.
+// Walks the body over the mapped text: one record per line (as every PLY writer does),
+// blank lines skipped. Records are parsed in place, up to their '\n', so the text is
+// scanned once.
 class AsciiCursor {
 public:
-    AsciiCursor(std::string_view text, std::size_t firstLine) : text_(text), line_(firstLine - 1) {}
+    AsciiCursor(std::string_view text, std::size_t firstLine)
+        : p_(text.data()), end_(text.data() + text.size()), begin_(text.data()), line_(firstLine) {}
 
-    // The next non-blank line; false at the end of the file.
-    bool NextLine(std::string_view& out) {
-        while (pos_ < text_.size()) {
-            const std::size_t newline = text_.find('\n', pos_);
-            const std::size_t stop = newline == std::string_view::npos ? text_.size() : newline;
-            out = text_.substr(pos_, stop - pos_);
-            pos_ = stop == text_.size() ? stop : stop + 1;
+    // Moves to the start of the next non-blank line; false at the end of the file.
+    bool SkipBlankLines() {
+        while (p_ != end_) {
+            const char* q = p_;
+            while (q != end_ && IsSpace(*q)) ++q;
+            if (q == end_) break;
+            if (*q != '\n') return true;
+            p_ = q + 1;
             ++line_;
-            if (out.find_first_not_of(" \t\r\f\v") != std::string_view::npos) return true;
         }
+        p_ = end_;
         return false;
     }
-    std::size_t Line() const { return line_; }
-    std::size_t Offset() const { return pos_; }
+    // Skips the rest of the current line and its '\n'.
+    void SkipLine() {
+        const void* newline = std::memchr(p_, '\n', std::size_t(end_ - p_));
+        p_ = newline ? static_cast<const char*>(newline) + 1 : end_;
+        if (newline) ++line_;
+    }
+    // After a record parsed up to `at` (its '\n' or the end of the file).
+    void FinishLine(const char* at) {
+        p_ = at;
+        if (p_ != end_) ++p_, ++line_;
+    }
+    const char* Here() const { return p_; }
+    const char* End() const { return end_; }
+    std::size_t Line() const { return line_; }  // the line Here() is on, 1-based
+    std::size_t Offset() const { return std::size_t(p_ - begin_); }
 
 private:
-    std::string_view text_;
-    std::size_t pos_ = 0;
+    const char* p_;
+    const char* end_;
+    const char* begin_;
     std::size_t line_;
 };
 
-inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-// Next whitespace-separated token of `line` from `pos`; empty at the end.
-inline std::string_view NextToken(std::string_view line, std::size_t& pos) {
-    while (pos < line.size() && IsSpace(line[pos])) ++pos;
-    const std::size_t start = pos;
-    while (pos < line.size() && !IsSpace(line[pos])) ++pos;
-    return line.substr(start, pos - start);
-}
-
-// Parses a token as T; false if it is not a number of that type (or out of its range).
+// Parses the number at p (not at a separator, before end) as T into dst and moves p
+// past it; false if the token there is not a number of that type or is out of range.
 template <class T>
-bool ParseToken(std::string_view token, T& value) {
-    const char* begin = token.data();
-    const char* end = begin + token.size();
-    if (begin != end && *begin == '+') ++begin;  // from_chars rejects a leading '+'
+bool ParseValue(const char*& p, const char* end, std::byte* dst) {
+    const char* begin = p + (*p == '+');  // from_chars rejects a leading '+'
+    T value;
+    std::from_chars_result r;
     if constexpr (std::is_floating_point_v<T>) {
-        const auto [stop, ec] = std::from_chars(begin, end, value);
-        // Out-of-range values (1e999) are errors for from_chars; they are not numbers here either.
-        return ec == std::errc() && stop == end;
+        r = std::from_chars(begin, end, value);  // 1e999 is an error here, as it should be
     } else {
         std::int64_t wide = 0;
-        const auto [stop, ec] = std::from_chars(begin, end, wide);
-        if (ec != std::errc() || stop != end) return false;
-        if (wide < std::int64_t(std::numeric_limits<T>::min()) || wide > std::int64_t(std::numeric_limits<T>::max()))
+        r = std::from_chars(begin, end, wide);
+        if (r.ec == std::errc() &&
+            (wide < std::int64_t(std::numeric_limits<T>::min()) || wide > std::int64_t(std::numeric_limits<T>::max())))
             return false;
         value = T(wide);
-        return true;
     }
+    if (r.ec != std::errc() || (r.ptr != end && !EndsToken(*r.ptr))) return false;
+    std::memcpy(dst, &value, sizeof value);
+    p = r.ptr;
+    return true;
+}
+
+using ParseFn = bool (*)(const char*&, const char*, std::byte*);
+
+ParseFn ParserFor(ScalarType type) {
+    ParseFn fn = nullptr;
+    Dispatch(type, false, [&]<class T, bool>() { fn = &ParseValue<T>; });
+    return fn;
 }
 
 Result<void> SkipAsciiElement(const Element& e, AsciiCursor& cursor, const std::string& file) {
-    std::string_view line;
-    for (std::uint64_t i = 0; i < e.count; ++i)
-        if (!cursor.NextLine(line)) return Truncated(file, e, i);
+    if (e.properties.empty()) return {};  // its records are empty lines, which we skip anyway
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+        if (!cursor.SkipBlankLines()) return Truncated(file, e, i);
+        cursor.SkipLine();
+    }
     return {};
 }
 
-Result<void> ParseAsciiRecord(const Element& vertex, const VertexLayout& layout, std::string_view line,
-                              std::size_t lineNumber, const std::string& file, std::byte* compact) {
-    const std::string at = file + ":" + std::to_string(lineNumber) + ": ";
-    const bool hasLists = vertex.HasLists();
-    std::size_t pos = 0, values = 0;
-    for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
-        const Property& prop = vertex.properties[k];
-        const std::string_view token = NextToken(line, pos);
-        if (token.empty()) {
-            if (hasLists) return Fail(at + "line ends before property '" + prop.name + "'");
-            return Fail(at + "expected " + std::to_string(vertex.properties.size()) + " values, got " +
-                        std::to_string(values));
+// The per-property parsers, chosen once per file.
+struct AsciiParsers {
+    std::vector<ParseFn> parse;  // per property; null for lists
+    bool hasLists = false;
+};
+
+AsciiParsers MakeAsciiParsers(const Element& vertex) {
+    AsciiParsers parsers;
+    for (const Property& p : vertex.properties) parsers.parse.push_back(p.IsList() ? nullptr : ParserFor(p.type));
+    parsers.hasLists = vertex.HasLists();
+    return parsers;
+}
+
+// Parses the record on the cursor's line into `compact`; on success returns where the
+// line ends (its '\n' or the end of the file).
+Result<const char*> ParseAsciiRecord(const Element& vertex, const VertexLayout& layout, const AsciiParsers& parsers,
+                                     const AsciiCursor& cursor, const std::string& file, std::byte* compact) {
+    // Built only for an error: this runs once per line.
+    auto at = [&]() { return file + ":" + std::to_string(cursor.Line()) + ": "; };
+    const char* p = cursor.Here();
+    const char* const end = cursor.End();
+    auto skipSpaces = [&]() {
+        while (p != end && IsSpace(*p)) ++p;
+    };
+    auto lineEnds = [&]() { return p == end || *p == '\n'; };
+    auto tokenAt = [&](const char* start) {
+        const char* stop = start;
+        while (stop != end && !EndsToken(*stop)) ++stop;
+        return std::string_view(start, std::size_t(stop - start));
+    };
+    auto countRest = [&]() {
+        std::size_t n = 0;
+        for (skipSpaces(); !lineEnds(); skipSpaces()) p += tokenAt(p).size(), ++n;
+        return n;
+    };
+    const std::size_t properties = vertex.properties.size();
+    for (std::size_t k = 0; k < properties; ++k) {
+        skipSpaces();
+        if (lineEnds()) {
+            if (parsers.hasLists) return Fail(at() + "line ends before property '" + vertex.properties[k].name + "'");
+            return Fail(at() + "expected " + std::to_string(properties) + " values, got " + std::to_string(k));
         }
-        ++values;
-        if (prop.IsList()) {
+        const char* start = p;
+        if (!parsers.parse[k]) {  // a list: its length, then that many items
+            const Property& prop = vertex.properties[k];
             std::uint32_t count = 0;
-            if (!ParseToken(token, count)) return Fail(at + "bad list length " + Quote(token) + " for '" + prop.name + "'");
-            for (std::uint32_t j = 0; j < count; ++j)
-                if (NextToken(line, pos).empty())
-                    return Fail(at + "list '" + prop.name + "' has fewer than " + std::to_string(count) + " items");
+            std::byte lengthBytes[4];
+            if (!ParseValue<std::uint32_t>(p, end, lengthBytes))
+                return Fail(at() + "bad list length " + Quote(tokenAt(start)) + " for '" + prop.name + "'");
+            std::memcpy(&count, lengthBytes, 4);
+            for (std::uint32_t j = 0; j < count; ++j) {
+                skipSpaces();
+                if (lineEnds())
+                    return Fail(at() + "list '" + prop.name + "' has fewer than " + std::to_string(count) + " items");
+                p += tokenAt(p).size();
+            }
             continue;
         }
-        bool ok = false;
-        Dispatch(prop.type, false, [&]<class T, bool>() {
-            T v{};
-            ok = ParseToken(token, v);
-            if (ok) std::memcpy(compact + layout.compactOffset[k], &v, sizeof v);
-        });
-        if (!ok)
-            return Fail(at + "bad value " + Quote(token) + " for " + std::string(ply::TypeName(prop.type)) +
+        if (!parsers.parse[k](p, end, compact + layout.compactOffset[k])) {
+            const Property& prop = vertex.properties[k];
+            return Fail(at() + "bad value " + Quote(tokenAt(start)) + " for " + std::string(ply::TypeName(prop.type)) +
                         " property '" + prop.name + "'");
+        }
     }
-    if (!NextToken(line, pos).empty()) {
-        if (hasLists) return Fail(at + "extra values after the last property");
-        std::size_t total = values + 1;
-        while (!NextToken(line, pos).empty()) ++total;
-        return Fail(at + "expected " + std::to_string(vertex.properties.size()) + " values, got " +
-                    std::to_string(total));
+    skipSpaces();
+    if (!lineEnds()) {
+        if (parsers.hasLists) return Fail(at() + "extra values after the last property");
+        return Fail(at() + "expected " + std::to_string(properties) + " values, got " +
+                    std::to_string(properties + countRest()));
     }
-    return {};
+    return p;
 }
 
 Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::size_t bytesLeft,
@@ -589,18 +716,20 @@ Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::
     ReserveColumns(cloud, layout, std::size_t(std::min<std::uint64_t>(vertex.count, bytesLeft / minimumLine + 1)));
     const std::size_t block = BlockRecords(layout.compactStride);
     std::vector<std::byte> compact(block * layout.compactStride);
+    const CommonLayout common = DetectCommonLayout(layout, false);
+    const AsciiParsers parsers = MakeAsciiParsers(vertex);
     std::uint64_t done = 0;
-    std::string_view line;
     while (done < vertex.count) {
         const std::size_t count = std::size_t(std::min<std::uint64_t>(block, vertex.count - done));
         for (std::size_t i = 0; i < count; ++i) {
-            if (!cursor.NextLine(line)) return Truncated(file, vertex, done + i);
-            LUCENT_TRY(ParseAsciiRecord(vertex, layout, line, cursor.Line(), file,
-                                        compact.data() + i * layout.compactStride));
+            if (!cursor.SkipBlankLines()) return Truncated(file, vertex, done + i);
+            auto lineEnd = ParseAsciiRecord(vertex, layout, parsers, cursor, file, compact.data() + i * layout.compactStride);
+            if (!lineEnd) return Fail(lineEnd.error());
+            cursor.FinishLine(*lineEnd);
         }
         if (done == 0) ChooseOrigin(compact.data(), false, layout, cloud);
         ResizeColumns(cloud, layout, std::size_t(done) + count);
-        DecodeRecords(compact.data(), layout.compactStride, count, false, layout, cloud, std::size_t(done));
+        DecodeBlock(compact.data(), layout.compactStride, count, false, layout, common, cloud, std::size_t(done));
         done += count;
         ReportProgress(options.progress, stage,
                        double(bodyOffset + cursor.Offset()) / double(std::max<std::size_t>(fileSize, 1)));
@@ -611,10 +740,12 @@ Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::
 }  // namespace
 
 Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions& options) {
-    const std::string file = path.string();
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());
-    const std::span<const std::byte> bytes = mapped->Bytes();
+    return ReadPlyBytes(mapped->Bytes(), path.string(), options);
+}
+
+Result<PointCloud> ReadPlyBytes(std::span<const std::byte> bytes, const std::string& file, const ReadOptions& options) {
     const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     auto header = ParseHeader(text, file);
     if (!header) return Fail(header.error());
@@ -627,7 +758,7 @@ Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions&
     PointCloud cloud;
     auto layout = PlanVertexColumns(vertex, file, options, cloud);
     if (!layout) return Fail(layout.error());
-    const std::string stage = "reading " + path.filename().string();
+    const std::string stage = "reading " + std::filesystem::path(file).filename().string();
     ReportProgress(options.progress, stage, 0.0);
 
     if (header->encoding == Encoding::Ascii) {

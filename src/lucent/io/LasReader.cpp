@@ -1,0 +1,367 @@
+#include "lucent/io/LasReader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "lucent/io/ByteReader.h"
+#include "lucent/io/ByteSource.h"
+#include "lucent/io/LasFormat.h"
+
+namespace lucent::io {
+namespace {
+
+constexpr std::size_t kMinHeaderSize = 227;  // LAS 1.0-1.2
+constexpr std::size_t kVlrHeaderSize = 54;
+constexpr std::size_t kEvlrHeaderSize = 60;
+
+std::string Num(std::uint64_t v) { return std::to_string(v); }
+
+// The point columns decoded in one pass over the records. Pointers are null for
+// columns the format lacks, so the loop below is instantiated per format family.
+struct Columns {
+    float *x, *y, *z;
+    std::uint16_t* intensity;
+    std::uint8_t *returnNumber, *numberOfReturns, *classification, *userData;
+    std::uint16_t* pointSourceId;
+    float* scanAngle;
+    double* gpsTime;
+    std::uint32_t* rgba;
+    std::uint16_t* nir;
+};
+
+struct Transform {
+    std::array<double, 3> scale, shift;  // local = X * scale + shift, shift = offset - origin
+};
+
+template <bool kExtended, bool kGps, bool kRgb, bool kNir>
+void DecodeRange(const std::uint8_t* records, std::size_t stride, const LasLayout& layout,
+                 const Transform& t, int rgbShift, const Columns& c, std::size_t begin,
+                 std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+        const std::uint8_t* r = records + (i - begin) * stride;  // records: the record of row `begin`
+        c.x[i] = float(double(Load<std::int32_t>(r + 0)) * t.scale[0] + t.shift[0]);
+        c.y[i] = float(double(Load<std::int32_t>(r + 4)) * t.scale[1] + t.shift[1]);
+        c.z[i] = float(double(Load<std::int32_t>(r + 8)) * t.scale[2] + t.shift[2]);
+        c.intensity[i] = Load<std::uint16_t>(r + 12);
+        const std::uint8_t returns = r[14];
+        if constexpr (kExtended) {
+            c.returnNumber[i] = returns & 0x0F;
+            c.numberOfReturns[i] = returns >> 4;
+            c.classification[i] = r[16];
+            c.userData[i] = r[17];
+            c.scanAngle[i] = float(Load<std::int16_t>(r + 18)) * 0.006f;
+            c.pointSourceId[i] = Load<std::uint16_t>(r + 20);
+        } else {
+            c.returnNumber[i] = returns & 0x07;
+            c.numberOfReturns[i] = (returns >> 3) & 0x07;
+            c.classification[i] = r[15] & 0x1F;
+            c.scanAngle[i] = float(std::int8_t(r[16]));
+            c.userData[i] = r[17];
+            c.pointSourceId[i] = Load<std::uint16_t>(r + 18);
+        }
+        if constexpr (kGps) c.gpsTime[i] = Load<double>(r + layout.gpsTime);
+        if constexpr (kRgb) {
+            const std::uint8_t* p = r + layout.rgb;
+            c.rgba[i] = PackRgb(std::uint8_t(Load<std::uint16_t>(p) >> rgbShift),
+                                std::uint8_t(Load<std::uint16_t>(p + 2) >> rgbShift),
+                                std::uint8_t(Load<std::uint16_t>(p + 4) >> rgbShift));
+        }
+        if constexpr (kNir) c.nir[i] = Load<std::uint16_t>(r + layout.nir);
+    }
+}
+
+using DecodeFn = void (*)(const std::uint8_t*, std::size_t, const LasLayout&, const Transform&, int,
+                          const Columns&, std::size_t, std::size_t);
+
+template <bool kExtended, bool kGps, bool kRgb>
+DecodeFn PickNir(bool nir) {
+    return nir ? DecodeRange<kExtended, kGps, kRgb, true> : DecodeRange<kExtended, kGps, kRgb, false>;
+}
+template <bool kExtended, bool kGps>
+DecodeFn PickRgb(bool rgb, bool nir) {
+    return rgb ? PickNir<kExtended, kGps, true>(nir) : PickNir<kExtended, kGps, false>(nir);
+}
+template <bool kExtended>
+DecodeFn PickGps(bool gps, bool rgb, bool nir) {
+    return gps ? PickRgb<kExtended, true>(rgb, nir) : PickRgb<kExtended, false>(rgb, nir);
+}
+DecodeFn PickDecoder(const LasLayout& l) {
+    const bool gps = l.gpsTime >= 0, rgb = l.rgb >= 0, nir = l.nir >= 0;
+    return l.extended ? PickGps<true>(gps, rgb, nir) : PickGps<false>(gps, rgb, nir);
+}
+
+// True when some colour value exceeds 255, i.e. the file uses the full 16-bit range as
+// the standard says. Stops at the first such value, so it costs little on normal files.
+bool UsesSixteenBitColour(const std::uint8_t* records, std::size_t stride, std::size_t count, int rgbOffset) {
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::uint8_t* p = records + i * stride + rgbOffset;
+        if ((Load<std::uint16_t>(p) | Load<std::uint16_t>(p + 2) | Load<std::uint16_t>(p + 4)) > 255) return true;
+    }
+    return false;
+}
+
+// Coordinate system records: GeoTIFF keys and WKT (LASF_Projection), the rest ignored.
+void KeepCrsRecord(std::string_view userId, std::uint16_t recordId, const std::uint8_t* data, std::size_t size,
+                   CoordinateSystem& crs) {
+    if (userId != "LASF_Projection") return;
+    switch (recordId) {
+        case 34735:
+            crs.geoKeys.resize(size / 2);
+            std::memcpy(crs.geoKeys.data(), data, crs.geoKeys.size() * 2);
+            break;
+        case 34736:
+            crs.geoDoubles.resize(size / 8);
+            std::memcpy(crs.geoDoubles.data(), data, crs.geoDoubles.size() * 8);
+            break;
+        case 34737: crs.geoAscii = std::string(FixedString(data, size)); break;
+        case 2112: crs.wkt = std::string(FixedString(data, size)); break;
+        default: break;
+    }
+}
+
+std::string LazHint(const std::string& name) {
+    return name + ": LAZ (compressed LAS) is not supported; decompress it first, e.g. `laszip -i " + name +
+           " -o out.las` or `pdal translate " + name + " out.las`";
+}
+
+}  // namespace
+
+namespace {
+
+// The header from its first bytes (`head`, up to 375 of them) and the file's size.
+Result<LasHeader> ParseHeader(std::span<const std::uint8_t> head, std::uint64_t fileSize, const std::string& name) {
+    if (head.size() < 4 || std::memcmp(head.data(), "LASF", 4) != 0)
+        return Fail(name + ": not a LAS file (no LASF signature)");
+    if (fileSize < kMinHeaderSize)
+        return Fail(name + ": file is " + Num(fileSize) + " bytes, too short for a LAS header (227)");
+    const std::uint8_t* h = head.data();
+    LasHeader header;
+    header.globalEncoding = Load<std::uint16_t>(h + 6);
+    header.versionMajor = h[24];
+    header.versionMinor = h[25];
+    if (header.versionMajor != 1 || header.versionMinor > 4)
+        return Fail(name + ": unsupported LAS version " + Num(h[24]) + "." + Num(h[25]));
+    header.systemId = std::string(FixedString(h + 26, 32));
+    header.software = std::string(FixedString(h + 58, 32));
+    const std::size_t headerSize = Load<std::uint16_t>(h + 94);
+    header.pointDataOffset = Load<std::uint32_t>(h + 96);
+    const std::uint8_t formatByte = h[104];
+    if (formatByte & 0xC0) return Fail(LazHint(name));  // LASzip sets the top bits
+    header.pointFormat = formatByte;
+    header.recordLength = Load<std::uint16_t>(h + 105);
+    header.pointCount = Load<std::uint32_t>(h + 107);
+    for (int a = 0; a < 3; ++a) {
+        header.scale[a] = Load<double>(h + 131 + 8 * a);
+        header.offset[a] = Load<double>(h + 155 + 8 * a);
+        header.max[a] = Load<double>(h + 179 + 16 * a);
+        header.min[a] = Load<double>(h + 187 + 16 * a);
+    }
+    if (headerSize < kMinHeaderSize || headerSize > fileSize)
+        return Fail(name + ": header size " + Num(headerSize) + " is outside 227.." + Num(fileSize));
+    header.headerSize = headerSize;
+    header.vlrCount = Load<std::uint32_t>(h + 100);
+    if (header.versionMinor >= 4) {
+        if (headerSize < 375 || head.size() < 375) return Fail(name + ": LAS 1.4 header size " + Num(headerSize) + " is below 375");
+        header.evlrOffset = Load<std::uint64_t>(h + 235);
+        header.evlrCount = Load<std::uint32_t>(h + 243);
+        const std::uint64_t extended = Load<std::uint64_t>(h + 247);
+        if (extended != 0) header.pointCount = extended;
+    }
+    if (header.pointDataOffset < headerSize || header.pointDataOffset > fileSize)
+        return Fail(name + ": point data offset " + Num(header.pointDataOffset) + " is outside " + Num(headerSize) +
+                    ".." + Num(fileSize));
+    if (header.pointFormat > 10) return Fail(name + ": unsupported point format " + Num(header.pointFormat));
+    const LasLayout layout = LasLayout::For(header.pointFormat);
+    if (header.recordLength < layout.size)
+        return Fail(name + ": point format " + Num(header.pointFormat) + " needs records of " + Num(layout.size) +
+                    " bytes, header says " + Num(header.recordLength));
+    const char axis[] = {'x', 'y', 'z'};
+    for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(header.scale[a]) || header.scale[a] == 0.0)
+            return Fail(name + ": " + axis[a] + " scale is " + std::to_string(header.scale[a]));
+        if (!std::isfinite(header.offset[a]))
+            return Fail(name + ": " + axis[a] + " offset is not finite");
+    }
+    return header;
+}
+
+Result<LasHeader> ReadHeader(ByteSource& source, const std::string& name) {
+    auto head = source.View(0, std::size_t(std::min<std::uint64_t>(source.Size(), 375)), name);
+    if (!head) return Fail(head.error());
+    return ParseHeader(*head, source.Size(), name);
+}
+
+Result<PointCloud> Decode(ByteSource& source, const std::string& name, const ReadOptions& options) {
+    auto parsed = ReadHeader(source, name);
+    if (!parsed) return Fail(parsed.error());
+    const LasHeader header = *parsed;
+
+    PointCloud cloud;
+    {
+        // VLRs sit between the header and the point data.
+        auto preamble = source.View(0, std::size_t(header.pointDataOffset), name);
+        if (!preamble) return Fail(preamble.error());
+        const std::uint8_t* h = preamble->data();
+        std::size_t at = header.headerSize;
+        for (std::uint32_t v = 0; v < header.vlrCount; ++v) {
+            if (at + kVlrHeaderSize > header.pointDataOffset) {
+                if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
+                break;
+            }
+            const std::string_view userId = FixedString(h + at + 2, 16);
+            const std::uint16_t recordId = Load<std::uint16_t>(h + at + 18);
+            const std::size_t length = Load<std::uint16_t>(h + at + 20);
+            if (userId == "laszip encoded") return Fail(LazHint(name));
+            at += kVlrHeaderSize;
+            if (at + length > header.pointDataOffset) {
+                if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
+                break;
+            }
+            KeepCrsRecord(userId, recordId, h + at, length, cloud.crs);
+            at += length;
+        }
+    }
+
+    const std::uint64_t available = (source.Size() - header.pointDataOffset) / header.recordLength;
+    if (header.pointCount > available)
+        return Fail(name + ": header promises " + Num(header.pointCount) + " points, file ends after " + Num(available));
+    const std::size_t n = std::size_t(header.pointCount);
+
+    // LAS 1.4 EVLRs after the point data may carry the WKT.
+    std::uint64_t evlrAt = header.evlrOffset;
+    for (std::uint32_t v = 0; v < header.evlrCount && evlrAt != 0; ++v) {
+        if (evlrAt > source.Size() || source.Size() - evlrAt < kEvlrHeaderSize) {
+            if (options.warn) options.warn(name + ": EVLR " + Num(v) + " lies past the end of the file; ignored");
+            break;
+        }
+        auto e = source.View(evlrAt, kEvlrHeaderSize, name);
+        if (!e) return Fail(e.error());
+        const std::uint64_t length = Load<std::uint64_t>(e->data() + 20);
+        const std::string userId(FixedString(e->data() + 2, 16));
+        const std::uint16_t recordId = Load<std::uint16_t>(e->data() + 18);
+        if (length > source.Size() - evlrAt - kEvlrHeaderSize) {
+            if (options.warn) options.warn(name + ": EVLR " + Num(v) + " runs past the end of the file; ignored");
+            break;
+        }
+        if (userId == "LASF_Projection") {
+            auto data = source.View(evlrAt + kEvlrHeaderSize, std::size_t(length), name);
+            if (!data) return Fail(data.error());
+            KeepCrsRecord(userId, recordId, data->data(), data->size(), cloud.crs);
+        }
+        evlrAt += kEvlrHeaderSize + length;
+    }
+
+    const LasLayout layout = LasLayout::For(header.pointFormat);
+    // Origin: the header's bounds centre when it is sane, else the first point; rounded
+    // to a metre so that offsets stay readable.
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    bool boundsSane = true;
+    for (int a = 0; a < 3; ++a)
+        boundsSane = boundsSane && std::isfinite(header.min[a]) && std::isfinite(header.max[a]) &&
+                     header.min[a] <= header.max[a] && std::abs(header.min[a]) < 1e12 && std::abs(header.max[a]) < 1e12;
+    if (boundsSane) {
+        for (int a = 0; a < 3; ++a) origin[a] = std::round(0.5 * (header.min[a] + header.max[a]));
+    } else if (n > 0) {
+        auto first = source.View(header.pointDataOffset, 12, name);
+        if (!first) return Fail(first.error());
+        for (int a = 0; a < 3; ++a)
+            origin[a] = std::round(double(Load<std::int32_t>(first->data() + 4 * a)) * header.scale[a] + header.offset[a]);
+    }
+    cloud.origin = origin;
+    Transform t;
+    for (int a = 0; a < 3; ++a) t.scale[a] = header.scale[a], t.shift[a] = header.offset[a] - origin[a];
+
+    cloud.Resize(n);
+    auto column = [&](const char* columnName, ScalarType type) {
+        cloud.attributes.emplace_back(columnName, type, n);
+        return &cloud.attributes.back();
+    };
+    // Reserve attribute slots first: emplace_back may move earlier attributes.
+    cloud.attributes.reserve(9);
+    Columns c{};
+    c.x = cloud.x.data(), c.y = cloud.y.data(), c.z = cloud.z.data();
+    c.intensity = column("intensity", ScalarType::UInt16)->As<std::uint16_t>().data();
+    c.returnNumber = column("return_number", ScalarType::UInt8)->As<std::uint8_t>().data();
+    c.numberOfReturns = column("number_of_returns", ScalarType::UInt8)->As<std::uint8_t>().data();
+    c.classification = column("classification", ScalarType::UInt8)->As<std::uint8_t>().data();
+    c.userData = column("user_data", ScalarType::UInt8)->As<std::uint8_t>().data();
+    c.pointSourceId = column("point_source_id", ScalarType::UInt16)->As<std::uint16_t>().data();
+    c.scanAngle = column("scan_angle", ScalarType::Float32)->As<float>().data();
+    if (layout.gpsTime >= 0) c.gpsTime = column("gps_time", ScalarType::Float64)->As<double>().data();
+    if (layout.nir >= 0) c.nir = column("nir", ScalarType::UInt16)->As<std::uint16_t>().data();
+    if (layout.rgb >= 0) {
+        cloud.rgba.resize(n);
+        c.rgba = cloud.rgba.data();
+    }
+
+    // Blocks of ~8 MiB read in turn, each decoded by all threads. Colour starts as
+    // 8-bit-in-16; the first value above 255 switches to 16-bit and re-reads the colour
+    // of earlier blocks (in practice none: 16-bit files show it in their first block).
+    const DecodeFn decode = PickDecoder(layout);
+    const std::size_t stride = header.recordLength;
+    const std::size_t blockRecords = BlockRecords(stride);
+    constexpr std::size_t kSlice = std::size_t(1) << 14;
+    int rgbShift = 0;
+    for (std::size_t block = 0; block < n; block += blockRecords) {
+        const std::size_t count = std::min(n - block, blockRecords);
+        auto bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
+        if (!bytes) return Fail(bytes.error());
+        const std::uint8_t* records = bytes->data();
+        if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
+            rgbShift = 8;
+            for (std::size_t earlier = 0; earlier < block; earlier += blockRecords) {
+                const std::size_t m = std::min(block - earlier, blockRecords);
+                auto again = source.View(header.pointDataOffset + std::uint64_t(earlier) * stride, m * stride, name);
+                if (!again) return Fail(again.error());
+                for (std::size_t i = 0; i < m; ++i) {
+                    const std::uint8_t* p = again->data() + i * stride + layout.rgb;
+                    c.rgba[earlier + i] = PackRgb(std::uint8_t(Load<std::uint16_t>(p) >> 8), std::uint8_t(Load<std::uint16_t>(p + 2) >> 8),
+                                                  std::uint8_t(Load<std::uint16_t>(p + 4) >> 8));
+                }
+            }
+            bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
+            if (!bytes) return Fail(bytes.error());
+            records = bytes->data();
+        }
+        const std::int64_t slices = std::int64_t((count + kSlice - 1) / kSlice);
+#pragma omp parallel for schedule(static)
+        for (std::int64_t sl = 0; sl < slices; ++sl) {
+            const std::size_t begin = std::size_t(sl) * kSlice, end = std::min(count, begin + kSlice);
+            decode(records + begin * stride, stride, layout, t, rgbShift, c, block + begin, block + end);
+        }
+        ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
+    }
+    if (layout.rgb >= 0 && rgbShift == 0 && n > 0 && options.warn)
+        options.warn(name + ": colour values are all below 256; read as 8-bit");
+    return cloud;
+}
+
+}  // namespace
+
+Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name) {
+    return ParseHeader(bytes, bytes.size(), name);
+}
+
+Result<LasHeader> ReadLasHeader(const std::filesystem::path& path) {
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
+    return ReadHeader(*source, path.string());
+}
+
+Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+    ByteSource source = ByteSource::Memory(bytes);
+    return Decode(source, name, options);
+}
+
+Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {
+    const std::string name = path.string();
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
+    if (ext == ".laz") return Fail(LazHint(name));
+    return Decode(*source, name, options);
+}
+
+}  // namespace lucent::io
