@@ -10,35 +10,15 @@
 #include <fmt/core.h>
 #include <omp.h>
 
+#include "lucent/core/Morton.h"
+
 namespace lucent::index {
 namespace {
 
 constexpr std::uint32_t kEmptySlot = 0xFFFFFFFFu;
 
-// Spreads the low 21 bits of v so that bit i lands on bit 3i.
-std::uint64_t SpreadBits(std::uint64_t v) {
-    v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffull;
-    v = (v | v << 16) & 0x1f0000ff0000ffull;
-    v = (v | v << 8) & 0x100f00f00f00f00full;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ull;
-    v = (v | v << 2) & 0x1249249249249249ull;
-    return v;
-}
-
-std::uint64_t CompactBits(std::uint64_t v) {
-    v &= 0x1249249249249249ull;
-    v = (v ^ (v >> 2)) & 0x10c30c30c30c30c3ull;
-    v = (v ^ (v >> 4)) & 0x100f00f00f00f00full;
-    v = (v ^ (v >> 8)) & 0x1f0000ff0000ffull;
-    v = (v ^ (v >> 16)) & 0x1f00000000ffffull;
-    v = (v ^ (v >> 32)) & 0x1fffffull;
-    return v;
-}
-
 std::uint64_t Morton(CellCoord c) {
-    return SpreadBits(std::uint64_t(c.x)) | SpreadBits(std::uint64_t(c.y)) << 1 |
-           SpreadBits(std::uint64_t(c.z)) << 2;
+    return MortonCode3(std::uint64_t(c.x), std::uint64_t(c.y), std::uint64_t(c.z));
 }
 
 std::size_t HashSlot(std::uint64_t key, int bits) {
@@ -248,7 +228,7 @@ std::size_t NeighbourGrid::MemoryBytes() const {
 
 CellCoord NeighbourGrid::Coord(std::size_t cell) const {
     const std::uint64_t key = cellKeys_[cell];
-    return {std::int32_t(CompactBits(key)), std::int32_t(CompactBits(key >> 1)), std::int32_t(CompactBits(key >> 2))};
+    return {std::int32_t(CompactBits3(key)), std::int32_t(CompactBits3(key >> 1)), std::int32_t(CompactBits3(key >> 2))};
 }
 
 CellCoord NeighbourGrid::CellOf(const Eigen::Vector3f& p) const {
