@@ -37,6 +37,6 @@ if [[ $what == render-e2e || $what == all ]]; then
     echo "== $n points, building scene"
     [ -f "$ply" ] || measure "generate --normals" $lucent generate building --points "$n" --normals -o "$ply" --quiet
     measure "render natural density" $lucent render "$ply" -o "$tmp/natural.png" --size 1920x1080 --repeat 100 --natural-density -q
-    measure "render --opacity 0.5 (default)" $lucent render "$ply" -o "$tmp/opacity.png" --size 1920x1080 --repeat 100 -q
+    measure "render --opacity 0.25 (default)" $lucent render "$ply" -o "$tmp/opacity.png" --size 1920x1080 --repeat 100 -q
   done
 fi

@@ -60,20 +60,20 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         const int g = groupOfMultiplicity[std::size_t(multiplicityOf(i))];
         return g < 0 ? bucketCount : std::size_t(g) * lr + firstSubsetOf(i);
     };
-    std::vector<std::uint32_t> bucketOfPoint(n);
+    LargeVector<std::uint32_t> bucketOfPoint(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) bucketOfPoint[i] = std::uint32_t(bucketOf(i));
     for (std::size_t i = 0; i < n; ++i)
         if (bucketOfPoint[i] < bucketCount) ++bucketStart[bucketOfPoint[i] + 1];
     for (std::size_t b = 0; b < bucketCount; ++b) bucketStart[b + 1] += bucketStart[b];
     const std::size_t stored = bucketStart[bucketCount];
-    std::vector<std::uint32_t> order(stored);
+    LargeVector<std::uint32_t> order(stored);
     {
         std::vector<std::size_t> cursor(bucketStart.begin(), bucketStart.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
             if (bucketOfPoint[i] < bucketCount) order[cursor[bucketOfPoint[i]]++] = std::uint32_t(i);
     }
-    std::vector<std::uint32_t>().swap(bucketOfPoint);
+    LargeVector<std::uint32_t>().swap(bucketOfPoint);
     ReportProgress(progress, "ordering points", 0.4);
 
     // Morton order within each bucket: nearby points, nearby pixels, warm cache lines.

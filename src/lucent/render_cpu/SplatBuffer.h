@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "lucent/core/LargeVector.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 
@@ -38,7 +39,7 @@ struct SplatBuffer {
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     int repeat = 1;                        // L_R
     bool hasNormals = false;
-    std::vector<Splat> splats;
+    LargeVector<Splat> splats;
     std::vector<MultiplicityGroup> groups;
 
     // Visits the contiguous ranges [begin, end) of splats drawn in subset j.

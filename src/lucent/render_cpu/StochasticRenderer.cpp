@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "lucent/core/Check.h"
+#include "lucent/core/LargeVector.h"
 #include "lucent/core/Random.h"
 
 namespace lucent::render_cpu {
@@ -79,8 +80,8 @@ inline int SplatSide(float a, std::uint64_t bits, int maxSplat) {
 // A depth and colour target the size of the image. `touched` lists the pixels written
 // since the last Flush, so clearing costs what was drawn, not the frame size.
 struct Target {
-    std::vector<float> depth;
-    std::vector<std::uint64_t> colour;
+    LargeVector<float> depth;
+    LargeVector<std::uint64_t> colour;
     std::vector<std::uint32_t> touched;
     std::size_t writes = 0;
 
@@ -151,7 +152,7 @@ void DrawRangeAnyCamera(const SplatBuffer& buffer, std::size_t begin, std::size_
 
 // Every splat's shaded colour for one frame: shading depends on the point, the eye and
 // the light, not on the subset, so a point drawn in m subsets is shaded once, not m times.
-void ShadeAll(const SplatBuffer& buffer, const SplatConstants& c, int threads, std::vector<std::uint64_t>& out) {
+void ShadeAll(const SplatBuffer& buffer, const SplatConstants& c, int threads, LargeVector<std::uint64_t>& out) {
     out.resize(buffer.splats.size());
     const bool perspective = !c.proj.orthographic;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -168,7 +169,7 @@ int ThreadCount(int requested) { return requested > 0 ? requested : omp_get_max_
 struct StochasticRenderer::Scratch {
     Target target;
     // Integer sums of the subset images: R, G, B (16-bit units) and subsets covering.
-    std::vector<std::uint32_t> sums;  // 4 per pixel
+    LargeVector<std::uint32_t> sums;  // 4 per pixel
 };
 
 double DefaultCrossSection(const camera::Camera& camera, double pointSizePx) {

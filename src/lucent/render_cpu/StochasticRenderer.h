@@ -66,7 +66,7 @@ private:
     const SplatBuffer& buffer_;
     FrameSettings settings_;
     std::vector<Scratch> scratch_;
-    std::vector<std::uint64_t> shaded_;  // this frame's colour per splat, when worth it
+    LargeVector<std::uint64_t> shaded_;  // this frame's colour per splat, when worth it
     int subsetsDone_ = 0;
     RenderStats stats_;
 };
