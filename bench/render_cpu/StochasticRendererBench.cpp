@@ -11,6 +11,8 @@
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 
+#include "BenchSizes.h"
+
 #include "lucent/camera/Camera.h"
 #include "lucent/core/Random.h"
 #include "lucent/render_cpu/SplatBuffer.h"
@@ -102,16 +104,8 @@ void BM_BuildSplatBuffer(benchmark::State& state) {
     state.SetItemsProcessed(std::int64_t(state.iterations()) * state.range(0));
 }
 
-std::vector<std::int64_t> Sizes() {
-    std::vector<std::int64_t> sizes;
-    const char* env = std::getenv("LUCENT_BENCH_POINTS");
-    std::stringstream in(env ? env : "1000000,10000000");
-    for (std::string item; std::getline(in, item, ',');) sizes.push_back(std::stoll(item));
-    return sizes;
-}
-
 const bool kRegistered = [] {
-    for (auto n : Sizes()) {
+    for (auto n : lucent::bench::PointCounts()) {
         benchmark::RegisterBenchmark("BM_OpaquePass", BM_OpaquePass)->Arg(n)->Unit(benchmark::kMillisecond)->UseRealTime();
         benchmark::RegisterBenchmark("BM_SpbrRepeat100", BM_SpbrRepeat100)->Arg(n)->Unit(benchmark::kMillisecond)->UseRealTime();
         benchmark::RegisterBenchmark("BM_BuildSplatBuffer", BM_BuildSplatBuffer)->Arg(n)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);

@@ -14,6 +14,8 @@
 #include <sstream>
 
 #include <benchmark/benchmark.h>
+
+#include "BenchSizes.h"
 #include <epoxy/gl.h>
 
 #include "lucent/camera/Camera.h"
@@ -146,16 +148,8 @@ void BM_CpuSubsets(benchmark::State& state) {
     state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(fx.buffer.DrawCount()) * k / kRepeat);
 }
 
-std::vector<std::int64_t> Sizes() {
-    std::vector<std::int64_t> sizes;
-    const char* env = std::getenv("LUCENT_BENCH_POINTS");
-    std::stringstream in(env ? env : "1000000,10000000");
-    for (std::string item; std::getline(in, item, ',');) sizes.push_back(std::stoll(item));
-    return sizes;
-}
-
 const bool kRegistered = [] {
-    for (auto n : Sizes()) {
+    for (auto n : lucent::bench::PointCounts()) {
         benchmark::RegisterBenchmark("BM_GpuConverged", BM_GpuConverged)->Arg(n)->Unit(benchmark::kMillisecond)->UseRealTime();
         benchmark::RegisterBenchmark("BM_GpuSubsets", BM_GpuSubsets)->Args({n, 1})->Args({n, 5})->Unit(benchmark::kMillisecond)->UseRealTime();
         benchmark::RegisterBenchmark("BM_CpuConverged", BM_CpuConverged)->Arg(n)->Unit(benchmark::kMillisecond)->UseRealTime();

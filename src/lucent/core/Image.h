@@ -2,9 +2,12 @@
 // A linear RGB float image, row 0 at the top. Values are what the renderer averaged,
 // normally in [0, 1]; no gamma is applied anywhere in Lucent.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "lucent/core/Result.h"
 
 namespace lucent {
 
@@ -20,5 +23,17 @@ struct ImageRGB {
         return {rgb[i], rgb[i + 1], rgb[i + 2]};
     }
 };
+
+// Checks that the image is non-empty and its buffer matches its size, before a writer
+// turns it into `file`; the error names the file.
+inline Result<void> CheckImageShape(const ImageRGB& image, const std::string& file) {
+    if (image.width <= 0 || image.height <= 0)
+        return Fail(file + ": cannot write an empty image (" + std::to_string(image.width) + "x" +
+                    std::to_string(image.height) + ")");
+    if (image.rgb.size() != std::size_t(image.width) * std::size_t(image.height) * 3)
+        return Fail(file + ": image has " + std::to_string(image.rgb.size()) + " values for " +
+                    std::to_string(image.width) + "x" + std::to_string(image.height) + " pixels");
+    return {};
+}
 
 }  // namespace lucent

@@ -14,16 +14,6 @@
 namespace lucent::io {
 namespace {
 
-Result<void> CheckImage(const ImageRGB& image, const std::string& file) {
-    if (image.width <= 0 || image.height <= 0)
-        return Fail(file + ": cannot write an empty image (" + std::to_string(image.width) + "x" +
-                    std::to_string(image.height) + ")");
-    if (image.rgb.size() != std::size_t(image.width) * std::size_t(image.height) * 3)
-        return Fail(file + ": image has " + std::to_string(image.rgb.size()) + " values for " +
-                    std::to_string(image.width) + "x" + std::to_string(image.height) + " pixels");
-    return {};
-}
-
 float SwapFloat(float v) {
     std::uint32_t u;
     std::memcpy(&u, &v, 4);
@@ -36,7 +26,7 @@ float SwapFloat(float v) {
 
 Result<void> WritePfm(const ImageRGB& image, const std::filesystem::path& path) {
     const std::string file = path.string();
-    LUCENT_TRY(CheckImage(image, file));
+    LUCENT_TRY(CheckImageShape(image, file));
     auto out = AtomicFile::Create(path);
     if (!out) return Fail(out.error());
     LUCENT_TRY(out->Write("PF\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n-1.0\n"));

@@ -97,12 +97,7 @@ bool DecodePixels(png_structp png, png_infop info, png_bytepp rows) {
 
 Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, const PngText& text) {
     const std::string file = path.string();
-    if (image.width <= 0 || image.height <= 0)
-        return Fail(file + ": cannot write an empty image (" + std::to_string(image.width) + "x" +
-                    std::to_string(image.height) + ")");
-    if (image.rgb.size() != std::size_t(image.width) * std::size_t(image.height) * 3)
-        return Fail(file + ": image has " + std::to_string(image.rgb.size()) + " values for " +
-                    std::to_string(image.width) + "x" + std::to_string(image.height) + " pixels");
+    LUCENT_TRY(CheckImageShape(image, file));
     std::vector<png_text> texts;
     for (const auto& [key, value] : text) {
         const bool printable = std::all_of(key.begin(), key.end(), [](char c) { return c >= 32 && c < 127; });
