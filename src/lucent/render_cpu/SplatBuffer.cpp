@@ -1,6 +1,7 @@
 #include "lucent/render_cpu/SplatBuffer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -8,6 +9,7 @@
 
 #include "lucent/core/Check.h"
 #include "lucent/core/Morton.h"
+#include "lucent/core/RadixSort.h"
 #include "lucent/core/Random.h"
 
 namespace lucent::render_cpu {
@@ -67,36 +69,32 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         if (bucketOfPoint[i] < bucketCount) ++bucketStart[bucketOfPoint[i] + 1];
     for (std::size_t b = 0; b < bucketCount; ++b) bucketStart[b + 1] += bucketStart[b];
     const std::size_t stored = bucketStart[bucketCount];
-    LargeVector<std::uint32_t> order(stored);
-    {
-        std::vector<std::size_t> cursor(bucketStart.begin(), bucketStart.end() - 1);
-        for (std::size_t i = 0; i < n; ++i)
-            if (bucketOfPoint[i] < bucketCount) order[cursor[bucketOfPoint[i]]++] = std::uint32_t(i);
-    }
-    LargeVector<std::uint32_t>().swap(bucketOfPoint);
-    ReportProgress(progress, "ordering points", 0.4);
+    ReportProgress(progress, "ordering points", 0.3);
 
-    // Morton order within each bucket: nearby points, nearby pixels, warm cache lines.
+    // One key per stored point: its bucket in the high bits, the Morton code of its
+    // position in the low bits. A stable radix sort on it orders the points by subset
+    // and, within a subset, spatially: nearby points, nearby pixels, warm cache lines.
     const Bounds bounds = ComputeBounds(cloud);
     const Eigen::Vector3f lo = bounds.Empty() ? Eigen::Vector3f::Zero() : bounds.min;
     const float extent = bounds.Empty() ? 1.f : std::max(bounds.Extent().maxCoeff(), 1e-30f);
-    const float scale = float((1u << 21) - 1) / extent;
-    auto mortonOf = [&](std::uint32_t i) {
-        const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale, 0.f, 2097151.f)); };
+    const int bucketBits = std::max(1, int(std::bit_width(bucketCount)));
+    const int axisBits = std::min(16, (63 - bucketBits) / 3);
+    const float cells = float((std::uint32_t(1) << axisBits) - 1);
+    const float scale = cells / extent;
+    auto mortonOf = [&](std::size_t i) {
+        const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale, 0.f, cells)); };
         return MortonCode3(q(cloud.x[i], lo.x()), q(cloud.y[i], lo.y()), q(cloud.z[i], lo.z()));
     };
-#pragma omp parallel
-    {
-        std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
-#pragma omp for schedule(dynamic, 1)
-        for (std::ptrdiff_t b = 0; b < std::ptrdiff_t(bucketCount); ++b) {
-            const std::size_t begin = bucketStart[std::size_t(b)], end = bucketStart[std::size_t(b) + 1];
-            keyed.clear();
-            for (std::size_t k = begin; k < end; ++k) keyed.emplace_back(mortonOf(order[k]), order[k]);
-            std::sort(keyed.begin(), keyed.end());
-            for (std::size_t k = begin; k < end; ++k) order[k] = keyed[k - begin].second;
-        }
-    }
+    LargeVector<std::uint64_t> keys(stored);
+    LargeVector<std::uint32_t> order(stored);
+    for (std::size_t i = 0, k = 0; i < n; ++i)
+        if (bucketOfPoint[i] < bucketCount) order[k++] = std::uint32_t(i);
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < stored; ++k)
+        keys[k] = std::uint64_t(bucketOfPoint[order[k]]) << (3 * axisBits) | mortonOf(order[k]);
+    LargeVector<std::uint32_t>().swap(bucketOfPoint);
+    RadixSortPairs(keys, order, bucketBits + 3 * axisBits, omp_get_max_threads());
+    LargeVector<std::uint64_t>().swap(keys);
     ReportProgress(progress, "ordering points", 0.8);
 
     buffer.splats.resize(stored);

@@ -1,0 +1,60 @@
+#pragma once
+// Sorting large arrays of 64-bit keys with 32-bit payloads (point indices), as the
+// voxel grid and the renderer's splat order both need: linear time, and stable, so equal
+// keys keep their input order and results do not depend on the thread count.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <omp.h>
+
+#include "lucent/core/LargeVector.h"
+
+namespace lucent {
+
+// Stable parallel LSD radix sort of (key, value) pairs by the low keyBits of key, 11
+// bits per pass. Passes where every key has the same digit are skipped.
+template <class Keys, class Values>
+void RadixSortPairs(Keys& keys, Values& values, int keyBits, int threads) {
+    constexpr int kDigitBits = 11;
+    constexpr std::size_t kBuckets = std::size_t(1) << kDigitBits;
+    const std::size_t n = keys.size();
+    std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> keysOut(n);
+    std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> valuesOut(n);
+    std::vector<std::size_t> offsets(std::size_t(threads) * kBuckets);
+    for (int shift = 0; shift < keyBits; shift += kDigitBits) {
+        bool skip = false;
+#pragma omp parallel num_threads(threads)
+        {
+            const std::size_t t = std::size_t(omp_get_thread_num());
+            const std::size_t teamSize = std::size_t(omp_get_num_threads());
+            const std::size_t begin = n * t / teamSize, end = n * (t + 1) / teamSize;
+            std::size_t* count = &offsets[t * kBuckets];
+            std::fill(count, count + kBuckets, 0);
+            for (std::size_t i = begin; i < end; ++i) ++count[(keys[i] >> shift) & (kBuckets - 1)];
+#pragma omp barrier
+#pragma omp single
+            {
+                std::size_t offset = 0;
+                for (std::size_t b = 0; b < kBuckets; ++b)
+                    for (std::size_t tt = 0; tt < teamSize; ++tt) {
+                        const std::size_t c = offsets[tt * kBuckets + b];
+                        if (c == n) skip = true;  // one digit value for all keys
+                        offsets[tt * kBuckets + b] = offset;
+                        offset += c;
+                    }
+            }
+            if (!skip)
+                for (std::size_t i = begin; i < end; ++i) {
+                    const std::size_t pos = count[(keys[i] >> shift) & (kBuckets - 1)]++;
+                    keysOut[pos] = keys[i];
+                    valuesOut[pos] = values[i];
+                }
+        }
+        if (!skip) keys.swap(keysOut), values.swap(valuesOut);
+    }
+}
+
+
+}  // namespace lucent
