@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestFiles.h"
+
 #include "E57Builder.h"
 
 namespace lucent::io {
@@ -257,12 +259,7 @@ TEST_P(RealE57Files, MatchSourceTxt) {
     ASSERT_TRUE(cloud->Validate());
     EXPECT_EQ(cloud->Size(), want.points);
     EXPECT_TRUE(cloud->HasColour());
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (std::size_t i = 0; i < cloud->Size(); ++i) lo = lo.cwiseMin(cloud->World(i)), hi = hi.cwiseMax(cloud->World(i));
-    for (int a = 0; a < 3; ++a) {
-        EXPECT_NEAR(lo[a], want.min[a], 1e-5) << "axis " << a;
-        EXPECT_NEAR(hi[a], want.max[a], 1e-5) << "axis " << a;
-    }
+    test::ExpectWorldBounds(*cloud, want.min, want.max, {1e-5, 1e-5, 1e-5});
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestFiles.h"
+
 #include "lucent/io/LasFormat.h"
 #include "lucent/io/LasWriter.h"
 
@@ -353,12 +355,8 @@ TEST_P(RealLasFiles, MatchSourceTxt) {
     ASSERT_TRUE(cloud) << cloud.error();
     ASSERT_TRUE(cloud->Validate());
     EXPECT_EQ(cloud->Size(), want.points);
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (std::size_t i = 0; i < cloud->Size(); ++i) lo = lo.cwiseMin(cloud->World(i)), hi = hi.cwiseMax(cloud->World(i));
-    for (int a = 0; a < 3; ++a) {
-        EXPECT_NEAR(lo[a], want.min[a], want.boundsTolerance) << "axis " << a;
-        EXPECT_NEAR(hi[a], want.max[a], want.boundsTolerance) << "axis " << a;
-    }
+    const double t = want.boundsTolerance;
+    test::ExpectWorldBounds(*cloud, want.min, want.max, {t, t, t});
     std::map<int, std::size_t> classes;
     const auto& cls = cloud->FindAttribute("classification")->As<std::uint8_t>();
     for (auto c : cls) ++classes[c];

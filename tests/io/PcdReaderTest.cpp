@@ -6,6 +6,8 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+
+#include "TestFiles.h"
 #include <lzf.h>
 
 namespace lucent::io {
@@ -233,14 +235,7 @@ TEST_P(RealPcdFiles, MatchSourceTxt) {
     ASSERT_TRUE(cloud) << cloud.error();
     ASSERT_TRUE(cloud->Validate());
     EXPECT_EQ(cloud->Size(), want.points);
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (std::size_t i = 0; i < cloud->Size(); ++i) lo = lo.cwiseMin(cloud->World(i)), hi = hi.cwiseMax(cloud->World(i));
-    for (int a = 0; a < 3; ++a) {
-        // SOURCE.txt prints 6 significant digits.
-        const double tol = 1e-5 * std::max({1.0, std::abs(want.min[a]), std::abs(want.max[a])});
-        EXPECT_NEAR(lo[a], want.min[a], tol) << "axis " << a;
-        EXPECT_NEAR(hi[a], want.max[a], tol) << "axis " << a;
-    }
+    test::ExpectWorldBounds(*cloud, want.min, want.max, test::SixDigitTolerances(want.min, want.max));
     EXPECT_EQ(cloud->HasColour(), want.colour);
     EXPECT_EQ(cloud->HasNormals(), want.normals);
     if (*want.attribute) {

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestFiles.h"
+
 namespace lucent::io {
 namespace {
 
@@ -22,14 +24,7 @@ std::string Record(float x, float y, float z, float nx, float ny, float nz, std:
     return out;
 }
 
-struct Warnings {
-    std::vector<std::string> seen;
-    ReadOptions Options() {
-        ReadOptions o;
-        o.warn = [this](std::string_view w) { seen.emplace_back(w); };
-        return o;
-    }
-};
+using test::Warnings;
 
 TEST(SpbrReader, MapsHeaderDirectivesToSettings) {
     const std::string text =

@@ -1,7 +1,10 @@
 #pragma once
-// Helpers for io tests: per-test temporary folders and hand-made PLY files in any
-// encoding, so each reader case states its bytes exactly.
+// Helpers for io tests: per-test temporary folders, hand-made PLY files in any
+// encoding (so each reader case states its bytes exactly), warnings collected from a
+// reader, and the bounds check of the real scans against their SOURCE.txt.
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -11,12 +14,43 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "lucent/core/PointCloud.h"
 #include "lucent/core/ScalarType.h"
+#include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/PlyFormat.h"
 
 namespace lucent::io::test {
+
+// Collects a reader's warnings.
+struct Warnings {
+    std::vector<std::string> seen;
+    ReadOptions Options() {
+        ReadOptions o;
+        o.warn = [this](std::string_view w) { seen.emplace_back(w); };
+        return o;
+    }
+};
+
+// SOURCE.txt prints 6 significant digits: 1e-5 of each axis's magnitude (at least 1).
+inline std::array<double, 3> SixDigitTolerances(const double (&min)[3], const double (&max)[3]) {
+    std::array<double, 3> tol;
+    for (int a = 0; a < 3; ++a) tol[std::size_t(a)] = 1e-5 * std::max({1.0, std::abs(min[a]), std::abs(max[a])});
+    return tol;
+}
+
+// The world-space bounds of every point match min/max within tol per axis.
+inline void ExpectWorldBounds(const PointCloud& cloud, const double (&min)[3], const double (&max)[3],
+                              const std::array<double, 3>& tol) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (std::size_t i = 0; i < cloud.Size(); ++i) lo = lo.cwiseMin(cloud.World(i)), hi = hi.cwiseMax(cloud.World(i));
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(lo[a], min[a], tol[std::size_t(a)]) << "axis " << a;
+        EXPECT_NEAR(hi[a], max[a], tol[std::size_t(a)]) << "axis " << a;
+    }
+}
 
 // A fresh folder under ::testing::TempDir() named after the running test.
 inline std::filesystem::path TestDir() {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestFiles.h"
+
 namespace lucent::io {
 namespace {
 
@@ -12,14 +14,7 @@ namespace fs = std::filesystem;
 
 std::span<const std::uint8_t> Bytes(std::string_view s) { return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}; }
 
-struct Warnings {
-    std::vector<std::string> seen;
-    ReadOptions Options() {
-        ReadOptions o;
-        o.warn = [this](std::string_view w) { seen.emplace_back(w); };
-        return o;
-    }
-};
+using test::Warnings;
 
 TEST(PtsReader, ReadsPositionsIntensityAndColour) {
     auto cloud = DecodePts(Bytes("2\n636110.300003 849345.050003 512.139999 -1613 52 70 64\n1 2 3 -5 0 0 255\n"), "s.pts", {});
@@ -210,13 +205,7 @@ TEST_P(RealPtsFiles, MatchSourceTxt) {
     ASSERT_TRUE(cloud) << cloud.error();
     ASSERT_TRUE(cloud->Validate());
     EXPECT_EQ(cloud->Size(), want.points);
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (std::size_t i = 0; i < cloud->Size(); ++i) lo = lo.cwiseMin(cloud->World(i)), hi = hi.cwiseMax(cloud->World(i));
-    for (int a = 0; a < 3; ++a) {
-        const double tol = 1e-5 * std::max({1.0, std::abs(want.min[a]), std::abs(want.max[a])});
-        EXPECT_NEAR(lo[a], want.min[a], tol) << "axis " << a;
-        EXPECT_NEAR(hi[a], want.max[a], tol) << "axis " << a;
-    }
+    test::ExpectWorldBounds(*cloud, want.min, want.max, test::SixDigitTolerances(want.min, want.max));
     EXPECT_EQ(cloud->HasColour(), want.colour);
     EXPECT_EQ(cloud->FindAttribute("intensity") != nullptr, want.intensity);
 }
