@@ -57,7 +57,15 @@ endif()
 add_library(lucent_warnings INTERFACE)
 target_compile_options(lucent_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 add_library(lucent_opt INTERFACE)
-target_compile_options(lucent_opt INTERFACE $<$<CONFIG:Release>:-O3>)
+# -fno-trapping-math changes no result (Lucent never traps on FP exceptions); it lets the
+# compiler turn the selects in the splat loops into vector blends.
+target_compile_options(lucent_opt INTERFACE $<$<CONFIG:Release>:-O3> -fno-trapping-math)
+# x86-64-v2 (SSE4.2, CPUs since 2009) turns std::floor into one instruction: the splat
+# loops floor five times per point. `native` tunes for the build machine.
+set(LUCENT_ARCH "x86-64-v2" CACHE STRING "-march for x86-64 builds (empty: the compiler's default)")
+if(LUCENT_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(lucent_opt INTERFACE -march=${LUCENT_ARCH})
+endif()
 
 if(LUCENT_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -7,10 +7,11 @@
 // colour per subset), so the same seed gives the same image bit for bit whatever the
 // thread count and the order in which subsets finish.
 //
-// Cost: clearing and summing a whole frame per subset would dominate (L_R full-frame
-// passes); instead each subset records the pixels it wrote and only those are summed and
-// cleared, so a full image costs about one z-buffered pass over the points plus one
-// accumulation per written pixel.
+// Cost: the subsets are drawn by a TiledRasterizer (points binned into 64x64-pixel tiles
+// whose depth buffers stay in cache, see TiledRasterizer.h), so a full image costs about
+// one projection and one z-buffered pass over the points, plus one accumulation per pixel
+// each subset shows. Memory: 24 bytes per point of the subsets drawn in one call (at most
+// 16M draws per batch), plus 16 bytes per pixel of sums.
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "lucent/core/Image.h"
 #include "lucent/core/Progress.h"
 #include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/render_cpu/TiledRasterizer.h"
 #include "lucent/shading/Shading.h"
 
 namespace lucent::render_cpu {
@@ -37,10 +39,7 @@ struct FrameSettings {
 // One pixel's area at the look-at distance, with its side scaled by pointSizePx.
 double DefaultCrossSection(const camera::Camera& camera, double pointSizePx);
 
-struct RenderStats {
-    std::size_t draws = 0;        // point draws (a point counts once per subset it is in)
-    std::size_t pixelWrites = 0;  // depth tests passed (before overwrite by nearer points)
-};
+using RenderStats = RasterStats;
 
 class StochasticRenderer {
 public:
@@ -56,17 +55,18 @@ public:
     int SubsetsDone() const { return subsetsDone_; }
     // The average of the subsets drawn so far (the background where none was drawn).
     ImageRGB Resolve() const;
+    void Resolve(ImageRGB& out) const;  // the same into `out`, reusing its memory
     const RenderStats& Stats() const { return stats_; }
 
     // Begin + all L_R subsets + Resolve.
     ImageRGB Render(const FrameSettings& settings, const ProgressFn& progress = {});
 
 private:
-    struct Scratch;  // one per thread: depth, colour, touched pixels, integer sums
     const SplatBuffer& buffer_;
     FrameSettings settings_;
-    std::vector<Scratch> scratch_;
-    LargeVector<std::uint64_t> shaded_;  // this frame's colour per splat, when worth it
+    int threads_ = 1;
+    TiledRasterizer rasterizer_;
+    TiledSums sums_;  // R, G, B and coverage summed over the subsets drawn
     int subsetsDone_ = 0;
     RenderStats stats_;
 };

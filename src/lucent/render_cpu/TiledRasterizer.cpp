@@ -1,0 +1,417 @@
+#include "lucent/render_cpu/TiledRasterizer.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <omp.h>
+
+#include "lucent/core/Check.h"
+#include "lucent/core/Random.h"
+
+namespace lucent::render_cpu {
+namespace {
+
+constexpr int kTile = TiledSums::kTile;
+constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
+// Layers are drawn in batches of at most this many point draws, which bounds the
+// binned records (24 bytes each) whatever the cloud size.
+constexpr std::size_t kBatchDraws = std::size_t(16) << 20;
+
+// Side k of the k x k square: floor(a) or ceil(a), chosen so that E[k^2] = a^2.
+// `bits` are the splat's random bits for this subset.
+inline int SplatSide(float a, std::uint64_t bits, int maxSplat) {
+    if (a >= float(maxSplat)) return maxSplat;
+    const float lo = std::floor(a);
+    const float pHigh = (a * a - lo * lo) / (2.f * lo + 1.f);
+    return int(lo) + (UnitFloat(bits) < pHigh ? 1 : 0);
+}
+
+// The random bits of splat `index` in `subset`: HashIndex(seed, index, subset + 2),
+// with the per-subset half computed once per layer.
+struct SubsetHash {
+    std::uint64_t base;
+    SubsetHash(std::uint64_t seed, int subset) : base(Mix64(seed ^ (std::uint64_t(subset + 2) * 0xD6E8FEB86659FD93ull))) {}
+    std::uint64_t operator()(std::uint32_t index) const { return Mix64(base + std::uint64_t(index) * 0x9E3779B97F4A7C15ull); }
+};
+
+// Left/top pixel of a k-pixel square centred on s.
+inline int SquareStart(float s, int k) { return int(std::floor(s - 0.5f * float(k) + 0.5f)); }
+
+// x.y with Eigen's association for 3-vectors, so these loops agree bit for bit with
+// Eigen-based code (picking, the GPU packer's checks).
+inline float Dot3(float ax, float ay, float az, float bx, float by, float bz) { return ax * bx + (ay * by + az * bz); }
+
+// Up to kSize consecutive splats projected and shaded together: the loops below run
+// over plain arrays with no branches so the compiler vectorises them (4 or 8 splats per
+// instruction); the results are the same, bit for bit, as one splat at a time.
+struct SplatBlock {
+    static constexpr int kSize = 16;
+    int count = 0;
+    float sx[kSize], sy[kSize], depth[kSize];
+    int x0[kSize], x1[kSize], y0[kSize], y1[kSize];  // pixels any square may cover; empty if not shown
+    std::uint64_t colour[kSize];                     // Eqs. 2, 6, 7, 16 bits per channel
+
+    // Projects splats [first, first + n) and clips the squares they may cover (side
+    // floor(a) or ceil(a)) to the image; a splat behind the near plane, or too far outside
+    // the image for any square to reach it, covers nothing.
+    template <bool kPerspective>
+    void Project(const Splat* splats, int n, const SplatConstants& c);
+    // Shades the splats of the last Project.
+    void Shade(const Splat* splats, const SplatConstants& c);
+
+private:
+    float dx[kSize], dy[kSize], dz[kSize];  // eye to point
+};
+
+template <bool kPerspective>
+void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
+    const auto& pr = c.proj;
+    count = n;
+    for (int i = 0; i < kSize; ++i) {
+        const Splat& p = splats[i < n ? i : 0];
+        dx[i] = p.x - pr.eye.x(), dy[i] = p.y - pr.eye.y(), dz[i] = p.z - pr.eye.z();
+    }
+    const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
+    for (int i = 0; i < kSize; ++i) {
+        const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
+        const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
+        const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
+        float x, y, a;
+        // Bitwise & rather than && throughout: no branches, so the loop vectorises.
+        bool shown = i < n;
+        if constexpr (kPerspective) {
+            shown = shown & (d > c.nearDepth);
+            const float inv = 1.f / d;  // inf or negative where not shown: masked below
+            x = pr.cx + pr.focalPx * r * inv;
+            y = pr.cy - pr.focalPx * u * inv;
+            a = c.sideScale * inv;
+        } else {
+            x = pr.cx + pr.pxPerWorld * r;
+            y = pr.cy - pr.pxPerWorld * u;
+            a = c.sideScale;
+        }
+        shown = shown & (x > -reach) & (y > -reach) & (x < float(c.width) + reach) & (y < float(c.height) + reach);
+        x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
+        // Sides floor(a) (at least 1) and that + 1, or the cap.
+        const bool capped = a >= maxSplat;
+        const float lo = capped ? maxSplat : std::max(std::floor(std::min(a, maxSplat)), 1.f);
+        const float hi = capped ? maxSplat : lo + 1.f;
+        const float xLo = std::floor(x - 0.5f * lo + 0.5f), xHi = std::floor(x - 0.5f * hi + 0.5f);
+        const float yLo = std::floor(y - 0.5f * lo + 0.5f), yHi = std::floor(y - 0.5f * hi + 0.5f);
+        const int left = std::max(int(std::min(xLo, xHi)), 0);
+        const int top = std::max(int(std::min(yLo, yHi)), 0);
+        const int right = std::min(int(std::max(xLo + lo, xHi + hi)), c.width);
+        const int bottom = std::min(int(std::max(yLo + lo, yHi + hi)), c.height);
+        sx[i] = x, sy[i] = y, depth[i] = d;
+        x0[i] = left, y0[i] = top;
+        x1[i] = shown ? right : 0, y1[i] = shown ? bottom : 0;
+    }
+}
+
+void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
+    float nx[kSize], ny[kSize], nz[kSize], org[3][kSize];
+    for (int i = 0; i < kSize; ++i) {
+        const Splat& p = splats[i < count ? i : 0];
+        nx[i] = float(p.n[0]), ny[i] = float(p.n[1]), nz[i] = float(p.n[2]);
+        org[0][i] = float(Red(p.rgba)), org[1][i] = float(Green(p.rgba)), org[2][i] = float(Blue(p.rgba));
+    }
+    const auto& pr = c.proj;
+    float k[kSize];
+    for (int i = 0; i < kSize; ++i) {
+        // Eq. 2: flip n so that n.(e - p) > 0; orthographic: n.(-d) > 0.
+        const bool ortho = pr.orthographic;
+        const float ex = ortho ? pr.forward.x() : dx[i], ey = ortho ? pr.forward.y() : dy[i];
+        const float ez = ortho ? pr.forward.z() : dz[i];
+        const float facing = Dot3(nx[i], ny[i], nz[i], ex, ey, ez);
+        const float lDotN = (facing > 0.f ? -1.f : 1.f) * Dot3(c.light.x(), c.light.y(), c.light.z(), nx[i], ny[i], nz[i]) *
+                            (1.f / 32767.f);
+        const bool noNormal = (nx[i] == 0.f) & (ny[i] == 0.f) & (nz[i] == 0.f);  // stray points stay dim
+        const float lambert = std::min(std::max(c.kd * std::max(0.f, lDotN) + c.ka, 0.f), 1.f);  // Eq. 7
+        k[i] = c.shade ? (noNormal ? c.ka : lambert) : 1.f;
+    }
+    std::uint32_t q[3][kSize];
+    for (int ch = 0; ch < 3; ++ch)
+        for (int i = 0; i < kSize; ++i) {
+            const float v = k[i] * (org[ch][i] * (1.f / 255.f)) + (1.f - k[i]) * c.background[ch];  // Eq. 6
+            q[ch][i] = std::uint32_t(std::min(std::max(v, 0.f), 1.f) * kColourScale + 0.5f);
+        }
+    for (int i = 0; i < kSize; ++i)
+        colour[i] = std::uint64_t(q[0][i]) | std::uint64_t(q[1][i]) << 16 | std::uint64_t(q[2][i]) << 32;
+}
+
+// Calls visit(begin, n) for consecutive runs of at most `block` splats covering the
+// `first`-th to the `last`-th splat of `spans` (ascending, disjoint), counted over all spans.
+template <class F>
+void ForEachBlockInSpans(std::span<const IndexRange> spans, std::size_t first, std::size_t last, int block, F&& visit) {
+    std::size_t skipped = 0;
+    for (const IndexRange& r : spans) {
+        const std::size_t size = r.end - r.begin;
+        if (skipped + size <= first) {
+            skipped += size;
+            continue;
+        }
+        if (skipped >= last) break;
+        const std::size_t b = r.begin + (first > skipped ? first - skipped : 0);
+        const std::size_t e = r.begin + std::min(size, last - skipped);
+        for (std::size_t i = b; i < e; i += std::size_t(block)) visit(i, int(std::min<std::size_t>(std::size_t(block), e - i)));
+        skipped += size;
+    }
+}
+
+// The per-thread state of the tile pass.
+struct TileScratch {
+    std::uint64_t keys[TiledSums::kTilePixels];     // depth bits << 32 | record in the tile
+    std::uint32_t touched[TiledSums::kTilePixels + 1];  // pixels this layer wrote
+    std::vector<std::size_t> offsets;              // per boundary, into the tile's records
+    TileScratch() { std::fill(std::begin(keys), std::end(keys), kEmptyKey); }
+};
+
+}  // namespace
+
+std::uint64_t ShadedColour(const Splat& p, const Eigen::Vector3f& toPoint, const SplatConstants& c) {
+    float k = 1.f;
+    if (c.shade) {
+        if (p.n[0] == 0 && p.n[1] == 0 && p.n[2] == 0) {
+            k = c.ka;  // no normal: stray points stay dim
+        } else {
+            const Eigen::Vector3f n(float(p.n[0]), float(p.n[1]), float(p.n[2]));
+            // Eq. 2: flip n so that n.(e - p) > 0; orthographic: n.(-d) > 0.
+            const float facing = c.proj.orthographic ? n.dot(c.proj.forward) : n.dot(toPoint);
+            const float lDotN = (facing > 0.f ? -1.f : 1.f) * c.light.dot(n) * (1.f / 32767.f);
+            k = shading::LambertK(c.kd, c.ka, lDotN);
+        }
+    }
+    const Eigen::Vector3f org(float(Red(p.rgba)), float(Green(p.rgba)), float(Blue(p.rgba)));
+    const Eigen::Vector3f col = shading::ShadeColour(k, org * (1.f / 255.f), c.background);
+    auto q = [](float v) { return std::uint64_t(std::clamp(v, 0.f, 1.f) * kColourScale + 0.5f); };
+    return q(col.x()) | q(col.y()) << 16 | q(col.z()) << 32;
+}
+
+void TiledSums::Reset(int width, int height) {
+    width_ = width, height_ = height;
+    tilesX_ = (width + kTile - 1) / kTile;
+    tilesY_ = (height + kTile - 1) / kTile;
+    const std::size_t values = std::size_t(TileCount()) * kTilePixels * 4;
+    if (values_.size() != values) {
+        values_.resize(values);  // uninitialised: each tile is cleared on first write
+        tileEpoch_.assign(std::size_t(TileCount()), 0);
+        epoch_ = 0;
+    }
+    if (++epoch_ == 0) {  // wrapped: forget every tile
+        std::fill(tileEpoch_.begin(), tileEpoch_.end(), 0);
+        epoch_ = 1;
+    }
+}
+
+std::uint32_t* TiledSums::WritableTile(int t) {
+    std::uint32_t* tile = values_.data() + std::size_t(t) * kTilePixels * 4;
+    if (tileEpoch_[std::size_t(t)] != epoch_) {
+        std::fill(tile, tile + kTilePixels * 4, 0u);
+        tileEpoch_[std::size_t(t)] = epoch_;
+    }
+    return tile;
+}
+
+const std::uint32_t* TiledSums::TileOrNull(int t) const {
+    if (tileEpoch_[std::size_t(t)] != epoch_) return nullptr;
+    return values_.data() + std::size_t(t) * kTilePixels * 4;
+}
+
+std::size_t TiledRasterizer::MemoryBytes() const { return records_.capacity() * sizeof(Record); }
+
+void TiledRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers,
+                           int threads, TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress) {
+    LUCENT_CHECK(sums.Width() == c.width && sums.Height() == c.height);
+    LUCENT_CHECK(buffer.splats.size() < std::numeric_limits<std::uint32_t>::max());
+    // Batches of consecutive layers, each at most kBatchDraws draws (at least one layer).
+    std::vector<std::size_t> batchStart{0};
+    std::size_t batchDraws = 0;
+    for (std::size_t l = 0; l < layers.size(); ++l) {
+        std::size_t draws = 0;
+        for (const auto& r : layers[l].ranges) draws += r.end - r.begin;
+        if (batchDraws > 0 && batchDraws + draws > kBatchDraws) {
+            batchStart.push_back(l);
+            batchDraws = 0;
+        }
+        batchDraws += draws;
+        stats.draws += draws;
+    }
+    batchStart.push_back(layers.size());
+    const std::size_t batches = batchStart.size() - 1;
+    for (std::size_t b = 0; b < batches; ++b) {
+        const auto batch = layers.subspan(batchStart[b], batchStart[b + 1] - batchStart[b]);
+        DrawBatch(buffer, c, batch, threads, sums, stats, [&](double tileFraction) {
+            if (progress) progress((double(b) + tileFraction) / double(batches));
+        });
+    }
+}
+
+void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers,
+                                int threads, TiledSums& sums, RasterStats& stats,
+                                const std::function<void(double)>& tileDone) {
+    // The splats to bin: the union of the layers' ranges, as ascending disjoint spans.
+    std::vector<IndexRange> spans;
+    std::vector<std::size_t> boundaries;  // every range's begin and end, sorted, unique
+    for (const Layer& layer : layers)
+        for (const IndexRange& r : layer.ranges) {
+            if (r.begin >= r.end) continue;
+            spans.push_back(r);
+            boundaries.push_back(r.begin);
+            boundaries.push_back(r.end);
+        }
+    if (spans.empty()) return;
+    std::sort(spans.begin(), spans.end(), [](const IndexRange& a, const IndexRange& b) { return a.begin < b.begin; });
+    std::size_t merged = 0;
+    for (std::size_t i = 1; i < spans.size(); ++i) {
+        if (spans[i].begin <= spans[merged].end) spans[merged].end = std::max(spans[merged].end, spans[i].end);
+        else spans[++merged] = spans[i];
+    }
+    spans.resize(merged + 1);
+    std::size_t total = 0;
+    for (const auto& s : spans) total += s.end - s.begin;
+    std::sort(boundaries.begin(), boundaries.end());
+    boundaries.erase(std::unique(boundaries.begin(), boundaries.end()), boundaries.end());
+    auto boundaryOf = [&](std::size_t index) {
+        return std::size_t(std::lower_bound(boundaries.begin(), boundaries.end(), index) - boundaries.begin());
+    };
+    // Each layer's ranges as pairs of boundary numbers.
+    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> layerBounds(layers.size());
+    for (std::size_t l = 0; l < layers.size(); ++l)
+        for (const IndexRange& r : layers[l].ranges)
+            if (r.begin < r.end) layerBounds[l].push_back({boundaryOf(r.begin), boundaryOf(r.end)});
+
+    const int tiles = sums.TileCount();
+    const int tilesX = sums.TilesX();
+    const bool perspective = !c.proj.orthographic;
+    counts_.resize(std::size_t(threads));
+    tileStart_.assign(std::size_t(tiles) + 1, 0);
+
+    // Binning: count per (thread, tile), place, then write; within a tile the records
+    // keep buffer order (threads take consecutive slices).
+    // Visits the splats from the first-th to the last-th of the spans that cover a pixel,
+    // as (block, slot in it, buffer index, tile columns tx0..tx1, rows ty0..ty1).
+    auto forEachCovered = [&](std::size_t first, std::size_t last, bool shade, auto&& visit) {
+        SplatBlock block;
+        ForEachBlockInSpans(spans, first, last, SplatBlock::kSize, [&](std::size_t begin, int n) {
+            const Splat* splats = buffer.splats.data() + begin;
+            if (perspective) block.Project<true>(splats, n, c);
+            else block.Project<false>(splats, n, c);
+            if (shade) block.Shade(splats, c);
+            for (int i = 0; i < n; ++i) {
+                if (block.x0[i] >= block.x1[i] || block.y0[i] >= block.y1[i]) continue;
+                visit(block, i, begin + std::size_t(i), block.x0[i] / kTile, (block.x1[i] - 1) / kTile,
+                      block.y0[i] / kTile, (block.y1[i] - 1) / kTile);
+            }
+        });
+    };
+#pragma omp parallel num_threads(threads)
+    {
+        const int t = omp_get_thread_num();
+        const std::size_t first = total * std::size_t(t) / std::size_t(threads);
+        const std::size_t last = total * std::size_t(t + 1) / std::size_t(threads);
+        auto& counts = counts_[std::size_t(t)];
+        counts.assign(std::size_t(tiles), 0);
+        forEachCovered(first, last, false, [&](const SplatBlock&, int, std::size_t, int tx0, int tx1, int ty0, int ty1) {
+            for (int ty = ty0; ty <= ty1; ++ty)
+                for (int tx = tx0; tx <= tx1; ++tx) ++counts[std::size_t(ty * tilesX + tx)];
+        });
+#pragma omp barrier
+#pragma omp single
+        {
+            std::size_t at = 0;
+            for (int tile = 0; tile < tiles; ++tile) {
+                tileStart_[std::size_t(tile)] = at;
+                for (auto& threadCounts : counts_) {
+                    const std::size_t n = threadCounts[std::size_t(tile)];
+                    threadCounts[std::size_t(tile)] = std::uint32_t(at);  // now this thread's write position
+                    at += n;
+                }
+            }
+            tileStart_[std::size_t(tiles)] = at;
+            LUCENT_CHECK(at < std::numeric_limits<std::uint32_t>::max());
+            records_.resize(at);
+        }
+        forEachCovered(first, last, true, [&](const SplatBlock& b, int slot, std::size_t i, int tx0, int tx1, int ty0, int ty1) {
+            const Record record{b.sx[slot], b.sy[slot], b.depth[slot], std::uint32_t(i), b.colour[slot]};
+            for (int ty = ty0; ty <= ty1; ++ty)
+                for (int tx = tx0; tx <= tx1; ++tx) records_[counts[std::size_t(ty * tilesX + tx)]++] = record;
+        });
+    }
+
+    // The tile pass: each tile draws every layer of the batch with its own depth buffer.
+    std::mutex progressMutex;
+    int tilesDone = 0;
+    std::size_t pixelWrites = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : pixelWrites)
+    {
+        auto scratch = std::make_unique<TileScratch>();
+        std::uint64_t* keys = scratch->keys;
+        std::uint32_t* touched = scratch->touched;
+#pragma omp for schedule(dynamic, 1)
+        for (int tile = 0; tile < tiles; ++tile) {
+            const std::size_t recBegin = tileStart_[std::size_t(tile)], recEnd = tileStart_[std::size_t(tile) + 1];
+            if (recBegin == recEnd) continue;
+            const Record* recs = records_.data();
+            // Where each boundary falls in this tile's records (both ascending).
+            auto& offsets = scratch->offsets;
+            offsets.resize(boundaries.size());
+            std::size_t r = recBegin;
+            for (std::size_t b = 0; b < boundaries.size(); ++b) {
+                while (r < recEnd && recs[r].index < boundaries[b]) ++r;
+                offsets[b] = r;
+            }
+            const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
+            const int tx1 = std::min(tx0 + kTile, c.width), ty1 = std::min(ty0 + kTile, c.height);
+            std::uint32_t* tileSums = sums.WritableTile(tile);
+            for (std::size_t l = 0; l < layers.size(); ++l) {
+                const SubsetHash hash(c.seed, layers[l].subset);
+                std::size_t n = 0;
+                for (const auto& [bBegin, bEnd] : layerBounds[l]) {
+                    for (std::size_t k = offsets[bBegin]; k < offsets[bEnd]; ++k) {
+                        const Record& rec = recs[k];
+                        const float a = perspective ? c.sideScale * (1.f / rec.depth) : c.sideScale;
+                        const int side = SplatSide(a, hash(rec.index), c.maxSplat);
+                        if (side == 0) continue;
+                        const int x0 = SquareStart(rec.sx, side), y0 = SquareStart(rec.sy, side);
+                        const int xa = std::max(x0, tx0), xb = std::min(x0 + side, tx1);
+                        const int ya = std::max(y0, ty0), yb = std::min(y0 + side, ty1);
+                        const std::uint64_t key =
+                            std::uint64_t(std::bit_cast<std::uint32_t>(rec.depth)) << 32 | std::uint64_t(k - recBegin);
+                        for (int y = ya; y < yb; ++y) {
+                            for (int x = xa; x < xb; ++x) {
+                                const int px = (y - ty0) * kTile + (x - tx0);
+                                const std::uint64_t old = keys[px];
+                                const bool nearer = key < old;
+                                keys[px] = nearer ? key : old;  // branch-free: the test is unpredictable
+                                pixelWrites += nearer;
+                                touched[n] = std::uint32_t(px);
+                                n += old == kEmptyKey;
+                            }
+                        }
+                    }
+                }
+                // Add what the layer shows to the sums and clear only what it wrote.
+                for (std::size_t t = 0; t < n; ++t) {
+                    const std::uint32_t px = touched[t];
+                    const std::uint64_t col = recs[recBegin + std::uint32_t(keys[px])].colour;
+                    std::uint32_t* sum = tileSums + std::size_t(px) * 4;
+                    sum[0] += std::uint32_t(col & 0xFFFF);
+                    sum[1] += std::uint32_t((col >> 16) & 0xFFFF);
+                    sum[2] += std::uint32_t((col >> 32) & 0xFFFF);
+                    sum[3] += 1;
+                    keys[px] = kEmptyKey;
+                }
+            }
+            if (tileDone) {
+                std::lock_guard lock(progressMutex);
+                tileDone(double(++tilesDone) / double(tiles));
+            }
+        }
+    }
+    stats.pixelWrites += pixelWrites;
+}
+
+}  // namespace lucent::render_cpu

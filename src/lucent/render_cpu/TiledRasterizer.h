@@ -1,0 +1,133 @@
+#pragma once
+// The CPU renderer's rasterizer: draws "layers" of splats, each layer opaquely with its own
+// depth buffer, and adds each layer's image to per-pixel integer sums. An SPBR subset is
+// one layer; the opaque baseline is one layer holding every point.
+//
+// Why tiles: a subset of a 10M-point cloud scatters its 100k points over the whole
+// frame, so an image-sized depth buffer costs a cache miss per point per subset (the
+// frame's depth, colour and sums are ~25 MB at 1280x720, far beyond L2). Instead the
+// points of a batch of layers are projected once and binned into 64x64-pixel tiles
+// (keeping buffer order within a tile), then each tile draws all its layers with a depth
+// buffer that stays in L1 (4096 x 8 bytes) and sums that stay in L2.
+//
+// A splat is shaded when it is binned (Eqs. 2, 6, 7 depend on the point, the eye and the
+// light, not on the subset), so a point drawn in m subsets is shaded once. Depth and the
+// record's place in its tile are packed into one 64-bit key (the depth's float bits above),
+// so the z-test is one integer min and ties go to the splat drawn first (records keep
+// buffer order); the colour is read only for the pixels a layer finally shows.
+//
+// Images do not depend on the thread count: every pixel sees the same splats in the same
+// order whichever thread draws its tile.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lucent/camera/Camera.h"
+#include "lucent/core/LargeVector.h"
+#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/shading/Shading.h"
+
+namespace lucent::render_cpu {
+
+constexpr float kColourScale = 65535.f;  // shaded colour as 16-bit fixed point
+
+// Per-frame constants of the splat loop, all float.
+struct SplatConstants {
+    camera::PixelProjection proj;
+    Eigen::Vector3f light;  // world, unit, toward the light
+    Eigen::Vector3f background;
+    float kd = 1, ka = 0;
+    bool shade = true;
+    float sideScale = 1;  // perspective: a = sideScale / depth; ortho: a = sideScale
+    float nearDepth = 0;
+    int maxSplat = 64;
+    int width = 0, height = 0;
+    std::uint64_t seed = 1;
+};
+
+// The shaded colour of one splat, 16 bits per channel packed in 48 bits (Eqs. 2, 6, 7).
+// `toPoint` is the point minus the eye.
+std::uint64_t ShadedColour(const Splat& p, const Eigen::Vector3f& toPoint, const SplatConstants& c);
+
+// Per-pixel sums of layer images, stored tile by tile (64 x 64 pixels, 4 values each:
+// R, G, B in 16-bit units and the number of layers covering). A tile is cleared the
+// first time it is written after Reset, so starting an image costs nothing up front.
+class TiledSums {
+public:
+    static constexpr int kTile = 64;
+    static constexpr int kTilePixels = kTile * kTile;
+
+    void Reset(int width, int height);
+    int Width() const { return width_; }
+    int Height() const { return height_; }
+    int TilesX() const { return tilesX_; }
+    int TileCount() const { return tilesX_ * tilesY_; }
+    // Sums of tile t, cleared first if this image has not written it yet.
+    std::uint32_t* WritableTile(int t);
+    // Sums of tile t, or null where nothing was drawn since Reset.
+    const std::uint32_t* TileOrNull(int t) const;
+    // Visits every pixel as (pixel index in row-major image order, its 4 sums or null).
+    template <class F>
+    void ForEachPixelOfRow(int y, F&& visit) const {
+        const int ty = y / kTile, ly = y % kTile;
+        for (int tx = 0; tx < tilesX_; ++tx) {
+            const std::uint32_t* tile = TileOrNull(ty * tilesX_ + tx);
+            const int x0 = tx * kTile, x1 = std::min(x0 + kTile, width_);
+            for (int x = x0; x < x1; ++x)
+                visit(std::size_t(y) * std::size_t(width_) + std::size_t(x),
+                      tile ? tile + std::size_t(ly * kTile + (x - x0)) * 4 : nullptr);
+        }
+    }
+
+private:
+    int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
+    LargeVector<std::uint32_t> values_;
+    std::vector<std::uint32_t> tileEpoch_;
+    std::uint32_t epoch_ = 0;
+};
+
+struct IndexRange {
+    std::size_t begin = 0, end = 0;
+};
+
+// One opaque image: the splats of `ranges` (ascending, disjoint), drawn in that order.
+// `subset` seeds the draw of each splat's k x k size, as in SplatSide.
+struct Layer {
+    int subset = 0;
+    std::vector<IndexRange> ranges;
+};
+
+struct RasterStats {
+    std::size_t draws = 0;        // point draws (a point counts once per layer it is in)
+    std::size_t pixelWrites = 0;  // depth tests passed
+};
+
+class TiledRasterizer {
+public:
+    // Draws `layers` and adds their images to `sums` (already Reset to the image size).
+    // `progress` gets the fraction done.
+    void Draw(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
+              TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress = {});
+
+    // Bytes held between calls (the binned records of the largest batch so far).
+    std::size_t MemoryBytes() const;
+
+private:
+    // One splat binned into one tile: its projection, index in the buffer and colour.
+    struct Record {
+        float sx, sy, depth;
+        std::uint32_t index;
+        std::uint64_t colour;
+    };
+    void DrawBatch(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
+                   TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone);
+
+    LargeVector<Record> records_;                   // tile by tile, buffer order within a tile
+    std::vector<std::size_t> tileStart_;            // per tile, into the records
+    std::vector<std::vector<std::uint32_t>> counts_;  // per thread, per tile
+};
+
+}  // namespace lucent::render_cpu
