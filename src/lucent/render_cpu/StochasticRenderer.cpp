@@ -13,9 +13,7 @@
 #include "lucent/core/Random.h"
 
 namespace lucent::render_cpu {
-namespace {
-
-SplatConstants MakeConstants(const SplatBuffer& buffer, const FrameSettings& s) {
+SplatConstants MakeSplatConstants(const SplatBuffer& buffer, const FrameSettings& s) {
     SplatConstants c;
     c.proj = camera::MakePixelProjection(s.camera, buffer.origin);
     c.light = s.shading.lightWorld.normalized();
@@ -30,6 +28,8 @@ SplatConstants MakeConstants(const SplatBuffer& buffer, const FrameSettings& s) 
     c.seed = s.seed;
     return c;
 }
+
+namespace {
 
 int ThreadCount(int requested) { return requested > 0 ? requested : omp_get_max_threads(); }
 
@@ -64,7 +64,7 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
         layer.subset = j;
         buffer_.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) { layer.ranges.push_back({b, e}); });
     }
-    rasterizer_.Draw(buffer_, MakeConstants(buffer_, settings_), layers, threads_, sums_, stats_, [&](double fraction) {
+    rasterizer_.Draw(buffer_, MakeSplatConstants(buffer_, settings_), layers, threads_, sums_, stats_, [&](double fraction) {
                          if (progress) progress("rendering subsets", fraction);
                      });
     subsetsDone_ += last - first;
@@ -100,7 +100,7 @@ ImageRGB StochasticRenderer::Render(const FrameSettings& settings, const Progres
 }
 
 ImageRGB RenderOpaque(const SplatBuffer& buffer, const FrameSettings& settings, RenderStats* stats) {
-    const SplatConstants c = MakeConstants(buffer, settings);
+    const SplatConstants c = MakeSplatConstants(buffer, settings);
     const int threads = ThreadCount(settings.threads);
     // Every stored point in one layer, so one depth buffer: nearest wins, ties go to the
     // point stored first.

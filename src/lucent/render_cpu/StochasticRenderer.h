@@ -36,6 +36,9 @@ struct FrameSettings {
     int maxSplatPx = 64;      // caps the side of points very near the eye
 };
 
+// The float constants the rasterizer uses for a frame of `buffer`.
+SplatConstants MakeSplatConstants(const SplatBuffer& buffer, const FrameSettings& settings);
+
 // One pixel's area at the look-at distance, with its side scaled by pointSizePx.
 double DefaultCrossSection(const camera::Camera& camera, double pointSizePx);
 

@@ -16,9 +16,6 @@ namespace {
 
 constexpr int kTile = TiledSums::kTile;
 constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
-// Layers are drawn in batches of at most this many point draws, which bounds the
-// binned records (24 bytes each) whatever the cloud size.
-constexpr std::size_t kBatchDraws = std::size_t(16) << 20;
 
 // Side k of the k x k square: floor(a) or ceil(a), chosen so that E[k^2] = a^2.
 // `bits` are the splat's random bits for this subset.
@@ -36,6 +33,13 @@ struct SubsetHash {
     SubsetHash(std::uint64_t seed, int subset) : base(Mix64(seed ^ (std::uint64_t(subset + 2) * 0xD6E8FEB86659FD93ull))) {}
     std::uint64_t operator()(std::uint32_t index) const { return Mix64(base + std::uint64_t(index) * 0x9E3779B97F4A7C15ull); }
 };
+
+// The float's bits, flipped so that unsigned order is float order, negative depths
+// included (an orthographic view draws points behind the eye); -0 counts as +0.
+inline std::uint32_t OrderedBits(float v) {
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(v + 0.f);
+    return bits & 0x80000000u ? ~bits : bits | 0x80000000u;
+}
 
 // Left/top pixel of a k-pixel square centred on s.
 inline int SquareStart(float s, int k) { return int(std::floor(s - 0.5f * float(k) + 0.5f)); }
@@ -226,13 +230,13 @@ void TiledRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
                            int threads, TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress) {
     LUCENT_CHECK(sums.Width() == c.width && sums.Height() == c.height);
     LUCENT_CHECK(buffer.splats.size() < std::numeric_limits<std::uint32_t>::max());
-    // Batches of consecutive layers, each at most kBatchDraws draws (at least one layer).
+    // Batches of consecutive layers, each at most batchDraws_ draws (at least one layer).
     std::vector<std::size_t> batchStart{0};
     std::size_t batchDraws = 0;
     for (std::size_t l = 0; l < layers.size(); ++l) {
         std::size_t draws = 0;
         for (const auto& r : layers[l].ranges) draws += r.end - r.begin;
-        if (batchDraws > 0 && batchDraws + draws > kBatchDraws) {
+        if (batchDraws > 0 && batchDraws + draws > batchDraws_) {
             batchStart.push_back(l);
             batchDraws = 0;
         }
@@ -378,8 +382,7 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                         const int x0 = SquareStart(rec.sx, side), y0 = SquareStart(rec.sy, side);
                         const int xa = std::max(x0, tx0), xb = std::min(x0 + side, tx1);
                         const int ya = std::max(y0, ty0), yb = std::min(y0 + side, ty1);
-                        const std::uint64_t key =
-                            std::uint64_t(std::bit_cast<std::uint32_t>(rec.depth)) << 32 | std::uint64_t(k - recBegin);
+                        const std::uint64_t key = std::uint64_t(OrderedBits(rec.depth)) << 32 | std::uint64_t(k - recBegin);
                         for (int y = ya; y < yb; ++y) {
                             for (int x = xa; x < xb; ++x) {
                                 const int px = (y - ty0) * kTile + (x - tx0);

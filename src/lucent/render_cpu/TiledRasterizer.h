@@ -107,6 +107,11 @@ struct RasterStats {
 
 class TiledRasterizer {
 public:
+    // Layers are drawn in batches of about this many point draws, which bounds the binned
+    // records (24 bytes each) whatever the cloud size.
+    static constexpr std::size_t kDefaultBatchDraws = std::size_t(16) << 20;
+    explicit TiledRasterizer(std::size_t batchDraws = kDefaultBatchDraws) : batchDraws_(batchDraws) {}
+
     // Draws `layers` and adds their images to `sums` (already Reset to the image size).
     // `progress` gets the fraction done.
     void Draw(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
@@ -125,6 +130,7 @@ private:
     void DrawBatch(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
                    TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone);
 
+    std::size_t batchDraws_;
     LargeVector<Record> records_;                   // tile by tile, buffer order within a tile
     std::vector<std::size_t> tileStart_;            // per tile, into the records
     std::vector<std::vector<std::uint32_t>> counts_;  // per thread, per tile

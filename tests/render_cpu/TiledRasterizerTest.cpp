@@ -1,0 +1,199 @@
+// The tiled rasterizer against the definition of SPBR drawing: each layer drawn point by
+// point into one image-sized depth buffer, in buffer order. The per-pixel integer sums
+// must agree exactly, for splats crossing tile edges, capped splats near the eye, points
+// behind the eye or off screen, image sizes that are not multiples of the tile, several
+// batches, and any thread count.
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "lucent/core/Random.h"
+#include "lucent/render_cpu/StochasticRenderer.h"
+#include "lucent/render_cpu/TiledRasterizer.h"
+
+namespace lucent::render_cpu {
+namespace {
+
+// n points in a 2 x 2 x 2 box at the origin, random colours and normals (some zero).
+PointCloud RandomCloud(std::size_t n, std::uint64_t seed) {
+    PointCloud cloud;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    std::uniform_int_distribution<std::uint32_t> colour(0, 0xFFFFFF);
+    for (std::size_t i = 0; i < n; ++i) {
+        cloud.x.push_back(u(rng)), cloud.y.push_back(u(rng)), cloud.z.push_back(u(rng));
+        cloud.rgba.push_back(colour(rng) | 0xFF000000u);
+        Eigen::Vector3f nrm(u(rng), u(rng), u(rng));
+        if (i % 17 == 0) nrm.setZero();
+        else nrm.normalize();
+        cloud.nx.push_back(nrm.x()), cloud.ny.push_back(nrm.y()), cloud.nz.push_back(nrm.z());
+    }
+    return cloud;
+}
+
+// Sums in row-major order: R, G, B, layers covering, per pixel.
+using Sums = std::vector<std::uint64_t>;
+
+Sums ReferenceSums(const SplatBuffer& buffer, const SplatConstants& c, const std::vector<Layer>& layers) {
+    const std::size_t pixels = std::size_t(c.width) * std::size_t(c.height);
+    Sums sums(pixels * 4, 0);
+    std::vector<float> depth(pixels);
+    std::vector<std::uint64_t> colour(pixels);
+    const auto& pr = c.proj;
+    for (const Layer& layer : layers) {
+        std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
+        for (const IndexRange& r : layer.ranges)
+            for (std::size_t i = r.begin; i < r.end; ++i) {
+                const Splat& p = buffer.splats[i];
+                const Eigen::Vector3f d = Eigen::Vector3f(p.x, p.y, p.z) - pr.eye;
+                const float z = d.dot(pr.forward);
+                float sx, sy, a;
+                if (pr.orthographic) {
+                    sx = pr.cx + pr.pxPerWorld * d.dot(pr.right);
+                    sy = pr.cy - pr.pxPerWorld * d.dot(pr.up);
+                    a = c.sideScale;
+                } else {
+                    if (z <= c.nearDepth) continue;
+                    const float inv = 1.f / z;
+                    sx = pr.cx + pr.focalPx * d.dot(pr.right) * inv;
+                    sy = pr.cy - pr.focalPx * d.dot(pr.up) * inv;
+                    a = c.sideScale * inv;
+                }
+                const float reach = float(c.maxSplat);
+                if (!(sx > -reach && sy > -reach && sx < float(c.width) + reach && sy < float(c.height) + reach))
+                    continue;
+                // Side floor(a) or ceil(a) with E[k^2] = a^2, from the splat's bits in this subset.
+                int k = c.maxSplat;
+                if (a < float(c.maxSplat)) {
+                    const float lo = std::floor(a);
+                    const float pHigh = (a * a - lo * lo) / (2.f * lo + 1.f);
+                    k = int(lo) + (UnitFloat(HashIndex(c.seed, i, std::uint64_t(layer.subset) + 2)) < pHigh ? 1 : 0);
+                }
+                const int x0 = int(std::floor(sx - 0.5f * float(k) + 0.5f));
+                const int y0 = int(std::floor(sy - 0.5f * float(k) + 0.5f));
+                for (int y = std::max(y0, 0); y < std::min(y0 + k, c.height); ++y)
+                    for (int x = std::max(x0, 0); x < std::min(x0 + k, c.width); ++x) {
+                        const std::size_t px = std::size_t(y) * std::size_t(c.width) + std::size_t(x);
+                        if (z < depth[px]) {
+                            depth[px] = z;
+                            colour[px] = ShadedColour(p, d, c);
+                        }
+                    }
+            }
+        for (std::size_t px = 0; px < pixels; ++px) {
+            if (depth[px] == std::numeric_limits<float>::infinity()) continue;
+            for (int ch = 0; ch < 3; ++ch) sums[px * 4 + std::size_t(ch)] += (colour[px] >> (16 * ch)) & 0xFFFF;
+            sums[px * 4 + 3] += 1;
+        }
+    }
+    return sums;
+}
+
+Sums TiledSumsRowMajor(const TiledSums& tiled) {
+    Sums sums(std::size_t(tiled.Width()) * std::size_t(tiled.Height()) * 4, 0);
+    for (int y = 0; y < tiled.Height(); ++y)
+        tiled.ForEachPixelOfRow(y, [&](std::size_t px, const std::uint32_t* s) {
+            if (s)
+                for (int v = 0; v < 4; ++v) sums[px * 4 + std::size_t(v)] = s[v];
+        });
+    return sums;
+}
+
+struct Case {
+    SplatBuffer buffer;
+    FrameSettings frame;
+    std::vector<Layer> layers;
+};
+
+// 20000 points, L_R = 10 subsets, multiplicities 0..10 (so subsets wrap around), seen
+// from inside the box's corner region so some points are behind the eye or very near it.
+Case MakeCase(bool orthographic, int width, int height, double pointSizePx) {
+    Case k;
+    const PointCloud cloud = RandomCloud(20000, 7);
+    std::vector<std::uint16_t> multiplicity(cloud.Size());
+    std::mt19937_64 rng(3);
+    for (auto& m : multiplicity) m = std::uint16_t(rng() % 11);
+    k.buffer = BuildSplatBuffer(cloud, multiplicity, 10, 5);
+    camera::Camera& cam = k.frame.camera;
+    cam.eye = {0.6, -0.9, 0.7}, cam.lookAt = {-0.2, 0.3, -0.1}, cam.up = {0, 0, 1};
+    cam.fovYDegrees = 60, cam.width = width, cam.height = height;
+    cam.orthographic = orthographic, cam.orthoHeight = 1.5;
+    k.frame.crossSection = DefaultCrossSection(cam, pointSizePx);
+    k.frame.maxSplatPx = 24;
+    k.frame.shading.lightWorld = Eigen::Vector3f(0.3f, -0.5f, 0.8f).normalized();
+    k.frame.shading.kd = 0.7f, k.frame.shading.ka = 0.2f;
+    k.frame.seed = 11;
+    for (int j = 0; j < k.buffer.repeat; ++j) {
+        Layer& layer = k.layers.emplace_back();
+        layer.subset = j;
+        k.buffer.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) { layer.ranges.push_back({b, e}); });
+    }
+    return k;
+}
+
+Sums Tiled(const Case& k, int threads, std::size_t batchDraws = TiledRasterizer::kDefaultBatchDraws) {
+    const SplatConstants c = MakeSplatConstants(k.buffer, k.frame);
+    TiledSums sums;
+    sums.Reset(c.width, c.height);
+    TiledRasterizer rasterizer(batchDraws);
+    RasterStats stats;
+    rasterizer.Draw(k.buffer, c, k.layers, threads, sums, stats);
+    EXPECT_EQ(stats.draws, k.buffer.DrawCount());
+    return TiledSumsRowMajor(sums);
+}
+
+std::size_t Covered(const Sums& s) {
+    std::size_t n = 0;
+    for (std::size_t px = 0; px * 4 < s.size(); ++px) n += s[px * 4 + 3] > 0;
+    return n;
+}
+
+TEST(TiledRasterizer, PerspectiveSumsEqualTheDefinition) {
+    const Case k = MakeCase(false, 200, 130, 3.0);
+    const Sums reference = ReferenceSums(k.buffer, MakeSplatConstants(k.buffer, k.frame), k.layers);
+    ASSERT_GT(Covered(reference), reference.size() / 4 / 2);  // the view is mostly covered
+    EXPECT_EQ(Tiled(k, 2), reference);
+}
+
+TEST(TiledRasterizer, OrthographicSumsEqualTheDefinition) {
+    const Case k = MakeCase(true, 131, 257, 6.5);
+    const Sums reference = ReferenceSums(k.buffer, MakeSplatConstants(k.buffer, k.frame), k.layers);
+    ASSERT_GT(Covered(reference), reference.size() / 4 / 2);
+    EXPECT_EQ(Tiled(k, 3), reference);
+}
+
+TEST(TiledRasterizer, ManyBatchesAndAnyThreadCountGiveTheSameSums) {
+    const Case k = MakeCase(false, 150, 97, 2.0);
+    const Sums one = Tiled(k, 1);
+    EXPECT_EQ(Tiled(k, 3), one);
+    EXPECT_EQ(Tiled(k, 2, 5000), one);  // ~19 batches of layers
+    EXPECT_EQ(Tiled(k, 2, 1), one);     // one layer per batch
+}
+
+TEST(TiledRasterizer, CountsEveryPassedDepthTest) {
+    // One layer, every point at its own depth, 1-pixel splats on distinct pixels: each
+    // point passes its depth test once.
+    PointCloud cloud;
+    for (int i = 0; i < 100; ++i) {
+        cloud.x.push_back(float(i % 10) - 4.5f), cloud.y.push_back(float(i / 10) - 4.5f), cloud.z.push_back(0.f);
+        cloud.rgba.push_back(0xFFFFFFFFu);
+    }
+    const SplatBuffer buffer = BuildSplatBuffer(cloud, {}, 1, 1);
+    FrameSettings frame;
+    frame.camera.eye = {0, 0, 10}, frame.camera.lookAt = {0, 0, 0}, frame.camera.up = {0, 1, 0};
+    frame.camera.orthographic = true, frame.camera.orthoHeight = 10, frame.camera.width = frame.camera.height = 100;
+    frame.crossSection = DefaultCrossSection(frame.camera, 1.0);
+    RenderStats stats;
+    const ImageRGB image = RenderOpaque(buffer, frame, &stats);
+    EXPECT_EQ(stats.draws, 100u);
+    EXPECT_EQ(stats.pixelWrites, 100u);
+    int lit = 0;
+    for (float v : image.rgb) lit += v > 0.5f;
+    EXPECT_EQ(lit, 300);  // 100 white pixels x 3 channels
+}
+
+}  // namespace
+}  // namespace lucent::render_cpu
