@@ -17,15 +17,6 @@ namespace {
 constexpr int kTile = TiledSums::kTile;
 constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
 
-// Side k of the k x k square: floor(a) or ceil(a), chosen so that E[k^2] = a^2.
-// `bits` are the splat's random bits for this subset.
-inline int SplatSide(float a, std::uint64_t bits, int maxSplat) {
-    if (a >= float(maxSplat)) return maxSplat;
-    const float lo = std::floor(a);
-    const float pHigh = (a * a - lo * lo) / (2.f * lo + 1.f);
-    return int(lo) + (UnitFloat(bits) < pHigh ? 1 : 0);
-}
-
 // The random bits of splat `index` in `subset`: HashIndex(seed, index, subset + 2),
 // with the per-subset half computed once per layer.
 struct SubsetHash {
@@ -41,9 +32,6 @@ inline std::uint32_t OrderedBits(float v) {
     return bits & 0x80000000u ? ~bits : bits | 0x80000000u;
 }
 
-// Left/top pixel of a k-pixel square centred on s.
-inline int SquareStart(float s, int k) { return int(std::floor(s - 0.5f * float(k) + 0.5f)); }
-
 // x.y with Eigen's association for 3-vectors, so these loops agree bit for bit with
 // Eigen-based code (picking, the GPU packer's checks).
 inline float Dot3(float ax, float ay, float az, float bx, float by, float bz) { return ax * bx + (ay * by + az * bz); }
@@ -56,21 +44,26 @@ struct SplatBlock {
     int count = 0;
     float sx[kSize], sy[kSize], depth[kSize];
     int x0[kSize], x1[kSize], y0[kSize], y1[kSize];  // pixels any square may cover; empty if not shown
+    // The square: side floor(a) (or the cap), or one more with probability pHigh, so that
+    // E[side^2] = a^2; it starts at (squareX, squareY), each minus shift with the larger side.
+    int side[kSize], squareX[kSize], squareY[kSize], shiftX[kSize], shiftY[kSize];
+    float pHigh[kSize];
     std::uint64_t colour[kSize];                     // Eqs. 2, 6, 7, 16 bits per channel
 
     // Projects splats [first, first + n) and clips the squares they may cover (side
     // floor(a) or ceil(a)) to the image; a splat behind the near plane, or too far outside
     // the image for any square to reach it, covers nothing.
-    template <bool kPerspective>
-    void Project(const Splat* splats, int n, const SplatConstants& c);
+    // kSquares: also what the tile pass needs (side, pHigh, square corner, shifts).
+    template <bool kPerspective, bool kSquares>
+    [[gnu::always_inline]] inline void Project(const Splat* splats, int n, const SplatConstants& c);
     // Shades the splats of the last Project.
-    void Shade(const Splat* splats, const SplatConstants& c);
+    [[gnu::always_inline]] inline void Shade(const Splat* splats, const SplatConstants& c);
 
 private:
     float dx[kSize], dy[kSize], dz[kSize];  // eye to point
 };
 
-template <bool kPerspective>
+template <bool kPerspective, bool kSquares>
 void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
     const auto& pr = c.proj;
     count = n;
@@ -112,10 +105,19 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         sx[i] = x, sy[i] = y, depth[i] = d;
         x0[i] = left, y0[i] = top;
         x1[i] = shown ? right : 0, y1[i] = shown ? bottom : 0;
+        if constexpr (!kSquares) continue;
+        // What the tile pass draws (floor(a) may be 0 here: then side 0 or 1).
+        const float s = capped ? maxSplat : std::floor(std::min(a, maxSplat));
+        const float sStart = std::floor(x - 0.5f * s + 0.5f), tStart = std::floor(y - 0.5f * s + 0.5f);
+        side[i] = int(s);
+        pHigh[i] = capped ? 0.f : (a * a - s * s) / (2.f * s + 1.f);
+        squareX[i] = int(sStart), squareY[i] = int(tStart);
+        shiftX[i] = int(sStart - std::floor(x - 0.5f * (s + 1.f) + 0.5f));
+        shiftY[i] = int(tStart - std::floor(y - 0.5f * (s + 1.f) + 0.5f));
     }
 }
 
-void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
+inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
     float nx[kSize], ny[kSize], nz[kSize], org[3][kSize];
     for (int i = 0; i < kSize; ++i) {
         const Splat& p = splats[i < count ? i : 0];
@@ -144,6 +146,30 @@ void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
         }
     for (int i = 0; i < kSize; ++i)
         colour[i] = std::uint64_t(q[0][i]) | std::uint64_t(q[1][i]) << 16 | std::uint64_t(q[2][i]) << 32;
+}
+
+// The block loops compiled twice on x86-64 with GCC: for AVX2 (8 floats per instruction,
+// picked at load time where the CPU has it) and for the build's baseline. No FMA in
+// either, so both give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define LUCENT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
+#else
+#define LUCENT_VECTOR_CLONES
+#endif
+
+LUCENT_VECTOR_CLONES void ProjectBlock(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c,
+                                       bool squares) {
+    if (c.proj.orthographic) {
+        if (squares) block.Project<false, true>(splats, n, c);
+        else block.Project<false, false>(splats, n, c);
+    } else {
+        if (squares) block.Project<true, true>(splats, n, c);
+        else block.Project<true, false>(splats, n, c);
+    }
+}
+
+LUCENT_VECTOR_CLONES void ShadeBlock(SplatBlock& block, const Splat* splats, const SplatConstants& c) {
+    block.Shade(splats, c);
 }
 
 // Calls visit(begin, n) for consecutive runs of at most `block` splats covering the
@@ -230,6 +256,7 @@ void TiledRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
                            int threads, TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress) {
     LUCENT_CHECK(sums.Width() == c.width && sums.Height() == c.height);
     LUCENT_CHECK(buffer.splats.size() < std::numeric_limits<std::uint32_t>::max());
+    LUCENT_CHECK(c.width < 32000 && c.height < 32000);  // square corners are int16 in the records
     // Batches of consecutive layers, each at most batchDraws_ draws (at least one layer).
     std::vector<std::size_t> batchStart{0};
     std::size_t batchDraws = 0;
@@ -289,21 +316,20 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
 
     const int tiles = sums.TileCount();
     const int tilesX = sums.TilesX();
-    const bool perspective = !c.proj.orthographic;
     counts_.resize(std::size_t(threads));
     tileStart_.assign(std::size_t(tiles) + 1, 0);
 
     // Binning: count per (thread, tile), place, then write; within a tile the records
     // keep buffer order (threads take consecutive slices).
     // Visits the splats from the first-th to the last-th of the spans that cover a pixel,
-    // as (block, slot in it, buffer index, tile columns tx0..tx1, rows ty0..ty1).
+    // as (block, slot in it, buffer index, tile columns tx0..tx1, rows ty0..ty1); with
+    // `shade`, the block also holds everything a record needs.
     auto forEachCovered = [&](std::size_t first, std::size_t last, bool shade, auto&& visit) {
         SplatBlock block;
         ForEachBlockInSpans(spans, first, last, SplatBlock::kSize, [&](std::size_t begin, int n) {
             const Splat* splats = buffer.splats.data() + begin;
-            if (perspective) block.Project<true>(splats, n, c);
-            else block.Project<false>(splats, n, c);
-            if (shade) block.Shade(splats, c);
+            ProjectBlock(block, splats, n, c, shade);
+            if (shade) ShadeBlock(block, splats, c);
             for (int i = 0; i < n; ++i) {
                 if (block.x0[i] >= block.x1[i] || block.y0[i] >= block.y1[i]) continue;
                 visit(block, i, begin + std::size_t(i), block.x0[i] / kTile, (block.x1[i] - 1) / kTile,
@@ -339,7 +365,10 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
             records_.resize(at);
         }
         forEachCovered(first, last, true, [&](const SplatBlock& b, int slot, std::size_t i, int tx0, int tx1, int ty0, int ty1) {
-            const Record record{b.sx[slot], b.sy[slot], b.depth[slot], std::uint32_t(i), b.colour[slot]};
+            const Record record{OrderedBits(b.depth[slot]), std::uint32_t(i),
+                                b.colour[slot] | std::uint64_t(b.side[slot]) << 48 | std::uint64_t(b.shiftX[slot]) << 56 |
+                                    std::uint64_t(b.shiftY[slot]) << 57,
+                                b.pHigh[slot], std::int16_t(b.squareX[slot]), std::int16_t(b.squareY[slot])};
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) records_[counts[std::size_t(ty * tilesX + tx)]++] = record;
         });
@@ -376,13 +405,14 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                 for (const auto& [bBegin, bEnd] : layerBounds[l]) {
                     for (std::size_t k = offsets[bBegin]; k < offsets[bEnd]; ++k) {
                         const Record& rec = recs[k];
-                        const float a = perspective ? c.sideScale * (1.f / rec.depth) : c.sideScale;
-                        const int side = SplatSide(a, hash(rec.index), c.maxSplat);
+                        const bool larger = UnitFloat(hash(rec.index)) < rec.pHigh;
+                        const int side = int((rec.packed >> 48) & 0xFF) + larger;
                         if (side == 0) continue;
-                        const int x0 = SquareStart(rec.sx, side), y0 = SquareStart(rec.sy, side);
+                        const int x0 = rec.x0 - (larger ? int((rec.packed >> 56) & 1) : 0);
+                        const int y0 = rec.y0 - (larger ? int((rec.packed >> 57) & 1) : 0);
                         const int xa = std::max(x0, tx0), xb = std::min(x0 + side, tx1);
                         const int ya = std::max(y0, ty0), yb = std::min(y0 + side, ty1);
-                        const std::uint64_t key = std::uint64_t(OrderedBits(rec.depth)) << 32 | std::uint64_t(k - recBegin);
+                        const std::uint64_t key = std::uint64_t(rec.depthKey) << 32 | std::uint64_t(k - recBegin);
                         for (int y = ya; y < yb; ++y) {
                             for (int x = xa; x < xb; ++x) {
                                 const int px = (y - ty0) * kTile + (x - tx0);
@@ -399,7 +429,7 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                 // Add what the layer shows to the sums and clear only what it wrote.
                 for (std::size_t t = 0; t < n; ++t) {
                     const std::uint32_t px = touched[t];
-                    const std::uint64_t col = recs[recBegin + std::uint32_t(keys[px])].colour;
+                    const std::uint64_t col = recs[recBegin + std::uint32_t(keys[px])].packed;
                     std::uint32_t* sum = tileSums + std::size_t(px) * 4;
                     sum[0] += std::uint32_t(col & 0xFFFF);
                     sum[1] += std::uint32_t((col >> 16) & 0xFFFF);
