@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Prints the figures we report. Usage: bench/run.sh [render|render-e2e|all] [sizes]
+# Prints the figures we report. Usage: bench/run.sh [render|render-e2e|viewer|all] [sizes]
 #   render      Google Benchmark: SPBR L_R=100 vs one opaque z-buffer pass, 1920x1080,
 #               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M)
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
 #               peak RSS per stage via /usr/bin/time (sizes: E2E_POINTS, default 10000000)
+#   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
+#               frame while moving (1 or 5 subsets + resolve), CPU renderer and GL renderer
+#               (llvmpipe without a GPU); items/s = points/s (LUCENT_BENCH_POINTS, LUCENT_BENCH_SIZE)
 # Threads: all cores unless OMP_NUM_THREADS is set. Builds first if needed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,6 +24,18 @@ if [[ $what == render || $what == all ]]; then
     awk '/_median/ {print; t[$1]=$2} END {
       for (k in t) if (k ~ /Spbr/) { o=k; sub(/BM_SpbrRepeat100/, "BM_OpaquePass", o);
         if (o in t) printf "ratio SPBR/opaque %s: %.2f\n", k, t[k]/t[o] } }'
+fi
+
+if [[ $what == viewer || $what == all ]]; then
+  echo "== viewer back ends, ${LUCENT_BENCH_SIZE:-1280x720}, L_R = 100; median of 3"
+  if [ -x build/bench/render_gpu/lucent_render_gpu_bench ]; then
+    build/bench/render_gpu/lucent_render_gpu_bench --benchmark_repetitions=3 \
+      --benchmark_report_aggregates_only=true 2>/dev/null | awk '/_median/ {
+        ms = $2; if ($3 == "s") ms *= 1000; if ($3 == "us") ms /= 1000;
+        printf "%-48s %9.1f ms  %6.1f frames/s  %s\n", $1, ms, 1000 / ms, $NF }'
+  else
+    echo "(viewer not built: no GL development packages)"
+  fi
 fi
 
 if [[ $what == render-e2e || $what == all ]]; then

@@ -83,10 +83,10 @@ public:
     int SubsetsDone() const override { return renderer_.SubsetsDone(); }
     void Present(int w, int h) override {
         if (renderer_.SubsetsDone() != shownSubsets_) {
-            const ImageRGB image = renderer_.Resolve();
+            renderer_.Resolve(image_);  // into the same memory every frame: no page faults
             glBindTexture(GL_TEXTURE_2D, texture_);
             glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, image.width, image.height, 0, GL_RGB, GL_FLOAT, image.rgb.data());
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, image_.width, image_.height, 0, GL_RGB, GL_FLOAT, image_.rgb.data());
             glBindTexture(GL_TEXTURE_2D, 0);
             shownSubsets_ = renderer_.SubsetsDone();
         }
@@ -103,6 +103,7 @@ public:
 private:
     const render_cpu::SplatBuffer& buffer_;
     render_cpu::StochasticRenderer renderer_;
+    ImageRGB image_;
     GLuint texture_ = 0;
     int shownSubsets_ = -1;
 };
