@@ -70,6 +70,29 @@ TEST(NeighbourGrid, RadiusQueryMatchesBruteForce) {
     }
 }
 
+// CountWithin reads quantised positions (1/65536 of a cell): it must count every point
+// clearly inside the radius and none clearly outside.
+TEST(NeighbourGrid, CountWithinMatchesBruteForceUpToQuantisation) {
+    const PointCloud cloud = MixedCloud();
+    for (double cellSize : {0.3, 0.7, 2.0}) {
+        auto grid = NeighbourGrid::Build(cloud, cellSize, 2);
+        ASSERT_TRUE(grid) << grid.error();
+        const float slack = float(cellSize) * 4e-5f;  // a few quantisation steps
+        std::size_t nonTrivial = 0;
+        for (std::size_t c = 0; c < grid->CellCount(); c += 7)
+            for (const double radius : {cellSize, 0.4 * cellSize}) {
+                const std::uint32_t s = grid->CellBegin(c);
+                const Eigen::Vector3f p = cloud.Local(grid->OriginalIndex(s));
+                const std::uint32_t n = grid->CountWithin(c, s, radius);
+                EXPECT_GE(n, BruteRadius(cloud, p, float(radius) - slack).size()) << "cell size " << cellSize;
+                EXPECT_LE(n, BruteRadius(cloud, p, float(radius) + slack).size()) << "cell size " << cellSize;
+                EXPECT_GE(n, 1u);  // the point itself
+                nonTrivial += n > 5;
+            }
+        EXPECT_GT(nonTrivial, 20u) << "cell size " << cellSize;
+    }
+}
+
 TEST(NeighbourGrid, KnnQueryMatchesBruteForce) {
     const PointCloud cloud = MixedCloud();
     for (double cellSize : {0.2, 0.6, 3.0}) {

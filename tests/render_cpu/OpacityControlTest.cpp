@@ -14,16 +14,20 @@ using testing::AddHorizontalRect;
 using testing::MeanChannel;
 using testing::TopDownOrtho;
 
+// Both estimators: the count within R (R holding 64 points) and, where R holds fewer
+// than 16, the 16 nearest neighbours (R holding 8 points forces it everywhere).
 TEST(OpacityControl, AreaPerPointIsTheInverseDensity) {
     PointCloud cloud;
     AddHorizontalRect(cloud, 40000, 0, 10, 0, 10, 0.f, PackRgb(255, 255, 255), 1);  // 400 / m^2
-    const std::vector<float> area = EstimateAreaPerPoint(cloud, 8);
-    // Away from the edges, where the neighbourhood is cut off.
-    double sum = 0;
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < cloud.Size(); ++i)
-        if (cloud.x[i] > 1 && cloud.x[i] < 9 && cloud.y[i] > 1 && cloud.y[i] < 9) sum += area[i], ++count;
-    EXPECT_NEAR(sum / double(count), 1.0 / 400.0, 0.03 / 400.0);
+    for (int neighbours : {64, 8}) {
+        const std::vector<float> area = EstimateAreaPerPoint(cloud, neighbours);
+        // Away from the edges, where the neighbourhood is cut off.
+        double sum = 0;
+        std::size_t count = 0;
+        for (std::size_t i = 0; i < cloud.Size(); ++i)
+            if (cloud.x[i] > 1 && cloud.x[i] < 9 && cloud.y[i] > 1 && cloud.y[i] < 9) sum += area[i], ++count;
+        EXPECT_NEAR(sum / double(count), 1.0 / 400.0, 0.03 / 400.0) << neighbours << " neighbours";
+    }
 }
 
 TEST(OpacityControl, MultiplicityHasTheExactExpectation) {
@@ -76,7 +80,7 @@ TEST(OpacityControl, RegionsOfDifferentDensityBothReachTheTarget) {
     for (double target : {0.3, 0.6}) {
         OpacityOptions o;
         o.opacity = target, o.crossSection = f.crossSection, o.repeat = kRepeat, o.seed = 3;
-        const auto m = MultiplicitiesForOpacity(EstimateAreaPerPoint(cloud, 8), o);
+        const auto m = MultiplicitiesForOpacity(EstimateAreaPerPoint(cloud), o);
         ASSERT_TRUE(m);
         const auto controlled = coverage(BuildSplatBuffer(cloud, m->perPoint, kRepeat, 3));
         EXPECT_NEAR(controlled.first, target, 0.02) << "dense half, target " << target;

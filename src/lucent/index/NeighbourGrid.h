@@ -64,6 +64,11 @@ public:
     // grid holds fewer than k points.
     void KnnQuery(const Eigen::Vector3f& p, int k, std::vector<Neighbour>& out) const;
 
+    // Indexed points within `radius` (at most one cell size) of sorted point s, which
+    // lies in `cell`, s included; from the quantised positions, so exact to 1/65536 of a
+    // cell. Reads the 27 cells around `cell` in grid order: cheap enough to call per cell.
+    std::uint32_t CountWithin(std::size_t cell, std::uint32_t s, double radius) const;
+
     double CellSize() const { return cellSize_; }
     std::size_t IndexedPoints() const { return sortedToOriginal_.size(); }
     std::size_t SkippedPoints() const { return skippedPoints_; }  // non-finite coordinates

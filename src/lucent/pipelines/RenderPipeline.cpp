@@ -138,7 +138,7 @@ Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
     if (r.opacity) {
         render_cpu::OpacityOptions o;
         o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
-        const std::vector<float> area = render_cpu::EstimateAreaPerPoint(cloud, 16, r.threads, progress);
+        const std::vector<float> area = render_cpu::EstimateAreaPerPoint(cloud, 64, r.threads, progress);
         auto m = render_cpu::MultiplicitiesForOpacity(area, o);
         LUCENT_TRY(m);
         report.meanMultiplicity = m->mean;

@@ -21,18 +21,25 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     const int k = int(std::min<std::size_t>(std::size_t(std::max(neighbours, 1)), n - 1));
     const int threadCount = threads > 0 ? threads : omp_get_max_threads();
     ReportProgress(progress, "estimating point density", 0.0);
-    // Cells about the size of a k-neighbourhood: R20 (the 20-neighbour radius) scaled by
-    // sqrt(k / 20), as on a surface the count grows with the square of the radius.
+    // The counting radius R holds about `neighbours` points: R20 (the 20-neighbour
+    // radius) scaled by sqrt(neighbours / 20), as on a surface the count grows with the
+    // square of the radius. Cells of side R, so the 27 cells around a point cover R.
     const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount);
     const double extent = double(ComputeBounds(cloud).Extent().maxCoeff());
-    double cell = r20 > 0 ? r20 * std::sqrt(double(k) / 20.0) : extent / 1000;
-    auto grid = index::NeighbourGrid::Build(cloud, std::max(cell, extent * 1e-6), threadCount);
-    if (!grid) grid = index::NeighbourGrid::Build(cloud, std::max(extent / 1000, 1e-6), threadCount);
+    const double radius = std::max(r20 > 0 ? r20 * std::sqrt(double(neighbours) / 20.0) : extent / 1000, extent * 1e-6);
+    auto grid = index::NeighbourGrid::Build(cloud, radius, threadCount);
     if (!grid) return area;  // nothing indexable: callers then draw every point once
     ReportProgress(progress, "estimating point density", 0.2);
     // One estimate per grid cell, from the cell's first point, shared by the cell's
-    // points: density varies over metres, a cell spans centimetres, and this costs one
-    // neighbour query per cell instead of one per point.
+    // points: density varies over metres, a cell spans centimetres. With N the points
+    // within R of it (itself included, so N >= 1), a = pi R^2 / N: the others are about
+    // Poisson with mean lambda = density pi R^2, and E[1 / (1 + Poisson(lambda))] =
+    // (1 - e^-lambda) / lambda, unbiased for 1 / density up to e^-lambda. Where N is
+    // small (a scan's far, sparse parts) that bias and the noise grow, so there a =
+    // pi r_16^2 / 16 from the 16 nearest others, unbiased at any density but slower.
+    constexpr std::uint32_t kMinCount = 16;
+    constexpr int kFallbackNeighbours = 16;
+    const double disc = std::numbers::pi * radius * radius;
     const std::size_t cells = grid->CellCount();
     std::atomic<std::size_t> done{0};
 #pragma omp parallel num_threads(threadCount)
@@ -41,10 +48,15 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
 #pragma omp for schedule(dynamic, 1024)
         for (std::size_t c = 0; c < cells; ++c) {
             const std::uint32_t begin = grid->CellBegin(c), end = grid->CellBegin(c + 1);
-            // k + 1: the point itself comes back first (distance 0).
-            grid->KnnQuery(cloud.Local(grid->OriginalIndex(begin)), k + 1, found);
-            const float rk2 = found.empty() ? 0.f : found.back().distanceSquared;
-            const float a = float(std::numbers::pi) * rk2 / float(std::max<std::size_t>(found.size(), 2) - 1);
+            const std::uint32_t within = grid->CountWithin(c, begin, radius);
+            float a;
+            if (within >= kMinCount) {
+                a = float(disc / double(within));
+            } else {  // k + 1: the point itself comes back first (distance 0)
+                grid->KnnQuery(cloud.Local(grid->OriginalIndex(begin)), kFallbackNeighbours + 1, found);
+                const float rk2 = found.empty() ? 0.f : found.back().distanceSquared;
+                a = float(std::numbers::pi) * rk2 / float(std::max<std::size_t>(found.size(), 2) - 1);
+            }
             for (std::uint32_t s = begin; s < end; ++s) area[grid->OriginalIndex(s)] = a;
             if ((c & 0xFFF) == 0) {
                 done += 0x1000;

@@ -13,9 +13,10 @@
 //
 // Where s and a come from: s is the render's world-space cross-section (one pixel's
 // area at the look-at distance by default, see DefaultCrossSection); a is estimated per
-// point from its k nearest neighbours as pi r_k^2 / k, with r_k the distance to the
-// k-th nearest other point, which is unbiased for 1/density on a sampled surface (one
-// estimate per cell of a grid about a neighbourhood wide, shared by its points). Using
+// point as pi R^2 / N, with N the points within a radius R that holds about 64 of them,
+// which is unbiased for 1/density on a sampled surface (one estimate per cell of a grid
+// R wide, shared by its points; relative noise about 1/8), and where fewer than 16 lie
+// within R (sparse parts of a scan) as pi r_16^2 / 16 from the 16 nearest. Using
 // the density where the point is matters: scans are much denser near the scanner, and
 // one global factor (as the original SPBR tool uses) leaves near regions too opaque.
 //
@@ -31,9 +32,10 @@
 
 namespace lucent::render_cpu {
 
-// Surface area per point, pi r_k^2 / k, for every point (k nearest other points).
-// Points with non-finite coordinates get 0.
-std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 16, int threads = 0,
+// Surface area per point, pi R^2 / N, for every point, with R chosen to hold about
+// `neighbours` points where the cloud is typical (N counts those within R; where N < 16,
+// pi r_16^2 / 16 from the 16 nearest instead). Points with non-finite coordinates get 0.
+std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 64, int threads = 0,
                                         const ProgressFn& progress = {});
 
 struct OpacityOptions {
