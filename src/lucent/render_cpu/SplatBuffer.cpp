@@ -44,9 +44,23 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     buffer.repeat = repeat;
     buffer.hasNormals = cloud.HasNormals();
 
+    // Every pass over the points below runs on all threads over the same static slices,
+    // so the order they produce does not depend on the thread count.
+    const int threads = omp_get_max_threads();
+    auto sliceOf = [&](int t) { return std::pair{n * std::size_t(t) / std::size_t(threads), n * std::size_t(t + 1) / std::size_t(threads)}; };
+
     // One group per multiplicity present (usually just m = 1).
+    std::vector<std::vector<std::size_t>> perThread(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+    {
+        auto& counts = perThread[std::size_t(omp_get_thread_num())];
+        counts.assign(lr + 1, 0);
+        const auto [begin, end] = sliceOf(omp_get_thread_num());
+        for (std::size_t i = begin; i < end; ++i) ++counts[std::size_t(multiplicityOf(i))];
+    }
     std::vector<std::size_t> pointsWithMultiplicity(lr + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++pointsWithMultiplicity[std::size_t(multiplicityOf(i))];
+    for (const auto& counts : perThread)
+        for (std::size_t m = 0; m <= lr; ++m) pointsWithMultiplicity[m] += counts[m];
     std::vector<int> groupOfMultiplicity(lr + 1, -1);
     for (std::size_t m = 1; m <= lr; ++m) {
         if (!pointsWithMultiplicity[m]) continue;
@@ -55,18 +69,28 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     }
     ReportProgress(progress, "ordering points", 0.1);
 
-    // Counting sort by bucket (group, first subset); stable, so deterministic.
+    // Counting sort by bucket (group, first subset); stable, so deterministic. Bucket
+    // bucketCount = not drawn (m = 0).
     const std::size_t bucketCount = buffer.groups.size() * lr;
-    std::vector<std::size_t> bucketStart(bucketCount + 1, 0);
     auto bucketOf = [&](std::size_t i) -> std::size_t {
         const int g = groupOfMultiplicity[std::size_t(multiplicityOf(i))];
         return g < 0 ? bucketCount : std::size_t(g) * lr + firstSubsetOf(i);
     };
     LargeVector<std::uint32_t> bucketOfPoint(n);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) bucketOfPoint[i] = std::uint32_t(bucketOf(i));
-    for (std::size_t i = 0; i < n; ++i)
-        if (bucketOfPoint[i] < bucketCount) ++bucketStart[bucketOfPoint[i] + 1];
+#pragma omp parallel num_threads(threads)
+    {
+        auto& counts = perThread[std::size_t(omp_get_thread_num())];
+        counts.assign(bucketCount + 1, 0);
+        const auto [begin, end] = sliceOf(omp_get_thread_num());
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t b = bucketOf(i);
+            bucketOfPoint[i] = std::uint32_t(b);
+            ++counts[b];
+        }
+    }
+    std::vector<std::size_t> bucketStart(bucketCount + 1, 0);
+    for (const auto& counts : perThread)
+        for (std::size_t b = 0; b < bucketCount; ++b) bucketStart[b + 1] += counts[b];
     for (std::size_t b = 0; b < bucketCount; ++b) bucketStart[b + 1] += bucketStart[b];
     const std::size_t stored = bucketStart[bucketCount];
     ReportProgress(progress, "ordering points", 0.3);
@@ -85,24 +109,48 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale, 0.f, cells)); };
         return MortonCode3(q(cloud.x[i], lo.x()), q(cloud.y[i], lo.y()), q(cloud.z[i], lo.z()));
     };
+    // The stored points in input order (each thread's slice after the slices before it).
+    std::vector<std::size_t> storedBefore(std::size_t(threads) + 1, 0);
+    for (int t = 0; t < threads; ++t)
+        storedBefore[std::size_t(t) + 1] = storedBefore[std::size_t(t)] + (sliceOf(t).second - sliceOf(t).first) -
+                                           perThread[std::size_t(t)][bucketCount];
     LargeVector<std::uint64_t> keys(stored);
     LargeVector<std::uint32_t> order(stored);
-    for (std::size_t i = 0, k = 0; i < n; ++i)
-        if (bucketOfPoint[i] < bucketCount) order[k++] = std::uint32_t(i);
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < stored; ++k)
-        keys[k] = std::uint64_t(bucketOfPoint[order[k]]) << (3 * axisBits) | mortonOf(order[k]);
+#pragma omp parallel num_threads(threads)
+    {
+        const int t = omp_get_thread_num();
+        const auto [begin, end] = sliceOf(t);
+        std::size_t k = storedBefore[std::size_t(t)];
+        for (std::size_t i = begin; i < end; ++i) {
+            if (bucketOfPoint[i] == bucketCount) continue;
+            order[k] = std::uint32_t(i);
+            keys[k] = std::uint64_t(bucketOfPoint[i]) << (3 * axisBits) | mortonOf(i);
+            ++k;
+        }
+    }
     LargeVector<std::uint32_t>().swap(bucketOfPoint);
     RadixSortPairs(keys, order, bucketBits + 3 * axisBits, omp_get_max_threads());
     LargeVector<std::uint64_t>().swap(keys);
     ReportProgress(progress, "ordering points", 0.8);
 
+    // Each input point's place in the buffer (kNotStored for m = 0). Then the splats are
+    // written by scattering in input order: the columns are read front to back and each
+    // point costs one random write, where gathering in buffer order would cost a random
+    // read per column (7 per point: 18 s instead of a few at 100M points).
+    constexpr std::uint32_t kNotStored = std::numeric_limits<std::uint32_t>::max();
+    LargeVector<std::uint32_t> slot(n);
+    if (stored < n) std::fill(slot.begin(), slot.end(), kNotStored);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t k = 0; k < stored; ++k) slot[order[k]] = std::uint32_t(k);
+    LargeVector<std::uint32_t>().swap(order);
+    ReportProgress(progress, "ordering points", 0.9);
+
     buffer.splats.resize(stored);
     const bool colour = cloud.HasColour(), normals = cloud.HasNormals();
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < stored; ++k) {
-        const std::uint32_t i = order[k];
-        Splat& s = buffer.splats[k];
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < n; ++i) {
+        if (slot[i] == kNotStored) continue;
+        Splat s;
         s.x = cloud.x[i], s.y = cloud.y[i], s.z = cloud.z[i];
         s.rgba = colour ? cloud.rgba[i] : PackRgb(255, 255, 255);
         if (normals) {
@@ -111,6 +159,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
             s.n[0] = s.n[1] = s.n[2] = 0;
         }
         s.unused = 0;
+        buffer.splats[slot[i]] = s;
     }
     for (std::size_t g = 0; g < buffer.groups.size(); ++g)
         buffer.groups[g].bucketStart.assign(bucketStart.begin() + std::ptrdiff_t(g * lr),
