@@ -23,7 +23,7 @@ SplatConstants MakeSplatConstants(const SplatBuffer& buffer, const FrameSettings
     const double side = std::sqrt(std::max(s.crossSection, 0.0));
     c.sideScale = float(s.camera.orthographic ? side * c.proj.pxPerWorld : side * c.proj.focalPx);
     c.nearDepth = float(1e-6 * std::max(s.camera.LookAtDistance(), 1e-30));
-    c.maxSplat = std::max(1, s.maxSplatPx);
+    c.maxSplat = std::clamp(s.maxSplatPx, 1, 255);  // the side is 8 bits in the rasterizer
     c.width = s.camera.width, c.height = s.camera.height;
     c.seed = s.seed;
     return c;

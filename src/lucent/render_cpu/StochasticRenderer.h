@@ -33,7 +33,7 @@ struct FrameSettings {
     double crossSection = 0;
     std::uint64_t seed = 1;   // draws the k x k splat sizes for fractional a
     int threads = 0;          // 0: all hardware threads
-    int maxSplatPx = 64;      // caps the side of points very near the eye
+    int maxSplatPx = 64;      // caps the side of points very near the eye (1..255)
 };
 
 // The float constants the rasterizer uses for a frame of `buffer`.
