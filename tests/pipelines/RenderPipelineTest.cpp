@@ -1,5 +1,6 @@
 #include "lucent/pipelines/RenderPipeline.h"
 
+#include <cmath>
 #include <random>
 
 #include <fmt/core.h>
@@ -100,6 +101,28 @@ TEST(RenderPipeline, OpacityControlRaisesTheDrawsOfASparseCloud) {
     EXPECT_EQ(natural->report.draws, 20000u);
     EXPECT_GT(controlled->report.draws, 3 * natural->report.draws);
     EXPECT_GT(controlled->report.meanMultiplicity, 3.0);
+}
+
+// The viewer keeps the density estimate across rebuilds: a second preparation with
+// another opacity reuses it (here a planted one) instead of estimating again.
+TEST(RenderPipeline, ReusesACachedDensityEstimate) {
+    RenderRequest r;
+    r.width = 80, r.height = 60, r.repeat = 20, r.opacity = 0.5;
+    PointCloud cloud = Box(20000);
+    std::vector<float> area;
+    auto first = PrepareRender(cloud, r, {}, {}, &area);
+    ASSERT_TRUE(first);
+    ASSERT_EQ(area.size(), cloud.Size());
+    PointCloud fresh = Box(20000);
+    EXPECT_EQ(PrepareRender(fresh, r)->report.draws, first->report.draws);  // same as without a cache
+
+    // m = -L_R ln(1 - A) a / s: plant a so that m = 2 exactly at A = 0.5.
+    const double s = first->frame.crossSection;
+    std::fill(area.begin(), area.end(), float(2.0 * s / (-20.0 * std::log(0.5))));
+    auto second = PrepareRender(cloud, r, {}, {}, &area);
+    ASSERT_TRUE(second);
+    EXPECT_NEAR(second->report.meanMultiplicity, 2.0, 1e-4);
+    EXPECT_NEAR(double(second->report.draws), 2.0 * double(cloud.Size()), 0.001 * double(cloud.Size()));
 }
 
 TEST(RenderPipeline, EstimatesNormalsForACloudWithout) {

@@ -105,7 +105,8 @@ render_cpu::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera
 }
 
 Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
-                                     const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
+                                     const std::function<void(std::string_view)>& warn, const ProgressFn& progress,
+                                     std::vector<float>* areaPerPoint) {
     LUCENT_TRY(Validate(r));
     auto note = [&](std::string_view text) { if (warn) warn(text); };
     const auto start = std::chrono::steady_clock::now();
@@ -138,7 +139,9 @@ Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
     if (r.opacity) {
         render_cpu::OpacityOptions o;
         o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
-        const std::vector<float> area = render_cpu::EstimateAreaPerPoint(cloud, 64, r.threads, progress);
+        std::vector<float> estimated;
+        std::vector<float>& area = areaPerPoint ? *areaPerPoint : estimated;
+        if (area.size() != cloud.Size()) area = render_cpu::EstimateAreaPerPoint(cloud, 64, r.threads, progress);
         auto m = render_cpu::MultiplicitiesForOpacity(area, o);
         LUCENT_TRY(m);
         report.meanMultiplicity = m->mean;

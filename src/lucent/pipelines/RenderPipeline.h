@@ -92,10 +92,13 @@ struct PreparedRender {
 // The one preparation path shared by `lucent render`, the viewer and headless mode.
 // Cleans the cloud in place first (drops non-finite points; estimates normals when
 // shading needs them and it has none), so a caller that keeps it (the viewer, to rebuild
-// after a change of L_R or opacity) does that work once.
+// after a change of L_R or opacity) does that work once. `areaPerPoint`, when given,
+// caches the density estimate of --opacity across calls on the same cleaned cloud: it is
+// reused when it holds one value per point and filled otherwise (the estimate does not
+// depend on L_R, opacity or point size, and is most of the preparation's time).
 Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& request,
                                      const std::function<void(std::string_view)>& warn = {},
-                                     const ProgressFn& progress = {});
+                                     const ProgressFn& progress = {}, std::vector<float>* areaPerPoint = nullptr);
 
 // Renders the cloud. `warn` receives non-fatal notes (e.g. "no normals: unshaded").
 // The cloud is taken by value so a caller that moves it in lets the pipeline free it

@@ -172,6 +172,7 @@ private:
     std::string Command() const;
 
     PointCloud cloud_;  // cleaned by the first PrepareRender (normals estimated if absent)
+    std::vector<float> areaPerPoint_;  // the density estimate, kept across rebuilds
     pipelines::RenderRequest request_;  // the current parameters (light as x,y,z text)
     ViewerOptions options_;
     std::function<void(std::string_view)> log_, warn_;
@@ -262,7 +263,7 @@ Result<void> App::OpenWindow() {
 }
 
 Result<void> App::Prepare(bool keepCamera) {
-    auto prepared = pipelines::PrepareRender(cloud_, request_, warn_);
+    auto prepared = pipelines::PrepareRender(cloud_, request_, warn_, {}, &areaPerPoint_);
     if (!prepared) return Fail(prepared.error());
     backend_.reset();  // it reads the old buffer
     prepared_ = std::move(*prepared);
