@@ -156,22 +156,30 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     }
     ReportProgress(progress, stage, 0.7);
 
-    // Quantised positions within each cell, in sorted order.
+    // Quantised positions within each cell, in sorted order, written by scattering in
+    // input order: the columns are read front to back and each point costs a few random
+    // writes, where gathering in sorted order costs a random read per column.
+    constexpr std::uint32_t kSkipped = std::numeric_limits<std::uint32_t>::max();
+    LargeVector<std::uint32_t> slot(n);
+    if (indexed < n) std::fill(slot.begin(), slot.end(), kSkipped);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t s = 0; s < indexed; ++s) slot[order[s]] = std::uint32_t(s);
     grid.qx_.resize(indexed), grid.qy_.resize(indexed), grid.qz_.resize(indexed);
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096)
-    for (std::size_t c = 0; c < cellCount; ++c) {
-        const CellCoord coord = grid.Coord(c);
-        const double base[3] = {double(coord.x), double(coord.y), double(coord.z)};
-        for (std::uint32_t s = grid.cellStart_[c]; s < grid.cellStart_[c + 1]; ++s) {
-            const std::uint32_t i = order[s];
-            const float p[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
-            std::uint16_t q[3];
-            for (int a = 0; a < 3; ++a) {
-                const double u = (double(p[a]) - grid.min_[a]) * invCell - base[a];
-                q[a] = std::uint16_t(std::clamp(std::floor(u * double(kQuantSteps)), 0.0, double(kQuantSteps) - 1));
-            }
-            grid.qx_[s] = q[0], grid.qy_[s] = q[1], grid.qz_[s] = q[2];
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t s = slot[i];
+        if (s == kSkipped) continue;
+        // The cell as its key was made (CellOf, clamped to the grid), inline.
+        const float p[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
+        const std::int32_t last[3] = {cellsPerAxis.x - 1, cellsPerAxis.y - 1, cellsPerAxis.z - 1};
+        std::uint16_t q[3];
+        for (int a = 0; a < 3; ++a) {
+            const double t = (double(p[a]) - grid.min_[a]) * invCell;
+            const double cell = std::clamp(std::floor(t), 0.0, double(last[a]));
+            const double u = t - cell;
+            q[a] = std::uint16_t(std::clamp(std::floor(u * double(kQuantSteps)), 0.0, double(kQuantSteps) - 1));
         }
+        grid.qx_[s] = q[0], grid.qy_[s] = q[1], grid.qz_[s] = q[2];
     }
     grid.sortedToOriginal_ = std::move(order);
     ReportProgress(progress, stage, 1.0);
@@ -189,14 +197,6 @@ CellCoord NeighbourGrid::Coord(std::size_t cell) const {
     return {std::int32_t(CompactBits3(key)), std::int32_t(CompactBits3(key >> 1)), std::int32_t(CompactBits3(key >> 2))};
 }
 
-CellCoord NeighbourGrid::CellOf(const Eigen::Vector3f& p) const {
-    const double invCell = 1.0 / cellSize_;
-    const auto axis = [&](float v, double lo) {
-        const double c = std::floor((double(v) - lo) * invCell);
-        return std::int32_t(std::clamp(c, -2.0 * kMaxCellsPerAxis, 2.0 * kMaxCellsPerAxis));
-    };
-    return {axis(p.x(), min_.x()), axis(p.y(), min_.y()), axis(p.z(), min_.z())};
-}
 
 std::uint64_t NeighbourGrid::MortonKey(CellCoord c) { return Morton(c); }
 

@@ -20,6 +20,8 @@
 //
 // Lifetime: the grid reads the cloud's x, y, z columns; the cloud must outlive the
 // grid and its positions must not change. Queries are const and may run concurrently.
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -103,8 +105,16 @@ public:
     std::span<const std::uint16_t> QuantZ() const { return qz_; }
     std::uint32_t OriginalIndex(std::size_t s) const { return sortedToOriginal_[s]; }
     std::span<const std::uint32_t> SortedToOriginal() const { return sortedToOriginal_; }
-    // Cell coordinates of a point (may lie outside the grid's cell range).
-    CellCoord CellOf(const Eigen::Vector3f& p) const;
+    // Cell coordinates of a point (may lie outside the grid's cell range). Inline: the
+    // build calls it once per point.
+    CellCoord CellOf(const Eigen::Vector3f& p) const {
+        const double invCell = 1.0 / cellSize_;
+        const auto axis = [&](float v, double lo) {
+            const double c = std::floor((double(v) - lo) * invCell);
+            return std::int32_t(std::clamp(c, -2.0 * kMaxCellsPerAxis, 2.0 * kMaxCellsPerAxis));
+        };
+        return {axis(p.x(), min_.x()), axis(p.y(), min_.y()), axis(p.z(), min_.z())};
+    }
     // Cells along each axis; the grid's cell coordinates run from 0 to this minus 1.
     CellCoord CellsPerAxis() const { return cellsPerAxis_; }
     // Lower corner of cell (0, 0, 0), in the cloud's local frame.
