@@ -107,6 +107,7 @@ int Run(const ViewArgs& a) {
     options.autoFrames = a.autoFrames;
     options.autoScreenshot = a.autoScreenshot;
     options.autoActions = a.autoActions;
+    options.progress = TerminalProgress(a.quiet);
     if (options.autoFrames > 0 && options.autoScreenshot.empty()) return ReportError("--auto-frames needs --auto-screenshot");
     const auto shown = viewer::RunViewer(std::move(*cloud), *request, options, [](std::string_view line) { fmt::print("{}\n", line); },
                                          [](std::string_view w) { Warn(w); });

@@ -263,7 +263,7 @@ Result<void> App::OpenWindow() {
 }
 
 Result<void> App::Prepare(bool keepCamera) {
-    auto prepared = pipelines::PrepareRender(cloud_, request_, warn_, {}, &areaPerPoint_);
+    auto prepared = pipelines::PrepareRender(cloud_, request_, warn_, options_.progress, &areaPerPoint_);
     if (!prepared) return Fail(prepared.error());
     backend_.reset();  // it reads the old buffer
     prepared_ = std::move(*prepared);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lucent/core/PointCloud.h"
+#include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/RenderPipeline.h"
 
@@ -38,6 +39,9 @@ struct ViewerOptions {
     // to converge again before the screenshot: pick (the window centre), screenshot (2x),
     // sweep (4 frames), save-view, load-view, copy-command.
     std::vector<std::string> autoActions;
+    // Progress of the preparation (at start and on rebuilds), e.g. a terminal bar: at
+    // 10^8 points it takes tens of seconds.
+    ProgressFn progress;
 };
 
 // Opens the window and runs until it is closed. `log` receives one-line messages the
