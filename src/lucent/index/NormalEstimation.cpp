@@ -238,27 +238,30 @@ float CoveredDistance(const NeighbourGrid& grid, CellCoord coord, const float lo
     return covered;
 }
 
-// Ranks the candidates within `limit` of (x0, y0, z0) (and within ballSquared, if
-// finite) by (distance, position in grid order), so the chosen set is deterministic,
-// and keeps the `keep` nearest at the front. Returns how many were within the limits.
+// Ranks the candidates within `limit` of (x0, y0, z0) by (distance, position in grid
+// order), so the chosen set is deterministic, and keeps the `keep` nearest at the front
+// of `ranked` (a scratch buffer that only grows). Returns how many were within the limit.
 std::size_t RankNearest(const Candidates& c, float x0, float y0, float z0, float limitSquared, std::size_t keep,
                         std::vector<std::pair<float, std::uint32_t>>& ranked) {
-    ranked.clear();
+    // Branch-free compaction: whether a candidate is in is unpredictable.
+    if (ranked.size() < c.count + 1) ranked.resize(c.count + 1);
+    std::size_t n = 0;
     for (std::size_t j = 0; j < c.count; ++j) {
         const float dx = c.px[j] - x0, dy = c.py[j] - y0, dz = c.pz[j] - z0;
         const float d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 <= limitSquared) ranked.emplace_back(d2, std::uint32_t(j));
+        ranked[n] = {d2, std::uint32_t(j)};
+        n += d2 <= limitSquared;
     }
-    if (ranked.size() > keep)
-        std::nth_element(ranked.begin(), ranked.begin() + std::ptrdiff_t(keep - 1), ranked.end());
-    return ranked.size();
+    if (n > keep) std::nth_element(ranked.begin(), ranked.begin() + std::ptrdiff_t(keep - 1), ranked.begin() + std::ptrdiff_t(n));
+    return n;
 }
 
+// The moments of the `keep` nearest that RankNearest left at the front of `ranked`
+// (it must have found at least that many).
 Moments RankedMoments(const Candidates& c, float x0, float y0, float z0, std::size_t keep,
                       const std::vector<std::pair<float, std::uint32_t>>& ranked) {
     Moments m;
-    const std::size_t n = std::min(keep, ranked.size());
-    for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t r = 0; r < keep; ++r) {
         const std::uint32_t j = ranked[r].second;
         m.Add(c.px[j] - x0, c.py[j] - y0, c.pz[j] - z0);
     }
@@ -276,6 +279,8 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
     const std::size_t cap = knnMode ? std::size_t(options.knn) : std::size_t(options.maxNeighbours);
     // knn: blocks widen up to this reach before an exact query takes over.
     const int maxReach = 4;
+    // knn: 1.1 x the guessed K-th neighbour distance (the cell is 1.25 x it).
+    const float tightReach = float(grid.CellSize() / 1.25 * 1.1);
     const std::size_t cellCount = grid.CellCount();
     std::atomic<std::size_t> cellsDone{0};
     const std::string_view stage = "estimating normals";
@@ -310,17 +315,22 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
                 if (!knnMode) {
                     Moments m = BallMoments(c.px.data(), c.py.data(), c.pz.data(), c.count, x0, y0, z0, radiusSquared);
                     if (cap > 0 && m.n > float(cap)) {  // capped: the nearest of the ball
-                        RankNearest(c, x0, y0, z0, radiusSquared, cap, scratch.ranked);
-                        m = RankedMoments(c, x0, y0, z0, cap, scratch.ranked);
+                        const std::size_t inBall = RankNearest(c, x0, y0, z0, radiusSquared, cap, scratch.ranked);
+                        m = RankedMoments(c, x0, y0, z0, std::min(cap, inBall), scratch.ranked);
                     }
                     finish(own, m);
                     continue;
                 }
                 // knn: the K nearest are settled once K candidates lie within the
                 // distance the block is known to be complete.
+                // Ranking first only the candidates within about the expected K-th
+                // distance (cells are 1.25 x the guessed one) keeps the selection short;
+                // the full block is ranked only where that holds fewer than K.
                 const float local[3] = {x0, y0, z0};
                 const float covered = CoveredDistance(grid, coord, local, 1);
-                if (RankNearest(c, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap)
+                const float tight = std::min(covered, tightReach);
+                if (RankNearest(c, x0, y0, z0, tight * tight, cap, scratch.ranked) >= cap ||
+                    (tight < covered && RankNearest(c, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap))
                     finish(own, RankedMoments(c, x0, y0, z0, cap, scratch.ranked));
                 else
                     scratch.pending.push_back(std::uint32_t(own));
