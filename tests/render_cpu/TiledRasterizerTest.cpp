@@ -165,6 +165,33 @@ TEST(TiledRasterizer, OrthographicSumsEqualTheDefinition) {
     EXPECT_EQ(Tiled(k, 3), reference);
 }
 
+// The widest image the CLI allows, with the cloud spread over its whole width and past
+// both edges: square corners near x = 32768 must still fit the records.
+TEST(TiledRasterizer, WidestImageSumsEqualTheDefinition) {
+    Case k;
+    PointCloud cloud = RandomCloud(20000, 9);
+    for (std::size_t i = 0; i < cloud.Size(); ++i) cloud.x[i] *= 1.01f, cloud.y[i] *= 0.0008f;
+    std::vector<std::uint16_t> multiplicity(cloud.Size());
+    std::mt19937_64 rng(4);
+    for (auto& m : multiplicity) m = std::uint16_t(rng() % 5);
+    k.buffer = BuildSplatBuffer(cloud, multiplicity, 4, 5);
+    camera::Camera& cam = k.frame.camera;
+    cam.eye = {0, 0, 10}, cam.lookAt = {0, 0, 0}, cam.up = {0, 1, 0};
+    cam.orthographic = true, cam.width = 32768, cam.height = 24;
+    cam.orthoHeight = 2.0 * 24 / 32768;  // x = -1..1 spans the width
+    k.frame.crossSection = DefaultCrossSection(cam, 40.0);
+    for (int j = 0; j < k.buffer.repeat; ++j) {
+        Layer& layer = k.layers.emplace_back();
+        layer.subset = j;
+        k.buffer.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) { layer.ranges.push_back({b, e}); });
+    }
+    const Sums reference = ReferenceSums(k.buffer, MakeSplatConstants(k.buffer, k.frame), k.layers);
+    std::size_t rightEdge = 0;  // covered pixels in the last column
+    for (int y = 0; y < 24; ++y) rightEdge += reference[(std::size_t(y) * 32768 + 32767) * 4 + 3] > 0;
+    ASSERT_GT(rightEdge, 0u);
+    EXPECT_EQ(Tiled(k, 2), reference);
+}
+
 TEST(TiledRasterizer, ManyBatchesAndAnyThreadCountGiveTheSameSums) {
     const Case k = MakeCase(false, 150, 97, 2.0);
     const Sums one = Tiled(k, 1);

@@ -256,7 +256,7 @@ void TiledRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
                            int threads, TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress) {
     LUCENT_CHECK(sums.Width() == c.width && sums.Height() == c.height);
     LUCENT_CHECK(buffer.splats.size() < std::numeric_limits<std::uint32_t>::max());
-    LUCENT_CHECK(c.width < 32000 && c.height < 32000);  // square corners are int16 in the records
+    LUCENT_CHECK(c.width <= 32768 && c.height <= 32768);  // square corners are 16 bits in the records
     // Batches of consecutive layers, each at most batchDraws_ draws (at least one layer).
     std::vector<std::size_t> batchStart{0};
     std::size_t batchDraws = 0;
@@ -368,7 +368,8 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
             const Record record{OrderedBits(b.depth[slot]), std::uint32_t(i),
                                 b.colour[slot] | std::uint64_t(b.side[slot]) << 48 | std::uint64_t(b.shiftX[slot]) << 56 |
                                     std::uint64_t(b.shiftY[slot]) << 57,
-                                b.pHigh[slot], std::int16_t(b.squareX[slot]), std::int16_t(b.squareY[slot])};
+                                b.pHigh[slot], std::uint16_t(b.squareX[slot] + kCornerBias),
+                                std::uint16_t(b.squareY[slot] + kCornerBias)};
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) records_[counts[std::size_t(ty * tilesX + tx)]++] = record;
         });
@@ -408,8 +409,8 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                         const bool larger = UnitFloat(hash(rec.index)) < rec.pHigh;
                         const int side = int((rec.packed >> 48) & 0xFF) + larger;
                         if (side == 0) continue;
-                        const int x0 = rec.x0 - (larger ? int((rec.packed >> 56) & 1) : 0);
-                        const int y0 = rec.y0 - (larger ? int((rec.packed >> 57) & 1) : 0);
+                        const int x0 = int(rec.x0) - kCornerBias - (larger ? int((rec.packed >> 56) & 1) : 0);
+                        const int y0 = int(rec.y0) - kCornerBias - (larger ? int((rec.packed >> 57) & 1) : 0);
                         const int xa = std::max(x0, tx0), xb = std::min(x0 + side, tx1);
                         const int ya = std::max(y0, ty0), yb = std::min(y0 + side, ty1);
                         const std::uint64_t key = std::uint64_t(rec.depthKey) << 32 | std::uint64_t(k - recBegin);

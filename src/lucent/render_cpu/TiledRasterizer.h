@@ -123,13 +123,16 @@ public:
 private:
     // One splat binned into one tile, with what its draws need precomputed: its side is
     // `side` or side + 1 (when the subset's random draw is below pHigh), its square starts
-    // at (x0, y0), minus 1 on an axis whose `shift` bit is set when the side is side + 1.
+    // at (x0, y0) - kCornerBias, minus 1 on an axis whose `shift` bit is set when the side
+    // is side + 1. A binned square reaches the image, so its corner lies in
+    // [-256, 32768]: biased, it fits 16 bits for every image size the CLI allows.
+    static constexpr int kCornerBias = 256;
     struct Record {
         std::uint32_t depthKey;    // depth as order-preserving bits
         std::uint32_t index;       // in the buffer
         std::uint64_t packed;      // colour (48 bits) | side << 48 | shift x << 56 | shift y << 57
         float pHigh;
-        std::int16_t x0, y0;
+        std::uint16_t x0, y0;
     };
     void DrawBatch(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
                    TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone);
