@@ -323,6 +323,29 @@ TEST(LasWriter, RoundTripsPositionsColourAttributesAndCrs) {
     }
 }
 
+// Near infrared (formats 8 and 10 in) is kept by writing format 8.
+TEST(LasWriter, KeepsNearInfraredInFormat8) {
+    for (int format : {8, 10}) {
+        auto read = Decode(MakeLas(4, format, UtmPoints()));
+        ASSERT_TRUE(read) << read.error();
+        ASSERT_NE(read->FindAttribute("nir"), nullptr);
+        const fs::path path = fs::path(::testing::TempDir()) / "nir.las";
+        ASSERT_TRUE(WriteLas(*read, path, {}));
+        auto header = ReadLasHeader(path);
+        ASSERT_TRUE(header) << header.error();
+        EXPECT_EQ(header->versionMinor, 4);
+        EXPECT_EQ(header->pointFormat, 8);
+        auto back = ReadLas(path, {});
+        ASSERT_TRUE(back) << back.error();
+        ASSERT_EQ(back->Size(), read->Size());
+        for (std::size_t i = 0; i < back->Size(); ++i) {
+            EXPECT_EQ(back->FindAttribute("nir")->Get(i), read->FindAttribute("nir")->Get(i));
+            EXPECT_EQ(back->rgba[i], read->rgba[i]);
+            EXPECT_NEAR(back->World(i).x(), UtmPoints()[i].x, 1e-4);
+        }
+    }
+}
+
 // Real files: counts, bounds and classes as their SOURCE.txt states them.
 struct RealLas {
     const char* file;

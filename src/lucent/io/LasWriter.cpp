@@ -56,11 +56,15 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
     const std::size_t n = cloud.Size();
     const Bounds bounds = ComputeBounds(cloud);
 
+    // The smallest format that keeps what the cloud has: near infrared needs 1.4's
+    // format 8 (which also carries RGB: black where the cloud has no colour). Formats 9
+    // and 10 add waveform packets, which no reader here keeps, so they are never needed.
+    const bool nir = cloud.FindAttribute("nir") != nullptr;
     const bool wktOnly = !cloud.crs.wkt.empty() && cloud.crs.geoKeys.empty();
-    const bool v14 = wktOnly || n > std::numeric_limits<std::uint32_t>::max();
+    const bool v14 = wktOnly || nir || n > std::numeric_limits<std::uint32_t>::max();
     const bool gps = cloud.FindAttribute("gps_time") != nullptr;
     const bool rgb = cloud.HasColour();
-    const int format = v14 ? (rgb ? 7 : 6) : (gps ? (rgb ? 3 : 1) : (rgb ? 2 : 0));
+    const int format = nir ? 8 : v14 ? (rgb ? 7 : 6) : (gps ? (rgb ? 3 : 1) : (rgb ? 2 : 0));
     const LasLayout layout = LasLayout::For(format);
     const std::size_t headerSize = v14 ? 375 : 227;
 
@@ -112,7 +116,8 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
     const Source intensity{cloud.FindAttribute("intensity")}, returnNumber{cloud.FindAttribute("return_number")},
         numberOfReturns{cloud.FindAttribute("number_of_returns")}, classification{cloud.FindAttribute("classification")},
         userData{cloud.FindAttribute("user_data")}, pointSourceId{cloud.FindAttribute("point_source_id")},
-        scanAngle{cloud.FindAttribute("scan_angle")}, gpsTime{cloud.FindAttribute("gps_time")};
+        scanAngle{cloud.FindAttribute("scan_angle")}, gpsTime{cloud.FindAttribute("gps_time")},
+        nearInfrared{cloud.FindAttribute("nir")};
 
     // Per-return counts (legacy: 5 slots, 1.4: 15) go in the header, before the points.
     std::array<std::uint64_t, 15> byReturn{};
@@ -159,7 +164,8 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
                 Put<std::uint16_t>(r + 18, std::uint16_t(std::clamp(pointSourceId.Get(i), 0.0, 65535.0)));
             }
             if (layout.gpsTime >= 0) Put<double>(r + layout.gpsTime, gpsTime.Get(i));
-            if (layout.rgb >= 0) {
+            if (layout.nir >= 0) Put<std::uint16_t>(r + layout.nir, std::uint16_t(std::clamp(nearInfrared.Get(i), 0.0, 65535.0)));
+            if (layout.rgb >= 0 && rgb) {
                 // 8 -> 16 bits by repeating the byte, so 255 becomes 65535.
                 const std::uint32_t c = cloud.rgba[i];
                 Put<std::uint16_t>(r + layout.rgb, std::uint16_t(Red(c) * 257));
