@@ -7,6 +7,8 @@
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
 #               frame while moving (1 or 5 subsets + resolve), CPU renderer and GL renderer
 #               (llvmpipe without a GPU); items/s = points/s (LUCENT_BENCH_POINTS, LUCENT_BENCH_SIZE)
+#   viewer-window  the real window under Xvfb, both back ends: orbit 60 frames, then
+#               converge (`lucent view --auto-actions timing`); sizes: E2E_POINTS
 # Threads: all cores unless OMP_NUM_THREADS is set. Builds first if needed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,6 +37,26 @@ if [[ $what == viewer || $what == all ]]; then
         printf "%-48s %9.1f ms  %6.1f frames/s  %s\n", $1, ms, 1000 / ms, $NF }'
   else
     echo "(viewer not built: no GL development packages)"
+  fi
+fi
+
+if [[ $what == viewer-window || $what == all ]]; then
+  if command -v xvfb-run > /dev/null && [ -x build/apps/lucent/lucent ]; then
+    tmp=${TMPDIR:-/tmp}/lucent-bench; mkdir -p "$tmp"
+    for n in ${E2E_POINTS:-10000000}; do
+      ply=$tmp/building-$n.ply
+      [ -f "$ply" ] || $lucent generate building --points "$n" --normals -o "$ply" --quiet
+      echo "== viewer window, $n points, 1280x720, natural density and default opacity"
+      for backend in cpu gpu; do
+        for density in --natural-density ""; do
+          xvfb-run -a -s "-screen 0 1400x900x24" $lucent view "$ply" --size 1280x720 --backend $backend $density \
+            --auto-frames 3 --auto-screenshot "$tmp/window.png" --output-dir "$tmp" -q --auto-actions timing |
+            grep '^timing' | sed "s/^/${density:---opacity 0.25} /"
+        done
+      done
+    done
+  else
+    echo "(viewer-window needs xvfb-run and the viewer)"
   fi
 fi
 

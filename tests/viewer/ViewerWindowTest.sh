@@ -20,7 +20,7 @@ for backend in cpu gpu; do
   mkdir -p "$out"
   xvfb-run -a -s "-screen 0 800x600x24" "$lucent" view "$work/plane.ply" --size 320x240 --repeat 16 \
     --backend "$backend" --auto-frames 3 --auto-screenshot "$out/window.png" --output-dir "$out" -q \
-    --auto-actions pick,screenshot,sweep,save-view,load-view,copy-command > "$out/log.txt"
+    --auto-actions pick,screenshot,sweep,save-view,load-view,copy-command,timing > "$out/log.txt"
   cat "$out/log.txt"
   for f in window.png lucent-shot-0000.png lucent-sweep-0000/frame-0003.png view.json; do
     [ -s "$out/$f" ] || { echo "$backend back end: $f missing"; exit 1; }
@@ -28,5 +28,7 @@ for backend in cpu gpu; do
   grep -q '"lightSpace": "world"' "$out/view.json" || { echo "$backend: picking did not switch the light to world space"; exit 1; }
   grep -q "ffmpeg -framerate" "$out/log.txt" || { echo "$backend: no ffmpeg command printed"; exit 1; }
   grep -q "^lucent render .* --eye .* -o view.png" "$out/log.txt" || { echo "$backend: no equivalent command"; exit 1; }
+  grep -Eq "^timing \($backend back end, 320x240, 20000 points, L_R = 16\): orbiting, median frame [0-9.]+ ms .* over 59 frames" \
+    "$out/log.txt" || { echo "$backend: no timing line"; exit 1; }
 done
 echo "ok"

@@ -209,8 +209,45 @@ private:
     Clock::time_point lastFrame_ = Clock::now();
     bool autoActionsDone_ = false;
 
+    // The "timing" auto action: orbit for a number of frames as a user dragging would,
+    // then time the refinement to convergence once still; one line reports both.
+    struct Timing {
+        int framesLeft = 0;
+        std::vector<double> frameMs;
+        std::vector<int> subsets;  // drawn in each moving frame
+        Clock::time_point stillSince;
+        bool waitingToConverge = false;
+    } timing_;
+    void TimingStep(double frameSeconds, int subsetsThisFrame);
+
     Result<void> RunAutoActions(int fw, int fh);
 };
+
+void App::TimingStep(double frameSeconds, int subsetsThisFrame) {
+    if (timing_.framesLeft > 0) {
+        // dt of this loop pass measures the previous frame whole (events, drawing, swap).
+        if (!timing_.subsets.empty()) timing_.frameMs.push_back(frameSeconds * 1000);
+        timing_.subsets.push_back(subsetsThisFrame);
+        if (--timing_.framesLeft == 0) {
+            timing_.stillSince = Clock::now();
+            timing_.waitingToConverge = true;
+        }
+        return;
+    }
+    if (backend_->SubsetsDone() < request_.repeat) return;
+    timing_.waitingToConverge = false;
+    const double converge = Seconds(timing_.stillSince, Clock::now());
+    std::vector<double> ms = timing_.frameMs;
+    std::sort(ms.begin(), ms.end());
+    const double median = ms.empty() ? 0.0 : ms[ms.size() / 2];
+    double subsets = 0;
+    for (int k : timing_.subsets) subsets += k;
+    subsets /= double(std::max<std::size_t>(timing_.subsets.size(), 1));
+    Note(fmt::format("timing ({} back end, {}x{}, {} points, L_R = {}): orbiting, median frame {:.1f} ms ({:.0f} fps) "
+                     "over {} frames, {:.1f} subsets a frame; converged {:.2f} s after stopping",
+                     backend_->Name(), camera_.width, camera_.height, prepared_.report.points, request_.repeat, median,
+                     median > 0 ? 1000 / median : 0.0, ms.size(), subsets, converge));
+}
 
 Result<void> App::RunAutoActions(int fw, int fh) {
     for (const std::string& action : options_.autoActions) {
@@ -232,6 +269,9 @@ Result<void> App::RunAutoActions(int fw, int fh) {
             Note("view loaded");
         } else if (action == "copy-command") {
             Note(Command());
+        } else if (action == "timing") {
+            timing_ = {};
+            timing_.framesLeft = 60;
         } else {
             return Fail("unknown auto action '" + action + "'");
         }
@@ -619,6 +659,7 @@ Result<void> App::Run() {
     LUCENT_TRY(Prepare(false));
     lightDir_ = pipelines::RequestLight(request_).direction;
     int frames = 0;
+    int subsetsThisFrame = 0;
     while (!glfwWindowShouldClose(window_)) {
         const bool converged = haveShown_ && backend_->SubsetsDone() >= request_.repeat && !sweeping_;
         if (converged && options_.autoFrames == 0) glfwWaitEventsTimeout(0.25);  // idle: no busy loop
@@ -632,6 +673,11 @@ Result<void> App::Run() {
         ImGui::NewFrame();
         moving_ = false;
         HandleMouse();
+        if (timing_.framesLeft > 0) {  // a steady orbit, 0.5 degrees a frame, about the up axis
+            camera_.eye = camera_.lookAt + Eigen::AngleAxisd(0.5 * std::numbers::pi / 180, camera_.up.normalized()) *
+                                               (camera_.eye - camera_.lookAt);
+            moving_ = true;
+        }
         if (sweeping_) {
             const Eigen::Vector3d axis = request_.lightSpace == shading::LightSpace::World ? camera_.up.normalized()
                                                                                            : Eigen::Vector3d::UnitY();
@@ -672,11 +718,13 @@ Result<void> App::Run() {
             // While moving, a few subsets keep the frame rate up; when still, fill in.
             const double budget = moving_ || framesSinceMove_ < 2 ? 0.03 : 0.1;
             const int left = request_.repeat - backend_->SubsetsDone();
+            subsetsThisFrame = 0;
             if (left > 0) {
                 const int count = std::clamp(int(budget * 1000 / std::max(msPerSubset_, 0.01)), 1, left);
                 const auto t0 = Clock::now();
                 backend_->RenderSubsets(backend_->SubsetsDone(), count);
                 msPerSubset_ = 0.7 * msPerSubset_ + 0.3 * Seconds(t0, Clock::now()) * 1000 / count;
+                subsetsThisFrame = count;
             }
             ++framesSinceMove_;
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -689,8 +737,10 @@ Result<void> App::Run() {
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         ++frames;
-        const bool autoConverged =
-            options_.autoFrames > 0 && frames >= options_.autoFrames && backend_->SubsetsDone() >= request_.repeat;
+        if (timing_.framesLeft > 0 || timing_.waitingToConverge) TimingStep(dt, subsetsThisFrame);
+        const bool autoConverged = options_.autoFrames > 0 && frames >= options_.autoFrames &&
+                                   backend_->SubsetsDone() >= request_.repeat && timing_.framesLeft == 0 &&
+                                   !timing_.waitingToConverge;
         if (autoConverged && !autoActionsDone_) {
             autoActionsDone_ = true;
             if (auto ok = RunAutoActions(fw, fh); !ok) return ok;
