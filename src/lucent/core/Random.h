@@ -15,9 +15,18 @@ constexpr std::uint64_t Mix64(std::uint64_t v) {
     return v;
 }
 
+// HashIndex in two halves, for loops over many indices of one stream: the stream's key
+// once, then one mix per index.
+constexpr std::uint64_t StreamKey(std::uint64_t seed, std::uint64_t stream) {
+    return Mix64(seed ^ (stream * 0xD6E8FEB86659FD93ull));
+}
+constexpr std::uint64_t HashWithKey(std::uint64_t key, std::uint64_t index) {
+    return Mix64(key + index * 0x9E3779B97F4A7C15ull);
+}
+
 // A random 64-bit value for element `index` of stream `stream` under `seed`.
 constexpr std::uint64_t HashIndex(std::uint64_t seed, std::uint64_t index, std::uint64_t stream = 0) {
-    return Mix64(Mix64(seed ^ (stream * 0xD6E8FEB86659FD93ull)) + index * 0x9E3779B97F4A7C15ull);
+    return HashWithKey(StreamKey(seed, stream), index);
 }
 
 // Uniform in [0, 1) from the top 24 bits (exact in float).

@@ -20,9 +20,9 @@ constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
 // The random bits of splat `index` in `subset`: HashIndex(seed, index, subset + 2),
 // with the per-subset half computed once per layer.
 struct SubsetHash {
-    std::uint64_t base;
-    SubsetHash(std::uint64_t seed, int subset) : base(Mix64(seed ^ (std::uint64_t(subset + 2) * 0xD6E8FEB86659FD93ull))) {}
-    std::uint64_t operator()(std::uint32_t index) const { return Mix64(base + std::uint64_t(index) * 0x9E3779B97F4A7C15ull); }
+    std::uint64_t key;
+    SubsetHash(std::uint64_t seed, int subset) : key(StreamKey(seed, std::uint64_t(subset) + 2)) {}
+    std::uint64_t operator()(std::uint32_t index) const { return HashWithKey(key, index); }
 };
 
 // The float's bits, flipped so that unsigned order is float order, negative depths
