@@ -11,10 +11,11 @@
 // buffer that stays in L1 (4096 x 8 bytes) and sums that stay in L2.
 //
 // A splat is shaded when it is binned (Eqs. 2, 6, 7 depend on the point, the eye and the
-// light, not on the subset), so a point drawn in m subsets is shaded once. Depth and the
-// record's place in its tile are packed into one 64-bit key (the depth's float bits above),
-// so the z-test is one integer min and ties go to the splat drawn first (records keep
-// buffer order); the colour is read only for the pixels a layer finally shows.
+// light, not on the subset), so a point drawn in m subsets is shaded once per batch. Depth
+// and the record's place in its tile are packed into one 64-bit key (the depth's bits,
+// flipped to sort like floats, above), so the z-test is one integer min and ties go to the
+// splat drawn first (records keep buffer order); the colour is read only for the pixels a
+// layer finally shows.
 //
 // Images do not depend on the thread count: every pixel sees the same splats in the same
 // order whichever thread draws its tile.
