@@ -46,13 +46,13 @@ if [[ $what == viewer-window || $what == all ]]; then
     for n in ${E2E_POINTS:-10000000}; do
       ply=$tmp/building-$n.ply
       [ -f "$ply" ] || $lucent generate building --points "$n" --normals -o "$ply" --quiet
-      echo "== viewer window, $n points, 1280x720, natural density and default opacity"
-      for backend in cpu gpu; do
-        for density in --natural-density ""; do
-          xvfb-run -a -s "-screen 0 1400x900x24" $lucent view "$ply" --size 1280x720 --backend $backend $density \
-            --auto-frames 3 --auto-screenshot "$tmp/window.png" --output-dir "$tmp" -q --auto-actions timing |
-            grep '^timing' | sed "s/^/${density:---opacity 0.25} /"
-        done
+      echo "== viewer window, $n points, 1280x720"
+      # The GL path with opacity control is left out: on llvmpipe it takes minutes at 10M.
+      for run in "cpu --natural-density" "cpu" "gpu --natural-density"; do
+        read -r backend density <<< "$run"
+        xvfb-run -a -s "-screen 0 1400x900x24" $lucent view "$ply" --size 1280x720 --backend $backend $density \
+          --auto-frames 3 --auto-screenshot "$tmp/window.png" --output-dir "$tmp" -q --auto-actions timing |
+          grep '^timing' | sed "s/^/${density:---opacity 0.25} /"
       done
     done
   else
