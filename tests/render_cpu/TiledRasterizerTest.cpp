@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "lucent/core/Random.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
@@ -198,6 +199,38 @@ TEST(TiledRasterizer, ManyBatchesAndAnyThreadCountGiveTheSameSums) {
     EXPECT_EQ(Tiled(k, 3), one);
     EXPECT_EQ(Tiled(k, 2, 5000), one);  // ~19 batches of layers
     EXPECT_EQ(Tiled(k, 2, 1), one);     // one layer per batch
+}
+
+// OpenMP may give fewer threads than asked (here: a nested region, which gets one); the
+// work must still be split by the threads there are, not by the number requested.
+TEST(TiledRasterizer, FewerThreadsThanAskedStillDrawEverything) {
+    const Case k = MakeCase(false, 150, 97, 2.0);
+    const Sums full = Tiled(k, 1);
+    Sums nested;
+    int team = 0;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+        {
+            team = omp_get_num_threads();
+            nested = Tiled(k, 3);
+        }
+    }
+    EXPECT_EQ(nested, full) << "outer team " << team;
+    // The buffer too: built inside a parallel region, it must equal the one built outside.
+    PointCloud cloud = RandomCloud(5000, 2);
+    const SplatBuffer outside = BuildSplatBuffer(cloud, {}, 7, 3);
+    SplatBuffer inside;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+        inside = BuildSplatBuffer(cloud, {}, 7, 3);
+    }
+    ASSERT_EQ(inside.splats.size(), outside.splats.size());
+    for (std::size_t i = 0; i < outside.splats.size(); ++i) {
+        ASSERT_EQ(inside.splats[i].x, outside.splats[i].x) << i;
+        ASSERT_EQ(inside.splats[i].rgba, outside.splats[i].rgba) << i;
+    }
 }
 
 TEST(TiledRasterizer, CountsEveryPassedDepthTest) {

@@ -44,18 +44,19 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     buffer.repeat = repeat;
     buffer.hasNormals = cloud.HasNormals();
 
-    // Every pass over the points below runs on all threads over the same static slices,
-    // so the order they produce does not depend on the thread count.
+    // Every pass over the points below works on the same slices, one slice per loop
+    // iteration (so every slice is done even if OpenMP gives fewer threads), and the
+    // order they produce does not depend on the thread count.
     const int threads = omp_get_max_threads();
     auto sliceOf = [&](int t) { return std::pair{n * std::size_t(t) / std::size_t(threads), n * std::size_t(t + 1) / std::size_t(threads)}; };
 
     // One group per multiplicity present (usually just m = 1).
     std::vector<std::vector<std::size_t>> perThread(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
-    {
-        auto& counts = perThread[std::size_t(omp_get_thread_num())];
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+        auto& counts = perThread[std::size_t(t)];
         counts.assign(lr + 1, 0);
-        const auto [begin, end] = sliceOf(omp_get_thread_num());
+        const auto [begin, end] = sliceOf(t);
         for (std::size_t i = begin; i < end; ++i) ++counts[std::size_t(multiplicityOf(i))];
     }
     std::vector<std::size_t> pointsWithMultiplicity(lr + 1, 0);
@@ -77,11 +78,11 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         return g < 0 ? bucketCount : std::size_t(g) * lr + firstSubsetOf(i);
     };
     LargeVector<std::uint32_t> bucketOfPoint(n);
-#pragma omp parallel num_threads(threads)
-    {
-        auto& counts = perThread[std::size_t(omp_get_thread_num())];
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+        auto& counts = perThread[std::size_t(t)];
         counts.assign(bucketCount + 1, 0);
-        const auto [begin, end] = sliceOf(omp_get_thread_num());
+        const auto [begin, end] = sliceOf(t);
         for (std::size_t i = begin; i < end; ++i) {
             const std::size_t b = bucketOf(i);
             bucketOfPoint[i] = std::uint32_t(b);
@@ -116,9 +117,8 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
                                            perThread[std::size_t(t)][bucketCount];
     LargeVector<std::uint64_t> keys(stored);
     LargeVector<std::uint32_t> order(stored);
-#pragma omp parallel num_threads(threads)
-    {
-        const int t = omp_get_thread_num();
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
         const auto [begin, end] = sliceOf(t);
         std::size_t k = storedBefore[std::size_t(t)];
         for (std::size_t i = begin; i < end; ++i) {

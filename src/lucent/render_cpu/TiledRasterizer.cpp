@@ -337,11 +337,14 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
             }
         });
     };
+    std::size_t team = 1;  // the threads OpenMP actually gave (fewer than asked under OMP_DYNAMIC)
 #pragma omp parallel num_threads(threads)
     {
         const int t = omp_get_thread_num();
-        const std::size_t first = total * std::size_t(t) / std::size_t(threads);
-        const std::size_t last = total * std::size_t(t + 1) / std::size_t(threads);
+#pragma omp single
+        team = std::size_t(omp_get_num_threads());  // the implicit barrier publishes it
+        const std::size_t first = total * std::size_t(t) / team;
+        const std::size_t last = total * std::size_t(t + 1) / team;
         auto& counts = counts_[std::size_t(t)];
         counts.assign(std::size_t(tiles), 0);
         forEachCovered(first, last, false, [&](const SplatBlock&, int, std::size_t, int tx0, int tx1, int ty0, int ty1) {
@@ -354,7 +357,8 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
             std::size_t at = 0;
             for (int tile = 0; tile < tiles; ++tile) {
                 tileStart_[std::size_t(tile)] = at;
-                for (auto& threadCounts : counts_) {
+                for (std::size_t u = 0; u < team; ++u) {
+                    auto& threadCounts = counts_[u];
                     const std::size_t n = threadCounts[std::size_t(tile)];
                     threadCounts[std::size_t(tile)] = std::uint32_t(at);  // now this thread's write position
                     at += n;
