@@ -55,12 +55,14 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     std::vector<std::size_t> finiteInChunk(std::size_t(threads) + 1, 0);
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
     Eigen::Vector3f hi = -lo;
-#pragma omp parallel num_threads(threads)
-    {
-        const std::size_t t = std::size_t(omp_get_thread_num());
-        const std::size_t teamSize = std::size_t(omp_get_num_threads());
-        const std::size_t begin = n * t / teamSize, end = n * (t + 1) / teamSize;
-        Eigen::Vector3f myLo = lo, myHi = hi;
+    // Both passes below split the points into the same `threads` slices, one per loop
+    // iteration: the second must see the slices the first counted, whatever team
+    // OpenMP gives each region.
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int slice = 0; slice < threads; ++slice) {
+        const std::size_t t = std::size_t(slice);
+        const std::size_t begin = n * t / std::size_t(threads), end = n * (t + 1) / std::size_t(threads);
+        Eigen::Vector3f myLo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity()), myHi = -myLo;
         std::size_t finite = 0;
         for (std::size_t i = begin; i < end; ++i) {
             const Eigen::Vector3f p(cloud.x[i], cloud.y[i], cloud.z[i]);
@@ -107,11 +109,10 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
         c.z = std::clamp(c.z, 0, cellsPerAxis.z - 1);
         return c;
     };
-#pragma omp parallel num_threads(threads)
-    {
-        const std::size_t t = std::size_t(omp_get_thread_num());
-        const std::size_t teamSize = std::size_t(omp_get_num_threads());
-        const std::size_t begin = n * t / teamSize, end = n * (t + 1) / teamSize;
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int slice = 0; slice < threads; ++slice) {
+        const std::size_t t = std::size_t(slice);
+        const std::size_t begin = n * t / std::size_t(threads), end = n * (t + 1) / std::size_t(threads);
         std::size_t k = finiteInChunk[t];
         for (std::size_t i = begin; i < end; ++i) {
             if (!(std::isfinite(cloud.x[i]) && std::isfinite(cloud.y[i]) && std::isfinite(cloud.z[i]))) continue;
