@@ -3,6 +3,7 @@
 // must agree exactly, for splats crossing tile edges, capped splats near the eye, points
 // behind the eye or off screen, image sizes that are not multiples of the tile, several
 // batches, and any thread count.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -33,6 +34,26 @@ PointCloud RandomCloud(std::size_t n, std::uint64_t seed) {
         cloud.nx.push_back(nrm.x()), cloud.ny.push_back(nrm.y()), cloud.nz.push_back(nrm.z());
     }
     return cloud;
+}
+
+// The shaded colour of one splat by Eqs. 2, 6 and 7, 16 bits per channel packed in 48
+// bits; `toPoint` is the point minus the eye.
+std::uint64_t ShadedColour(const Splat& p, const Eigen::Vector3f& toPoint, const SplatConstants& c) {
+    float k = 1.f;
+    if (c.shade) {
+        if (p.n[0] == 0 && p.n[1] == 0 && p.n[2] == 0) {
+            k = c.ka;  // no normal
+        } else {
+            const Eigen::Vector3f n(float(p.n[0]), float(p.n[1]), float(p.n[2]));
+            const float facing = c.proj.orthographic ? n.dot(c.proj.forward) : n.dot(toPoint);
+            const float lDotN = (facing > 0.f ? -1.f : 1.f) * c.light.dot(n) * (1.f / 32767.f);
+            k = shading::LambertK(c.kd, c.ka, lDotN);
+        }
+    }
+    const Eigen::Vector3f org(float(Red(p.rgba)), float(Green(p.rgba)), float(Blue(p.rgba)));
+    const Eigen::Vector3f col = shading::ShadeColour(k, org * (1.f / 255.f), c.background);
+    auto q = [](float v) { return std::uint64_t(std::clamp(v, 0.f, 1.f) * kColourScale + 0.5f); };
+    return q(col.x()) | q(col.y()) << 16 | q(col.z()) << 32;
 }
 
 // Sums in row-major order: R, G, B, layers covering, per pixel.

@@ -1,18 +1,15 @@
 #include "lucent/render_cpu/StochasticRenderer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <mutex>
 
 #include <omp.h>
 
 #include "lucent/core/Check.h"
-#include "lucent/core/LargeVector.h"
-#include "lucent/core/Random.h"
 
 namespace lucent::render_cpu {
+
 SplatConstants MakeSplatConstants(const SplatBuffer& buffer, const FrameSettings& s) {
     SplatConstants c;
     c.proj = camera::MakePixelProjection(s.camera, buffer.origin);

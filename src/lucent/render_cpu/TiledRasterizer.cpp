@@ -42,7 +42,7 @@ inline float Dot3(float ax, float ay, float az, float bx, float by, float bz) { 
 struct SplatBlock {
     static constexpr int kSize = 16;
     int count = 0;
-    float sx[kSize], sy[kSize], depth[kSize];
+    float depth[kSize];
     int x0[kSize], x1[kSize], y0[kSize], y1[kSize];  // pixels any square may cover; empty if not shown
     // The square: side floor(a) (or the cap), or one more with probability pHigh, so that
     // E[side^2] = a^2; it starts at (squareX, squareY), each minus shift with the larger side.
@@ -102,7 +102,7 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         const int top = std::max(int(std::min(yLo, yHi)), 0);
         const int right = std::min(int(std::max(xLo + lo, xHi + hi)), c.width);
         const int bottom = std::min(int(std::max(yLo + lo, yHi + hi)), c.height);
-        sx[i] = x, sy[i] = y, depth[i] = d;
+        depth[i] = d;
         x0[i] = left, y0[i] = top;
         x1[i] = shown ? right : 0, y1[i] = shown ? bottom : 0;
         if constexpr (!kSquares) continue;
@@ -135,13 +135,12 @@ inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
         const float lDotN = (facing > 0.f ? -1.f : 1.f) * Dot3(c.light.x(), c.light.y(), c.light.z(), nx[i], ny[i], nz[i]) *
                             (1.f / 32767.f);
         const bool noNormal = (nx[i] == 0.f) & (ny[i] == 0.f) & (nz[i] == 0.f);  // stray points stay dim
-        const float lambert = std::min(std::max(c.kd * std::max(0.f, lDotN) + c.ka, 0.f), 1.f);  // Eq. 7
-        k[i] = c.shade ? (noNormal ? c.ka : lambert) : 1.f;
+        k[i] = c.shade ? (noNormal ? c.ka : shading::LambertK(c.kd, c.ka, lDotN)) : 1.f;
     }
     std::uint32_t q[3][kSize];
     for (int ch = 0; ch < 3; ++ch)
         for (int i = 0; i < kSize; ++i) {
-            const float v = k[i] * (org[ch][i] * (1.f / 255.f)) + (1.f - k[i]) * c.background[ch];  // Eq. 6
+            const float v = shading::ShadeChannel(k[i], org[ch][i] * (1.f / 255.f), c.background[ch]);
             q[ch][i] = std::uint32_t(std::min(std::max(v, 0.f), 1.f) * kColourScale + 0.5f);
         }
     for (int i = 0; i < kSize; ++i)
@@ -200,25 +199,6 @@ struct TileScratch {
 };
 
 }  // namespace
-
-std::uint64_t ShadedColour(const Splat& p, const Eigen::Vector3f& toPoint, const SplatConstants& c) {
-    float k = 1.f;
-    if (c.shade) {
-        if (p.n[0] == 0 && p.n[1] == 0 && p.n[2] == 0) {
-            k = c.ka;  // no normal: stray points stay dim
-        } else {
-            const Eigen::Vector3f n(float(p.n[0]), float(p.n[1]), float(p.n[2]));
-            // Eq. 2: flip n so that n.(e - p) > 0; orthographic: n.(-d) > 0.
-            const float facing = c.proj.orthographic ? n.dot(c.proj.forward) : n.dot(toPoint);
-            const float lDotN = (facing > 0.f ? -1.f : 1.f) * c.light.dot(n) * (1.f / 32767.f);
-            k = shading::LambertK(c.kd, c.ka, lDotN);
-        }
-    }
-    const Eigen::Vector3f org(float(Red(p.rgba)), float(Green(p.rgba)), float(Blue(p.rgba)));
-    const Eigen::Vector3f col = shading::ShadeColour(k, org * (1.f / 255.f), c.background);
-    auto q = [](float v) { return std::uint64_t(std::clamp(v, 0.f, 1.f) * kColourScale + 0.5f); };
-    return q(col.x()) | q(col.y()) << 16 | q(col.z()) << 32;
-}
 
 void TiledSums::Reset(int width, int height) {
     width_ = width, height_ = height;

@@ -49,10 +49,6 @@ struct SplatConstants {
     std::uint64_t seed = 1;
 };
 
-// The shaded colour of one splat, 16 bits per channel packed in 48 bits (Eqs. 2, 6, 7).
-// `toPoint` is the point minus the eye.
-std::uint64_t ShadedColour(const Splat& p, const Eigen::Vector3f& toPoint, const SplatConstants& c);
-
 // Per-pixel sums of layer images, stored tile by tile (64 x 64 pixels, 4 values each:
 // R, G, B in 16-bit units and the number of layers covering). A tile is cleared the
 // first time it is written after Reset, so starting an image costs nothing up front.

@@ -30,9 +30,13 @@ inline float LambertK(float kd, float ka, float lDotN) {
     return std::clamp(kd * std::max(0.f, lDotN) + ka, 0.f, 1.f);
 }
 
+// Eq. 6 for one channel.
+inline float ShadeChannel(float k, float original, float background) { return k * original + (1.f - k) * background; }
+
 // Eq. 6.
 inline Eigen::Vector3f ShadeColour(float k, const Eigen::Vector3f& original, const Eigen::Vector3f& background) {
-    return k * original + (1.f - k) * background;
+    return {ShadeChannel(k, original.x(), background.x()), ShadeChannel(k, original.y(), background.y()),
+            ShadeChannel(k, original.z(), background.z())};
 }
 
 // Checks k_d, k_a in [0, 1]. Returns a warning (empty if none) when k_d + k_a > 1:
