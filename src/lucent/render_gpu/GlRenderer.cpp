@@ -18,6 +18,16 @@ namespace {
 constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 1, kColourAttribute = 2;
 constexpr GLint kChunkTextureUnit = 0, kAccumulationTextureUnit = 0;
 
+// A shader's or program's info log on one line (errors are one line).
+template <class GetLog>
+std::string InfoLogLine(GLuint object, GetLog getLog) {
+    char log[2048] = {};
+    getLog(object, sizeof log, nullptr, log);
+    std::string text(log);
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    return text;
+}
+
 Result<GLuint> CompileShader(GLenum type, const char* source, const char* name) {
     const GLuint shader = glCreateShader(type);
     glShaderSource(shader, 1, &source, nullptr);
@@ -25,12 +35,9 @@ Result<GLuint> CompileShader(GLenum type, const char* source, const char* name) 
     GLint ok = 0;
     glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-        char log[2048] = {};
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+        const std::string log = InfoLogLine(shader, glGetShaderInfoLog);
         glDeleteShader(shader);
-        std::string text(log);
-        std::replace(text.begin(), text.end(), '\n', ' ');
-        return Fail(std::string("gl: ") + name + " shader does not compile: " + text);
+        return Fail(std::string("gl: ") + name + " shader does not compile: " + log);
     }
     return shader;
 }
@@ -52,8 +59,7 @@ Result<GLuint> LinkProgram(const char* vertex, const char* fragment, const char*
     GLint ok = 0;
     glGetProgramiv(program, GL_LINK_STATUS, &ok);
     if (!ok) {
-        char log[2048] = {};
-        glGetProgramInfoLog(program, sizeof log, nullptr, log);
+        const std::string log = InfoLogLine(program, glGetProgramInfoLog);
         glDeleteProgram(program);
         return Fail(std::string("gl: ") + name + " program does not link: " + log);
     }
