@@ -212,11 +212,13 @@ private:
     // The "timing" auto action: orbit for a number of frames as a user dragging would,
     // then time the refinement to convergence once still; one line reports both.
     struct Timing {
+        static constexpr int kFrames = 60;
         int framesLeft = 0;
         std::vector<double> frameMs;
         std::vector<int> subsets;  // drawn in each moving frame
         Clock::time_point stillSince;
         bool waitingToConverge = false;
+        bool Running() const { return framesLeft > 0 || waitingToConverge; }
     } timing_;
     void TimingStep(double frameSeconds, int subsetsThisFrame);
 
@@ -271,7 +273,7 @@ Result<void> App::RunAutoActions(int fw, int fh) {
             Note(Command());
         } else if (action == "timing") {
             timing_ = {};
-            timing_.framesLeft = 60;
+            timing_.framesLeft = Timing::kFrames;
         } else {
             return Fail("unknown auto action '" + action + "'");
         }
@@ -737,10 +739,9 @@ Result<void> App::Run() {
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         ++frames;
-        if (timing_.framesLeft > 0 || timing_.waitingToConverge) TimingStep(dt, subsetsThisFrame);
+        if (timing_.Running()) TimingStep(dt, subsetsThisFrame);
         const bool autoConverged = options_.autoFrames > 0 && frames >= options_.autoFrames &&
-                                   backend_->SubsetsDone() >= request_.repeat && timing_.framesLeft == 0 &&
-                                   !timing_.waitingToConverge;
+                                   backend_->SubsetsDone() >= request_.repeat && !timing_.Running();
         if (autoConverged && !autoActionsDone_) {
             autoActionsDone_ = true;
             if (auto ok = RunAutoActions(fw, fh); !ok) return ok;
