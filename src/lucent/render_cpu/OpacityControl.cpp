@@ -18,15 +18,15 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     const std::size_t n = cloud.Size();
     std::vector<float> area(n, 0.f);
     if (n < 2) return area;
-    const int k = int(std::min<std::size_t>(std::size_t(std::max(neighbours, 1)), n - 1));
+    const int wanted = std::max(neighbours, 1);
     const int threadCount = threads > 0 ? threads : omp_get_max_threads();
     ReportProgress(progress, "estimating point density", 0.0);
-    // The counting radius R holds about `neighbours` points: R20 (the 20-neighbour
-    // radius) scaled by sqrt(neighbours / 20), as on a surface the count grows with the
+    // The counting radius R holds about `wanted` points: R20 (the 20-neighbour
+    // radius) scaled by sqrt(wanted / 20), as on a surface the count grows with the
     // square of the radius. Cells of side R, so the 27 cells around a point cover R.
     const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount);
     const double extent = double(ComputeBounds(cloud).Extent().maxCoeff());
-    const double radius = std::max(r20 > 0 ? r20 * std::sqrt(double(neighbours) / 20.0) : extent / 1000, extent * 1e-6);
+    const double radius = std::max(r20 > 0 ? r20 * std::sqrt(double(wanted) / 20.0) : extent / 1000, extent * 1e-6);
     auto grid = index::NeighbourGrid::Build(cloud, radius, threadCount);
     if (!grid) return area;  // nothing indexable: callers then draw every point once
     ReportProgress(progress, "estimating point density", 0.2);
