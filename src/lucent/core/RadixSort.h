@@ -1,10 +1,12 @@
 #pragma once
 // Sorting large arrays of 64-bit keys with 32-bit payloads (point indices), as the
 // voxel grid and the renderer's splat order both need: linear time, and stable, so equal
-// keys keep their input order and results do not depend on the thread count.
+// keys keep their input order and results do not depend on the thread count. And the
+// inverse of such an order, for writing sorted data by scattering in input order.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <omp.h>
@@ -56,5 +58,20 @@ void RadixSortPairs(Keys& keys, Values& values, int keyBits, int threads) {
     }
 }
 
+
+constexpr std::uint32_t kNotInOrder = std::numeric_limits<std::uint32_t>::max();
+
+// The place of each of n inputs in `order` (order[place] = input), kNotInOrder for the
+// inputs `order` leaves out. Writing sorted data by scattering in input order reads the
+// inputs front to back at one random write each, where gathering in sorted order costs
+// a random read per input column.
+template <class Order>
+LargeVector<std::uint32_t> InverseOrder(const Order& order, std::size_t n, int threads) {
+    LargeVector<std::uint32_t> place(n);
+    if (order.size() < n) std::fill(place.begin(), place.end(), kNotInOrder);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t k = 0; k < order.size(); ++k) place[order[k]] = std::uint32_t(k);
+    return place;
+}
 
 }  // namespace lucent

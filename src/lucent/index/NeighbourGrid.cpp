@@ -158,18 +158,13 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     ReportProgress(progress, stage, 0.7);
 
     // Quantised positions within each cell, in sorted order, written by scattering in
-    // input order: the columns are read front to back and each point costs a few random
-    // writes, where gathering in sorted order costs a random read per column.
-    constexpr std::uint32_t kSkipped = std::numeric_limits<std::uint32_t>::max();
-    LargeVector<std::uint32_t> slot(n);
-    if (indexed < n) std::fill(slot.begin(), slot.end(), kSkipped);
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (std::size_t s = 0; s < indexed; ++s) slot[order[s]] = std::uint32_t(s);
+    // input order (see InverseOrder).
+    const LargeVector<std::uint32_t> slot = InverseOrder(order, n, threads);
     grid.qx_.resize(indexed), grid.qy_.resize(indexed), grid.qz_.resize(indexed);
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint32_t s = slot[i];
-        if (s == kSkipped) continue;
+        if (s == kNotInOrder) continue;
         // The cell as its key was made (CellOf, clamped to the grid), inline.
         const float p[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
         const std::int32_t last[3] = {cellsPerAxis.x - 1, cellsPerAxis.y - 1, cellsPerAxis.z - 1};

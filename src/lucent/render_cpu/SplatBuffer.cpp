@@ -133,15 +133,10 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     LargeVector<std::uint64_t>().swap(keys);
     ReportProgress(progress, "ordering points", 0.8);
 
-    // Each input point's place in the buffer (kNotStored for m = 0). Then the splats are
-    // written by scattering in input order: the columns are read front to back and each
-    // point costs one random write, where gathering in buffer order would cost a random
-    // read per column (7 per point: 18 s instead of a few at 100M points).
-    constexpr std::uint32_t kNotStored = std::numeric_limits<std::uint32_t>::max();
-    LargeVector<std::uint32_t> slot(n);
-    if (stored < n) std::fill(slot.begin(), slot.end(), kNotStored);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::size_t k = 0; k < stored; ++k) slot[order[k]] = std::uint32_t(k);
+    // Each input point's place in the buffer (kNotInOrder for m = 0), so the splats are
+    // written by scattering in input order: gathering in buffer order cost a random read
+    // per column (7 per point: 18 s instead of a few at 100M points).
+    const LargeVector<std::uint32_t> slot = InverseOrder(order, n, threads);
     LargeVector<std::uint32_t>().swap(order);
     ReportProgress(progress, "ordering points", 0.9);
 
@@ -149,7 +144,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     const bool colour = cloud.HasColour(), normals = cloud.HasNormals();
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::size_t i = 0; i < n; ++i) {
-        if (slot[i] == kNotStored) continue;
+        if (slot[i] == kNotInOrder) continue;
         Splat s;
         s.x = cloud.x[i], s.y = cloud.y[i], s.z = cloud.z[i];
         s.rgba = colour ? cloud.rgba[i] : PackRgb(255, 255, 255);
