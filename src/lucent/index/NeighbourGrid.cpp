@@ -257,33 +257,20 @@ void NeighbourGrid::Gather(const Eigen::Vector3f& p, std::span<const std::int64_
 
 std::uint32_t NeighbourGrid::CountWithin(std::size_t cell, std::uint32_t s, double radius) const {
     LUCENT_CHECK(radius <= cellSize_);
-    const CellCoord coord = Coord(cell);
     // In quantisation steps, relative to the lower corner of `cell`.
     const float steps = kQuantSteps;
     const float r = float(radius / cellSize_) * steps;
     const float rSquared = r * r;
     const float px = float(qx_[s]), py = float(qy_[s]), pz = float(qz_[s]);
     std::uint32_t count = 0;
-    std::uint64_t keyZ = MortonStep(CellKey(cell), 2, -1);
-    for (int dz = -1; dz <= 1; ++dz, keyZ = MortonStep(keyZ, 2, +1)) {
-        std::uint64_t keyY = MortonStep(keyZ, 1, -1);
-        for (int dy = -1; dy <= 1; ++dy, keyY = MortonStep(keyY, 1, +1)) {
-            if (unsigned(coord.z + dz) >= unsigned(cellsPerAxis_.z) || unsigned(coord.y + dy) >= unsigned(cellsPerAxis_.y))
-                continue;
-            std::uint64_t key = MortonStep(keyY, 0, -1);
-            for (int dx = -1; dx <= 1; ++dx, key = MortonStep(key, 0, +1)) {
-                if (unsigned(coord.x + dx) >= unsigned(cellsPerAxis_.x)) continue;
-                const std::int64_t other = FindCellByKey(key);
-                if (other < 0) continue;
-                const float ox = float(dx) * steps - px, oy = float(dy) * steps - py, oz = float(dz) * steps - pz;
-                const std::uint32_t begin = cellStart_[std::size_t(other)], end = cellStart_[std::size_t(other) + 1];
-                for (std::uint32_t t = begin; t < end; ++t) {
-                    const float ex = float(qx_[t]) + ox, ey = float(qy_[t]) + oy, ez = float(qz_[t]) + oz;
-                    count += ex * ex + ey * ey + ez * ez <= rSquared;
-                }
-            }
+    ForEachCellAround(cell, 1, [&](std::size_t other, int dx, int dy, int dz) {
+        const float ox = float(dx) * steps - px, oy = float(dy) * steps - py, oz = float(dz) * steps - pz;
+        const std::uint32_t begin = cellStart_[other], end = cellStart_[other + 1];
+        for (std::uint32_t t = begin; t < end; ++t) {
+            const float ex = float(qx_[t]) + ox, ey = float(qy_[t]) + oy, ez = float(qz_[t]) + oz;
+            count += ex * ex + ey * ey + ez * ez <= rSquared;
         }
-    }
+    });
     return count;
 }
 

@@ -95,6 +95,29 @@ public:
         return (key & ~mask) | bits;
     }
     std::uint64_t CellKey(std::size_t cell) const { return cellKeys_[cell]; }
+    // Calls visit(other, dx, dy, dz) for every occupied cell within `reach` cells of
+    // `cell` along each axis (a block of (2 reach + 1)^3), in z, y, x order. The walk
+    // steps Morton codes, cheaper than encoding each cell.
+    template <class F>
+    void ForEachCellAround(std::size_t cell, int reach, F&& visit) const {
+        const CellCoord coord = Coord(cell);
+        std::uint64_t keyZ = CellKey(cell);
+        for (int i = 0; i < reach; ++i) keyZ = MortonStep(keyZ, 2, -1);
+        for (int dz = -reach; dz <= reach; ++dz, keyZ = MortonStep(keyZ, 2, +1)) {
+            std::uint64_t keyY = keyZ;
+            for (int i = 0; i < reach; ++i) keyY = MortonStep(keyY, 1, -1);
+            for (int dy = -reach; dy <= reach; ++dy, keyY = MortonStep(keyY, 1, +1)) {
+                if (unsigned(coord.z + dz) >= unsigned(cellsPerAxis_.z) || unsigned(coord.y + dy) >= unsigned(cellsPerAxis_.y))
+                    continue;
+                std::uint64_t key = keyY;
+                for (int i = 0; i < reach; ++i) key = MortonStep(key, 0, -1);
+                for (int dx = -reach; dx <= reach; ++dx, key = MortonStep(key, 0, +1)) {
+                    if (unsigned(coord.x + dx) >= unsigned(cellsPerAxis_.x)) continue;
+                    if (const std::int64_t other = FindCellByKey(key); other >= 0) visit(std::size_t(other), dx, dy, dz);
+                }
+            }
+        }
+    }
     // Local position of sorted point s within its cell, in units of the cell size, [0, 1).
     Eigen::Vector3f LocalPosition(std::size_t s) const {
         return {(float(qx_[s]) + 0.5f) / kQuantSteps, (float(qy_[s]) + 0.5f) / kQuantSteps,

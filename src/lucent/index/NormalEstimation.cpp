@@ -177,33 +177,15 @@ struct PassTotals {
 // Gathers the points of every cell within `reach` cells of `cell` (a block of
 // (2 reach + 1)^3 cells) into `out`, decoded relative to the cell's lower corner.
 void GatherBlock(const NeighbourGrid& grid, std::size_t cell, int reach, Scratch& scratch, Candidates& out) {
-    const CellCoord coord = grid.Coord(cell);
-    const CellCoord perAxis = grid.CellsPerAxis();
     const float h = float(grid.CellSize());
     const float quantToLocal = h / NeighbourGrid::kQuantSteps;
-    // Find the block's cells first, so the candidate arrays are sized once. The walk
-    // steps Morton codes, cheaper than encoding each cell.
+    // Find the block's cells first, so the candidate arrays are sized once.
     scratch.cells.clear();
     std::size_t capacity = 0;
-    std::uint64_t keyZ = grid.CellKey(cell);
-    for (int i = 0; i < reach; ++i) keyZ = NeighbourGrid::MortonStep(keyZ, 2, -1);
-    for (int dz = -reach; dz <= reach; ++dz, keyZ = NeighbourGrid::MortonStep(keyZ, 2, +1)) {
-        std::uint64_t keyY = keyZ;
-        for (int i = 0; i < reach; ++i) keyY = NeighbourGrid::MortonStep(keyY, 1, -1);
-        for (int dy = -reach; dy <= reach; ++dy, keyY = NeighbourGrid::MortonStep(keyY, 1, +1)) {
-            std::uint64_t key = keyY;
-            for (int i = 0; i < reach; ++i) key = NeighbourGrid::MortonStep(key, 0, -1);
-            const bool rowInside =
-                unsigned(coord.z + dz) < unsigned(perAxis.z) && unsigned(coord.y + dy) < unsigned(perAxis.y);
-            for (int dx = -reach; dx <= reach; ++dx, key = NeighbourGrid::MortonStep(key, 0, +1)) {
-                if (!rowInside || unsigned(coord.x + dx) >= unsigned(perAxis.x)) continue;
-                const std::int64_t other = grid.FindCellByKey(key);
-                if (other < 0) continue;
-                scratch.cells.push_back({std::size_t(other), dx, dy, dz});
-                capacity += grid.CellBegin(std::size_t(other) + 1) - grid.CellBegin(std::size_t(other));
-            }
-        }
-    }
+    grid.ForEachCellAround(cell, reach, [&](std::size_t other, int dx, int dy, int dz) {
+        scratch.cells.push_back({other, dx, dy, dz});
+        capacity += grid.CellBegin(other + 1) - grid.CellBegin(other);
+    });
     if (out.px.size() < capacity) out.px.resize(capacity), out.py.resize(capacity), out.pz.resize(capacity);
     const auto qx = grid.QuantX(), qy = grid.QuantY(), qz = grid.QuantZ();
     out.count = 0;
