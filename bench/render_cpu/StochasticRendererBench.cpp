@@ -15,10 +15,15 @@
 
 #include "lucent/camera/Camera.h"
 #include "lucent/core/Random.h"
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 
 namespace lucent::render_cpu {
+
+using spbr::FrameSettings;
+using spbr::SplatBuffer;
+using spbr::BuildSplatBuffer;
+using spbr::DefaultCrossSection;
 namespace {
 
 // A building-sized box (20 x 12 x 8 m) with floors and partition walls: points on

@@ -19,7 +19,7 @@
 #include <epoxy/gl.h>
 
 #include "lucent/camera/Camera.h"
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_gpu/GlRenderer.h"
 #include "lucent/render_gpu/HeadlessContext.h"
@@ -37,8 +37,8 @@ std::pair<int, int> WindowSize() {
 }
 
 struct Fixture {
-    render_cpu::SplatBuffer buffer;
-    render_cpu::FrameSettings frame;
+    spbr::SplatBuffer buffer;
+    spbr::FrameSettings frame;
     std::unique_ptr<GlRenderer> gpu;
 };
 
@@ -67,9 +67,9 @@ Fixture& Get(std::size_t n) {
     const auto [w, h] = WindowSize();
     fx.frame.camera = camera::FrameBounds(cloud.origin + b.min.cast<double>(), cloud.origin + b.max.cast<double>(),
                                           {0, 0, 1}, 45, false, w, h);
-    fx.frame.crossSection = render_cpu::DefaultCrossSection(fx.frame.camera, 1.0);
+    fx.frame.crossSection = spbr::DefaultCrossSection(fx.frame.camera, 1.0);
     fx.frame.shading.lightWorld = Eigen::Vector3f(0.3f, -0.4f, 0.85f).normalized();
-    fx.buffer = render_cpu::BuildSplatBuffer(cloud, {}, kRepeat, 1);
+    fx.buffer = spbr::BuildSplatBuffer(cloud, {}, kRepeat, 1);
     if (Context()) {
         auto gpu = GlRenderer::Create(fx.buffer);
         if (!gpu) {

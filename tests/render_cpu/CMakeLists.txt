@@ -1,3 +1,3 @@
 lucent_add_test(render_cpu
-  SOURCES StochasticRendererTest.cpp TiledRasterizerTest.cpp PaperTablesTest.cpp OpacityControlTest.cpp SplatBufferTest.cpp
+  SOURCES StochasticRendererTest.cpp TiledRasterizerTest.cpp PaperTablesTest.cpp
   LIBS lucent::render_cpu OpenMP::OpenMP_CXX)

@@ -7,9 +7,15 @@
 #include <gtest/gtest.h>
 
 #include "TestScenes.h"
-#include "lucent/render_cpu/OpacityControl.h"
+#include "lucent/spbr/OpacityControl.h"
 
 namespace lucent::render_cpu {
+
+using spbr::FrameSettings;
+using spbr::SplatBuffer;
+using spbr::BuildSplatBuffer;
+using spbr::DefaultCrossSection;
+using spbr::SpbrOpacity;
 namespace {
 
 using testing::AddHorizontalRect;

@@ -7,6 +7,11 @@
 #include "TestScenes.h"
 
 namespace lucent::render_cpu {
+
+using spbr::FrameSettings;
+using spbr::SplatBuffer;
+using spbr::BuildSplatBuffer;
+using spbr::DefaultCrossSection;
 namespace {
 
 using testing::AddHorizontalRect;

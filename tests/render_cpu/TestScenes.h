@@ -6,7 +6,7 @@
 
 #include "lucent/camera/Camera.h"
 #include "lucent/core/PointCloud.h"
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 
 namespace lucent::render_cpu::testing {

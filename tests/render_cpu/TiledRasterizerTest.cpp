@@ -17,6 +17,15 @@
 #include "lucent/render_cpu/TiledRasterizer.h"
 
 namespace lucent::render_cpu {
+
+using spbr::FrameSettings;
+using spbr::SplatBuffer;
+using spbr::BuildSplatBuffer;
+using spbr::DefaultCrossSection;
+using spbr::MakeSplatConstants;
+using spbr::SplatConstants;
+using spbr::kColourScale;
+using spbr::Splat;
 namespace {
 
 // n points in a 2 x 2 x 2 box at the origin, random colours and normals (some zero).

@@ -13,8 +13,8 @@
 namespace lucent::render_gpu {
 namespace {
 
-using render_cpu::FrameSettings;
-using render_cpu::SplatBuffer;
+using spbr::FrameSettings;
+using spbr::SplatBuffer;
 using render_cpu::testing::AddHorizontalRect;
 using render_cpu::testing::MeanColour;
 
@@ -58,7 +58,7 @@ FrameSettings ObliqueFrame(int w, int h, double pointSizePx) {
     f.camera.width = w, f.camera.height = h;
     f.shading.lightWorld = Eigen::Vector3f(0.3f, -0.5f, 1.f).normalized();
     f.shading.background = {0.1f, 0.1f, 0.2f};
-    f.crossSection = render_cpu::DefaultCrossSection(f.camera, pointSizePx);
+    f.crossSection = spbr::DefaultCrossSection(f.camera, pointSizePx);
     return f;
 }
 
@@ -91,13 +91,13 @@ void ExpectGpuMatchesCpu(const SplatBuffer& buffer, const FrameSettings& f) {
 
 TEST(GlRenderer, ConvergedPerspectiveImageMatchesTheCpuRenderer) {
     LUCENT_GL_CONTEXT_OR_SKIP(context);
-    const SplatBuffer buffer = render_cpu::BuildSplatBuffer(LayeredScene(), {}, 32, 5);
+    const SplatBuffer buffer = spbr::BuildSplatBuffer(LayeredScene(), {}, 32, 5);
     ExpectGpuMatchesCpu(buffer, ObliqueFrame(256, 192, 1.0));
 }
 
 TEST(GlRenderer, FractionalSplatSizesMatchTheCpuRenderer) {
     LUCENT_GL_CONTEXT_OR_SKIP(context);
-    const SplatBuffer buffer = render_cpu::BuildSplatBuffer(LayeredScene(), {}, 24, 6);
+    const SplatBuffer buffer = spbr::BuildSplatBuffer(LayeredScene(), {}, 24, 6);
     ExpectGpuMatchesCpu(buffer, ObliqueFrame(200, 160, 2.6));
 }
 
@@ -106,17 +106,17 @@ TEST(GlRenderer, OrthographicImageWithMultiplicitiesMatchesTheCpuRenderer) {
     const PointCloud cloud = LayeredScene();
     std::vector<std::uint16_t> multiplicity(cloud.Size());
     for (std::size_t i = 0; i < multiplicity.size(); ++i) multiplicity[i] = std::uint16_t(i % 5);  // 0..4 of 20
-    const SplatBuffer buffer = render_cpu::BuildSplatBuffer(cloud, multiplicity, 20, 7);
+    const SplatBuffer buffer = spbr::BuildSplatBuffer(cloud, multiplicity, 20, 7);
     FrameSettings f = ObliqueFrame(192, 192, 1.0);
     f.camera.orthographic = true;
     f.camera.orthoHeight = 12;
-    f.crossSection = render_cpu::DefaultCrossSection(f.camera, 1.5);
+    f.crossSection = spbr::DefaultCrossSection(f.camera, 1.5);
     ExpectGpuMatchesCpu(buffer, f);
 }
 
 TEST(GlRenderer, UnshadedWhiteBackgroundMatchesTheCpuRenderer) {
     LUCENT_GL_CONTEXT_OR_SKIP(context);
-    const SplatBuffer buffer = render_cpu::BuildSplatBuffer(LayeredScene(), {}, 40, 8);
+    const SplatBuffer buffer = spbr::BuildSplatBuffer(LayeredScene(), {}, 40, 8);
     FrameSettings f = ObliqueFrame(160, 120, 1.0);
     f.shading.enabled = false;
     f.shading.background = {1, 1, 1};
@@ -130,11 +130,11 @@ TEST(GlRenderer, NearerPlaneHidesTheFartherInEachSubset) {
     PointCloud cloud;
     AddHorizontalRect(cloud, 400000, -5, 5, -5, 5, 0, PackRgb(255, 0, 0), 21);
     AddHorizontalRect(cloud, 400000, -5, 5, -5, 5, 1, PackRgb(0, 255, 0), 22);
-    const SplatBuffer buffer = render_cpu::BuildSplatBuffer(cloud, {}, 50, 9);
+    const SplatBuffer buffer = spbr::BuildSplatBuffer(cloud, {}, 50, 9);
     FrameSettings f;
     f.camera = render_cpu::testing::TopDownOrtho(8, 128);
     f.shading.enabled = false;
-    f.crossSection = render_cpu::DefaultCrossSection(f.camera, 1.0);
+    f.crossSection = spbr::DefaultCrossSection(f.camera, 1.0);
     auto gpu = GlRenderer::Create(buffer);
     ASSERT_TRUE(gpu) << gpu.error();
     const ImageRGB image = (*gpu)->Render(f);
@@ -181,7 +181,7 @@ TEST(GlRenderer, HeadlessRequestMatchesLucentRender) {
 
 TEST(GlRenderer, ProgressiveSubsetsAddUpToTheFullRender) {
     LUCENT_GL_CONTEXT_OR_SKIP(context);
-    const SplatBuffer buffer = render_cpu::BuildSplatBuffer(LayeredScene(), {}, 30, 10);
+    const SplatBuffer buffer = spbr::BuildSplatBuffer(LayeredScene(), {}, 30, 10);
     const FrameSettings f = ObliqueFrame(128, 96, 1.0);
     auto gpu = GlRenderer::Create(buffer);
     ASSERT_TRUE(gpu) << gpu.error();

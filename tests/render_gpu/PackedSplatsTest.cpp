@@ -33,7 +33,7 @@ TEST(PackedSplats, PositionsDecodeWithinHalfAStepOfTheirChunkBox) {
     PointCloud cloud;
     render_cpu::testing::AddHorizontalRect(cloud, 50000, -50, 50, -20, 20, 3, PackRgb(1, 2, 3), 3);
     render_cpu::testing::AddHorizontalRect(cloud, 50000, 0, 1, 0, 1, -7, PackRgb(4, 5, 6), 4);
-    const render_cpu::SplatBuffer buffer = render_cpu::BuildSplatBuffer(cloud, {}, 10, 1);
+    const spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(cloud, {}, 10, 1);
     const PackedSplats packed = PackSplats(buffer);
     ASSERT_EQ(packed.splats.size(), buffer.splats.size());
     EXPECT_EQ(packed.chunks.size(), (buffer.splats.size() + kChunkPoints - 1) / kChunkPoints);

@@ -9,8 +9,8 @@
 
 #include "lucent/core/Random.h"
 #include "lucent/index/NormalEstimation.h"
-#include "lucent/render_cpu/OpacityControl.h"
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/OpacityControl.h"
+#include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/shading/Shading.h"
 
@@ -91,8 +91,8 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
 
 shading::Light RequestLight(const RenderRequest& r) { return *shading::ParseLight(LightText(r), r.lightSpace, r.up); }
 
-render_cpu::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Camera& camera, double crossSection) {
-    render_cpu::FrameSettings frame;
+spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Camera& camera, double crossSection) {
+    spbr::FrameSettings frame;
     frame.camera = camera;
     frame.shading.kd = r.kd, frame.shading.ka = r.ka;
     frame.shading.background = r.background;
@@ -121,8 +121,8 @@ Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
     report.lightWorld = shading::WorldLightDirection(RequestLight(r), report.camera);
     if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) note(*w);
 
-    prepared.frame = MakeFrameSettings(r, report.camera, render_cpu::DefaultCrossSection(report.camera, r.pointSizePx));
-    const render_cpu::FrameSettings& frame = prepared.frame;
+    prepared.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, r.pointSizePx));
+    const spbr::FrameSettings& frame = prepared.frame;
     report.crossSection = frame.crossSection;
     if (r.shading && !cloud.HasNormals()) {
         // Step 1 on the fly, with the defaults of `lucent normals`: the image is the one
@@ -137,12 +137,12 @@ Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
 
     std::vector<std::uint16_t> multiplicity;
     if (r.opacity) {
-        render_cpu::OpacityOptions o;
+        spbr::OpacityOptions o;
         o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
         std::vector<float> estimated;
         std::vector<float>& area = areaPerPoint ? *areaPerPoint : estimated;
-        if (area.size() != cloud.Size()) area = render_cpu::EstimateAreaPerPoint(cloud, 64, r.threads, progress);
-        auto m = render_cpu::MultiplicitiesForOpacity(area, o);
+        if (area.size() != cloud.Size()) area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, progress);
+        auto m = spbr::MultiplicitiesForOpacity(area, o);
         LUCENT_TRY(m);
         report.meanMultiplicity = m->mean;
         if (m->capped)
@@ -151,7 +151,7 @@ Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
                              m->capped, cloud.Size(), r.repeat, *r.opacity));
         multiplicity = std::move(m->perPoint);
     }
-    prepared.buffer = render_cpu::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, progress);
+    prepared.buffer = spbr::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, progress);
     report.storedSplats = prepared.buffer.splats.size();
     report.draws = prepared.buffer.DrawCount();
     report.bufferBytes = prepared.buffer.MemoryBytes();

@@ -16,7 +16,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/shading/Light.h"
 
@@ -76,7 +76,7 @@ shading::Light RequestLight(const RenderRequest& request);
 
 // The per-frame settings of the request for `camera`: shading with the light turned
 // into world space for that camera, seed, threads, and the fixed cross-section s.
-render_cpu::FrameSettings MakeFrameSettings(const RenderRequest& request, const camera::Camera& camera,
+spbr::FrameSettings MakeFrameSettings(const RenderRequest& request, const camera::Camera& camera,
                                             double crossSection);
 
 // Everything a renderer (CPU or GPU) needs for a request: the subset-ordered splats with
@@ -84,8 +84,8 @@ render_cpu::FrameSettings MakeFrameSettings(const RenderRequest& request, const 
 // The cross-section s is fixed here, from the request's camera, so a viewer that then
 // moves the camera keeps the opacity (Eq. 1 depends on s, not on the zoom).
 struct PreparedRender {
-    render_cpu::SplatBuffer buffer;
-    render_cpu::FrameSettings frame;
+    spbr::SplatBuffer buffer;
+    spbr::FrameSettings frame;
     RenderReport report;  // camera, light, s, counts, buffer size, secondsPrepare
 };
 

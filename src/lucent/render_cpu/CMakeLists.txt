@@ -1,4 +1,4 @@
-add_library(lucent_render_cpu STATIC SplatBuffer.cpp StochasticRenderer.cpp TiledRasterizer.cpp OpacityControl.cpp)
+add_library(lucent_render_cpu STATIC StochasticRenderer.cpp TiledRasterizer.cpp)
 add_library(lucent::render_cpu ALIAS lucent_render_cpu)
-target_link_libraries(lucent_render_cpu PUBLIC lucent::core lucent::camera lucent::shading lucent::index
+target_link_libraries(lucent_render_cpu PUBLIC lucent::spbr
                       PRIVATE OpenMP::OpenMP_CXX lucent_warnings lucent_opt)

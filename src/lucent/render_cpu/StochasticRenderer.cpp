@@ -10,32 +10,14 @@
 
 namespace lucent::render_cpu {
 
-SplatConstants MakeSplatConstants(const SplatBuffer& buffer, const FrameSettings& s) {
-    SplatConstants c;
-    c.proj = camera::MakePixelProjection(s.camera, buffer.origin);
-    c.light = s.shading.lightWorld.normalized();
-    c.background = s.shading.background;
-    c.kd = s.shading.kd, c.ka = s.shading.ka;
-    c.shade = s.shading.enabled && buffer.hasNormals;
-    const double side = std::sqrt(std::max(s.crossSection, 0.0));
-    c.sideScale = float(s.camera.orthographic ? side * c.proj.pxPerWorld : side * c.proj.focalPx);
-    c.nearDepth = float(1e-6 * std::max(s.camera.LookAtDistance(), 1e-30));
-    c.maxSplat = std::clamp(s.maxSplatPx, 1, 255);  // the side is 8 bits in the rasterizer
-    c.width = s.camera.width, c.height = s.camera.height;
-    c.seed = s.seed;
-    return c;
-}
+using spbr::FrameSettings;
+using spbr::SplatBuffer;
 
 namespace {
 
 int ThreadCount(int requested) { return requested > 0 ? requested : omp_get_max_threads(); }
 
 }  // namespace
-
-double DefaultCrossSection(const camera::Camera& camera, double pointSizePx) {
-    const double side = pointSizePx * camera.PixelFootprintAt(camera.LookAtDistance());
-    return side * side;
-}
 
 StochasticRenderer::StochasticRenderer(const SplatBuffer& buffer) : buffer_(buffer) {}
 StochasticRenderer::~StochasticRenderer() = default;
@@ -61,7 +43,7 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
         layer.subset = j;
         buffer_.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) { layer.ranges.push_back({b, e}); });
     }
-    rasterizer_.Draw(buffer_, MakeSplatConstants(buffer_, settings_), layers, threads_, sums_, stats_, [&](double fraction) {
+    rasterizer_.Draw(buffer_, spbr::MakeSplatConstants(buffer_, settings_), layers, threads_, sums_, stats_, [&](double fraction) {
                          if (progress) progress("rendering subsets", fraction);
                      });
     subsetsDone_ += last - first;
@@ -70,16 +52,14 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
 void StochasticRenderer::Resolve(ImageRGB& image) const {
     const int width = settings_.camera.width, height = settings_.camera.height;
     if (image.width != width || image.height != height) image = ImageRGB(width, height);
-    const std::uint32_t done = std::uint32_t(subsetsDone_);
-    const double subsets = double(std::max(subsetsDone_, 1));
     const Eigen::Vector3d bg = settings_.shading.background.cast<double>();
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int y = 0; y < height; ++y) {
         sums_.ForEachPixelOfRow(y, [&](std::size_t px, const std::uint32_t* sum) {
-            const double uncovered = done == 0 ? 1.0 : double(done - (sum ? sum[3] : 0u));
+            const double covered = sum ? double(sum[3]) : 0.0;
             for (int ch = 0; ch < 3; ++ch)
-                image.rgb[px * 3 + std::size_t(ch)] =
-                    float(((sum ? double(sum[ch]) / double(kColourScale) : 0.0) + uncovered * bg[ch]) / subsets);
+                image.rgb[px * 3 + std::size_t(ch)] = float(spbr::ResolveChannel(
+                    sum ? double(sum[ch]) / double(spbr::kColourScale) : 0.0, covered, subsetsDone_, bg[ch]));
         });
     }
 }
@@ -97,7 +77,7 @@ ImageRGB StochasticRenderer::Render(const FrameSettings& settings, const Progres
 }
 
 ImageRGB RenderOpaque(const SplatBuffer& buffer, const FrameSettings& settings, RenderStats* stats) {
-    const SplatConstants c = MakeSplatConstants(buffer, settings);
+    const spbr::SplatConstants c = spbr::MakeSplatConstants(buffer, settings);
     const int threads = ThreadCount(settings.threads);
     // Every stored point in one layer, so one depth buffer: nearest wins, ties go to the
     // point stored first.
@@ -111,9 +91,10 @@ ImageRGB RenderOpaque(const SplatBuffer& buffer, const FrameSettings& settings, 
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int y = 0; y < c.height; ++y) {
         sums.ForEachPixelOfRow(y, [&](std::size_t px, const std::uint32_t* sum) {
+            const float covered = sum ? float(sum[3]) : 0.f;  // 0 or 1: one layer
             for (int ch = 0; ch < 3; ++ch)
-                image.rgb[px * 3 + std::size_t(ch)] =
-                    sum && sum[3] ? float(sum[ch]) / kColourScale : c.background[ch];
+                image.rgb[px * 3 + std::size_t(ch)] = spbr::ResolveChannel(
+                    sum ? float(sum[ch]) / spbr::kColourScale : 0.f, covered, 1, c.background[ch]);
         });
     }
     if (stats) *stats = drawn;

@@ -12,18 +12,16 @@
 #include "lucent/core/Random.h"
 
 namespace lucent::render_cpu {
+
+using spbr::kColourScale;
+using spbr::Splat;
+using spbr::SplatBuffer;
+using spbr::SplatConstants;
+
 namespace {
 
 constexpr int kTile = TiledSums::kTile;
 constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
-
-// The random bits of splat `index` in `subset`: HashIndex(seed, index, subset + 2),
-// with the per-subset half computed once per layer.
-struct SubsetHash {
-    std::uint64_t key;
-    SubsetHash(std::uint64_t seed, int subset) : key(StreamKey(seed, std::uint64_t(subset) + 2)) {}
-    std::uint64_t operator()(std::uint32_t index) const { return HashWithKey(key, index); }
-};
 
 // The float's bits, flipped so that unsigned order is float order, negative depths
 // included (an orthographic view draws points behind the eye); -0 counts as +0.
@@ -92,12 +90,13 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         }
         shown = shown & (x > -reach) & (y > -reach) & (x < float(c.width) + reach) & (y < float(c.height) + reach);
         x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
-        // Sides floor(a) (at least 1) and that + 1, or the cap.
+        // The pixels a square of either side may cover (side at least 1 here).
+        const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
         const bool capped = a >= maxSplat;
-        const float lo = capped ? maxSplat : std::max(std::floor(std::min(a, maxSplat)), 1.f);
+        const float lo = std::max(drawn.side, 1.f);
         const float hi = capped ? maxSplat : lo + 1.f;
-        const float xLo = std::floor(x - 0.5f * lo + 0.5f), xHi = std::floor(x - 0.5f * hi + 0.5f);
-        const float yLo = std::floor(y - 0.5f * lo + 0.5f), yHi = std::floor(y - 0.5f * hi + 0.5f);
+        const float xLo = spbr::SquareStart(x, lo), xHi = spbr::SquareStart(x, hi);
+        const float yLo = spbr::SquareStart(y, lo), yHi = spbr::SquareStart(y, hi);
         const int left = std::max(int(std::min(xLo, xHi)), 0);
         const int top = std::max(int(std::min(yLo, yHi)), 0);
         const int right = std::min(int(std::max(xLo + lo, xHi + hi)), c.width);
@@ -107,13 +106,13 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         x1[i] = shown ? right : 0, y1[i] = shown ? bottom : 0;
         if constexpr (!kSquares) continue;
         // What the tile pass draws (floor(a) may be 0 here: then side 0 or 1).
-        const float s = capped ? maxSplat : std::floor(std::min(a, maxSplat));
-        const float sStart = std::floor(x - 0.5f * s + 0.5f), tStart = std::floor(y - 0.5f * s + 0.5f);
+        const float s = drawn.side;
+        const float sStart = spbr::SquareStart(x, s), tStart = spbr::SquareStart(y, s);
         side[i] = int(s);
-        pHigh[i] = capped ? 0.f : (a * a - s * s) / (2.f * s + 1.f);
+        pHigh[i] = drawn.pHigh;
         squareX[i] = int(sStart), squareY[i] = int(tStart);
-        shiftX[i] = int(sStart - std::floor(x - 0.5f * (s + 1.f) + 0.5f));
-        shiftY[i] = int(tStart - std::floor(y - 0.5f * (s + 1.f) + 0.5f));
+        shiftX[i] = int(sStart - spbr::SquareStart(x, s + 1.f));
+        shiftY[i] = int(tStart - spbr::SquareStart(y, s + 1.f));
     }
 }
 
@@ -385,12 +384,12 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
             const int tx1 = std::min(tx0 + kTile, c.width), ty1 = std::min(ty0 + kTile, c.height);
             std::uint32_t* tileSums = sums.WritableTile(tile);
             for (std::size_t l = 0; l < layers.size(); ++l) {
-                const SubsetHash hash(c.seed, layers[l].subset);
+                const spbr::SplatSizeDraw draw(c.seed, layers[l].subset);
                 std::size_t n = 0;
                 for (const auto& [bBegin, bEnd] : layerBounds[l]) {
                     for (std::size_t k = offsets[bBegin]; k < offsets[bEnd]; ++k) {
                         const Record& rec = recs[k];
-                        const bool larger = UnitFloat(hash(rec.index)) < rec.pHigh;
+                        const bool larger = draw(rec.index) < rec.pHigh;
                         const int side = int((rec.packed >> 48) & 0xFF) + larger;
                         if (side == 0) continue;
                         const int x0 = int(rec.x0) - kCornerBias - (larger ? int((rec.packed >> 56) & 1) : 0);

@@ -28,26 +28,12 @@
 
 #include "lucent/camera/Camera.h"
 #include "lucent/core/LargeVector.h"
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/FrameSettings.h"
+#include "lucent/spbr/SplatBuffer.h"
+#include "lucent/spbr/SplatRules.h"
 #include "lucent/shading/Shading.h"
 
 namespace lucent::render_cpu {
-
-constexpr float kColourScale = 65535.f;  // shaded colour as 16-bit fixed point
-
-// Per-frame constants of the splat loop, all float.
-struct SplatConstants {
-    camera::PixelProjection proj;
-    Eigen::Vector3f light;  // world, unit, toward the light
-    Eigen::Vector3f background;
-    float kd = 1, ka = 0;
-    bool shade = true;
-    float sideScale = 1;  // perspective: a = sideScale / depth; ortho: a = sideScale
-    float nearDepth = 0;
-    int maxSplat = 64;
-    int width = 0, height = 0;
-    std::uint64_t seed = 1;
-};
 
 // Per-pixel sums of layer images, stored tile by tile (64 x 64 pixels, 4 values each:
 // R, G, B in 16-bit units and the number of layers covering). A tile is cleared the
@@ -111,7 +97,7 @@ public:
 
     // Draws `layers` and adds their images to `sums` (already Reset to the image size).
     // `progress` gets the fraction done.
-    void Draw(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
+    void Draw(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,
               TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress = {});
 
     // Bytes held between calls (the binned records of the largest batch so far).
@@ -131,7 +117,7 @@ private:
         float pHigh;
         std::uint16_t x0, y0;
     };
-    void DrawBatch(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
+    void DrawBatch(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,
                    TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone);
 
     std::size_t batchDraws_;

@@ -9,6 +9,7 @@
 
 #include "lucent/camera/Camera.h"
 #include "lucent/core/Check.h"
+#include "lucent/spbr/SplatRules.h"
 #include "lucent/render_gpu/shaders/SplatShaders.h"
 
 namespace lucent::render_gpu {
@@ -73,7 +74,7 @@ void SetVec3(GLuint program, const char* name, const Eigen::Vector3f& v) {
 
 }  // namespace
 
-Result<std::unique_ptr<GlRenderer>> GlRenderer::Create(const render_cpu::SplatBuffer& buffer) {
+Result<std::unique_ptr<GlRenderer>> GlRenderer::Create(const spbr::SplatBuffer& buffer) {
     if (epoxy_gl_version() < 33)
         return Fail("gl: OpenGL 3.3 is needed, the context has " + std::to_string(epoxy_gl_version() / 10) + "." +
                     std::to_string(epoxy_gl_version() % 10));
@@ -151,7 +152,7 @@ GlRenderer::~GlRenderer() {
 
 std::size_t GlRenderer::TargetBytes() const { return std::size_t(targetWidth_) * std::size_t(targetHeight_) * 24; }
 
-void GlRenderer::Begin(const render_cpu::FrameSettings& settings) {
+void GlRenderer::Begin(const spbr::FrameSettings& settings) {
     settings_ = settings;
     const int w = settings.camera.width, h = settings.camera.height;
     if (w != targetWidth_ || h != targetHeight_) {
@@ -189,8 +190,9 @@ void GlRenderer::Begin(const render_cpu::FrameSettings& settings) {
 
 void GlRenderer::SetFrameUniforms() {
     const GLuint p = splatProgram_;
-    const auto& s = settings_;
-    const camera::PixelProjection pr = camera::MakePixelProjection(s.camera, ranges_.origin);
+    // The same constants the CPU rasterizer draws with.
+    const spbr::SplatConstants c = spbr::MakeSplatConstants(ranges_, settings_);
+    const camera::PixelProjection& pr = c.proj;
     SetVec3(p, "uEye", pr.eye);
     SetVec3(p, "uRight", pr.right);
     SetVec3(p, "uUp", pr.up);
@@ -199,31 +201,29 @@ void GlRenderer::SetFrameUniforms() {
     glUniform1f(Uniform(p, "uFocalPx"), pr.focalPx);
     glUniform1f(Uniform(p, "uPxPerWorld"), pr.pxPerWorld);
     glUniform2f(Uniform(p, "uCentrePx"), pr.cx, pr.cy);
-    glUniform2f(Uniform(p, "uViewportPx"), float(s.camera.width), float(s.camera.height));
-    const double side = std::sqrt(std::max(s.crossSection, 0.0));
-    glUniform1f(Uniform(p, "uSideScale"), float(s.camera.orthographic ? side * pr.pxPerWorld : side * pr.focalPx));
-    const float nearDepth = float(1e-6 * std::max(s.camera.LookAtDistance(), 1e-30));
-    glUniform1f(Uniform(p, "uNearDepth"), nearDepth);
+    glUniform2f(Uniform(p, "uViewportPx"), float(c.width), float(c.height));
+    glUniform1f(Uniform(p, "uSideScale"), c.sideScale);
+    glUniform1f(Uniform(p, "uNearDepth"), c.nearDepth);
     // The depths the cloud's box spans along the view, mapped into each slab.
     float dMin = std::numeric_limits<float>::infinity(), dMax = -dMin;
     for (int i = 0; i < 8; ++i) {
-        const Eigen::Vector3f c(i & 1 ? boundsMax_.x() : boundsMin_.x(), i & 2 ? boundsMax_.y() : boundsMin_.y(),
-                                i & 4 ? boundsMax_.z() : boundsMin_.z());
-        const float d = (c - pr.eye).dot(pr.forward);
+        const Eigen::Vector3f corner(i & 1 ? boundsMax_.x() : boundsMin_.x(), i & 2 ? boundsMax_.y() : boundsMin_.y(),
+                                     i & 4 ? boundsMax_.z() : boundsMin_.z());
+        const float d = (corner - pr.eye).dot(pr.forward);
         dMin = std::min(dMin, d), dMax = std::max(dMax, d);
     }
-    if (!s.camera.orthographic) dMin = std::max(dMin, nearDepth);
+    if (!pr.orthographic) dMin = std::max(dMin, c.nearDepth);
     if (!(dMax > dMin)) dMax = dMin + 1.f;
     glUniform1f(Uniform(p, "uDepthMin"), dMin);
     glUniform1f(Uniform(p, "uDepthMax"), dMax);
     glUniform1f(Uniform(p, "uSlabs"), float(kDepthSlabs));
-    glUniform1i(Uniform(p, "uMaxSplat"), std::max(1, s.maxSplatPx));
-    glUniform1ui(Uniform(p, "uSeed"), GLuint(s.seed ^ (s.seed >> 32)));
-    glUniform1i(Uniform(p, "uShade"), s.shading.enabled && hasNormals_ ? 1 : 0);
-    SetVec3(p, "uLight", s.shading.lightWorld.normalized());
-    SetVec3(p, "uBackground", s.shading.background);
-    glUniform1f(Uniform(p, "uKd"), s.shading.kd);
-    glUniform1f(Uniform(p, "uKa"), s.shading.ka);
+    glUniform1i(Uniform(p, "uMaxSplat"), c.maxSplat);
+    glUniform1ui(Uniform(p, "uSeed"), GLuint(c.seed ^ (c.seed >> 32)));
+    glUniform1i(Uniform(p, "uShade"), c.shade ? 1 : 0);
+    SetVec3(p, "uLight", c.light);
+    SetVec3(p, "uBackground", c.background);
+    glUniform1f(Uniform(p, "uKd"), c.kd);
+    glUniform1f(Uniform(p, "uKa"), c.ka);
     glUniform1i(Uniform(p, "uChunkShift"), kChunkShift);
     glUniform1i(Uniform(p, "uChunks"), kChunkTextureUnit);
 }
@@ -296,13 +296,12 @@ ImageRGB GlRenderer::Resolve() const {
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, sums.data());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    const float subsets = float(std::max(subsetsDone_, 1));
     const Eigen::Vector3f bg = settings_.shading.background;
     const std::size_t pixels = std::size_t(w) * std::size_t(h);
     for (std::size_t px = 0; px < pixels; ++px) {  // framebuffer row 0 is the image's top row
         const float* s = &sums[px * 4];
-        const float uncovered = subsetsDone_ > 0 ? float(subsetsDone_) - s[3] : 1.f;
-        for (int ch = 0; ch < 3; ++ch) image.rgb[px * 3 + std::size_t(ch)] = (s[ch] + uncovered * bg[ch]) / subsets;
+        for (int ch = 0; ch < 3; ++ch)
+            image.rgb[px * 3 + std::size_t(ch)] = spbr::ResolveChannel(s[ch], s[3], subsetsDone_, bg[ch]);
     }
     return image;
 }
@@ -325,7 +324,7 @@ void GlRenderer::DrawResolved(int x, int y, int viewportWidth, int viewportHeigh
     glUseProgram(0);
 }
 
-ImageRGB GlRenderer::Render(const render_cpu::FrameSettings& settings) {
+ImageRGB GlRenderer::Render(const spbr::FrameSettings& settings) {
     Begin(settings);
     RenderSubsets(0, ranges_.repeat);
     return Resolve();

@@ -1,6 +1,6 @@
 #pragma once
-// The GPU SPBR renderer (OpenGL 3.3 core): the model of render_cpu::StochasticRenderer
-// on the GPU, progressive in the same way (Begin / RenderSubsets / Resolve).
+// The GPU SPBR renderer (OpenGL 3.3 core): the SPBR model (lucent/spbr) drawn on the
+// GPU, progressive in the same way (Begin / RenderSubsets / Resolve).
 //
 // Each subset's ranges of the vertex buffer are drawn as GL_POINTS of side k, opaquely
 // with their own depth test, and the subset image is added into an RGBA32F target (rgb:
@@ -21,8 +21,8 @@
 
 #include "lucent/core/Image.h"
 #include "lucent/core/Result.h"
-#include "lucent/render_cpu/SplatBuffer.h"
-#include "lucent/render_cpu/StochasticRenderer.h"
+#include "lucent/spbr/FrameSettings.h"
+#include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_gpu/PackedSplats.h"
 
 namespace lucent::render_gpu {
@@ -33,13 +33,13 @@ class GlRenderer {
 public:
     // Packs and uploads the buffer (which may be freed afterwards). Fails if the context
     // lacks GL 3.3 or a shader does not compile.
-    static Result<std::unique_ptr<GlRenderer>> Create(const render_cpu::SplatBuffer& buffer);
+    static Result<std::unique_ptr<GlRenderer>> Create(const spbr::SplatBuffer& buffer);
     ~GlRenderer();
     GlRenderer(const GlRenderer&) = delete;
     GlRenderer& operator=(const GlRenderer&) = delete;
 
     // Starts a new image (resizes the targets to the camera, clears the accumulation).
-    void Begin(const render_cpu::FrameSettings& settings);
+    void Begin(const spbr::FrameSettings& settings);
     // Draws subsets [first, first + count) (clamped to L_R) and adds them in.
     void RenderSubsets(int first, int count);
     int SubsetsDone() const { return subsetsDone_; }
@@ -50,7 +50,7 @@ public:
     // corner at (x, y) of that framebuffer's viewport (for the viewer).
     void DrawResolved(int x, int y, int viewportWidth, int viewportHeight) const;
     // Begin + every subset + Resolve.
-    ImageRGB Render(const render_cpu::FrameSettings& settings);
+    ImageRGB Render(const spbr::FrameSettings& settings);
     void Finish() const;  // waits until the GPU is done (for timing)
 
     std::size_t PointBytes() const { return pointBytes_; }
@@ -61,11 +61,11 @@ private:
     void DrawSubset(int subset);
     void SetFrameUniforms();
 
-    render_cpu::SplatBuffer ranges_;  // groups and repeat only: which ranges each subset draws
+    spbr::SplatBuffer ranges_;  // groups and repeat only: which ranges each subset draws
     Eigen::Vector3f boundsMin_{0, 0, 0}, boundsMax_{0, 0, 0};
     bool hasNormals_ = false;
     std::size_t pointBytes_ = 0;
-    render_cpu::FrameSettings settings_;
+    spbr::FrameSettings settings_;
     int subsetsDone_ = 0;
     int slabsUsed_ = 0;  // subsets drawn since the depth buffer was last cleared
 

@@ -30,7 +30,7 @@ Eigen::Vector3f OctDecode(std::int16_t su, std::int16_t sv) {
     return n.normalized();
 }
 
-PackedSplats PackSplats(const render_cpu::SplatBuffer& buffer) {
+PackedSplats PackSplats(const spbr::SplatBuffer& buffer) {
     PackedSplats out;
     const std::size_t n = buffer.splats.size();
     out.splats.resize(n);

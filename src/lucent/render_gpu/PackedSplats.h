@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/SplatBuffer.h"
 
 namespace lucent::render_gpu {
 
@@ -47,7 +47,7 @@ struct PackedSplats {
 };
 
 // Packs the splats of `buffer` (same order). Pure CPU work, testable without GL.
-PackedSplats PackSplats(const render_cpu::SplatBuffer& buffer);
+PackedSplats PackSplats(const spbr::SplatBuffer& buffer);
 
 // Octahedral encoding of a unit vector (Meyer et al. 2010) in snorm16, and its inverse.
 std::array<std::int16_t, 2> OctEncode(const Eigen::Vector3f& n);

@@ -20,14 +20,17 @@
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_gpu/GlRenderer.h"
 #include "lucent/render_gpu/HeadlessContext.h"
-#include "lucent/viewer/Picking.h"
+#include "lucent/spbr/Picking.h"
 #include "lucent/viewer/ViewState.h"
 
 namespace lucent::viewer {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using render_cpu::FrameSettings;
+using spbr::FrameSettings;
+using spbr::PickedLayer;
+using spbr::PickLayers;
+using spbr::PickResult;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -67,7 +70,7 @@ private:
 
 class CpuBackend final : public RenderBackend {
 public:
-    explicit CpuBackend(const render_cpu::SplatBuffer& buffer) : buffer_(buffer), renderer_(buffer) {
+    explicit CpuBackend(const spbr::SplatBuffer& buffer) : buffer_(buffer), renderer_(buffer) {
         glGenTextures(1, &texture_);
         glBindTexture(GL_TEXTURE_2D, texture_);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -101,7 +104,7 @@ public:
     const char* Name() const override { return "cpu"; }
 
 private:
-    const render_cpu::SplatBuffer& buffer_;
+    const spbr::SplatBuffer& buffer_;
     render_cpu::StochasticRenderer renderer_;
     ImageRGB image_;
     GLuint texture_ = 0;

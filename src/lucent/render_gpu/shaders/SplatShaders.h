@@ -1,8 +1,10 @@
 #pragma once
 // GLSL 3.30 core sources of the GPU SPBR renderer, as raw strings so the binary needs
-// no files at run time. The vertex shader mirrors render_cpu's DrawRange: the same
-// projection to pixels, the same Eq. 2 flip and Eqs. 6-7 shading, the same splat side
-// rule (k in {floor a, ceil a} with E[k^2] = a^2); only the hash differs (32-bit here).
+// no files at run time. The vertex shader restates the rules of lucent/spbr/SplatRules.h
+// (SplatSideFor, DrawnSide) and the CPU rasterizer's projection (SplatBlock::Project):
+// the same projection to pixels, the same Eq. 2 flip and Eqs. 6-7 shading, the same splat
+// side rule (k in {floor a, floor a + 1} with E[k^2] = a^2); only the hash differs
+// (32-bit here). The resolve shader restates spbr::ResolveChannel.
 
 namespace lucent::render_gpu::shaders {
 

@@ -1,12 +1,12 @@
-#include "lucent/viewer/Picking.h"
+#include "lucent/spbr/Picking.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "lucent/core/Random.h"
+#include "lucent/spbr/SplatRules.h"
 
-namespace lucent::viewer {
+namespace lucent::spbr {
 namespace {
 
 struct Hit {
@@ -16,18 +16,18 @@ struct Hit {
 
 }  // namespace
 
-PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::FrameSettings& frame, int px, int py,
+PickResult PickLayers(const SplatBuffer& buffer, const FrameSettings& frame, int px, int py,
                       double neighbourRadius, int slackPx) {
     PickResult result;
-    const auto pr = camera::MakePixelProjection(frame.camera, buffer.origin);
+    const SplatConstants c = MakeSplatConstants(buffer, frame);
+    const auto& pr = c.proj;
     const double side = std::sqrt(std::max(frame.crossSection, 0.0));
-    const float sideScale = float(frame.camera.orthographic ? side * pr.pxPerWorld : side * pr.focalPx);
-    const float nearDepth = float(1e-6 * std::max(frame.camera.LookAtDistance(), 1e-30));
-    const int maxSplat = std::max(1, frame.maxSplatPx);
+    const int maxSplat = c.maxSplat;
     std::vector<Hit> hits(std::size_t(buffer.repeat));
 
 #pragma omp parallel for schedule(dynamic, 1)
     for (int j = 0; j < buffer.repeat; ++j) {
+        const SplatSizeDraw draw(c.seed, j);
         Hit best;
         buffer.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
@@ -38,25 +38,19 @@ PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::F
                 float sx, sy, a;
                 if (pr.orthographic) {
                     sx = pr.cx + pr.pxPerWorld * d.dot(pr.right), sy = pr.cy - pr.pxPerWorld * d.dot(pr.up);
-                    a = sideScale;
+                    a = c.sideScale;
                 } else {
-                    if (depth <= nearDepth) continue;
+                    if (depth <= c.nearDepth) continue;
                     const float inv = 1.f / depth;
                     sx = pr.cx + pr.focalPx * d.dot(pr.right) * inv, sy = pr.cy - pr.focalPx * d.dot(pr.up) * inv;
-                    a = sideScale * inv;
+                    a = c.sideScale * inv;
                 }
                 const float reach = float(maxSplat + slackPx);
                 if (std::abs(sx - (float(px) + 0.5f)) > reach || std::abs(sy - (float(py) + 0.5f)) > reach)
                     continue;
-                int k = maxSplat;
-                if (a < float(maxSplat)) {  // the CPU renderer's rule, same hash
-                    const float lo = std::floor(a);
-                    const float pHigh = (a * a - lo * lo) / (2.f * lo + 1.f);
-                    k = int(lo) + (UnitFloat(HashIndex(frame.seed, i, std::uint64_t(j) + 2)) < pHigh ? 1 : 0);
-                }
+                const int k = DrawnSide(SplatSideFor(a, float(maxSplat)), draw(i));
                 if (k == 0) continue;
-                const int x0 = int(std::floor(sx - 0.5f * float(k) + 0.5f));
-                const int y0 = int(std::floor(sy - 0.5f * float(k) + 0.5f));
+                const int x0 = int(SquareStart(sx, float(k))), y0 = int(SquareStart(sy, float(k)));
                 if (px + slackPx >= x0 && px - slackPx < x0 + k && py + slackPx >= y0 && py - slackPx < y0 + k)
                     best = {depth, i};
             }
@@ -122,4 +116,4 @@ PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::F
     return result;
 }
 
-}  // namespace lucent::viewer
+}  // namespace lucent::spbr

@@ -1,4 +1,4 @@
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/SplatBuffer.h"
 
 #include <algorithm>
 #include <bit>
@@ -12,7 +12,7 @@
 #include "lucent/core/RadixSort.h"
 #include "lucent/core/Random.h"
 
-namespace lucent::render_cpu {
+namespace lucent::spbr {
 namespace {
 
 std::int16_t ToSnorm16(float v) {
@@ -163,4 +163,4 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     return buffer;
 }
 
-}  // namespace lucent::render_cpu
+}  // namespace lucent::spbr

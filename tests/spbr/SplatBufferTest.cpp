@@ -1,17 +1,17 @@
-#include "lucent/render_cpu/SplatBuffer.h"
+#include "lucent/spbr/SplatBuffer.h"
 
 #include <set>
 
 #include <gtest/gtest.h>
 
-#include "TestScenes.h"
+#include "../render_cpu/TestScenes.h"
 
-namespace lucent::render_cpu {
+namespace lucent::spbr {
 namespace {
 
 PointCloud Cloud(std::size_t n) {
     PointCloud c;
-    testing::AddHorizontalRect(c, n, 0, 1, 0, 1, 0, PackRgb(1, 2, 3), 5);
+    render_cpu::testing::AddHorizontalRect(c, n, 0, 1, 0, 1, 0, PackRgb(1, 2, 3), 5);
     return c;
 }
 
@@ -68,4 +68,4 @@ TEST(SplatBuffer, NeighboursInABucketAreNeighboursInSpace) {
 }
 
 }  // namespace
-}  // namespace lucent::render_cpu
+}  // namespace lucent::spbr

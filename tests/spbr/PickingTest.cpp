@@ -1,10 +1,10 @@
-#include "lucent/viewer/Picking.h"
+#include "lucent/spbr/Picking.h"
 
 #include <gtest/gtest.h>
 
 #include "../render_cpu/TestScenes.h"
 
-namespace lucent::viewer {
+namespace lucent::spbr {
 namespace {
 
 using render_cpu::testing::AddHorizontalRect;
@@ -13,8 +13,8 @@ using render_cpu::testing::AddHorizontalRect;
 // dense, plus a wall: picking the centre finds both planes as layers, and the dense far
 // one contributes most.
 struct Scene {
-    render_cpu::SplatBuffer buffer;
-    render_cpu::FrameSettings frame;
+    spbr::SplatBuffer buffer;
+    spbr::FrameSettings frame;
 };
 
 Scene TwoFloors() {
@@ -22,10 +22,10 @@ Scene TwoFloors() {
     AddHorizontalRect(cloud, 150000, -5, 5, -5, 5, 2, PackRgb(255, 0, 0), 1, /*randomNormalSign=*/true);
     AddHorizontalRect(cloud, 600000, -5, 5, -5, 5, 0, PackRgb(0, 255, 0), 2, /*randomNormalSign=*/true);
     Scene s;
-    s.buffer = render_cpu::BuildSplatBuffer(cloud, {}, 40, 3);
+    s.buffer = spbr::BuildSplatBuffer(cloud, {}, 40, 3);
     s.frame.camera.eye = {0.3, -0.2, 10}, s.frame.camera.lookAt = {0, 0, 0}, s.frame.camera.up = {0, 1, 0};
     s.frame.camera.width = s.frame.camera.height = 128;
-    s.frame.crossSection = render_cpu::DefaultCrossSection(s.frame.camera, 1.0);
+    s.frame.crossSection = spbr::DefaultCrossSection(s.frame.camera, 1.0);
     return s;
 }
 
@@ -60,10 +60,10 @@ TEST(Picking, NothingUnderAnEmptyPixel) {
 TEST(Picking, SlackFindsASparseSurfaceNearTheCursor) {
     PointCloud cloud;
     AddHorizontalRect(cloud, 300, -5, 5, -5, 5, 0, PackRgb(0, 0, 255), 4);
-    const render_cpu::SplatBuffer buffer = render_cpu::BuildSplatBuffer(cloud, {}, 4, 3);
-    render_cpu::FrameSettings frame;
+    const spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(cloud, {}, 4, 3);
+    spbr::FrameSettings frame;
     frame.camera = render_cpu::testing::TopDownOrtho(10, 100);
-    frame.crossSection = render_cpu::DefaultCrossSection(frame.camera, 1.0);
+    frame.crossSection = spbr::DefaultCrossSection(frame.camera, 1.0);
     int exact = 0, withSlack = 0;
     for (int y = 10; y < 90; y += 8)
         for (int x = 10; x < 90; x += 8) {
@@ -75,4 +75,4 @@ TEST(Picking, SlackFindsASparseSurfaceNearTheCursor) {
 }
 
 }  // namespace
-}  // namespace lucent::viewer
+}  // namespace lucent::spbr

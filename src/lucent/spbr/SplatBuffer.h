@@ -20,7 +20,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 
-namespace lucent::render_cpu {
+namespace lucent::spbr {
 
 struct Splat {
     float x, y, z;            // offset from the cloud origin
@@ -67,4 +67,4 @@ struct SplatBuffer {
 SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint16_t> multiplicity, int repeat,
                              std::uint64_t seed, const ProgressFn& progress = {});
 
-}  // namespace lucent::render_cpu
+}  // namespace lucent::spbr

@@ -1,4 +1,4 @@
-#include "lucent/render_cpu/OpacityControl.h"
+#include "lucent/spbr/OpacityControl.h"
 
 #include <algorithm>
 #include <atomic>
@@ -12,7 +12,7 @@
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 
-namespace lucent::render_cpu {
+namespace lucent::spbr {
 std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
                                         const ProgressFn& progress) {
     const std::size_t n = cloud.Size();
@@ -101,4 +101,4 @@ double SpbrOpacity(double crossSection, double surfaceArea, double points, int r
     return 1.0 - std::pow(1.0 - crossSection / surfaceArea, points / double(repeat));
 }
 
-}  // namespace lucent::render_cpu
+}  // namespace lucent::spbr

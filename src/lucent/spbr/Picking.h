@@ -12,10 +12,10 @@
 
 #include <Eigen/Core>
 
-#include "lucent/render_cpu/SplatBuffer.h"
-#include "lucent/render_cpu/StochasticRenderer.h"
+#include "lucent/spbr/SplatBuffer.h"
+#include "lucent/spbr/FrameSettings.h"
 
-namespace lucent::viewer {
+namespace lucent::spbr {
 
 struct PickedLayer {
     int subsetsWon = 0;          // subsets in which this layer is the nearest at the pixel
@@ -29,12 +29,12 @@ struct PickResult {
     int mostContributing = -1;        // index into layers; -1: nothing under the pixel
 };
 
-// Same projection, splat sizes and subsets as render_cpu (a point counts where its k x k
+// Same projection, splat sizes and subsets as the renderers (a point counts where its k x k
 // square covers the pixel). `neighbourRadius` (world units; 0: 8 sqrt(s)) is the radius
 // over which normals are averaged. Cost: one pass over the draws, threaded.
 // `slackPx` > 0 also counts points whose square comes within that many pixels of the
 // pixel (a click on a sparse surface rarely hits a covered pixel exactly).
-PickResult PickLayers(const render_cpu::SplatBuffer& buffer, const render_cpu::FrameSettings& frame, int px, int py,
+PickResult PickLayers(const SplatBuffer& buffer, const FrameSettings& frame, int px, int py,
                       double neighbourRadius = 0, int slackPx = 0);
 
-}  // namespace lucent::viewer
+}  // namespace lucent::spbr

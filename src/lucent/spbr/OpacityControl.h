@@ -30,7 +30,7 @@
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
 
-namespace lucent::render_cpu {
+namespace lucent::spbr {
 
 // Surface area per point, pi R^2 / N, for every point, with R chosen to hold about
 // `neighbours` points where the cloud is typical (N counts those within R; where N < 16,
@@ -57,4 +57,4 @@ Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPo
 // Eq. 1 itself, for tests and tools.
 double SpbrOpacity(double crossSection, double surfaceArea, double points, int repeat);
 
-}  // namespace lucent::render_cpu
+}  // namespace lucent::spbr

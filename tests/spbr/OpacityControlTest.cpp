@@ -1,18 +1,18 @@
-#include "lucent/render_cpu/OpacityControl.h"
+#include "lucent/spbr/OpacityControl.h"
 
 #include <cmath>
 #include <numeric>
 
 #include <gtest/gtest.h>
 
-#include "TestScenes.h"
+#include "../render_cpu/TestScenes.h"
 
-namespace lucent::render_cpu {
+namespace lucent::spbr {
 namespace {
 
-using testing::AddHorizontalRect;
-using testing::MeanChannel;
-using testing::TopDownOrtho;
+using render_cpu::testing::AddHorizontalRect;
+using render_cpu::testing::MeanChannel;
+using render_cpu::testing::TopDownOrtho;
 
 // Both estimators: the count within R (R holding 64 points) and, where R holds fewer
 // than 16, the 16 nearest neighbours (R holding 8 points forces it everywhere).
@@ -69,7 +69,7 @@ TEST(OpacityControl, RegionsOfDifferentDensityBothReachTheTarget) {
     f.shading.enabled = false;  // pixel value = coverage
     constexpr int kRepeat = 32;
     auto coverage = [&](const SplatBuffer& buffer) {
-        StochasticRenderer renderer(buffer);
+        render_cpu::StochasticRenderer renderer(buffer);
         const ImageRGB img = renderer.Render(f);
         // Pixels 16..60 lie on the dense half, 68..112 on the sparse one (x = -5..5 maps to 10.7..117.3).
         return std::pair{MeanChannel(img, 0, 16, 60, 16, 112), MeanChannel(img, 0, 68, 112, 16, 112)};
@@ -94,4 +94,4 @@ TEST(OpacityControl, Eq1MatchesItsDefinition) {
 }
 
 }  // namespace
-}  // namespace lucent::render_cpu
+}  // namespace lucent::spbr

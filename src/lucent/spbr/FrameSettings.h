@@ -1,0 +1,48 @@
+#pragma once
+// What one SPBR frame needs, whichever renderer draws it: the camera, the shading, the
+// point cross-section s and the seed (FrameSettings), and the float constants the
+// splat loops of every back end use (SplatConstants, filled once by MakeSplatConstants:
+// the CPU rasterizer reads it, the GL renderer turns it into uniforms, picking uses it).
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "lucent/camera/Camera.h"
+#include "lucent/shading/Shading.h"
+#include "lucent/spbr/SplatBuffer.h"
+
+namespace lucent::spbr {
+
+struct FrameSettings {
+    camera::Camera camera;
+    shading::ShadingParams shading;
+    // s, the world-space cross-section of a point (area). A constant of the render, so a
+    // point's on-screen size follows its depth: side a = sqrt(s) / (pixel footprint at
+    // its depth). See DefaultCrossSection.
+    double crossSection = 0;
+    std::uint64_t seed = 1;   // draws the k x k splat sizes for fractional a
+    int threads = 0;          // 0: all hardware threads
+    int maxSplatPx = 64;      // caps the side of points very near the eye (1..255)
+};
+
+// Per-frame constants of the splat loops, all float.
+struct SplatConstants {
+    camera::PixelProjection proj;
+    Eigen::Vector3f light;  // world, unit, toward the light
+    Eigen::Vector3f background;
+    float kd = 1, ka = 0;
+    bool shade = true;
+    float sideScale = 1;  // perspective: a = sideScale / depth; ortho: a = sideScale
+    float nearDepth = 0;  // perspective: points at depth <= nearDepth are not drawn
+    int maxSplat = 64;
+    int width = 0, height = 0;
+    std::uint64_t seed = 1;
+};
+
+// The constants for a frame of `buffer` (its origin, whether it has normals).
+SplatConstants MakeSplatConstants(const SplatBuffer& buffer, const FrameSettings& settings);
+
+// One pixel's area at the look-at distance, with its side scaled by pointSizePx.
+double DefaultCrossSection(const camera::Camera& camera, double pointSizePx);
+
+}  // namespace lucent::spbr
