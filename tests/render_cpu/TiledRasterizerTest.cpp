@@ -96,12 +96,12 @@ Sums ReferenceSums(const SplatBuffer& buffer, const SplatConstants& c, const std
                 const float reach = float(c.maxSplat);
                 if (!(sx > -reach && sy > -reach && sx < float(c.width) + reach && sy < float(c.height) + reach))
                     continue;
-                // Side floor(a) or ceil(a) with E[k^2] = a^2, from the splat's bits in this subset.
+                // Side floor(a) or floor(a) + 1 with E[k^2] = a^2, from the splat's draw in this subset.
                 int k = c.maxSplat;
                 if (a < float(c.maxSplat)) {
                     const float lo = std::floor(a);
                     const float pHigh = (a * a - lo * lo) / (2.f * lo + 1.f);
-                    k = int(lo) + (UnitFloat(HashIndex(c.seed, i, std::uint64_t(layer.subset) + 2)) < pHigh ? 1 : 0);
+                    k = int(lo) + (spbr::SplatSizeDraw(c.seed, layer.subset)(p.drawKey) < pHigh ? 1 : 0);
                 }
                 const int x0 = int(std::floor(sx - 0.5f * float(k) + 0.5f));
                 const int y0 = int(std::floor(sy - 0.5f * float(k) + 0.5f));

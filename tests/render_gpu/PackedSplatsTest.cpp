@@ -37,7 +37,8 @@ TEST(PackedSplats, PositionsDecodeWithinHalfAStepOfTheirChunkBox) {
     const PackedSplats packed = PackSplats(buffer);
     ASSERT_EQ(packed.splats.size(), buffer.splats.size());
     EXPECT_EQ(packed.chunks.size(), (buffer.splats.size() + kChunkPoints - 1) / kChunkPoints);
-    EXPECT_EQ(packed.MemoryBytes(), packed.splats.size() * 16 + packed.chunks.size() * 32);
+    EXPECT_EQ(packed.drawKeys.size(), buffer.splats.size());
+    EXPECT_EQ(packed.MemoryBytes(), packed.splats.size() * 20 + packed.chunks.size() * 32);
     double worst = 0, maxStep = 0;
     for (std::size_t i = 0; i < buffer.splats.size(); ++i) {
         const auto& s = buffer.splats[i];

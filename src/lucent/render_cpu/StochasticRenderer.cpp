@@ -29,13 +29,15 @@ void StochasticRenderer::Begin(const FrameSettings& settings) {
     threads_ = ThreadCount(settings.threads);
     sums_.Reset(settings.camera.width, settings.camera.height);
     subsetsDone_ = 0;
+    drawn_.assign(std::size_t(buffer_.repeat), false);
     stats_ = {};
 }
 
 void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& progress) {
     // 16-bit colour x L_R must fit the 32-bit sums.
     LUCENT_CHECK(buffer_.repeat <= 65536);
-    const int last = std::min(first + count, buffer_.repeat);
+    first = std::max(first, buffer_.subsetBegin);
+    const int last = std::min(first + count, buffer_.subsetEnd);
     if (last <= first) return;
     std::vector<Layer> layers;
     for (int j = first; j < last; ++j) {
@@ -46,7 +48,19 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
     rasterizer_.Draw(buffer_, spbr::MakeSplatConstants(buffer_, settings_), layers, threads_, sums_, stats_, [&](double fraction) {
                          if (progress) progress("rendering subsets", fraction);
                      });
+    for (int j = first; j < last; ++j) drawn_[std::size_t(j)] = true;
     subsetsDone_ += last - first;
+}
+
+spbr::SubsetSums StochasticRenderer::Sums() const {
+    spbr::SubsetSums sums(settings_.camera.width, settings_.camera.height, buffer_.repeat);
+    sums.drawn = drawn_;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int y = 0; y < sums.height; ++y)
+        sums_.ForEachPixelOfRow(y, [&](std::size_t px, const std::uint32_t* sum) {
+            if (sum) std::copy_n(sum, 4, &sums.values[px * 4]);
+        });
+    return sums;
 }
 
 void StochasticRenderer::Resolve(ImageRGB& image) const {
@@ -72,7 +86,7 @@ ImageRGB StochasticRenderer::Resolve() const {
 
 ImageRGB StochasticRenderer::Render(const FrameSettings& settings, const ProgressFn& progress) {
     Begin(settings);
-    RenderSubsets(0, buffer_.repeat, progress);
+    RenderSubsets(buffer_.subsetBegin, buffer_.subsetEnd - buffer_.subsetBegin, progress);
     return Resolve();
 }
 

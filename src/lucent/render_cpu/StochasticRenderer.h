@@ -20,6 +20,7 @@
 #include "lucent/core/Progress.h"
 #include "lucent/spbr/FrameSettings.h"
 #include "lucent/spbr/SplatBuffer.h"
+#include "lucent/spbr/SubsetSums.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
 #include "lucent/shading/Shading.h"
 
@@ -35,16 +36,20 @@ public:
 
     // Starts a new image (clears the accumulation).
     void Begin(const spbr::FrameSettings& settings);
-    // Draws subsets [first, first + count) and adds them to the image; subsets are
-    // spread over threads. Calls `progress` as subsets finish.
+    // Draws subsets [first, first + count) (clamped to the buffer's subsets) and adds
+    // them to the image; subsets are spread over threads. Calls `progress` as subsets
+    // finish.
     void RenderSubsets(int first, int count, const ProgressFn& progress = {});
     int SubsetsDone() const { return subsetsDone_; }
     // The average of the subsets drawn so far (the background where none was drawn).
     ImageRGB Resolve() const;
     void Resolve(ImageRGB& out) const;  // the same into `out`, reusing its memory
+    // The integer sums of the subsets drawn so far, row-major: they add exactly to the
+    // sums of other renderers over other subsets (spbr/SubsetSums.h).
+    spbr::SubsetSums Sums() const;
     const RenderStats& Stats() const { return stats_; }
 
-    // Begin + all L_R subsets + Resolve.
+    // Begin + every subset the buffer holds + Resolve.
     ImageRGB Render(const spbr::FrameSettings& settings, const ProgressFn& progress = {});
 
 private:
@@ -54,6 +59,7 @@ private:
     TiledRasterizer rasterizer_;
     TiledSums sums_;  // R, G, B and coverage summed over the subsets drawn
     int subsetsDone_ = 0;
+    std::vector<bool> drawn_;  // per subset
     RenderStats stats_;
 };
 

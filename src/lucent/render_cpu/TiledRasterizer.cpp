@@ -352,7 +352,7 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                                 b.colour[slot] | std::uint64_t(b.side[slot]) << 48 | std::uint64_t(b.shiftX[slot]) << 56 |
                                     std::uint64_t(b.shiftY[slot]) << 57,
                                 b.pHigh[slot], std::uint16_t(b.squareX[slot] + kCornerBias),
-                                std::uint16_t(b.squareY[slot] + kCornerBias)};
+                                std::uint16_t(b.squareY[slot] + kCornerBias), buffer.splats[i].drawKey, 0};
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) records_[counts[std::size_t(ty * tilesX + tx)]++] = record;
         });
@@ -389,7 +389,7 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                 for (const auto& [bBegin, bEnd] : layerBounds[l]) {
                     for (std::size_t k = offsets[bBegin]; k < offsets[bEnd]; ++k) {
                         const Record& rec = recs[k];
-                        const bool larger = draw(rec.index) < rec.pHigh;
+                        const bool larger = draw(rec.drawKey) < rec.pHigh;
                         const int side = int((rec.packed >> 48) & 0xFF) + larger;
                         if (side == 0) continue;
                         const int x0 = int(rec.x0) - kCornerBias - (larger ? int((rec.packed >> 56) & 1) : 0);

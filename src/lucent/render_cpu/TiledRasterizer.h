@@ -91,7 +91,7 @@ struct RasterStats {
 class TiledRasterizer {
 public:
     // Layers are drawn in batches of about this many point draws, which bounds the binned
-    // records (24 bytes each) whatever the cloud size.
+    // records (32 bytes each) whatever the cloud size.
     static constexpr std::size_t kDefaultBatchDraws = std::size_t(16) << 20;
     explicit TiledRasterizer(std::size_t batchDraws = kDefaultBatchDraws) : batchDraws_(batchDraws) {}
 
@@ -116,7 +116,10 @@ private:
         std::uint64_t packed;      // colour (48 bits) | side << 48 | shift x << 56 | shift y << 57
         float pHigh;
         std::uint16_t x0, y0;
+        std::uint32_t drawKey;     // the splat's, for its size draws
+        std::uint32_t unused;
     };
+    static_assert(sizeof(Record) == 32);
     void DrawBatch(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,
                    TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone);
 

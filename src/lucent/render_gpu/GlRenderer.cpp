@@ -16,7 +16,7 @@ namespace lucent::render_gpu {
 namespace {
 
 // Attribute locations and texture units, named once for the shaders and the code.
-constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 1, kColourAttribute = 2;
+constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 1, kColourAttribute = 2, kDrawKeyAttribute = 3;
 constexpr GLint kChunkTextureUnit = 0, kAccumulationTextureUnit = 0;
 
 // A shader's or program's info log on one line (errors are one line).
@@ -90,6 +90,7 @@ Result<std::unique_ptr<GlRenderer>> GlRenderer::Create(const spbr::SplatBuffer& 
 
     r->ranges_.origin = buffer.origin;
     r->ranges_.repeat = buffer.repeat;
+    r->ranges_.subsetBegin = buffer.subsetBegin, r->ranges_.subsetEnd = buffer.subsetEnd;
     r->ranges_.hasNormals = buffer.hasNormals;
     r->ranges_.groups = buffer.groups;
     r->hasNormals_ = buffer.hasNormals;
@@ -114,6 +115,12 @@ Result<std::unique_ptr<GlRenderer>> GlRenderer::Create(const spbr::SplatBuffer& 
     glEnableVertexAttribArray(kColourAttribute);
     glVertexAttribPointer(kColourAttribute, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride,
                           reinterpret_cast<const void*>(offsetof(PackedSplat, rgba)));
+    glGenBuffers(1, &r->keyVbo_);
+    glBindBuffer(GL_ARRAY_BUFFER, r->keyVbo_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(packed.drawKeys.size() * sizeof(std::uint32_t)),
+                 packed.drawKeys.empty() ? nullptr : packed.drawKeys.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(kDrawKeyAttribute);
+    glVertexAttribIPointer(kDrawKeyAttribute, 1, GL_UNSIGNED_INT, GLsizei(sizeof(std::uint32_t)), nullptr);
     glBindVertexArray(0);
 
     // The chunk boxes as a buffer texture: 2 RGBA32F texels per chunk.
@@ -143,6 +150,7 @@ GlRenderer::~GlRenderer() {
     glDeleteVertexArrays(1, &vao_);
     glDeleteVertexArrays(1, &emptyVao_);
     glDeleteBuffers(1, &vbo_);
+    glDeleteBuffers(1, &keyVbo_);
     glDeleteBuffers(1, &chunkBuffer_);
     glDeleteTextures(1, &chunkTexture_);
     glDeleteFramebuffers(1, &fbo_);
@@ -218,7 +226,6 @@ void GlRenderer::SetFrameUniforms() {
     glUniform1f(Uniform(p, "uDepthMax"), dMax);
     glUniform1f(Uniform(p, "uSlabs"), float(kDepthSlabs));
     glUniform1i(Uniform(p, "uMaxSplat"), c.maxSplat);
-    glUniform1ui(Uniform(p, "uSeed"), GLuint(c.seed ^ (c.seed >> 32)));
     glUniform1i(Uniform(p, "uShade"), c.shade ? 1 : 0);
     SetVec3(p, "uLight", c.light);
     SetVec3(p, "uBackground", c.background);
@@ -240,7 +247,7 @@ void GlRenderer::DrawSubset(int subset) {
         glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
         slabsUsed_ = 0;
     }
-    glUniform1ui(Uniform(splatProgram_, "uSubset"), GLuint(subset));
+    glUniform1ui(Uniform(splatProgram_, "uSubsetKey"), spbr::SplatSizeDraw(settings_.seed, subset).SubsetKey());
     glUniform1f(Uniform(splatProgram_, "uSlab"), float(slabsUsed_));
     const auto drawCount = GLsizei(firsts_.size());
     // Pass 1: this subset's nearest depth per pixel.
@@ -265,7 +272,8 @@ void GlRenderer::DrawSubset(int subset) {
 }
 
 void GlRenderer::RenderSubsets(int first, int count) {
-    const int last = std::min(first + count, ranges_.repeat);
+    first = std::max(first, ranges_.subsetBegin);
+    const int last = std::min(first + count, ranges_.subsetEnd);
     if (last <= first) return;
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
     glViewport(0, 0, targetWidth_, targetHeight_);
@@ -326,7 +334,7 @@ void GlRenderer::DrawResolved(int x, int y, int viewportWidth, int viewportHeigh
 
 ImageRGB GlRenderer::Render(const spbr::FrameSettings& settings) {
     Begin(settings);
-    RenderSubsets(0, ranges_.repeat);
+    RenderSubsets(ranges_.subsetBegin, ranges_.subsetEnd - ranges_.subsetBegin);
     return Resolve();
 }
 

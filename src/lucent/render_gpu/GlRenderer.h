@@ -14,7 +14,7 @@
 // a subset never competes with the depths an earlier one left behind.
 //
 // Needs a current GL 3.3 core context on the calling thread for its whole lifetime; not
-// thread-safe. GPU memory: PackedSplats (16 bytes per point) + 20 bytes per pixel.
+// thread-safe. GPU memory: PackedSplats (20 bytes per point) + 20 bytes per pixel.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -70,7 +70,7 @@ private:
     int slabsUsed_ = 0;  // subsets drawn since the depth buffer was last cleared
 
     unsigned splatProgram_ = 0, resolveProgram_ = 0;
-    unsigned vao_ = 0, vbo_ = 0, chunkBuffer_ = 0, chunkTexture_ = 0, emptyVao_ = 0;
+    unsigned vao_ = 0, vbo_ = 0, keyVbo_ = 0, chunkBuffer_ = 0, chunkTexture_ = 0, emptyVao_ = 0;
     unsigned fbo_ = 0, accumulation_ = 0, depthStencil_ = 0;
     int targetWidth_ = 0, targetHeight_ = 0;
     std::vector<int> firsts_;  // scratch for glMultiDrawArrays

@@ -34,6 +34,7 @@ PackedSplats PackSplats(const spbr::SplatBuffer& buffer) {
     PackedSplats out;
     const std::size_t n = buffer.splats.size();
     out.splats.resize(n);
+    out.drawKeys.resize(n);
     out.chunks.resize((n + kChunkPoints - 1) / kChunkPoints);
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
 #pragma omp parallel for schedule(dynamic, 16)
@@ -61,6 +62,7 @@ PackedSplats PackSplats(const spbr::SplatBuffer& buffer) {
                                        : std::array<std::int16_t, 2>{0, 0};
             p.octNormal[0] = oct[0], p.octNormal[1] = oct[1];
             p.rgba = s.rgba;
+            out.drawKeys[i] = s.drawKey;
         }
     }
     for (const ChunkBox& box : out.chunks)

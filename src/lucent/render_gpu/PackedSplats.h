@@ -1,10 +1,12 @@
 #pragma once
-// The points as the GPU stores them: 16 bytes per point, in the order of the
+// The points as the GPU stores them: 16 + 4 bytes per point, in the order of the
 // SplatBuffer (so the subsets stay contiguous ranges and gl_VertexID is the splat index).
 //
 //   4 x uint16  position quantised in its chunk's box (x, y, z), w = 1 if it has a normal
 //   2 x snorm16 octahedral unit normal
 //   4 x unorm8  colour, RGBA8 (the SplatBuffer's 0xAABBGGRR)
+//
+// and, as a second vertex stream, the splat's 32-bit size-draw key (4 bytes per point).
 //
 // A chunk is kChunkPoints consecutive splats; its box (min and step, float offsets from
 // the cloud origin) sits in a small table read by the vertex shader, 32 bytes a chunk.
@@ -12,7 +14,7 @@
 // covers a small region and 16 bits resolve it finely; a chunk that straddles two
 // buckets spans the cloud and falls back to cloud extent / 65535.
 //
-// Memory: 16 bytes per point + 32 / kChunkPoints: 100M points take 1.60 GB (1.49 GiB).
+// Memory: 20 bytes per point + 32 / kChunkPoints: 100M points take 2.0 GB (1.86 GiB).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -41,9 +43,12 @@ static_assert(sizeof(ChunkBox) == 32);
 
 struct PackedSplats {
     std::vector<PackedSplat> splats;
+    std::vector<std::uint32_t> drawKeys;  // the splats' size-draw keys, a second vertex stream
     std::vector<ChunkBox> chunks;  // ceil(splats / kChunkPoints)
     Eigen::Vector3f boundsMin{0, 0, 0}, boundsMax{0, 0, 0};  // of all splats, local
-    std::size_t MemoryBytes() const { return splats.size() * sizeof(PackedSplat) + chunks.size() * sizeof(ChunkBox); }
+    std::size_t MemoryBytes() const {
+        return splats.size() * sizeof(PackedSplat) + drawKeys.size() * sizeof(std::uint32_t) + chunks.size() * sizeof(ChunkBox);
+    }
 };
 
 // Packs the splats of `buffer` (same order). Pure CPU work, testable without GL.

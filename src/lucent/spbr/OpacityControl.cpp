@@ -89,7 +89,7 @@ Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPo
             ++capped;
         }
         const double lo = std::floor(m);
-        const bool up = double(UnitFloat(HashIndex(o.seed, i, 7))) < m - lo;
+        const bool up = double(UnitFloat(HashIndex(o.seed, o.firstId + i, 7))) < m - lo;
         result.perPoint[i] = std::uint16_t(lo + (up ? 1.0 : 0.0));
     }
     result.capped = capped;

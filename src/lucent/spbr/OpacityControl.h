@@ -20,7 +20,8 @@
 // the density where the point is matters: scans are much denser near the scanner, and
 // one global factor (as the original SPBR tool uses) leaves near regions too opaque.
 //
-// m is rounded at random to floor(m) or ceil(m) so that its expectation is exact
+// m is rounded at random to floor(m) or ceil(m) (a draw keyed on the point's global id,
+// so a part of a cloud rounds as the whole would) so that its expectation is exact
 // (m < 1 thins the cloud, m > 1 duplicates by drawing in more subsets), and capped at
 // L_R: a point cannot be in more subsets than there are.
 #include <cstdint>
@@ -43,6 +44,7 @@ struct OpacityOptions {
     double crossSection = 0;    // s, world units squared
     int repeat = 100;           // L_R
     std::uint64_t seed = 1;
+    std::uint64_t firstId = 0;  // global id of the first point (the rounding draw is keyed on it)
 };
 
 struct Multiplicities {

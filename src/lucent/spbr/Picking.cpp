@@ -48,7 +48,7 @@ PickResult PickLayers(const SplatBuffer& buffer, const FrameSettings& frame, int
                 const float reach = float(maxSplat + slackPx);
                 if (std::abs(sx - (float(px) + 0.5f)) > reach || std::abs(sy - (float(py) + 0.5f)) > reach)
                     continue;
-                const int k = DrawnSide(SplatSideFor(a, float(maxSplat)), draw(i));
+                const int k = DrawnSide(SplatSideFor(a, float(maxSplat)), draw(p.drawKey));
                 if (k == 0) continue;
                 const int x0 = int(SquareStart(sx, float(k))), y0 = int(SquareStart(sy, float(k)));
                 if (px + slackPx >= x0 && px - slackPx < x0 + k && py + slackPx >= y0 && py - slackPx < y0 + k)

@@ -11,6 +11,7 @@
 #include "lucent/core/Morton.h"
 #include "lucent/core/RadixSort.h"
 #include "lucent/core/Random.h"
+#include "lucent/spbr/SplatRules.h"
 
 namespace lucent::spbr {
 namespace {
@@ -23,25 +24,41 @@ std::int16_t ToSnorm16(float v) {
 
 std::size_t SplatBuffer::DrawCount() const {
     std::size_t draws = 0;
-    for (const auto& g : groups) draws += std::size_t(g.multiplicity) * (g.bucketStart.back() - g.bucketStart.front());
+    for (int j = subsetBegin; j < subsetEnd; ++j) ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) { draws += e - b; });
     return draws;
 }
 
+std::uint32_t FirstSubsetOf(std::uint64_t seed, std::uint64_t globalId, int repeat) {
+    return UniformBelow(HashIndex(seed, globalId, 1), std::uint32_t(repeat));
+}
+
 SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint16_t> multiplicity, int repeat,
-                             std::uint64_t seed, const ProgressFn& progress) {
+                             std::uint64_t seed, const ProgressFn& progress, const SplatBufferPart& part) {
     LUCENT_CHECK(repeat >= 1);
     LUCENT_CHECK(multiplicity.empty() || multiplicity.size() == cloud.Size());
+    LUCENT_CHECK(part.ids.empty() || part.ids.size() == cloud.Size());
     LUCENT_CHECK(cloud.Size() < std::numeric_limits<std::uint32_t>::max());
     const std::size_t n = cloud.Size();
     const std::size_t lr = std::size_t(repeat);
+    const int subsetBegin = part.subsetEnd > 0 ? std::clamp(part.subsetBegin, 0, repeat) : 0;
+    const int subsetEnd = part.subsetEnd > 0 ? std::clamp(part.subsetEnd, subsetBegin, repeat) : repeat;
+    auto idOf = [&](std::size_t i) { return part.ids.empty() ? part.firstId + i : part.ids[i]; };
+    auto firstSubsetOf = [&](std::size_t i) { return FirstSubsetOf(seed, idOf(i), repeat); };
+    // A point is stored if it is drawn in a subset of [subsetBegin, subsetEnd): its
+    // subsets f .. f + m - 1 (mod L_R) start inside the range, or reach its start.
+    const bool allSubsets = subsetBegin == 0 && subsetEnd == repeat;
     auto multiplicityOf = [&](std::size_t i) -> int {
-        return multiplicity.empty() ? 1 : std::min<int>(multiplicity[i], repeat);
+        const int m = multiplicity.empty() ? 1 : std::min<int>(multiplicity[i], repeat);
+        if (allSubsets || m == 0) return m;
+        const int f = int(firstSubsetOf(i));
+        const bool drawn = (f >= subsetBegin && f < subsetEnd) || (subsetBegin - f + repeat) % repeat < m;
+        return drawn ? m : 0;
     };
-    auto firstSubsetOf = [&](std::size_t i) { return UniformBelow(HashIndex(seed, i, 1), std::uint32_t(repeat)); };
 
     SplatBuffer buffer;
     buffer.origin = cloud.origin;
     buffer.repeat = repeat;
+    buffer.subsetBegin = subsetBegin, buffer.subsetEnd = subsetEnd;
     buffer.hasNormals = cloud.HasNormals();
 
     // Every pass over the points below works on the same slices, one slice per loop
@@ -96,20 +113,23 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     const std::size_t stored = bucketStart[bucketCount];
     ReportProgress(progress, "ordering points", 0.3);
 
-    // One key per stored point: its bucket in the high bits, the Morton code of its
-    // position in the low bits. A stable radix sort on it orders the points by subset
-    // and, within a subset, spatially: nearby points, nearby pixels, warm cache lines.
-    const Bounds bounds = ComputeBounds(cloud);
+    // Sorted by (bucket, Morton code of the position, input order): nearby points, nearby
+    // pixels, warm cache lines. The Morton code has 16 bits per axis in a box all parts
+    // of a cloud share, so the order never depends on which points a part holds.
+    constexpr int kAxisBits = 16;
+    const Bounds bounds = part.mortonBounds ? *part.mortonBounds : ComputeBounds(cloud);
     const Eigen::Vector3f lo = bounds.Empty() ? Eigen::Vector3f::Zero() : bounds.min;
     const float extent = bounds.Empty() ? 1.f : std::max(bounds.Extent().maxCoeff(), 1e-30f);
     const int bucketBits = std::max(1, int(std::bit_width(bucketCount)));
-    const int axisBits = std::min(16, (63 - bucketBits) / 3);
-    const float cells = float((std::uint32_t(1) << axisBits) - 1);
+    const float cells = float((std::uint32_t(1) << kAxisBits) - 1);
     const float scale = cells / extent;
     auto mortonOf = [&](std::size_t i) {
         const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale, 0.f, cells)); };
         return MortonCode3(q(cloud.x[i], lo.x()), q(cloud.y[i], lo.y()), q(cloud.z[i], lo.z()));
     };
+    // One key when the bucket fits above the Morton code's 48 bits; otherwise the Morton
+    // code first and the bucket second (LSD order: the same result).
+    const bool oneKey = bucketBits <= 64 - 3 * kAxisBits;
     // The stored points in input order (each thread's slice after the slices before it).
     std::vector<std::size_t> storedBefore(std::size_t(threads) + 1, 0);
     for (int t = 0; t < threads; ++t)
@@ -124,12 +144,17 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         for (std::size_t i = begin; i < end; ++i) {
             if (bucketOfPoint[i] == bucketCount) continue;
             order[k] = std::uint32_t(i);
-            keys[k] = std::uint64_t(bucketOfPoint[i]) << (3 * axisBits) | mortonOf(i);
+            keys[k] = (oneKey ? std::uint64_t(bucketOfPoint[i]) << (3 * kAxisBits) : 0) | mortonOf(i);
             ++k;
         }
     }
+    RadixSortPairs(keys, order, oneKey ? bucketBits + 3 * kAxisBits : 3 * kAxisBits, omp_get_max_threads());
+    if (!oneKey) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (std::size_t k = 0; k < stored; ++k) keys[k] = bucketOfPoint[order[k]];
+        RadixSortPairs(keys, order, bucketBits, omp_get_max_threads());
+    }
     LargeVector<std::uint32_t>().swap(bucketOfPoint);
-    RadixSortPairs(keys, order, bucketBits + 3 * axisBits, omp_get_max_threads());
     LargeVector<std::uint64_t>().swap(keys);
     ReportProgress(progress, "ordering points", 0.8);
 
@@ -154,6 +179,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
             s.n[0] = s.n[1] = s.n[2] = 0;
         }
         s.unused = 0;
+        s.drawKey = PointDrawKey(idOf(i));
         buffer.splats[slot[i]] = s;
     }
     for (std::size_t g = 0; g < buffer.groups.size(); ++g)

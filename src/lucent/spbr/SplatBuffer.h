@@ -1,16 +1,24 @@
 #pragma once
-// The points as the CPU renderer reads them: packed, grouped by SPBR subset, and
+// The points as every SPBR renderer reads them: packed, grouped by SPBR subset, and
 // Morton-ordered within each group so that consecutive points hit nearby pixels.
 //
 // SPBR gives each point one random "first subset" f in [0, L_R). Opacity control
 // gives it a multiplicity m (0..L_R): the point is drawn in the m distinct subsets
 // f, f+1, ..., f+m-1 (mod L_R). A point is stored once whatever its m: points are
-// sorted by (m, f, Morton code), so the points of subset j with multiplicity m are the
-// contiguous run of buckets f in [j-m+1, j] (one or two ranges with wrap-around).
-// Duplicating points in memory instead would cost m copies of 24 bytes.
+// sorted by (m, f, Morton code, global id), so the points of subset j with multiplicity
+// m are the contiguous run of buckets f in [j-m+1, j] (one or two ranges with
+// wrap-around). Duplicating points in memory instead would cost m copies.
 //
-// Memory: 24 bytes per stored point, plus (L_R + 1) offsets per distinct multiplicity.
+// Partition independence: every random draw (f, the rounding of m, the splat sizes) is
+// keyed on the point's global id (its index in the input after dropping non-finite
+// points), and the Morton code is quantised in a box every part of a cloud can know. So
+// a buffer built from any part of a cloud (a group of subsets, or the points of some of
+// them) orders, draws and breaks depth ties among the points of a subset exactly as the
+// whole cloud's buffer does: at equal depth the splat first in the order above wins.
+//
+// Memory: 28 bytes per stored point, plus (L_R + 1) offsets per distinct multiplicity.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -26,9 +34,10 @@ struct Splat {
     float x, y, z;            // offset from the cloud origin
     std::uint32_t rgba;       // original colour C_org, 8-bit
     std::int16_t n[3];        // unit normal as snorm16; (0,0,0) = no normal
-    std::uint16_t unused;     // keeps the record 24 bytes, 8-byte aligned
+    std::uint16_t unused;
+    std::uint32_t drawKey;    // PointDrawKey(global id): keys the splat-size draws
 };
-static_assert(sizeof(Splat) == 24);
+static_assert(sizeof(Splat) == 28);
 
 struct MultiplicityGroup {
     int multiplicity = 1;
@@ -38,6 +47,7 @@ struct MultiplicityGroup {
 struct SplatBuffer {
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     int repeat = 1;                        // L_R
+    int subsetBegin = 0, subsetEnd = 1;    // the subsets whose points it holds: all of them by default
     bool hasNormals = false;
     LargeVector<Splat> splats;
     std::vector<MultiplicityGroup> groups;
@@ -56,15 +66,33 @@ struct SplatBuffer {
         }
     }
 
-    // Total draws over all subsets: sum of multiplicities.
+    // Point draws over the subsets it holds (all: the sum of multiplicities).
     std::size_t DrawCount() const;
     std::size_t MemoryBytes() const { return splats.size() * sizeof(Splat); }
 };
 
+// Which part of a cloud a buffer is built from, for rendering a cloud in parts (groups
+// of subsets, out of core or across processes) with the image of the whole.
+struct SplatBufferPart {
+    // Global id of the cloud's point i: firstId + i, or ids[i] when ids is not empty
+    // (ascending, like the input order).
+    std::uint64_t firstId = 0;
+    std::span<const std::uint64_t> ids;
+    // The box (offsets from the cloud origin) the Morton code is quantised in; every part
+    // of one cloud must use the same. Unset: the cloud's own bounds.
+    std::optional<Bounds> mortonBounds;
+    // Keep only the points drawn in at least one subset of [subsetBegin, subsetEnd);
+    // subsetEnd <= 0: every subset.
+    int subsetBegin = 0, subsetEnd = 0;
+};
+
 // Builds the buffer. `multiplicity` is empty (every point drawn once) or one value per
-// point in [0, repeat]. The subset of each point depends only on (seed, point index),
-// so the buffer, and every image rendered from it, is the same for any thread count.
+// point in [0, repeat]. The subset of each point depends only on (seed, global id), so
+// the buffer, and every image rendered from it, is the same for any thread count.
 SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint16_t> multiplicity, int repeat,
-                             std::uint64_t seed, const ProgressFn& progress = {});
+                             std::uint64_t seed, const ProgressFn& progress = {}, const SplatBufferPart& part = {});
+
+// The first subset f of the point with this global id (it is drawn in f .. f + m - 1).
+std::uint32_t FirstSubsetOf(std::uint64_t seed, std::uint64_t globalId, int repeat);
 
 }  // namespace lucent::spbr

@@ -38,15 +38,30 @@ struct SplatSide {
     return std::floor(centre - 0.5f * side + 0.5f);
 }
 
+// A point's 32-bit draw key, a function of its global id only (so the same point draws
+// the same sizes whichever part of a cloud it is rendered in). Stored with the splat.
+constexpr std::uint32_t PointDrawKey(std::uint64_t globalId) { return std::uint32_t(Mix64(globalId) >> 32); }
+
+// lowbias32 (Wellons): the 32-bit mix the GLSL can run too.
+constexpr std::uint32_t Mix32(std::uint32_t x) {
+    x ^= x >> 16, x *= 0x7feb352du, x ^= x >> 15, x *= 0x846ca68bu, x ^= x >> 16;
+    return x;
+}
+
 // The uniform in [0, 1) that decides whether a splat is drawn at side + 1 in `subset`:
-// larger = draw(point) < pHigh. The per-subset key is computed once per subset.
+// larger = draw(pointKey) < pHigh. 32-bit arithmetic only, the same bits on the CPU and
+// in the vertex shader; the per-subset key is computed once per subset.
 class SplatSizeDraw {
 public:
-    SplatSizeDraw(std::uint64_t seed, int subset) : key_(StreamKey(seed, std::uint64_t(subset) + 2)) {}
-    float operator()(std::uint64_t point) const { return UnitFloat(HashWithKey(key_, point)); }
+    SplatSizeDraw(std::uint64_t seed, int subset)
+        : key_(Mix32(std::uint32_t(seed ^ (seed >> 32)) ^ ((std::uint32_t(subset) + 2u) * 0x9E3779B9u))) {}
+    float operator()(std::uint32_t pointKey) const {
+        return float(Mix32(key_ + pointKey * 0x85EBCA6Bu) >> 8) * (1.f / 16777216.f);
+    }
+    std::uint32_t SubsetKey() const { return key_; }  // the GL renderer's uniform
 
 private:
-    std::uint64_t key_;
+    std::uint32_t key_;
 };
 
 // The side drawn for a splat in a subset, given the draw.

@@ -3,8 +3,8 @@
 // no files at run time. The vertex shader restates the rules of lucent/spbr/SplatRules.h
 // (SplatSideFor, DrawnSide) and the CPU rasterizer's projection (SplatBlock::Project):
 // the same projection to pixels, the same Eq. 2 flip and Eqs. 6-7 shading, the same splat
-// side rule (k in {floor a, floor a + 1} with E[k^2] = a^2); only the hash differs
-// (32-bit here). The resolve shader restates spbr::ResolveChannel.
+// side rule (k in {floor a, floor a + 1} with E[k^2] = a^2) and the same size draw
+// (spbr::SplatSizeDraw, 32-bit on both). The resolve shader restates spbr::ResolveChannel.
 
 namespace lucent::render_gpu::shaders {
 
@@ -13,6 +13,7 @@ inline constexpr const char* kSplatVertex = R"glsl(
 layout(location = 0) in uvec4 aPosition;  // quantised in the chunk box; w = 1: has a normal
 layout(location = 1) in vec2 aOctNormal;  // snorm16, normalised by the attribute format
 layout(location = 2) in vec4 aColour;     // unorm8
+layout(location = 3) in uint aDrawKey;    // spbr::PointDrawKey of the point's global id
 
 uniform samplerBuffer uChunks;  // 2 texels per chunk: box min, step
 uniform int uChunkShift;
@@ -26,7 +27,7 @@ uniform float uNearDepth;   // perspective: points nearer than this are dropped
 uniform float uDepthMin, uDepthMax;  // depth range mapped into this subset's slab
 uniform float uSlab, uSlabs;         // this subset's depth slab (later slabs nearer)
 uniform int uMaxSplat;
-uniform uint uSeed, uSubset;
+uniform uint uSubsetKey;  // spbr::SplatSizeDraw(seed, subset).SubsetKey()
 
 uniform bool uShade;
 uniform vec3 uLight, uBackground;
@@ -77,7 +78,7 @@ void main() {
     } else {
         float lo = floor(a);
         float pHigh = (a * a - lo * lo) / (2.0 * lo + 1.0);
-        uint h = Mix32(Mix32(uSeed ^ ((uSubset + 2u) * 0x9E3779B9u)) + uint(gl_VertexID) * 0x85EBCA6Bu);
+        uint h = Mix32(uSubsetKey + aDrawKey * 0x85EBCA6Bu);  // spbr::SplatSizeDraw
         k = int(lo) + (float(h >> 8) * (1.0 / 16777216.0) < pHigh ? 1 : 0);
     }
     if (k == 0) { Drop(); return; }
