@@ -1,1 +1,1 @@
-lucent_add_test(camera SOURCES CameraTest.cpp LIBS lucent::camera)
+lucent_add_test(camera SOURCES CameraTest.cpp OrbitControllerTest.cpp LIBS lucent::camera)

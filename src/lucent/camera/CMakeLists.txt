@@ -1,3 +1,3 @@
-add_library(lucent_camera STATIC Camera.cpp)
+add_library(lucent_camera STATIC Camera.cpp OrbitController.cpp)
 add_library(lucent::camera ALIAS lucent_camera)
 target_link_libraries(lucent_camera PUBLIC lucent::core PRIVATE lucent_warnings lucent_opt)

@@ -16,6 +16,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include "lucent/camera/OrbitController.h"
 #include "lucent/io/PngFile.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_gpu/GlRenderer.h"
@@ -359,7 +360,6 @@ void App::HandleMouse() {
     const ImVec2 scale = io.DisplayFramebufferScale;
     const double w = io.DisplaySize.x, h = io.DisplaySize.y;
     const double dx = io.MouseDelta.x, dy = io.MouseDelta.y;
-    const Eigen::Vector3d up = camera_.up.normalized();
     if (io.KeyCtrl && ImGui::IsMouseClicked(0)) {
         Pick(int(io.MousePos.x * scale.x), int(io.MousePos.y * scale.y));
         return;
@@ -376,27 +376,17 @@ void App::HandleMouse() {
         moving_ = true;
         return;
     }
-    if (ImGui::IsMouseDown(0) && (dx != 0 || dy != 0)) {  // orbit: yaw about up, pitch about right
-        const Eigen::Vector3d offset = camera_.eye - camera_.lookAt;
-        const Eigen::AngleAxisd yaw(-dx * 0.008, up);
-        Eigen::Vector3d o = yaw * offset;
-        const Eigen::Vector3d right = (camera_.lookAt - camera_.eye).cross(up).normalized();
-        const Eigen::Vector3d pitched = Eigen::AngleAxisd(-dy * 0.008, yaw * right) * o;
-        // Stop short of the poles: past them the view would flip over.
-        if (std::abs(pitched.normalized().dot(up)) < 0.995) o = pitched;
-        camera_.eye = camera_.lookAt + o;
+    camera::OrbitController orbit(camera_);
+    if (ImGui::IsMouseDown(0) && (dx != 0 || dy != 0)) {  // left drag: orbit
+        orbit.Orbit(dx, dy);
         moving_ = true;
     }
-    if ((ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2)) && (dx != 0 || dy != 0)) {  // pan in the view plane
-        const double perPixel = camera_.PixelFootprintAt(camera_.LookAtDistance()) * scale.y;
-        const Eigen::Vector3d shift = perPixel * (-dx * camera_.Right() + dy * camera_.TrueUp());
-        camera_.eye += shift, camera_.lookAt += shift;
+    if ((ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2)) && (dx != 0 || dy != 0)) {  // right or middle: pan
+        orbit.Pan(dx, dy, scale.y);
         moving_ = true;
     }
-    if (io.MouseWheel != 0 && !io.KeyCtrl) {  // zoom: dolly toward the look-at point
-        const double f = std::pow(0.85, io.MouseWheel);
-        if (camera_.orthographic) camera_.orthoHeight *= f;
-        else camera_.eye = camera_.lookAt + f * (camera_.eye - camera_.lookAt);
+    if (io.MouseWheel != 0 && !io.KeyCtrl) {  // wheel: zoom
+        orbit.Zoom(io.MouseWheel);
         moving_ = true;
     }
 }
@@ -678,9 +668,8 @@ Result<void> App::Run() {
         ImGui::NewFrame();
         moving_ = false;
         HandleMouse();
-        if (timing_.framesLeft > 0) {  // a steady orbit, 0.5 degrees a frame, about the up axis
-            camera_.eye = camera_.lookAt + Eigen::AngleAxisd(0.5 * std::numbers::pi / 180, camera_.up.normalized()) *
-                                               (camera_.eye - camera_.lookAt);
+        if (timing_.framesLeft > 0) {  // as a user dragging would
+            camera::OrbitController(camera_).SteadyOrbitStep();
             moving_ = true;
         }
         if (sweeping_) {
