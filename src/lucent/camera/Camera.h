@@ -20,6 +20,8 @@ struct Camera {
     double orthoHeight = 1.0;        // orthographic: visible height in world units
     int width = 1024, height = 1024; // pixels
 
+    bool operator==(const Camera&) const = default;
+
     // Orthonormal view basis in world space.
     Eigen::Vector3d Forward() const;  // unit, from eye toward lookAt
     Eigen::Vector3d Right() const;

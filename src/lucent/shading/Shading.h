@@ -23,6 +23,8 @@ struct ShadingParams {
     Eigen::Vector3f background{0, 0, 0};  // C_bg, linear RGB in [0, 1]
     Eigen::Vector3f lightWorld{0, 0, 1};  // unit vector toward the light, world space
     bool enabled = true;                  // false: every point drawn with K = 1
+
+    bool operator==(const ShadingParams&) const = default;
 };
 
 // Eq. 7 with the clamp; lDotN is L.n for the eye-facing normal.

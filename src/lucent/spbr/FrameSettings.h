@@ -23,6 +23,8 @@ struct FrameSettings {
     std::uint64_t seed = 1;   // draws the k x k splat sizes for fractional a
     int threads = 0;          // 0: all hardware threads
     int maxSplatPx = 64;      // caps the side of points very near the eye (1..255)
+
+    bool operator==(const FrameSettings&) const = default;
 };
 
 // Per-frame constants of the splat loops, all float.

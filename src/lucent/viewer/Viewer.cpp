@@ -112,16 +112,6 @@ private:
     int shownSubsets_ = -1;
 };
 
-bool SameFrame(const FrameSettings& a, const FrameSettings& b) {
-    const auto& c = a.camera;
-    const auto& d = b.camera;
-    return c.eye == d.eye && c.lookAt == d.lookAt && c.up == d.up && c.fovYDegrees == d.fovYDegrees &&
-           c.orthographic == d.orthographic && c.orthoHeight == d.orthoHeight && c.width == d.width &&
-           c.height == d.height && a.shading.kd == b.shading.kd && a.shading.ka == b.shading.ka &&
-           a.shading.background == b.shading.background && a.shading.lightWorld == b.shading.lightWorld &&
-           a.shading.enabled == b.shading.enabled && a.crossSection == b.crossSection && a.seed == b.seed;
-}
-
 std::string LightText(const Eigen::Vector3d& d) { return fmt::format("{:.6f},{:.6f},{:.6f}", d.x(), d.y(), d.z()); }
 
 // The first name `stem-NNNN.ext` in `dir` not taken yet.
@@ -703,7 +693,7 @@ Result<void> App::Run() {
         if (fw > 0 && fh > 0) {
             camera_.width = fw, camera_.height = fh;
             const FrameSettings frame = CurrentFrame(fw, fh);
-            if (!haveShown_ || !SameFrame(frame, shown_)) {
+            if (!haveShown_ || frame != shown_) {
                 backend_->Begin(frame);
                 shown_ = frame;
                 haveShown_ = true;
