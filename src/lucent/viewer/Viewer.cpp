@@ -22,6 +22,7 @@
 #include "lucent/render_gpu/GlRenderer.h"
 #include "lucent/render_gpu/HeadlessContext.h"
 #include "lucent/spbr/Picking.h"
+#include "lucent/viewer/Export.h"
 #include "lucent/viewer/ViewState.h"
 
 namespace lucent::viewer {
@@ -114,14 +115,6 @@ private:
 
 std::string LightText(const Eigen::Vector3d& d) { return fmt::format("{:.6f},{:.6f},{:.6f}", d.x(), d.y(), d.z()); }
 
-// The first name `stem-NNNN.ext` in `dir` not taken yet.
-std::filesystem::path FreshName(const std::filesystem::path& dir, std::string_view stem, std::string_view ext) {
-    for (int i = 0;; ++i) {
-        auto p = dir / fmt::format("{}-{:04d}{}", stem, i, ext);
-        if (!std::filesystem::exists(p)) return p;
-    }
-}
-
 constexpr const char* kViewPresets[] = {"front", "back", "left", "right", "top", "bottom",
                                         "front-left", "front-right", "front-top", "top-left", "top-right"};
 constexpr const char* kWorldPresets[] = {"top", "bottom", "+x", "-x", "+y", "-y", "+z", "-z"};
@@ -148,7 +141,8 @@ public:
 private:
     Result<void> OpenWindow();
     Result<void> Prepare(bool keepCamera);
-    FrameSettings CurrentFrame(int width, int height) const;
+    FrameSettings CurrentFrame(int width, int height) const { return FrameWithLight(width, height, lightDir_); }
+    FrameSettings FrameWithLight(int width, int height, const Eigen::Vector3d& light) const;
     void HandleMouse();
     void Panel();
     void LightWidget();
@@ -317,13 +311,13 @@ Result<void> App::Prepare(bool keepCamera) {
     return {};
 }
 
-FrameSettings App::CurrentFrame(int width, int height) const {
+FrameSettings App::FrameWithLight(int width, int height, const Eigen::Vector3d& light) const {
     camera::Camera c = camera_;
     // A larger screenshot keeps the view: the same field of view, more pixels, and the
     // same world-space point size s (so the same opacity).
     c.width = width, c.height = height;
     pipelines::RenderRequest r = request_;
-    r.light = LightText(lightDir_);
+    r.light = LightText(light);
     return pipelines::MakeFrameSettings(r, c, prepared_.frame.crossSection);
 }
 
@@ -480,37 +474,22 @@ void App::Screenshot(int scale) {
     glfwGetFramebufferSize(window_, &fw, &fh);
     const ImageRGB image = backend_->RenderFull(CurrentFrame(fw * scale, fh * scale));
     haveShown_ = false;  // the renderer's targets were resized: start the window image again
-    const auto path = FreshName(options_.outputDir, "lucent-shot", ".png");
-    if (auto ok = io::WritePng(image, path, {{"lucent:command", Command()}}); !ok) Note(ok.error());
-    else Note(fmt::format("screenshot {}x{} at L_R = {} -> {}", image.width, image.height, request_.repeat, path.string()));
+    auto path = WriteScreenshot(image, options_.outputDir, Command());
+    if (!path) Note(path.error());
+    else Note(fmt::format("screenshot {}x{} at L_R = {} -> {}", image.width, image.height, request_.repeat, path->string()));
 }
 
 void App::ExportSweep() {
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window_, &fw, &fh);
-    const auto dir = FreshName(options_.outputDir, "lucent-sweep", "");
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) {
-        Note(fmt::format("{}: cannot create the folder: {}", dir.string(), ec.message()));
-        return;
-    }
-    const Eigen::Vector3d axis = request_.lightSpace == shading::LightSpace::World ? camera_.up.normalized()
-                                                                                   : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d start = lightDir_;
-    for (int f = 0; f < sweepFrames_; ++f) {
-        lightDir_ = Eigen::AngleAxisd(2 * std::numbers::pi * f / sweepFrames_, axis) * start;
-        const ImageRGB image = backend_->RenderFull(CurrentFrame(fw, fh));
-        if (auto ok = io::WritePng(image, dir / fmt::format("frame-{:04d}.png", f)); !ok) {
-            Note(ok.error());
-            break;
-        }
-    }
-    lightDir_ = start;
+    const auto lights = SweepDirections(lightDir_, SweepAxis(request_.lightSpace, camera_.up), sweepFrames_);
+    auto files = WriteLightSweep(options_.outputDir, lights, [&](const Eigen::Vector3d& light) {
+        return backend_->RenderFull(FrameWithLight(fw, fh, light));
+    });
     haveShown_ = false;
-    Note(fmt::format("sweep: {} frames at L_R = {} in {}; video: ffmpeg -framerate 24 -i {}/frame-%04d.png -pix_fmt yuv420p "
-                     "-c:v libx264 {}.mp4",
-                     sweepFrames_, request_.repeat, dir.string(), dir.string(), dir.string()));
+    if (!files) Note(files.error());
+    else Note(fmt::format("sweep: {} frames at L_R = {} in {}; video: {}", lights.size(), request_.repeat,
+                          files->folder.string(), files->ffmpeg));
 }
 
 void App::Panel() {
@@ -663,9 +642,9 @@ Result<void> App::Run() {
             moving_ = true;
         }
         if (sweeping_) {
-            const Eigen::Vector3d axis = request_.lightSpace == shading::LightSpace::World ? camera_.up.normalized()
-                                                                                           : Eigen::Vector3d::UnitY();
-            lightDir_ = Eigen::AngleAxisd(sweepDegreesPerSecond_ * std::numbers::pi / 180 * dt, axis) * lightDir_;
+            lightDir_ = Eigen::AngleAxisd(sweepDegreesPerSecond_ * std::numbers::pi / 180 * dt,
+                                          SweepAxis(request_.lightSpace, camera_.up)) *
+                        lightDir_;
             moving_ = true;
         }
         Panel();

@@ -1,0 +1,51 @@
+#include "lucent/viewer/Export.h"
+
+#include <numbers>
+#include <system_error>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+#include "lucent/io/PngFile.h"
+
+namespace lucent::viewer {
+
+std::filesystem::path FreshName(const std::filesystem::path& dir, std::string_view stem, std::string_view ext) {
+    for (int i = 0;; ++i) {
+        auto p = dir / fmt::format("{}-{:04d}{}", stem, i, ext);
+        if (!std::filesystem::exists(p)) return p;
+    }
+}
+
+Result<std::filesystem::path> WriteScreenshot(const ImageRGB& image, const std::filesystem::path& dir,
+                                              const std::string& command) {
+    const auto path = FreshName(dir, "lucent-shot", ".png");
+    LUCENT_TRY(io::WritePng(image, path, {{"lucent:command", command}}));
+    return path;
+}
+
+Eigen::Vector3d SweepAxis(shading::LightSpace space, const Eigen::Vector3d& worldUp) {
+    return space == shading::LightSpace::World ? Eigen::Vector3d(worldUp.normalized()) : Eigen::Vector3d::UnitY();
+}
+
+std::vector<Eigen::Vector3d> SweepDirections(const Eigen::Vector3d& start, const Eigen::Vector3d& axis, int frames) {
+    std::vector<Eigen::Vector3d> lights;
+    for (int f = 0; f < frames; ++f) lights.push_back(Eigen::AngleAxisd(2 * std::numbers::pi * f / frames, axis) * start);
+    return lights;
+}
+
+Result<SweepFiles> WriteLightSweep(const std::filesystem::path& dir, const std::vector<Eigen::Vector3d>& lights,
+                                   const std::function<ImageRGB(const Eigen::Vector3d& light)>& render) {
+    SweepFiles out;
+    out.folder = FreshName(dir, "lucent-sweep", "");
+    std::error_code ec;
+    std::filesystem::create_directories(out.folder, ec);
+    if (ec) return Fail(fmt::format("{}: cannot create the folder: {}", out.folder.string(), ec.message()));
+    for (std::size_t f = 0; f < lights.size(); ++f)
+        LUCENT_TRY(io::WritePng(render(lights[f]), out.folder / fmt::format("frame-{:04d}.png", f)));
+    const std::string folder = out.folder.string();
+    out.ffmpeg = fmt::format("ffmpeg -framerate 24 -i {}/frame-%04d.png -pix_fmt yuv420p -c:v libx264 {}.mp4", folder, folder);
+    return out;
+}
+
+}  // namespace lucent::viewer
