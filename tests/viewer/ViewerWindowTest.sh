@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The viewer end to end: `lucent view --headless` writes an image, and the window opens
 # under Xvfb, converges and saves a screenshot (--auto-frames). Exit 77 = skipped (no
-# Xvfb, no GL), except under CI=true where that is a failure.
+# Xvfb, no GL), except under CI=true where that is a failure. The test actions must leave
+# their trace: load-view applies a prepared view file (light, background, L_R).
 set -euo pipefail
 lucent="$1"
 work="$(mktemp -d)"
@@ -18,17 +19,25 @@ command -v xvfb-run >/dev/null || skip "xvfb-run not installed"
 for backend in cpu gpu; do
   out="$work/$backend"
   mkdir -p "$out"
+  # load-view first reads this file: its light, background and L_R differ from the command line's.
+  cat > "$out/view.json" <<'EOF'
+{"light": "0.6,0,0.8", "lightSpace": "view", "background": [0.25, 0.5, 0.75], "repeat": 24}
+EOF
   xvfb-run -a -s "-screen 0 800x600x24" "$lucent" view "$work/plane.ply" --size 320x240 --repeat 16 \
     --backend "$backend" --auto-frames 3 --auto-screenshot "$out/window.png" --output-dir "$out" -q \
-    --auto-actions pick,screenshot,sweep,save-view,load-view,copy-command,timing > "$out/log.txt"
+    --auto-actions load-view,pick,screenshot,sweep,save-view,load-view,copy-command,timing > "$out/log.txt"
   cat "$out/log.txt"
   for f in window.png lucent-shot-0000.png lucent-sweep-0000/frame-0003.png view.json; do
     [ -s "$out/$f" ] || { echo "$backend back end: $f missing"; exit 1; }
   done
+  grep -qxF "view loaded from $out/view.json: light 0.600000,0.000000,0.800000 (view space), background 0.25,0.5,0.75, L_R = 24" \
+    "$out/log.txt" || { echo "$backend: load-view did not apply the view file"; exit 1; }
+  grep -q "^rebuilt: L_R = 24," "$out/log.txt" || { echo "$backend: load-view did not rebuild for its L_R"; exit 1; }
   grep -q '"lightSpace": "world"' "$out/view.json" || { echo "$backend: picking did not switch the light to world space"; exit 1; }
   grep -q "ffmpeg -framerate" "$out/log.txt" || { echo "$backend: no ffmpeg command printed"; exit 1; }
-  grep -q "^lucent render .* --eye .* -o view.png" "$out/log.txt" || { echo "$backend: no equivalent command"; exit 1; }
-  grep -Eq "^timing \($backend back end, 320x240, 20000 points, L_R = 16\): orbiting, median frame [0-9.]+ ms .* over 59 frames" \
+  grep -q "^lucent render .* --repeat 24 --bg 0.25,0.5,0.75 .* --eye .* -o view.png" "$out/log.txt" ||
+    { echo "$backend: no equivalent command with the loaded view"; exit 1; }
+  grep -Eq "^timing \($backend back end, 320x240, 20000 points, L_R = 24\): orbiting, median frame [0-9.]+ ms .* over 59 frames" \
     "$out/log.txt" || { echo "$backend: no timing line"; exit 1; }
 done
 echo "ok"

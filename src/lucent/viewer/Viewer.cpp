@@ -153,6 +153,11 @@ private:
     void DrawPickMarker();
     void Screenshot(int scale);
     void ExportSweep();
+    Result<void> Rebuild();  // the splat buffer for the points settings of the panel
+    // The panel's "save view" and "load view" buttons and the save-view and load-view
+    // test actions, on the view file of the panel.
+    Result<void> SaveViewFile();
+    Result<void> LoadViewFile();
     void Note(std::string text) {
         status_ = text;
         if (log_) log_(text);
@@ -250,13 +255,11 @@ Result<void> App::RunAutoActions(int fw, int fh) {
             sweepFrames_ = 4;
             ExportSweep();
         } else if (action == "save-view") {
-            ViewState v{camera_, request_};
-            v.request.light = LightText(lightDir_);
-            LUCENT_TRY(SaveView(v, options_.outputDir / viewPath_));
+            LUCENT_TRY(SaveViewFile());
         } else if (action == "load-view") {
-            auto v = LoadView(options_.outputDir / viewPath_, ViewState{camera_, request_});
-            if (!v) return Fail(v.error());
-            Note("view loaded");
+            LUCENT_TRY(LoadViewFile());
+            // Now, as the next frame would: the actions after this one see the loaded view.
+            if (rebuild_) LUCENT_TRY(Rebuild());
         } else if (action == "copy-command") {
             Note(Command());
         } else if (action == "timing") {
@@ -469,6 +472,55 @@ std::string App::Command() const {
     return cmd + pipelines::EquivalentOptions(r, c) + " -o view.png";
 }
 
+Result<void> App::Rebuild() {
+    rebuild_ = false;
+    request_.repeat = repeatUi_;
+    request_.opacity = opacityOn_ ? std::optional<double>(opacityUi_) : std::nullopt;
+    request_.pointSizePx = pointSizeUi_;
+    // Keeping s: derive it from the camera it was derived from; a new point size: from
+    // the current camera.
+    const camera::Camera sCamera = rebuildKeepsS_ ? prepared_.report.camera : camera_;
+    request_.eye = sCamera.eye, request_.lookAt = sCamera.lookAt, request_.up = sCamera.up;
+    request_.fovYDegrees = sCamera.fovYDegrees, request_.orthographic = sCamera.orthographic;
+    request_.orthoHeight = sCamera.orthoHeight;
+    request_.width = sCamera.width, request_.height = sCamera.height;
+    LUCENT_TRY(Prepare(true));
+    Note(fmt::format("rebuilt: L_R = {}, {} stored points, {} draws", request_.repeat, prepared_.report.storedSplats,
+                     prepared_.report.draws));
+    return {};
+}
+
+Result<void> App::SaveViewFile() {
+    ViewState v{camera_, request_};
+    v.request.light = LightText(lightDir_);
+    const std::filesystem::path p = options_.outputDir / viewPath_;
+    LUCENT_TRY(SaveView(v, p));
+    Note("view saved to " + p.string());
+    return {};
+}
+
+Result<void> App::LoadViewFile() {
+    const std::filesystem::path p = options_.outputDir / viewPath_;
+    auto v = LoadView(p, ViewState{camera_, request_});
+    if (!v) return Fail(v.error());
+    const bool rebuild = v->request.repeat != request_.repeat || v->request.opacity != request_.opacity ||
+                         v->request.pointSizePx != request_.pointSizePx;
+    const int w = camera_.width, h = camera_.height;  // the window's, not the file's
+    camera_ = v->camera;
+    camera_.width = w, camera_.height = h;
+    request_ = v->request;
+    if (auto l = shading::ParseLight(request_.light.empty() ? "front" : request_.light, request_.lightSpace, camera_.up))
+        lightDir_ = l->direction;
+    repeatUi_ = request_.repeat, opacityOn_ = bool(request_.opacity);
+    opacityUi_ = float(request_.opacity.value_or(0.5)), pointSizeUi_ = float(request_.pointSizePx);
+    if (rebuild) rebuild_ = true, rebuildKeepsS_ = false;
+    const Eigen::Vector3f& bg = request_.background;
+    Note(fmt::format("view loaded from {}: light {} ({} space), background {},{},{}, L_R = {}", p.string(), LightText(lightDir_),
+                     request_.lightSpace == shading::LightSpace::View ? "view" : "world", bg.x(), bg.y(), bg.z(),
+                     request_.repeat));
+    return {};
+}
+
 void App::Screenshot(int scale) {
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window_, &fw, &fh);
@@ -571,35 +623,11 @@ void App::Panel() {
             Note(command_);
         }
         ImGui::InputText("view file", viewPath_, sizeof viewPath_);
-        if (ImGui::Button("save view")) {
-            ViewState v{camera_, request_};
-            v.request.light = LightText(lightDir_);
-            const std::filesystem::path p = options_.outputDir / viewPath_;
-            if (auto ok = SaveView(v, p); !ok) Note(ok.error());
-            else Note("view saved to " + p.string());
-        }
+        if (ImGui::Button("save view"))
+            if (auto ok = SaveViewFile(); !ok) Note(ok.error());
         ImGui::SameLine();
-        if (ImGui::Button("load view")) {
-            const std::filesystem::path p = options_.outputDir / viewPath_;
-            auto v = LoadView(p, ViewState{camera_, request_});
-            if (!v) {
-                Note(v.error());
-            } else {
-                const bool rebuild = v->request.repeat != request_.repeat || v->request.opacity != request_.opacity ||
-                                     v->request.pointSizePx != request_.pointSizePx;
-                const int w = camera_.width, h = camera_.height;
-                camera_ = v->camera;
-                camera_.width = w, camera_.height = h;
-                request_ = v->request;
-                if (auto l = shading::ParseLight(request_.light.empty() ? "front" : request_.light, request_.lightSpace,
-                                                 camera_.up))
-                    lightDir_ = l->direction;
-                repeatUi_ = request_.repeat, opacityOn_ = bool(request_.opacity);
-                opacityUi_ = float(request_.opacity.value_or(0.5)), pointSizeUi_ = float(request_.pointSizePx);
-                if (rebuild) rebuild_ = true, rebuildKeepsS_ = false;
-                Note("view loaded from " + p.string());
-            }
-        }
+        if (ImGui::Button("load view"))
+            if (auto ok = LoadViewFile(); !ok) Note(ok.error());
     }
     if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
     ImGui::End();
@@ -648,24 +676,7 @@ Result<void> App::Run() {
             moving_ = true;
         }
         Panel();
-        if (rebuild_) {
-            rebuild_ = false;
-            request_.repeat = repeatUi_;
-            request_.opacity = opacityOn_ ? std::optional<double>(opacityUi_) : std::nullopt;
-            request_.pointSizePx = pointSizeUi_;
-            // Keeping s: derive it from the camera it was derived from; a new point size:
-            // from the current camera.
-            const camera::Camera sCamera = rebuildKeepsS_ ? prepared_.report.camera : camera_;
-            request_.eye = sCamera.eye, request_.lookAt = sCamera.lookAt, request_.up = sCamera.up;
-            request_.fovYDegrees = sCamera.fovYDegrees, request_.orthographic = sCamera.orthographic;
-            request_.orthoHeight = sCamera.orthoHeight;
-            request_.width = sCamera.width, request_.height = sCamera.height;
-            const camera::Camera keep = camera_;
-            if (auto ok = Prepare(true); !ok) return ok;
-            camera_ = keep;
-            Note(fmt::format("rebuilt: L_R = {}, {} stored points, {} draws", request_.repeat,
-                             prepared_.report.storedSplats, prepared_.report.draws));
-        }
+        if (rebuild_) LUCENT_TRY(Rebuild());
 
         int fw = 0, fh = 0;
         glfwGetFramebufferSize(window_, &fw, &fh);

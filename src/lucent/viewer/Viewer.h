@@ -37,7 +37,8 @@ struct ViewerOptions {
     std::filesystem::path autoScreenshot;
     // Testing: run these panel actions once the image first converges, then wait for it
     // to converge again before the screenshot: pick (the window centre), screenshot (2x),
-    // sweep (4 frames), save-view, load-view, copy-command, timing (orbit for 60 frames,
+    // sweep (4 frames), save-view, load-view (as the panel's button, rebuilding at once
+    // if L_R, opacity or point size changed), copy-command, timing (orbit for 60 frames,
     // then log the median frame time while moving and the time to converge once still).
     std::vector<std::string> autoActions;
     // Progress of the preparation (at start and on rebuilds), e.g. a terminal bar: at
