@@ -1,0 +1,138 @@
+#pragma once
+// Inside lucent_viewer only: the window's state, one small struct per part. Viewer.cpp
+// holds the window, the frame loop and the actions; ViewerPanel.cpp the ImGui panel.
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lucent/camera/Camera.h"
+#include "lucent/pipelines/RenderPipeline.h"
+#include "lucent/spbr/FrameSettings.h"
+#include "lucent/spbr/Picking.h"
+#include "lucent/viewer/RenderBackend.h"
+#include "lucent/viewer/Viewer.h"
+
+struct GLFWwindow;
+
+namespace lucent::viewer {
+
+class App {
+public:
+    App(PointCloud cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
+        const std::function<void(std::string_view)>& log, const std::function<void(std::string_view)>& warn);
+    ~App();
+    Result<void> Run();
+
+private:
+    using Clock = std::chrono::steady_clock;
+
+    struct Window {
+        GLFWwindow* handle = nullptr;
+        bool glfwReady = false, imguiReady = false;
+        std::string glRenderer;  // GL_RENDERER: shown, and "auto" picks the back end by it
+    };
+    struct Size {
+        int width = 0, height = 0;
+    };
+    // The progressive image in the window and the frame budget that refines it.
+    struct Refinement {
+        spbr::FrameSettings shown;  // what the back end's image is of
+        bool haveShown = false;     // false: start the image again next frame
+        double msPerSubset = 5;     // measured: how many subsets fit in a frame's budget
+        bool moving = false;        // the view changes this frame: a small budget
+        int framesSinceMove = 0;
+    };
+    // The panel's points settings; a change needs a new splat buffer.
+    struct PointsEdit {
+        int repeat = 100;
+        bool opacityOn = true;
+        float opacity = 0.5f;
+        float pointSizePx = 1;
+        bool pending = false;  // rebuild before the next frame
+        bool keepS = true;     // L_R, opacity: keep s; point size: derive s anew
+        void Read(const pipelines::RenderRequest& r);
+        void Write(pipelines::RenderRequest& r) const;
+    };
+    struct LightSweep {
+        bool live = false;  // turning in the window
+        float degreesPerSecond = 45;
+        int frames = 72;  // exported
+    };
+    struct Pick {
+        spbr::PickResult result;
+        int layer = -1;             // shown and lit; -1: none
+        int px = -1000, py = -1000; // where, to tell a click again on the same spot
+    };
+    struct PanelState {
+        int screenshotScale = 1;  // index: 1 is 2x
+        char viewPath[512] = "view.json";
+        std::string status;  // the last note
+    };
+    // The "timing" auto action: orbit for a number of frames as a user dragging would,
+    // then time the refinement to convergence once still; one line reports both.
+    struct Timing {
+        static constexpr int kFrames = 60;
+        int framesLeft = 0;
+        std::vector<double> frameMs;
+        std::vector<int> subsets;  // drawn in each moving frame
+        Clock::time_point stillSince;
+        bool waitingToConverge = false;
+        bool Running() const { return framesLeft > 0 || waitingToConverge; }
+    };
+
+    // Window, preparation, the frame (Viewer.cpp).
+    Result<void> OpenWindow();
+    Result<void> Prepare(bool keepCamera);
+    Result<void> Rebuild();  // for the panel's points settings
+    Size FramebufferSize() const;
+    spbr::FrameSettings CurrentFrame(int width, int height) const { return FrameWithLight(width, height, lightDir_); }
+    spbr::FrameSettings FrameWithLight(int width, int height, const Eigen::Vector3d& light) const;
+    int RefineImage(int fw, int fh);  // returns the subsets drawn
+    Result<void> SaveWindowImage(int fw, int fh, int frames);
+    void HandleMouse();
+    // Light: lightDir_ is in request_.lightSpace; the widgets work in view space.
+    void SetLightFromView(const Eigen::Vector3d& viewDir);
+    Eigen::Vector3d LightInView() const;
+    static Eigen::Vector3d SpherePoint(double x, double y);
+    void PickAt(int px, int py);
+    void ApplyPickedLayer();
+    void DrawPickMarker();
+    // Files and the command line.
+    void Screenshot(int scale);
+    void ExportSweep();
+    Result<void> SaveViewFile();  // "save view" and the save-view action
+    Result<void> LoadViewFile();  // "load view" and the load-view action
+    std::string Command() const;
+    void Note(std::string text);
+    void TimingStep(double frameSeconds, int subsetsThisFrame);
+    Result<void> RunAutoActions(int fw, int fh);
+    // The panel (ViewerPanel.cpp).
+    void Panel();
+    void LightWidget();
+
+    PointCloud cloud_;                  // cleaned by the first PrepareRender (normals estimated if absent)
+    std::vector<float> areaPerPoint_;   // the density estimate, kept across rebuilds
+    pipelines::RenderRequest request_;  // the current parameters (light as x,y,z text)
+    ViewerOptions options_;
+    std::function<void(std::string_view)> log_, warn_;
+
+    Window window_;
+    bool useGpu_ = true;
+    pipelines::PreparedRender prepared_;
+    std::unique_ptr<RenderBackend> backend_;
+    camera::Camera camera_;
+    Eigen::Vector3d lightDir_{0, 0, 1};
+    Refinement image_;
+    PointsEdit points_;
+    LightSweep sweep_;
+    Pick pick_;
+    PanelState panel_;
+    Timing timing_;
+};
+
+}  // namespace lucent::viewer
