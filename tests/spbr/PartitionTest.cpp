@@ -89,8 +89,11 @@ TEST_P(Partition, TwoSubsetRangesAddUpToTheWholeImage) {
 
     for (const int split : {1, 9, 23}) {
         SCOPED_TRACE(split);
-        const SplatBuffer first = BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, {.subsetBegin = 0, .subsetEnd = split});
-        const SplatBuffer second = BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, {.subsetBegin = split, .subsetEnd = kRepeat});
+        SplatBufferPart firstPart, secondPart;
+        firstPart.subsetBegin = 0, firstPart.subsetEnd = split;
+        secondPart.subsetBegin = split, secondPart.subsetEnd = kRepeat;
+        const SplatBuffer first = BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, firstPart);
+        const SplatBuffer second = BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, secondPart);
         EXPECT_LT(first.splats.size(), whole.splats.size());
         EXPECT_LT(second.splats.size(), whole.splats.size());
         EXPECT_EQ(first.DrawCount() + second.DrawCount(), whole.DrawCount());
@@ -127,8 +130,9 @@ TEST_P(Partition, PartsHeldAsSeparateCloudsGiveTheWholeImage) {
             part.nx.push_back(cloud.nx[i]), part.ny.push_back(cloud.ny[i]), part.nz.push_back(cloud.nz[i]);
             ids.push_back(i), partM.push_back(m[i]);
         }
-        const SplatBuffer buffer = BuildSplatBuffer(part, partM, kRepeat, kSeed, {},
-                                                    {.ids = ids, .mortonBounds = box, .subsetBegin = begin, .subsetEnd = end});
+        SplatBufferPart layout;
+        layout.ids = ids, layout.mortonBounds = box, layout.subsetBegin = begin, layout.subsetEnd = end;
+        const SplatBuffer buffer = BuildSplatBuffer(part, partM, kRepeat, kSeed, {}, layout);
         EXPECT_EQ(buffer.splats.size(), part.Size());
         ASSERT_TRUE(total.Add(SumsOf(buffer, f)).has_value());
     }
@@ -136,7 +140,7 @@ TEST_P(Partition, PartsHeldAsSeparateCloudsGiveTheWholeImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Views, Partition, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "Orthographic" : "Perspective"; });
+                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "Orthographic" : "Perspective"; });
 
 TEST(SubsetSums, RefuseToAddOverlappingSubsetsOrOtherSizes) {
     SubsetSums a(4, 3, 10), b(4, 3, 10), c(5, 3, 10);
@@ -174,7 +178,9 @@ TEST(SplatBufferPart, PointsKeepTheirSubsetsUnderAnIdOffset) {
         tail.x.push_back(cloud.x[i]), tail.y.push_back(cloud.y[i]), tail.z.push_back(cloud.z[i]);
         tail.rgba.push_back(cloud.rgba[i]);
     }
-    const SplatBuffer part = BuildSplatBuffer(tail, {}, kRepeat, kSeed, {}, {.firstId = half});
+    SplatBufferPart offset;
+    offset.firstId = half;
+    const SplatBuffer part = BuildSplatBuffer(tail, {}, kRepeat, kSeed, {}, offset);
     std::size_t checked = 0;
     for (int j = 0; j < kRepeat; ++j)
         part.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) {
