@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 
 #include "CliSupport.h"
+#include "lucent/io/FilePaths.h"
 #include "Commands.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/SpbrReader.h"
@@ -25,12 +26,6 @@ struct ConvertArgs {
     bool quiet = false;
 };
 
-std::string LowerExtension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
 // Reads the inputs as one scene; text inputs use `columns` when it is given.
 Result<PointCloud> ReadInputs(const std::vector<std::string>& inputs, const std::string& columns, const io::ReadOptions& options) {
     std::optional<io::TextColumns> layout;
@@ -41,7 +36,7 @@ Result<PointCloud> ReadInputs(const std::vector<std::string>& inputs, const std:
     }
     PointCloud merged;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
-        const std::string ext = LowerExtension(inputs[i]);
+        const std::string ext = io::LowerExtension(inputs[i]);
         const bool text = ext == ".xyz" || ext == ".txt" || ext == ".csv";
         auto cloud = layout && text ? io::ReadXyzColumns(inputs[i], options, *layout) : io::ReadPointCloud(inputs[i], options);
         if (!cloud) return Fail(cloud.error());
@@ -53,11 +48,8 @@ Result<PointCloud> ReadInputs(const std::vector<std::string>& inputs, const std:
 
 int RunConvert(const ConvertArgs& args) {
     const std::filesystem::path output(args.output);
-    std::error_code ec;
-    if (std::filesystem::exists(output, ec))
-        for (const std::string& input : args.inputs)
-            if (std::filesystem::equivalent(output, input, ec))
-                return ReportError(output.string() + ": output would overwrite the input " + input);
+    const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
+    if (auto ok = io::CheckNotAnInput(output, inputs); !ok) return ReportError(ok.error());
 
     const ProgressFn progress = TerminalProgress(args.quiet);
     io::ReadOptions readOptions;
@@ -67,8 +59,8 @@ int RunConvert(const ConvertArgs& args) {
     writeOptions.binary = !args.ascii;
     writeOptions.progress = progress;
 
-    const std::string outExt = LowerExtension(output);
-    if (args.inputs.size() == 1 && outExt == ".spbr" && LowerExtension(args.inputs[0]) == ".spbr") {
+    const std::string outExt = io::LowerExtension(output);
+    if (args.inputs.size() == 1 && outExt == ".spbr" && io::LowerExtension(args.inputs[0]) == ".spbr") {
         auto file = io::ReadSpbrFile(args.inputs[0], readOptions);
         if (!file) return ReportError(file.error());
         if (auto ok = io::WriteSpbrFile(file->cloud, file->settings, output, writeOptions); !ok) return ReportError(ok.error());

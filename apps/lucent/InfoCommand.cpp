@@ -16,6 +16,7 @@
 #include <fmt/core.h>
 
 #include "CliSupport.h"
+#include "lucent/io/FilePaths.h"
 #include "Commands.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NeighbourGrid.h"
@@ -104,8 +105,8 @@ int RunInfo(const InfoArgs& args) {
         io::ReadOptions options;
         options.warn = Warn;
         options.progress = TerminalProgress(args.quiet);
-        const std::string ext = path.extension().string();
-        const bool text = ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".XYZ" || ext == ".TXT" || ext == ".CSV";
+        const std::string ext = io::LowerExtension(path);
+        const bool text = ext == ".xyz" || ext == ".txt" || ext == ".csv";
         auto cloud = layout && text ? io::ReadXyzColumns(path, options, *layout) : io::ReadPointCloud(path, options);
         if (!cloud) {
             status = ReportError(cloud.error());

@@ -12,6 +12,7 @@
 #include <fmt/core.h>
 
 #include "CliSupport.h"
+#include "lucent/io/FilePaths.h"
 #include "Commands.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
@@ -38,16 +39,6 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Refuses an output that is one of the inputs (by file identity, not by spelling).
-Result<void> CheckNotAnInput(const std::filesystem::path& output, const std::vector<std::string>& inputs) {
-    std::error_code ec;
-    if (!std::filesystem::exists(output, ec)) return {};
-    for (const std::string& input : inputs)
-        if (std::filesystem::equivalent(output, input, ec))
-            return Fail(output.string() + ": output would overwrite the input " + input);
-    return {};
-}
-
 Result<void> CheckArgs(const NormalsArgs& args) {
     const bool radiusGiven = args.radiusOption->count() > 0, knnGiven = args.knnOption->count() > 0;
     if (radiusGiven && !(args.radius > 0) )
@@ -64,7 +55,8 @@ int RunNormals(const NormalsArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     if (auto valid = CheckArgs(args); !valid) return ReportError(valid.error());
     const std::filesystem::path output(args.output);
-    if (auto same = CheckNotAnInput(output, args.inputs); !same) return ReportError(same.error());
+    const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
+    if (auto same = io::CheckNotAnInput(output, inputs); !same) return ReportError(same.error());
 
     const ProgressFn progress = TerminalProgress(args.quiet);
     io::ReadOptions readOptions;

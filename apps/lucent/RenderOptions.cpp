@@ -59,45 +59,60 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
 }
 
-std::vector<std::string> ApplySpbrSettings(const io::SpbrSettings& f, RenderOptionArgs& a) {
-    auto given = [&](const char* option) { return a.command && a.command->count(option) > 0; };
-    auto vec = [](const Eigen::Vector3d& v) { return fmt::format("{:.17g},{:.17g},{:.17g}", v.x(), v.y(), v.z()); };
-    auto& r = a.request;
-    std::vector<std::string> notes;
-    // The file's author set opacity through its point density and repeat level (SPBR's
-    // own model), so keep it unless --opacity asks otherwise.
-    if (f.repeatLevel && !given("--repeat")) r.repeat = *f.repeatLevel;
-    if (f.repeatLevel && !given("--opacity")) a.naturalDensity = true;
-    if (f.imageResolutionPx && !given("--size")) a.size = fmt::format("{0}x{0}", *f.imageResolutionPx);
-    if (f.background && !given("--bg"))
-        a.bg = fmt::format("#{:02x}{:02x}{:02x}", (*f.background)[0], (*f.background)[1], (*f.background)[2]);
-    if (f.shading && !*f.shading && !given("--no-shading")) r.shading = false;
-    if (f.lambert && !given("--kd")) r.kd = f.lambert->kd;
-    if (f.lambert && !given("--ka")) r.ka = f.lambert->ka;
-    if (f.phong) notes.emplace_back("#/PhongShading: Lucent shades with Eqs. 6-7 (Lambert); using its kd and ka");
-    if (f.phong && !f.lambert && !given("--kd")) r.kd = f.phong->kd;
-    if (f.phong && !f.lambert && !given("--ka")) r.ka = f.phong->ka;
-    if (f.cameraPosition && !given("--eye")) a.eye = vec(*f.cameraPosition);
-    if (f.lookAt && !given("--look-at")) a.lookAt = vec(*f.lookAt);
-    if (f.viewAngleDeg && !given("--fov")) r.fovYDegrees = *f.viewAngleDeg;
-    if (f.orthographic && !given("--ortho")) r.orthographic = *f.orthographic;
-    if (f.cameraZoom) notes.emplace_back("#/CameraZoom is ignored: set --eye or --fov instead");
-    return notes;
+namespace {
+
+// RenderRequest field names (as library errors and the Python keywords say them) and the
+// flag each comes from where the two differ.
+struct FieldFlag {
+    std::string_view field, flag;
+};
+constexpr FieldFlag kFieldFlags[] = {
+    {"width", "--size"}, {"height", "--size"}, {"background", "--bg"}, {"shading", "--no-shading"},
+    {"ortho", "--ortho"}, {"orthographic", "--ortho"}, {"fov_y_degrees", "--fov"}, {"point_size_px", "--point-size"},
+};
+
+std::string FlagOf(std::string_view field) {
+    for (const auto& f : kFieldFlags)
+        if (f.field == field) return std::string(f.flag);
+    std::string flag = "--" + std::string(field);
+    for (char& c : flag) c = c == '_' ? '-' : c;
+    return flag;
+}
+
+}  // namespace
+
+std::string FlagError(std::string_view message) {
+    const std::size_t colon = message.find(": ");
+    if (colon == std::string_view::npos) return std::string(message);
+    const std::string_view field = message.substr(0, colon);
+    const bool isField = !field.empty() && field.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string_view::npos;
+    if (!isField) return std::string(message);
+    return FlagOf(field) + std::string(message.substr(colon));
+}
+
+bool GivenOnCommandLine(const RenderOptionArgs& a, std::string_view field) {
+    if (!a.command) return false;
+    const std::string flag = FlagOf(field);
+    if (field == "opacity") return a.command->count("--opacity") > 0 || a.command->count("--natural-density") > 0;
+    return a.command->count(flag) > 0;
 }
 
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
     pipelines::RenderRequest r = a.request;
     LUCENT_TRY(ParseSize(a.size, r.width, r.height));
     auto bg = shading::ParseColour(a.bg);
-    LUCENT_TRY(bg);
+    if (!bg) return Fail(FlagError(bg.error()));
     r.background = *bg;
-    auto space = shading::ParseLightSpace(a.lightSpace);
-    LUCENT_TRY(space);
-    r.lightSpace = *space;
-    r.light = a.light;
     auto up = ParseVec3(a.up, "--up");
     LUCENT_TRY(up);
     r.up = *up;
+    auto space = shading::ParseLightSpace(a.lightSpace);
+    if (!space) return Fail(FlagError(space.error()));
+    // No --light: the space's natural default, front (view) or top (world).
+    const std::string lightText = !a.light.empty() ? a.light : *space == shading::LightSpace::View ? "front" : "top";
+    auto light = shading::ParseLight(lightText, *space, r.up);
+    if (!light) return Fail(FlagError(light.error()));
+    r.light = *light;
     if (!a.eye.empty()) {
         auto v = ParseVec3(a.eye, "--eye");
         LUCENT_TRY(v);
@@ -108,13 +123,14 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
         LUCENT_TRY(v);
         r.lookAt = *v;
     }
-    if (!a.naturalDensity) r.opacity = a.opacity;
+    if (a.naturalDensity) r.opacity.reset();
+    else r.opacity = a.opacity;
     if (!a.colour.empty()) {
         auto mode = ParseColourMode(a.colour);
-        LUCENT_TRY(mode);
+        if (!mode) return Fail(FlagError(mode.error()));
         r.colour = *mode;
     }
-    LUCENT_TRY(pipelines::Validate(r));
+    if (auto valid = pipelines::Validate(r); !valid) return Fail(FlagError(valid.error()));
     return r;
 }
 

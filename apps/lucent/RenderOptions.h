@@ -3,12 +3,12 @@
 // once so that every command that renders (render, view --headless) accepts them under
 // the same names.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "lucent/core/Result.h"
-#include "lucent/io/SpbrReader.h"
 #include "lucent/pipelines/RenderPipeline.h"
 
 namespace lucent::cli {
@@ -24,12 +24,13 @@ struct RenderOptionArgs {
 
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& args);
 
-// Settings read from an SPBR file's header (#/RepeatLevel, #/CameraPosition, ...) become
-// the defaults of the options the user did not give: command-line options override
-// the file. Returns notes on directives Lucent does not use.
-std::vector<std::string> ApplySpbrSettings(const io::SpbrSettings& settings, RenderOptionArgs& args);
-
 // Parses the text options and validates the whole request; errors name the option.
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& args);
+
+// Whether the user gave the option behind a RenderRequest field name ("look_at", "bg").
+bool GivenOnCommandLine(const RenderOptionArgs& args, std::string_view field);
+
+// A library error "field: message" as the CLI says it: "--flag: message".
+std::string FlagError(std::string_view libraryError);
 
 }  // namespace lucent::cli

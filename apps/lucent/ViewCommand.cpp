@@ -1,6 +1,5 @@
 // lucent view INPUT... [--backend gpu|cpu|auto] [--headless -o OUT.{png,pfm}]: the
 // interactive viewer, or its GPU renderer without a window.
-#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -10,12 +9,10 @@
 #include "CliSupport.h"
 #include "Commands.h"
 #include "RenderOptions.h"
-#include "lucent/io/PfmFile.h"
-#include "lucent/io/PngFile.h"
-#include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/FilePaths.h"
+#include "lucent/io/ImageFile.h"
+#include "lucent/pipelines/Scene.h"
 #ifdef LUCENT_HAVE_VIEWER
-#include "lucent/render_gpu/GlRenderer.h"
-#include "lucent/render_gpu/HeadlessContext.h"
 #include "lucent/viewer/Viewer.h"
 #endif
 
@@ -32,73 +29,51 @@ struct ViewArgs {
     RenderOptionArgs options;
 };
 
-#ifdef LUCENT_HAVE_VIEWER
-double SecondsSince(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-// Headless: the GPU path at full L_R, no window, no X server (EGL).
-int RunHeadless(const ViewArgs& a, const std::unique_ptr<render_gpu::HeadlessContext>& context, PointCloud cloud,
-                const pipelines::RenderRequest& request) {
-    const std::string ext = a.output.extension().string();
-    const ProgressFn progress = TerminalProgress(a.quiet);
-    auto prepared = pipelines::PrepareRender(cloud, request, [](std::string_view w) { Warn(w); }, progress);
-    if (!prepared) return ReportError(prepared.error());
-    cloud = PointCloud();
-    const auto start = std::chrono::steady_clock::now();
-    auto renderer = render_gpu::GlRenderer::Create(prepared->buffer);
-    if (!renderer) return ReportError(renderer.error());
-    const double upload = SecondsSince(start);
-    const auto renderStart = std::chrono::steady_clock::now();
-    const ImageRGB image = (*renderer)->Render(prepared->frame);
-    const double render = SecondsSince(renderStart);
-    const auto& report = prepared->report;
-    const Result<void> written = ext == ".png" ? io::WritePng(image, a.output, pipelines::DescribeRender(request, report))
-                                               : io::WritePfm(image, a.output);
-    if (!written) return ReportError(written.error());
+// Headless: the GPU back end at full L_R, no window, no X server (EGL).
+int RunHeadless(const ViewArgs& a, pipelines::Scene scene, pipelines::RenderRequest request) {
+    request.backend = pipelines::Backend::Gpu;
+    pipelines::JobControl job;
+    job.warn = [](std::string_view w) { Warn(FlagError(w)); };
+    job.progress = TerminalProgress(a.quiet);
+    auto result = pipelines::RenderCloud(std::move(scene.cloud), request, job);
+    if (!result) return ReportError(FlagError(result.error()));
+    const auto& report = result->report;
+    if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(request, report)); !written)
+        return ReportError(written.error());
     if (!a.quiet)
-        fmt::print(stderr,
-                   "lucent: {} points ({} draws over L_R = {}), {}x{} on {} ({}): prepared in {:.2f} s, uploaded {:.0f} MB "
-                   "in {:.2f} s, rendered in {:.2f} s -> {}\n",
-                   report.points, report.draws, request.repeat, request.width, request.height,
-                   render_gpu::CurrentRenderer(), context->Platform(), report.secondsPrepare,
-                   double((*renderer)->PointBytes()) / 1e6, upload, render, a.output.string());
+        fmt::print(stderr, "lucent: {} points ({} draws over L_R = {}), {}x{} on {}: prepared in {:.2f} s, rendered in {:.2f} s -> {}\n",
+                   report.points, report.draws, request.repeat, request.width, request.height, report.renderer,
+                   report.secondsPrepare, report.secondsRender, a.output.string());
     return 0;
 }
-#endif
 
 int Run(const ViewArgs& a) {
     if (a.headless) {
-        const std::string ext = a.output.extension().string();
         if (a.output.empty()) return ReportError("--headless needs -o OUT.png or OUT.pfm");
-        if (ext != ".png" && ext != ".pfm") return ReportError(fmt::format("{}: output must end in .png or .pfm", a.output.string()));
-        std::error_code ec;
-        for (const auto& in : a.inputs)
-            if (std::filesystem::exists(a.output) && std::filesystem::equivalent(in, a.output, ec))
-                return ReportError(fmt::format("{}: refusing to write the image over an input", a.output.string()));
+        if (auto ok = io::CheckImageOutput(a.output); !ok) return ReportError(ok.error());
+        if (auto ok = io::CheckNotAnInput(a.output, a.inputs); !ok) return ReportError(ok.error());
     }
 #ifndef LUCENT_HAVE_VIEWER
-    return ReportError("this lucent was built without OpenGL (LUCENT_BUILD_VIEWER off): use `lucent render` instead");
-#else
-    auto backend = viewer::ParseBackend(a.backend);
-    if (!backend) return ReportError(backend.error());
+    if (!a.headless)
+        return ReportError("this lucent was built without OpenGL (LUCENT_BUILD_VIEWER off): use `lucent render` instead");
+#endif
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
-    // Headless: find out about OpenGL before reading what may be gigabytes of points.
-    std::unique_ptr<render_gpu::HeadlessContext> context;
-    if (a.headless) {
-        auto created = render_gpu::HeadlessContext::Create();
-        if (!created) return ReportError(created.error());
-        context = std::move(*created);
-    }
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(a.quiet);
-    auto cloud = io::ReadPointClouds(a.inputs, readOptions);
-    if (!cloud) return ReportError(cloud.error());
-    if (cloud->Empty()) return ReportError(fmt::format("{}: no points to show", a.inputs.front().string()));
-    if (a.headless) return RunHeadless(a, context, std::move(*cloud), *request);
-
+    auto scene = pipelines::LoadScene(a.inputs, readOptions);
+    if (!scene) return ReportError(scene.error());
+    if (scene->spbr)
+        for (const auto& note : pipelines::ApplySpbrSettings(*scene->spbr, *request, [&](std::string_view field) {
+                 return GivenOnCommandLine(a.options, field);
+             }))
+            Warn(scene->spbrPath.string() + ": " + note);
+    if (auto valid = pipelines::Validate(*request); !valid) return ReportError(FlagError(valid.error()));
+    if (a.headless) return RunHeadless(a, std::move(*scene), *request);
+#ifdef LUCENT_HAVE_VIEWER
+    auto backend = viewer::ParseBackend(a.backend);
+    if (!backend) return ReportError(backend.error());
     viewer::ViewerOptions options;
     options.backend = *backend;
     options.inputs = a.inputs;
@@ -109,10 +84,12 @@ int Run(const ViewArgs& a) {
     options.autoActions = a.autoActions;
     options.progress = TerminalProgress(a.quiet);
     if (options.autoFrames > 0 && options.autoScreenshot.empty()) return ReportError("--auto-frames needs --auto-screenshot");
-    const auto shown = viewer::RunViewer(std::move(*cloud), *request, options, [](std::string_view line) { fmt::print("{}\n", line); },
-                                         [](std::string_view w) { Warn(w); });
-    if (!shown) return ReportError(shown.error());
+    const auto shown = viewer::RunViewer(std::move(scene->cloud), *request, options, [](std::string_view line) { fmt::print("{}\n", line); },
+                                         [](std::string_view w) { Warn(FlagError(w)); });
+    if (!shown) return ReportError(FlagError(shown.error()));
     return 0;
+#else
+    return 1;
 #endif
 }
 

@@ -1,4 +1,17 @@
-# One static library per module; a dependency that breaks the layering is a link error.
+# One static library per module. Each module's headers are reachable only through its own
+# include folder (build/include/<module>/lucent/<module>, a link to src/lucent/<module>),
+# which a target gets by linking the module: a header that reaches a module its target
+# does not link fails to compile, so the layering below is enforced at compile time.
+function(lucent_module target module)
+  set(root ${CMAKE_BINARY_DIR}/include/${module})
+  file(MAKE_DIRECTORY ${root}/lucent)
+  if(NOT EXISTS ${root}/lucent/${module})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/lucent/${module} SYMBOLIC)
+  endif()
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+
+# The modules and who links whom:
 #   core  <- io, index, camera, scene
 #   shading <- core, camera
 #   spbr       <- core, camera, shading, index: the SPBR model every renderer shares

@@ -11,14 +11,19 @@ endfunction()
 lucent_render_error(RejectsAMissingInput "^lucent: missing.ply: cannot open" render missing.ply -o out.png)
 lucent_render_error(RejectsAnUnknownImageType "^lucent: out.jpg: output must end in .png or .pfm"
                     render missing.ply -o out.jpg)
-lucent_render_error(RejectsKdAboveOne "^lucent: --kd must lie in \\[0, 1\\], got 1.5" render missing.ply -o out.png --kd 1.5)
+lucent_render_error(RejectsKdAboveOne "^lucent: --kd: must lie in \\[0, 1\\], got 1.5" render missing.ply -o out.png --kd 1.5)
 lucent_render_error(RejectsABadSize "^lucent: --size: expected WxH such as 1920x1080, got '640'"
                     render missing.ply -o out.png --size 640)
 lucent_render_error(RejectsBackgroundAboveOne "^lucent: --bg: components are floats in \\[0, 1\\], got 1.2"
                     render missing.ply -o out.png --bg 0.5,1.2,0)
 lucent_render_error(RejectsAViewPresetInWorldSpace "^lucent: --light: 'front' is not a world-space preset"
                     render missing.ply -o out.png --light-space world --light front)
-lucent_render_error(RejectsOpacityOne "^lucent: --opacity must lie in \\(0, 1\\), got 1" render missing.ply -o out.png --opacity 1)
+lucent_render_error(RejectsOpacityOne "^lucent: --opacity: must lie in \\(0, 1\\), got 1" render missing.ply -o out.png --opacity 1)
+# Library errors name RenderRequest fields ("point_size: ..."); the CLI says the flag.
+lucent_render_error(NamesTheFlagOfALibraryField "^lucent: --point-size: must lie in \\(0, 64\\], got 70"
+                    render missing.ply -o out.png --point-size 70)
+lucent_render_error(NamesTheFlagOfATwoWordField "^lucent: --eye: is the same point as look_at"
+                    render missing.ply -o out.png --eye 1,2,3 --look-at 1,2,3)
 lucent_render_error(RejectsAnUnknownColourMode "^lucent: --color: expected rgb, intensity, height, class or uniform"
                     render missing.ply -o out.png --color sepia)
 

@@ -66,7 +66,7 @@ TEST(Colourize, ParsesModeNames) {
     EXPECT_EQ(*ParseColourMode("class"), ColourMode::Class);
     auto bad = ParseColourMode("rainbow");
     ASSERT_FALSE(bad);
-    EXPECT_EQ(bad.error(), "--color: expected rgb, intensity, height, class or uniform, got 'rainbow'");
+    EXPECT_EQ(bad.error(), "color: expected rgb, intensity, height, class or uniform, got 'rainbow'");
 }
 
 }  // namespace

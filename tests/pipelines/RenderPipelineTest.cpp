@@ -1,6 +1,7 @@
 #include "lucent/pipelines/RenderPipeline.h"
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <fmt/core.h>
@@ -53,16 +54,22 @@ TEST(RenderPipeline, LookAtAloneKeepsTheViewingDirection) {
 TEST(RenderPipeline, RejectsBadOptionsByName) {
     RenderRequest r;
     r.repeat = 0;
-    EXPECT_EQ(Validate(r).error(), "--repeat must lie in [1, 65536], got 0");
+    EXPECT_EQ(Validate(r).error(), "repeat: must lie in [1, 65536], got 0");
     r = {};
     r.fovYDegrees = 180;
-    EXPECT_EQ(Validate(r).error(), "--fov must lie in (0, 180), got 180");
+    EXPECT_EQ(Validate(r).error(), "fov: must lie in (0, 180), got 180");
     r = {};
     r.width = 0;
     EXPECT_FALSE(Validate(r));
     r = {};
-    r.light = "sideways";
-    EXPECT_FALSE(Validate(r));
+    r.light.direction.setZero();
+    EXPECT_EQ(Validate(r).error(), "light: must be a non-zero direction");
+    r = {};
+    r.opacity = 1.0;
+    EXPECT_EQ(Validate(r).error(), "opacity: must lie in (0, 1), got 1");
+    r = {};
+    r.kd = 2;
+    EXPECT_EQ(Validate(r).error(), "kd: must lie in [0, 1], got 2");
 }
 
 TEST(RenderPipeline, EquivalentOptionsPinTheCamera) {
@@ -77,10 +84,10 @@ TEST(RenderPipeline, EquivalentOptionsPinTheCamera) {
 
 TEST(RenderPipeline, RendersTheSameImageForAnyThreadCountAndWarnsAboutSaturation) {
     RenderRequest r;
-    r.width = 80, r.height = 60, r.repeat = 10, r.kd = 0.8f, r.ka = 0.4f;
+    r.width = 80, r.height = 60, r.repeat = 10, r.kd = 0.8f, r.ka = 0.4f, r.opacity.reset();
     std::vector<std::string> notes;
     r.threads = 1;
-    auto one = RenderCloud(Box(30000), r, [&](std::string_view w) { notes.emplace_back(w); });
+    auto one = RenderCloud(Box(30000), r, {.warn = [&](std::string_view w) { notes.emplace_back(w); }});
     r.threads = 2;
     auto two = RenderCloud(Box(30000), r);
     ASSERT_TRUE(one && two);
@@ -93,7 +100,7 @@ TEST(RenderPipeline, RendersTheSameImageForAnyThreadCountAndWarnsAboutSaturation
 
 TEST(RenderPipeline, OpacityControlRaisesTheDrawsOfASparseCloud) {
     RenderRequest r;
-    r.width = 80, r.height = 60, r.repeat = 20;
+    r.width = 80, r.height = 60, r.repeat = 20, r.opacity.reset();
     auto natural = RenderCloud(Box(20000), r);
     r.opacity = 0.5;
     auto controlled = RenderCloud(Box(20000), r);
@@ -108,21 +115,62 @@ TEST(RenderPipeline, OpacityControlRaisesTheDrawsOfASparseCloud) {
 TEST(RenderPipeline, ReusesACachedDensityEstimate) {
     RenderRequest r;
     r.width = 80, r.height = 60, r.repeat = 20, r.opacity = 0.5;
-    PointCloud cloud = Box(20000);
-    std::vector<float> area;
-    auto first = PrepareRender(cloud, r, {}, {}, &area);
+    auto cloud = PrepareCloud(Box(20000), r);
+    ASSERT_TRUE(cloud);
+    auto first = PrepareRender(*cloud, r);
     ASSERT_TRUE(first);
-    ASSERT_EQ(area.size(), cloud.Size());
-    PointCloud fresh = Box(20000);
-    EXPECT_EQ(PrepareRender(fresh, r)->report.draws, first->report.draws);  // same as without a cache
+    std::vector<float>& area = cloud->areaPerPoint;
+    ASSERT_EQ(area.size(), cloud->cloud.Size());
+    auto fresh = PrepareCloud(Box(20000), r);
+    EXPECT_EQ(PrepareRender(*fresh, r)->report.draws, first->report.draws);  // same as without a cache
 
     // m = -L_R ln(1 - A) a / s: plant a so that m = 2 exactly at A = 0.5.
     const double s = first->frame.crossSection;
     std::fill(area.begin(), area.end(), float(2.0 * s / (-20.0 * std::log(0.5))));
-    auto second = PrepareRender(cloud, r, {}, {}, &area);
+    auto second = PrepareRender(*cloud, r);
     ASSERT_TRUE(second);
     EXPECT_NEAR(second->report.meanMultiplicity, 2.0, 1e-4);
-    EXPECT_NEAR(double(second->report.draws), 2.0 * double(cloud.Size()), 0.001 * double(cloud.Size()));
+    const double n = double(cloud->cloud.Size());
+    EXPECT_NEAR(double(second->report.draws), 2.0 * n, 0.001 * n);
+}
+
+// The library's defaults are the CLI's: opacity control at 0.25, front light in view space.
+TEST(RenderPipeline, DefaultsAreThoseOfLucentRender) {
+    const RenderRequest r;
+    ASSERT_TRUE(r.opacity.has_value());
+    EXPECT_EQ(*r.opacity, 0.25);
+    EXPECT_EQ(r.light.space, shading::LightSpace::View);
+    EXPECT_EQ(r.light.direction, Eigen::Vector3d(0, 0, 1));
+    EXPECT_EQ(r.repeat, 100);
+    EXPECT_EQ(r.width, 1024);
+}
+
+// Preparation consumes the caller's cloud and leaves the prepared one alone: two
+// renders from one prepared cloud give the same image, and the points are those given.
+TEST(RenderPipeline, PrepareRenderDoesNotChangeThePreparedCloud) {
+    RenderRequest r;
+    r.width = 40, r.height = 30, r.repeat = 6;
+    auto cloud = PrepareCloud(Box(5000), r);
+    ASSERT_TRUE(cloud);
+    const std::vector<float> x(cloud->cloud.x.begin(), cloud->cloud.x.end());
+    const std::vector<std::uint32_t> rgba(cloud->cloud.rgba.begin(), cloud->cloud.rgba.end());
+    auto a = PrepareRender(*cloud, r);
+    auto b = PrepareRender(*cloud, r);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(std::vector<float>(cloud->cloud.x.begin(), cloud->cloud.x.end()), x);
+    EXPECT_EQ(std::vector<std::uint32_t>(cloud->cloud.rgba.begin(), cloud->cloud.rgba.end()), rgba);
+    EXPECT_EQ(0, std::memcmp(a->buffer.splats.data(), b->buffer.splats.data(), a->buffer.MemoryBytes()));
+}
+
+// A cancelled job stops with "cancelled" and no image.
+TEST(RenderPipeline, ACancelledJobFailsCleanly) {
+    RenderRequest r;
+    r.width = 40, r.height = 30, r.repeat = 6;
+    CancelToken cancel;
+    cancel.Cancel();
+    auto result = RenderCloud(Box(5000, /*normals=*/false), r, {.cancel = &cancel});
+    ASSERT_FALSE(result);
+    EXPECT_EQ(result.error(), "cancelled");
 }
 
 TEST(RenderPipeline, EstimatesNormalsForACloudWithout) {

@@ -1,6 +1,7 @@
 #include "lucent/render_gpu/GlRenderer.h"
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -156,8 +157,7 @@ TEST(GlRenderer, HeadlessRequestMatchesLucentRender) {
     pipelines::RenderRequest request;
     request.width = 192, request.height = 144, request.repeat = 24;
     request.opacity = 0.5;
-    request.light = "top";
-    request.lightSpace = shading::LightSpace::World;
+    request.light = *shading::ParseLight("top", shading::LightSpace::World, request.up);
     request.background = {0.2f, 0.2f, 0.2f};
     auto cpu = pipelines::RenderCloud(LayeredScene(), request);
     ASSERT_TRUE(cpu) << cpu.error();
@@ -165,8 +165,9 @@ TEST(GlRenderer, HeadlessRequestMatchesLucentRender) {
     other.seed = 77;
     auto cpuOther = pipelines::RenderCloud(LayeredScene(), other);
     ASSERT_TRUE(cpuOther) << cpuOther.error();
-    PointCloud cloud = LayeredScene();
-    auto prepared = pipelines::PrepareRender(cloud, request);
+    auto cloud = pipelines::PrepareCloud(LayeredScene(), request);
+    ASSERT_TRUE(cloud) << cloud.error();
+    auto prepared = pipelines::PrepareRender(*cloud, request);
     ASSERT_TRUE(prepared) << prepared.error();
     EXPECT_GT(prepared->report.meanMultiplicity, 1.0);  // opacity control is at work
     auto gpu = GlRenderer::Create(prepared->buffer);
@@ -177,6 +178,27 @@ TEST(GlRenderer, HeadlessRequestMatchesLucentRender) {
     const Eigen::Vector3d meanGpu = MeanColour(gpuImage, 0, 192, 0, 144);
     const Eigen::Vector3d meanCpu = MeanColour(cpu->image, 0, 192, 0, 144);
     EXPECT_LT((meanGpu - meanCpu).cwiseAbs().maxCoeff(), 0.005);
+}
+
+// `lucent view --headless` is RenderCloud on the GPU back end: the same image, bit for
+// bit, as preparing the request and drawing it with a GlRenderer by hand.
+TEST(GlRenderer, RenderCloudOnTheGpuBackEndIsTheGlRenderersImage) {
+    pipelines::RenderRequest request;
+    request.width = 96, request.height = 72, request.repeat = 12, request.pointSizePx = 1.5;
+    request.backend = pipelines::Backend::Gpu;
+    auto viaPipeline = pipelines::RenderCloud(LayeredScene(), request);  // makes and drops its own context
+    LUCENT_GL_CONTEXT_OR_SKIP(context);
+    ASSERT_TRUE(viaPipeline) << viaPipeline.error();
+    EXPECT_NE(viaPipeline->report.renderer.find("("), std::string::npos);  // "<GL renderer> (<EGL platform>)"
+    auto cloud = pipelines::PrepareCloud(LayeredScene(), request);
+    ASSERT_TRUE(cloud) << cloud.error();
+    auto prepared = pipelines::PrepareRender(*cloud, request);
+    ASSERT_TRUE(prepared) << prepared.error();
+    auto gpu = GlRenderer::Create(prepared->buffer);
+    ASSERT_TRUE(gpu) << gpu.error();
+    const ImageRGB byHand = (*gpu)->Render(prepared->frame);
+    ASSERT_EQ(byHand.rgb.size(), viaPipeline->image.rgb.size());
+    EXPECT_EQ(0, std::memcmp(byHand.rgb.data(), viaPipeline->image.rgb.data(), byHand.rgb.size() * sizeof(float)));
 }
 
 TEST(GlRenderer, ProgressiveSubsetsAddUpToTheFullRender) {

@@ -26,7 +26,7 @@ TEST(Light, WorldPresetsFollowTheWorldUp) {
 
 TEST(Light, ExplicitDirectionsAreNormalised) {
     EXPECT_TRUE(ParseLight("3,0,4", LightSpace::World, kUpZ)->direction.isApprox(Eigen::Vector3d(0.6, 0, 0.8)));
-    EXPECT_EQ(ParseLight("0,0,0", LightSpace::View, kUpZ).error(), "--light: direction '0,0,0' has no length");
+    EXPECT_EQ(ParseLight("0,0,0", LightSpace::View, kUpZ).error(), "light: direction '0,0,0' has no length");
     EXPECT_FALSE(ParseLight("1,x,0", LightSpace::View, kUpZ));
 }
 
@@ -42,7 +42,7 @@ TEST(Light, ViewSpaceTurnsWithTheCamera) {
 
 TEST(Light, ParsesSpaces) {
     EXPECT_EQ(*ParseLightSpace("world"), LightSpace::World);
-    EXPECT_EQ(ParseLightSpace("screen").error(), "--light-space: expected view or world, got 'screen'");
+    EXPECT_EQ(ParseLightSpace("screen").error(), "light_space: expected view or world, got 'screen'");
 }
 
 }  // namespace

@@ -46,8 +46,8 @@ TEST(Shading, OnBlackEq6IsTheLambertModelOfEq3) {
 }
 
 TEST(Shading, CoefficientsOutsideTheUnitIntervalAreErrors) {
-    EXPECT_EQ(ValidateCoefficients(1.2f, 0.f).error(), "--kd must lie in [0, 1], got 1.2");
-    EXPECT_EQ(ValidateCoefficients(0.5f, -0.1f).error(), "--ka must lie in [0, 1], got -0.1");
+    EXPECT_EQ(ValidateCoefficients(1.2f, 0.f).error(), "kd: must lie in [0, 1], got 1.2");
+    EXPECT_EQ(ValidateCoefficients(0.5f, -0.1f).error(), "ka: must lie in [0, 1], got -0.1");
     EXPECT_EQ(*ValidateCoefficients(0.7f, 0.3f), "");
     EXPECT_NE(ValidateCoefficients(0.8f, 0.3f)->find("saturates"), std::string::npos);
 }
@@ -56,7 +56,7 @@ TEST(Shading, ParsesBackgroundColours) {
     EXPECT_TRUE(ParseColour("white")->isApprox(Eigen::Vector3f(1, 1, 1)));
     EXPECT_TRUE(ParseColour("#ff8000")->isApprox(Eigen::Vector3f(1, 128.f / 255, 0)));
     EXPECT_TRUE(ParseColour("0.25,0.5,1")->isApprox(Eigen::Vector3f(0.25f, 0.5f, 1)));
-    EXPECT_EQ(ParseColour("0.5,1.5,0").error(), "--bg: components are floats in [0, 1], got 1.5");
+    EXPECT_EQ(ParseColour("0.5,1.5,0").error(), "bg: components are floats in [0, 1], got 1.5");
     EXPECT_FALSE(ParseColour("#12345"));
     EXPECT_FALSE(ParseColour("grey"));
     EXPECT_FALSE(ParseColour("1,2"));

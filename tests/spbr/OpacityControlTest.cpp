@@ -52,7 +52,7 @@ TEST(OpacityControl, RejectsOpacityOutsideTheOpenInterval) {
     OpacityOptions o;
     o.crossSection = 1;
     o.opacity = 1.0;
-    EXPECT_EQ(MultiplicitiesForOpacity(area, o).error(), "--opacity must lie in (0, 1), got 1");
+    EXPECT_EQ(MultiplicitiesForOpacity(area, o).error(), "opacity: must lie in (0, 1), got 1");
     o.opacity = 0;
     EXPECT_FALSE(MultiplicitiesForOpacity(area, o));
 }

@@ -62,7 +62,7 @@ constexpr std::array<std::uint32_t, 19> kClassColours = {
 Result<ColourMode> ParseColourMode(std::string_view text) {
     for (ColourMode m : {ColourMode::Rgb, ColourMode::Intensity, ColourMode::Height, ColourMode::Class, ColourMode::Uniform})
         if (text == Name(m)) return m;
-    return Fail("--color: expected rgb, intensity, height, class or uniform, got '" + std::string(text) + "'");
+    return Fail("color: expected rgb, intensity, height, class or uniform, got '" + std::string(text) + "'");
 }
 
 std::string_view Name(ColourMode mode) {
@@ -97,7 +97,7 @@ Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniform
     const std::size_t n = cloud.Size();
     switch (mode) {
         case ColourMode::Rgb:
-            if (!cloud.HasColour()) return Fail("no colour in the cloud to render as rgb; try --color intensity, height or uniform");
+            if (!cloud.HasColour()) return Fail("no colour in the cloud to render as rgb; try color intensity, height or uniform");
             return {};
         case ColourMode::Uniform:
             cloud.rgba.assign(n, uniformRgba);

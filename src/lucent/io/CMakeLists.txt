@@ -8,6 +8,8 @@ add_library(lucent_io STATIC
   ByteSource.cpp
   E57Reader.cpp
   FileDescription.cpp
+  FilePaths.cpp
+  ImageFile.cpp
   LasReader.cpp
   LasWriter.cpp
   MappedFile.cpp
@@ -20,5 +22,6 @@ add_library(lucent_io STATIC
   SpbrReader.cpp
   TextReaders.cpp)
 add_library(lucent::io ALIAS lucent_io)
+lucent_module(lucent_io io)
 target_link_libraries(lucent_io PUBLIC lucent::core
   PRIVATE PNG::PNG liblzf::liblzf pugixml::pugixml Boost::headers OpenMP::OpenMP_CXX lucent_warnings lucent_opt)

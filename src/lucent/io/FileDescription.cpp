@@ -7,16 +7,11 @@
 #include "lucent/io/ByteReader.h"
 #include "lucent/io/LasReader.h"
 #include "lucent/io/MappedFile.h"
+#include "lucent/io/FilePaths.h"
 #include "lucent/io/TextScanner.h"
 
 namespace lucent::io {
 namespace {
-
-std::string LowerExtension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
 
 // The value after `key` on the first header line that starts with it ("" if none).
 std::string HeaderValue(std::span<const std::uint8_t> bytes, std::string_view key, std::size_t maxLines) {

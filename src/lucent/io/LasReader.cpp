@@ -6,6 +6,7 @@
 
 #include "lucent/io/ByteReader.h"
 #include "lucent/io/ByteSource.h"
+#include "lucent/io/FilePaths.h"
 #include "lucent/io/LasFormat.h"
 
 namespace lucent::io {
@@ -356,8 +357,7 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
 
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {
     const std::string name = path.string();
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    const std::string ext = LowerExtension(path);
     auto source = ByteSource::File(path);
     if (!source) return Fail(source.error());
     if (ext == ".laz") return Fail(LazHint(name));

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lucent/io/E57Reader.h"
+#include "lucent/io/FilePaths.h"
 #include "lucent/io/LasReader.h"
 #include "lucent/io/LasWriter.h"
 #include "lucent/io/PcdReader.h"
@@ -36,12 +37,6 @@ constexpr WriterRow kWriters[] = {
     {".las", WriteLas},
     {".spbr", WriteSpbr},
 };
-
-std::string LowerExtension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
 
 template <class Rows>
 std::string KnownList(const Rows& rows) {

@@ -1,4 +1,10 @@
-add_library(lucent_pipelines STATIC RenderPipeline.cpp)
+add_library(lucent_pipelines STATIC RenderPipeline.cpp Scene.cpp)
 add_library(lucent::pipelines ALIAS lucent_pipelines)
-target_link_libraries(lucent_pipelines PUBLIC lucent::spbr lucent::render_cpu
+lucent_module(lucent_pipelines pipelines)
+target_link_libraries(lucent_pipelines PUBLIC lucent::spbr lucent::render_cpu lucent::io
                       PRIVATE fmt::fmt lucent_warnings lucent_opt)
+# The GPU back end of RenderCloud / MakeRenderer, where the GL renderer is built.
+if(LUCENT_VIEWER)
+  target_link_libraries(lucent_pipelines PRIVATE lucent::render_gpu)
+  target_compile_definitions(lucent_pipelines PRIVATE LUCENT_HAVE_GL)
+endif()

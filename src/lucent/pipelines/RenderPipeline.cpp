@@ -12,6 +12,10 @@
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
+#ifdef LUCENT_HAVE_GL
+#include "lucent/render_gpu/GlRenderer.h"
+#include "lucent/render_gpu/HeadlessContext.h"
+#endif
 #include "lucent/shading/Shading.h"
 
 namespace lucent::pipelines {
@@ -24,9 +28,9 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 std::string Vec(const Eigen::Vector3d& v) { return fmt::format("{:.9g},{:.9g},{:.9g}", v.x(), v.y(), v.z()); }
 std::string Vecf(const Eigen::Vector3f& v) { return fmt::format("{:.6g},{:.6g},{:.6g}", v.x(), v.y(), v.z()); }
 
-std::string LightText(const RenderRequest& r) {
-    if (!r.light.empty()) return r.light;
-    return r.lightSpace == shading::LightSpace::View ? "front" : "top";
+Result<void> Cancelled(const JobControl& job) {
+    if (IsCancelled(job.cancel)) return Fail("cancelled");
+    return {};
 }
 
 }  // namespace
@@ -34,19 +38,31 @@ std::string LightText(const RenderRequest& r) {
 Result<void> Validate(const RenderRequest& r) {
     if (r.width < 1 || r.height < 1 || r.width > 32768 || r.height > 32768 ||
         std::int64_t(r.width) * r.height > (std::int64_t(1) << 28))
-        return Fail(fmt::format("--size {}x{} is out of range (each side 1..32768, at most 268M pixels)", r.width,
+        return Fail(fmt::format("size: {}x{} is out of range (each side 1..32768, at most 268M pixels)", r.width,
                                 r.height));
-    if (r.repeat < 1 || r.repeat > 65536) return Fail(fmt::format("--repeat must lie in [1, 65536], got {}", r.repeat));
+    if (r.repeat < 1 || r.repeat > 65536) return Fail(fmt::format("repeat: must lie in [1, 65536], got {}", r.repeat));
     LUCENT_TRY(shading::ValidateCoefficients(r.kd, r.ka));
-    if (!(r.fovYDegrees > 0 && r.fovYDegrees < 180)) return Fail(fmt::format("--fov must lie in (0, 180), got {}", r.fovYDegrees));
-    if (r.orthoHeight && !(*r.orthoHeight > 0)) return Fail(fmt::format("--ortho-height must be positive, got {}", *r.orthoHeight));
-    if (r.opacity && !(*r.opacity > 0 && *r.opacity < 1)) return Fail(fmt::format("--opacity must lie in (0, 1), got {}", *r.opacity));
-    if (!(r.pointSizePx > 0 && r.pointSizePx <= 64)) return Fail(fmt::format("--point-size must lie in (0, 64], got {}", r.pointSizePx));
-    if (!(r.up.norm() > 0) || !r.up.allFinite()) return Fail("--up must be a non-zero direction");
-    if (r.threads < 0) return Fail(fmt::format("--threads must be >= 0, got {}", r.threads));
-    if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("--eye and --look-at are the same point");
-    LUCENT_TRY(shading::ParseLight(LightText(r), r.lightSpace, r.up));
+    if (!(r.fovYDegrees > 0 && r.fovYDegrees < 180)) return Fail(fmt::format("fov: must lie in (0, 180), got {}", r.fovYDegrees));
+    if (r.orthoHeight && !(*r.orthoHeight > 0)) return Fail(fmt::format("ortho_height: must be positive, got {}", *r.orthoHeight));
+    if (r.opacity && !(*r.opacity > 0 && *r.opacity < 1)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", *r.opacity));
+    if (!(r.pointSizePx > 0 && r.pointSizePx <= 64)) return Fail(fmt::format("point_size: must lie in (0, 64], got {}", r.pointSizePx));
+    if (!(r.up.norm() > 0) || !r.up.allFinite()) return Fail("up: must be a non-zero direction");
+    if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
+    if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
+    if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("eye: is the same point as look_at");
     return {};
+}
+
+std::vector<std::uint64_t> FramingSampleIds(std::uint64_t n) {
+    std::vector<std::uint64_t> ids;
+    if (n < 1000 || n <= 200000) {
+        ids.resize(n);
+        for (std::uint64_t i = 0; i < n; ++i) ids[i] = i;
+        return ids;
+    }
+    ids.resize(200000);
+    for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = HashIndex(0x5eed, k) % n;
+    return ids;
 }
 
 // Bounds of the bulk of the cloud: per axis the 0.1% and 99.9% quantiles of a seeded
@@ -55,11 +71,12 @@ Result<void> Validate(const RenderRequest& r) {
 Bounds FramingBounds(const PointCloud& cloud) {
     const std::size_t n = cloud.Size();
     if (n < 1000) return ComputeBounds(cloud);
-    const std::size_t samples = std::min<std::size_t>(n, 200000);
+    const std::vector<std::uint64_t> ids = FramingSampleIds(n);
+    const std::size_t samples = ids.size();
     std::array<std::vector<float>, 3> axis{std::vector<float>(samples), std::vector<float>(samples),
                                            std::vector<float>(samples)};
     for (std::size_t k = 0; k < samples; ++k) {
-        const std::size_t i = samples == n ? k : std::size_t(HashIndex(0x5eed, k) % n);
+        const std::size_t i = std::size_t(ids[k]);
         axis[0][k] = cloud.x[i], axis[1][k] = cloud.y[i], axis[2][k] = cloud.z[i];
     }
     Bounds b;
@@ -89,14 +106,12 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
     return c;
 }
 
-shading::Light RequestLight(const RenderRequest& r) { return *shading::ParseLight(LightText(r), r.lightSpace, r.up); }
-
 spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Camera& camera, double crossSection) {
     spbr::FrameSettings frame;
     frame.camera = camera;
     frame.shading.kd = r.kd, frame.shading.ka = r.ka;
     frame.shading.background = r.background;
-    frame.shading.lightWorld = shading::WorldLightDirection(RequestLight(r), camera).cast<float>();
+    frame.shading.lightWorld = shading::WorldLightDirection(r.light, camera).cast<float>();
     frame.shading.enabled = r.shading;
     frame.seed = r.seed;
     frame.threads = r.threads;
@@ -104,72 +119,126 @@ spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Came
     return frame;
 }
 
-Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& r,
-                                     const std::function<void(std::string_view)>& warn, const ProgressFn& progress,
-                                     std::vector<float>* areaPerPoint) {
+Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job) {
     LUCENT_TRY(Validate(r));
-    auto note = [&](std::string_view text) { if (warn) warn(text); };
-    const auto start = std::chrono::steady_clock::now();
-    PreparedRender prepared;
-    RenderReport& report = prepared.report;
-    if (const std::size_t dropped = index::DropNonFinitePoints(cloud))
-        note(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
-    report.points = cloud.Size();
-    report.colour = r.colour.value_or(DefaultColourMode(cloud));
-    LUCENT_TRY(Colourize(cloud, report.colour));
-    report.camera = ResolveCamera(r, cloud);
-    report.lightWorld = shading::WorldLightDirection(RequestLight(r), report.camera);
-    if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) note(*w);
-
-    prepared.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, r.pointSizePx));
-    const spbr::FrameSettings& frame = prepared.frame;
-    report.crossSection = frame.crossSection;
+    PreparedCloud prepared;
+    prepared.droppedPoints = index::DropNonFinitePoints(cloud);
+    if (prepared.droppedPoints)
+        job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
+    prepared.colour = r.colour.value_or(DefaultColourMode(cloud));
+    LUCENT_TRY(Colourize(cloud, prepared.colour));
     if (r.shading && !cloud.HasNormals()) {
         // Step 1 on the fly, with the defaults of `lucent normals`: the image is the one
         // that rendering its output would give.
-        auto normals = index::EstimateNormals(cloud, {.threads = r.threads}, progress);
+        index::NormalOptions options;
+        options.threads = r.threads;
+        options.cancel = job.cancel;
+        auto normals = index::EstimateNormals(cloud, options, job.progress);
         LUCENT_TRY(normals);
-        report.estimatedNormals = true;
-        note(fmt::format("the cloud has no normals: estimated them by PCA over a radius of {:.6g} ({:.1f} neighbours "
-                         "on average, {} points without a normal); save them with `lucent normals` to skip this",
-                         normals->radius, normals->meanNeighbours, normals->zeroNormals));
+        prepared.estimatedNormals = true;
+        job.Warn(fmt::format("the cloud has no normals: estimated them by PCA over a radius of {:.6g} ({:.1f} neighbours "
+                             "on average, {} points without a normal); save them with `lucent normals` to skip this",
+                             normals->radius, normals->meanNeighbours, normals->zeroNormals));
     }
+    LUCENT_TRY(Cancelled(job));
+    prepared.cloud = std::move(cloud);
+    return prepared;
+}
+
+Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& r, const JobControl& job) {
+    LUCENT_TRY(Validate(r));
+    const PointCloud& cloud = prepared.cloud;
+    const auto start = std::chrono::steady_clock::now();
+    PreparedRender out;
+    RenderReport& report = out.report;
+    report.points = cloud.Size();
+    report.colour = prepared.colour;
+    report.estimatedNormals = prepared.estimatedNormals;
+    report.camera = ResolveCamera(r, cloud);
+    report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
+    if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) job.Warn(*w);
+
+    out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, r.pointSizePx));
+    const spbr::FrameSettings& frame = out.frame;
+    report.crossSection = frame.crossSection;
 
     std::vector<std::uint16_t> multiplicity;
     if (r.opacity) {
         spbr::OpacityOptions o;
         o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
-        std::vector<float> estimated;
-        std::vector<float>& area = areaPerPoint ? *areaPerPoint : estimated;
-        if (area.size() != cloud.Size()) area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, progress);
+        std::vector<float>& area = prepared.areaPerPoint;
+        if (area.size() != cloud.Size()) {
+            area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, job.progress, job.cancel);
+            if (IsCancelled(job.cancel)) area.clear();
+        }
+        LUCENT_TRY(Cancelled(job));
         auto m = spbr::MultiplicitiesForOpacity(area, o);
-        LUCENT_TRY(m);
+        if (!m) return Fail(m.error());  // not LUCENT_TRY: it would copy
         report.meanMultiplicity = m->mean;
         if (m->capped)
-            note(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise --repeat "
-                             "or --point-size for full opacity there",
-                             m->capped, cloud.Size(), r.repeat, *r.opacity));
+            job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise repeat "
+                                 "or point size for full opacity there",
+                                 m->capped, cloud.Size(), r.repeat, *r.opacity));
         multiplicity = std::move(m->perPoint);
     }
-    prepared.buffer = spbr::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, progress);
-    report.storedSplats = prepared.buffer.splats.size();
-    report.draws = prepared.buffer.DrawCount();
-    report.bufferBytes = prepared.buffer.MemoryBytes();
+    out.buffer = spbr::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
+    LUCENT_TRY(Cancelled(job));
+    report.storedSplats = out.buffer.splats.size();
+    report.draws = out.buffer.DrawCount();
+    report.bufferBytes = out.buffer.MemoryBytes();
     report.secondsPrepare = SecondsSince(start);
-    return prepared;
+    return out;
 }
 
-Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r,
-                                 const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
-    auto prepared = PrepareRender(cloud, r, warn, progress);
-    if (!prepared) return Fail(prepared.error());
-    cloud = PointCloud();  // the buffer holds everything the renderer reads
+Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer,
+                                                                 int threads) {
+    if (backend == Backend::Cpu) {
+        (void)threads;  // the frame settings carry the thread count
+        return std::unique_ptr<spbr::ProgressiveRenderer>(std::make_unique<render_cpu::StochasticRenderer>(buffer));
+    }
+#ifdef LUCENT_HAVE_GL
+    auto gl = render_gpu::GlRenderer::Create(buffer);
+    if (!gl) return Fail(gl.error());
+    return std::unique_ptr<spbr::ProgressiveRenderer>(std::move(*gl));
+#else
+    return Fail("backend: this Lucent was built without OpenGL (LUCENT_BUILD_VIEWER off): use the CPU back end");
+#endif
+}
+
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job) {
+    LUCENT_TRY(Validate(r));
+#ifdef LUCENT_HAVE_GL
+    // The GPU path needs a context before anything large is read or built.
+    std::unique_ptr<render_gpu::HeadlessContext> context;
+    if (r.backend == Backend::Gpu) {
+        auto created = render_gpu::HeadlessContext::Create();
+        if (!created) return Fail(created.error());
+        context = std::move(*created);
+    }
+#endif
+    auto preparedCloud = PrepareCloud(std::move(cloud), r, job);
+    if (!preparedCloud) return Fail(preparedCloud.error());  // not LUCENT_TRY: it would copy
+    auto prepared = PrepareRender(*preparedCloud, r, job);
+    if (!prepared) return Fail(prepared.error());  // not LUCENT_TRY: it would copy
+    *preparedCloud = PreparedCloud();  // the buffer holds everything the renderer reads
     RenderResult result;
     result.report = prepared->report;
     const auto renderStart = std::chrono::steady_clock::now();
-    render_cpu::StochasticRenderer renderer(prepared->buffer);
-    result.image = renderer.Render(prepared->frame, progress);
-    result.report.draws = renderer.Stats().draws;
+    auto renderer = MakeRenderer(r.backend, prepared->buffer, r.threads);
+    if (!renderer) return Fail(renderer.error());  // not LUCENT_TRY: it would copy
+    if (r.backend == Backend::Cpu) {
+        // The CPU renderer directly, for its progress bar and cancel token.
+        auto& cpu = static_cast<render_cpu::StochasticRenderer&>(**renderer);
+        result.image = cpu.Render(prepared->frame, job.progress, job.cancel);
+        LUCENT_TRY(Cancelled(job));
+        result.report.draws = cpu.Stats().draws;
+        result.report.renderer = "cpu";
+    } else {
+        result.image = (*renderer)->Render(prepared->frame);
+#ifdef LUCENT_HAVE_GL
+        result.report.renderer = render_gpu::CurrentRenderer() + " (" + context->Platform() + ")";
+#endif
+    }
     result.report.secondsRender = SecondsSince(renderStart);
     return result;
 }
@@ -186,17 +255,19 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:background", Vecf(r.background));
     kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
+    if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
     return kv;
 }
 
 std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     std::string s = fmt::format(" --size {}x{} --repeat {} --bg {} --kd {} --ka {} --light {} --light-space {}", r.width,
-                                r.height, r.repeat, Vecf(r.background), r.kd, r.ka, LightText(r),
-                                r.lightSpace == shading::LightSpace::View ? "view" : "world");
+                                r.height, r.repeat, Vecf(r.background), r.kd, r.ka, shading::FormatLight(r.light, r.up),
+                                r.light.space == shading::LightSpace::View ? "view" : "world");
     s += fmt::format(" --eye {} --look-at {} --up {}", Vec(c.eye), Vec(c.lookAt), Vec(r.up));
     if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
     else s += fmt::format(" --fov {}", c.fovYDegrees);
     if (r.opacity) s += fmt::format(" --opacity {}", *r.opacity);
+    else s += " --natural-density";
     s += fmt::format(" --point-size {} --seed {}", r.pointSizePx, r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));

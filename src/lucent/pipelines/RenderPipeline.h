@@ -1,9 +1,14 @@
 #pragma once
-// From a point cloud and the options of `lucent render` to an image: the whole SPBR
-// pipeline (camera framing, point cross-section, opacity control, subset ordering,
-// rendering), shared by the CLI and the viewer's headless mode.
+// From a point cloud and a render request to an image: the whole SPBR pipeline (camera
+// framing, point cross-section, opacity control, subset ordering, rendering on the CPU
+// or the GPU), the one path behind `lucent render`, `lucent view` (window and
+// --headless) and every library caller.
+//
+// Errors name the request's field in snake_case ("opacity: must lie in (0, 1), got 2"),
+// the names the Python bindings use as keywords; the CLI maps them to its flags.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,73 +16,95 @@
 #include <vector>
 
 #include "lucent/camera/Camera.h"
+#include "lucent/core/Cancel.h"
 #include "lucent/core/Colourize.h"
 #include "lucent/core/Image.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
-#include "lucent/spbr/SplatBuffer.h"
-#include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/shading/Light.h"
+#include "lucent/spbr/FrameSettings.h"
+#include "lucent/spbr/ProgressiveRenderer.h"
+#include "lucent/spbr/SplatBuffer.h"
 
 namespace lucent::pipelines {
 
-// The options of `lucent render`, by the same names. Unset optionals take the defaults
-// derived from the cloud (framing, ortho height).
+enum class Backend { Cpu, Gpu };  // Gpu: OpenGL 3.3 through a headless EGL context
+
+// Everything a render depends on, with the defaults of `lucent render`. Unset optionals
+// take defaults derived from the cloud (framing, ortho height).
 struct RenderRequest {
     int width = 1024, height = 1024;
     int repeat = 100;                                  // L_R
     Eigen::Vector3f background{0, 0, 0};
     float kd = 0.7f, ka = 0.3f;
-    std::string light;  // x,y,z or a preset of lightSpace; empty: "front" (view) or "top" (world)
-    shading::LightSpace lightSpace = shading::LightSpace::View;
+    shading::Light light;                              // front, in view space
     std::optional<Eigen::Vector3d> eye, lookAt;
     Eigen::Vector3d up{0, 0, 1};
     double fovYDegrees = 45;
     bool orthographic = false;
     std::optional<double> orthoHeight;
-    std::optional<double> opacity;                     // target surface opacity (Eq. 1)
+    std::optional<double> opacity = 0.25;              // target surface opacity (Eq. 1); unset: natural density
     double pointSizePx = 1;                            // side at the look-at distance
     bool shading = true;
-    std::optional<ColourMode> colour;                  // unset: rgb if present, else intensity, else grey
+    std::optional<ColourMode> colour;                  // unset: rgb if it varies, else intensity, else grey
     std::uint64_t seed = 1;
     int threads = 0;
+    Backend backend = Backend::Cpu;
 };
 
-// Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the option.
+// Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
 Result<void> Validate(const RenderRequest& request);
+
+// What a long job reports to and listens to: notes, progress, a request to stop.
+struct JobControl {
+    std::function<void(std::string_view)> warn;
+    ProgressFn progress;
+    const CancelToken* cancel = nullptr;
+    void Warn(std::string_view text) const { if (warn) warn(text); }
+};
+
+// The default framing's sample of points: ids HashIndex(0x5eed, k) % n for k < 200000
+// (all ids when n < 1000 or n <= 200000), a function of the point count and the global
+// ids only, so parts of a cloud can each contribute the samples they hold.
+std::vector<std::uint64_t> FramingSampleIds(std::uint64_t pointCount);
 
 // The camera the request asks for: FrameBounds over the bounds of the bulk of the
 // cloud (0.1% of stray points per axis and side left out), with each given option
 // replacing its default.
 camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud);
 
+// The cloud as the renderer reads it, made once from the caller's cloud (which it
+// consumes): points with non-finite coordinates dropped (the index of a point after
+// that is its global id), colours chosen by the request's colour mode, normals
+// estimated (Step 1) when shading needs them and the cloud has none.
+struct PreparedCloud {
+    PointCloud cloud;
+    ColourMode colour = ColourMode::Rgb;
+    std::size_t droppedPoints = 0;
+    bool estimatedNormals = false;
+    std::vector<float> areaPerPoint;  // the density estimate for opacity control, once computed
+};
+Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});
+
 struct RenderReport {
     camera::Camera camera;
     Eigen::Vector3d lightWorld;
     double crossSection = 0;          // s, world units squared
-    std::size_t points = 0;           // input points
+    std::size_t points = 0;           // input points (finite)
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
     std::size_t draws = 0;            // point draws over all subsets
     double meanMultiplicity = 1;
-    bool estimatedNormals = false;
-    ColourMode colour = ColourMode::Rgb;  // what the points were coloured by    // the cloud had none: Step 1 ran first
+    bool estimatedNormals = false;    // the cloud had none: Step 1 ran first
+    ColourMode colour = ColourMode::Rgb;  // what the points were coloured by
     std::size_t bufferBytes = 0;
     double secondsPrepare = 0, secondsRender = 0;
+    std::string renderer;             // "cpu" or the GL renderer's name
 };
-
-struct RenderResult {
-    ImageRGB image;
-    RenderReport report;
-};
-
-// The light of the request (its text or the default preset of its space).
-shading::Light RequestLight(const RenderRequest& request);
 
 // The per-frame settings of the request for `camera`: shading with the light turned
 // into world space for that camera, seed, threads, and the fixed cross-section s.
-spbr::FrameSettings MakeFrameSettings(const RenderRequest& request, const camera::Camera& camera,
-                                            double crossSection);
+spbr::FrameSettings MakeFrameSettings(const RenderRequest& request, const camera::Camera& camera, double crossSection);
 
 // Everything a renderer (CPU or GPU) needs for a request: the subset-ordered splats with
 // the opacity-control multiplicities, and the frame settings of the request's camera.
@@ -89,23 +116,27 @@ struct PreparedRender {
     RenderReport report;  // camera, light, s, counts, buffer size, secondsPrepare
 };
 
-// The one preparation path shared by `lucent render`, the viewer and headless mode.
-// Cleans the cloud in place first (drops non-finite points; estimates normals when
-// shading needs them and it has none), so a caller that keeps it (the viewer, to rebuild
-// after a change of L_R or opacity) does that work once. `areaPerPoint`, when given,
-// caches the density estimate of --opacity across calls on the same cleaned cloud: it is
-// reused when it holds one value per point and filled otherwise (the estimate does not
-// depend on L_R, opacity or point size, and is most of the preparation's time).
-Result<PreparedRender> PrepareRender(PointCloud& cloud, const RenderRequest& request,
-                                     const std::function<void(std::string_view)>& warn = {},
-                                     const ProgressFn& progress = {}, std::vector<float>* areaPerPoint = nullptr);
+// Builds the buffer for a request from a prepared cloud, whose points it does not
+// change; it fills cloud.areaPerPoint the first time opacity control needs it and reuses
+// it after (the estimate does not depend on L_R, opacity or point size, and is most of
+// the preparation's time), so a viewer rebuilding after such a change does not redo it.
+Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
 
-// Renders the cloud. `warn` receives non-fatal notes (e.g. "no normals: unshaded").
-// The cloud is taken by value so a caller that moves it in lets the pipeline free it
-// once the renderer's own buffer is built (peak memory: cloud + buffer, not more).
-Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& request,
-                                 const std::function<void(std::string_view)>& warn = {},
-                                 const ProgressFn& progress = {});
+// A progressive renderer of the request's back end over `buffer` (which must outlive
+// it). Gpu needs a current GL 3.3 context (see RenderCloud) or fails.
+Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer,
+                                                                 int threads = 0);
+
+struct RenderResult {
+    ImageRGB image;
+    RenderReport report;
+};
+
+// The whole job: PrepareCloud, PrepareRender, every subset on the request's back end
+// (Gpu: in a headless EGL context it creates), the image. The cloud is taken by value
+// so a caller that moves it in lets the pipeline free it once the buffer is built (peak
+// memory: cloud + buffer, not more).
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});
 
 // Key/value pairs describing a finished render, stored in the PNG's text chunks.
 std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& request,

@@ -19,6 +19,7 @@
 #include "lucent/core/Image.h"
 #include "lucent/core/Progress.h"
 #include "lucent/spbr/FrameSettings.h"
+#include "lucent/spbr/ProgressiveRenderer.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/spbr/SubsetSums.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
@@ -28,22 +29,26 @@ namespace lucent::render_cpu {
 
 using RenderStats = RasterStats;
 
-class StochasticRenderer {
+class StochasticRenderer final : public spbr::ProgressiveRenderer {
 public:
     // The buffer must outlive the renderer; it is only read.
     explicit StochasticRenderer(const spbr::SplatBuffer& buffer);
-    ~StochasticRenderer();
+    ~StochasticRenderer() override;
 
     // Starts a new image (clears the accumulation).
-    void Begin(const spbr::FrameSettings& settings);
+    void Begin(const spbr::FrameSettings& settings) override;
     // Draws subsets [first, first + count) (clamped to the buffer's subsets) and adds
     // them to the image; subsets are spread over threads. Calls `progress` as subsets
     // finish.
-    void RenderSubsets(int first, int count, const ProgressFn& progress = {});
-    int SubsetsDone() const { return subsetsDone_; }
+    void RenderSubsets(int first, int count, const ProgressFn& progress);
+    void RenderSubsets(int first, int count) override { RenderSubsets(first, count, ProgressFn{}); }
+    int SubsetsDone() const override { return subsetsDone_; }
+    int SubsetBegin() const override { return buffer_.subsetBegin; }
+    int SubsetEnd() const override { return buffer_.subsetEnd; }
+    const char* Name() const override { return "cpu"; }
     // The average of the subsets drawn so far (the background where none was drawn).
     ImageRGB Resolve() const;
-    void Resolve(ImageRGB& out) const;  // the same into `out`, reusing its memory
+    void Resolve(ImageRGB& out) const override;  // the same into `out`, reusing its memory
     // The integer sums of the subsets drawn so far, row-major: they add exactly to the
     // sums of other renderers over other subsets (spbr/SubsetSums.h).
     spbr::SubsetSums Sums() const;

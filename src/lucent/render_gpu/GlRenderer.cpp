@@ -296,8 +296,14 @@ void GlRenderer::RenderSubsets(int first, int count) {
 }
 
 ImageRGB GlRenderer::Resolve() const {
+    ImageRGB image;
+    Resolve(image);
+    return image;
+}
+
+void GlRenderer::Resolve(ImageRGB& image) const {
     const int w = targetWidth_, h = targetHeight_;
-    ImageRGB image(w, h);
+    if (image.width != w || image.height != h) image = ImageRGB(w, h);
     std::vector<float> sums(std::size_t(w) * std::size_t(h) * 4);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
@@ -311,7 +317,6 @@ ImageRGB GlRenderer::Resolve() const {
         for (int ch = 0; ch < 3; ++ch)
             image.rgb[px * 3 + std::size_t(ch)] = spbr::ResolveChannel(s[ch], s[3], subsetsDone_, bg[ch]);
     }
-    return image;
 }
 
 void GlRenderer::DrawResolved(int x, int y, int viewportWidth, int viewportHeight) const {
@@ -330,12 +335,6 @@ void GlRenderer::DrawResolved(int x, int y, int viewportWidth, int viewportHeigh
     glBindVertexArray(0);
     glBindTexture(GL_TEXTURE_2D, 0);
     glUseProgram(0);
-}
-
-ImageRGB GlRenderer::Render(const spbr::FrameSettings& settings) {
-    Begin(settings);
-    RenderSubsets(ranges_.subsetBegin, ranges_.subsetEnd - ranges_.subsetBegin);
-    return Resolve();
 }
 
 void GlRenderer::Finish() const { glFinish(); }

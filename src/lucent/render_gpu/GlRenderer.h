@@ -22,6 +22,7 @@
 #include "lucent/core/Image.h"
 #include "lucent/core/Result.h"
 #include "lucent/spbr/FrameSettings.h"
+#include "lucent/spbr/ProgressiveRenderer.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_gpu/PackedSplats.h"
 
@@ -29,28 +30,30 @@ namespace lucent::render_gpu {
 
 inline constexpr int kDepthSlabs = 8;
 
-class GlRenderer {
+class GlRenderer final : public spbr::ProgressiveRenderer {
 public:
     // Packs and uploads the buffer (which may be freed afterwards). Fails if the context
     // lacks GL 3.3 or a shader does not compile.
     static Result<std::unique_ptr<GlRenderer>> Create(const spbr::SplatBuffer& buffer);
-    ~GlRenderer();
+    ~GlRenderer() override;
     GlRenderer(const GlRenderer&) = delete;
     GlRenderer& operator=(const GlRenderer&) = delete;
 
     // Starts a new image (resizes the targets to the camera, clears the accumulation).
-    void Begin(const spbr::FrameSettings& settings);
+    void Begin(const spbr::FrameSettings& settings) override;
     // Draws subsets [first, first + count) (clamped to L_R) and adds them in.
-    void RenderSubsets(int first, int count);
-    int SubsetsDone() const { return subsetsDone_; }
+    void RenderSubsets(int first, int count) override;
+    int SubsetsDone() const override { return subsetsDone_; }
+    int SubsetBegin() const override { return ranges_.subsetBegin; }
+    int SubsetEnd() const override { return ranges_.subsetEnd; }
+    const char* Name() const override { return "gpu"; }
     int Repeat() const { return ranges_.repeat; }
     // Reads the average of the subsets so far back to the CPU (waits for the GPU).
     ImageRGB Resolve() const;
+    void Resolve(ImageRGB& image) const override;
     // Draws the average into the currently bound framebuffer, the image's lower-left
     // corner at (x, y) of that framebuffer's viewport (for the viewer).
     void DrawResolved(int x, int y, int viewportWidth, int viewportHeight) const;
-    // Begin + every subset + Resolve.
-    ImageRGB Render(const spbr::FrameSettings& settings);
     void Finish() const;  // waits until the GPU is done (for timing)
 
     std::size_t PointBytes() const { return pointBytes_; }

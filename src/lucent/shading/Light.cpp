@@ -1,6 +1,7 @@
 #include "lucent/shading/Light.h"
 
 #include <charconv>
+#include <span>
 #include <string>
 
 #include <fmt/core.h>
@@ -50,7 +51,7 @@ bool ParseTriple(std::string_view text, Eigen::Vector3d& v) {
 Result<LightSpace> ParseLightSpace(std::string_view text) {
     if (text == "view") return LightSpace::View;
     if (text == "world") return LightSpace::World;
-    return Fail(fmt::format("--light-space: expected view or world, got '{}'", text));
+    return Fail(fmt::format("light_space: expected view or world, got '{}'", text));
 }
 
 Result<Light> ParseLight(std::string_view text, LightSpace space, const Eigen::Vector3d& up) {
@@ -58,14 +59,14 @@ Result<Light> ParseLight(std::string_view text, LightSpace space, const Eigen::V
     light.space = space;
     Eigen::Vector3d v;
     if (text.find(',') != std::string_view::npos) {
-        if (!ParseTriple(text, v)) return Fail(fmt::format("--light: expected x,y,z or a preset, got '{}'", text));
-        if (!(v.norm() > 0) || !v.allFinite()) return Fail(fmt::format("--light: direction '{}' has no length", text));
+        if (!ParseTriple(text, v)) return Fail(fmt::format("light: expected x,y,z or a preset, got '{}'", text));
+        if (!(v.norm() > 0) || !v.allFinite()) return Fail(fmt::format("light: direction '{}' has no length", text));
         light.direction = v.normalized();
         return light;
     }
     if (space == LightSpace::World) {
         if (!WorldPreset(text, up, v))
-            return Fail(fmt::format("--light: '{}' is not a world-space preset (top, bottom, +x, -x, +y, -y, +z, -z)", text));
+            return Fail(fmt::format("light: '{}' is not a world-space preset (top, bottom, +x, -x, +y, -y, +z, -z)", text));
         light.direction = v;
         return light;
     }
@@ -76,15 +77,27 @@ Result<Light> ParseLight(std::string_view text, LightSpace space, const Eigen::V
         const std::size_t dash = rest.find('-');
         if (!ViewPreset(rest.substr(0, dash), v))
             return Fail(fmt::format(
-                "--light: '{}' is not a view-space preset (front, back, left, right, top, bottom, or sums like front-left)",
+                "light: '{}' is not a view-space preset (front, back, left, right, top, bottom, or sums like front-left)",
                 text));
         sum += v;
         if (dash == std::string_view::npos) break;
         rest = rest.substr(dash + 1);
     }
-    if (sum.norm() < 1e-9) return Fail(fmt::format("--light: '{}' cancels out to no direction", text));
+    if (sum.norm() < 1e-9) return Fail(fmt::format("light: '{}' cancels out to no direction", text));
     light.direction = sum.normalized();
     return light;
+}
+
+std::string FormatLight(const Light& light, const Eigen::Vector3d& up) {
+    static constexpr const char* kViewNames[] = {"front", "back", "left", "right", "top", "bottom", "front-left",
+                                                 "front-right", "front-top", "front-bottom", "back-left", "back-right",
+                                                 "top-left", "top-right", "bottom-left", "bottom-right"};
+    static constexpr const char* kWorldNames[] = {"top", "bottom", "+x", "-x", "+y", "-y", "+z", "-z"};
+    const bool view = light.space == LightSpace::View;
+    for (const char* name : view ? std::span<const char* const>(kViewNames) : std::span<const char* const>(kWorldNames))
+        if (auto preset = ParseLight(name, light.space, up); preset && preset->direction == light.direction) return name;
+    const Eigen::Vector3d& d = light.direction;
+    return fmt::format("{:.9g},{:.9g},{:.9g}", d.x(), d.y(), d.z());
 }
 
 Eigen::Vector3d WorldLightDirection(const Light& light, const camera::Camera& camera) {

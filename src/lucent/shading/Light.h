@@ -6,6 +6,7 @@
 // View space: x right, y up, z toward the viewer. View presets: front (0,0,1),
 // back (0,0,-1), right, left, top, bottom, and normalised sums joined by '-', such as
 // front-left. World presets: top = +up, bottom = -up, and the axes +x -x +y -y +z -z.
+#include <string>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -27,6 +28,10 @@ Result<LightSpace> ParseLightSpace(std::string_view text);
 // "x,y,z" (normalised; zero is an error) or a preset of `space`. `up` is the world up,
 // used by the world presets top and bottom.
 Result<Light> ParseLight(std::string_view text, LightSpace space, const Eigen::Vector3d& up);
+
+// The text ParseLight reads back to the same light: the preset's name where the
+// direction is a preset of its space (exactly), else x,y,z with 9 significant digits.
+std::string FormatLight(const Light& light, const Eigen::Vector3d& up);
 
 // The light direction in world space for a camera.
 Eigen::Vector3d WorldLightDirection(const Light& light, const camera::Camera& camera);

@@ -71,7 +71,7 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
 
 Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& o) {
     if (!(o.opacity > 0.0 && o.opacity < 1.0))
-        return Fail(fmt::format("--opacity must lie in (0, 1), got {}", o.opacity));
+        return Fail(fmt::format("opacity: must lie in (0, 1), got {}", o.opacity));
     if (!(o.crossSection > 0.0)) return Fail("point cross-section must be positive");
     Multiplicities result;
     result.perPoint.resize(areaPerPoint.size());

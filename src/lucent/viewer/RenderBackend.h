@@ -1,30 +1,46 @@
 #pragma once
-// The viewer's progressive image, drawn by either renderer: "gpu" with GlRenderer, "cpu"
-// with StochasticRenderer, its image shown as a texture. All calls on the GL thread.
+// The viewer's progressive image: a spbr::ProgressiveRenderer (the CPU or the GL back
+// end, made by pipelines::MakeRenderer) and how its image reaches the window: the GL
+// renderer draws its accumulation straight into the framebuffer, the CPU renderer's
+// resolved image is uploaded as a texture. All calls on the GL thread.
 #include <memory>
 
 #include "lucent/core/Image.h"
 #include "lucent/core/Result.h"
 #include "lucent/spbr/FrameSettings.h"
+#include "lucent/spbr/ProgressiveRenderer.h"
 #include "lucent/spbr/SplatBuffer.h"
 
 namespace lucent::viewer {
 
 class RenderBackend {
 public:
-    virtual ~RenderBackend() = default;
-    virtual void Begin(const spbr::FrameSettings& settings) = 0;
-    virtual void RenderSubsets(int first, int count) = 0;  // returns when they are drawn
-    virtual int SubsetsDone() const = 0;
-    // Shows the image over the whole framebuffer (called inside the ImGui frame).
-    virtual void Present(int framebufferWidth, int framebufferHeight) = 0;
-    // A separate full-L_R image (screenshots, sweeps); the caller calls Begin afterwards.
-    virtual ImageRGB RenderFull(const spbr::FrameSettings& settings) = 0;
-    virtual const char* Name() const = 0;
-};
+    // The gpu or the cpu back end on `buffer`, which must outlive it. Needs a current GL
+    // 3.3 context either way (the cpu one shows its image through a texture).
+    static Result<std::unique_ptr<RenderBackend>> Create(bool gpu, const spbr::SplatBuffer& buffer);
+    ~RenderBackend();
+    RenderBackend(const RenderBackend&) = delete;
+    RenderBackend& operator=(const RenderBackend&) = delete;
 
-// The gpu or the cpu back end on `buffer`, which must outlive it. Needs a current GL
-// 3.3 context either way (the cpu one shows its image through a texture).
-Result<std::unique_ptr<RenderBackend>> MakeRenderBackend(bool gpu, const spbr::SplatBuffer& buffer);
+    spbr::ProgressiveRenderer& Renderer() { return *renderer_; }
+    const spbr::ProgressiveRenderer& Renderer() const { return *renderer_; }
+    void Begin(const spbr::FrameSettings& settings);
+    void RenderSubsets(int first, int count);  // returns when they are drawn
+    int SubsetsDone() const { return renderer_->SubsetsDone(); }
+    const char* Name() const { return renderer_->Name(); }
+    // Shows the image over the whole framebuffer (called inside the ImGui frame).
+    void Present(int framebufferWidth, int framebufferHeight);
+    // A separate full-L_R image (screenshots, sweeps); the caller calls Begin afterwards.
+    ImageRGB RenderFull(const spbr::FrameSettings& settings);
+
+private:
+    RenderBackend(std::unique_ptr<spbr::ProgressiveRenderer> renderer, bool gpu, const spbr::SplatBuffer& buffer);
+    std::unique_ptr<spbr::ProgressiveRenderer> renderer_;
+    bool gpu_;
+    const spbr::SplatBuffer& buffer_;
+    ImageRGB image_;          // cpu: the resolved image, reused every frame (no page faults)
+    unsigned texture_ = 0;    // cpu: its texture
+    int shownSubsets_ = -1;
+};
 
 }  // namespace lucent::viewer

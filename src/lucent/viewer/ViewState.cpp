@@ -45,8 +45,8 @@ Result<void> SaveView(const ViewState& v, const std::filesystem::path& path) {
     j["fovYDegrees"] = v.camera.fovYDegrees;
     j["orthographic"] = v.camera.orthographic;
     j["orthoHeight"] = v.camera.orthoHeight;
-    j["light"] = r.light;
-    j["lightSpace"] = r.lightSpace == shading::LightSpace::View ? "view" : "world";
+    j["light"] = shading::FormatLight(r.light, r.up);
+    j["lightSpace"] = r.light.space == shading::LightSpace::View ? "view" : "world";
     j["kd"] = r.kd;
     j["ka"] = r.ka;
     j["repeat"] = r.repeat;
@@ -77,11 +77,15 @@ Result<ViewState> LoadView(const std::filesystem::path& path, const ViewState& d
     if (!ok) return Fail(path.string() + ": a field has the wrong type (numbers, or arrays of 3 numbers)");
     if (j.contains("orthographic") && j["orthographic"].is_boolean()) v.camera.orthographic = j["orthographic"].get<bool>();
     if (j.contains("shading") && j["shading"].is_boolean()) r.shading = j["shading"].get<bool>();
-    if (j.contains("light") && j["light"].is_string()) r.light = j["light"].get<std::string>();
     if (j.contains("lightSpace") && j["lightSpace"].is_string()) {
         auto space = shading::ParseLightSpace(j["lightSpace"].get<std::string>());
         if (!space) return Fail(path.string() + ": " + space.error());
-        r.lightSpace = *space;
+        r.light.space = *space;
+    }
+    if (j.contains("light") && j["light"].is_string()) {
+        auto light = shading::ParseLight(j["light"].get<std::string>(), r.light.space, v.camera.up);
+        if (!light) return Fail(path.string() + ": " + light.error());
+        r.light = *light;
     }
     if (j.contains("opacity")) {
         double o = 0;

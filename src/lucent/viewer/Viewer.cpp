@@ -34,7 +34,7 @@ std::string LightText(const Eigen::Vector3d& d) { return fmt::format("{:.6f},{:.
 
 App::App(PointCloud cloud, const pipelines::RenderRequest& request, const ViewerOptions& options,
          const std::function<void(std::string_view)>& log, const std::function<void(std::string_view)>& warn)
-    : cloud_(std::move(cloud)), request_(request), options_(options), log_(log), warn_(warn) {}
+    : input_(std::move(cloud)), request_(request), options_(options), log_(log), warn_(warn) {}
 
 App::~App() {
     backend_.reset();  // its GL objects go before the context
@@ -78,12 +78,19 @@ App::Size App::FramebufferSize() const {
 }
 
 Result<void> App::Prepare(bool keepCamera) {
-    auto prepared = pipelines::PrepareRender(cloud_, request_, warn_, options_.progress, &areaPerPoint_);
+    const pipelines::JobControl job{warn_, options_.progress, nullptr};
+    if (!cloudPrepared_) {  // once: the rebuilds reuse the cleaned cloud and its density estimate
+        auto cloud = pipelines::PrepareCloud(std::move(input_), request_, job);
+        if (!cloud) return Fail(cloud.error());
+        cloud_ = std::move(*cloud);
+        cloudPrepared_ = true;
+    }
+    auto prepared = pipelines::PrepareRender(cloud_, request_, job);
     if (!prepared) return Fail(prepared.error());
     backend_.reset();  // it reads the old buffer
     prepared_ = std::move(*prepared);
     if (!keepCamera) camera_ = prepared_.report.camera;
-    auto backend = MakeRenderBackend(useGpu_, prepared_.buffer);
+    auto backend = RenderBackend::Create(useGpu_, prepared_.buffer);
     if (!backend) return Fail(backend.error());
     backend_ = std::move(*backend);
     image_.haveShown = false;
@@ -126,7 +133,7 @@ spbr::FrameSettings App::FrameWithLight(int width, int height, const Eigen::Vect
     // same world-space point size s (so the same opacity).
     c.width = width, c.height = height;
     pipelines::RenderRequest r = request_;
-    r.light = LightText(light);
+    r.light.direction = light;
     return pipelines::MakeFrameSettings(r, c, prepared_.frame.crossSection);
 }
 
@@ -213,13 +220,13 @@ void App::HandleMouse() {
 }
 
 Eigen::Vector3d App::LightInView() const {
-    if (request_.lightSpace == shading::LightSpace::View) return lightDir_;
+    if (request_.light.space == shading::LightSpace::View) return lightDir_;
     return camera_.ViewFromWorld() * lightDir_;
 }
 
 void App::SetLightFromView(const Eigen::Vector3d& viewDir) {
     const Eigen::Vector3d v = viewDir.normalized();
-    lightDir_ = request_.lightSpace == shading::LightSpace::View ? v : Eigen::Vector3d(camera_.ViewFromWorld().transpose() * v);
+    lightDir_ = request_.light.space == shading::LightSpace::View ? v : Eigen::Vector3d(camera_.ViewFromWorld().transpose() * v);
 }
 
 // Sphere point under (x, y) in [-1, 1]^2, y up: the front hemisphere, rim beyond.
@@ -257,7 +264,7 @@ void App::ApplyPickedLayer() {
         return;
     }
     // World space, so the highlight stays on this surface while the user orbits.
-    request_.lightSpace = shading::LightSpace::World;
+    request_.light.space = shading::LightSpace::World;
     lightDir_ = layer.normal;
     panel_.status = fmt::format(
         "picked layer {} of {} (wins {} of {} subsets) at {:.3f},{:.3f},{:.3f}; light {:.3f},{:.3f},{:.3f} (world)",
@@ -294,7 +301,7 @@ void App::DrawPickMarker() {
 
 std::string App::Command() const {
     pipelines::RenderRequest r = request_;
-    r.light = LightText(lightDir_);
+    r.light.direction = lightDir_;
     const Size fb = FramebufferSize();
     r.width = fb.width, r.height = fb.height;
     camera::Camera c = camera_;
@@ -318,7 +325,7 @@ void App::Screenshot(int scale) {
 
 void App::ExportSweep() {
     const Size fb = FramebufferSize();
-    const auto lights = SweepDirections(lightDir_, SweepAxis(request_.lightSpace, camera_.up), sweep_.frames);
+    const auto lights = SweepDirections(lightDir_, SweepAxis(request_.light.space, camera_.up), sweep_.frames);
     auto files = WriteLightSweep(options_.outputDir, lights, [&](const Eigen::Vector3d& light) {
         return backend_->RenderFull(FrameWithLight(fb.width, fb.height, light));
     });
@@ -330,7 +337,7 @@ void App::ExportSweep() {
 
 Result<void> App::SaveViewFile() {
     ViewState v{camera_, request_};
-    v.request.light = LightText(lightDir_);
+    v.request.light.direction = lightDir_;
     const std::filesystem::path p = options_.outputDir / panel_.viewPath;
     LUCENT_TRY(SaveView(v, p));
     Note("view saved to " + p.string());
@@ -347,13 +354,12 @@ Result<void> App::LoadViewFile() {
     camera_ = v->camera;
     camera_.width = w, camera_.height = h;
     request_ = v->request;
-    if (auto l = shading::ParseLight(request_.light.empty() ? "front" : request_.light, request_.lightSpace, camera_.up))
-        lightDir_ = l->direction;
+    lightDir_ = request_.light.direction;
     points_.Read(request_);
     if (rebuild) points_.pending = true, points_.keepS = false;
     const Eigen::Vector3f& bg = request_.background;
     Note(fmt::format("view loaded from {}: light {} ({} space), background {},{},{}, L_R = {}", p.string(), LightText(lightDir_),
-                     request_.lightSpace == shading::LightSpace::View ? "view" : "world", bg.x(), bg.y(), bg.z(),
+                     request_.light.space == shading::LightSpace::View ? "view" : "world", bg.x(), bg.y(), bg.z(),
                      request_.repeat));
     return {};
 }
@@ -437,7 +443,7 @@ Result<void> App::Run() {
     }
     points_.Read(request_);
     LUCENT_TRY(Prepare(false));
-    lightDir_ = pipelines::RequestLight(request_).direction;
+    lightDir_ = request_.light.direction;
     int frames = 0;
     bool autoActionsDone = false;
     Clock::time_point lastFrame = Clock::now();
@@ -460,7 +466,7 @@ Result<void> App::Run() {
         }
         if (sweep_.live) {
             lightDir_ = Eigen::AngleAxisd(sweep_.degreesPerSecond * std::numbers::pi / 180 * dt,
-                                          SweepAxis(request_.lightSpace, camera_.up)) *
+                                          SweepAxis(request_.light.space, camera_.up)) *
                         lightDir_;
             image_.moving = true;
         }

@@ -95,7 +95,7 @@ private:
     int RefineImage(int fw, int fh);  // returns the subsets drawn
     Result<void> SaveWindowImage(int fw, int fh, int frames);
     void HandleMouse();
-    // Light: lightDir_ is in request_.lightSpace; the widgets work in view space.
+    // Light: lightDir_ is in request_.light.space; the widgets work in view space.
     void SetLightFromView(const Eigen::Vector3d& viewDir);
     Eigen::Vector3d LightInView() const;
     static Eigen::Vector3d SpherePoint(double x, double y);
@@ -115,8 +115,9 @@ private:
     void Panel();
     void LightWidget();
 
-    PointCloud cloud_;                  // cleaned by the first PrepareRender (normals estimated if absent)
-    std::vector<float> areaPerPoint_;   // the density estimate, kept across rebuilds
+    PointCloud input_;                  // the cloud as read, until the first Prepare cleans it into cloud_
+    pipelines::PreparedCloud cloud_;    // cleaned once, with its density estimate, kept across rebuilds
+    bool cloudPrepared_ = false;
     pipelines::RenderRequest request_;  // the current parameters (light as x,y,z text)
     ViewerOptions options_;
     std::function<void(std::string_view)> log_, warn_;

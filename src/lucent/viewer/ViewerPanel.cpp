@@ -30,21 +30,21 @@ void App::Panel() {
 
     if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen)) {
         LightWidget();
-        int space = request_.lightSpace == shading::LightSpace::View ? 0 : 1;
+        int space = request_.light.space == shading::LightSpace::View ? 0 : 1;
         ImGui::SameLine();
         ImGui::BeginGroup();
         if (ImGui::RadioButton("view space", &space, 0) || ImGui::RadioButton("world space", &space, 1)) {
             const Eigen::Vector3d v = LightInView();  // keep the lighting, change what it follows
-            request_.lightSpace = space == 0 ? shading::LightSpace::View : shading::LightSpace::World;
+            request_.light.space = space == 0 ? shading::LightSpace::View : shading::LightSpace::World;
             SetLightFromView(v);
         }
-        const bool view = request_.lightSpace == shading::LightSpace::View;
+        const bool view = request_.light.space == shading::LightSpace::View;
         if (ImGui::BeginCombo("preset", "choose")) {
             const auto* presets = view ? kViewPresets : kWorldPresets;
             const std::size_t n = view ? std::size(kViewPresets) : std::size(kWorldPresets);
             for (std::size_t i = 0; i < n; ++i)
                 if (ImGui::Selectable(presets[i]))
-                    if (auto l = shading::ParseLight(presets[i], request_.lightSpace, camera_.up)) lightDir_ = l->direction;
+                    if (auto l = shading::ParseLight(presets[i], request_.light.space, camera_.up)) lightDir_ = l->direction;
             ImGui::EndCombo();
         }
         ImGui::EndGroup();

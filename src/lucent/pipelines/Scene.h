@@ -1,0 +1,39 @@
+#pragma once
+// A scene as the user names it: one or more files rendered together as one cloud, and
+// the render settings an SPBR file's header carries (#/RepeatLevel, #/CameraPosition,
+// ...), which become the defaults of the fields the user did not set. One call for
+// `lucent render`, `lucent view` and library callers alike.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Result.h"
+#include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/SpbrReader.h"
+#include "lucent/pipelines/RenderPipeline.h"
+
+namespace lucent::pipelines {
+
+struct Scene {
+    PointCloud cloud;                       // every input appended, in order
+    std::optional<io::SpbrSettings> spbr;   // the first SPBR input's header settings
+    std::filesystem::path spbrPath;         // ... and its file
+};
+
+// Reads the inputs one by one (an SPBR file's #/ColorRGB colours its points); fails on
+// the first unreadable file or when there are no points at all.
+Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options = {});
+
+// Applies SPBR header settings to `request`, except to the fields `given` says the user
+// set (named as in RenderRequest's errors: "repeat", "opacity", "size", "bg", "kd", "ka",
+// "shading", "eye", "look_at", "fov", "ortho"). Returns notes on directives Lucent does
+// not use.
+std::vector<std::string> ApplySpbrSettings(const io::SpbrSettings& settings, RenderRequest& request,
+                                           const std::function<bool(std::string_view field)>& given = {});
+
+}  // namespace lucent::pipelines
