@@ -172,6 +172,7 @@ struct Scratch {
 struct PassTotals {
     std::size_t zeroNormals = 0;
     std::uint64_t neighbours = 0;
+    bool cancelled = false;  // cells were skipped: the normals are incomplete
 };
 
 // Gathers the points of every cell within `reach` cells of `cell` (a block of
@@ -252,7 +253,8 @@ Moments RankedMoments(const Candidates& c, float x0, float y0, float z0, std::si
 
 // One pass over the grid's cells. The candidates of a cell (points of the cells within
 // `block` cells of it) are gathered once into contiguous float arrays, relative to the
-// cell's corner, and shared by all its points.
+// cell's corner, and shared by all its points. options.cancel is polled once per chunk of
+// kChunkCells cells; once it is seen, each thread skips the rest of its cells.
 PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOptions& options, double radius,
                    float* curvature, int threads, const ProgressFn& progress) {
     const bool knnMode = options.knn > 0;
@@ -268,14 +270,18 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
     const std::string_view stage = "estimating normals";
     std::size_t zeroNormals = 0;
     std::uint64_t neighbours = 0;
+    constexpr std::size_t kChunkCells = 64;  // the schedule's chunk: a chunk starts at a multiple
+    bool skipped = false;
 
-#pragma omp parallel num_threads(threads) reduction(+ : zeroNormals, neighbours)
+#pragma omp parallel num_threads(threads) reduction(+ : zeroNormals, neighbours) reduction(|| : skipped)
     {
         Scratch scratch;
         const bool reporter = omp_get_thread_num() == 0;
         std::size_t cellsSinceReport = 0;
-#pragma omp for schedule(dynamic, 64)
+#pragma omp for schedule(dynamic, kChunkCells)
         for (std::size_t cell = 0; cell < cellCount; ++cell) {
+            if (!skipped && cell % kChunkCells == 0) skipped = IsCancelled(options.cancel);
+            if (skipped) continue;
             const CellCoord coord = grid.Coord(cell);
             GatherBlock(grid, cell, block, scratch, scratch.block);
             const Candidates& c = scratch.block;
@@ -351,8 +357,9 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
             }
         }
     }
+    if (skipped) return {zeroNormals, neighbours, true};
     ReportProgress(progress, stage, 1.0);
-    return {zeroNormals, neighbours};
+    return {zeroNormals, neighbours, false};
 }
 
 std::size_t CountFinite(const PointCloud& cloud, int threads) {
@@ -390,6 +397,8 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
     if (options.knn > 0 && options.radius > 0) return Fail("give a radius or a neighbour count, not both");
     const int threads = ThreadCount(options.threads);
     const std::size_t n = cloud.Size();
+    const auto cancelled = [&] { return IsCancelled(options.cancel); };
+    if (cancelled()) return Fail("cancelled");
 
     NormalSummary summary;
     summary.points = n;
@@ -408,20 +417,24 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
             // 1.25: a guess a little large keeps the default radius within one cell.
             cellSize = 1.25 * GuessNeighbourDistance(cloud, finite, k, threads);
         }
+        if (cancelled()) return Fail("cancelled");
         auto built = NeighbourGrid::Build(cloud, cellSize, threads, progress);
         LUCENT_TRY(built);
         grid = std::move(*built);
+        if (cancelled()) return Fail("cancelled");
         if (!knnMode && radius == 0) {
             radius = DefaultRadius(grid, cloud, options.seed);
             summary.defaultRadius = true;
             // The guess was poor: rebuild with cells of the radius itself.
             if (radius > 0 && (radius > grid.CellSize() || radius < 0.5 * grid.CellSize())) {
                 grid = NeighbourGrid();
+                if (cancelled()) return Fail("cancelled");
                 auto rebuilt = NeighbourGrid::Build(cloud, radius, threads, progress);
                 LUCENT_TRY(rebuilt);
                 grid = std::move(*rebuilt);
             }
         }
+        if (cancelled()) return Fail("cancelled");
         summary.cellSize = grid.CellSize();
         summary.gridBytes = grid.MemoryBytes();
     } else if (!knnMode && radius == 0) {
@@ -441,6 +454,7 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
     }
     if (finite > 0) {
         const PassTotals totals = RunPass(grid, cloud, options, radius, curvature, threads, progress);
+        if (totals.cancelled) return Fail("cancelled");
         summary.zeroNormals = totals.zeroNormals;
         summary.meanNeighbours = double(totals.neighbours) / double(finite);
     }

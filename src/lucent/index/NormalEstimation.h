@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "lucent/core/Cancel.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
@@ -39,6 +40,10 @@ struct NormalOptions {
     bool curvature = false;       // also fill attribute "curvature" (float32)
     int threads = 0;              // 0: OpenMP's default
     std::uint64_t seed = kDefaultNormalSeed;  // picks the DefaultRadius sample
+    // Polled between stages and once per chunk of 64 grid cells of the normal pass; null:
+    // cannot be cancelled. The grid build and the DefaultRadius sample are not
+    // interrupted (each a small part of the run: about a tenth on scans).
+    const CancelToken* cancel = nullptr;
 };
 
 struct NormalSummary {
@@ -55,8 +60,10 @@ struct NormalSummary {
 
 // Fills cloud.nx, ny, nz (unit, or zero where undefined), and attribute "curvature" =
 // lambda0 / (lambda0 + lambda1 + lambda2) when options.curvature (0 where the normal
-// is zero). A point's neighbourhood includes the point itself. Fails only on invalid
-// options or a cloud the grid cannot index (see NeighbourGrid::Build).
+// is zero). A point's neighbourhood includes the point itself. Fails on invalid options,
+// a cloud the grid cannot index (see NeighbourGrid::Build), or with "cancelled" when
+// options.cancel was cancelled before the pass finished: the normal and curvature
+// columns are then partly written (or not at all) and not to be used.
 // progress is called from the calling thread only.
 // `lucent normals` calls DropNonFinitePoints first; do the same to get identical normals
 // (the default radius samples by point index, so removed points shift the sample).
