@@ -14,10 +14,10 @@
 
 namespace lucent::spbr {
 std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
-                                        const ProgressFn& progress) {
+                                        const ProgressFn& progress, const CancelToken* cancel) {
     const std::size_t n = cloud.Size();
     std::vector<float> area(n, 0.f);
-    if (n < 2) return area;
+    if (n < 2 || IsCancelled(cancel)) return area;
     const int wanted = std::max(neighbours, 1);
     const int threadCount = threads > 0 ? threads : omp_get_max_threads();
     ReportProgress(progress, "estimating point density", 0.0);
@@ -27,8 +27,10 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount);
     const double extent = double(ComputeBounds(cloud).Extent().maxCoeff());
     const double radius = std::max(r20 > 0 ? r20 * std::sqrt(double(wanted) / 20.0) : extent / 1000, extent * 1e-6);
+    if (IsCancelled(cancel)) return area;
     auto grid = index::NeighbourGrid::Build(cloud, radius, threadCount);
     if (!grid) return area;  // nothing indexable: callers then draw every point once
+    if (IsCancelled(cancel)) return area;
     ReportProgress(progress, "estimating point density", 0.2);
     // One estimate per grid cell, from the cell's first point, shared by the cell's
     // points: density varies over metres, a cell spans centimetres. With N the points
@@ -42,11 +44,15 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     const double disc = std::numbers::pi * radius * radius;
     const std::size_t cells = grid->CellCount();
     std::atomic<std::size_t> done{0};
-#pragma omp parallel num_threads(threadCount)
+    constexpr std::size_t kChunkCells = 1024;  // the schedule's chunk: a chunk starts at a multiple
+    bool skipped = false;
+#pragma omp parallel num_threads(threadCount) reduction(|| : skipped)
     {
         std::vector<index::Neighbour> found;
-#pragma omp for schedule(dynamic, 1024)
+#pragma omp for schedule(dynamic, kChunkCells)
         for (std::size_t c = 0; c < cells; ++c) {
+            if (!skipped && c % kChunkCells == 0) skipped = IsCancelled(cancel);
+            if (skipped) continue;
             const std::uint32_t begin = grid->CellBegin(c), end = grid->CellBegin(c + 1);
             const std::uint32_t within = grid->CountWithin(c, begin, radius);
             float a;
@@ -65,6 +71,7 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
             }
         }
     }
+    if (skipped) return area;
     ReportProgress(progress, "estimating point density", 1.0);
     return area;
 }

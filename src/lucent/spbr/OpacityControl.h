@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "lucent/core/Cancel.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
@@ -36,8 +37,11 @@ namespace lucent::spbr {
 // Surface area per point, pi R^2 / N, for every point, with R chosen to hold about
 // `neighbours` points where the cloud is typical (N counts those within R; where N < 16,
 // pi r_16^2 / 16 from the 16 nearest instead). Points with non-finite coordinates get 0.
+// `cancel` is polled between stages and once per 1024 grid cells (the radius sample and
+// the grid builds run to their end); once it is seen the call returns early, and the
+// values are then unspecified: callers check the token (IsCancelled) before using them.
 std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 64, int threads = 0,
-                                        const ProgressFn& progress = {});
+                                        const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
 
 struct OpacityOptions {
     double opacity = 0.5;       // target alpha in (0, 1) of a surface seen face-on
