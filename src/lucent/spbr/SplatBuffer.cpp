@@ -33,7 +33,8 @@ std::uint32_t FirstSubsetOf(std::uint64_t seed, std::uint64_t globalId, int repe
 }
 
 SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint16_t> multiplicity, int repeat,
-                             std::uint64_t seed, const ProgressFn& progress, const SplatBufferPart& part) {
+                             std::uint64_t seed, const ProgressFn& progress, const SplatBufferPart& part,
+                             const CancelToken* cancel) {
     LUCENT_CHECK(repeat >= 1);
     LUCENT_CHECK(multiplicity.empty() || multiplicity.size() == cloud.Size());
     LUCENT_CHECK(part.ids.empty() || part.ids.size() == cloud.Size());
@@ -55,6 +56,10 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         return drawn ? m : 0;
     };
 
+    // Checked between the passes below: a cancelled build returns an empty buffer.
+    const auto cancelled = [&] { return IsCancelled(cancel); };
+    if (cancelled()) return SplatBuffer{};
+
     SplatBuffer buffer;
     buffer.origin = cloud.origin;
     buffer.repeat = repeat;
@@ -67,12 +72,13 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     const int threads = omp_get_max_threads();
     auto sliceOf = [&](int t) { return std::pair{n * std::size_t(t) / std::size_t(threads), n * std::size_t(t + 1) / std::size_t(threads)}; };
 
-    // One group per multiplicity present (usually just m = 1).
+    // One group per multiplicity present (usually just m = 1). The per-slice counts are
+    // allocated before each region, so nothing in it can throw.
     std::vector<std::vector<std::size_t>> perThread(static_cast<std::size_t>(threads));
+    for (auto& counts : perThread) counts.assign(lr + 1, 0);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
         auto& counts = perThread[std::size_t(t)];
-        counts.assign(lr + 1, 0);
         const auto [begin, end] = sliceOf(t);
         for (std::size_t i = begin; i < end; ++i) ++counts[std::size_t(multiplicityOf(i))];
     }
@@ -85,6 +91,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         groupOfMultiplicity[m] = int(buffer.groups.size());
         buffer.groups.push_back({int(m), {}});
     }
+    if (cancelled()) return SplatBuffer{};
     ReportProgress(progress, "ordering points", 0.1);
 
     // Counting sort by bucket (group, first subset); stable, so deterministic. Bucket
@@ -95,10 +102,10 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         return g < 0 ? bucketCount : std::size_t(g) * lr + firstSubsetOf(i);
     };
     LargeVector<std::uint32_t> bucketOfPoint(n);
+    for (auto& counts : perThread) counts.assign(bucketCount + 1, 0);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
         auto& counts = perThread[std::size_t(t)];
-        counts.assign(bucketCount + 1, 0);
         const auto [begin, end] = sliceOf(t);
         for (std::size_t i = begin; i < end; ++i) {
             const std::size_t b = bucketOf(i);
@@ -111,6 +118,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         for (std::size_t b = 0; b < bucketCount; ++b) bucketStart[b + 1] += counts[b];
     for (std::size_t b = 0; b < bucketCount; ++b) bucketStart[b + 1] += bucketStart[b];
     const std::size_t stored = bucketStart[bucketCount];
+    if (cancelled()) return SplatBuffer{};
     ReportProgress(progress, "ordering points", 0.3);
 
     // Sorted by (bucket, Morton code of the position, input order): nearby points, nearby
@@ -148,14 +156,17 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
             ++k;
         }
     }
+    if (cancelled()) return SplatBuffer{};
     RadixSortPairs(keys, order, oneKey ? bucketBits + 3 * kAxisBits : 3 * kAxisBits, omp_get_max_threads());
     if (!oneKey) {
+        if (cancelled()) return SplatBuffer{};
 #pragma omp parallel for schedule(static) num_threads(threads)
         for (std::size_t k = 0; k < stored; ++k) keys[k] = bucketOfPoint[order[k]];
         RadixSortPairs(keys, order, bucketBits, omp_get_max_threads());
     }
     LargeVector<std::uint32_t>().swap(bucketOfPoint);
     LargeVector<std::uint64_t>().swap(keys);
+    if (cancelled()) return SplatBuffer{};
     ReportProgress(progress, "ordering points", 0.8);
 
     // Each input point's place in the buffer (kNotInOrder for m = 0), so the splats are
@@ -163,6 +174,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     // per column (7 per point: 18 s instead of a few at 100M points).
     const LargeVector<std::uint32_t> slot = InverseOrder(order, n, threads);
     LargeVector<std::uint32_t>().swap(order);
+    if (cancelled()) return SplatBuffer{};
     ReportProgress(progress, "ordering points", 0.9);
 
     buffer.splats.resize(stored);

@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include "lucent/core/Cancel.h"
 #include "lucent/core/LargeVector.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
@@ -89,8 +90,12 @@ struct SplatBufferPart {
 // Builds the buffer. `multiplicity` is empty (every point drawn once) or one value per
 // point in [0, repeat]. The subset of each point depends only on (seed, global id), so
 // the buffer, and every image rendered from it, is the same for any thread count.
+// `cancel` is checked between the passes over the points (a pass runs to its end); once
+// it is seen the call returns an empty buffer, SplatBuffer{} (no splats, no groups).
+// An uncancelled build of an empty cloud also has no splats: check the token.
 SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint16_t> multiplicity, int repeat,
-                             std::uint64_t seed, const ProgressFn& progress = {}, const SplatBufferPart& part = {});
+                             std::uint64_t seed, const ProgressFn& progress = {}, const SplatBufferPart& part = {},
+                             const CancelToken* cancel = nullptr);
 
 // The first subset f of the point with this global id (it is drawn in f .. f + m - 1).
 std::uint32_t FirstSubsetOf(std::uint64_t seed, std::uint64_t globalId, int repeat);
