@@ -33,12 +33,12 @@ void StochasticRenderer::Begin(const FrameSettings& settings) {
     stats_ = {};
 }
 
-void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& progress) {
+void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& progress, const CancelToken* cancel) {
     // 16-bit colour x L_R must fit the 32-bit sums.
     LUCENT_CHECK(buffer_.repeat <= 65536);
     first = std::max(first, buffer_.subsetBegin);
     const int last = std::min(first + count, buffer_.subsetEnd);
-    if (last <= first) return;
+    if (last <= first || IsCancelled(cancel)) return;
     std::vector<Layer> layers;
     for (int j = first; j < last; ++j) {
         Layer& layer = layers.emplace_back();
@@ -47,7 +47,9 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
     }
     rasterizer_.Draw(buffer_, spbr::MakeSplatConstants(buffer_, settings_), layers, threads_, sums_, stats_, [&](double fraction) {
                          if (progress) progress("rendering subsets", fraction);
-                     });
+                     }, cancel);
+    // Seen or not by Draw, a cancelled token means the subsets may be incomplete.
+    if (IsCancelled(cancel)) return;
     for (int j = first; j < last; ++j) drawn_[std::size_t(j)] = true;
     subsetsDone_ += last - first;
 }
@@ -84,9 +86,9 @@ ImageRGB StochasticRenderer::Resolve() const {
     return image;
 }
 
-ImageRGB StochasticRenderer::Render(const FrameSettings& settings, const ProgressFn& progress) {
+ImageRGB StochasticRenderer::Render(const FrameSettings& settings, const ProgressFn& progress, const CancelToken* cancel) {
     Begin(settings);
-    RenderSubsets(buffer_.subsetBegin, buffer_.subsetEnd - buffer_.subsetBegin, progress);
+    RenderSubsets(buffer_.subsetBegin, buffer_.subsetEnd - buffer_.subsetBegin, progress, cancel);
     return Resolve();
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lucent/camera/Camera.h"
+#include "lucent/core/Cancel.h"
 #include "lucent/core/Image.h"
 #include "lucent/core/Progress.h"
 #include "lucent/spbr/FrameSettings.h"
@@ -38,8 +39,11 @@ public:
     void Begin(const spbr::FrameSettings& settings);
     // Draws subsets [first, first + count) (clamped to the buffer's subsets) and adds
     // them to the image; subsets are spread over threads. Calls `progress` as subsets
-    // finish.
-    void RenderSubsets(int first, int count, const ProgressFn& progress = {});
+    // finish. `cancel` is polled per batch of subsets and per tile; a call that sees it
+    // stops early and counts none of its subsets as done (SubsetsDone and Sums().drawn
+    // unchanged), and the sums, Stats and Resolve are then unspecified until the next
+    // Begin: callers check the token.
+    void RenderSubsets(int first, int count, const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
     int SubsetsDone() const { return subsetsDone_; }
     // The average of the subsets drawn so far (the background where none was drawn).
     ImageRGB Resolve() const;
@@ -49,8 +53,10 @@ public:
     spbr::SubsetSums Sums() const;
     const RenderStats& Stats() const { return stats_; }
 
-    // Begin + every subset the buffer holds + Resolve.
-    ImageRGB Render(const spbr::FrameSettings& settings, const ProgressFn& progress = {});
+    // Begin + every subset the buffer holds + Resolve. Cancelled (see RenderSubsets): the
+    // image is unspecified and SubsetsDone() is 0.
+    ImageRGB Render(const spbr::FrameSettings& settings, const ProgressFn& progress = {},
+                    const CancelToken* cancel = nullptr);
 
 private:
     const spbr::SplatBuffer& buffer_;

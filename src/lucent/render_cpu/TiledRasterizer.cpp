@@ -190,7 +190,7 @@ void ForEachBlockInSpans(std::span<const IndexRange> spans, std::size_t first, s
 }
 
 // The per-thread state of the tile pass.
-struct TileScratch {
+struct alignas(64) TileScratch {
     std::uint64_t keys[TiledSums::kTilePixels];     // depth bits << 32 | record in the tile
     std::uint32_t touched[TiledSums::kTilePixels + 1];  // pixels this layer wrote
     std::vector<std::size_t> offsets;              // per boundary, into the tile's records
@@ -232,7 +232,8 @@ const std::uint32_t* TiledSums::TileOrNull(int t) const {
 std::size_t TiledRasterizer::MemoryBytes() const { return records_.capacity() * sizeof(Record); }
 
 void TiledRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers,
-                           int threads, TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress) {
+                           int threads, TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress,
+                           const CancelToken* cancel) {
     LUCENT_CHECK(sums.Width() == c.width && sums.Height() == c.height);
     LUCENT_CHECK(buffer.splats.size() < std::numeric_limits<std::uint32_t>::max());
     LUCENT_CHECK(c.width <= 32768 && c.height <= 32768);  // square corners are 16 bits in the records
@@ -252,16 +253,17 @@ void TiledRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
     batchStart.push_back(layers.size());
     const std::size_t batches = batchStart.size() - 1;
     for (std::size_t b = 0; b < batches; ++b) {
+        if (IsCancelled(cancel)) return;
         const auto batch = layers.subspan(batchStart[b], batchStart[b + 1] - batchStart[b]);
         DrawBatch(buffer, c, batch, threads, sums, stats, [&](double tileFraction) {
             if (progress) progress((double(b) + tileFraction) / double(batches));
-        });
+        }, cancel);
     }
 }
 
 void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers,
                                 int threads, TiledSums& sums, RasterStats& stats,
-                                const std::function<void(double)>& tileDone) {
+                                const std::function<void(double)>& tileDone, const CancelToken* cancel) {
     // The splats to bin: the union of the layers' ranges, as ascending disjoint spans.
     std::vector<IndexRange> spans;
     std::vector<std::size_t> boundaries;  // every range's begin and end, sorted, unique
@@ -295,11 +297,16 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
 
     const int tiles = sums.TileCount();
     const int tilesX = sums.TilesX();
-    counts_.resize(std::size_t(threads));
+    // Everything the regions below write is allocated here, outside them, so that no
+    // exception can be thrown inside one.
+    const std::size_t slices = std::size_t(std::max(threads, 1));
+    counts_.resize(slices);
+    for (auto& counts : counts_) counts.assign(std::size_t(tiles), 0);
     tileStart_.assign(std::size_t(tiles) + 1, 0);
 
-    // Binning: count per (thread, tile), place, then write; within a tile the records
-    // keep buffer order (threads take consecutive slices).
+    // Binning: count per (slice, tile), place, then write; within a tile the records keep
+    // buffer order (slices are consecutive and placed in order). One slice per loop
+    // iteration, so both passes see the same slices whatever team OpenMP gives each.
     // Visits the splats from the first-th to the last-th of the spans that cover a pixel,
     // as (block, slot in it, buffer index, tile columns tx0..tx1, rows ty0..ty1); with
     // `shade`, the block also holds everything a record needs.
@@ -316,37 +323,34 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
             }
         });
     };
-    std::size_t team = 1;  // the threads OpenMP actually gave (fewer than asked under OMP_DYNAMIC)
-#pragma omp parallel num_threads(threads)
-    {
-        const int t = omp_get_thread_num();
-#pragma omp single
-        team = std::size_t(omp_get_num_threads());  // the implicit barrier publishes it
-        const std::size_t first = total * std::size_t(t) / team;
-        const std::size_t last = total * std::size_t(t + 1) / team;
-        auto& counts = counts_[std::size_t(t)];
-        counts.assign(std::size_t(tiles), 0);
+    const auto sliceOf = [&](std::size_t u) { return std::pair{total * u / slices, total * (u + 1) / slices}; };
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (std::size_t u = 0; u < slices; ++u) {
+        const auto [first, last] = sliceOf(u);
+        auto& counts = counts_[u];
         forEachCovered(first, last, false, [&](const SplatBlock&, int, std::size_t, int tx0, int tx1, int ty0, int ty1) {
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) ++counts[std::size_t(ty * tilesX + tx)];
         });
-#pragma omp barrier
-#pragma omp single
-        {
-            std::size_t at = 0;
-            for (int tile = 0; tile < tiles; ++tile) {
-                tileStart_[std::size_t(tile)] = at;
-                for (std::size_t u = 0; u < team; ++u) {
-                    auto& threadCounts = counts_[u];
-                    const std::size_t n = threadCounts[std::size_t(tile)];
-                    threadCounts[std::size_t(tile)] = std::uint32_t(at);  // now this thread's write position
-                    at += n;
-                }
-            }
-            tileStart_[std::size_t(tiles)] = at;
-            LUCENT_CHECK(at < std::numeric_limits<std::uint32_t>::max());
-            records_.resize(at);
+    }
+    if (IsCancelled(cancel)) return;
+    std::size_t at = 0;
+    for (int tile = 0; tile < tiles; ++tile) {
+        tileStart_[std::size_t(tile)] = at;
+        for (std::size_t u = 0; u < slices; ++u) {
+            auto& sliceCounts = counts_[u];
+            const std::size_t n = sliceCounts[std::size_t(tile)];
+            sliceCounts[std::size_t(tile)] = std::uint32_t(at);  // now this slice's write position
+            at += n;
         }
+    }
+    tileStart_[std::size_t(tiles)] = at;
+    LUCENT_CHECK(at < std::numeric_limits<std::uint32_t>::max());
+    records_.resize(at);
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (std::size_t u = 0; u < slices; ++u) {
+        const auto [first, last] = sliceOf(u);
+        auto& counts = counts_[u];
         forEachCovered(first, last, true, [&](const SplatBlock& b, int slot, std::size_t i, int tx0, int tx1, int ty0, int ty1) {
             const Record record{OrderedBits(b.depth[slot]), std::uint32_t(i),
                                 b.colour[slot] | std::uint64_t(b.side[slot]) << 48 | std::uint64_t(b.shiftX[slot]) << 56 |
@@ -357,24 +361,29 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                 for (int tx = tx0; tx <= tx1; ++tx) records_[counts[std::size_t(ty * tilesX + tx)]++] = record;
         });
     }
+    if (IsCancelled(cancel)) return;
 
     // The tile pass: each tile draws every layer of the batch with its own depth buffer.
+    // The per-thread scratch is allocated before the region (a thread uses the one of its
+    // number); `cancel` is polled per tile, and a cancelled pass skips the tiles left.
+    std::vector<TileScratch> scratches(slices);
+    for (TileScratch& scratch : scratches) scratch.offsets.resize(boundaries.size());
     std::mutex progressMutex;
     int tilesDone = 0;
     std::size_t pixelWrites = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : pixelWrites)
     {
-        auto scratch = std::make_unique<TileScratch>();
-        std::uint64_t* keys = scratch->keys;
-        std::uint32_t* touched = scratch->touched;
+        TileScratch& scratch = scratches[std::size_t(omp_get_thread_num())];
+        std::uint64_t* keys = scratch.keys;
+        std::uint32_t* touched = scratch.touched;
+        std::size_t* offsets = scratch.offsets.data();
 #pragma omp for schedule(dynamic, 1)
         for (int tile = 0; tile < tiles; ++tile) {
             const std::size_t recBegin = tileStart_[std::size_t(tile)], recEnd = tileStart_[std::size_t(tile) + 1];
             if (recBegin == recEnd) continue;
+            if (IsCancelled(cancel)) continue;
             const Record* recs = records_.data();
             // Where each boundary falls in this tile's records (both ascending).
-            auto& offsets = scratch->offsets;
-            offsets.resize(boundaries.size());
             std::size_t r = recBegin;
             for (std::size_t b = 0; b < boundaries.size(); ++b) {
                 while (r < recEnd && recs[r].index < boundaries[b]) ++r;

@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "lucent/camera/Camera.h"
+#include "lucent/core/Cancel.h"
 #include "lucent/core/LargeVector.h"
 #include "lucent/spbr/FrameSettings.h"
 #include "lucent/spbr/SplatBuffer.h"
@@ -96,9 +97,12 @@ public:
     explicit TiledRasterizer(std::size_t batchDraws = kDefaultBatchDraws) : batchDraws_(batchDraws) {}
 
     // Draws `layers` and adds their images to `sums` (already Reset to the image size).
-    // `progress` gets the fraction done.
+    // `progress` gets the fraction done. `cancel` is polled before each batch, between its
+    // binning passes and per tile; once it is seen the call returns with `sums` and
+    // `stats` holding part of the layers (unspecified which): callers check the token.
     void Draw(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,
-              TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress = {});
+              TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress = {},
+              const CancelToken* cancel = nullptr);
 
     // Bytes held between calls (the binned records of the largest batch so far).
     std::size_t MemoryBytes() const;
@@ -121,12 +125,13 @@ private:
     };
     static_assert(sizeof(Record) == 32);
     void DrawBatch(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,
-                   TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone);
+                   TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone,
+                   const CancelToken* cancel);
 
     std::size_t batchDraws_;
     LargeVector<Record> records_;                   // tile by tile, buffer order within a tile
     std::vector<std::size_t> tileStart_;            // per tile, into the records
-    std::vector<std::vector<std::uint32_t>> counts_;  // per thread, per tile
+    std::vector<std::vector<std::uint32_t>> counts_;  // per slice of the splats, per tile
 };
 
 }  // namespace lucent::render_cpu
