@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lucent/camera/Camera.h"
+#include "lucent/core/Cancel.h"
 #include "lucent/core/Image.h"
 #include "lucent/core/Progress.h"
 #include "lucent/spbr/FrameSettings.h"
@@ -39,8 +40,11 @@ public:
     void Begin(const spbr::FrameSettings& settings) override;
     // Draws subsets [first, first + count) (clamped to the buffer's subsets) and adds
     // them to the image; subsets are spread over threads. Calls `progress` as subsets
-    // finish.
-    void RenderSubsets(int first, int count, const ProgressFn& progress);
+    // finish. `cancel` is polled per batch of subsets and per tile; a call that sees it
+    // stops early and counts none of its subsets as done (SubsetsDone and Sums().drawn
+    // unchanged), and the sums, Stats and Resolve are then unspecified until the next
+    // Begin: callers check the token.
+    void RenderSubsets(int first, int count, const ProgressFn& progress, const CancelToken* cancel = nullptr);
     void RenderSubsets(int first, int count) override { RenderSubsets(first, count, ProgressFn{}); }
     int SubsetsDone() const override { return subsetsDone_; }
     int SubsetBegin() const override { return buffer_.subsetBegin; }
@@ -54,8 +58,10 @@ public:
     spbr::SubsetSums Sums() const;
     const RenderStats& Stats() const { return stats_; }
 
-    // Begin + every subset the buffer holds + Resolve.
-    ImageRGB Render(const spbr::FrameSettings& settings, const ProgressFn& progress = {});
+    // Begin + every subset the buffer holds + Resolve. Cancelled (see RenderSubsets): the
+    // image is unspecified and SubsetsDone() is 0.
+    ImageRGB Render(const spbr::FrameSettings& settings, const ProgressFn& progress = {},
+                    const CancelToken* cancel = nullptr);
 
 private:
     const spbr::SplatBuffer& buffer_;
