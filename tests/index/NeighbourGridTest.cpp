@@ -195,5 +195,17 @@ TEST(NeighbourGrid, RejectsMoreCellsThanMortonCodesHold) {
     EXPECT_NE(grid.error().find("too small for an extent"), std::string::npos) << grid.error();
 }
 
+TEST(NeighbourGrid, FailsWithCancelledWhenTheTokenIsCancelled) {
+    PointCloud cloud;
+    cloud.x = {0, 1}, cloud.y = {0, 0}, cloud.z = {0, 0};
+    CancelToken token;
+    token.Cancel();
+    auto grid = NeighbourGrid::Build(cloud, 0.5, 0, {}, &token);
+    ASSERT_FALSE(grid);
+    EXPECT_EQ(grid.error(), "cancelled");
+    token.Reset();
+    EXPECT_TRUE(NeighbourGrid::Build(cloud, 0.5, 0, {}, &token));
+}
+
 }  // namespace
 }  // namespace lucent::index

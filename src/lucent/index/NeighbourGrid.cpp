@@ -36,13 +36,14 @@ int BitsFor(std::int32_t count) {  // bits needed for values 0 .. count - 1
 }  // namespace
 
 Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellSize, int threads,
-                                           const ProgressFn& progress) {
+                                           const ProgressFn& progress, const CancelToken* cancel) {
     if (!(cellSize > 0) || !std::isfinite(cellSize))
         return Fail(fmt::format("cell size must be positive and finite, got {}", cellSize));
     const std::size_t n = cloud.Size();
     if (n >= std::size_t(kEmptySlot))
         return Fail(fmt::format("{} points is more than one index holds (4294967294)", n));
     if (threads <= 0) threads = omp_get_max_threads();
+    if (IsCancelled(cancel)) return Fail("cancelled");
 
     NeighbourGrid grid;
     grid.x_ = cloud.x.data(), grid.y_ = cloud.y.data(), grid.z_ = cloud.z.data();
@@ -85,6 +86,7 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
         return grid;
     }
 
+    if (IsCancelled(cancel)) return Fail("cancelled");
     grid.min_ = lo.cast<double>();
     const double invCell = 1.0 / cellSize;
     std::int32_t* perAxis[3] = {&grid.cellsPerAxis_.x, &grid.cellsPerAxis_.y, &grid.cellsPerAxis_.z};
@@ -121,8 +123,10 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
             ++k;
         }
     }
+    if (IsCancelled(cancel)) return Fail("cancelled");
     ReportProgress(progress, stage, 0.2);
     RadixSortPairs(keys, order, keyBits, threads);
+    if (IsCancelled(cancel)) return Fail("cancelled");
     ReportProgress(progress, stage, 0.6);
 
     // Cells: runs of equal keys.
@@ -155,11 +159,13 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
         while (grid.brickSlots_[slot] != kEmptySlot) slot = (slot + 1) & mask;
         grid.brickSlots_[slot] = std::uint32_t(b);
     }
+    if (IsCancelled(cancel)) return Fail("cancelled");
     ReportProgress(progress, stage, 0.7);
 
     // Quantised positions within each cell, in sorted order, written by scattering in
     // input order (see InverseOrder).
     const LargeVector<std::uint32_t> slot = InverseOrder(order, n, threads);
+    if (IsCancelled(cancel)) return Fail("cancelled");
     grid.qx_.resize(indexed), grid.qy_.resize(indexed), grid.qz_.resize(indexed);
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {

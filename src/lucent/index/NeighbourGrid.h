@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "lucent/core/Cancel.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
@@ -56,9 +57,10 @@ public:
     // Indexes every point with finite coordinates (the others are left out and counted).
     // cellSize is in the cloud's units; threads = 0 uses OpenMP's default. Fails when
     // cellSize is not positive or the cloud would need more than kMaxCellsPerAxis cells
-    // along an axis, or holds 2^32 points or more.
+    // along an axis, or holds 2^32 points or more. `cancel` is checked between the passes
+    // over the points (each runs to its end); once seen, Build fails with "cancelled".
     static Result<NeighbourGrid> Build(const PointCloud& cloud, double cellSize, int threads = 0,
-                                       const ProgressFn& progress = {});
+                                       const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
 
     // Every indexed point within `radius` of p (distance <= radius), in grid order.
     void RadiusQuery(const Eigen::Vector3f& p, float radius, std::vector<Neighbour>& out) const;

@@ -377,14 +377,16 @@ double DefaultRadius(const NeighbourGrid& grid, const PointCloud& cloud, std::ui
     return MedianKthDistance(grid, cloud, sample, kDefaultRadiusNeighbour, omp_get_max_threads());
 }
 
-double DefaultRadius(const PointCloud& cloud, std::uint64_t seed, int threads) {
+double DefaultRadius(const PointCloud& cloud, std::uint64_t seed, int threads, const CancelToken* cancel) {
     threads = ThreadCount(threads);
+    if (IsCancelled(cancel)) return 0;
     const std::size_t finite = CountFinite(cloud, threads);
     if (finite < 2) return 0;
     const double cellSize = GuessNeighbourDistance(cloud, finite, kDefaultRadiusNeighbour, threads);
-    auto grid = NeighbourGrid::Build(cloud, cellSize, threads);
-    if (!grid) grid = NeighbourGrid::Build(cloud, double(ComputeBounds(cloud).Extent().maxCoeff()) / 1000, threads);
-    if (!grid) return 0;
+    auto grid = NeighbourGrid::Build(cloud, cellSize, threads, {}, cancel);
+    if (IsCancelled(cancel)) return 0;
+    if (!grid) grid = NeighbourGrid::Build(cloud, double(ComputeBounds(cloud).Extent().maxCoeff()) / 1000, threads, {}, cancel);
+    if (!grid || IsCancelled(cancel)) return 0;
     return DefaultRadius(*grid, cloud, seed);
 }
 
@@ -418,7 +420,7 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
             cellSize = 1.25 * GuessNeighbourDistance(cloud, finite, k, threads);
         }
         if (cancelled()) return Fail("cancelled");
-        auto built = NeighbourGrid::Build(cloud, cellSize, threads, progress);
+        auto built = NeighbourGrid::Build(cloud, cellSize, threads, progress, options.cancel);
         LUCENT_TRY(built);
         grid = std::move(*built);
         if (cancelled()) return Fail("cancelled");
@@ -429,7 +431,7 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
             if (radius > 0 && (radius > grid.CellSize() || radius < 0.5 * grid.CellSize())) {
                 grid = NeighbourGrid();
                 if (cancelled()) return Fail("cancelled");
-                auto rebuilt = NeighbourGrid::Build(cloud, radius, threads, progress);
+                auto rebuilt = NeighbourGrid::Build(cloud, radius, threads, progress, options.cancel);
                 LUCENT_TRY(rebuilt);
                 grid = std::move(*rebuilt);
             }

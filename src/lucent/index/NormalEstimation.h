@@ -40,9 +40,9 @@ struct NormalOptions {
     bool curvature = false;       // also fill attribute "curvature" (float32)
     int threads = 0;              // 0: OpenMP's default
     std::uint64_t seed = kDefaultNormalSeed;  // picks the DefaultRadius sample
-    // Polled between stages and once per chunk of 64 grid cells of the normal pass; null:
-    // cannot be cancelled. The grid build and the DefaultRadius sample are not
-    // interrupted (each a small part of the run: about a tenth on scans).
+    // Polled between stages, between the passes of the grid build and once per chunk of
+    // 64 grid cells of the normal pass; null: cannot be cancelled. The DefaultRadius
+    // sample (10^4 queries) and a pass of the grid build run to their end.
     const CancelToken* cancel = nullptr;
 };
 
@@ -72,7 +72,10 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
 
 // The radius EstimateNormals uses when none is given. 0 for fewer than two finite points
 // or when all sampled neighbours coincide. Deterministic for a given cloud and seed.
-double DefaultRadius(const PointCloud& cloud, std::uint64_t seed = kDefaultNormalSeed, int threads = 0);
+// `cancel` is checked between its stages (its grid builds included); once seen it
+// returns early with an unspecified value: callers check the token.
+double DefaultRadius(const PointCloud& cloud, std::uint64_t seed = kDefaultNormalSeed, int threads = 0,
+                     const CancelToken* cancel = nullptr);
 // The same on an existing grid over `cloud` (any cell size gives the same answer).
 double DefaultRadius(const NeighbourGrid& grid, const PointCloud& cloud, std::uint64_t seed = kDefaultNormalSeed);
 

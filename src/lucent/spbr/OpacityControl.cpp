@@ -24,11 +24,11 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     // The counting radius R holds about `wanted` points: R20 (the 20-neighbour
     // radius) scaled by sqrt(wanted / 20), as on a surface the count grows with the
     // square of the radius. Cells of side R, so the 27 cells around a point cover R.
-    const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount);
+    const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount, cancel);
     const double extent = double(ComputeBounds(cloud).Extent().maxCoeff());
     const double radius = std::max(r20 > 0 ? r20 * std::sqrt(double(wanted) / 20.0) : extent / 1000, extent * 1e-6);
     if (IsCancelled(cancel)) return area;
-    auto grid = index::NeighbourGrid::Build(cloud, radius, threadCount);
+    auto grid = index::NeighbourGrid::Build(cloud, radius, threadCount, {}, cancel);
     if (!grid) return area;  // nothing indexable: callers then draw every point once
     if (IsCancelled(cancel)) return area;
     ReportProgress(progress, "estimating point density", 0.2);

@@ -37,9 +37,9 @@ namespace lucent::spbr {
 // Surface area per point, pi R^2 / N, for every point, with R chosen to hold about
 // `neighbours` points where the cloud is typical (N counts those within R; where N < 16,
 // pi r_16^2 / 16 from the 16 nearest instead). Points with non-finite coordinates get 0.
-// `cancel` is polled between stages and once per 1024 grid cells (the radius sample and
-// the grid builds run to their end); once it is seen the call returns early, and the
-// values are then unspecified: callers check the token (IsCancelled) before using them.
+// `cancel` is polled between stages (DefaultRadius and the grid builds check it between
+// their passes) and once per 1024 grid cells; once it is seen the call returns early,
+// and the values are then unspecified: callers check the token (IsCancelled).
 std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 64, int threads = 0,
                                         const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
 
