@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "../common/CancelTesting.h"
 #include "TestScenes.h"
 #include "lucent/io/ReadPointCloud.h"
 
@@ -400,6 +401,53 @@ TEST(NormalEstimation, AgreesWithTheNormalsShippedWithTheLionScan) {
     const LionErrors fiveCm = CompareWithLionNormals(*read, {.radius = 0.05});
     EXPECT_LT(fiveCm.median, 2.0);
     EXPECT_LT(fiveCm.mean, 4.0);
+}
+
+// A plane of n points at 200 per unit area (about 22 neighbours within the default radius).
+PointCloud LargePlane(std::size_t n) {
+    test::SceneBuilder scene(11);
+    const float side = float(std::sqrt(double(n) / 200.0));
+    scene.Parallelogram({0, 0, 0}, {side, 0, 0}, {0, side, 0}, 200.f);
+    PointCloud cloud = std::move(scene.Cloud());
+    cloud.nx.clear(), cloud.ny.clear(), cloud.nz.clear();
+    return cloud;
+}
+
+TEST(NormalEstimation, AnAlreadyCancelledTokenFailsAtOnceAndLeavesTheCloudAlone) {
+    PointCloud cloud = LargePlane(200000);
+    double full = 0;
+    {
+        PointCloud copy = cloud;
+        full = cancel_testing::SecondsOf([&] { ASSERT_TRUE(EstimateNormals(copy)); });
+    }
+    NormalOptions options;
+    options.cancel = cancel_testing::CancelledToken();
+    Result<NormalSummary> result = Fail("not run");
+    const double cancelled = cancel_testing::SecondsOf([&] { result = EstimateNormals(cloud, options); });
+    ASSERT_FALSE(result);
+    EXPECT_EQ(result.error(), "cancelled");
+    EXPECT_FALSE(cloud.HasNormals());
+    EXPECT_LT(cancelled, 0.5 * full);
+}
+
+TEST(NormalEstimation, ATokenCancelledFromAnotherThreadStopsALargeJob) {
+    const PointCloud cloud = LargePlane(2000000);
+    for (const int knn : {0, 16}) {
+        NormalOptions options;
+        options.knn = knn;
+        PointCloud copy = cloud;
+        const double full = cancel_testing::SecondsOf([&] { ASSERT_TRUE(EstimateNormals(copy, options)); });
+        copy = cloud;
+        Result<NormalSummary> result = Fail("not run");
+        const double cancelled = cancel_testing::SecondsCancelledAfter(std::chrono::milliseconds(20), [&](const CancelToken* token) {
+            options.cancel = token;
+            result = EstimateNormals(copy, options);
+        });
+        std::printf("knn %d: %.3f s uncancelled, %.3f s cancelled after 20 ms\n", knn, full, cancelled);
+        ASSERT_FALSE(result) << "knn " << knn;
+        EXPECT_EQ(result.error(), "cancelled");
+        EXPECT_LT(cancelled, 0.5 * full) << "knn " << knn;
+    }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/CancelTesting.h"
 #include "TestScenes.h"
 
 namespace lucent::render_cpu {
@@ -189,6 +190,53 @@ TEST(StochasticRenderer, ProgressiveSubsetsAddUpToTheFullImage) {
     for (int j = 0; j < 12; j += 5) steps.RenderSubsets(j, 5);
     EXPECT_EQ(steps.SubsetsDone(), 12);
     EXPECT_EQ(steps.Resolve().rgb, whole.rgb);
+}
+
+// A cancelled call counts none of its subsets: SubsetsDone and the drawn set stay as the
+// calls before it left them.
+TEST(StochasticRenderer, AnAlreadyCancelledTokenCountsNoSubsets) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 60000, -5, 5, -5, 5, 0.f, PackRgb(10, 200, 90), 1, true);
+    FrameSettings f;
+    f.camera = TopDownOrtho(12, 64);
+    f.crossSection = DefaultCrossSection(f.camera, 1.3);
+    const SplatBuffer buffer = BuildSplatBuffer(cloud, {}, 12, 3);
+    StochasticRenderer renderer(buffer);
+    renderer.Begin(f);
+    renderer.RenderSubsets(0, 5);
+    const std::vector<bool> drawn = renderer.Sums().drawn;
+    renderer.RenderSubsets(5, 7, {}, cancel_testing::CancelledToken());
+    EXPECT_EQ(renderer.SubsetsDone(), 5);
+    EXPECT_EQ(renderer.Sums().drawn, drawn);
+    (void)renderer.Render(f, {}, cancel_testing::CancelledToken());
+    EXPECT_EQ(renderer.SubsetsDone(), 0);
+    // The next Begin starts afresh: the image is the uncancelled one.
+    StochasticRenderer fresh(buffer);
+    EXPECT_EQ(renderer.Render(f).rgb, fresh.Render(f).rgb);
+    EXPECT_EQ(renderer.SubsetsDone(), 12);
+}
+
+TEST(StochasticRenderer, ATokenCancelledFromAnotherThreadStopsALargeRender) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 2000000, -5, 5, -5, 5, 0.f, PackRgb(10, 200, 90), 1, true);
+    FrameSettings f;
+    f.camera = TopDownOrtho(12, 1024);
+    f.crossSection = DefaultCrossSection(f.camera, 2.0);
+    // Each point in 10 of the 100 subsets: 20M draws, two batches of the rasterizer.
+    const std::vector<std::uint16_t> multiplicity(cloud.Size(), 10);
+    const SplatBuffer buffer = BuildSplatBuffer(cloud, multiplicity, 100, 3);
+    StochasticRenderer renderer(buffer);
+    const double full = cancel_testing::SecondsOf([&] { (void)renderer.Render(f); });
+    EXPECT_EQ(renderer.SubsetsDone(), 100);
+    const double cancelled = cancel_testing::SecondsCancelledAfter(std::chrono::milliseconds(20), [&](const CancelToken* token) {
+        (void)renderer.Render(f, {}, token);
+    });
+    std::printf("render: %.3f s uncancelled, %.3f s cancelled after 20 ms\n", full, cancelled);
+    EXPECT_EQ(renderer.SubsetsDone(), 0);
+    EXPECT_LT(cancelled, 0.5 * full);
+    const double already = cancel_testing::SecondsOf([&] { (void)renderer.Render(f, {}, cancel_testing::CancelledToken()); });
+    EXPECT_EQ(renderer.SubsetsDone(), 0);
+    EXPECT_LT(already, 0.5 * full);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/CancelTesting.h"
 #include "../render_cpu/TestScenes.h"
 
 namespace lucent::spbr {
@@ -91,6 +92,27 @@ TEST(OpacityControl, RegionsOfDifferentDensityBothReachTheTarget) {
 TEST(OpacityControl, Eq1MatchesItsDefinition) {
     EXPECT_NEAR(SpbrOpacity(1.0, 100.0, 69.0 * 10, 10), 1.0 - std::pow(0.99, 69.0), 1e-12);
     EXPECT_DOUBLE_EQ(SpbrOpacity(1.0, 4.0, 0.0, 10), 0.0);
+}
+
+// The values of a cancelled call are unspecified: only that it returns early is tested.
+TEST(OpacityControl, AreaPerPointReturnsAtOnceWithAnAlreadyCancelledToken) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 400000, 0, 30, 0, 30, 0.f, PackRgb(255, 255, 255), 3);
+    const double full = cancel_testing::SecondsOf([&] { EXPECT_EQ(EstimateAreaPerPoint(cloud).size(), cloud.Size()); });
+    const double cancelled = cancel_testing::SecondsOf(
+        [&] { (void)EstimateAreaPerPoint(cloud, 64, 0, {}, cancel_testing::CancelledToken()); });
+    EXPECT_LT(cancelled, 0.5 * full);
+}
+
+TEST(OpacityControl, AreaPerPointStopsWhenCancelledFromAnotherThread) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 2000000, 0, 100, 0, 100, 0.f, PackRgb(255, 255, 255), 4);
+    const double full = cancel_testing::SecondsOf([&] { (void)EstimateAreaPerPoint(cloud); });
+    const double cancelled = cancel_testing::SecondsCancelledAfter(std::chrono::milliseconds(20), [&](const CancelToken* token) {
+        (void)EstimateAreaPerPoint(cloud, 64, 0, {}, token);
+    });
+    std::printf("area per point: %.3f s uncancelled, %.3f s cancelled after 20 ms\n", full, cancelled);
+    EXPECT_LT(cancelled, 0.5 * full);
 }
 
 }  // namespace

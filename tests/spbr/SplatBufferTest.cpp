@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/CancelTesting.h"
 #include "../render_cpu/TestScenes.h"
 
 namespace lucent::spbr {
@@ -65,6 +66,36 @@ TEST(SplatBuffer, NeighboursInABucketAreNeighboursInSpace) {
     for (std::size_t k = 1; k < buffer.splats.size(); ++k)
         step += std::hypot(buffer.splats[k].x - buffer.splats[k - 1].x, buffer.splats[k].y - buffer.splats[k - 1].y);
     EXPECT_LT(step / double(buffer.splats.size() - 1), 0.02);
+}
+
+bool IsEmpty(const SplatBuffer& buffer) { return buffer.splats.empty() && buffer.groups.empty(); }
+
+TEST(SplatBuffer, AnAlreadyCancelledTokenGivesAnEmptyBufferAtOnce) {
+    const PointCloud cloud = Cloud(400000);
+    const std::vector<std::uint16_t> multiplicity(cloud.Size(), 3);
+    SplatBuffer built;
+    const double full = cancel_testing::SecondsOf([&] { built = BuildSplatBuffer(cloud, multiplicity, 100, 2); });
+    EXPECT_EQ(built.splats.size(), cloud.Size());
+    SplatBuffer cancelled = built;
+    const double seconds = cancel_testing::SecondsOf([&] {
+        cancelled = BuildSplatBuffer(cloud, multiplicity, 100, 2, {}, {}, cancel_testing::CancelledToken());
+    });
+    EXPECT_TRUE(IsEmpty(cancelled));
+    EXPECT_LT(seconds, 0.5 * full);
+}
+
+TEST(SplatBuffer, ATokenCancelledFromAnotherThreadGivesAnEmptyBufferEarly) {
+    const PointCloud cloud = Cloud(4000000);
+    const std::vector<std::uint16_t> multiplicity(cloud.Size(), 3);
+    SplatBuffer buffer;
+    const double full = cancel_testing::SecondsOf([&] { buffer = BuildSplatBuffer(cloud, multiplicity, 100, 2); });
+    EXPECT_EQ(buffer.splats.size(), cloud.Size());
+    const double cancelled = cancel_testing::SecondsCancelledAfter(std::chrono::milliseconds(20), [&](const CancelToken* token) {
+        buffer = BuildSplatBuffer(cloud, multiplicity, 100, 2, {}, {}, token);
+    });
+    std::printf("splat buffer: %.3f s uncancelled, %.3f s cancelled after 20 ms\n", full, cancelled);
+    EXPECT_TRUE(IsEmpty(buffer));
+    EXPECT_LT(cancelled, 0.5 * full);
 }
 
 }  // namespace
