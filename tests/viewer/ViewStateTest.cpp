@@ -59,7 +59,7 @@ TEST(ViewState, BadFilesGiveOneLineErrorsNamingTheFile) {
     }
     r = LoadView(path, ViewState{});
     ASSERT_FALSE(r);
-    EXPECT_NE(r.error().find("--kd"), std::string::npos) << r.error();
+    EXPECT_NE(r.error().find("kd: must lie in [0, 1]"), std::string::npos) << r.error();
     EXPECT_FALSE(LoadView(Temp("missing.json"), ViewState{}));
 }
 
