@@ -23,7 +23,19 @@ namespace lucent {
 namespace {
 
 const char* const kHashFile = LUCENT_RENDER_HASH_FILE;
-const char* const kPlatform = LUCENT_RENDER_PLATFORM;
+
+// The build (compiler, version, -march) and the CPU features that pick code paths at run
+// time (the AVX2 clones of the splat loops, glibc's FMA variants of log/exp/cos): a
+// machine that differs in them gets its own hashes, or skips.
+std::string Platform() {
+    std::string p = LUCENT_RENDER_PLATFORM;
+#if defined(__x86_64__) && defined(__GNUC__)
+    p += __builtin_cpu_supports("avx2") ? "-avx2" : "-noavx2";
+    p += __builtin_cpu_supports("fma") ? "-fma" : "-nofma";
+#endif
+    return p;
+}
+const std::string kPlatform = Platform();
 
 // FNV-1a over the image's float bits.
 std::uint64_t HashImage(const ImageRGB& image) {
@@ -87,7 +99,7 @@ TEST(RenderHashes, SmallRendersAreBitForBitTheStoredOnes) {
         std::ifstream in(kHashFile);
         std::string kept, line;
         while (std::getline(in, line))
-            if (line.rfind(std::string(kPlatform) + " ", 0) != 0) kept += line + "\n";
+            if (line.rfind(kPlatform + " ", 0) != 0) kept += line + "\n";
         std::ofstream out(kHashFile);
         out << kept;
         for (const auto& [name, h] : hashes) out << fmt::format("{} {} {:016x}\n", kPlatform, name, h);
