@@ -1,11 +1,10 @@
 // The normal pass on the scanned-building-like cloud, in memory (no file I/O): grid
 // build, each neighbourhood mode, and the 3x3 solver alone. Points per second via
 // SetItemsProcessed; threads = OpenMP's default.
-#include <random>
-
 #include <benchmark/benchmark.h>
 
 #include "ScanScene.h"
+#include "lucent/core/Random.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/index/SymmetricEigen.h"
@@ -48,12 +47,11 @@ void BM_EstimateNormalsRadiusMax30(benchmark::State& state) { RunNormals(state, 
 void BM_EstimateNormalsKnn16(benchmark::State& state) { RunNormals(state, {.knn = 16}, false); }
 
 void BM_SolveSymmetricEigen(benchmark::State& state) {
-    std::mt19937_64 rng(1);
-    std::normal_distribution<double> g;
+    Rng rng(1);
     std::vector<Eigen::Matrix3d> matrices(1024);
     for (auto& m : matrices) {
         Eigen::Matrix3d a;
-        for (int i = 0; i < 9; ++i) a(i / 3, i % 3) = g(rng);
+        for (int i = 0; i < 9; ++i) a(i / 3, i % 3) = rng.Gauss();
         m = a * Eigen::Vector3d(0.01, 1, 2).asDiagonal() * a.transpose();
     }
     std::size_t i = 0;

@@ -3,7 +3,6 @@
 // figure is decoding speed, not disk speed.
 #include <filesystem>
 #include <map>
-#include <random>
 #include <string>
 #include <tuple>
 
@@ -11,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "lucent/core/Random.h"
 #include "lucent/io/PlyReader.h"
 #include "lucent/io/PlyWriter.h"
 
@@ -20,18 +20,20 @@ namespace {
 // xyz float, rgb uchar, normals float: 27 bytes per point in binary. With an intensity
 // attribute (29 bytes) the reader leaves its one-pass path for the per-column loops.
 PointCloud MakeCloud(std::size_t n, bool intensity = false) {
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<float> position(-50.f, 50.f), unit(-1.f, 1.f);
+    Rng rng(7);
+    const auto position = [&] { return rng.Uniform(-50.f, 50.f); };
+    const auto unit = [&] { return rng.Uniform(-1.f, 1.f); };
     PointCloud c;
     c.x.resize(n), c.y.resize(n), c.z.resize(n), c.rgba.resize(n), c.nx.resize(n), c.ny.resize(n), c.nz.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        c.x[i] = position(rng), c.y[i] = position(rng), c.z[i] = position(rng);
-        c.rgba[i] = PackRgb(std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng()));
-        c.nx[i] = unit(rng), c.ny[i] = unit(rng), c.nz[i] = unit(rng);
+        c.x[i] = position(), c.y[i] = position(), c.z[i] = position();
+        const std::uint64_t bits = rng.NextU64();
+        c.rgba[i] = PackRgb(std::uint8_t(bits), std::uint8_t(bits >> 8), std::uint8_t(bits >> 16));
+        c.nx[i] = unit(), c.ny[i] = unit(), c.nz[i] = unit();
     }
     if (intensity) {
         Attribute a("intensity", ScalarType::UInt16, n);
-        for (auto& v : a.As<std::uint16_t>()) v = std::uint16_t(rng());
+        for (auto& v : a.As<std::uint16_t>()) v = std::uint16_t(rng.NextU64());
         c.attributes.push_back(std::move(a));
     }
     return c;

@@ -5,7 +5,6 @@
 // Sizes: LUCENT_BENCH_POINTS="1000000,10000000" (default). Threads: OMP_NUM_THREADS.
 #include <cstdlib>
 #include <map>
-#include <random>
 #include <sstream>
 
 #include <Eigen/Geometry>

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <limits>
-#include <random>
 
 #include <gtest/gtest.h>
 
 #include "TestScenes.h"
+#include "lucent/core/Random.h"
 
 namespace lucent::index {
 namespace {
@@ -16,9 +16,9 @@ PointCloud MixedCloud() {
     test::SceneBuilder scene(7);
     scene.Building(40);
     PointCloud cloud = scene.Cloud();
-    std::mt19937_64 rng(8);
-    std::uniform_real_distribution<float> u(-12.f, 12.f);
-    for (int i = 0; i < 500; ++i) cloud.x.push_back(u(rng)), cloud.y.push_back(u(rng)), cloud.z.push_back(u(rng) * 0.5f);
+    Rng rng(8);
+    const auto u = [&] { return rng.Uniform(-12.f, 12.f); };
+    for (int i = 0; i < 500; ++i) cloud.x.push_back(u()), cloud.y.push_back(u()), cloud.z.push_back(u() * 0.5f);
     for (float far : {300.f, -250.f}) cloud.x.push_back(far), cloud.y.push_back(far), cloud.z.push_back(far);
     cloud.nx.clear(), cloud.ny.clear(), cloud.nz.clear();
     return cloud;
@@ -41,9 +41,9 @@ bool Nearer(const Neighbour& a, const Neighbour& b) {
 std::vector<Eigen::Vector3f> QueryPoints(const PointCloud& cloud) {
     std::vector<Eigen::Vector3f> queries;
     for (std::size_t i = 0; i < cloud.Size(); i += 97) queries.push_back(cloud.Local(i));
-    std::mt19937_64 rng(9);
-    std::uniform_real_distribution<float> u(-15.f, 15.f);
-    for (int i = 0; i < 50; ++i) queries.emplace_back(u(rng), u(rng), u(rng));
+    Rng rng(9);
+    const auto u = [&] { return rng.Uniform(-15.f, 15.f); };
+    for (int i = 0; i < 50; ++i) queries.push_back({u(), u(), u()});
     queries.emplace_back(1000.f, 0.f, 0.f);  // outside every cell
     return queries;
 }

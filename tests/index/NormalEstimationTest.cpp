@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <random>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "TestScenes.h"
+#include "lucent/core/Random.h"
 #include "lucent/io/ReadPointCloud.h"
 
 namespace lucent::index {
@@ -236,9 +236,9 @@ TEST(NormalEstimation, CurvatureIsZeroOnAPlaneAndAboutAThirdInABlob) {
     EXPECT_LT(*std::max_element(c.begin(), c.end()), 1e-4f);
 
     PointCloud blob;
-    std::mt19937_64 rng(20);
-    std::uniform_real_distribution<float> u(-1.f, 1.f);
-    for (int i = 0; i < 20000; ++i) blob.x.push_back(u(rng)), blob.y.push_back(u(rng)), blob.z.push_back(u(rng));
+    Rng rng(20);
+    const auto u = [&] { return rng.Uniform(-1.f, 1.f); };
+    for (int i = 0; i < 20000; ++i) blob.x.push_back(u()), blob.y.push_back(u()), blob.z.push_back(u());
     const PointCloud out = Estimate(blob, {.radius = 0.3, .curvature = true});
     const auto& v = out.FindAttribute("curvature")->As<float>();
     double mean = 0;

@@ -1,17 +1,17 @@
 #include "lucent/index/SymmetricEigen.h"
 
-#include <random>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "lucent/core/Random.h"
+
 namespace lucent::index {
 namespace {
 
-Eigen::Matrix3d WithEigenvalues(const Eigen::Vector3d& values, std::mt19937_64& rng) {
-    std::normal_distribution<double> g;
-    const Eigen::Quaterniond rotation = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+Eigen::Matrix3d WithEigenvalues(const Eigen::Vector3d& values, Rng& rng) {
+    const Eigen::Quaterniond rotation = Eigen::Quaterniond{rng.Gauss(), rng.Gauss(), rng.Gauss(), rng.Gauss()}.normalized();
     const Eigen::Matrix3d r = rotation.toRotationMatrix();
     return r * values.asDiagonal() * r.transpose();
 }
@@ -23,11 +23,11 @@ Eigen::Vector3d Reference(const Eigen::Matrix3d& a) {
 }
 
 TEST(SymmetricEigen, MatchesEigensIterativeSolverOnRandomCovariances) {
-    std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Rng rng(1);
+    const auto u = [&] { return rng.Uniform(0.0, 1.0); };
     for (int trial = 0; trial < 2000; ++trial) {
-        Eigen::Vector3d values(u(rng), 1 + u(rng), 2 + u(rng));
-        const Eigen::Matrix3d a = WithEigenvalues(values * std::pow(10.0, 6 * u(rng) - 3), rng);
+        Eigen::Vector3d values{u(), 1 + u(), 2 + u()};
+        const Eigen::Matrix3d a = WithEigenvalues(values * std::pow(10.0, 6 * u() - 3), rng);
         const SymmetricEigen e = SolveSymmetricEigen(a);
         EXPECT_NEAR(std::abs(e.smallestVector.dot(Reference(a))), 1.0, 1e-9);
         EXPECT_NEAR(e.values[0] / a.norm(), Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(a).eigenvalues()[0] / a.norm(), 1e-12);
@@ -35,7 +35,7 @@ TEST(SymmetricEigen, MatchesEigensIterativeSolverOnRandomCovariances) {
 }
 
 TEST(SymmetricEigen, FindsTheNormalOfNearlyPlanarCovariances) {
-    std::mt19937_64 rng(2);
+    Rng rng(2);
     for (double thickness : {1e-4, 1e-8, 1e-12, 0.0}) {
         for (int trial = 0; trial < 200; ++trial) {
             const Eigen::Matrix3d a = WithEigenvalues({thickness, 0.7, 1.0}, rng);
@@ -47,7 +47,7 @@ TEST(SymmetricEigen, FindsTheNormalOfNearlyPlanarCovariances) {
 }
 
 TEST(SymmetricEigen, ReturnsAnEigenvectorOfNearlyIsotropicCovariances) {
-    std::mt19937_64 rng(3);
+    Rng rng(3);
     for (double spread : {1e-3, 1e-7, 1e-12, 0.0}) {
         for (int trial = 0; trial < 200; ++trial) {
             const Eigen::Matrix3d a = WithEigenvalues({1.0, 1.0 + spread, 1.0 + 2 * spread}, rng);

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <random>
 
 #include <Eigen/Geometry>
 
 #include "lucent/core/PointCloud.h"
+#include "lucent/core/Random.h"
 
 namespace lucent::index::test {
 
@@ -29,7 +29,7 @@ public:
     }
     void Sphere(const Eigen::Vector3f& centre, float radius, int count) {
         for (int i = 0; i < count; ++i) {
-            Eigen::Vector3f d(Gauss(), Gauss(), Gauss());
+            Eigen::Vector3f d{Gauss(), Gauss(), Gauss()};
             d.normalize();
             Add(centre + radius * d, d);
         }
@@ -65,12 +65,12 @@ public:
         Parallelogram({-w / 2, d / 2, h}, {0, -d / 2, ridge}, {w, 0, 0}, density);  // roof, north
     }
 
-    float Uniform() { return std::uniform_real_distribution<float>(0.f, 1.f)(rng_); }
-    float Gauss() { return std::normal_distribution<float>(0.f, 1.f)(rng_); }
+    float Uniform() { return rng_.Uniform(0.f, 1.f); }
+    float Gauss() { return float(rng_.Gauss()); }
     PointCloud& Cloud() { return cloud_; }
 
 private:
-    std::mt19937_64 rng_;
+    Rng rng_;
     float noise_;
     PointCloud cloud_;
 };

@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 
 #include <gtest/gtest.h>
 
 #include "TestFiles.h"
+#include "lucent/core/Random.h"
 #include "lucent/io/PlyReader.h"
 
 namespace lucent::io {
@@ -15,14 +15,16 @@ namespace {
 // A cloud with every column: colour, normals and one attribute of each type holding
 // that type's extremes, plus seeded random positions.
 PointCloud EveryColumn(std::size_t n, Eigen::Vector3d origin = Eigen::Vector3d::Zero()) {
-    std::mt19937 rng(42);
-    std::uniform_real_distribution<float> position(-1000.f, 1000.f), unit(-1.f, 1.f);
+    Rng rng(42);
+    const auto position = [&] { return rng.Uniform(-1000.f, 1000.f); };
+    const auto unit = [&] { return rng.Uniform(-1.f, 1.f); };
     PointCloud c;
     c.origin = origin;
     for (std::size_t i = 0; i < n; ++i) {
-        c.x.push_back(position(rng)), c.y.push_back(position(rng)), c.z.push_back(position(rng) * 1e-3f);
-        c.rgba.push_back(PackRgb(std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng())));
-        c.nx.push_back(unit(rng)), c.ny.push_back(unit(rng)), c.nz.push_back(unit(rng));
+        c.x.push_back(position()), c.y.push_back(position()), c.z.push_back(position() * 1e-3f);
+        const std::uint64_t bits = rng.NextU64();
+        c.rgba.push_back(PackRgb(std::uint8_t(bits), std::uint8_t(bits >> 8), std::uint8_t(bits >> 16)));
+        c.nx.push_back(unit()), c.ny.push_back(unit()), c.nz.push_back(unit());
     }
     for (ScalarType type : test::kTypes) {
         Attribute a("value_" + std::string(Name(type)), type, n);
@@ -33,7 +35,7 @@ PointCloud EveryColumn(std::size_t n, Eigen::Vector3d origin = Eigen::Vector3d::
                     switch (i % 4) {
                         case 0: values[i] = std::numeric_limits<T>::lowest(); break;
                         case 1: values[i] = std::numeric_limits<T>::max(); break;
-                        case 2: values[i] = std::is_floating_point_v<T> ? T(std::uniform_real_distribution<double>(-1, 1)(rng)) : T(rng()); break;
+                        case 2: values[i] = std::is_floating_point_v<T> ? T(rng.Uniform(-1.0, 1.0)) : T(rng.NextU64()); break;
                         default: values[i] = std::is_floating_point_v<T> ? std::numeric_limits<T>::denorm_min() : T(1);
                     }
                 }

@@ -1,11 +1,12 @@
 #include "lucent/pipelines/RenderPipeline.h"
 
 #include <cmath>
-#include <random>
 
 #include <fmt/core.h>
 
 #include <gtest/gtest.h>
+
+#include "lucent/core/Random.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -14,11 +15,11 @@ namespace {
 PointCloud Box(std::size_t n, bool normals = true) {
     PointCloud c;
     c.origin = {500000.0, 4200000.0, 30.0};
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<float> u(0.f, 1.f);
+    Rng rng(3);
+    const auto u = [&] { return rng.Uniform(0.f, 1.f); };
     for (std::size_t i = 0; i < n; ++i) {
         const int face = int(i % 6);
-        float p[3] = {4 * u(rng), 2 * u(rng), u(rng)};
+        float p[3] = {4 * u(), 2 * u(), u()};
         const int axis = face / 2;
         const float size[3] = {4, 2, 1};
         p[axis] = face % 2 ? size[axis] : 0.f;

@@ -2,10 +2,10 @@
 // Small seeded scenes for renderer tests: uniformly sampled rectangles with known
 // normals, optionally with random normal signs (as PCA leaves them).
 #include <cstdint>
-#include <random>
 
 #include "lucent/camera/Camera.h"
 #include "lucent/core/PointCloud.h"
+#include "lucent/core/Random.h"
 #include "lucent/render_cpu/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 
@@ -15,14 +15,12 @@ namespace lucent::render_cpu::testing {
 // (a horizontal plane, normal +-Z), colour rgb.
 inline void AddHorizontalRect(PointCloud& c, std::size_t n, float x0, float x1, float y0, float y1, float z,
                               std::uint32_t rgb, std::uint64_t seed, bool randomNormalSign = false) {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<float> ux(x0, x1), uy(y0, y1);
-    std::bernoulli_distribution flip(0.5);
+    Rng rng(seed);
     for (std::size_t i = 0; i < n; ++i) {
-        c.x.push_back(ux(rng)), c.y.push_back(uy(rng)), c.z.push_back(z);
+        c.x.push_back(rng.Uniform(x0, x1)), c.y.push_back(rng.Uniform(y0, y1)), c.z.push_back(z);
         c.rgba.push_back(rgb);
         c.nx.push_back(0.f), c.ny.push_back(0.f);
-        c.nz.push_back(randomNormalSign && flip(rng) ? -1.f : 1.f);
+        c.nz.push_back(randomNormalSign && rng.Bernoulli(0.5) ? -1.f : 1.f);
     }
 }
 

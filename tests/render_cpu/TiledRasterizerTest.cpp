@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -22,13 +21,12 @@ namespace {
 // n points in a 2 x 2 x 2 box at the origin, random colours and normals (some zero).
 PointCloud RandomCloud(std::size_t n, std::uint64_t seed) {
     PointCloud cloud;
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<float> u(-1.f, 1.f);
-    std::uniform_int_distribution<std::uint32_t> colour(0, 0xFFFFFF);
+    Rng rng(seed);
+    const auto u = [&] { return rng.Uniform(-1.f, 1.f); };
     for (std::size_t i = 0; i < n; ++i) {
-        cloud.x.push_back(u(rng)), cloud.y.push_back(u(rng)), cloud.z.push_back(u(rng));
-        cloud.rgba.push_back(colour(rng) | 0xFF000000u);
-        Eigen::Vector3f nrm(u(rng), u(rng), u(rng));
+        cloud.x.push_back(u()), cloud.y.push_back(u()), cloud.z.push_back(u());
+        cloud.rgba.push_back(rng.Below(0x1000000) | 0xFF000000u);
+        Eigen::Vector3f nrm{u(), u(), u()};
         if (i % 17 == 0) nrm.setZero();
         else nrm.normalize();
         cloud.nx.push_back(nrm.x()), cloud.ny.push_back(nrm.y()), cloud.nz.push_back(nrm.z());
@@ -136,8 +134,8 @@ Case MakeCase(bool orthographic, int width, int height, double pointSizePx) {
     Case k;
     const PointCloud cloud = RandomCloud(20000, 7);
     std::vector<std::uint16_t> multiplicity(cloud.Size());
-    std::mt19937_64 rng(3);
-    for (auto& m : multiplicity) m = std::uint16_t(rng() % 11);
+    Rng rng(3);
+    for (auto& m : multiplicity) m = std::uint16_t(rng.Below(11));
     k.buffer = BuildSplatBuffer(cloud, multiplicity, 10, 5);
     camera::Camera& cam = k.frame.camera;
     cam.eye = {0.6, -0.9, 0.7}, cam.lookAt = {-0.2, 0.3, -0.1}, cam.up = {0, 0, 1};
@@ -194,8 +192,8 @@ TEST(TiledRasterizer, WidestImageSumsEqualTheDefinition) {
     PointCloud cloud = RandomCloud(20000, 9);
     for (std::size_t i = 0; i < cloud.Size(); ++i) cloud.x[i] *= 1.01f, cloud.y[i] *= 0.0008f;
     std::vector<std::uint16_t> multiplicity(cloud.Size());
-    std::mt19937_64 rng(4);
-    for (auto& m : multiplicity) m = std::uint16_t(rng() % 5);
+    Rng rng(4);
+    for (auto& m : multiplicity) m = std::uint16_t(rng.Below(5));
     k.buffer = BuildSplatBuffer(cloud, multiplicity, 4, 5);
     camera::Camera& cam = k.frame.camera;
     cam.eye = {0, 0, 10}, cam.lookAt = {0, 0, 0}, cam.up = {0, 1, 0};

@@ -1,12 +1,12 @@
 #include "lucent/render_gpu/GlRenderer.h"
 
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
 
 #include "../render_cpu/TestScenes.h"
 #include "GlTestContext.h"
+#include "lucent/core/Random.h"
 #include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 
@@ -40,10 +40,10 @@ PointCloud LayeredScene() {
     PointCloud cloud;
     AddHorizontalRect(cloud, 120000, -4, 4, -4, 4, 0, PackRgb(230, 40, 40), 11, true);
     AddHorizontalRect(cloud, 60000, -2, 3, -3, 2, 1.5f, PackRgb(40, 200, 60), 12, true);
-    std::mt19937_64 rng(13);
-    std::uniform_real_distribution<float> u(-3, 3);
+    Rng rng(13);
+    const auto u = [&] { return rng.Uniform(-3.f, 3.f); };
     for (int i = 0; i < 60000; ++i) {  // a wall x = 2 + 0.3 z, normal about +x
-        const float y = u(rng), z = 0.5f * (u(rng) + 3.f);
+        const float y = u(), z = 0.5f * (u() + 3.f);
         cloud.x.push_back(2.f + 0.3f * z), cloud.y.push_back(y), cloud.z.push_back(z);
         cloud.rgba.push_back(PackRgb(60, 80, 240));
         const Eigen::Vector3f n = Eigen::Vector3f(1, 0, -0.3f).normalized() * (i % 2 ? 1.f : -1.f);

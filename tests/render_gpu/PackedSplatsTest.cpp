@@ -1,22 +1,22 @@
 #include "lucent/render_gpu/PackedSplats.h"
 
 #include <cmath>
-#include <random>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "../render_cpu/TestScenes.h"
+#include "lucent/core/Random.h"
 
 namespace lucent::render_gpu {
 namespace {
 
 TEST(PackedSplats, OctahedralNormalsRoundTripWithinATenthOfAMilliradian) {
-    std::mt19937_64 rng(7);
-    std::normal_distribution<float> g;
+    Rng rng(7);
+    const auto g = [&] { return float(rng.Gauss()); };
     double worst = 0;
     for (int i = 0; i < 100000; ++i) {
-        const Eigen::Vector3f n = Eigen::Vector3f(g(rng), g(rng), g(rng)).normalized();
+        const Eigen::Vector3f n = Eigen::Vector3f{g(), g(), g()}.normalized();
         const auto e = OctEncode(n);
         const Eigen::Vector3f back = OctDecode(e[0], e[1]);
         const Eigen::Vector3d a = n.cast<double>(), b = back.cast<double>();
