@@ -11,10 +11,13 @@ function(lucent_add_test module)
   target_compile_definitions(${target} PRIVATE
     LUCENT_SHARED_DATA_DIR="${LUCENT_SHARED_DATA_DIR}"
     LUCENT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  # NO_PRETTY_VALUES: ctest names are gtest's own (Suite.Test/name from the name
+  # generator). Without it CMake appends "# GetParam() = <the parameter's bytes>", which
+  # for a struct holding pointers and padding changes from one discovery to the next.
   if(ARG_LABELS)
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES LABELS "${ARG_LABELS}")
   else()
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
   endif()
 endfunction()
 

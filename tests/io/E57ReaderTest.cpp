@@ -271,7 +271,8 @@ INSTANTIATE_TEST_SUITE_P(
         RealE57{"A_B.e57", 6, {-44.9522018, -1.34930003, -0.607699990}, {-42.6394997, 2.05780005, 0.666700006}},
         RealE57{"A_merged_B.e57", 6, {-44.9522018, -1.34930003, -0.607699990}, {-42.6394997, 2.05780005, 0.666700006}},
         RealE57{"A_moved_B.e57", 6, {-44.1194382, 0.705302835, -0.607699990}, {-42.6394997, 2.05780005, 0.666700006}},
-        RealE57{"A_B_different_dims.e57", 2, {83.1978455, 537.270325, 4.59027576}, {84.1740265, 538.468445, 4.62872601}}));
+        RealE57{"A_B_different_dims.e57", 2, {83.1978455, 537.270325, 4.59027576}, {84.1740265, 538.468445, 4.62872601}}),
+    test::NameByFileStem());
 
 TEST(E57Reader, FillsTheMissingFieldsOfDifferentDimsScans) {
     const fs::path path = fs::path(LUCENT_SHARED_DATA_DIR) / "pdal_e57_tiny/A_B_different_dims.e57";

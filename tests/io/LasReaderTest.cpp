@@ -411,7 +411,8 @@ INSTANTIATE_TEST_SUITE_P(
         RealLas{"laspy_samples/vegetation_1_3.las", 10683, 1, {-98451.2, -55975.4, -81460.1}, {-98447.4, -55969.4, -81455.2},
                 0.1, {{11, 10683}}, -1},
         RealLas{"potree_lion_takanawa/lion_takanawa.las", 341989, 2, {-4.985, 1.039, -3.445}, {-0.789, 6.724, 1.124}, 1e-6,
-                {{0, 341989}}, 255}));
+                {{0, 341989}}, 255}),
+    test::NameByFileStem());
 
 }  // namespace
 }  // namespace lucent::io

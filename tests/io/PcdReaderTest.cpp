@@ -250,7 +250,8 @@ INSTANTIATE_TEST_SUITE_P(
         RealPcd{"pcl_room_scan/room_scan1.pcd", 112586, {-13.7998, -6.49282, -1.3517}, {15.4471, 7.97957, 1.70909}, false, false, ""},
         RealPcd{"pcl_room_scan/room_scan1.binary.pcd", 112586, {-13.7998, -6.49282, -1.3517}, {15.4471, 7.97957, 1.70909}, false, false, ""},
         RealPcd{"pcl_office1_kinect/office1.pcd", 254456, {-2.64548, -2.19643, 1.833}, {1.50436, 1.58125, 5.364}, true, false, ""},
-        RealPcd{"pdal_autzen/autzen-utm.pcd", 1065, {493995, 4.87743e6, 123.93}, {494994, 4.87882e6, 178.73}, true, false, "gps_time"}));
+        RealPcd{"pdal_autzen/autzen-utm.pcd", 1065, {493995, 4.87743e6, 123.93}, {494994, 4.87882e6, 178.73}, true, false, "gps_time"}),
+    test::NameByFileStem());
 
 TEST(PcdReader, CountsTheNanGapsOfTheOfficeScan) {
     const fs::path path = fs::path(LUCENT_SHARED_DATA_DIR) / "pcl_office1_kinect/office1.pcd";

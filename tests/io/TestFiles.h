@@ -34,6 +34,21 @@ struct Warnings {
     }
 };
 
+// The name of a parameterised test over real files: the file's stem with each character
+// gtest does not allow in a name (outside [A-Za-z0-9_]) made '_', so that ctest lists
+// SharedData/RealPcdFiles.MatchSourceTxt/room_scan1_binary, not the parameter's bytes.
+struct NameByFileStem {
+    template <class Param>
+    std::string operator()(const ::testing::TestParamInfo<Param>& info) const {
+        std::string name = std::filesystem::path(info.param.file).stem().string();
+        for (char& c : name) {
+            const bool allowed = (c >= '0' && c <= '9') || (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+            if (!allowed) c = '_';
+        }
+        return name;
+    }
+};
+
 // SOURCE.txt prints 6 significant digits: 1e-5 of each axis's magnitude (at least 1).
 inline std::array<double, 3> SixDigitTolerances(const double (&min)[3], const double (&max)[3]) {
     std::array<double, 3> tol;

@@ -217,7 +217,8 @@ INSTANTIATE_TEST_SUITE_P(
         RealPts{"pdal_pts_text/autzen.pts", 10, {636103, 848969, 427.92}, {636126, 849345, 512.14}, true, true},
         RealPts{"pdal_pts_text/bunny_8.pts", 9, {-0.068009, 0.112568, 0.001795}, {0.033213, 0.151244, 0.037195}, false, false},
         RealPts{"pdal_pts_text/site_56_8.pts", 8, {6691.25, 17.3475, -14.7095}, {6728.51, 45.711, 1203.03}, false, true},
-        RealPts{"pdal_pts_text/test.pts", 19, {-25.0505, -24.5336, -2.00096}, {3.98097, -2.00612, -0.010086}, true, true}));
+        RealPts{"pdal_pts_text/test.pts", 19, {-25.0505, -24.5336, -2.00096}, {3.98097, -2.00612, -0.010086}, true, true}),
+    test::NameByFileStem());
 
 }  // namespace
 }  // namespace lucent::io
