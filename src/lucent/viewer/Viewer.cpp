@@ -485,7 +485,7 @@ std::string App::Command() const {
     camera::Camera c = camera_;
     c.width = fw, c.height = fh;
     std::string cmd = "lucent render";
-    for (const auto& in : options_.inputs) cmd += " " + in.string();
+    for (const auto& in : options_.inputs) cmd.append(" ").append(in.string());
     // The equivalent options keep s only through --point-size at the look-at distance:
     // state it for this camera so the command reproduces the opacity too.
     r.pointSizePx = std::sqrt(prepared_.frame.crossSection) / c.PixelFootprintAt(c.LookAtDistance());
