@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# -fPIC for the static libraries too: a Python extension module will link them.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(LUCENT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LUCENT_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
