@@ -292,7 +292,8 @@ void DecodePending(Field& f, std::uint64_t recordCount, ScanColumns& c, std::vec
             break;
         }
         case Target::CartesianInvalid: case Target::SphericalInvalid:
-            for (std::size_t i = 0; i < batch.size(); ++i) c.invalid[start + i] |= batch[i] == 2.0 ? 1 : 0;
+            for (std::size_t i = 0; i < batch.size(); ++i)
+                if (batch[i] == 2.0) c.invalid[start + i] = 1;
             break;
         case Target::Discard: break;
     }
