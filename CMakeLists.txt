@@ -56,8 +56,12 @@ else()
 endif()
 
 # Shared compiler flags, carried by INTERFACE targets (as pbrt-v4 does).
+# -Wconversion is on for every module, apps, tests and benchmarks: a trial build with it
+# (g++ 12) gave one warning, in io (int to uint8_t), now fixed; 0 elsewhere. Not on:
+# -Wsign-conversion (not part of C++'s -Wconversion), 39 warnings, 34 of them in io
+# (LasReader/LasWriter, mostly an int axis loop index used as a subscript or offset).
 add_library(lucent_warnings INTERFACE)
-target_compile_options(lucent_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+target_compile_options(lucent_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 add_library(lucent_opt INTERFACE)
 # -fno-trapping-math changes no result (Lucent never traps on FP exceptions); it lets the
 # compiler turn the selects in the splat loops into vector blends.
