@@ -88,7 +88,9 @@ TEST(RenderPipeline, RendersTheSameImageForAnyThreadCountAndWarnsAboutSaturation
     r.width = 80, r.height = 60, r.repeat = 10, r.kd = 0.8f, r.ka = 0.4f, r.opacity.reset();
     std::vector<std::string> notes;
     r.threads = 1;
-    auto one = RenderCloud(Box(30000), r, {.warn = [&](std::string_view w) { notes.emplace_back(w); }});
+    JobControl job;
+    job.warn = [&](std::string_view w) { notes.emplace_back(w); };
+    auto one = RenderCloud(Box(30000), r, job);
     r.threads = 2;
     auto two = RenderCloud(Box(30000), r);
     ASSERT_TRUE(one && two);
@@ -169,7 +171,9 @@ TEST(RenderPipeline, ACancelledJobFailsCleanly) {
     r.width = 40, r.height = 30, r.repeat = 6;
     CancelToken cancel;
     cancel.Cancel();
-    auto result = RenderCloud(Box(5000, /*normals=*/false), r, {.cancel = &cancel});
+    JobControl job;
+    job.cancel = &cancel;
+    auto result = RenderCloud(Box(5000, /*normals=*/false), r, job);
     ASSERT_FALSE(result);
     EXPECT_EQ(result.error(), "cancelled");
 }
