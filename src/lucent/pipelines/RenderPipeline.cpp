@@ -176,8 +176,8 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
         if (!m) return Fail(m.error());  // not LUCENT_TRY: it would copy
         report.meanMultiplicity = m->mean;
         if (m->capped)
-            job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise repeat "
-                                 "or point size for full opacity there",
+            job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise L_R "
+                                 "(repeat) or the point size for full opacity there",
                                  m->capped, cloud.Size(), r.repeat, *r.opacity));
         multiplicity = std::move(m->perPoint);
     }
