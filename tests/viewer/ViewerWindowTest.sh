@@ -15,6 +15,10 @@ skip() {
 "$lucent" view "$work/plane.ply" --headless -o "$work/headless.png" --size 160x120 --repeat 16 -q ||
   skip "no headless GL context"
 [ -s "$work/headless.png" ] || { echo "no headless image"; exit 1; }
+# The SPBR header's settings apply to view as to render (one scene loader).
+printf '#/SPBR_ASCII_Data\n#/RepeatLevel 4\n#/ImageResolution 48\n#/BGColorRGBByte 255 255 255\n#/NumParticles 3\n#/EndHeader\n0 0 0 0 0 1 255 0 0\n1 0 0 0 0 1 0 255 0\n0 1 0 0 0 1 0 0 255\n' > "$work/tri.spbr"
+"$lucent" view "$work/tri.spbr" --headless -o "$work/tri.png" -q
+grep -aq "lucent render --size 48x48 --repeat 4 --bg 1,1,1" "$work/tri.png" || { echo "view --headless ignored the SPBR header"; exit 1; }
 command -v xvfb-run >/dev/null || skip "xvfb-run not installed"
 for backend in cpu gpu; do
   out="$work/$backend"
