@@ -13,6 +13,7 @@
 #include "lucent/io/ImageFile.h"
 #include "lucent/pipelines/Scene.h"
 #ifdef LUCENT_HAVE_VIEWER
+#include "lucent/render_gpu/HeadlessContext.h"
 #include "lucent/viewer/Viewer.h"
 #endif
 
@@ -59,6 +60,16 @@ int Run(const ViewArgs& a) {
 #endif
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
+#ifdef LUCENT_HAVE_VIEWER
+    // Headless: find out about OpenGL before reading what may be gigabytes of points;
+    // RenderCloud then draws in this context.
+    std::unique_ptr<render_gpu::HeadlessContext> context;
+    if (a.headless) {
+        auto created = render_gpu::HeadlessContext::Create();
+        if (!created) return ReportError(created.error());
+        context = std::move(*created);
+    }
+#endif
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(a.quiet);

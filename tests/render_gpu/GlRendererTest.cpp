@@ -189,7 +189,7 @@ TEST(GlRenderer, RenderCloudOnTheGpuBackEndIsTheGlRenderersImage) {
     auto viaPipeline = pipelines::RenderCloud(LayeredScene(), request);  // makes and drops its own context
     LUCENT_GL_CONTEXT_OR_SKIP(context);
     ASSERT_TRUE(viaPipeline) << viaPipeline.error();
-    EXPECT_NE(viaPipeline->report.renderer.find("("), std::string::npos);  // "<GL renderer> (<EGL platform>)"
+    EXPECT_NE(viaPipeline->report.renderer.find("(EGL "), std::string::npos);  // "<GL renderer> (EGL <platform>)"
     auto cloud = pipelines::PrepareCloud(LayeredScene(), request);
     ASSERT_TRUE(cloud) << cloud.error();
     auto prepared = pipelines::PrepareRender(*cloud, request);

@@ -208,9 +208,10 @@ Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend,
 Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job) {
     LUCENT_TRY(Validate(r));
 #ifdef LUCENT_HAVE_GL
-    // The GPU path needs a context before anything large is read or built.
+    // The GPU path needs a context before anything large is built: the caller's current
+    // one (e.g. made before reading the files, to fail early), else a headless one.
     std::unique_ptr<render_gpu::HeadlessContext> context;
-    if (r.backend == Backend::Gpu) {
+    if (r.backend == Backend::Gpu && !render_gpu::HasCurrentEglContext()) {
         auto created = render_gpu::HeadlessContext::Create();
         if (!created) return Fail(created.error());
         context = std::move(*created);
@@ -236,7 +237,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
     } else {
         result.image = (*renderer)->Render(prepared->frame);
 #ifdef LUCENT_HAVE_GL
-        result.report.renderer = render_gpu::CurrentRenderer() + " (" + context->Platform() + ")";
+        result.report.renderer = render_gpu::CurrentRenderer() + (context ? " (EGL " + context->Platform() + ")" : "");
 #endif
     }
     result.report.secondsRender = SecondsSince(renderStart);

@@ -133,7 +133,7 @@ struct RenderResult {
 };
 
 // The whole job: PrepareCloud, PrepareRender, every subset on the request's back end
-// (Gpu: in a headless EGL context it creates), the image. The cloud is taken by value
+// (Gpu: in the caller's current EGL context, or a headless one it creates), the image. The cloud is taken by value
 // so a caller that moves it in lets the pipeline free it once the buffer is built (peak
 // memory: cloud + buffer, not more).
 Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});

@@ -102,4 +102,6 @@ bool IsSoftwareRenderer(const std::string& renderer) {
     return false;
 }
 
+bool HasCurrentEglContext() { return eglGetCurrentContext() != EGL_NO_CONTEXT; }
+
 }  // namespace lucent::render_gpu

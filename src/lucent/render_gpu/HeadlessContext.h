@@ -29,6 +29,9 @@ private:
     std::string platform_;
 };
 
+// Whether this thread has a current EGL context (e.g. a HeadlessContext made earlier).
+bool HasCurrentEglContext();
+
 // GL_RENDERER and GL_VERSION of the current context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
 std::string CurrentRenderer();
 std::string CurrentVersion();
