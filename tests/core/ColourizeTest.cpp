@@ -11,12 +11,16 @@ PointCloud Ramp(std::size_t n) {
     return c;
 }
 
-TEST(Colourize, DefaultsToRgbThenIntensityThenUniform) {
+TEST(Colourize, DefaultsToRgbThenIntensityThenUniformSkippingAllZeroColumns) {
     PointCloud c = Ramp(3);
     EXPECT_EQ(DefaultColourMode(c), ColourMode::Uniform);
     c.attributes.emplace_back("intensity", ScalarType::UInt16, 3);
+    EXPECT_EQ(DefaultColourMode(c), ColourMode::Uniform);  // all zero: nothing to see
+    c.attributes.back().Set(1, 40);
     EXPECT_EQ(DefaultColourMode(c), ColourMode::Intensity);
-    c.rgba.assign(3, PackRgb(1, 2, 3));
+    c.rgba.assign(3, PackRgb(0, 0, 0));
+    EXPECT_EQ(DefaultColourMode(c), ColourMode::Intensity);  // all black RGB: not a colour
+    c.rgba[2] = PackRgb(1, 2, 3);
     EXPECT_EQ(DefaultColourMode(c), ColourMode::Rgb);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <variant>
 #include <vector>
 
 namespace lucent {
@@ -77,8 +78,17 @@ std::string_view Name(ColourMode mode) {
 }
 
 ColourMode DefaultColourMode(const PointCloud& cloud) {
-    if (cloud.HasColour()) return ColourMode::Rgb;
-    if (cloud.FindAttribute("intensity")) return ColourMode::Intensity;
+    // Many scanners write the RGB (or intensity) fields and leave them zero: choosing
+    // such a column would render a black image, so a column counts only if it varies
+    // from zero somewhere. The scan stops at the first such point.
+    const bool rgb = std::any_of(cloud.rgba.begin(), cloud.rgba.end(), [](std::uint32_t c) { return (c & 0xFFFFFFu) != 0; });
+    if (rgb) return ColourMode::Rgb;
+    if (const Attribute* intensity = cloud.FindAttribute("intensity")) {
+        const bool varies = std::visit(
+            [](const auto& values) { return std::any_of(values.begin(), values.end(), [](auto v) { return v != 0; }); },
+            intensity->values);
+        if (varies) return ColourMode::Intensity;
+    }
     return ColourMode::Uniform;
 }
 

@@ -26,8 +26,8 @@ enum class ColourMode { Rgb, Intensity, Height, Class, Uniform };
 Result<ColourMode> ParseColourMode(std::string_view text);
 std::string_view Name(ColourMode mode);
 
-// rgb when the cloud has colour, else intensity when it has an "intensity" column,
-// else uniform.
+// rgb when the cloud has a colour that is not black everywhere, else intensity when
+// it has an "intensity" column that is not zero everywhere, else uniform (grey).
 ColourMode DefaultColourMode(const PointCloud& cloud);
 
 // Overwrites cloud.rgba (unless mode is rgb, which only checks). Fails when the column

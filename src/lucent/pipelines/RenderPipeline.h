@@ -47,7 +47,7 @@ struct RenderRequest {
     std::optional<double> opacity = 0.25;              // target surface opacity (Eq. 1); unset: natural density
     double pointSizePx = 1;                            // side at the look-at distance
     bool shading = true;
-    std::optional<ColourMode> colour;                  // unset: rgb if it varies, else intensity, else grey
+    std::optional<ColourMode> colour;                  // unset: rgb unless all black, else intensity unless all zero, else grey
     std::uint64_t seed = 1;
     int threads = 0;
     Backend backend = Backend::Cpu;
