@@ -17,11 +17,17 @@
 #include "lucent/camera/OrbitController.h"
 #include "lucent/io/PngFile.h"
 #include "lucent/render_gpu/HeadlessContext.h"
-#include "lucent/viewer/Export.h"
+#include "lucent/pipelines/Export.h"
 #include "lucent/viewer/ViewState.h"
 #include "lucent/viewer/ViewerApp.h"
 
 namespace lucent::viewer {
+
+using pipelines::SweepAxis;
+using pipelines::SweepDirections;
+using pipelines::WriteLightSweep;
+using pipelines::WriteScreenshot;
+
 namespace {
 
 double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {

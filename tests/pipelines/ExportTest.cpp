@@ -1,4 +1,4 @@
-#include "lucent/viewer/Export.h"
+#include "lucent/pipelines/Export.h"
 
 #include <cmath>
 #include <fstream>
@@ -9,7 +9,7 @@
 
 #include "lucent/io/PngFile.h"
 
-namespace lucent::viewer {
+namespace lucent::pipelines {
 namespace {
 
 std::filesystem::path FreshDir(const char* name) {
@@ -99,4 +99,4 @@ TEST(Export, ScreenshotKeepsTheCommandAndTakesAFreshName) {
 }
 
 }  // namespace
-}  // namespace lucent::viewer
+}  // namespace lucent::pipelines

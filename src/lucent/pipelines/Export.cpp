@@ -1,4 +1,4 @@
-#include "lucent/viewer/Export.h"
+#include "lucent/pipelines/Export.h"
 
 #include <numbers>
 #include <system_error>
@@ -8,7 +8,7 @@
 
 #include "lucent/io/PngFile.h"
 
-namespace lucent::viewer {
+namespace lucent::pipelines {
 
 std::filesystem::path FreshName(const std::filesystem::path& dir, std::string_view stem, std::string_view ext) {
     for (int i = 0;; ++i) {
@@ -48,4 +48,4 @@ Result<SweepFiles> WriteLightSweep(const std::filesystem::path& dir, const std::
     return out;
 }
 
-}  // namespace lucent::viewer
+}  // namespace lucent::pipelines

@@ -1,5 +1,5 @@
 #pragma once
-// The viewer's files, written without a window: screenshots and light sweeps (PNG
+// The files a view is exported as, with no window needed: screenshots and light sweeps (PNG
 // frames plus the ffmpeg line that makes a video of them), under names never taken yet.
 #include <filesystem>
 #include <functional>
@@ -13,7 +13,7 @@
 #include "lucent/core/Result.h"
 #include "lucent/shading/Light.h"
 
-namespace lucent::viewer {
+namespace lucent::pipelines {
 
 // The first name `stem-NNNN<ext>` in `dir` not taken yet (ext may be empty: a folder).
 std::filesystem::path FreshName(const std::filesystem::path& dir, std::string_view stem, std::string_view ext);
@@ -40,4 +40,4 @@ struct SweepFiles {
 Result<SweepFiles> WriteLightSweep(const std::filesystem::path& dir, const std::vector<Eigen::Vector3d>& lights,
                                    const std::function<ImageRGB(const Eigen::Vector3d& light)>& render);
 
-}  // namespace lucent::viewer
+}  // namespace lucent::pipelines
