@@ -28,18 +28,9 @@ int Run(const RenderArgs& a) {
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
 
-    const ProgressFn progress = TerminalProgress(a.quiet);
-    io::ReadOptions readOptions;
-    readOptions.warn = [](std::string_view w) { Warn(w); };
-    readOptions.progress = progress;
-    auto scene = pipelines::LoadScene(a.inputs, readOptions);
+    auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
     if (!scene) return ReportError(scene.error());
-    if (scene->spbr)
-        for (const auto& note : pipelines::ApplySpbrSettings(*scene->spbr, *request, [&](std::string_view field) {
-                 return GivenOnCommandLine(a.options, field);
-             }))
-            Warn(scene->spbrPath.string() + ": " + note);
-    if (auto valid = pipelines::Validate(*request); !valid) return ReportError(FlagError(valid.error()));
+    const ProgressFn progress = TerminalProgress(a.quiet);
 
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };

@@ -97,6 +97,22 @@ bool GivenOnCommandLine(const RenderOptionArgs& a, std::string_view field) {
     return a.command->count(flag) > 0;
 }
 
+Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& inputs, const RenderOptionArgs& a,
+                                      pipelines::RenderRequest& request, bool quiet) {
+    io::ReadOptions readOptions;
+    readOptions.warn = [](std::string_view w) { Warn(w); };
+    readOptions.progress = TerminalProgress(quiet);
+    auto scene = pipelines::LoadScene(inputs, readOptions);
+    if (!scene) return Fail(scene.error());
+    if (scene->spbr) {
+        const auto given = [&](std::string_view field) { return GivenOnCommandLine(a, field); };
+        for (const auto& note : pipelines::ApplySpbrSettings(*scene->spbr, request, given))
+            Warn(scene->spbrPath.string() + ": " + note);
+    }
+    if (auto valid = pipelines::Validate(request); !valid) return Fail(FlagError(valid.error()));
+    return scene;
+}
+
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
     pipelines::RenderRequest r = a.request;
     LUCENT_TRY(ParseSize(a.size, r.width, r.height));

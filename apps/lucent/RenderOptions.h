@@ -2,6 +2,7 @@
 // The camera, light, shading, size and opacity options of `lucent render`, registered
 // once so that every command that renders (render, view --headless) accepts them under
 // the same names.
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/RenderPipeline.h"
+#include "lucent/pipelines/Scene.h"
 
 namespace lucent::cli {
 
@@ -29,6 +31,12 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& args);
 
 // Whether the user gave the option behind a RenderRequest field name ("look_at", "bg").
 bool GivenOnCommandLine(const RenderOptionArgs& args, std::string_view field);
+
+// Reads the scene of `inputs` (warnings and progress on the terminal) and applies an
+// SPBR file's header settings to the request's fields the user did not give on the
+// command line; fails with the CLI's one-line error.
+Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& inputs, const RenderOptionArgs& args,
+                                      pipelines::RenderRequest& request, bool quiet);
 
 // A library error "field: message" as the CLI says it: "--flag: message".
 std::string FlagError(std::string_view libraryError);

@@ -70,17 +70,8 @@ int Run(const ViewArgs& a) {
         context = std::move(*created);
     }
 #endif
-    io::ReadOptions readOptions;
-    readOptions.warn = [](std::string_view w) { Warn(w); };
-    readOptions.progress = TerminalProgress(a.quiet);
-    auto scene = pipelines::LoadScene(a.inputs, readOptions);
+    auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
     if (!scene) return ReportError(scene.error());
-    if (scene->spbr)
-        for (const auto& note : pipelines::ApplySpbrSettings(*scene->spbr, *request, [&](std::string_view field) {
-                 return GivenOnCommandLine(a.options, field);
-             }))
-            Warn(scene->spbrPath.string() + ": " + note);
-    if (auto valid = pipelines::Validate(*request); !valid) return ReportError(FlagError(valid.error()));
     if (a.headless) return RunHeadless(a, std::move(*scene), *request);
 #ifdef LUCENT_HAVE_VIEWER
     auto backend = viewer::ParseBackend(a.backend);
