@@ -55,7 +55,7 @@ Result<void> Validate(const RenderRequest& r) {
 
 std::vector<std::uint64_t> FramingSampleIds(std::uint64_t n) {
     std::vector<std::uint64_t> ids;
-    if (n < 1000 || n <= 200000) {
+    if (n <= 200000) {
         ids.resize(n);
         for (std::uint64_t i = 0; i < n; ++i) ids[i] = i;
         return ids;
@@ -190,12 +190,9 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     return out;
 }
 
-Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer,
-                                                                 int threads) {
-    if (backend == Backend::Cpu) {
-        (void)threads;  // the frame settings carry the thread count
+Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer) {
+    if (backend == Backend::Cpu)
         return std::unique_ptr<spbr::ProgressiveRenderer>(std::make_unique<render_cpu::StochasticRenderer>(buffer));
-    }
 #ifdef LUCENT_HAVE_GL
     auto gl = render_gpu::GlRenderer::Create(buffer);
     if (!gl) return Fail(gl.error());
@@ -225,7 +222,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
     RenderResult result;
     result.report = prepared->report;
     const auto renderStart = std::chrono::steady_clock::now();
-    auto renderer = MakeRenderer(r.backend, prepared->buffer, r.threads);
+    auto renderer = MakeRenderer(r.backend, prepared->buffer);
     if (!renderer) return Fail(renderer.error());  // not LUCENT_TRY: it would copy
     if (r.backend == Backend::Cpu) {
         // The CPU renderer directly, for its progress bar and cancel token.

@@ -65,7 +65,7 @@ struct JobControl {
 };
 
 // The default framing's sample of points: ids HashIndex(0x5eed, k) % n for k < 200000
-// (all ids when n < 1000 or n <= 200000), a function of the point count and the global
+// (all ids when n <= 200000), a function of the point count and the global
 // ids only, so parts of a cloud can each contribute the samples they hold.
 std::vector<std::uint64_t> FramingSampleIds(std::uint64_t pointCount);
 
@@ -123,9 +123,9 @@ struct PreparedRender {
 Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
 
 // A progressive renderer of the request's back end over `buffer` (which must outlive
-// it). Gpu needs a current GL 3.3 context (see RenderCloud) or fails.
-Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer,
-                                                                 int threads = 0);
+// it). Gpu needs a current GL 3.3 context (see RenderCloud) or fails. The thread count
+// comes with each frame's settings.
+Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer);
 
 struct RenderResult {
     ImageRGB image;
