@@ -62,14 +62,12 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
 namespace {
 
 // RenderRequest field names (as library errors and the Python keywords say them) and the
-// flag each comes from where the two differ.
+// flag each comes from where it is not "--" + the name with hyphens: the one field the
+// CLI sets through a negative flag.
 struct FieldFlag {
     std::string_view field, flag;
 };
-constexpr FieldFlag kFieldFlags[] = {
-    {"width", "--size"}, {"height", "--size"}, {"background", "--bg"}, {"shading", "--no-shading"},
-    {"ortho", "--ortho"}, {"orthographic", "--ortho"}, {"fov_y_degrees", "--fov"}, {"point_size_px", "--point-size"},
-};
+constexpr FieldFlag kFieldFlags[] = {{"shading", "--no-shading"}};
 
 std::string FlagOf(std::string_view field) {
     for (const auto& f : kFieldFlags)

@@ -222,16 +222,17 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
     RenderResult result;
     result.report = prepared->report;
     const auto renderStart = std::chrono::steady_clock::now();
-    auto renderer = MakeRenderer(r.backend, prepared->buffer);
-    if (!renderer) return Fail(renderer.error());  // not LUCENT_TRY: it would copy
     if (r.backend == Backend::Cpu) {
-        // The CPU renderer directly, for its progress bar and cancel token.
-        auto& cpu = static_cast<render_cpu::StochasticRenderer&>(**renderer);
+        // The CPU renderer itself rather than the interface: it takes the progress bar and
+        // the cancel token, and counts its draws.
+        render_cpu::StochasticRenderer cpu(prepared->buffer);
         result.image = cpu.Render(prepared->frame, job.progress, job.cancel);
         LUCENT_TRY(Cancelled(job));
         result.report.draws = cpu.Stats().draws;
         result.report.renderer = "cpu";
     } else {
+        auto renderer = MakeRenderer(r.backend, prepared->buffer);
+        if (!renderer) return Fail(renderer.error());  // not LUCENT_TRY: it would copy
         result.image = (*renderer)->Render(prepared->frame);
 #ifdef LUCENT_HAVE_GL
         result.report.renderer = render_gpu::CurrentRenderer() + (context ? " (EGL " + context->Platform() + ")" : "");

@@ -93,7 +93,6 @@ Result<std::unique_ptr<GlRenderer>> GlRenderer::Create(const spbr::SplatBuffer& 
     r->ranges_.subsetBegin = buffer.subsetBegin, r->ranges_.subsetEnd = buffer.subsetEnd;
     r->ranges_.hasNormals = buffer.hasNormals;
     r->ranges_.groups = buffer.groups;
-    r->hasNormals_ = buffer.hasNormals;
 
     const PackedSplats packed = PackSplats(buffer);
     r->boundsMin_ = packed.boundsMin, r->boundsMax_ = packed.boundsMax;

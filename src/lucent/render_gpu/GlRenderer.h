@@ -47,7 +47,6 @@ public:
     int SubsetBegin() const override { return ranges_.subsetBegin; }
     int SubsetEnd() const override { return ranges_.subsetEnd; }
     const char* Name() const override { return "gpu"; }
-    int Repeat() const { return ranges_.repeat; }
     // Reads the average of the subsets so far back to the CPU (waits for the GPU).
     ImageRGB Resolve() const;
     void Resolve(ImageRGB& image) const override;
@@ -66,7 +65,6 @@ private:
 
     spbr::SplatBuffer ranges_;  // groups and repeat only: which ranges each subset draws
     Eigen::Vector3f boundsMin_{0, 0, 0}, boundsMax_{0, 0, 0};
-    bool hasNormals_ = false;
     std::size_t pointBytes_ = 0;
     spbr::FrameSettings settings_;
     int subsetsDone_ = 0;
