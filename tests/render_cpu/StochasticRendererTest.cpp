@@ -177,13 +177,23 @@ TEST(StochasticRenderer, NearerPointsWinTheDepthTest) {
     EXPECT_EQ(renderer.Render(f).rgb, img.rgb);  // L_R = 1 is the opaque image
 }
 
+// A plane drawn in 12 subsets, for the progressive and cancelled renders.
+struct TwelveSubsetPlane {
+    FrameSettings frame;
+    SplatBuffer buffer;
+    TwelveSubsetPlane() {
+        PointCloud cloud;
+        AddHorizontalRect(cloud, 60000, -5, 5, -5, 5, 0.f, PackRgb(10, 200, 90), 1, true);
+        frame.camera = TopDownOrtho(12, 64);
+        frame.crossSection = DefaultCrossSection(frame.camera, 1.3);
+        buffer = BuildSplatBuffer(cloud, {}, 12, 3);
+    }
+};
+
 TEST(StochasticRenderer, ProgressiveSubsetsAddUpToTheFullImage) {
-    PointCloud cloud;
-    AddHorizontalRect(cloud, 60000, -5, 5, -5, 5, 0.f, PackRgb(10, 200, 90), 1, true);
-    FrameSettings f;
-    f.camera = TopDownOrtho(12, 64);
-    f.crossSection = DefaultCrossSection(f.camera, 1.3);
-    const SplatBuffer buffer = BuildSplatBuffer(cloud, {}, 12, 3);
+    const TwelveSubsetPlane scene;
+    const FrameSettings& f = scene.frame;
+    const SplatBuffer& buffer = scene.buffer;
     StochasticRenderer full(buffer), steps(buffer);
     const ImageRGB whole = full.Render(f);
     steps.Begin(f);
@@ -195,12 +205,9 @@ TEST(StochasticRenderer, ProgressiveSubsetsAddUpToTheFullImage) {
 // A cancelled call counts none of its subsets: SubsetsDone and the drawn set stay as the
 // calls before it left them.
 TEST(StochasticRenderer, AnAlreadyCancelledTokenCountsNoSubsets) {
-    PointCloud cloud;
-    AddHorizontalRect(cloud, 60000, -5, 5, -5, 5, 0.f, PackRgb(10, 200, 90), 1, true);
-    FrameSettings f;
-    f.camera = TopDownOrtho(12, 64);
-    f.crossSection = DefaultCrossSection(f.camera, 1.3);
-    const SplatBuffer buffer = BuildSplatBuffer(cloud, {}, 12, 3);
+    const TwelveSubsetPlane scene;
+    const FrameSettings& f = scene.frame;
+    const SplatBuffer& buffer = scene.buffer;
     StochasticRenderer renderer(buffer);
     renderer.Begin(f);
     renderer.RenderSubsets(0, 5);

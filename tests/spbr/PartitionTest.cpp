@@ -75,17 +75,28 @@ bool DrawnIn(std::uint64_t id, int m, int begin, int end) {
     return false;
 }
 
-class Partition : public ::testing::TestWithParam<bool> {};
+// The whole cloud and its image, for one view (the parameter: orthographic or not).
+class Partition : public ::testing::TestWithParam<bool> {
+protected:
+    void SetUp() override {
+        f = Frame(GetParam());
+        m = Multiplicities(cloud, f.crossSection);
+        whole = BuildSplatBuffer(cloud, m, kRepeat, kSeed);
+        render_cpu::StochasticRenderer renderer(whole);
+        expected = renderer.Render(f);
+        wholeSums = renderer.Sums();
+    }
+    const PointCloud cloud = TieScene();
+    FrameSettings f;
+    std::vector<std::uint16_t> m;
+    SplatBuffer whole;
+    ImageRGB expected;
+    SubsetSums wholeSums;
+};
 
 TEST_P(Partition, TwoSubsetRangesAddUpToTheWholeImage) {
-    const PointCloud cloud = TieScene();
-    const FrameSettings f = Frame(GetParam());
-    const auto m = Multiplicities(cloud, f.crossSection);
-    const SplatBuffer whole = BuildSplatBuffer(cloud, m, kRepeat, kSeed);
-    render_cpu::StochasticRenderer renderer(whole);
-    const ImageRGB expected = renderer.Render(f);
     // The sums resolve to the renderer's own image.
-    EXPECT_TRUE(SameBits(Resolve(renderer.Sums(), f.shading.background), expected));
+    EXPECT_TRUE(SameBits(Resolve(wholeSums, f.shading.background), expected));
 
     for (const int split : {1, 9, 23}) {
         SCOPED_TRACE(split);
@@ -109,12 +120,6 @@ TEST_P(Partition, TwoSubsetRangesAddUpToTheWholeImage) {
 // The parts as separate clouds, as out-of-core groups or MPI ranks would hold them: only
 // the points drawn in the range, their whole-cloud ids, the whole cloud's Morton box.
 TEST_P(Partition, PartsHeldAsSeparateCloudsGiveTheWholeImage) {
-    const PointCloud cloud = TieScene();
-    const FrameSettings f = Frame(GetParam());
-    const auto m = Multiplicities(cloud, f.crossSection);
-    const SplatBuffer whole = BuildSplatBuffer(cloud, m, kRepeat, kSeed);
-    render_cpu::StochasticRenderer wholeRenderer(whole);
-    const ImageRGB expected = wholeRenderer.Render(f);
     const Bounds box = ComputeBounds(cloud);
     SubsetSums total(f.camera.width, f.camera.height, kRepeat);
     const int ranges[][2] = {{0, 7}, {7, 8}, {8, kRepeat}};
