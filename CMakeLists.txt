@@ -22,9 +22,10 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nanoflann REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # `lucent planes --json`, the viewer's view files
 
 # The GL renderer and viewer are optional: AUTO builds them when their Debian packages
-# (libepoxy-dev, libegl-dev, libglfw3-dev, libimgui-dev, nlohmann-json3-dev) are all
+# (libepoxy-dev, libegl-dev, libglfw3-dev, libimgui-dev) are all
 # present, so the core build never breaks without them.
 set(LUCENT_BUILD_VIEWER AUTO CACHE STRING "Build the GL renderer and the GLFW/ImGui viewer: ON, OFF or AUTO")
 set_property(CACHE LUCENT_BUILD_VIEWER PROPERTY STRINGS ON OFF AUTO)
@@ -36,9 +37,8 @@ if(NOT LUCENT_BUILD_VIEWER STREQUAL "OFF")
   endif()
   find_package(OpenGL QUIET COMPONENTS EGL)
   find_package(glfw3 3.3 QUIET)
-  find_package(nlohmann_json 3 QUIET)
   set(_missing "")
-  foreach(dep Epoxy Imgui OpenGL_EGL glfw3 nlohmann_json)
+  foreach(dep Epoxy Imgui OpenGL_EGL glfw3)
     if(NOT ${dep}_FOUND)
       list(APPEND _missing ${dep})
     endif()

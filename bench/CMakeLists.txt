@@ -2,6 +2,7 @@
 # BenchSizes.h (point counts from LUCENT_BENCH_POINTS) is shared by all of them.
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(index)
+add_subdirectory(analysis)
 add_subdirectory(io)
 add_subdirectory(render_cpu)
 add_subdirectory(scene)

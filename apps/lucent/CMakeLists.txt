@@ -9,6 +9,7 @@ add_executable(lucent
   InfoCommand.cpp
   ConvertCommand.cpp
   ViewCommand.cpp
+  PlanesCommand.cpp
 )
 target_link_libraries(lucent PRIVATE
   lucent::core
@@ -17,6 +18,8 @@ target_link_libraries(lucent PRIVATE
   lucent::shading
   lucent::pipelines
   lucent::scene
+  lucent::analysis
+  nlohmann_json::nlohmann_json
   CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
 if(LUCENT_VIEWER)
   target_link_libraries(lucent PRIVATE lucent::viewer lucent::render_gpu)

@@ -15,5 +15,6 @@ void AddNormalsCommand(CLI::App& app, Action& action);
 void AddInfoCommand(CLI::App& app, Action& action);
 void AddConvertCommand(CLI::App& app, Action& action);
 void AddViewCommand(CLI::App& app, Action& action);
+void AddPlanesCommand(CLI::App& app, Action& action);
 
 }  // namespace lucent::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     lucent::cli::AddInfoCommand(app, action);
     lucent::cli::AddConvertCommand(app, action);
     lucent::cli::AddViewCommand(app, action);
+    lucent::cli::AddPlanesCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
 }

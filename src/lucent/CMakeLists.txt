@@ -13,6 +13,7 @@ endfunction()
 
 # The modules and who links whom:
 #   core  <- io, index, camera, scene
+#   analysis <- core, camera: orientations, planes, up, named lights
 #   shading <- core, camera
 #   spbr       <- core, camera, shading, index: the SPBR model every renderer shares
 #   render_cpu <- spbr; render_gpu <- spbr (GL)
@@ -24,6 +25,7 @@ add_subdirectory(shading)
 add_subdirectory(io)
 add_subdirectory(index)
 add_subdirectory(scene)
+add_subdirectory(analysis)
 add_subdirectory(spbr)
 add_subdirectory(render_cpu)
 add_subdirectory(pipelines)

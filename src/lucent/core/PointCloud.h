@@ -75,6 +75,10 @@ struct PointCloud {
     std::vector<float> nx, ny, nz;       // empty if the source had no normals; unit or zero
     std::vector<Attribute> attributes;   // each of Size() values
     CoordinateSystem crs;                // of origin + offsets; Append keeps this cloud's
+    // An organized depth-camera image (a PCD with HEIGHT > 1): its frame is the camera's,
+    // y down, which is the up convention used when the data do not show one. Append keeps
+    // this cloud's.
+    bool depthCameraImage = false;
 
     std::size_t Size() const { return x.size(); }
     bool Empty() const { return x.empty(); }

@@ -103,6 +103,7 @@ struct Header {
     std::vector<Field> fields;
     std::size_t recordSize = 0;
     std::uint64_t points = 0;
+    bool organized = false;      // HEIGHT > 1: rows of a depth camera's image
     std::string data;
     bool doublePositions = false;
     bool channelColour = false;  // separate r, g, b fields
@@ -146,6 +147,7 @@ Result<Header> ParseHeader(TextScanner& text, const std::string& name, const Rea
             if (options.warn) options.warn(where + ": unknown header line '" + std::string(key) + "' ignored");
         }
     }
+    h.organized = height > 1;
     if (h.data.empty()) return Fail(name + ": no DATA line in the PCD header");
     if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
         return Fail(name + ": unknown DATA encoding '" + h.data + "'");
@@ -357,6 +359,7 @@ Result<PointCloud> DecodePcd(std::span<const std::uint8_t> bytes, const std::str
     }
 
     PointCloud cloud;
+    cloud.depthCameraImage = h.organized;
     Sinks s;
     // Float64 positions: the first finite point, rounded, becomes the origin.
     if (h.doublePositions && h.data != "ascii" && n > 0) {

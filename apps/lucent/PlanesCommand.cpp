@@ -1,0 +1,118 @@
+// lucent planes: what a scan is made of, from its normals: the dominant surface
+// directions (floors, wall families, roof slopes), the parallel planes along each, and
+// the up direction chosen and why. Text for people, --json (fixed keys) for scripts.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "CliSupport.h"
+#include "Commands.h"
+#include "lucent/analysis/UpDirection.h"
+#include "lucent/index/NormalEstimation.h"
+#include "lucent/pipelines/Scene.h"
+#include "lucent/pipelines/SceneAnalysis.h"
+
+namespace lucent::cli {
+namespace {
+
+struct PlanesArgs {
+    std::vector<std::string> inputs;
+    std::string up;
+    bool json = false;
+    int threads = 0;
+    bool quiet = false;
+};
+
+nlohmann::json Vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+nlohmann::json ToJson(const analysis::SceneOrientations& o) {
+    nlohmann::json j;
+    j["up"] = Vec(o.up);
+    j["up_reason"] = o.upReason;
+    j["directions"] = nlohmann::json::array();
+    for (const auto& d : o.directions) {
+        nlohmann::json jd;
+        jd["normal"] = Vec(d.normal);
+        jd["fraction"] = d.fraction;
+        jd["kind"] = std::string(analysis::Name(d.kind));
+        jd["planes"] = nlohmann::json::array();
+        for (const auto& p : d.planes)
+            jd["planes"].push_back({{"offset", p.offset}, {"fraction", p.fraction}, {"extent_min", Vec(p.extentMin)},
+                                    {"extent_max", Vec(p.extentMax)}});
+        j["directions"].push_back(jd);
+    }
+    return j;
+}
+
+std::string PlaneLine(const analysis::Plane& p) {
+    return fmt::format("    at {:>10.3f}  {:5.1f}%   x {:.2f}..{:.2f}  y {:.2f}..{:.2f}  z {:.2f}..{:.2f}", p.offset,
+                       100 * p.fraction, p.extentMin.x(), p.extentMax.x(), p.extentMin.y(), p.extentMax.y(),
+                       p.extentMin.z(), p.extentMax.z());
+}
+
+int RunPlanes(const PlanesArgs& args) {
+    std::optional<Eigen::Vector3d> givenUp;
+    if (!args.up.empty() && args.up != "auto") {
+        auto up = ParseVec3(args.up, "--up");
+        if (!up) return ReportError(up.error());
+        if (!(up->norm() > 0)) return ReportError("--up: must be a non-zero direction");
+        givenUp = up->normalized();
+    }
+    io::ReadOptions readOptions;
+    readOptions.warn = Warn;
+    readOptions.progress = TerminalProgress(args.quiet);
+    const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
+    auto scene = pipelines::LoadScene(inputs, readOptions);
+    if (!scene) return ReportError(scene.error());
+    PointCloud& cloud = scene->cloud;
+    const std::size_t dropped = index::DropNonFinitePoints(cloud);
+    if (dropped) Warn(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
+    pipelines::JobControl job;
+    job.warn = Warn;
+    job.progress = readOptions.progress;
+    auto analysed = pipelines::AnalyseScene(cloud, givenUp, args.threads, job);
+    if (!analysed) return ReportError(args.inputs.front() + ": " + analysed.error());
+    const analysis::SceneOrientations& o = analysed->orientations;
+
+    if (args.json) {
+        fmt::print("{}\n", ToJson(o).dump(2));
+        return 0;
+    }
+    fmt::print("{}: {} points, {} sampled with normals (area-weighted); directions within {:g} degrees\n",
+               args.inputs.size() == 1 ? args.inputs.front() : fmt::format("{} inputs", args.inputs.size()),
+               cloud.Size(), o.samplePoints, o.angleDegrees);
+    fmt::print("up {} ({}{})\n", analysis::FormatDirection(o.up), givenUp ? "given with --up" : "auto: " + o.upReason,
+               givenUp ? "" : "; --up to override");
+    for (std::size_t k = 0; k < o.directions.size(); ++k) {
+        const auto& d = o.directions[k];
+        fmt::print("dir:{}  {:<10}  normal {:>7.4f},{:>7.4f},{:>7.4f}  {:5.1f}% of the surface, {} plane{}\n", k,
+                   analysis::Name(d.kind), d.normal.x(), d.normal.y(), d.normal.z(), 100 * d.fraction, d.planes.size(),
+                   d.planes.size() == 1 ? "" : "s");
+        for (const auto& p : d.planes) fmt::print("{}\n", PlaneLine(p));
+    }
+    if (o.directions.empty()) fmt::print("no dominant direction: no surface orientation holds 3% of the surface\n");
+    fmt::print("time: normals {:.2f} s{}, orientations {:.3f} s\n", analysed->secondsNormals,
+               analysed->estimatedNormals ? " (estimated)" : " (from the file)", analysed->secondsAnalysis);
+    return 0;
+}
+
+}  // namespace
+
+void AddPlanesCommand(CLI::App& app, Action& action) {
+    auto args = std::make_shared<PlanesArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "planes", "Dominant surface directions and planes (floors, walls, roof slopes) and the up direction");
+    cmd->add_option("inputs", args->inputs, "Point cloud files, read as one scene")->required();
+    cmd->add_flag("--json", args->json, "Print JSON: up, up_reason, directions [{normal, fraction, kind, planes "
+                                        "[{offset, fraction, extent_min, extent_max}]}]");
+    cmd->add_option("--up", args->up, "Up direction x,y,z (default: auto, decided from the data)");
+    cmd->add_option("--threads", args->threads, "Threads for the normal estimation (0: all)");
+    cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+    cmd->callback([args, &action] { action = [args] { return RunPlanes(*args); }; });
+}
+
+}  // namespace lucent::cli

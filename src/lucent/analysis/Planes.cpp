@@ -1,0 +1,82 @@
+#include "lucent/analysis/Planes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lucent::analysis {
+namespace {
+
+constexpr int kWindowHalf = 2;    // a plane: five bins
+constexpr int kSuppressHalf = 4;  // the next window centre 5 bins away: slabs never share a point
+constexpr std::size_t kMaxBins = 1 << 20;
+
+}  // namespace
+
+std::vector<Plane> FindPlanes(const SurfaceSample& s, const NormalClusters& clusters, int direction,
+                              const Eigen::Vector3d& normal, const PlaneOptions& options) {
+    std::vector<Plane> planes;
+    const double base = normal.dot(s.origin);
+    const Eigen::Vector3f nf = normal.cast<float>();
+    const std::vector<std::uint32_t>& members = clusters.members[std::size_t(direction)];
+    if (members.empty() || !(s.totalWeight > 0)) return planes;
+    std::vector<float> offset(members.size());
+    for (std::size_t k = 0; k < members.size(); ++k) offset[k] = nf.dot(s.position[members[k]]);
+    const auto [lo, hi] = std::minmax_element(offset.begin(), offset.end());
+    const double first = *lo, range = double(*hi) - first;
+
+    const double width = std::max({s.voxelSize / 10, range / double(kMaxBins - 1), 1e-9});
+    const std::size_t bins = std::size_t(range / width) + 1;
+    std::vector<std::uint32_t> binOf(members.size());
+    std::vector<double> histogram(bins, 0);
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        binOf[k] = std::uint32_t(std::min(bins - 1, std::size_t((double(offset[k]) - first) / width)));
+        histogram[binOf[k]] += s.weight[members[k]];
+    }
+
+    const auto window = [&](std::size_t c) {
+        double w = 0;
+        for (std::size_t b = c >= kWindowHalf ? c - kWindowHalf : 0; b <= std::min(bins - 1, c + kWindowHalf); ++b)
+            w += histogram[b];
+        return w;
+    };
+    constexpr std::int32_t kNoPlane = -1;
+    std::vector<std::int32_t> planeOfBin(bins, kNoPlane);
+    int found = 0;
+    while (found < options.maxPlanes) {
+        std::size_t best = 0;
+        double bestWeight = 0;
+        for (std::size_t c = 0; c < bins; ++c)
+            if (const double w = window(c); w > bestWeight) bestWeight = w, best = c;
+        if (bestWeight < options.minFraction * s.totalWeight) break;
+        for (std::size_t b = best >= kWindowHalf ? best - kWindowHalf : 0; b <= std::min(bins - 1, best + kWindowHalf); ++b)
+            planeOfBin[b] = found;
+        for (std::size_t b = best >= kSuppressHalf ? best - kSuppressHalf : 0; b <= std::min(bins - 1, best + kSuppressHalf); ++b)
+            histogram[b] = 0;
+        ++found;
+    }
+
+    planes.resize(std::size_t(found));
+    std::vector<double> weight(std::size_t(found), 0), weightedOffset(std::size_t(found), 0);
+    for (Plane& p : planes) {
+        p.extentMin = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+        p.extentMax = -p.extentMin;
+    }
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        const std::int32_t plane = planeOfBin[binOf[k]];
+        if (plane == kNoPlane) continue;
+        const std::size_t j = std::size_t(plane);
+        const double w = s.weight[members[k]];
+        weight[j] += w, weightedOffset[j] += w * double(offset[k]);
+        const Eigen::Vector3d world = s.origin + s.position[members[k]].cast<double>();
+        planes[j].extentMin = planes[j].extentMin.cwiseMin(world), planes[j].extentMax = planes[j].extentMax.cwiseMax(world);
+    }
+    for (std::size_t j = 0; j < planes.size(); ++j) {
+        planes[j].offset = base + weightedOffset[j] / weight[j];
+        planes[j].fraction = weight[j] / s.totalWeight;
+    }
+    std::sort(planes.begin(), planes.end(), [](const Plane& a, const Plane& b) { return a.offset < b.offset; });
+    return planes;
+}
+
+}  // namespace lucent::analysis

@@ -1,0 +1,196 @@
+#include "lucent/analysis/UpDirection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+#include "lucent/analysis/Planes.h"
+
+namespace lucent::analysis {
+namespace {
+
+constexpr double kMinCandidateFraction = 0.08;
+constexpr double kMinEndPlaneFraction = 0.02;
+constexpr double kEndBand = 0.15;        // of the extent, at the bottom and at the top
+constexpr double kFlatRatio = 0.05;      // height below 5% of the width: flat
+constexpr double kClearMargin = 1.5;
+constexpr double kMedianTie = 0.02;
+constexpr double kPerpendicularDegrees = 10;  // within this of 90 degrees
+
+// Weighted 1%, 50% and 99% quantiles of the sample's offsets along a unit vector, from a
+// 4096-bin histogram over at most ~200k of them (exact enough for extents).
+struct Spread {
+    double low = 0, median = 0, high = 0;
+    double Range() const { return high - low; }
+};
+
+Spread SpreadAlong(const SurfaceSample& s, const Eigen::Vector3d& axis) {
+    constexpr int kBins = 4096;
+    const std::size_t stride = std::max<std::size_t>(1, s.Size() / 200000);  // quantiles need no more
+    const Eigen::Vector3f a = axis.cast<float>();
+    float lo = a.dot(s.position[0]), hi = lo;
+    for (std::size_t i = 0; i < s.Size(); i += stride) lo = std::min(lo, a.dot(s.position[i])), hi = std::max(hi, a.dot(s.position[i]));
+    const double width = std::max(double(hi - lo), 1e-12) / kBins;
+    std::vector<double> histogram(kBins, 0);
+    for (std::size_t i = 0; i < s.Size(); i += stride)
+        histogram[std::size_t(std::min(kBins - 1, int(double(a.dot(s.position[i]) - lo) / width)))] += s.weight[i];
+    double total = 0;
+    for (double h : histogram) total += h;
+    const auto quantile = [&](double q) {
+        double sum = 0;
+        for (int b = 0; b < kBins; ++b) {
+            sum += histogram[std::size_t(b)];
+            if (sum >= q * total) return double(lo) + (b + 0.5) * width;
+        }
+        return double(hi);
+    };
+    return {quantile(0.01), quantile(0.5), quantile(0.99)};
+}
+
+// The weighted median offset along axis of the points strictly between lo and hi (the
+// middle when there are none), from a histogram as above.
+double MedianBetween(const SurfaceSample& s, const Eigen::Vector3d& axis, double lo, double hi) {
+    constexpr int kBins = 4096;
+    const std::size_t stride = std::max<std::size_t>(1, s.Size() / 200000);
+    const Eigen::Vector3f a = axis.cast<float>();
+    const double width = std::max(hi - lo, 1e-12) / kBins;
+    std::vector<double> histogram(kBins, 0);
+    double total = 0;
+    for (std::size_t i = 0; i < s.Size(); i += stride) {
+        const double t = double(a.dot(s.position[i]));
+        if (!(t > lo && t < hi)) continue;
+        histogram[std::size_t(std::min(kBins - 1, int((t - lo) / width)))] += s.weight[i];
+        total += s.weight[i];
+    }
+    double sum = 0;
+    for (int b = 0; b < kBins; ++b)
+        if ((sum += histogram[std::size_t(b)]) >= total / 2 && total > 0) return lo + (b + 0.5) * width;
+    return 0.5 * (lo + hi);
+}
+
+void Perpendiculars(const Eigen::Vector3d& a, Eigen::Vector3d& u, Eigen::Vector3d& v) {
+    int minor = 0;
+    a.cwiseAbs().minCoeff(&minor);
+    u = a.cross(Eigen::Vector3d(Eigen::Vector3d::Unit(minor))).normalized();
+    v = a.cross(u).normalized();
+}
+
+struct Candidate {
+    int direction = -1;
+    Eigen::Vector3d axis;
+    double score = 0;
+    Spread along;
+    int low = -1;   // the largest plane in the bottom band along axis (index in planes)
+    int high = -1;  // ... and in the top band
+    std::vector<Plane> planes;
+};
+
+}  // namespace
+
+UpConvention ConventionalUp(const PointCloud& cloud) {
+    if (cloud.depthCameraImage) return {Eigen::Vector3d(0, -1, 0), "the -Y convention of depth-camera images"};
+    return {};
+}
+
+Eigen::Vector3d SnapToAxis(const Eigen::Vector3d& v, double degrees) {
+    const Eigen::Vector3d n = v.normalized();
+    int major = 0;
+    n.cwiseAbs().maxCoeff(&major);
+    if (std::abs(n[major]) >= std::cos(degrees * std::numbers::pi / 180))
+        return Eigen::Vector3d::Unit(major) * (n[major] > 0 ? 1.0 : -1.0);
+    return n;
+}
+
+std::string FormatDirection(const Eigen::Vector3d& v) {
+    for (int d = 0; d < 3; ++d)
+        if (v == Eigen::Vector3d::Unit(d) || v == -Eigen::Vector3d::Unit(d))
+            return fmt::format("{}{}", v[d] > 0 ? '+' : '-', "XYZ"[d]);
+    return fmt::format("{:.4f},{:.4f},{:.4f}", v.x(), v.y(), v.z());
+}
+
+UpChoice ChooseUp(const SurfaceSample& s, const NormalClusters& clusters, const UpConvention& convention) {
+    UpChoice choice;
+    choice.up = convention.up;
+    if (s.Size() == 0) {
+        choice.reason = "no normals to read it from: " + convention.name;
+        return choice;
+    }
+    std::vector<Candidate> candidates;
+    const double sinPerpendicular = std::sin(kPerpendicularDegrees * std::numbers::pi / 180);
+    for (std::size_t k = 0; k < clusters.axis.size(); ++k) {
+        if (clusters.fraction[k] < kMinCandidateFraction) continue;
+        bool standsOn = false;  // another dominant direction perpendicular to it: walls on a floor
+        for (std::size_t j = 0; j < clusters.axis.size(); ++j)
+            standsOn |= j != k && std::abs(clusters.axis[j].dot(clusters.axis[k])) <= sinPerpendicular;
+        if (!standsOn) continue;
+        Candidate c;
+        c.direction = int(k), c.axis = clusters.axis[k];
+        c.along = SpreadAlong(s, c.axis);
+        Eigen::Vector3d u, v;
+        Perpendiculars(c.axis, u, v);
+        const double width = std::sqrt(SpreadAlong(s, u).Range() * SpreadAlong(s, v).Range());
+        if (!(c.along.Range() > kFlatRatio * width)) continue;
+        c.planes = FindPlanes(s, clusters, c.direction, c.axis);
+        const double band = kEndBand * c.along.Range(), base = c.axis.dot(s.origin);
+        for (std::size_t i = 0; i < c.planes.size(); ++i) {
+            const Plane& p = c.planes[i];
+            if (p.fraction < kMinEndPlaneFraction) continue;
+            const double t = p.offset - base;
+            if (t <= c.along.low + band && (c.low < 0 || p.fraction > c.planes[std::size_t(c.low)].fraction)) c.low = int(i);
+            if (t >= c.along.high - band && (c.high < 0 || p.fraction > c.planes[std::size_t(c.high)].fraction)) c.high = int(i);
+        }
+        if (c.low < 0 && c.high < 0) continue;
+        c.score = clusters.fraction[k] * std::sqrt(width / c.along.Range());
+        candidates.push_back(std::move(c));
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    if (candidates.empty()) {
+        choice.reason = "no direction with floors or ground at its ends and walls across it: " + convention.name;
+        return choice;
+    }
+    const Candidate& best = candidates[0];
+    const double margin = candidates.size() > 1 ? best.score / candidates[1].score : 0;
+    if (candidates.size() > 1 && margin < kClearMargin) {
+        choice.reason = fmt::format("no clear answer ({} directions with end planes, the best only {:.2f}x the next): {}",
+                                    candidates.size(), margin, convention.name);
+        return choice;
+    }
+
+    // The sign. A plane at one end only: that end is the ground or the floor (the top of a
+    // scene is open: roof slopes, trees). Planes at both ends (a floor and a ceiling):
+    // the floor is the end the other points crowd toward (furniture stands on floors).
+    Eigen::Vector3d up = best.axis;
+    std::string sign;
+    if (best.low >= 0 && best.high < 0) {
+        sign = "ground or floor at its lower end";
+    } else if (best.high >= 0 && best.low < 0) {
+        up = -up, sign = "ground or floor at its lower end";
+    } else {
+        const double base = best.axis.dot(s.origin);
+        const double floorA = best.planes[std::size_t(best.low)].offset - base;
+        const double floorB = best.planes[std::size_t(best.high)].offset - base;
+        const double middle = 0.5 * (floorA + floorB), tie = kMedianTie * (floorB - floorA);
+        const double median = MedianBetween(s, best.axis, floorA + 2 * s.voxelSize, floorB - 2 * s.voxelSize);
+        if (median < middle - tie) sign = "floor and ceiling at its ends, the rest nearer the floor";
+        else if (median > middle + tie) up = -up, sign = "floor and ceiling at its ends, the rest nearer the floor";
+        else {
+            if (up.dot(convention.up) < 0) up = -up;
+            sign = "floor and ceiling at its ends, the sign of " + convention.name;
+        }
+    }
+    const Eigen::Vector3d snapped = SnapToAxis(up);
+    const double offAxis = std::acos(std::clamp(snapped.dot(up.normalized()), -1.0, 1.0)) * 180 / std::numbers::pi;
+    choice.up = snapped;
+    choice.fromData = true;
+    choice.reason = fmt::format("planes at its ends, {:.0f}% of the surface faces along it, ", 100 * clusters.fraction[std::size_t(best.direction)]);
+    choice.reason += candidates.size() > 1 ? fmt::format("{:.1f}x the next candidate", margin) : "the only candidate";
+    choice.reason += "; " + sign;
+    if (snapped != up.normalized()) choice.reason += fmt::format("; snapped to the axis ({:.1f} deg off)", offAxis);
+    return choice;
+}
+
+}  // namespace lucent::analysis

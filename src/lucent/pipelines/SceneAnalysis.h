@@ -1,0 +1,30 @@
+#pragma once
+// A cloud's orientations as a job: normals first when it has none (Step 1 with the
+// defaults of `lucent normals`), then the sample and the analysis (analysis/). Behind
+// `lucent planes`, `--up auto`, the named lights and the viewer's Highlight list.
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "lucent/analysis/Orientations.h"
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Result.h"
+#include "lucent/pipelines/RenderPipeline.h"
+
+namespace lucent::pipelines {
+
+struct SceneAnalysis {
+    analysis::SceneOrientations orientations;
+    bool estimatedNormals = false;
+    double secondsNormals = 0, secondsAnalysis = 0;
+};
+
+// Adds normals to `cloud` when it has none (non-finite points must be dropped before,
+// see index::DropNonFinitePoints), then analyses it. `givenUp` set: up is that.
+Result<SceneAnalysis> AnalyseScene(PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp, int threads,
+                                   const JobControl& job = {});
+
+// Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives.
+Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job);
+
+}  // namespace lucent::pipelines
