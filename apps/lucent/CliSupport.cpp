@@ -17,6 +17,7 @@ int ReportError(std::string_view message) {
 }
 
 void Warn(std::string_view message) { fmt::print(stderr, "lucent: warning: {}\n", message); }
+void Note(std::string_view message) { fmt::print(stderr, "lucent: {}\n", message); }
 
 ProgressFn TerminalProgress(bool quiet) {
     if (quiet || !isatty(STDERR_FILENO)) return {};

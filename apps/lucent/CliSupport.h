@@ -14,6 +14,8 @@ namespace lucent::cli {
 int ReportError(std::string_view message);
 // Prints "lucent: warning: <message>" on stderr.
 void Warn(std::string_view message);
+// Prints "lucent: <message>" on stderr: what a command chose (up, a named light).
+void Note(std::string_view message);
 
 // A progress bar on stderr that appears only once an operation has run for a second
 // (so quick commands print nothing) and never when `quiet` or stderr is not a terminal.

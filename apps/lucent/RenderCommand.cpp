@@ -35,6 +35,7 @@ int Run(const RenderArgs& a) {
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
+    if (!a.quiet) job.note = Note;
     auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job);
     if (!result) return ReportError(FlagError(result.error()));
     const auto& report = result->report;

@@ -35,12 +35,16 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     cmd.add_option("--ka", r.ka, "Ambient coefficient k_a in [0,1]")->capture_default_str();
     cmd.add_option("--light", a.light,
                    "Direction toward the light, x,y,z or a preset (view: front back left right top bottom and sums "
-                   "like front-left; world: top bottom +x -x +y -y +z -z). Default: front (view), top (world)");
+                   "like front-left; world: top bottom +x -x +y -y +z -z), or a part of the scan, in world space "
+                   "whatever --light-space says: floors ceilings walls walls-1 walls-2 roof dir:N (see `lucent "
+                   "planes`). Default: front (view), top (world)");
     cmd.add_option("--light-space", a.lightSpace, "view (turns with the camera) or world (fixed to the scene)")
         ->capture_default_str();
     cmd.add_option("--eye", a.eye, "Camera position x,y,z (default: above one corner of the bounds)");
     cmd.add_option("--look-at", a.lookAt, "Point looked at x,y,z (default: centre of the bounds)");
-    cmd.add_option("--up", a.up, "World up direction")->capture_default_str();
+    cmd.add_option("--up", a.up,
+                   "World up: x,y,z, or auto (read from the normals: floors and ground). Default: auto when the "
+                   "normals are at hand (in the file or estimated for shading), else +Z (-Y for depth-camera PCDs)");
     cmd.add_option("--fov", r.fovYDegrees, "Vertical field of view in degrees")->capture_default_str();
     cmd.add_flag("--ortho", r.orthographic, "Orthographic projection");
     cmd.add_option("--ortho-height", r.orthoHeight, "Visible height of the orthographic view, world units");
@@ -117,9 +121,14 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
     auto bg = shading::ParseColour(a.bg);
     if (!bg) return Fail(FlagError(bg.error()));
     r.background = *bg;
-    auto up = ParseVec3(a.up, "--up");
-    LUCENT_TRY(up);
-    r.up = *up;
+    if (a.up == "auto") {
+        r.upRule = pipelines::UpRule::Auto;
+    } else if (!a.up.empty()) {
+        auto up = ParseVec3(a.up, "--up");
+        LUCENT_TRY(up);
+        r.up = *up;
+        r.upRule = pipelines::UpRule::Given;
+    }
     auto space = shading::ParseLightSpace(a.lightSpace);
     if (!space) return Fail(FlagError(space.error()));
     // No --light: the space's natural default, front (view) or top (world).

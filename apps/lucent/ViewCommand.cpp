@@ -36,6 +36,7 @@ int RunHeadless(const ViewArgs& a, pipelines::Scene scene, pipelines::RenderRequ
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = TerminalProgress(a.quiet);
+    if (!a.quiet) job.note = Note;
     auto result = pipelines::RenderCloud(std::move(scene.cloud), request, job);
     if (!result) return ReportError(FlagError(result.error()));
     const auto& report = result->report;

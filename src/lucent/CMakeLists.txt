@@ -13,7 +13,7 @@ endfunction()
 
 # The modules and who links whom:
 #   core  <- io, index, camera, scene
-#   analysis <- core, camera: orientations, planes, up, named lights
+#   analysis <- core, camera, shading: orientations, planes, up, named lights
 #   shading <- core, camera
 #   spbr       <- core, camera, shading, index: the SPBR model every renderer shares
 #   render_cpu <- spbr; render_gpu <- spbr (GL)

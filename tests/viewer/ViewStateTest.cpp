@@ -13,7 +13,7 @@ TEST(ViewState, SavedViewReadsBackFieldForField) {
     ViewState v;
     v.camera.eye = {1.5, -2.25, 3}, v.camera.lookAt = {0.125, 0, -1}, v.camera.up = {0, 1, 0};
     v.camera.fovYDegrees = 33, v.camera.orthographic = true, v.camera.orthoHeight = 7.5;
-    v.request.light = {Eigen::Vector3d(0.1, 0.2, 0.9).normalized(), shading::LightSpace::World};
+    v.request.light = {Eigen::Vector3d(0.1, 0.2, 0.9).normalized(), shading::LightSpace::World, ""};
     v.request.kd = 0.6f, v.request.ka = 0.2f, v.request.repeat = 250, v.request.opacity = 0.3;
     v.request.pointSizePx = 2.5, v.request.shading = false, v.request.background = {1, 0.5f, 0.25f};
     v.request.seed = 99;

@@ -5,6 +5,8 @@
 
 #include <fmt/core.h>
 
+#include "lucent/shading/Light.h"
+
 namespace lucent::analysis {
 namespace {
 
@@ -17,14 +19,8 @@ bool ParseDirectionIndex(std::string_view name, std::size_t& index) {
 
 }  // namespace
 
-bool IsSceneLightName(std::string_view name) {
-    std::size_t index = 0;
-    return name == "floors" || name == "ceilings" || name == "walls" || name == "walls-1" || name == "walls-2" ||
-           name == "roof" || name == "top" || name == "bottom" || ParseDirectionIndex(name, index);
-}
-
 bool SceneLightNeedsOrientations(std::string_view name) {
-    return IsSceneLightName(name) && name != "floors" && name != "ceilings" && name != "top" && name != "bottom";
+    return shading::IsSceneLightName(name) && name != "floors" && name != "ceilings";
 }
 
 Result<Eigen::Vector3d> ResolveSceneLight(std::string_view name, const SceneOrientations& o,

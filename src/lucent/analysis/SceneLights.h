@@ -21,11 +21,8 @@
 
 namespace lucent::analysis {
 
-// Whether `name` is one of the names above (dir:N with any N).
-bool IsSceneLightName(std::string_view name);
-
 // Whether resolving `name` needs the orientations (every name but floors, ceilings, top
-// and bottom, which need only up).
+// and bottom, which need only up). The names are shading::IsSceneLightName's.
 bool SceneLightNeedsOrientations(std::string_view name);
 
 // The unit world direction toward the light; fails when the scan lacks what the name

@@ -103,7 +103,7 @@ std::uint32_t ViridisColour(float t) {
     return PackRgb(mix(0), mix(1), mix(2));
 }
 
-Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba) {
+Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba, const Eigen::Vector3d& up) {
     const std::size_t n = cloud.Size();
     switch (mode) {
         case ColourMode::Rgb:
@@ -128,10 +128,12 @@ Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniform
             return {};
         }
         case ColourMode::Height: {
-            const auto [lo, hi] = Percentiles(n, [&](std::size_t i) { return double(cloud.z[i]); });
+            const Eigen::Vector3f u = up.normalized().cast<float>();
+            const auto height = [&](std::size_t i) { return u.x() * cloud.x[i] + u.y() * cloud.y[i] + u.z() * cloud.z[i]; };
+            const auto [lo, hi] = Percentiles(n, [&](std::size_t i) { return double(height(i)); });
             const float base = float(lo), k = float(1.0 / (hi - lo));
             cloud.rgba.resize(n);
-            for (std::size_t i = 0; i < n; ++i) cloud.rgba[i] = ViridisColour((cloud.z[i] - base) * k);
+            for (std::size_t i = 0; i < n; ++i) cloud.rgba[i] = ViridisColour((height(i) - base) * k);
             return {};
         }
         case ColourMode::Class: {

@@ -4,8 +4,8 @@
 //   rgb        keep the file's colour (fails without one)
 //   intensity  grey ramp over the "intensity" column, stretched between its 1st and
 //              99th percentile so that a few specular returns do not darken the rest
-//   height     world z through a viridis-like map, stretched between z's 1st and 99th
-//              percentile
+//   height     height along the world up (+Z unless told) through a viridis-like map,
+//              stretched between its 1st and 99th percentile
 //   class      ASPRS LAS classes (ground brown, vegetation greens, buildings orange-red,
 //              water blue, ...) from the "classification" column; unknown classes grey
 //   uniform    one colour for every point (default light grey)
@@ -32,7 +32,8 @@ ColourMode DefaultColourMode(const PointCloud& cloud);
 
 // Overwrites cloud.rgba (unless mode is rgb, which only checks). Fails when the column
 // the mode needs is missing: "no intensity column to colour by".
-Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba = PackRgb(200, 200, 200));
+Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba = PackRgb(200, 200, 200),
+                       const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
 
 // The map height uses: t in [0, 1] (clamped) to 8-bit RGB.
 std::uint32_t ViridisColour(float t);

@@ -7,8 +7,10 @@
 
 #include <fmt/core.h>
 
+#include "lucent/analysis/SceneLights.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NormalEstimation.h"
+#include "lucent/pipelines/SceneAnalysis.h"
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
@@ -125,32 +127,81 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     prepared.droppedPoints = index::DropNonFinitePoints(cloud);
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
-    prepared.colour = r.colour.value_or(DefaultColourMode(cloud));
-    LUCENT_TRY(Colourize(cloud, prepared.colour));
-    if (r.shading && !cloud.HasNormals()) {
-        // Step 1 on the fly, with the defaults of `lucent normals`: the image is the one
-        // that rendering its output would give.
-        index::NormalOptions options;
-        options.threads = r.threads;
-        options.cancel = job.cancel;
-        auto normals = index::EstimateNormals(cloud, options, job.progress);
-        LUCENT_TRY(normals);
-        prepared.estimatedNormals = true;
-        job.Warn(fmt::format("the cloud has no normals: estimated them by PCA over a radius of {:.6g} ({:.1f} neighbours "
-                             "on average, {} points without a normal); save them with `lucent normals` to skip this",
-                             normals->radius, normals->meanNeighbours, normals->zeroNormals));
+
+    const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName);
+    if (r.shading || r.upRule == UpRule::Auto || lightNeedsOrientations) {
+        prepared.estimatedNormals = !cloud.HasNormals();
+        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job));
     }
     LUCENT_TRY(Cancelled(job));
+
+    // Up: given; else from the data when the normals are at hand; else the convention.
+    const std::optional<Eigen::Vector3d> givenUp =
+        r.upRule == UpRule::Given ? std::optional<Eigen::Vector3d>(r.up.normalized()) : std::nullopt;
+    if ((!givenUp || lightNeedsOrientations) && cloud.HasNormals()) {
+        analysis::OrientationOptions options;
+        options.givenUp = givenUp;
+        options.convention = analysis::ConventionalUp(cloud);
+        prepared.orientations = analysis::AnalyseOrientations(analysis::SampleSurface(cloud), options);
+    }
+    if (givenUp) {
+        prepared.up = *givenUp;
+    } else if (prepared.orientations) {
+        prepared.up = prepared.orientations->up;
+        prepared.upNote = fmt::format("up {} (auto: {}; --up to override)", analysis::FormatDirection(prepared.up),
+                                      prepared.orientations->upReason);
+    } else {
+        const analysis::UpConvention convention = analysis::ConventionalUp(cloud);
+        prepared.up = convention.up;
+        prepared.upNote = fmt::format("up {} ({}: no normals to read it from without shading; --up auto to read it, "
+                                      "--up to override)",
+                                      analysis::FormatDirection(prepared.up), convention.name);
+    }
+    if (!prepared.upNote.empty()) job.Note(prepared.upNote);
+
+    prepared.colour = r.colour.value_or(DefaultColourMode(cloud));
+    LUCENT_TRY(Colourize(cloud, prepared.colour, PackRgb(200, 200, 200), prepared.up));
     prepared.cloud = std::move(cloud);
     return prepared;
 }
 
-Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& r, const JobControl& job) {
-    LUCENT_TRY(Validate(r));
+// The request as rendered: up made explicit, a scene-named light turned into its world
+// direction for the request's camera.
+Result<RenderRequest> ResolveRequest(const PreparedCloud& prepared, const RenderRequest& request) {
+    RenderRequest r = request;
+    r.upRule = UpRule::Given;
+    r.up = prepared.up;
+    if (!r.light.sceneName.empty()) {
+        const camera::Camera camera = ResolveCamera(r, prepared.cloud);
+        analysis::SceneOrientations upOnly;
+        upOnly.up = prepared.up;
+        const analysis::SceneOrientations& o = prepared.orientations ? *prepared.orientations : upOnly;
+        auto direction = analysis::ResolveSceneLight(r.light.sceneName, o, camera);
+        LUCENT_TRY(direction);
+        r.light.direction = *direction;
+        r.light.space = shading::LightSpace::World;
+        // top and bottom keep their names (they follow --up in the equivalent command);
+        // the others become the vector they resolved to.
+        if (r.light.sceneName != "top" && r.light.sceneName != "bottom") r.light.sceneName.clear();
+    }
+    return r;
+}
+
+Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
+    LUCENT_TRY(Validate(request));
     const PointCloud& cloud = prepared.cloud;
     const auto start = std::chrono::steady_clock::now();
     PreparedRender out;
     RenderReport& report = out.report;
+    auto resolved = ResolveRequest(prepared, request);
+    LUCENT_TRY(resolved);
+    report.resolved = *resolved;
+    report.up = prepared.up;
+    const RenderRequest& r = report.resolved;
+    if (!request.light.sceneName.empty()) {
+        const Eigen::Vector3d& d = r.light.direction;
+        job.Note(fmt::format("light {}: {:.6g},{:.6g},{:.6g} (world)", request.light.sceneName, d.x(), d.y(), d.z()));
+    }
     report.points = cloud.Size();
     report.colour = prepared.colour;
     report.estimatedNormals = prepared.estimatedNormals;
@@ -245,7 +296,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& r, const RenderReport& report) {
     std::vector<std::pair<std::string, std::string>> kv;
     kv.emplace_back("Software", "Lucent (SPBR, shading as opacity control)");
-    kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(r, report.camera));
+    kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(report.resolved, report.camera));
     kv.emplace_back("lucent:points", std::to_string(report.points));
     kv.emplace_back("lucent:repeat", std::to_string(r.repeat));
     kv.emplace_back("lucent:kd", fmt::format("{}", r.kd));

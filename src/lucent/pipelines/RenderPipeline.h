@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "lucent/analysis/Orientations.h"
 #include "lucent/camera/Camera.h"
 #include "lucent/core/Cancel.h"
 #include "lucent/core/Colourize.h"
@@ -31,6 +32,14 @@ namespace lucent::pipelines {
 
 enum class Backend { Cpu, Gpu };  // Gpu: OpenGL 3.3 through a headless EGL context
 
+// Where the world up comes from (analysis/UpDirection.h has the rule that reads it from
+// the data, and the conventions):
+//   Default  from the data when the normals are at hand (in the file, or estimated for
+//            shading), else the file's convention: no normal pass just to find up
+//   Auto     from the data, estimating normals for it if need be (`--up auto`)
+//   Given    RenderRequest::up
+enum class UpRule { Default, Auto, Given };
+
 // Everything a render depends on, with the defaults of `lucent render`. Unset optionals
 // take defaults derived from the cloud (framing, ortho height).
 struct RenderRequest {
@@ -40,7 +49,8 @@ struct RenderRequest {
     float kd = 0.7f, ka = 0.3f;
     shading::Light light;                              // front, in view space
     std::optional<Eigen::Vector3d> eye, lookAt;
-    Eigen::Vector3d up{0, 0, 1};
+    UpRule upRule = UpRule::Default;
+    Eigen::Vector3d up{0, 0, 1};                       // the up under UpRule::Given
     double fovYDegrees = 45;
     bool orthographic = false;
     std::optional<double> orthoHeight;
@@ -61,7 +71,9 @@ struct JobControl {
     std::function<void(std::string_view)> warn;
     ProgressFn progress;
     const CancelToken* cancel = nullptr;
+    std::function<void(std::string_view)> note;  // what was chosen ("up +Y (auto: ...)"), not a problem
     void Warn(std::string_view text) const { if (warn) warn(text); }
+    void Note(std::string_view text) const { if (note) note(text); }
 };
 
 // The default framing's sample of points: ids HashIndex(0x5eed, k) % n for k < 200000
@@ -76,20 +88,27 @@ camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& clo
 
 // The cloud as the renderer reads it, made once from the caller's cloud (which it
 // consumes): points with non-finite coordinates dropped (the index of a point after
-// that is its global id), colours chosen by the request's colour mode, normals
-// estimated (Step 1) when shading needs them and the cloud has none.
+// that is its global id), normals estimated (Step 1) when shading, the up rule or a
+// named light needs them and the cloud has none, the up decided (and the orientations
+// analysed when up or the light is read from the data), colours chosen by the request's
+// colour mode (height along that up).
 struct PreparedCloud {
     PointCloud cloud;
     ColourMode colour = ColourMode::Rgb;
     std::size_t droppedPoints = 0;
     bool estimatedNormals = false;
+    Eigen::Vector3d up{0, 0, 1};
+    std::string upNote;                      // "up +Y (auto: ...; --up to override)"
+    std::optional<analysis::SceneOrientations> orientations;
     std::vector<float> areaPerPoint;  // the density estimate for opacity control, once computed
 };
 Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});
 
 struct RenderReport {
     camera::Camera camera;
+    Eigen::Vector3d up{0, 0, 1};      // the world up used
     Eigen::Vector3d lightWorld;
+    RenderRequest resolved;           // the request with up and a named light made explicit
     double crossSection = 0;          // s, world units squared
     std::size_t points = 0;           // input points (finite)
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
@@ -117,7 +136,8 @@ struct PreparedRender {
 };
 
 // Builds the buffer for a request from a prepared cloud, whose points it does not
-// change; it fills cloud.areaPerPoint the first time opacity control needs it and reuses
+// change (the request's up rule and a named light are resolved with the cloud's up and
+// orientations, see RenderReport::resolved); it fills cloud.areaPerPoint the first time opacity control needs it and reuses
 // it after (the estimate does not depend on L_R, opacity or point size, and is most of
 // the preparation's time), so a viewer rebuilding after such a change does not redo it.
 Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});

@@ -46,7 +46,17 @@ bool ParseTriple(std::string_view text, Eigen::Vector3d& v) {
     return true;
 }
 
+bool IsDirectionIndex(std::string_view text) {
+    if (text.substr(0, 4) != "dir:" || text.size() == 4) return false;
+    return text.substr(4).find_first_not_of("0123456789") == std::string_view::npos;
+}
+
 }  // namespace
+
+bool IsSceneLightName(std::string_view t) {
+    return t == "floors" || t == "ceilings" || t == "walls" || t == "walls-1" || t == "walls-2" || t == "roof" ||
+           IsDirectionIndex(t);
+}
 
 Result<LightSpace> ParseLightSpace(std::string_view text) {
     if (text == "view") return LightSpace::View;
@@ -58,6 +68,12 @@ Result<Light> ParseLight(std::string_view text, LightSpace space, const Eigen::V
     Light light;
     light.space = space;
     Eigen::Vector3d v;
+    if (IsSceneLightName(text)) {
+        light.space = LightSpace::World;
+        light.sceneName = std::string(text);
+        light.direction = up.normalized();
+        return light;
+    }
     if (text.find(',') != std::string_view::npos) {
         if (!ParseTriple(text, v)) return Fail(fmt::format("light: expected x,y,z or a preset, got '{}'", text));
         if (!(v.norm() > 0) || !v.allFinite()) return Fail(fmt::format("light: direction '{}' has no length", text));
@@ -68,6 +84,7 @@ Result<Light> ParseLight(std::string_view text, LightSpace space, const Eigen::V
         if (!WorldPreset(text, up, v))
             return Fail(fmt::format("light: '{}' is not a world-space preset (top, bottom, +x, -x, +y, -y, +z, -z)", text));
         light.direction = v;
+        if (text == "top" || text == "bottom") light.sceneName = std::string(text);
         return light;
     }
     // View presets and their sums: "front-left" = normalise(front + left).
@@ -93,6 +110,7 @@ std::string FormatLight(const Light& light, const Eigen::Vector3d& up) {
                                                  "front-right", "front-top", "front-bottom", "back-left", "back-right",
                                                  "top-left", "top-right", "bottom-left", "bottom-right"};
     static constexpr const char* kWorldNames[] = {"top", "bottom", "+x", "-x", "+y", "-y", "+z", "-z"};
+    if (!light.sceneName.empty()) return light.sceneName;
     const bool view = light.space == LightSpace::View;
     for (const char* name : view ? std::span<const char* const>(kViewNames) : std::span<const char* const>(kWorldNames))
         if (auto preset = ParseLight(name, light.space, up); preset && preset->direction == light.direction) return name;

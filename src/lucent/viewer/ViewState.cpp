@@ -92,7 +92,7 @@ Result<ViewState> LoadView(const std::filesystem::path& path, const ViewState& d
         if (!ReadNumber(j, "opacity", o)) return Fail(path.string() + ": opacity must be a number");
         r.opacity = o;
     }
-    r.eye = v.camera.eye, r.lookAt = v.camera.lookAt, r.up = v.camera.up;
+    r.eye = v.camera.eye, r.lookAt = v.camera.lookAt, r.up = v.camera.up, r.upRule = pipelines::UpRule::Given;
     r.fovYDegrees = v.camera.fovYDegrees, r.orthographic = v.camera.orthographic, r.orthoHeight = v.camera.orthoHeight;
     if (auto valid = pipelines::Validate(r); !valid) return Fail(path.string() + ": " + valid.error());
     return v;

@@ -84,7 +84,7 @@ App::Size App::FramebufferSize() const {
 }
 
 Result<void> App::Prepare(bool keepCamera) {
-    const pipelines::JobControl job{warn_, options_.progress, nullptr};
+    const pipelines::JobControl job{warn_, options_.progress, nullptr, log_};
     if (!cloudPrepared_) {  // once: the rebuilds reuse the cleaned cloud and its density estimate
         auto cloud = pipelines::PrepareCloud(std::move(input_), request_, job);
         if (!cloud) return Fail(cloud.error());
@@ -95,6 +95,9 @@ Result<void> App::Prepare(bool keepCamera) {
     if (!prepared) return Fail(prepared.error());
     backend_.reset();  // it reads the old buffer
     prepared_ = std::move(*prepared);
+    // Rebuilds keep this up and this light (a named one as the direction it resolved to).
+    request_.up = prepared_.report.up, request_.upRule = pipelines::UpRule::Given;
+    request_.light = prepared_.report.resolved.light;
     if (!keepCamera) camera_ = prepared_.report.camera;
     auto backend = RenderBackend::Create(useGpu_, prepared_.buffer);
     if (!backend) return Fail(backend.error());
@@ -122,6 +125,7 @@ Result<void> App::Rebuild() {
     // the current camera.
     const camera::Camera sCamera = points_.keepS ? prepared_.report.camera : camera_;
     request_.eye = sCamera.eye, request_.lookAt = sCamera.lookAt, request_.up = sCamera.up;
+    request_.upRule = pipelines::UpRule::Given;
     request_.fovYDegrees = sCamera.fovYDegrees, request_.orthographic = sCamera.orthographic;
     request_.orthoHeight = sCamera.orthoHeight;
     request_.width = sCamera.width, request_.height = sCamera.height;
