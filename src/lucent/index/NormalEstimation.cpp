@@ -464,11 +464,16 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
     return summary;
 }
 
-std::size_t DropNonFinitePoints(PointCloud& cloud) {
+std::size_t DropNonFinitePoints(PointCloud& cloud, std::span<std::size_t> rangeEnds) {
     const std::size_t n = cloud.Size();
     std::vector<char> finite(n);
     std::size_t kept = 0;
-    for (std::size_t i = 0; i < n; ++i) kept += finite[i] = IsFinitePoint(cloud, i);
+    std::size_t range = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (; range < rangeEnds.size() && rangeEnds[range] <= i; ++range) rangeEnds[range] = kept;
+        kept += finite[i] = IsFinitePoint(cloud, i);
+    }
+    for (; range < rangeEnds.size(); ++range) rangeEnds[range] = kept;
     if (kept == n) return 0;
     const auto compact = [&](auto& column) {  // in place, order kept
         if (column.empty()) return;

@@ -18,6 +18,7 @@
 // about 36 bytes/point either way: 36.6 measured (peak RSS) at 10^8 points.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "lucent/core/Cancel.h"
 #include "lucent/core/PointCloud.h"
@@ -80,7 +81,8 @@ double DefaultRadius(const PointCloud& cloud, std::uint64_t seed = kDefaultNorma
 double DefaultRadius(const NeighbourGrid& grid, const PointCloud& cloud, std::uint64_t seed = kDefaultNormalSeed);
 
 // Removes points with a NaN or infinite coordinate (every column follows), keeping the
-// order of the rest; returns how many were removed.
-std::size_t DropNonFinitePoints(PointCloud& cloud);
+// order of the rest; returns how many were removed. `rangeEnds` (ascending, e.g. where
+// each input of several ends) are moved down by the points removed before them.
+std::size_t DropNonFinitePoints(PointCloud& cloud, std::span<std::size_t> rangeEnds = {});
 
 }  // namespace lucent::index

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/core.h>
 #include <omp.h>
 
+#include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
@@ -76,31 +78,90 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     return area;
 }
 
-Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& o) {
-    if (!(o.opacity > 0.0 && o.opacity < 1.0))
-        return Fail(fmt::format("opacity: must lie in (0, 1), got {}", o.opacity));
+namespace {
+
+// Opacity A needs m = -L_R ln(1 - A) a / s; this is m / a.
+double MultiplicityPerArea(double opacity, const OpacityOptions& o) {
+    return -double(o.repeat) * std::log(1.0 - opacity) / o.crossSection;
+}
+
+Result<void> CheckOpacity(double opacity, const OpacityOptions& o) {
+    if (!(opacity > 0.0 && opacity < 1.0)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", opacity));
     if (!(o.crossSection > 0.0)) return Fail("point cross-section must be positive");
+    return {};
+}
+
+// m rounded at random to floor(m) or ceil(m), by a draw keyed on the global id so that
+// its expectation is exact, and capped at L_R.
+std::uint16_t RoundedMultiplicity(double m, std::uint64_t globalId, const OpacityOptions& o, std::size_t& capped) {
+    // A point with no measurable neighbourhood (duplicates): draw it once.
+    if (!(m > 0.0) || !std::isfinite(m)) m = 1.0;
+    if (m > double(o.repeat)) {
+        m = double(o.repeat);
+        ++capped;
+    }
+    const double lo = std::floor(m);
+    const bool up = double(UnitFloat(HashIndex(o.seed, globalId, 7))) < m - lo;
+    return std::uint16_t(lo + (up ? 1.0 : 0.0));
+}
+
+}  // namespace
+
+Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& o) {
+    LUCENT_TRY(CheckOpacity(o.opacity, o));
     Multiplicities result;
     result.perPoint.resize(areaPerPoint.size());
-    const double factor = -double(o.repeat) * std::log(1.0 - o.opacity) / o.crossSection;
+    const double factor = MultiplicityPerArea(o.opacity, o);
     double sum = 0;
     std::size_t capped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : sum, capped)
     for (std::size_t i = 0; i < areaPerPoint.size(); ++i) {
-        double m = factor * double(areaPerPoint[i]);
-        // A point with no measurable neighbourhood (duplicates): draw it once.
-        if (!(m > 0.0) || !std::isfinite(m)) m = 1.0;
-        sum += m;
-        if (m > double(o.repeat)) {
-            m = double(o.repeat);
-            ++capped;
-        }
-        const double lo = std::floor(m);
-        const bool up = double(UnitFloat(HashIndex(o.seed, o.firstId + i, 7))) < m - lo;
-        result.perPoint[i] = std::uint16_t(lo + (up ? 1.0 : 0.0));
+        const double m = factor * double(areaPerPoint[i]);
+        sum += std::isfinite(m) && m > 0.0 ? m : 1.0;
+        result.perPoint[i] = RoundedMultiplicity(m, o.firstId + i, o, capped);
     }
     result.capped = capped;
     result.mean = areaPerPoint.empty() ? 0.0 : sum / double(areaPerPoint.size());
+    return result;
+}
+
+Result<Multiplicities> MultiplicitiesForGroups(std::span<const float> areaPerPoint,
+                                               std::span<const std::uint16_t> groupOfPoint,
+                                               std::span<const std::optional<double>> groupOpacity,
+                                               const OpacityOptions& o) {
+    // Per group: m / a, 0 for a hidden group, NaN for one at its natural density.
+    std::vector<double> factor(groupOpacity.size());
+    for (std::size_t g = 0; g < groupOpacity.size(); ++g) {
+        const auto& target = groupOpacity[g];
+        if (!target) factor[g] = std::numeric_limits<double>::quiet_NaN();
+        else if (*target == 0.0) factor[g] = 0.0;
+        else {
+            LUCENT_TRY(CheckOpacity(*target, o));
+            factor[g] = MultiplicityPerArea(*target, o);
+        }
+    }
+    const bool needsArea = std::any_of(factor.begin(), factor.end(), [](double f) { return f > 0.0; });
+    LUCENT_CHECK(areaPerPoint.size() == groupOfPoint.size() || !needsArea);
+    Multiplicities result;
+    result.perPoint.resize(groupOfPoint.size());
+    double sum = 0;
+    std::size_t capped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sum, capped)
+    for (std::size_t i = 0; i < groupOfPoint.size(); ++i) {
+        const std::size_t g = groupOfPoint[i];
+        LUCENT_DCHECK(g < factor.size());
+        if (std::isnan(factor[g])) {
+            result.perPoint[i] = 1, sum += 1.0;
+        } else if (factor[g] == 0.0) {
+            result.perPoint[i] = 0;
+        } else {
+            const double m = factor[g] * double(areaPerPoint[i]);
+            sum += std::isfinite(m) && m > 0.0 ? m : 1.0;
+            result.perPoint[i] = RoundedMultiplicity(m, o.firstId + i, o, capped);
+        }
+    }
+    result.capped = capped;
+    result.mean = groupOfPoint.empty() ? 0.0 : sum / double(groupOfPoint.size());
     return result;
 }
 

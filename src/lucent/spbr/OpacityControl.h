@@ -25,6 +25,8 @@
 // (m < 1 thins the cloud, m > 1 duplicates by drawing in more subsets), and capped at
 // L_R: a point cannot be in more subsets than there are.
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "lucent/core/Cancel.h"
@@ -59,6 +61,17 @@ struct Multiplicities {
 
 // m for every point from its area per point; errors on an opacity outside (0, 1).
 Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& options);
+
+// A target per group of points (per input, per class): point i takes the target of
+// group groupOfPoint[i], an opacity in (0, 1) reached from its area per point as above,
+// 0 to leave it out of every subset (m = 0), or unset to keep the scan's own density
+// (m = 1). options.opacity is not used. The area of a point matters only in a group
+// with an opacity, and must then be estimated among that group's points alone; it may
+// be empty when no group has one.
+Result<Multiplicities> MultiplicitiesForGroups(std::span<const float> areaPerPoint,
+                                               std::span<const std::uint16_t> groupOfPoint,
+                                               std::span<const std::optional<double>> groupOpacity,
+                                               const OpacityOptions& options);
 
 // Eq. 1 itself, for tests and tools.
 double SpbrOpacity(double crossSection, double surfaceArea, double points, int repeat);
