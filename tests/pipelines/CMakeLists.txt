@@ -1,1 +1,1 @@
-lucent_add_test(pipelines SOURCES RenderPipelineTest.cpp ExportTest.cpp LIBS lucent::pipelines fmt::fmt)
+lucent_add_test(pipelines SOURCES RenderPipelineTest.cpp OpacityGroupsTest.cpp ExportTest.cpp LIBS lucent::pipelines fmt::fmt)

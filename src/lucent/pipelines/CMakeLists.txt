@@ -1,4 +1,4 @@
-add_library(lucent_pipelines STATIC RenderPipeline.cpp Scene.cpp Export.cpp)
+add_library(lucent_pipelines STATIC RenderPipeline.cpp OpacityGroups.cpp Scene.cpp Export.cpp)
 add_library(lucent::pipelines ALIAS lucent_pipelines)
 lucent_module(lucent_pipelines pipelines)
 target_link_libraries(lucent_pipelines PUBLIC lucent::spbr lucent::render_cpu lucent::io

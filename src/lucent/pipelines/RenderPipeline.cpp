@@ -7,6 +7,7 @@
 
 #include <fmt/core.h>
 
+#include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/spbr/OpacityControl.h"
@@ -33,6 +34,105 @@ Result<void> Cancelled(const JobControl& job) {
     return {};
 }
 
+// The target of each input: one of inputOpacity per input, or the one for all.
+std::vector<std::optional<double>> InputTargets(const RenderRequest& r, std::size_t inputs) {
+    if (r.inputOpacity.empty()) return std::vector<std::optional<double>>(inputs, r.opacity);
+    if (r.inputOpacity.size() == 1) return std::vector<std::optional<double>>(inputs, r.inputOpacity[0]);
+    return {r.inputOpacity.begin(), r.inputOpacity.end()};
+}
+
+// Order-free key of a set of global ids: a group whose key is unchanged holds the same
+// points, so its cached density estimate still holds.
+std::vector<std::uint64_t> IdHashOfGroups(std::span<const std::uint16_t> groupOfPoint, std::size_t groups) {
+    std::vector<std::uint64_t> hash(groups, 0);
+    for (std::size_t i = 0; i < groupOfPoint.size(); ++i) hash[groupOfPoint[i]] += Mix64(i);
+    return hash;
+}
+
+// Fills prepared.areaPerPoint where it is not known for the groups' points: each group
+// with an opacity estimated among its own points (a group of every point, on the cloud
+// itself, as without groups).
+Result<void> EstimateAreaOfGroups(PreparedCloud& prepared, const OpacityGroups& groups, const RenderRequest& r,
+                                  const JobControl& job) {
+    const PointCloud& cloud = prepared.cloud;
+    const std::size_t n = cloud.Size();
+    std::vector<float>& area = prepared.areaPerPoint;
+    std::vector<std::pair<std::size_t, std::uint64_t>> keys;
+    const std::vector<std::uint64_t> hash =
+        groups.groupOfPoint.empty() ? std::vector<std::uint64_t>(1, 0) : IdHashOfGroups(groups.groupOfPoint, groups.target.size());
+    std::vector<bool> estimate(groups.target.size(), false);
+    for (std::size_t g = 0; g < groups.target.size(); ++g) {
+        if (!groups.target[g] || *groups.target[g] == 0.0) continue;  // no area needed
+        keys.emplace_back(groups.points[g], hash[g]);
+        const auto& known = prepared.areaGroups;
+        estimate[g] = area.size() != n || std::find(known.begin(), known.end(), keys.back()) == known.end();
+    }
+    if (area.size() != n) area.assign(n, 0.f);
+    prepared.areaGroups.clear();  // until every group is estimated
+    for (std::size_t g = 0; g < groups.target.size(); ++g) {
+        if (!estimate[g]) continue;
+        if (groups.groupOfPoint.empty()) {
+            area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, job.progress, job.cancel);
+        } else {
+            PointCloud members;  // positions only: all the estimate reads
+            members.origin = cloud.origin;
+            members.Reserve(groups.points[g]);
+            std::vector<std::size_t> ids;
+            ids.reserve(groups.points[g]);
+            for (std::size_t i = 0; i < n; ++i) {
+                if (groups.groupOfPoint[i] != g) continue;
+                ids.push_back(i);
+                members.x.push_back(cloud.x[i]), members.y.push_back(cloud.y[i]), members.z.push_back(cloud.z[i]);
+            }
+            const std::vector<float> own = spbr::EstimateAreaPerPoint(members, 64, r.threads, job.progress, job.cancel);
+            for (std::size_t k = 0; k < ids.size(); ++k) area[ids[k]] = own[k];
+        }
+        LUCENT_TRY(Cancelled(job));
+    }
+    prepared.areaGroups = std::move(keys);
+    return {};
+}
+
+// The multiplicity of every point (empty: each drawn once) for the request's targets.
+Result<std::vector<std::uint16_t>> MultiplicitiesOf(PreparedCloud& prepared, const RenderRequest& r, double crossSection,
+                                                  const JobControl& job, RenderReport& report) {
+    const PointCloud& cloud = prepared.cloud;
+    const std::size_t inputs = std::max<std::size_t>(prepared.inputEnds.size(), 1);
+    LUCENT_TRY(ValidateInputCount(r, inputs));
+    const std::vector<std::optional<double>> inputTarget = InputTargets(r, inputs);
+    auto groups = GroupPointsByOpacity(cloud, prepared.inputEnds, inputTarget, r.opacityBy ? &*r.opacityBy : nullptr,
+                                       r.threads);
+    if (!groups) return Fail(groups.error());
+    const bool single = groups->groupOfPoint.empty();
+    if (single && !groups->target[0]) return std::vector<std::uint16_t>();
+    if (single && *groups->target[0] == 0.0) {
+        report.meanMultiplicity = 0;
+        return std::vector<std::uint16_t>(cloud.Size(), 0);
+    }
+    const bool needsArea = std::any_of(groups->target.begin(), groups->target.end(),
+                                       [](const std::optional<double>& t) { return t && *t > 0.0; });
+    if (needsArea) LUCENT_TRY(EstimateAreaOfGroups(prepared, *groups, r, job));
+    spbr::OpacityOptions o;
+    o.crossSection = crossSection, o.repeat = r.repeat, o.seed = r.seed;
+    auto m = [&] {
+        const std::span<const float> area = needsArea ? std::span<const float>(prepared.areaPerPoint) : std::span<const float>();
+        if (!single) return spbr::MultiplicitiesForGroups(area, groups->groupOfPoint, groups->target, o);
+        o.opacity = *groups->target[0];
+        return spbr::MultiplicitiesForOpacity(prepared.areaPerPoint, o);
+    }();
+    if (!m) return Fail(m.error());
+    report.meanMultiplicity = m->mean;
+    if (m->capped && single)
+        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise L_R "
+                             "(repeat) or the point size for full opacity there",
+                             m->capped, cloud.Size(), r.repeat, o.opacity));
+    else if (m->capped)
+        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach their target opacity: "
+                             "raise L_R (repeat) or the point size for full opacity there",
+                             m->capped, cloud.Size(), r.repeat));
+    return std::move(m->perPoint);
+}
+
 }  // namespace
 
 Result<void> Validate(const RenderRequest& r) {
@@ -45,11 +145,21 @@ Result<void> Validate(const RenderRequest& r) {
     if (!(r.fovYDegrees > 0 && r.fovYDegrees < 180)) return Fail(fmt::format("fov: must lie in (0, 180), got {}", r.fovYDegrees));
     if (r.orthoHeight && !(*r.orthoHeight > 0)) return Fail(fmt::format("ortho_height: must be positive, got {}", *r.orthoHeight));
     if (r.opacity && !(*r.opacity > 0 && *r.opacity < 1)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", *r.opacity));
+    for (const double a : r.inputOpacity)
+        if (!(a > 0 && a < 1)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", a));
+    if (r.opacityBy) LUCENT_TRY(ValidateOpacityBy(*r.opacityBy));
     if (!(r.pointSizePx > 0 && r.pointSizePx <= 64)) return Fail(fmt::format("point_size: must lie in (0, 64], got {}", r.pointSizePx));
     if (!(r.up.norm() > 0) || !r.up.allFinite()) return Fail("up: must be a non-zero direction");
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
     if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("eye: is the same point as look_at");
+    return {};
+}
+
+Result<void> ValidateInputCount(const RenderRequest& r, std::size_t inputs) {
+    if (r.inputOpacity.size() > 1 && r.inputOpacity.size() != inputs)
+        return Fail(fmt::format("opacity: {} values for {} input{}: give one for all inputs or one per input",
+                                r.inputOpacity.size(), inputs, inputs == 1 ? "" : "s"));
     return {};
 }
 
@@ -119,10 +229,18 @@ spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Came
     return frame;
 }
 
-Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job) {
+Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job,
+                                   std::vector<std::size_t> inputEnds) {
     LUCENT_TRY(Validate(r));
+    LUCENT_CHECK(inputEnds.empty() || (std::is_sorted(inputEnds.begin(), inputEnds.end()) && inputEnds.back() == cloud.Size()));
+    LUCENT_TRY(ValidateInputCount(r, std::max<std::size_t>(inputEnds.size(), 1)));
+    if (r.opacityBy) {  // before the normals: a misspelt attribute should not cost their estimate
+        auto attribute = FindOpacityAttribute(cloud, r.opacityBy->attribute);
+        if (!attribute) return Fail(attribute.error());
+    }
     PreparedCloud prepared;
-    prepared.droppedPoints = index::DropNonFinitePoints(cloud);
+    prepared.droppedPoints = index::DropNonFinitePoints(cloud, inputEnds);
+    prepared.inputEnds = std::move(inputEnds);
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
     prepared.colour = r.colour.value_or(DefaultColourMode(cloud));
@@ -162,26 +280,9 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     const spbr::FrameSettings& frame = out.frame;
     report.crossSection = frame.crossSection;
 
-    std::vector<std::uint16_t> multiplicity;
-    if (r.opacity) {
-        spbr::OpacityOptions o;
-        o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
-        std::vector<float>& area = prepared.areaPerPoint;
-        if (area.size() != cloud.Size()) {
-            area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, job.progress, job.cancel);
-            if (IsCancelled(job.cancel)) area.clear();
-        }
-        LUCENT_TRY(Cancelled(job));
-        auto m = spbr::MultiplicitiesForOpacity(area, o);
-        if (!m) return Fail(m.error());  // not LUCENT_TRY: it would copy
-        report.meanMultiplicity = m->mean;
-        if (m->capped)
-            job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise L_R "
-                                 "(repeat) or the point size for full opacity there",
-                                 m->capped, cloud.Size(), r.repeat, *r.opacity));
-        multiplicity = std::move(m->perPoint);
-    }
-    out.buffer = spbr::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
+    auto multiplicity = MultiplicitiesOf(prepared, r, frame.crossSection, job, report);
+    if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
+    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
     LUCENT_TRY(Cancelled(job));
     report.storedSplats = out.buffer.splats.size();
     report.draws = out.buffer.DrawCount();
@@ -202,7 +303,8 @@ Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend,
 #endif
 }
 
-Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job) {
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job,
+                                 std::vector<std::size_t> inputEnds) {
     LUCENT_TRY(Validate(r));
 #ifdef LUCENT_HAVE_GL
     // The GPU path needs a context before anything large is built: the caller's current
@@ -214,7 +316,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
         context = std::move(*created);
     }
 #endif
-    auto preparedCloud = PrepareCloud(std::move(cloud), r, job);
+    auto preparedCloud = PrepareCloud(std::move(cloud), r, job, std::move(inputEnds));
     if (!preparedCloud) return Fail(preparedCloud.error());  // not LUCENT_TRY: it would copy
     auto prepared = PrepareRender(*preparedCloud, r, job);
     if (!prepared) return Fail(prepared.error());  // not LUCENT_TRY: it would copy
@@ -265,8 +367,15 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     s += fmt::format(" --eye {} --look-at {} --up {}", Vec(c.eye), Vec(c.lookAt), Vec(r.up));
     if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
     else s += fmt::format(" --fov {}", c.fovYDegrees);
-    if (r.opacity) s += fmt::format(" --opacity {}", *r.opacity);
-    else s += " --natural-density";
+    if (!r.inputOpacity.empty()) {
+        s += " --opacity ";
+        for (std::size_t k = 0; k < r.inputOpacity.size(); ++k) s += fmt::format("{}{}", k ? "," : "", r.inputOpacity[k]);
+    } else if (r.opacity) {
+        s += fmt::format(" --opacity {}", *r.opacity);
+    } else {
+        s += " --natural-density";
+    }
+    if (r.opacityBy) s += " --opacity-by " + FormatOpacityBy(*r.opacityBy);
     s += fmt::format(" --point-size {} --seed {}", r.pointSizePx, r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));

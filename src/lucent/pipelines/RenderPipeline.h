@@ -22,6 +22,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/OpacityGroups.h"
 #include "lucent/shading/Light.h"
 #include "lucent/spbr/FrameSettings.h"
 #include "lucent/spbr/ProgressiveRenderer.h"
@@ -45,6 +46,10 @@ struct RenderRequest {
     bool orthographic = false;
     std::optional<double> orthoHeight;
     std::optional<double> opacity = 0.25;              // target surface opacity (Eq. 1); unset: natural density
+    // One target per input, in order (e.g. a building scan at 0.1 and the statue inside
+    // it at 0.8), in place of `opacity`; one value is for every input; empty: `opacity`.
+    std::vector<double> inputOpacity;
+    std::optional<OpacityByAttribute> opacityBy;       // per class, over the targets above
     double pointSizePx = 1;                            // side at the look-at distance
     bool shading = true;
     std::optional<ColourMode> colour;                  // unset: rgb unless all black, else intensity unless all zero, else grey
@@ -55,6 +60,9 @@ struct RenderRequest {
 
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
 Result<void> Validate(const RenderRequest& request);
+
+// inputOpacity holds one value for all inputs or one per input ("opacity: ..." if not).
+Result<void> ValidateInputCount(const RenderRequest& request, std::size_t inputs);
 
 // What a long job reports to and listens to: notes, progress, a request to stop.
 struct JobControl {
@@ -78,14 +86,22 @@ camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& clo
 // consumes): points with non-finite coordinates dropped (the index of a point after
 // that is its global id), colours chosen by the request's colour mode, normals
 // estimated (Step 1) when shading needs them and the cloud has none.
+//
+// `inputEnds` says where each input of several ends in the cloud (see Scene): input k
+// holds the points from inputEnds[k - 1] (or 0) to before inputEnds[k]; empty: one input.
 struct PreparedCloud {
     PointCloud cloud;
     ColourMode colour = ColourMode::Rgb;
     std::size_t droppedPoints = 0;
     bool estimatedNormals = false;
-    std::vector<float> areaPerPoint;  // the density estimate for opacity control, once computed
+    std::vector<std::size_t> inputEnds;  // as given, less the points dropped
+    std::vector<float> areaPerPoint;     // the density estimate for opacity control, once computed
+    // The groups of points (of one target opacity) it was estimated within, each as
+    // (points, sum of Mix64 of their global ids); every point: (Size(), 0).
+    std::vector<std::pair<std::size_t, std::uint64_t>> areaGroups;
 };
-Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});
+Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {},
+                                   std::vector<std::size_t> inputEnds = {});
 
 struct RenderReport {
     camera::Camera camera;
@@ -120,6 +136,8 @@ struct PreparedRender {
 // change; it fills cloud.areaPerPoint the first time opacity control needs it and reuses
 // it after (the estimate does not depend on L_R, opacity or point size, and is most of
 // the preparation's time), so a viewer rebuilding after such a change does not redo it.
+// With targets per input or class, each group of one target is estimated among its own
+// points, and again only when its points change (see OpacityGroups.h).
 Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
 
 // A progressive renderer of the request's back end over `buffer` (which must outlive
@@ -135,8 +153,9 @@ struct RenderResult {
 // The whole job: PrepareCloud, PrepareRender, every subset on the request's back end
 // (Gpu: in the caller's current EGL context, or a headless one it creates), the image. The cloud is taken by value
 // so a caller that moves it in lets the pipeline free it once the buffer is built (peak
-// memory: cloud + buffer, not more).
-Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});
+// memory: cloud + buffer, not more). inputEnds: as in PrepareCloud.
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {},
+                                 std::vector<std::size_t> inputEnds = {});
 
 // Key/value pairs describing a finished render, stored in the PNG's text chunks.
 std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& request,

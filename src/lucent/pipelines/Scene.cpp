@@ -23,6 +23,7 @@ Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io:
         if (!next) return Fail(next.error());
         if (scene.cloud.Empty() && !scene.cloud.HasColour()) scene.cloud = std::move(*next);
         else scene.cloud.Append(*next);
+        scene.inputEnds.push_back(scene.cloud.Size());
     }
     if (scene.cloud.Empty())
         return Fail((inputs.empty() ? std::string("no input") : inputs.front().string()) + ": no points to render");

@@ -21,6 +21,7 @@ namespace lucent::pipelines {
 
 struct Scene {
     PointCloud cloud;                       // every input appended, in order
+    std::vector<std::size_t> inputEnds;     // one per input: its last point's index + 1 (for PrepareCloud)
     std::optional<io::SpbrSettings> spbr;   // the first SPBR input's header settings
     std::filesystem::path spbrPath;         // ... and its file
 };
