@@ -35,7 +35,7 @@ int Run(const RenderArgs& a) {
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
-    auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job);
+    auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
     if (!result) return ReportError(FlagError(result.error()));
     const auto& report = result->report;
     if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report)); !written)

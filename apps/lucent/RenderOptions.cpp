@@ -8,6 +8,25 @@
 namespace lucent::cli {
 namespace {
 
+// "A" or "A,B,...": numbers only; their ranges are the request's to check.
+Result<std::vector<double>> ParseOpacities(const std::string& text) {
+    std::vector<double> values;
+    std::size_t begin = 0;
+    while (true) {
+        const std::size_t comma = std::min(text.find(',', begin), text.size());
+        const std::string item = text.substr(begin, comma - begin);
+        try {
+            std::size_t used = 0;
+            values.push_back(std::stod(item, &used));
+            if (used != item.size()) throw std::invalid_argument(item);
+        } catch (const std::exception&) {
+            return Fail(fmt::format("--opacity: expected A or A,B,... (one per input), numbers in (0, 1), got '{}'", text));
+        }
+        if (comma == text.size()) return values;
+        begin = comma + 1;
+    }
+}
+
 Result<void> ParseSize(const std::string& text, int& width, int& height) {
     const std::size_t x = text.find('x');
     try {
@@ -46,8 +65,11 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     cmd.add_option("--ortho-height", r.orthoHeight, "Visible height of the orthographic view, world units");
     cmd.add_option("--opacity", a.opacity,
                    "Target opacity in (0,1) of every surface seen face-on (Eq. 1), reached by drawing each point in "
-                   "as many subsets as its local density needs")
+                   "as many subsets as its local density needs; A,B,... gives one per input, in order")
         ->capture_default_str();
+    cmd.add_option("--opacity-by", a.opacityBy,
+                   "Target opacity by an integer attribute, ATTR=VALUE:A,VALUE:A,... (e.g. class=2:0.8,6:0; 0 hides "
+                   "those points; unlisted values keep --opacity); density is estimated within each target's points");
     cmd.add_flag("--natural-density", a.naturalDensity,
                  "No opacity control: each point in one subset, so opacity follows the scan's own density (Eq. 1)");
     cmd.add_option("--point-size", r.pointSizePx, "Side of a point in pixels at the look-at distance")->capture_default_str();
@@ -97,6 +119,8 @@ bool GivenOnCommandLine(const RenderOptionArgs& a, std::string_view field) {
 
 Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& inputs, const RenderOptionArgs& a,
                                       pipelines::RenderRequest& request, bool quiet) {
+    // The count of --opacity values is known before any file is read.
+    if (auto counted = pipelines::ValidateInputCount(request, inputs.size()); !counted) return Fail(FlagError(counted.error()));
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(quiet);
@@ -137,8 +161,18 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
         LUCENT_TRY(v);
         r.lookAt = *v;
     }
+    auto opacities = ParseOpacities(a.opacity);
+    LUCENT_TRY(opacities);
+    if (opacities->size() > 1 && a.naturalDensity)
+        return Fail("--natural-density: not with one --opacity per input (give one value, or none)");
     if (a.naturalDensity) r.opacity.reset();
-    else r.opacity = a.opacity;
+    else if (opacities->size() == 1) r.opacity = opacities->front();
+    else r.inputOpacity = std::move(*opacities);
+    if (!a.opacityBy.empty()) {
+        auto by = pipelines::ParseOpacityBy(a.opacityBy);
+        if (!by) return Fail(FlagError(by.error()));
+        r.opacityBy = std::move(*by);
+    }
     if (!a.colour.empty()) {
         auto mode = ParseColourMode(a.colour);
         if (!mode) return Fail(FlagError(mode.error()));

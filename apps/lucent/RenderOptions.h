@@ -18,7 +18,7 @@ namespace lucent::cli {
 struct RenderOptionArgs {
     std::string size = "1024x1024", bg = "black", lightSpace = "view", light;
     std::string eye, lookAt, up = "0,0,1", colour;
-    double opacity = 0.25;
+    std::string opacity = "0.25", opacityBy;
     bool naturalDensity = false;
     pipelines::RenderRequest request;  // numeric options are parsed straight into it
     CLI::App* command = nullptr;       // to ask which options the user gave

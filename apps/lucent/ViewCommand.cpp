@@ -36,7 +36,7 @@ int RunHeadless(const ViewArgs& a, pipelines::Scene scene, pipelines::RenderRequ
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = TerminalProgress(a.quiet);
-    auto result = pipelines::RenderCloud(std::move(scene.cloud), request, job);
+    auto result = pipelines::RenderCloud(std::move(scene.cloud), request, job, std::move(scene.inputEnds));
     if (!result) return ReportError(FlagError(result.error()));
     const auto& report = result->report;
     if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(request, report)); !written)
@@ -79,6 +79,7 @@ int Run(const ViewArgs& a) {
     viewer::ViewerOptions options;
     options.backend = *backend;
     options.inputs = a.inputs;
+    options.inputEnds = scene->inputEnds;
     options.viewFile = a.viewFile;
     options.outputDir = a.outputDir;
     options.autoFrames = a.autoFrames;

@@ -26,6 +26,25 @@ lucent_render_error(NamesTheFlagOfATwoWordField "^lucent: --eye: is the same poi
                     render missing.ply -o out.png --eye 1,2,3 --look-at 1,2,3)
 lucent_render_error(RejectsAnUnknownColourMode "^lucent: --color: expected rgb, intensity, height, class or uniform"
                     render missing.ply -o out.png --color sepia)
+# --opacity per input and --opacity-by per class: each malformed token says what is wrong.
+lucent_render_error(RejectsOneOpacityPerInputTooMany "^lucent: --opacity: 3 values for 2 inputs: give one for all inputs or one per input"
+                    render a.ply b.ply -o out.png --opacity 0.1,0.2,0.3)
+lucent_render_error(RejectsAMalformedOpacityList "^lucent: --opacity: expected A or A,B,... \\(one per input\\), numbers in \\(0, 1\\), got '0.1,,0.2'"
+                    render a.ply b.ply -o out.png --opacity 0.1,,0.2)
+lucent_render_error(RejectsOpacityPerInputWithNaturalDensity "^lucent: --natural-density: not with one --opacity per input"
+                    render a.ply b.ply -o out.png --opacity 0.1,0.2 --natural-density)
+lucent_render_error(RejectsAnOpacityByWithoutAttribute "^lucent: --opacity-by: expected ATTR=VALUE:OPACITY,... such as class=2:0.8,6:0, got '2:0.5'"
+                    render missing.ply -o out.png --opacity-by 2:0.5)
+lucent_render_error(RejectsAnOpacityByEntryWithoutOpacity "^lucent: --opacity-by: expected VALUE:OPACITY, got '6' in 'class=2:0.8,6'"
+                    render missing.ply -o out.png --opacity-by class=2:0.8,6)
+lucent_render_error(RejectsAnOpacityByValueThatIsNotAnInteger "^lucent: --opacity-by: value 'ground' is not an integer"
+                    render missing.ply -o out.png --opacity-by class=ground:0.5)
+lucent_render_error(RejectsAnOpacityByOpacityThatIsNotANumber "^lucent: --opacity-by: opacity 'x' of value 2 is not a number"
+                    render missing.ply -o out.png --opacity-by class=2:x)
+lucent_render_error(RejectsAnOpacityByOpacityOfOne "^lucent: --opacity-by: opacity of value 2 must lie in \\[0, 1\\) \\(0 hides\\), got 1"
+                    render missing.ply -o out.png --opacity-by class=2:1)
+lucent_render_error(RejectsAnOpacityByValueGivenTwice "^lucent: --opacity-by: value 2 is given twice"
+                    render missing.ply -o out.png --opacity-by class=2:0.5,2:0)
 
 add_test(NAME lucent_render.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/e2e)

@@ -34,4 +34,13 @@ printf '#/SPBR_ASCII_Data\n#/RepeatLevel 4\n#/ImageResolution 48\n#/BGColorRGBBy
 grep -aq "lucent render --size 48x48 --repeat 4 --bg 1,1,1 --kd 0.5 --ka 0.5" tri.png || fail "SPBR directives not applied"
 "$lucent" render tri.spbr -o tri2.png --size 32x16 --kd 0.9 -q
 grep -aq "lucent render --size 32x16 --repeat 4 --bg 1,1,1 --kd 0.9 --ka 0.5" tri2.png || fail "options do not override SPBR"
+# Opacity per input and per class (the generated scenes' part): the equivalent command
+# keeps them, and an attribute the inputs lack is named with the ones they have.
+"$lucent" generate building -o building.ply --points 40000 --normals --quiet
+"$lucent" render building.ply cube.ply -o two.png --size 64x48 --repeat 8 --opacity 0.1,0.8 -q
+grep -aq -- "--opacity 0.1,0.8 " two.png || fail "PNG lacks the per-input opacities"
+"$lucent" render building.ply -o parts.png --size 64x48 --repeat 8 --opacity-by part=5:0,1:0.6 -q
+grep -aq -- "--opacity 0.25 --opacity-by part=1:0.6,5:0 " parts.png || fail "PNG lacks --opacity-by"
+if "$lucent" render building.ply -o none.png --opacity-by class=2:0 2> err.txt; then fail "unknown attribute accepted"; fi
+grep -q "^lucent: --opacity-by: no attribute 'class' in the cloud (it has: part)$" err.txt || fail "unknown attribute: $(cat err.txt)"
 echo "render end to end: ok"
