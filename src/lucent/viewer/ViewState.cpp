@@ -51,6 +51,8 @@ Result<void> SaveView(const ViewState& v, const std::filesystem::path& path) {
     j["ka"] = r.ka;
     j["repeat"] = r.repeat;
     if (r.opacity) j["opacity"] = *r.opacity;
+    if (!r.inputOpacity.empty()) j["inputOpacity"] = r.inputOpacity;
+    if (r.opacityBy) j["opacityBy"] = pipelines::FormatOpacityBy(*r.opacityBy);
     j["pointSizePx"] = r.pointSizePx;
     j["shading"] = r.shading;
     j["background"] = Vec(r.background);
@@ -91,6 +93,20 @@ Result<ViewState> LoadView(const std::filesystem::path& path, const ViewState& d
         double o = 0;
         if (!ReadNumber(j, "opacity", o)) return Fail(path.string() + ": opacity must be a number");
         r.opacity = o;
+    }
+    if (j.contains("inputOpacity")) {
+        if (!j["inputOpacity"].is_array()) return Fail(path.string() + ": inputOpacity must be an array of numbers");
+        r.inputOpacity.clear();
+        for (const auto& a : j["inputOpacity"]) {
+            if (!a.is_number()) return Fail(path.string() + ": inputOpacity must be an array of numbers");
+            r.inputOpacity.push_back(a.get<double>());
+        }
+    }
+    if (j.contains("opacityBy")) {
+        if (!j["opacityBy"].is_string()) return Fail(path.string() + ": opacityBy must be a string such as class=2:0.8,6:0");
+        auto by = pipelines::ParseOpacityBy(j["opacityBy"].get<std::string>());
+        if (!by) return Fail(path.string() + ": " + by.error());
+        r.opacityBy = std::move(*by);
     }
     r.eye = v.camera.eye, r.lookAt = v.camera.lookAt, r.up = v.camera.up;
     r.fovYDegrees = v.camera.fovYDegrees, r.orthographic = v.camera.orthographic, r.orthoHeight = v.camera.orthoHeight;

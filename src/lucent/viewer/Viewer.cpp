@@ -86,10 +86,11 @@ App::Size App::FramebufferSize() const {
 Result<void> App::Prepare(bool keepCamera) {
     const pipelines::JobControl job{warn_, options_.progress, nullptr};
     if (!cloudPrepared_) {  // once: the rebuilds reuse the cleaned cloud and its density estimate
-        auto cloud = pipelines::PrepareCloud(std::move(input_), request_, job);
+        auto cloud = pipelines::PrepareCloud(std::move(input_), request_, job, options_.inputEnds);
         if (!cloud) return Fail(cloud.error());
         cloud_ = std::move(*cloud);
         cloudPrepared_ = true;
+        points_.Describe(cloud_, request_);
     }
     auto prepared = pipelines::PrepareRender(cloud_, request_, job);
     if (!prepared) return Fail(prepared.error());
@@ -104,14 +105,56 @@ Result<void> App::Prepare(bool keepCamera) {
     return {};
 }
 
+void App::PointsEdit::Describe(const pipelines::PreparedCloud& cloud, const pipelines::RenderRequest& r) {
+    inputPoints.clear();
+    for (std::size_t k = 0, begin = 0; k < cloud.inputEnds.size(); begin = cloud.inputEnds[k++])
+        inputPoints.push_back(cloud.inputEnds[k] - begin);
+    // The table is of the attribute the request names, else of the LAS classes, else of
+    // a generated scene's parts.
+    classAttribute.clear(), classes.clear();
+    for (const std::string name : {r.opacityBy ? r.opacityBy->attribute : std::string(), std::string("classification"),
+                                   std::string("part")}) {
+        if (name.empty()) continue;
+        auto attribute = pipelines::FindOpacityAttribute(cloud.cloud, name);
+        if (!attribute) continue;
+        const auto counts = pipelines::CountAttributeValues(**attribute);
+        constexpr std::size_t kMaxRows = 64;  // more is not a class attribute a table helps with
+        if (counts.size() > kMaxRows) continue;
+        classAttribute = name;
+        for (const auto& [value, points] : counts) classes.push_back({value, points, 0.5f, false});
+        break;
+    }
+    Read(r);
+}
+
 void App::PointsEdit::Read(const pipelines::RenderRequest& r) {
-    repeat = r.repeat, opacityOn = bool(r.opacity);
-    opacity = float(r.opacity.value_or(0.5)), pointSizePx = float(r.pointSizePx);
+    repeat = r.repeat, opacityOn = bool(r.opacity) || !r.inputOpacity.empty();
+    opacity = float(r.opacity.value_or(r.inputOpacity.empty() ? 0.5 : r.inputOpacity[0])), pointSizePx = float(r.pointSizePx);
+    perInput = r.inputOpacity.size() > 1;
+    inputOpacity.assign(inputPoints.size(), opacity);
+    for (std::size_t k = 0; perInput && k < inputOpacity.size() && k < r.inputOpacity.size(); ++k)
+        inputOpacity[k] = float(r.inputOpacity[k]);
+    const bool tableListed = r.opacityBy && r.opacityBy->attribute == classAttribute;
+    for (auto& row : classes) {
+        row.own = false, row.opacity = opacity;
+        if (!tableListed) continue;
+        if (const auto it = r.opacityBy->opacity.find(row.value); it != r.opacityBy->opacity.end())
+            row.own = true, row.opacity = float(it->second);
+    }
 }
 
 void App::PointsEdit::Write(pipelines::RenderRequest& r) const {
     r.repeat = repeat;
     r.opacity = opacityOn ? std::optional<double>(opacity) : std::nullopt;
+    r.inputOpacity.clear();
+    if (opacityOn && perInput && inputOpacity.size() > 1) r.inputOpacity.assign(inputOpacity.begin(), inputOpacity.end());
+    if (!classAttribute.empty()) {
+        pipelines::OpacityByAttribute by{classAttribute, {}};
+        for (const auto& row : classes)
+            if (row.own) by.opacity[row.value] = double(row.opacity);
+        if (by.opacity.empty()) r.opacityBy.reset();
+        else r.opacityBy = std::move(by);
+    }
     r.pointSizePx = pointSizePx;
 }
 
@@ -355,6 +398,7 @@ Result<void> App::LoadViewFile() {
     auto v = LoadView(p, ViewState{camera_, request_});
     if (!v) return Fail(v.error());
     const bool rebuild = v->request.repeat != request_.repeat || v->request.opacity != request_.opacity ||
+                         v->request.inputOpacity != request_.inputOpacity || v->request.opacityBy != request_.opacityBy ||
                          v->request.pointSizePx != request_.pointSizePx;
     const int w = camera_.width, h = camera_.height;  // the window's, not the file's
     camera_ = v->camera;

@@ -29,6 +29,7 @@ Result<Backend> ParseBackend(std::string_view text);
 struct ViewerOptions {
     Backend backend = Backend::Auto;
     std::vector<std::filesystem::path> inputs;  // for "copy as command"
+    std::vector<std::size_t> inputEnds;         // where each input ends in the cloud (Scene::inputEnds)
     std::filesystem::path viewFile;             // JSON view to load at start; may be empty
     std::filesystem::path outputDir = ".";      // screenshots, sweeps, saved views
     // Run without a user: after `autoFrames` frames, save a screenshot of the window to

@@ -55,6 +55,23 @@ private:
         float pointSizePx = 1;
         bool pending = false;  // rebuild before the next frame
         bool keepS = true;     // L_R, opacity: keep s; point size: derive s anew
+        // One slider per input when there are several; used once one is moved (or the
+        // request had them), else every input follows `opacity`.
+        std::vector<std::size_t> inputPoints;
+        std::vector<float> inputOpacity;
+        bool perInput = false;
+        // One slider per value of the class attribute present in the cloud (0 hides);
+        // a value is listed in opacity_by once its slider is moved ("own").
+        struct ClassRow {
+            std::int64_t value = 0;
+            std::size_t points = 0;
+            float opacity = 0.5f;
+            bool own = false;
+        };
+        std::string classAttribute;  // empty: no table
+        std::vector<ClassRow> classes;
+        // The inputs and class values of `cloud` (once, after it is prepared).
+        void Describe(const pipelines::PreparedCloud& cloud, const pipelines::RenderRequest& r);
         void Read(const pipelines::RenderRequest& r);
         void Write(pipelines::RenderRequest& r) const;
     };

@@ -79,6 +79,37 @@ void App::Panel() {
         ImGui::SameLine();
         ImGui::SliderFloat("opacity", &points_.opacity, 0.01f, 0.99f);
         if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = true;
+        if (points_.opacityOn && points_.inputOpacity.size() > 1) {
+            ImGui::TextDisabled("per input (each from its own density)");
+            for (std::size_t k = 0; k < points_.inputOpacity.size(); ++k) {
+                if (!points_.perInput) points_.inputOpacity[k] = points_.opacity;  // they follow it until moved
+                ImGui::PushID(int(k));
+                ImGui::SetNextItemWidth(150);
+                ImGui::SliderFloat("##input", &points_.inputOpacity[k], 0.01f, 0.99f);
+                if (ImGui::IsItemDeactivatedAfterEdit()) points_.perInput = points_.pending = true, points_.keepS = true;
+                ImGui::SameLine();
+                ImGui::Text("input %zu: %zu points", k + 1, points_.inputPoints[k]);
+                ImGui::PopID();
+            }
+        }
+        if (!points_.classes.empty()) {
+            // A moved slider lists its value (its own target); the box unlists it again.
+            ImGui::TextDisabled("by %s (0 hides; unticked follow the opacity above)", points_.classAttribute.c_str());
+            for (std::size_t i = 0; i < points_.classes.size(); ++i) {
+                auto& row = points_.classes[i];
+                if (!row.own) row.opacity = points_.opacity;
+                ImGui::PushID(int(i));
+                ImGui::Checkbox("##own", &row.own);
+                if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = true;
+                ImGui::SameLine();
+                ImGui::SetNextItemWidth(120);
+                ImGui::SliderFloat("##class", &row.opacity, 0.f, 0.99f, row.opacity == 0.f ? "hidden" : "%.2f");
+                if (ImGui::IsItemDeactivatedAfterEdit()) row.own = points_.pending = true, points_.keepS = true;
+                ImGui::SameLine();
+                ImGui::Text("%lld: %zu points", static_cast<long long>(row.value), row.points);
+                ImGui::PopID();
+            }
+        }
         ImGui::SliderFloat("point size", &points_.pointSizePx, 0.25f, 16.f, "%.2f px");
         if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = false;
         ImGui::TextDisabled("s = %.3g (fixed while zooming)", prepared_.frame.crossSection);
