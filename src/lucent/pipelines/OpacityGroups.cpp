@@ -5,7 +5,6 @@
 #include <limits>
 
 #include <fmt/core.h>
-#include <omp.h>
 
 #include "lucent/core/Check.h"
 
@@ -97,7 +96,7 @@ std::vector<std::pair<std::int64_t, std::size_t>> CountAttributeValues(const Att
 
 Result<OpacityGroups> GroupPointsByOpacity(const PointCloud& cloud, std::span<const std::size_t> inputEnds,
                                            std::span<const std::optional<double>> inputTarget,
-                                           const OpacityByAttribute* by, int threads) {
+                                           const OpacityByAttribute* by) {
     const std::size_t n = cloud.Size();
     const std::size_t inputs = std::max<std::size_t>(inputEnds.size(), 1);
     LUCENT_CHECK(inputTarget.size() == inputs);
@@ -141,7 +140,6 @@ Result<OpacityGroups> GroupPointsByOpacity(const PointCloud& cloud, std::span<co
             for (const auto& entry : by->opacity) v.push_back(entry.first);
         return v;
     }();
-    const int threadCount = threads > 0 ? threads : omp_get_max_threads();
     for (std::size_t k = 0; k < inputs; ++k) {
         const std::size_t begin = k == 0 ? 0 : inputEnds[k - 1], end = inputEnds.empty() ? n : inputEnds[k];
         const std::uint16_t* cellGroup = groupOfCell.data() + k * cellsPerInput;
@@ -150,7 +148,6 @@ Result<OpacityGroups> GroupPointsByOpacity(const PointCloud& cloud, std::span<co
             continue;
         }
         VisitIntegerValues(*attribute, [&](auto values) {
-#pragma omp parallel for schedule(static) num_threads(threadCount)
             for (std::size_t i = begin; i < end; ++i) {
                 const auto v = std::int64_t(values[i]);
                 const auto at = std::lower_bound(listedValues.begin(), listedValues.end(), v);

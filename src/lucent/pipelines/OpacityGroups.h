@@ -61,6 +61,6 @@ struct OpacityGroups {
 // natural density); `by` (may be null) overrides the targets of its listed values.
 Result<OpacityGroups> GroupPointsByOpacity(const PointCloud& cloud, std::span<const std::size_t> inputEnds,
                                            std::span<const std::optional<double>> inputTarget,
-                                           const OpacityByAttribute* by, int threads = 0);
+                                           const OpacityByAttribute* by);
 
 }  // namespace lucent::pipelines

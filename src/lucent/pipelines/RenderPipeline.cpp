@@ -100,8 +100,7 @@ Result<std::vector<std::uint16_t>> MultiplicitiesOf(PreparedCloud& prepared, con
     const std::size_t inputs = std::max<std::size_t>(prepared.inputEnds.size(), 1);
     LUCENT_TRY(ValidateInputCount(r, inputs));
     const std::vector<std::optional<double>> inputTarget = InputTargets(r, inputs);
-    auto groups = GroupPointsByOpacity(cloud, prepared.inputEnds, inputTarget, r.opacityBy ? &*r.opacityBy : nullptr,
-                                       r.threads);
+    auto groups = GroupPointsByOpacity(cloud, prepared.inputEnds, inputTarget, r.opacityBy ? &*r.opacityBy : nullptr);
     if (!groups) return Fail(groups.error());
     const bool single = groups->groupOfPoint.empty();
     if (single && !groups->target[0]) return std::vector<std::uint16_t>();
