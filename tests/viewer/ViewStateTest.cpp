@@ -17,6 +17,8 @@ TEST(ViewState, SavedViewReadsBackFieldForField) {
     v.request.kd = 0.6f, v.request.ka = 0.2f, v.request.repeat = 250, v.request.opacity = 0.3;
     v.request.pointSizePx = 2.5, v.request.shading = false, v.request.background = {1, 0.5f, 0.25f};
     v.request.seed = 99;
+    v.request.inputOpacity = {0.1, 0.8};
+    v.request.opacityBy = pipelines::OpacityByAttribute{"class", {{2, 0.5}, {7, 0}}};
     const auto path = Temp("view.json");
     ASSERT_TRUE(SaveView(v, path));
     auto back = LoadView(path, ViewState{});
@@ -38,6 +40,8 @@ TEST(ViewState, SavedViewReadsBackFieldForField) {
     EXPECT_FALSE(back->request.shading);
     EXPECT_EQ(back->request.background, v.request.background);
     EXPECT_EQ(back->request.seed, 99u);
+    EXPECT_EQ(back->request.inputOpacity, v.request.inputOpacity);
+    EXPECT_EQ(back->request.opacityBy, v.request.opacityBy);
 }
 
 TEST(ViewState, BadFilesGiveOneLineErrorsNamingTheFile) {

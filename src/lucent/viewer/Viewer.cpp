@@ -112,7 +112,7 @@ void App::PointsEdit::Describe(const pipelines::PreparedCloud& cloud, const pipe
     // The table is of the attribute the request names, else of the LAS classes, else of
     // a generated scene's parts.
     classAttribute.clear(), classes.clear();
-    for (const std::string name : {r.opacityBy ? r.opacityBy->attribute : std::string(), std::string("classification"),
+    for (const std::string& name : {r.opacityBy ? r.opacityBy->attribute : std::string(), std::string("classification"),
                                    std::string("part")}) {
         if (name.empty()) continue;
         auto attribute = pipelines::FindOpacityAttribute(cloud.cloud, name);
