@@ -353,6 +353,16 @@ TEST(NormalEstimation, DropNonFinitePointsKeepsColumnsAligned) {
     EXPECT_EQ(cloud.attributes[0].Get(1), 12.0);
 }
 
+// Inputs appended in order keep their points: each end moves down by the points dropped before it.
+TEST(NormalEstimation, DropNonFinitePointsMovesRangeEndsDown) {
+    PointCloud cloud;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    cloud.x = {0, nan, 2, 3, nan, nan, 6}, cloud.y.assign(7, 0.f), cloud.z.assign(7, 0.f);
+    std::vector<std::size_t> ends{2, 4, 6, 7};  // {0, nan} {2, 3} {nan, nan} {6}
+    EXPECT_EQ(DropNonFinitePoints(cloud, ends), 3u);
+    EXPECT_EQ(ends, (std::vector<std::size_t>{1, 3, 3, 4}));
+}
+
 }  // namespace
 }  // namespace lucent::index
 

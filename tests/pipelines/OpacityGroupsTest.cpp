@@ -163,6 +163,38 @@ TEST(OpacityPerInput, TwoSeparatedPlanesEachReachTheirTarget) {
     EXPECT_NEAR(right, 0.8, 0.02);
 }
 
+// The viewer rebuilds after a slider moves: a group whose points are unchanged keeps its
+// density estimate (here a planted one), a group with other points is estimated anew.
+TEST(OpacityPerInput, ReusesTheEstimateOfAGroupWhosePointsAreUnchanged) {
+    PointCloud cloud = EmptyClassified();
+    AddRect(cloud, 20000, -5, -0.5, -5, 5, 0, kGround, 41);
+    AddRect(cloud, 20000, 0.5, 5, -5, 5, 0, kGround, 42);
+    RenderRequest r = TopDownCoverage();
+    r.inputOpacity = {0.3, 0.6};
+    auto prepared = PrepareCloud(std::move(cloud), r, {}, {20000, 40000});
+    ASSERT_TRUE(prepared) << prepared.error();
+    auto first = PrepareRender(*prepared, r);
+    ASSERT_TRUE(first) << first.error();
+    ASSERT_EQ(prepared->areaGroups.size(), 2u);
+    // m = -L_R ln(1 - A) a / s: plant a so that m = 2 exactly at A = 0.3 and 0.6.
+    const double s = first->frame.crossSection;
+    std::vector<float>& area = prepared->areaPerPoint;
+    std::fill(area.begin(), area.begin() + 20000, float(2.0 * s / (-32.0 * std::log(0.7))));
+    std::fill(area.begin() + 20000, area.end(), float(2.0 * s / (-32.0 * std::log(0.4))));
+    r.inputOpacity = {0.6, 0.3};  // the same two groups of points, their targets swapped
+    auto swapped = PrepareRender(*prepared, r);
+    ASSERT_TRUE(swapped);
+    const double planted = swapped->report.meanMultiplicity;  // (m(0.6 at a_0.3) + m(0.3 at a_0.6)) / 2
+    EXPECT_NEAR(planted, (2 * std::log(0.4) / std::log(0.7) + 2 * std::log(0.7) / std::log(0.4)) / 2, 1e-3);
+    r.inputOpacity = {0.3, 0.3};  // one group of every point: estimated again, as without groups
+    auto one = PrepareRender(*prepared, r);
+    ASSERT_TRUE(one);
+    EXPECT_EQ(prepared->areaGroups, (std::vector<std::pair<std::size_t, std::uint64_t>>{{40000, 0}}));
+    r.inputOpacity.clear(), r.opacity = 0.3;
+    auto fresh = PrepareCloud(std::move(prepared->cloud), r);
+    EXPECT_EQ(PrepareRender(*fresh, r)->report.draws, one->report.draws);
+}
+
 TEST(OpacityPerInput, ACountOtherThanOneOrOnePerInputIsAnError) {
     RenderRequest r;
     r.inputOpacity = {0.1, 0.2, 0.3};

@@ -7,7 +7,8 @@
 // their union, and one target for every point is exactly the single-group render of
 // before. Each group's area per point is estimated among its own points only, so a
 // statue standing on a floor reaches its target and the floor its own even where they
-// touch (estimated together, the floor's points would thin the statue's near its feet).
+// touch (estimated together, each would count the other's points near the junction as
+// its own density there, and be drawn too thinly).
 //
 // A point's group depends only on its input (a range of global ids) and its own
 // attribute value, never on which part of a cloud holds it.

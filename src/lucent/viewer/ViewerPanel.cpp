@@ -84,7 +84,7 @@ void App::Panel() {
             for (std::size_t k = 0; k < points_.inputOpacity.size(); ++k) {
                 if (!points_.perInput) points_.inputOpacity[k] = points_.opacity;  // they follow it until moved
                 ImGui::PushID(int(k));
-                ImGui::SetNextItemWidth(150);
+                ImGui::SetNextItemWidth(120);
                 ImGui::SliderFloat("##input", &points_.inputOpacity[k], 0.01f, 0.99f);
                 if (ImGui::IsItemDeactivatedAfterEdit()) points_.perInput = points_.pending = true, points_.keepS = true;
                 ImGui::SameLine();
@@ -102,7 +102,7 @@ void App::Panel() {
                 ImGui::Checkbox("##own", &row.own);
                 if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = true;
                 ImGui::SameLine();
-                ImGui::SetNextItemWidth(120);
+                ImGui::SetNextItemWidth(100);
                 ImGui::SliderFloat("##class", &row.opacity, 0.f, 0.99f, row.opacity == 0.f ? "hidden" : "%.2f");
                 if (ImGui::IsItemDeactivatedAfterEdit()) row.own = points_.pending = true, points_.keepS = true;
                 ImGui::SameLine();
