@@ -37,7 +37,7 @@ int RunHeadless(const ViewArgs& a, pipelines::Scene scene, pipelines::RenderRequ
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = TerminalProgress(a.quiet);
     if (!a.quiet) job.note = Note;
-    auto result = pipelines::RenderCloud(std::move(scene.cloud), request, job);
+    auto result = pipelines::RenderCloud(std::move(scene.cloud), request, job, std::move(scene.inputEnds));
     if (!result) return ReportError(FlagError(result.error()));
     const auto& report = result->report;
     if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(request, report)); !written)
@@ -80,6 +80,7 @@ int Run(const ViewArgs& a) {
     viewer::ViewerOptions options;
     options.backend = *backend;
     options.inputs = a.inputs;
+    options.inputEnds = scene->inputEnds;
     options.viewFile = a.viewFile;
     options.outputDir = a.outputDir;
     options.autoFrames = a.autoFrames;

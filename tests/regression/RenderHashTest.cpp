@@ -68,7 +68,7 @@ std::map<std::string, std::uint64_t> RenderAll() {
     render("building-natural", Scene(scene::SceneKind::Building, 60000, true), natural);
     pipelines::RenderRequest opacity;
     opacity.width = 160, opacity.height = 120, opacity.repeat = 16, opacity.opacity = 0.4;
-    opacity.light = *shading::ParseLight("top", shading::LightSpace::World, opacity.up);
+    opacity.light = *shading::ParseLight("top", shading::LightSpace::World, Eigen::Vector3d::UnitZ());
     render("building-opacity-world-light", Scene(scene::SceneKind::Building, 60000, true), opacity);
     pipelines::RenderRequest ortho = natural;
     ortho.orthographic = true, ortho.pointSizePx = 2.5, ortho.background = {1, 1, 1};

@@ -157,7 +157,7 @@ TEST(GlRenderer, HeadlessRequestMatchesLucentRender) {
     pipelines::RenderRequest request;
     request.width = 192, request.height = 144, request.repeat = 24;
     request.opacity = 0.5;
-    request.light = *shading::ParseLight("top", shading::LightSpace::World, request.up);
+    request.light = *shading::ParseLight("top", shading::LightSpace::World, Eigen::Vector3d::UnitZ());
     request.background = {0.2f, 0.2f, 0.2f};
     auto cpu = pipelines::RenderCloud(LayeredScene(), request);
     ASSERT_TRUE(cpu) << cpu.error();

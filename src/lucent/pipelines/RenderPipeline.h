@@ -23,6 +23,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/OpacityGroups.h"
 #include "lucent/shading/Light.h"
 #include "lucent/spbr/FrameSettings.h"
 #include "lucent/spbr/ProgressiveRenderer.h"
@@ -32,13 +33,12 @@ namespace lucent::pipelines {
 
 enum class Backend { Cpu, Gpu };  // Gpu: OpenGL 3.3 through a headless EGL context
 
-// Where the world up comes from (analysis/UpDirection.h has the rule that reads it from
-// the data, and the conventions):
+// Where the world up comes from when RenderRequest::up is not given
+// (analysis/UpDirection.h has the rule that reads it from the data, and the conventions):
 //   Default  from the data when the normals are at hand (in the file, or estimated for
 //            shading), else the file's convention: no normal pass just to find up
 //   Auto     from the data, estimating normals for it if need be (`--up auto`)
-//   Given    RenderRequest::up
-enum class UpRule { Default, Auto, Given };
+enum class UpRule { Default, Auto };
 
 // Everything a render depends on, with the defaults of `lucent render`. Unset optionals
 // take defaults derived from the cloud (framing, ortho height).
@@ -49,12 +49,16 @@ struct RenderRequest {
     float kd = 0.7f, ka = 0.3f;
     shading::Light light;                              // front, in view space
     std::optional<Eigen::Vector3d> eye, lookAt;
-    UpRule upRule = UpRule::Default;
-    Eigen::Vector3d up{0, 0, 1};                       // the up under UpRule::Given
+    std::optional<Eigen::Vector3d> up;                 // given: always wins
+    UpRule upRule = UpRule::Default;                   // ... else this
     double fovYDegrees = 45;
     bool orthographic = false;
     std::optional<double> orthoHeight;
     std::optional<double> opacity = 0.25;              // target surface opacity (Eq. 1); unset: natural density
+    // One target per input, in order (e.g. a building scan at 0.1 and the statue inside
+    // it at 0.8), in place of `opacity`; one value is for every input; empty: `opacity`.
+    std::vector<double> inputOpacity;
+    std::optional<OpacityByAttribute> opacityBy;       // per class, over the targets above
     double pointSizePx = 1;                            // side at the look-at distance
     bool shading = true;
     std::optional<ColourMode> colour;                  // unset: rgb unless all black, else intensity unless all zero, else grey
@@ -65,6 +69,9 @@ struct RenderRequest {
 
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
 Result<void> Validate(const RenderRequest& request);
+
+// inputOpacity holds one value for all inputs or one per input ("opacity: ..." if not).
+Result<void> ValidateInputCount(const RenderRequest& request, std::size_t inputs);
 
 // What a long job reports to and listens to: notes, progress, a request to stop.
 struct JobControl {
@@ -92,6 +99,9 @@ camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& clo
 // named light needs them and the cloud has none, the up decided (and the orientations
 // analysed when up or the light is read from the data), colours chosen by the request's
 // colour mode (height along that up).
+//
+// `inputEnds` says where each input of several ends in the cloud (see Scene): input k
+// holds the points from inputEnds[k - 1] (or 0) to before inputEnds[k]; empty: one input.
 struct PreparedCloud {
     PointCloud cloud;
     ColourMode colour = ColourMode::Rgb;
@@ -100,9 +110,14 @@ struct PreparedCloud {
     Eigen::Vector3d up{0, 0, 1};
     std::string upNote;                      // "up +Y (auto: ...; --up to override)"
     std::optional<analysis::SceneOrientations> orientations;
-    std::vector<float> areaPerPoint;  // the density estimate for opacity control, once computed
+    std::vector<std::size_t> inputEnds;  // as given, less the points dropped
+    std::vector<float> areaPerPoint;     // the density estimate for opacity control, once computed
+    // The groups of points (of one target opacity) it was estimated within, each as
+    // (points, sum of Mix64 of their global ids); every point: (Size(), 0).
+    std::vector<std::pair<std::size_t, std::uint64_t>> areaGroups;
 };
-Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});
+Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {},
+                                   std::vector<std::size_t> inputEnds = {});
 
 struct RenderReport {
     camera::Camera camera;
@@ -140,6 +155,8 @@ struct PreparedRender {
 // orientations, see RenderReport::resolved); it fills cloud.areaPerPoint the first time opacity control needs it and reuses
 // it after (the estimate does not depend on L_R, opacity or point size, and is most of
 // the preparation's time), so a viewer rebuilding after such a change does not redo it.
+// With targets per input or class, each group of one target is estimated among its own
+// points, and again only when its points change (see OpacityGroups.h).
 Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
 
 // A progressive renderer of the request's back end over `buffer` (which must outlive
@@ -155,8 +172,9 @@ struct RenderResult {
 // The whole job: PrepareCloud, PrepareRender, every subset on the request's back end
 // (Gpu: in the caller's current EGL context, or a headless one it creates), the image. The cloud is taken by value
 // so a caller that moves it in lets the pipeline free it once the buffer is built (peak
-// memory: cloud + buffer, not more).
-Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {});
+// memory: cloud + buffer, not more). inputEnds: as in PrepareCloud.
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {},
+                                 std::vector<std::size_t> inputEnds = {});
 
 // Key/value pairs describing a finished render, stored in the PNG's text chunks.
 std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& request,
