@@ -110,7 +110,13 @@ NormalClusters ClusterNormals(const SurfaceSample& s, const ClusterOptions& opti
         }
         if (peak < 0 || peakWeight < options.minFraction * s.totalWeight) break;
 
-        Eigen::Vector3d d = centre[std::size_t(peak)];
+        // The seed: the principal axis of the window's bin centres, by weight. (The peak
+        // bin's own centre can lie nearly the whole angle from the normals that fill its
+        // window, when they all fall in one bin at its edge.)
+        Eigen::Matrix3d windowScatter = Eigen::Matrix3d::Zero();
+        for (int c : neighbours[std::size_t(peak)])
+            windowScatter += binWeight[std::size_t(c)] * centre[std::size_t(c)] * centre[std::size_t(c)].transpose();
+        Eigen::Vector3d d = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(windowScatter).eigenvectors().col(2).normalized();
         for (int r = 0; r < kRefineRounds; ++r) {
             Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
             forCandidates(d, [&](std::uint32_t i) {

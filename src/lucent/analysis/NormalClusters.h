@@ -4,8 +4,8 @@
 //
 // Method: the sample's normals are binned on the faces of a cube (1,728 bins over the
 // half-sphere, ~3.75 degrees apart); the bin whose angular neighbourhood (within
-// `angleDegrees`, either sign) carries the most weight seeds a direction, which is then
-// refined to the principal axis of the weighted scatter sum(w n n^T) of the normals within
+// `angleDegrees`, either sign) carries the most weight seeds a direction (the weighted
+// principal axis of that neighbourhood's bin centres), which is then refined to the principal axis of the weighted scatter sum(w n n^T) of the normals within
 // the angle of it (three rounds; the scatter does not see signs). Its points are taken
 // out and the next direction is sought, up to `maxDirections`, while a direction still
 // holds `minFraction` of the weight. A direction found within twice the angle of an
