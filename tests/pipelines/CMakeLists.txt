@@ -1,1 +1,2 @@
-lucent_add_test(pipelines SOURCES RenderPipelineTest.cpp OpacityGroupsTest.cpp ExportTest.cpp LIBS lucent::pipelines fmt::fmt)
+lucent_add_test(pipelines SOURCES RenderPipelineTest.cpp OpacityGroupsTest.cpp UpAndLightsTest.cpp ExportTest.cpp
+                LIBS lucent::pipelines lucent::scene fmt::fmt)

@@ -20,6 +20,7 @@ constexpr double kFlatRatio = 0.05;      // height below 5% of the width: flat
 constexpr double kClearMargin = 1.5;
 constexpr double kMedianTie = 0.02;
 constexpr double kPerpendicularDegrees = 10;  // within this of 90 degrees
+constexpr double kConventionSignDegrees = 45;
 
 // Weighted 1%, 50% and 99% quantiles of the sample's offsets along a unit vector, from a
 // 4096-bin histogram over at most ~200k of them (exact enough for extents).
@@ -169,6 +170,12 @@ UpChoice ChooseUp(const SurfaceSample& s, const NormalClusters& clusters, const 
         sign = "ground or floor at its lower end";
     } else if (best.high >= 0 && best.low < 0) {
         up = -up, sign = "ground or floor at its lower end";
+    } else if (std::abs(best.axis.dot(convention.up)) >= std::cos(kConventionSignDegrees * std::numbers::pi / 180)) {
+        // Planes at both ends and an axis near the convention's: a ceiling or a roof at the
+        // top is as likely as a floor, and the crowding below is weak evidence against a
+        // convention that is rarely wrong about its sign.
+        if (up.dot(convention.up) < 0) up = -up;
+        sign = "planes at both ends, the sign of " + convention.name;
     } else {
         const double base = best.axis.dot(s.origin);
         const double floorA = best.planes[std::size_t(best.low)].offset - base;

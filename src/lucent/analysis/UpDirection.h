@@ -14,10 +14,11 @@
 // A winner within 2 degrees of a coordinate axis snaps to it (scans are usually
 // levelled; axis-aligned scenes then render exactly as they would with --up).
 // Its sign: with an end plane at one end only, that end is the ground or floor (the top
-// of a scene is open: roof slopes, trees); with planes at both ends (floor and ceiling),
-// the floor is the end the other points crowd toward (furniture stands on floors), by
-// the area-weighted median of the points between them; a median within 2% of the middle
-// leaves the convention's sign.
+// of a scene is open: roof slopes, trees); with planes at both ends (floor and ceiling,
+// ground and flat roofs), the convention's sign when the axis lies within 45 degrees of
+// the convention's up, else the floor is the end the other points crowd toward
+// (furniture stands on floors), by the area-weighted median of the points between them;
+// a median within 2% of the middle leaves the convention's sign.
 #include <string>
 
 #include <Eigen/Core>
