@@ -48,3 +48,5 @@ lucent_render_error(RejectsAnOpacityByValueGivenTwice "^lucent: --opacity-by: va
 
 add_test(NAME lucent_render.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/e2e)
+add_test(NAME lucent_planes.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planes_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/planes)
