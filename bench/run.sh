@@ -4,6 +4,8 @@
 #               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M)
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
 #               peak RSS per stage via /usr/bin/time (sizes: E2E_POINTS, default 10000000)
+#   analysis    the orientation pass (sample, clusters, up, planes) next to the normal pass,
+#               on the scanned-building-like cloud (LUCENT_BENCH_POINTS, default 1M,10M)
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
 #               frame while moving (1 or 5 subsets + resolve), CPU renderer and GL renderer
 #               (llvmpipe without a GPU); items/s = points/s (LUCENT_BENCH_POINTS, LUCENT_BENCH_SIZE)
@@ -26,6 +28,15 @@ if [[ $what == render || $what == all ]]; then
     awk '/_median/ {print; t[$1]=$2} END {
       for (k in t) if (k ~ /Spbr/) { o=k; sub(/BM_SpbrRepeat100/, "BM_OpaquePass", o);
         if (o in t) printf "ratio SPBR/opaque %s: %.2f\n", k, t[k]/t[o] } }'
+fi
+
+if [[ $what == analysis || $what == all ]]; then
+  echo "== orientation pass (lucent planes, --up auto) next to the normal pass it reuses; median of 3"
+  build/bench/analysis/lucent_analysis_bench --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true 2>/dev/null |
+    awk '/_median/ {print; split($1, f, "/"); t[f[1] "/" f[2]]=$2} END {
+      for (k in t) if (k ~ /BM_Orientations/) { n=k; sub(/BM_Orientations/, "BM_NormalPass", n);
+        if (n in t) printf "orientations / normal pass %s: %.1f%%\n", k, 100*t[k]/t[n] } }'
 fi
 
 if [[ $what == viewer || $what == all ]]; then
