@@ -23,6 +23,17 @@ Result<void> ParseSize(const std::string& text, int& width, int& height) {
     return {};
 }
 
+Result<std::optional<double>> ParsePointSize(const std::string& text) {
+    if (text == "auto") return std::optional<double>();
+    try {
+        std::size_t used = 0;
+        const double px = std::stod(text, &used);
+        if (used == text.size()) return std::optional<double>(px);
+    } catch (const std::exception&) {
+    }
+    return Fail(fmt::format("--point-size: expected a side in pixels or auto, got '{}'", text));
+}
+
 }  // namespace
 
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
@@ -50,7 +61,11 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
         ->capture_default_str();
     cmd.add_flag("--natural-density", a.naturalDensity,
                  "No opacity control: each point in one subset, so opacity follows the scan's own density (Eq. 1)");
-    cmd.add_option("--point-size", r.pointSizePx, "Side of a point in pixels at the look-at distance")->capture_default_str();
+    cmd.add_option("--point-size", a.pointSize,
+                   "Side of a point in pixels at the look-at distance, or auto: with --opacity the smallest of 1, "
+                   "1.25, 1.5, 2, 3, 4, 6, 8 at which at most 1% of the surface area stays below the target (1 "
+                   "for dense clouds)")
+        ->capture_default_str();
     cmd.add_flag("--no-shading", [&r](std::int64_t) { r.shading = false; }, "Draw every point with its colour (K = 1)");
     cmd.add_option("--color", a.colour,
                    "Colour points by rgb | intensity | height | class | uniform (default: rgb when the file has "
@@ -100,7 +115,7 @@ Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& 
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(quiet);
-    auto scene = pipelines::LoadScene(inputs, readOptions);
+    auto scene = pipelines::LoadScene(inputs, readOptions, request.colour);
     if (!scene) return Fail(scene.error());
     if (scene->spbr) {
         const auto given = [&](std::string_view field) { return GivenOnCommandLine(a, field); };
@@ -137,6 +152,9 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
         LUCENT_TRY(v);
         r.lookAt = *v;
     }
+    auto pointSize = ParsePointSize(a.pointSize);
+    LUCENT_TRY(pointSize);
+    r.pointSizePx = *pointSize;
     if (a.naturalDensity) r.opacity.reset();
     else r.opacity = a.opacity;
     if (!a.colour.empty()) {

@@ -17,7 +17,7 @@ namespace lucent::cli {
 
 struct RenderOptionArgs {
     std::string size = "1024x1024", bg = "black", lightSpace = "view", light;
-    std::string eye, lookAt, up = "0,0,1", colour;
+    std::string eye, lookAt, up = "0,0,1", colour, pointSize = "auto";
     double opacity = 0.25;
     bool naturalDensity = false;
     pipelines::RenderRequest request;  // numeric options are parsed straight into it

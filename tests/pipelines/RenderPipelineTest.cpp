@@ -1,5 +1,6 @@
 #include "lucent/pipelines/RenderPipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -95,8 +96,8 @@ TEST(RenderPipeline, RendersTheSameImageForAnyThreadCountAndWarnsAboutSaturation
     auto two = RenderCloud(Box(30000), r);
     ASSERT_TRUE(one && two);
     EXPECT_EQ(one->image.rgb, two->image.rgb);
-    ASSERT_FALSE(notes.empty());
-    EXPECT_NE(notes[0].find("saturates"), std::string::npos);
+    // The box's one colour is set aside first (a note of its own), then the saturation.
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& n) { return n.find("saturates") != std::string::npos; }));
     EXPECT_EQ(one->report.points, 30000u);
     EXPECT_EQ(one->report.storedSplats, 30000u);  // natural density: every point once
 }

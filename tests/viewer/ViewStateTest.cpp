@@ -34,7 +34,7 @@ TEST(ViewState, SavedViewReadsBackFieldForField) {
     EXPECT_EQ(back->request.repeat, 250);
     ASSERT_TRUE(back->request.opacity);
     EXPECT_DOUBLE_EQ(*back->request.opacity, 0.3);
-    EXPECT_DOUBLE_EQ(back->request.pointSizePx, 2.5);
+    EXPECT_DOUBLE_EQ(back->request.pointSizePx.value_or(0), 2.5);
     EXPECT_FALSE(back->request.shading);
     EXPECT_EQ(back->request.background, v.request.background);
     EXPECT_EQ(back->request.seed, 99u);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <span>
 #include <variant>
 #include <vector>
 
@@ -77,19 +79,66 @@ std::string_view Name(ColourMode mode) {
     return "?";
 }
 
-ColourMode DefaultColourMode(const PointCloud& cloud) {
-    // Many scanners write the RGB (or intensity) fields and leave them zero: choosing
-    // such a column would render a black image, so a column counts only if it varies
-    // from zero somewhere. The scan stops at the first such point.
-    const bool rgb = std::any_of(cloud.rgba.begin(), cloud.rgba.end(), [](std::uint32_t c) { return (c & 0xFFFFFFu) != 0; });
-    if (rgb) return ColourMode::Rgb;
-    if (const Attribute* intensity = cloud.FindAttribute("intensity")) {
-        const bool varies = std::visit(
-            [](const auto& values) { return std::any_of(values.begin(), values.end(), [](auto v) { return v != 0; }); },
-            intensity->values);
-        if (varies) return ColourMode::Intensity;
+void ColourStats::Merge(const ColourStats& o) {
+    points += o.points;
+    hasRgb = hasRgb || o.hasRgb, hasIntensity = hasIntensity || o.hasIntensity;
+    for (std::size_t c = 0; c < 3; ++c)
+        rgbMin[c] = std::min(rgbMin[c], o.rgbMin[c]), rgbMax[c] = std::max(rgbMax[c], o.rgbMax[c]);
+    intensityMin = std::min(intensityMin, o.intensityMin), intensityMax = std::max(intensityMax, o.intensityMax);
+}
+
+ColourStats MeasureColour(const PointCloud& cloud, std::size_t first, std::size_t count) {
+    ColourStats s;
+    const std::size_t begin = std::min(first, cloud.Size());
+    const std::size_t end = begin + std::min(count, cloud.Size() - begin);
+    s.points = end - begin;
+    if (cloud.HasColour() && end > begin) {
+        s.hasRgb = true;
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::uint32_t c = cloud.rgba[i];
+            const std::array<std::uint8_t, 3> rgb{Red(c), Green(c), Blue(c)};
+            for (std::size_t k = 0; k < 3; ++k)
+                s.rgbMin[k] = std::min(s.rgbMin[k], rgb[k]), s.rgbMax[k] = std::max(s.rgbMax[k], rgb[k]);
+        }
     }
+    if (const Attribute* intensity = cloud.FindAttribute("intensity"); intensity && end > begin) {
+        s.hasIntensity = true;
+        std::visit([&](const auto& values) {
+            for (std::size_t i = begin; i < end; ++i) {
+                const double v = double(values[i]);
+                if (!std::isfinite(v)) continue;
+                s.intensityMin = std::min(s.intensityMin, v), s.intensityMax = std::max(s.intensityMax, v);
+            }
+        }, intensity->values);
+    }
+    return s;
+}
+
+ColourMode DefaultColourMode(const ColourStats& stats) {
+    // Many scanners write the RGB (or intensity) fields and leave them zero, or at one
+    // value (intensity 65535): choosing such a column would render every point alike,
+    // black for zeros, so a column counts only if it varies.
+    if (stats.RgbVaries()) return ColourMode::Rgb;
+    if (stats.IntensityVaries()) return ColourMode::Intensity;
     return ColourMode::Uniform;
+}
+
+ColourMode DefaultColourMode(const PointCloud& cloud) { return DefaultColourMode(MeasureColour(cloud)); }
+
+std::string ConstantColumnsNote(const ColourStats& s) {
+    std::string note;
+    if (s.hasRgb && !s.RgbVaries())
+        note = "rgb is (" + std::to_string(s.rgbMin[0]) + "," + std::to_string(s.rgbMin[1]) + "," +
+               std::to_string(s.rgbMin[2]) + ") at every point";
+    // A constant intensity matters only where rgb did not already decide.
+    if (!s.RgbVaries() && s.hasIntensity && !s.IntensityVaries()) {
+        if (!note.empty()) note += " and ";
+        char value[32];
+        std::snprintf(value, sizeof value, "%.9g", s.intensityMin);
+        note += std::isfinite(s.intensityMin) ? "intensity is " + std::string(value) + " at every point"
+                                              : std::string("intensity is not a number at any point");
+    }
+    return note;
 }
 
 std::uint32_t ViridisColour(float t) {
@@ -104,46 +153,52 @@ std::uint32_t ViridisColour(float t) {
 }
 
 Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba) {
+    return Colourize(cloud, mode, 0, cloud.Size(), uniformRgba);
+}
+
+Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::size_t first, std::size_t count,
+                       std::uint32_t uniformRgba) {
     const std::size_t n = cloud.Size();
+    const std::size_t begin = std::min(first, n), end = begin + std::min(count, n - begin), m = end - begin;
+    if (mode == ColourMode::Rgb) {
+        if (!cloud.HasColour()) return Fail("no colour in the cloud to render as rgb; try color intensity, height or uniform");
+        return {};
+    }
+    const Attribute* intensity = cloud.FindAttribute("intensity");
+    const Attribute* classes = cloud.FindAttribute("classification");
+    if (mode == ColourMode::Intensity && !intensity) return Fail("no intensity column to colour by");
+    if (mode == ColourMode::Class && !classes) return Fail("no classification column to colour by");
+    cloud.rgba.resize(n, uniformRgba);
+    const std::span<std::uint32_t> out(cloud.rgba.data() + begin, m);
     switch (mode) {
-        case ColourMode::Rgb:
-            if (!cloud.HasColour()) return Fail("no colour in the cloud to render as rgb; try color intensity, height or uniform");
-            return {};
+        case ColourMode::Rgb: break;
         case ColourMode::Uniform:
-            cloud.rgba.assign(n, uniformRgba);
-            return {};
+            std::fill(out.begin(), out.end(), uniformRgba);
+            break;
         case ColourMode::Intensity: {
-            const Attribute* a = cloud.FindAttribute("intensity");
-            if (!a) return Fail("no intensity column to colour by");
-            const auto range = Percentiles(n, [&](std::size_t i) { return a->Get(i); });
+            const auto range = Percentiles(m, [&](std::size_t i) { return intensity->Get(begin + i); });
             const double lo = range.first, k = 255.0 / (range.second - range.first);
-            cloud.rgba.resize(n);
             std::visit([&](const auto& values) {
-                for (std::size_t i = 0; i < n; ++i) {
-                    const double v = (double(values[i]) - lo) * k;
+                for (std::size_t i = 0; i < m; ++i) {
+                    const double v = (double(values[begin + i]) - lo) * k;
                     const auto g = std::uint8_t(std::clamp(std::isfinite(v) ? v : 0.0, 0.0, 255.0));
-                    cloud.rgba[i] = PackRgb(g, g, g);
+                    out[i] = PackRgb(g, g, g);
                 }
-            }, a->values);
-            return {};
+            }, intensity->values);
+            break;
         }
         case ColourMode::Height: {
-            const auto [lo, hi] = Percentiles(n, [&](std::size_t i) { return double(cloud.z[i]); });
+            const auto [lo, hi] = Percentiles(m, [&](std::size_t i) { return double(cloud.z[begin + i]); });
             const float base = float(lo), k = float(1.0 / (hi - lo));
-            cloud.rgba.resize(n);
-            for (std::size_t i = 0; i < n; ++i) cloud.rgba[i] = ViridisColour((cloud.z[i] - base) * k);
-            return {};
+            for (std::size_t i = 0; i < m; ++i) out[i] = ViridisColour((cloud.z[begin + i] - base) * k);
+            break;
         }
-        case ColourMode::Class: {
-            const Attribute* a = cloud.FindAttribute("classification");
-            if (!a) return Fail("no classification column to colour by");
-            cloud.rgba.resize(n);
-            for (std::size_t i = 0; i < n; ++i) {
-                const double c = a->Get(i);
-                cloud.rgba[i] = c >= 0 && c < double(kClassColours.size()) ? kClassColours[std::size_t(c)] : PackRgb(128, 128, 128);
+        case ColourMode::Class:
+            for (std::size_t i = 0; i < m; ++i) {
+                const double c = classes->Get(begin + i);
+                out[i] = c >= 0 && c < double(kClassColours.size()) ? kClassColours[std::size_t(c)] : PackRgb(128, 128, 128);
             }
-            return {};
-        }
+            break;
     }
     return {};
 }

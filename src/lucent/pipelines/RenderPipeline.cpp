@@ -33,6 +33,29 @@ Result<void> Cancelled(const JobControl& job) {
     return {};
 }
 
+// --point-size auto accepts a side when at most this share of the visible surface area
+// stays below the target opacity (the 1%: stray points and the edges of a scan).
+constexpr double kAutoShortArea = 0.01;
+
+std::string Percent(double fraction) { return fmt::format("{:.2g}%", 100 * fraction); }
+
+std::string AutoPointSizeNote(const spbr::PointSizeChoice& c, double opacity) {
+    const auto& ladder = spbr::kPointSizeLadderPx;
+    const std::size_t k = std::size_t(std::find(ladder.begin(), ladder.end(), c.pointSizePx) - ladder.begin());
+    std::string why;
+    if (k == 0) {
+        why = fmt::format("points short of opacity {} however many subsets draw them carry {} of the visible area", opacity,
+                          Percent(c.shortAreaFraction[0]));
+    } else {
+        why = fmt::format("at {} px, points short of opacity {} however many subsets draw them would carry {} of the "
+                          "visible area; at {} px {}",
+                          ladder[k - 1], opacity, Percent(c.shortAreaFraction[k - 1]), c.pointSizePx,
+                          Percent(c.shortAreaFraction[k]));
+    }
+    if (!c.reached) why += fmt::format(", above the {} the ladder's largest side aims for", Percent(kAutoShortArea));
+    return fmt::format("point size {} px (auto: {}; --point-size to override)", c.pointSizePx, why);
+}
+
 }  // namespace
 
 Result<void> Validate(const RenderRequest& r) {
@@ -45,7 +68,8 @@ Result<void> Validate(const RenderRequest& r) {
     if (!(r.fovYDegrees > 0 && r.fovYDegrees < 180)) return Fail(fmt::format("fov: must lie in (0, 180), got {}", r.fovYDegrees));
     if (r.orthoHeight && !(*r.orthoHeight > 0)) return Fail(fmt::format("ortho_height: must be positive, got {}", *r.orthoHeight));
     if (r.opacity && !(*r.opacity > 0 && *r.opacity < 1)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", *r.opacity));
-    if (!(r.pointSizePx > 0 && r.pointSizePx <= 64)) return Fail(fmt::format("point_size: must lie in (0, 64], got {}", r.pointSizePx));
+    if (r.pointSizePx && !(*r.pointSizePx > 0 && *r.pointSizePx <= 64))
+        return Fail(fmt::format("point_size: must lie in (0, 64], got {}", *r.pointSizePx));
     if (!(r.up.norm() > 0) || !r.up.allFinite()) return Fail("up: must be a non-zero direction");
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
@@ -125,7 +149,17 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     prepared.droppedPoints = index::DropNonFinitePoints(cloud);
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
-    prepared.colour = r.colour.value_or(DefaultColourMode(cloud));
+    if (!r.colour) {
+        // LoadScene has already judged each input of a scene; this is for a cloud given
+        // directly, judged as one input.
+        const ColourStats stats = MeasureColour(cloud);
+        prepared.colour = DefaultColourMode(stats);
+        if (const std::string note = ConstantColumnsNote(stats); !note.empty())
+            job.Warn(fmt::format("the cloud's {}: colouring by {}", note,
+                                 prepared.colour == ColourMode::Uniform ? "uniform grey" : Name(prepared.colour)));
+    } else {
+        prepared.colour = *r.colour;
+    }
     LUCENT_TRY(Colourize(cloud, prepared.colour));
     if (r.shading && !cloud.HasNormals()) {
         // Step 1 on the fly, with the defaults of `lucent normals`: the image is the one
@@ -158,7 +192,22 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
     if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) job.Warn(*w);
 
-    out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, r.pointSizePx));
+    if (r.opacity) {
+        std::vector<float>& area = prepared.areaPerPoint;
+        if (area.size() != cloud.Size()) {
+            area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, job.progress, job.cancel);
+            if (IsCancelled(job.cancel)) area.clear();
+        }
+        LUCENT_TRY(Cancelled(job));
+    }
+    report.pointSizePx = r.pointSizePx.value_or(1.0);
+    if (!r.pointSizePx && r.opacity) {
+        const spbr::PointSizeChoice choice =
+            spbr::ChoosePointSize(cloud, prepared.areaPerPoint, report.camera, *r.opacity, kAutoShortArea, r.threads);
+        report.pointSizePx = choice.pointSizePx;
+        job.Warn(AutoPointSizeNote(choice, *r.opacity));
+    }
+    out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, report.pointSizePx));
     const spbr::FrameSettings& frame = out.frame;
     report.crossSection = frame.crossSection;
 
@@ -166,18 +215,14 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     if (r.opacity) {
         spbr::OpacityOptions o;
         o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
-        std::vector<float>& area = prepared.areaPerPoint;
-        if (area.size() != cloud.Size()) {
-            area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, job.progress, job.cancel);
-            if (IsCancelled(job.cancel)) area.clear();
-        }
-        LUCENT_TRY(Cancelled(job));
-        auto m = spbr::MultiplicitiesForOpacity(area, o);
+        auto m = spbr::MultiplicitiesForOpacity(prepared.areaPerPoint, o);
         if (!m) return Fail(m.error());  // not LUCENT_TRY: it would copy
         report.meanMultiplicity = m->mean;
-        if (m->capped)
-            job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise L_R "
-                                 "(repeat) or the point size for full opacity there",
+        // Under auto the note above has said how much area stays short.
+        if (m->capped && r.pointSizePx)
+            job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}, which no L_R "
+                                 "reaches at this point size: raise the point size (or --point-size auto) for full "
+                                 "opacity there",
                                  m->capped, cloud.Size(), r.repeat, *r.opacity));
         multiplicity = std::move(m->perPoint);
     }
@@ -245,7 +290,9 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& r, const RenderReport& report) {
     std::vector<std::pair<std::string, std::string>> kv;
     kv.emplace_back("Software", "Lucent (SPBR, shading as opacity control)");
-    kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(r, report.camera));
+    RenderRequest used = r;
+    used.pointSizePx = report.pointSizePx;  // auto resolved: the command reproduces the image whatever auto becomes
+    kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(used, report.camera));
     kv.emplace_back("lucent:points", std::to_string(report.points));
     kv.emplace_back("lucent:repeat", std::to_string(r.repeat));
     kv.emplace_back("lucent:kd", fmt::format("{}", r.kd));
@@ -253,6 +300,7 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:light-world", Vec(report.lightWorld));
     kv.emplace_back("lucent:background", Vecf(r.background));
     kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
+    kv.emplace_back("lucent:point-size", fmt::format("{}", report.pointSizePx));
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
     if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
     return kv;
@@ -267,7 +315,8 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     else s += fmt::format(" --fov {}", c.fovYDegrees);
     if (r.opacity) s += fmt::format(" --opacity {}", *r.opacity);
     else s += " --natural-density";
-    s += fmt::format(" --point-size {} --seed {}", r.pointSizePx, r.seed);
+    s += r.pointSizePx ? fmt::format(" --point-size {}", *r.pointSizePx) : std::string(" --point-size auto");
+    s += fmt::format(" --seed {}", r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));
     return s;

@@ -45,9 +45,9 @@ struct RenderRequest {
     bool orthographic = false;
     std::optional<double> orthoHeight;
     std::optional<double> opacity = 0.25;              // target surface opacity (Eq. 1); unset: natural density
-    double pointSizePx = 1;                            // side at the look-at distance
+    std::optional<double> pointSizePx;                 // side at the look-at distance; unset: auto (see PrepareRender)
     bool shading = true;
-    std::optional<ColourMode> colour;                  // unset: rgb unless all black, else intensity unless all zero, else grey
+    std::optional<ColourMode> colour;                  // unset: rgb unless constant, else intensity unless constant, else grey
     std::uint64_t seed = 1;
     int threads = 0;
     Backend backend = Backend::Cpu;
@@ -91,6 +91,7 @@ struct RenderReport {
     camera::Camera camera;
     Eigen::Vector3d lightWorld;
     double crossSection = 0;          // s, world units squared
+    double pointSizePx = 1;           // the side s came from, at the look-at distance (auto resolved)
     std::size_t points = 0;           // input points (finite)
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
     std::size_t draws = 0;            // point draws over all subsets
@@ -120,6 +121,8 @@ struct PreparedRender {
 // change; it fills cloud.areaPerPoint the first time opacity control needs it and reuses
 // it after (the estimate does not depend on L_R, opacity or point size, and is most of
 // the preparation's time), so a viewer rebuilding after such a change does not redo it.
+// An unset point size is chosen here (spbr::ChoosePointSize over that estimate, 1 without
+// opacity control) and said in one note through job.warn.
 Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
 
 // A progressive renderer of the request's back end over `buffer` (which must outlive
@@ -143,7 +146,8 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
                                                                 const RenderReport& report);
 
 // The `lucent render` options that reproduce the request's view exactly (camera made
-// explicit), e.g. for the viewer's "copy as command".
+// explicit), e.g. for the viewer's "copy as command". An unset point size is written
+// `--point-size auto`; DescribeRender writes the size the render used.
 std::string EquivalentOptions(const RenderRequest& request, const camera::Camera& camera);
 
 }  // namespace lucent::pipelines

@@ -1,12 +1,53 @@
 #include "lucent/pipelines/Scene.h"
 
+#include <algorithm>
+
 #include "lucent/io/FilePaths.h"
 
 namespace lucent::pipelines {
+namespace {
 
-Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options) {
+// The default colour rules for one input before it joins the scene: a constant column
+// is treated as absent (dropped). Returns the input's default mode afterwards.
+ColourMode SetAsideConstantColumns(PointCloud& input, const std::filesystem::path& path, const io::ReadOptions& options) {
+    const ColourStats stats = MeasureColour(input);
+    const ColourMode mode = DefaultColourMode(stats);
+    const std::string note = ConstantColumnsNote(stats);
+    if (note.empty()) return mode;
+    if (stats.hasRgb && !stats.RgbVaries()) input.rgba.clear();
+    if (!stats.RgbVaries() && stats.hasIntensity && !stats.IntensityVaries())
+        std::erase_if(input.attributes, [](const Attribute& a) { return a.name == "intensity"; });
+    if (options.warn)
+        options.warn(path.string() + ": " + note + ": colouring by " +
+                     (mode == ColourMode::Uniform ? std::string("uniform grey") : std::string(Name(mode))) +
+                     " (--color to choose)");
+    return mode;
+}
+
+struct InputRange {
+    std::size_t first = 0, count = 0;
+    ColourMode colour = ColourMode::Rgb;
+};
+
+// Where the inputs' default modes differ, one mode for the merged cloud would colour
+// some inputs by what they lack (mid grey, or intensity 0: black); colour each input's
+// points by its own mode instead, so rgba is the scene's default colour everywhere.
+Result<void> ColourInputsByTheirOwnModes(PointCloud& cloud, std::span<const InputRange> inputs) {
+    const auto differs = [&](const InputRange& r) { return r.colour != inputs.front().colour; };
+    if (inputs.empty() || std::none_of(inputs.begin(), inputs.end(), differs)) return {};
+    for (const InputRange& r : inputs)
+        if (r.colour != ColourMode::Rgb) LUCENT_TRY(Colourize(cloud, r.colour, r.first, r.count));
+    return {};
+}
+
+}  // namespace
+
+Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options,
+                        std::optional<ColourMode> colour) {
     Scene scene;
+    std::vector<InputRange> ranges;
     for (const auto& path : inputs) {
+        bool forcedColour = false;
         Result<PointCloud> next = Fail("");
         if (io::LowerExtension(path) == ".spbr") {
             auto file = io::ReadSpbrFile(path, options);
@@ -14,6 +55,7 @@ Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io:
             if (file->settings.forcedColour) {
                 const auto& c = *file->settings.forcedColour;
                 file->cloud.rgba.assign(file->cloud.Size(), PackRgb(c[0], c[1], c[2]));
+                forcedColour = true;
             }
             if (!scene.spbr) scene.spbr = file->settings, scene.spbrPath = path;
             next = std::move(file->cloud);
@@ -21,11 +63,16 @@ Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io:
             next = io::ReadPointCloud(path, options);
         }
         if (!next) return Fail(next.error());
+        if (!colour && !next->Empty()) {
+            const ColourMode mode = forcedColour ? ColourMode::Rgb : SetAsideConstantColumns(*next, path, options);
+            ranges.push_back({scene.cloud.Size(), next->Size(), mode});
+        }
         if (scene.cloud.Empty() && !scene.cloud.HasColour()) scene.cloud = std::move(*next);
         else scene.cloud.Append(*next);
     }
     if (scene.cloud.Empty())
         return Fail((inputs.empty() ? std::string("no input") : inputs.front().string()) + ": no points to render");
+    LUCENT_TRY(ColourInputsByTheirOwnModes(scene.cloud, ranges));
     return scene;
 }
 
@@ -36,6 +83,9 @@ std::vector<std::string> ApplySpbrSettings(const io::SpbrSettings& f, RenderRequ
     // The file's author set opacity through its point density and repeat level (SPBR's
     // own model), so keep it unless the user asks for an opacity.
     if (f.repeatLevel && !given("repeat")) r.repeat = *f.repeatLevel;
+    // #/ColorRGB is the author's colour, one for every point: not a constant column to
+    // set aside (LoadScene keeps it too).
+    if (f.forcedColour && !given("color")) r.colour = ColourMode::Rgb;
     if (f.repeatLevel && !given("opacity")) r.opacity.reset();
     if (f.imageResolutionPx && !given("size")) r.width = r.height = *f.imageResolutionPx;
     if (f.background && !given("bg"))

@@ -27,11 +27,22 @@ struct Scene {
 
 // Reads the inputs one by one (an SPBR file's #/ColorRGB colours its points); fails on
 // the first unreadable file or when there are no points at all.
-Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options = {});
+//
+// `colour` is the render's colour mode. Unset (the default rules), each input is judged
+// on its own before it is appended, as a scan's columns are written by its own scanner:
+// a colour or intensity column that is the same at every point of the input is dropped
+// from it (one warning through options.warn naming the file, the column and the mode
+// used instead), and where the inputs then differ in what colours them (one has RGB,
+// another only intensity or nothing), each input's points get their own default colour
+// in rgba (intensity stretched over that input's points, else uniform grey), so the
+// whole scene's default mode is rgb. A #/ColorRGB input keeps its colour. With a mode
+// given, nothing is dropped or coloured here.
+Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options = {},
+                        std::optional<ColourMode> colour = std::nullopt);
 
 // Applies SPBR header settings to `request`, except to the fields `given` says the user
 // set (named as in RenderRequest's errors: "repeat", "opacity", "size", "bg", "kd", "ka",
-// "shading", "eye", "look_at", "fov", "ortho"). Returns notes on directives Lucent does
+// "shading", "eye", "look_at", "fov", "ortho", "color"). Returns notes on directives Lucent does
 // not use.
 std::vector<std::string> ApplySpbrSettings(const io::SpbrSettings& settings, RenderRequest& request,
                                            const std::function<bool(std::string_view field)>& given = {});

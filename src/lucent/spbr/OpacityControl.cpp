@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/core.h>
@@ -102,6 +103,55 @@ Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPo
     result.capped = capped;
     result.mean = areaPerPoint.empty() ? 0.0 : sum / double(areaPerPoint.size());
     return result;
+}
+
+PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                                const camera::Camera& camera, double opacity, double maxShortFraction, int threads) {
+    constexpr std::size_t kRungs = kPointSizeLadderPx.size();
+    PointSizeChoice choice;
+    const std::size_t n = std::min(cloud.Size(), areaPerPoint.size());
+    // q = a -ln(1 - A) / f^2, f the pixel footprint at the look-at distance: a point is
+    // short at side p (pixels) when q > p^2.
+    const double footprint = camera.PixelFootprintAt(camera.LookAtDistance());
+    if (n == 0 || !(opacity > 0 && opacity < 1) || !(footprint > 0)) return choice;
+    const double toQ = -std::log(1.0 - opacity) / (footprint * footprint);
+    constexpr double kUnitsPerQ = 4096;
+    const std::uint64_t maxWeight = std::numeric_limits<std::uint64_t>::max() / n;  // no sum overflows
+    std::array<double, kRungs> sideSquared;
+    for (std::size_t k = 0; k < kRungs; ++k) sideSquared[k] = kPointSizeLadderPx[k] * kPointSizeLadderPx[k];
+
+    const camera::PixelProjection pr = camera::MakePixelProjection(camera, cloud.origin);
+    const float width = float(camera.width), height = float(camera.height);
+    // area[b]: the area of the visible points short at the first b rungs exactly.
+    std::uint64_t area[kRungs + 1] = {};
+    const int threadCount = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel for num_threads(threadCount) schedule(static) reduction(+ : area[:kRungs + 1])
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3f d = cloud.Local(i) - pr.eye;
+        const float depth = d.dot(pr.forward);
+        if (!pr.orthographic && !(depth > 0)) continue;
+        const float scale = pr.orthographic ? pr.pxPerWorld : pr.focalPx / depth;
+        const float px = pr.cx + scale * d.dot(pr.right), py = pr.cy - scale * d.dot(pr.up);
+        if (!(px >= 0 && px < width && py >= 0 && py < height)) continue;
+        const double q = double(areaPerPoint[i]) * toQ;
+        if (!(q > 0) || !std::isfinite(q)) continue;  // no measurable area (duplicates)
+        std::size_t rungsShort = 0;
+        while (rungsShort < kRungs && q > sideSquared[rungsShort]) ++rungsShort;
+        const double weight = std::round(q * kUnitsPerQ);
+        area[rungsShort] += weight < double(maxWeight) ? std::uint64_t(weight) : maxWeight;
+    }
+    std::uint64_t total = 0;
+    for (std::uint64_t a : area) total += a;
+    if (total == 0) return choice;
+    std::uint64_t shortArea = total - area[0];  // short at rung 0: every bucket above 0
+    bool chosen = false;
+    for (std::size_t k = 0; k < kRungs; ++k) {
+        choice.shortAreaFraction[k] = double(shortArea) / double(total);
+        if (!chosen && choice.shortAreaFraction[k] <= maxShortFraction) choice.pointSizePx = kPointSizeLadderPx[k], chosen = true;
+        shortArea -= area[k + 1];
+    }
+    if (!chosen) choice.pointSizePx = kPointSizeLadderPx.back(), choice.reached = false;
+    return choice;
 }
 
 double SpbrOpacity(double crossSection, double surfaceArea, double points, int repeat) {

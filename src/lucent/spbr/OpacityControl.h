@@ -24,9 +24,12 @@
 // so a part of a cloud rounds as the whole would) so that its expectation is exact
 // (m < 1 thins the cloud, m > 1 duplicates by drawing in more subsets), and capped at
 // L_R: a point cannot be in more subsets than there are.
+#include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
+#include "lucent/camera/Camera.h"
 #include "lucent/core/Cancel.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
@@ -59,6 +62,31 @@ struct Multiplicities {
 
 // m for every point from its area per point; errors on an opacity outside (0, 1).
 Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& options);
+
+// --point-size auto. A point needs more than L_R subsets (m > L_R) exactly when
+// a > s / -ln(1 - A): even drawn in every subset it stays below the target, whatever
+// L_R, because one point per subset gives alpha = 1 - exp(-s / a) at most. Sparse scans
+// then show holes that only a larger s (a larger point) closes. The choice is the
+// smallest side on kPointSizeLadderPx (pixels at the look-at distance) for which such
+// short points carry at most maxShortFraction of the visible surface area, counted as
+// the sum of their areas per point (not their number: a scan's sparse parts hold few
+// points but much area). Visible: projected inside the image (and in front of the eye).
+inline constexpr std::array<double, 8> kPointSizeLadderPx{1, 1.25, 1.5, 2, 3, 4, 6, 8};
+
+struct PointSizeChoice {
+    double pointSizePx = 1;
+    bool reached = true;  // false: even the ladder's largest side leaves more short area
+    // Per rung, the fraction of the visible area carried by short points (0 when there
+    // is no visible area).
+    std::array<double, kPointSizeLadderPx.size()> shortAreaFraction{};
+};
+
+// One pass over the points (the area estimate is the caller's, reused). Areas are summed
+// as integers (units of 1/4096 of the area a 1-pixel point can fill), so the sums do not
+// depend on the thread count and parts of a cloud could add theirs exactly.
+PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                                const camera::Camera& camera, double opacity, double maxShortFraction = 0.01,
+                                int threads = 0);
 
 // Eq. 1 itself, for tests and tools.
 double SpbrOpacity(double crossSection, double surfaceArea, double points, int repeat);

@@ -51,7 +51,8 @@ Result<void> SaveView(const ViewState& v, const std::filesystem::path& path) {
     j["ka"] = r.ka;
     j["repeat"] = r.repeat;
     if (r.opacity) j["opacity"] = *r.opacity;
-    j["pointSizePx"] = r.pointSizePx;
+    if (r.pointSizePx) j["pointSizePx"] = *r.pointSizePx;
+    else j["pointSizePx"] = "auto";
     j["shading"] = r.shading;
     j["background"] = Vec(r.background);
     j["seed"] = r.seed;
@@ -72,7 +73,7 @@ Result<ViewState> LoadView(const std::filesystem::path& path, const ViewState& d
     bool ok = ReadVec(j, "eye", v.camera.eye) && ReadVec(j, "lookAt", v.camera.lookAt) && ReadVec(j, "up", v.camera.up) &&
               ReadNumber(j, "fovYDegrees", v.camera.fovYDegrees) && ReadNumber(j, "orthoHeight", v.camera.orthoHeight) &&
               ReadNumber(j, "kd", r.kd) && ReadNumber(j, "ka", r.ka) && ReadNumber(j, "repeat", r.repeat) &&
-              ReadNumber(j, "pointSizePx", r.pointSizePx) && ReadVec(j, "background", r.background) &&
+              ReadVec(j, "background", r.background) &&
               ReadNumber(j, "seed", r.seed);
     if (!ok) return Fail(path.string() + ": a field has the wrong type (numbers, or arrays of 3 numbers)");
     if (j.contains("orthographic") && j["orthographic"].is_boolean()) v.camera.orthographic = j["orthographic"].get<bool>();
@@ -86,6 +87,13 @@ Result<ViewState> LoadView(const std::filesystem::path& path, const ViewState& d
         auto light = shading::ParseLight(j["light"].get<std::string>(), r.light.space, v.camera.up);
         if (!light) return Fail(path.string() + ": " + light.error());
         r.light = *light;
+    }
+    if (j.contains("pointSizePx") && j["pointSizePx"] == "auto") {
+        r.pointSizePx.reset();
+    } else if (j.contains("pointSizePx")) {
+        double px = 0;
+        if (!ReadNumber(j, "pointSizePx", px)) return Fail(path.string() + ": pointSizePx must be a number or \"auto\"");
+        r.pointSizePx = px;
     }
     if (j.contains("opacity")) {
         double o = 0;

@@ -96,6 +96,7 @@ Result<void> App::Prepare(bool keepCamera) {
     backend_.reset();  // it reads the old buffer
     prepared_ = std::move(*prepared);
     if (!keepCamera) camera_ = prepared_.report.camera;
+    if (points_.pointSizeAuto) points_.pointSizePx = float(prepared_.report.pointSizePx);
     auto backend = RenderBackend::Create(useGpu_, prepared_.buffer);
     if (!backend) return Fail(backend.error());
     backend_ = std::move(*backend);
@@ -106,13 +107,15 @@ Result<void> App::Prepare(bool keepCamera) {
 
 void App::PointsEdit::Read(const pipelines::RenderRequest& r) {
     repeat = r.repeat, opacityOn = bool(r.opacity);
-    opacity = float(r.opacity.value_or(0.5)), pointSizePx = float(r.pointSizePx);
+    opacity = float(r.opacity.value_or(0.5));
+    pointSizeAuto = !r.pointSizePx;
+    if (r.pointSizePx) pointSizePx = float(*r.pointSizePx);
 }
 
 void App::PointsEdit::Write(pipelines::RenderRequest& r) const {
     r.repeat = repeat;
     r.opacity = opacityOn ? std::optional<double>(opacity) : std::nullopt;
-    r.pointSizePx = pointSizePx;
+    r.pointSizePx = pointSizeAuto ? std::nullopt : std::optional<double>(pointSizePx);
 }
 
 Result<void> App::Rebuild() {

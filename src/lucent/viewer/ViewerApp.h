@@ -52,7 +52,8 @@ private:
         int repeat = 100;
         bool opacityOn = true;
         float opacity = 0.5f;
-        float pointSizePx = 1;
+        float pointSizePx = 1;       // shown: under auto, the side the last build chose
+        bool pointSizeAuto = true;   // rebuilds choose the side again (as --point-size auto)
         bool pending = false;  // rebuild before the next frame
         bool keepS = true;     // L_R, opacity: keep s; point size: derive s anew
         void Read(const pipelines::RenderRequest& r);

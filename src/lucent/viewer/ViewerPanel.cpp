@@ -79,8 +79,11 @@ void App::Panel() {
         ImGui::SameLine();
         ImGui::SliderFloat("opacity", &points_.opacity, 0.01f, 0.99f);
         if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = true;
-        ImGui::SliderFloat("point size", &points_.pointSizePx, 0.25f, 16.f, "%.2f px");
-        if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = false;
+        if (ImGui::Checkbox("##pointSizeAuto", &points_.pointSizeAuto)) points_.pending = true, points_.keepS = false;
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("auto: the smallest side that closes the surfaces (as --point-size auto)");
+        ImGui::SameLine();
+        ImGui::SliderFloat("point size", &points_.pointSizePx, 0.25f, 16.f, points_.pointSizeAuto ? "auto: %.2f px" : "%.2f px");
+        if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = false, points_.pointSizeAuto = false;
         ImGui::TextDisabled("s = %.3g (fixed while zooming)", prepared_.frame.crossSection);
     }
     if (ImGui::CollapsingHeader("Camera & output", ImGuiTreeNodeFlags_DefaultOpen)) {
