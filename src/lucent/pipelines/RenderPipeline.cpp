@@ -33,6 +33,10 @@ Result<void> Cancelled(const JobControl& job) {
     return {};
 }
 
+// The side of the box framed around a cloud with no extent (one point, or all in one
+// place), in world units: a metre in most scans, so the point sits amid a readable view.
+constexpr double kPointFramingSide = 1.0;
+
 // --point-size auto accepts a side when at most this share of the visible surface area
 // stays below the target opacity (the 1%: stray points and the edges of a scan).
 constexpr double kAutoShortArea = 0.01;
@@ -118,7 +122,14 @@ Bounds FramingBounds(const PointCloud& cloud) {
 camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
     Bounds b = FramingBounds(cloud);
     if (b.Empty()) b.Extend(Eigen::Vector3f::Zero());
-    const Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
+    Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
+    // One point, or points that all coincide (to the float offsets' resolution there):
+    // no extent to fit, and an eye a micrometre away would sit on the point itself.
+    const double resolution = 1e-6 * std::max(1.0, double(b.min.cwiseAbs().cwiseMax(b.max.cwiseAbs()).maxCoeff()));
+    if ((hi - lo).maxCoeff() <= resolution) {
+        const Eigen::Vector3d centre = 0.5 * (lo + hi), half = Eigen::Vector3d::Constant(0.5 * kPointFramingSide);
+        lo = centre - half, hi = centre + half;
+    }
     camera::Camera c = camera::FrameBounds(lo, hi, r.up, r.fovYDegrees, r.orthographic, r.width, r.height);
     if (r.lookAt) {
         const Eigen::Vector3d offset = c.eye - c.lookAt;
@@ -200,8 +211,16 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
         }
         LUCENT_TRY(Cancelled(job));
     }
+    // One point, or all at one place: no area per point to reach an opacity with.
+    const bool noSurface = r.opacity && std::all_of(prepared.areaPerPoint.begin(), prepared.areaPerPoint.end(),
+                                                    [](float a) { return !(a > 0); });
     report.pointSizePx = r.pointSizePx.value_or(1.0);
-    if (!r.pointSizePx && r.opacity) {
+    if (!r.pointSizePx && noSurface) {
+        // Nothing for the ladder to measure; its largest side makes the points easy to find.
+        report.pointSizePx = spbr::kPointSizeLadderPx.back();
+        job.Warn(fmt::format("point size {} px (auto: no surface to close, the points coincide; --point-size to "
+                             "override)", report.pointSizePx));
+    } else if (!r.pointSizePx && r.opacity) {
         const spbr::PointSizeChoice choice =
             spbr::ChoosePointSize(cloud, prepared.areaPerPoint, report.camera, *r.opacity, kAutoShortArea, r.threads);
         report.pointSizePx = choice.pointSizePx;
@@ -212,7 +231,13 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.crossSection = frame.crossSection;
 
     std::vector<std::uint16_t> multiplicity;
-    if (r.opacity) {
+    if (noSurface) {
+        // Drawn once, a point would show in 1 of L_R subsets, nearly black; drawn in
+        // every subset it shows at full colour.
+        job.Warn(fmt::format("no surface around the points ({} in one place): each is drawn in every subset, opaque",
+                             cloud.Size()));
+        multiplicity.assign(cloud.Size(), std::uint16_t(r.repeat));
+    } else if (r.opacity) {
         spbr::OpacityOptions o;
         o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
         auto m = spbr::MultiplicitiesForOpacity(prepared.areaPerPoint, o);

@@ -71,7 +71,8 @@ std::vector<std::uint64_t> FramingSampleIds(std::uint64_t pointCount);
 
 // The camera the request asks for: FrameBounds over the bounds of the bulk of the
 // cloud (0.1% of stray points per axis and side left out), with each given option
-// replacing its default.
+// replacing its default. A cloud with no extent (one point, or points that coincide)
+// is framed as a cube of side 1 world unit centred on it.
 camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud);
 
 // The cloud as the renderer reads it, made once from the caller's cloud (which it

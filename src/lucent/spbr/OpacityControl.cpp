@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 #include <fmt/core.h>
@@ -115,8 +114,13 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
     const double footprint = camera.PixelFootprintAt(camera.LookAtDistance());
     if (n == 0 || !(opacity > 0 && opacity < 1) || !(footprint > 0)) return choice;
     const double toQ = -std::log(1.0 - opacity) / (footprint * footprint);
+    // A point claims at most the area the ladder's largest side can close (q = 64 at
+    // 8 px): beyond that its neighbourhood is empty space (a stray point, the fringe of
+    // a scan) that no choice here changes, and 34 stray points of the lion scan would
+    // otherwise claim 8% of its area. So a weight is at most 2^18 units and no sum of
+    // fewer than 2^46 points overflows.
     constexpr double kUnitsPerQ = 4096;
-    const std::uint64_t maxWeight = std::numeric_limits<std::uint64_t>::max() / n;  // no sum overflows
+    const double maxQ = kPointSizeLadderPx.back() * kPointSizeLadderPx.back();
     std::array<double, kRungs> sideSquared;
     for (std::size_t k = 0; k < kRungs; ++k) sideSquared[k] = kPointSizeLadderPx[k] * kPointSizeLadderPx[k];
 
@@ -137,8 +141,7 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
         if (!(q > 0) || !std::isfinite(q)) continue;  // no measurable area (duplicates)
         std::size_t rungsShort = 0;
         while (rungsShort < kRungs && q > sideSquared[rungsShort]) ++rungsShort;
-        const double weight = std::round(q * kUnitsPerQ);
-        area[rungsShort] += weight < double(maxWeight) ? std::uint64_t(weight) : maxWeight;
+        area[rungsShort] += std::uint64_t(std::round(std::min(q, maxQ) * kUnitsPerQ));
     }
     std::uint64_t total = 0;
     for (std::uint64_t a : area) total += a;

@@ -70,7 +70,8 @@ Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPo
 // smallest side on kPointSizeLadderPx (pixels at the look-at distance) for which such
 // short points carry at most maxShortFraction of the visible surface area, counted as
 // the sum of their areas per point (not their number: a scan's sparse parts hold few
-// points but much area). Visible: projected inside the image (and in front of the eye).
+// points but much area), each claim capped at the area an 8 px point can close.
+// Visible: projected inside the image (and in front of the eye).
 inline constexpr std::array<double, 8> kPointSizeLadderPx{1, 1.25, 1.5, 2, 3, 4, 6, 8};
 
 struct PointSizeChoice {
