@@ -24,6 +24,39 @@ TEST(Colourize, DefaultsToRgbThenIntensityThenUniformSkippingAllZeroColumns) {
     EXPECT_EQ(DefaultColourMode(c), ColourMode::Rgb);
 }
 
+// Constant columns (zeros, or intensity 65535 everywhere) are not colour; greyscale is.
+TEST(Colourize, DefaultSetsAsideConstantColumns) {
+    PointCloud c = Ramp(4);
+    c.rgba.assign(4, PackRgb(7, 7, 7));
+    c.attributes.emplace_back("intensity", ScalarType::UInt16, 4);
+    for (std::size_t i = 0; i < 4; ++i) c.attributes.back().Set(i, 65535);
+    EXPECT_EQ(DefaultColourMode(c), ColourMode::Uniform);
+    EXPECT_EQ(ConstantColumnsNote(MeasureColour(c)), "rgb is (7,7,7) at every point and intensity is 65535 at every point");
+    c.rgba[3] = PackRgb(9, 9, 9);
+    EXPECT_EQ(DefaultColourMode(c), ColourMode::Rgb);
+    EXPECT_EQ(ConstantColumnsNote(MeasureColour(c)), "");
+}
+
+// The statistics of parts merge into exactly those of the whole.
+TEST(Colourize, ColourStatsOfPartsMergeIntoTheWhole) {
+    PointCloud c = Ramp(10);
+    c.attributes.emplace_back("intensity", ScalarType::Float32, 10);
+    for (std::size_t i = 0; i < 10; ++i) {
+        c.rgba.push_back(PackRgb(std::uint8_t(i), std::uint8_t(20 - i), 3));
+        c.attributes.back().Set(i, 0.5 * double(i));
+    }
+    ColourStats parts = MeasureColour(c, 0, 3);
+    parts.Merge(MeasureColour(c, 3, 4));
+    parts.Merge(MeasureColour(c, 7, 100));  // clamped to the cloud
+    const ColourStats whole = MeasureColour(c);
+    EXPECT_EQ(parts.points, whole.points);
+    EXPECT_EQ(parts.rgbMin, whole.rgbMin);
+    EXPECT_EQ(parts.rgbMax, whole.rgbMax);
+    EXPECT_EQ(parts.intensityMin, whole.intensityMin);
+    EXPECT_EQ(parts.intensityMax, whole.intensityMax);
+    EXPECT_EQ(whole.rgbMax, (std::array<std::uint8_t, 3>{9, 20, 3}));
+}
+
 TEST(Colourize, StretchesIntensityBetweenPercentilesSoOutliersDoNotDarkenTheRest) {
     PointCloud c = Ramp(1000);
     Attribute a("intensity", ScalarType::UInt16, 1000);

@@ -1,1 +1,2 @@
-lucent_add_test(pipelines SOURCES RenderPipelineTest.cpp ExportTest.cpp LIBS lucent::pipelines fmt::fmt)
+lucent_add_test(pipelines SOURCES RenderPipelineTest.cpp RenderDefaultsTest.cpp SceneTest.cpp RealScansTest.cpp ExportTest.cpp
+                LIBS lucent::pipelines lucent::scene fmt::fmt)

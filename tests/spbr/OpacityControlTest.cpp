@@ -89,6 +89,34 @@ TEST(OpacityControl, RegionsOfDifferentDensityBothReachTheTarget) {
     }
 }
 
+// Planted areas: q = a -ln(1 - A) / f^2 decides the rung a point is short at.
+TEST(OpacityControl, AutoPointSizeClimbsTheLadderByArea) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 1000, -4, 4, -4, 4, 0.f, PackRgb(255, 255, 255), 9);
+    const camera::Camera cam = TopDownOrtho(10, 100);  // f = 0.1
+    const double f2 = 0.01, perQ = f2 / -std::log(1 - 0.25);
+    std::vector<float> area(cloud.Size(), float(0.5 * perQ));  // q = 0.5 everywhere: 1 px
+    EXPECT_EQ(ChoosePointSize(cloud, area, cam, 0.25).pointSizePx, 1.0);
+    // 20 points at q = 5 (short up to 2 px) hold 20 x 5 / (980 x 0.5 + 100) = 17% of the area.
+    for (std::size_t i = 0; i < 20; ++i) area[i] = float(5 * perQ);
+    PointSizeChoice c = ChoosePointSize(cloud, area, cam, 0.25);
+    EXPECT_EQ(c.pointSizePx, 3.0);
+    EXPECT_NEAR(c.shortAreaFraction[0], 100.0 / 590.0, 1e-4);
+    EXPECT_EQ(c.shortAreaFraction[4], 0.0);
+    // By count they are 2%; at a 20% tolerance 1 px passes.
+    EXPECT_EQ(ChoosePointSize(cloud, area, cam, 0.25, 0.2).pointSizePx, 1.0);
+    // A stray point claims at most what an 8 px point closes (q = 64), not its 10^6.
+    std::fill(area.begin(), area.begin() + 20, float(0.5 * perQ));
+    area[0] = float(1e6 * perQ);
+    c = ChoosePointSize(cloud, area, cam, 0.25);
+    EXPECT_NEAR(c.shortAreaFraction[7], 64.0 / (999 * 0.5 + 64), 1e-4);
+    EXPECT_FALSE(c.reached);
+    EXPECT_EQ(c.pointSizePx, 8.0);
+    // Out of the image it does not count.
+    cloud.x[0] = 100.f;
+    EXPECT_EQ(ChoosePointSize(cloud, area, cam, 0.25).pointSizePx, 1.0);
+}
+
 TEST(OpacityControl, Eq1MatchesItsDefinition) {
     EXPECT_NEAR(SpbrOpacity(1.0, 100.0, 69.0 * 10, 10), 1.0 - std::pow(0.99, 69.0), 1e-12);
     EXPECT_DOUBLE_EQ(SpbrOpacity(1.0, 4.0, 0.0, 10), 0.0);
