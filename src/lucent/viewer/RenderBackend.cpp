@@ -41,10 +41,10 @@ void RenderBackend::RenderSubsets(int first, int count) {
     if (gpu_) static_cast<render_gpu::GlRenderer&>(*renderer_).Finish();
 }
 
-void RenderBackend::Present(int w, int h) {
+void RenderBackend::Present(int left, int w, int h, float pixelsPerPoint) {
     if (gpu_) {
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        static_cast<render_gpu::GlRenderer&>(*renderer_).DrawResolved(0, 0, w, h);
+        static_cast<render_gpu::GlRenderer&>(*renderer_).DrawResolved(left, 0, w, h);
         return;
     }
     if (renderer_->SubsetsDone() != shownSubsets_) {
@@ -56,7 +56,8 @@ void RenderBackend::Present(int w, int h) {
         shownSubsets_ = renderer_->SubsetsDone();
     }
     const ImVec2 size = ImGui::GetIO().DisplaySize;
-    ImGui::GetBackgroundDrawList()->AddImage(reinterpret_cast<ImTextureID>(std::intptr_t(texture_)), ImVec2(0, 0), size);
+    ImGui::GetBackgroundDrawList()->AddImage(reinterpret_cast<ImTextureID>(std::intptr_t(texture_)),
+                                             ImVec2(float(left) / pixelsPerPoint, 0), size);
 }
 
 ImageRGB RenderBackend::RenderFull(const spbr::FrameSettings& settings) {

@@ -28,8 +28,9 @@ public:
     void RenderSubsets(int first, int count);  // returns when they are drawn
     int SubsetsDone() const { return renderer_->SubsetsDone(); }
     const char* Name() const { return renderer_->Name(); }
-    // Shows the image over the whole framebuffer (called inside the ImGui frame).
-    void Present(int framebufferWidth, int framebufferHeight);
+    // Shows the image in the framebuffer's columns [left, left + width), full height
+    // (called inside the ImGui frame); `pixelsPerPoint`: framebuffer pixels per screen unit.
+    void Present(int left, int width, int height, float pixelsPerPoint);
     // A separate full-L_R image (screenshots, sweeps); the caller calls Begin afterwards.
     ImageRGB RenderFull(const spbr::FrameSettings& settings);
 

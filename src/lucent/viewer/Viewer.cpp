@@ -62,8 +62,22 @@ Result<void> App::OpenWindow() {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);  // macOS needs it for 4.1 core
-    window_.handle = glfwCreateWindow(request_.width, request_.height, "Lucent", nullptr, nullptr);
+    // The image at the requested size with the panel beside it, made smaller (same
+    // aspect) where that does not fit the screen's work area (taskbars and docks left
+    // out; a margin for the title bar and borders, which the work area still includes).
+    int workX = 0, workY = 0, workW = 0, workH = 0;
+    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &workX, &workY, &workW, &workH);
+    constexpr int kFrameMargin = 16, kTitleMargin = 48;
+    int viewW = request_.width, viewH = request_.height;
+    if (workW > kPanelWidth + kFrameMargin && workH > kTitleMargin) {
+        const double fit = std::min({1.0, double(workW - kFrameMargin - kPanelWidth) / viewW,
+                                     double(workH - kTitleMargin) / viewH});
+        viewW = std::max(1, int(viewW * fit)), viewH = std::max(1, int(viewH * fit));
+    }
+    window_.handle = glfwCreateWindow(kPanelWidth + viewW, viewH, "Lucent", nullptr, nullptr);
     if (!window_.handle) return Fail("no OpenGL 3.3 core context for a window: use `lucent render` (CPU) instead");
+    if (workW > 0) glfwSetWindowPos(window_.handle, workX + std::max(0, (workW - kPanelWidth - viewW) / 2),
+                                    workY + std::max(kTitleMargin / 2, (workH - viewH) / 2));
     glfwMakeContextCurrent(window_.handle);
     glfwSwapInterval(0);  // progressive refinement paces itself
     window_.glRenderer = render_gpu::CurrentRenderer();
@@ -81,6 +95,17 @@ App::Size App::FramebufferSize() const {
     Size s;
     glfwGetFramebufferSize(window_.handle, &s.width, &s.height);
     return s;
+}
+
+App::ViewRegion App::View() const {
+    const Size fb = FramebufferSize();
+    int windowW = 0, windowH = 0;
+    glfwGetWindowSize(window_.handle, &windowW, &windowH);
+    const double pixelsPerPoint = windowW > 0 ? double(fb.width) / windowW : 1.0;
+    ViewRegion v;
+    v.left = std::min(fb.width, int(std::lround(kPanelWidth * pixelsPerPoint)));
+    v.width = fb.width - v.left, v.height = fb.height;
+    return v;
 }
 
 Result<void> App::Prepare(bool keepCamera) {
@@ -147,8 +172,9 @@ spbr::FrameSettings App::FrameWithLight(int width, int height, const Eigen::Vect
 }
 
 int App::RefineImage(int fw, int fh) {
-    camera_.width = fw, camera_.height = fh;
-    const spbr::FrameSettings frame = CurrentFrame(fw, fh);
+    const ViewRegion view = View();
+    camera_.width = view.width, camera_.height = view.height;
+    const spbr::FrameSettings frame = CurrentFrame(view.width, view.height);
     if (!image_.haveShown || frame != image_.shown) {
         backend_->Begin(frame);
         image_.shown = frame;
@@ -170,7 +196,7 @@ int App::RefineImage(int fw, int fh) {
     glViewport(0, 0, fw, fh);
     glClearColor(request_.background.x(), request_.background.y(), request_.background.z(), 1);
     glClear(GL_COLOR_BUFFER_BIT);
-    backend_->Present(fw, fh);
+    backend_->Present(view.left, view.width, view.height, ImGui::GetIO().DisplayFramebufferScale.x);
     return count;
 }
 
@@ -195,10 +221,12 @@ void App::HandleMouse() {
     ImGuiIO& io = ImGui::GetIO();
     if (io.WantCaptureMouse) return;
     const ImVec2 scale = io.DisplayFramebufferScale;
-    const double w = io.DisplaySize.x, h = io.DisplaySize.y;
+    const ViewRegion view = View();
+    const double left = view.left / double(scale.x);  // the view region in screen units
+    const double w = view.width / double(scale.x), h = io.DisplaySize.y;
     const double dx = io.MouseDelta.x, dy = io.MouseDelta.y;
     if (io.KeyCtrl && ImGui::IsMouseClicked(0)) {
-        PickAt(int(io.MousePos.x * scale.x), int(io.MousePos.y * scale.y));
+        PickAt(int(io.MousePos.x * scale.x) - view.left, int(io.MousePos.y * scale.y));
         return;
     }
     if (io.KeyCtrl && io.MouseWheel != 0 && !pick_.result.layers.empty()) {
@@ -209,7 +237,7 @@ void App::HandleMouse() {
     }
     if (ImGui::IsMouseDown(0) && io.KeyShift) {  // the light follows the cursor on a virtual sphere
         const double r = 0.5 * std::min(w, h);
-        SetLightFromView(SpherePoint((io.MousePos.x - 0.5 * w) / r, -(io.MousePos.y - 0.5 * h) / r));
+        SetLightFromView(SpherePoint((io.MousePos.x - left - 0.5 * w) / r, -(io.MousePos.y - 0.5 * h) / r));
         image_.moving = true;
         return;
     }
@@ -252,10 +280,10 @@ void App::PickAt(int px, int py) {
     if (again) {  // the same spot: the next layer behind
         pick_.layer = (pick_.layer + 1) % int(pick_.result.layers.size());
     } else {
-        const Size fb = FramebufferSize();
-        pick_.result = spbr::PickLayers(prepared_.buffer, CurrentFrame(fb.width, fb.height), px, py);
+        const ViewRegion view = View();
+        pick_.result = spbr::PickLayers(prepared_.buffer, CurrentFrame(view.width, view.height), px, py);
         if (pick_.result.layers.empty())
-            pick_.result = spbr::PickLayers(prepared_.buffer, CurrentFrame(fb.width, fb.height), px, py, 0, 3);
+            pick_.result = spbr::PickLayers(prepared_.buffer, CurrentFrame(view.width, view.height), px, py, 0, 3);
         pick_.px = px, pick_.py = py;
         pick_.layer = pick_.result.mostContributing;
     }
@@ -285,15 +313,15 @@ void App::DrawPickMarker() {
     if (pick_.layer < 0 || pick_.layer >= int(pick_.result.layers.size())) return;
     const spbr::PickedLayer& layer = pick_.result.layers[std::size_t(pick_.layer)];
     const ImGuiIO& io = ImGui::GetIO();
-    const camera::PixelProjection pr = camera::MakePixelProjection(CurrentFrame(int(io.DisplaySize.x * io.DisplayFramebufferScale.x),
-                                                                                int(io.DisplaySize.y * io.DisplayFramebufferScale.y)).camera,
-                                                                   Eigen::Vector3d::Zero());
+    const ViewRegion view = View();
+    const camera::PixelProjection pr =
+        camera::MakePixelProjection(CurrentFrame(view.width, view.height).camera, Eigen::Vector3d::Zero());
     auto project = [&](const Eigen::Vector3d& p, ImVec2& out) {
         const Eigen::Vector3f d = p.cast<float>() - pr.eye;
         const float depth = d.dot(pr.forward);
         if (!pr.orthographic && depth <= 0) return false;
         const float s = pr.orthographic ? pr.pxPerWorld : pr.focalPx / depth;
-        out = ImVec2((pr.cx + s * d.dot(pr.right)) / io.DisplayFramebufferScale.x,
+        out = ImVec2((float(view.left) + pr.cx + s * d.dot(pr.right)) / io.DisplayFramebufferScale.x,
                      (pr.cy - s * d.dot(pr.up)) / io.DisplayFramebufferScale.y);
         return true;
     };
@@ -311,10 +339,10 @@ void App::DrawPickMarker() {
 std::string App::Command() const {
     pipelines::RenderRequest r = request_;
     r.light.direction = lightDir_;
-    const Size fb = FramebufferSize();
-    r.width = fb.width, r.height = fb.height;
+    const ViewRegion view = View();
+    r.width = view.width, r.height = view.height;
     camera::Camera c = camera_;
-    c.width = fb.width, c.height = fb.height;
+    c.width = view.width, c.height = view.height;
     std::string cmd = "lucent render";
     for (const auto& in : options_.inputs) cmd += " ", cmd += in.string();
     // The equivalent options keep s only through --point-size at the look-at distance:
@@ -324,8 +352,8 @@ std::string App::Command() const {
 }
 
 void App::Screenshot(int scale) {
-    const Size fb = FramebufferSize();
-    const ImageRGB image = backend_->RenderFull(CurrentFrame(fb.width * scale, fb.height * scale));
+    const ViewRegion view = View();
+    const ImageRGB image = backend_->RenderFull(CurrentFrame(view.width * scale, view.height * scale));
     image_.haveShown = false;  // the renderer's targets were resized: start the window image again
     auto path = WriteScreenshot(image, options_.outputDir, Command());
     if (!path) Note(path.error());
@@ -333,10 +361,10 @@ void App::Screenshot(int scale) {
 }
 
 void App::ExportSweep() {
-    const Size fb = FramebufferSize();
+    const ViewRegion view = View();
     const auto lights = SweepDirections(lightDir_, SweepAxis(request_.light.space, camera_.up), sweep_.frames);
     auto files = WriteLightSweep(options_.outputDir, lights, [&](const Eigen::Vector3d& light) {
-        return backend_->RenderFull(FrameWithLight(fb.width, fb.height, light));
+        return backend_->RenderFull(FrameWithLight(view.width, view.height, light));
     });
     image_.haveShown = false;
     if (!files) Note(files.error());
@@ -406,11 +434,12 @@ void App::TimingStep(double frameSeconds, int subsetsThisFrame) {
                      median > 0 ? 1000 / median : 0.0, ms.size(), subsets, converge));
 }
 
-Result<void> App::RunAutoActions(int fw, int fh) {
+Result<void> App::RunAutoActions() {
+    const ViewRegion view = View();
     for (const std::string& action : options_.autoActions) {
         if (action == "pick") {
-            PickAt(fw / 2, fh / 2);
-            if (pick_.layer < 0) return Fail("auto pick: no point at the window centre");
+            PickAt(view.width / 2, view.height / 2);
+            if (pick_.layer < 0) return Fail("auto pick: no point at the view's centre");
         } else if (action == "screenshot") {
             Screenshot(2);
         } else if (action == "sweep") {
@@ -451,6 +480,9 @@ Result<void> App::Run() {
         request_ = v->request;
     }
     points_.Read(request_);
+    // The first view is framed for the part of the window the panel leaves free.
+    const ViewRegion view = View();
+    if (view.width > 0 && view.height > 0) request_.width = view.width, request_.height = view.height;
     LUCENT_TRY(Prepare(false));
     lightDir_ = request_.light.direction;
     int frames = 0;
@@ -493,7 +525,7 @@ Result<void> App::Run() {
                                    backend_->SubsetsDone() >= request_.repeat && !timing_.Running();
         if (autoConverged && !autoActionsDone) {
             autoActionsDone = true;
-            LUCENT_TRY(RunAutoActions(fb.width, fb.height));
+            LUCENT_TRY(RunAutoActions());
         } else if (autoConverged) {
             LUCENT_TRY(SaveWindowImage(fb.width, fb.height, frames));
             glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);

@@ -39,6 +39,13 @@ private:
     struct Size {
         int width = 0, height = 0;
     };
+    // The panel is a strip at the window's left, and the image fills the rest, so the
+    // first view (framed for that part) is not hidden behind it. Screen coordinates.
+    static constexpr int kPanelWidth = 340;
+    // The image's part of the framebuffer: x from `left`, full height.
+    struct ViewRegion {
+        int left = 0, width = 0, height = 0;
+    };
     // The progressive image in the window and the frame budget that refines it.
     struct Refinement {
         spbr::FrameSettings shown;  // what the back end's image is of
@@ -91,6 +98,7 @@ private:
     Result<void> Prepare(bool keepCamera);
     Result<void> Rebuild();  // for the panel's points settings
     Size FramebufferSize() const;
+    ViewRegion View() const;
     spbr::FrameSettings CurrentFrame(int width, int height) const { return FrameWithLight(width, height, lightDir_); }
     spbr::FrameSettings FrameWithLight(int width, int height, const Eigen::Vector3d& light) const;
     int RefineImage(int fw, int fh);  // returns the subsets drawn
@@ -100,7 +108,7 @@ private:
     void SetLightFromView(const Eigen::Vector3d& viewDir);
     Eigen::Vector3d LightInView() const;
     static Eigen::Vector3d SpherePoint(double x, double y);
-    void PickAt(int px, int py);
+    void PickAt(int px, int py);  // pixel in the view region
     void ApplyPickedLayer();
     void DrawPickMarker();
     // Files and the command line.
@@ -111,7 +119,7 @@ private:
     std::string Command() const;
     void Note(std::string text);
     void TimingStep(double frameSeconds, int subsetsThisFrame);
-    Result<void> RunAutoActions(int fw, int fh);
+    Result<void> RunAutoActions();
     // The panel (ViewerPanel.cpp).
     void Panel();
     void LightWidget();

@@ -20,9 +20,10 @@ constexpr const char* kWorldPresets[] = {"top", "bottom", "+x", "-x", "+y", "-y"
 }  // namespace
 
 void App::Panel() {
-    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
-    ImGui::Begin("Lucent");
+    // A strip at the left, the image beside it (see kPanelWidth); it scrolls if the window is short.
+    ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), ImGui::GetIO().DisplaySize.y), ImGuiCond_Always);
+    ImGui::Begin("Lucent", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
     ImGui::Text("%s back end (%s)", backend_->Name(), window_.glRenderer.c_str());
     ImGui::Text("%zu points, %d / %d subsets", prepared_.report.points, backend_->SubsetsDone(), request_.repeat);
     ImGui::ProgressBar(float(backend_->SubsetsDone()) / float(std::max(request_.repeat, 1)));
