@@ -8,6 +8,25 @@
 namespace lucent::cli {
 namespace {
 
+// "A" or "A,B,...": numbers only; their ranges are the request's to check.
+Result<std::vector<double>> ParseOpacities(const std::string& text) {
+    std::vector<double> values;
+    std::size_t begin = 0;
+    while (true) {
+        const std::size_t comma = std::min(text.find(',', begin), text.size());
+        const std::string item = text.substr(begin, comma - begin);
+        try {
+            std::size_t used = 0;
+            values.push_back(std::stod(item, &used));
+            if (used != item.size()) throw std::invalid_argument(item);
+        } catch (const std::exception&) {
+            return Fail(fmt::format("--opacity: expected A or A,B,... (one per input), numbers in (0, 1), got '{}'", text));
+        }
+        if (comma == text.size()) return values;
+        begin = comma + 1;
+    }
+}
+
 Result<void> ParseSize(const std::string& text, int& width, int& height) {
     const std::size_t x = text.find('x');
     try {
@@ -46,19 +65,26 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     cmd.add_option("--ka", r.ka, "Ambient coefficient k_a in [0,1]")->capture_default_str();
     cmd.add_option("--light", a.light,
                    "Direction toward the light, x,y,z or a preset (view: front back left right top bottom and sums "
-                   "like front-left; world: top bottom +x -x +y -y +z -z). Default: front (view), top (world)");
+                   "like front-left; world: top bottom +x -x +y -y +z -z), or a part of the scan, in world space "
+                   "whatever --light-space says: floors ceilings walls walls-1 walls-2 roof dir:N (see `lucent "
+                   "planes`). Default: front (view), top (world)");
     cmd.add_option("--light-space", a.lightSpace, "view (turns with the camera) or world (fixed to the scene)")
         ->capture_default_str();
     cmd.add_option("--eye", a.eye, "Camera position x,y,z (default: above one corner of the bounds)");
     cmd.add_option("--look-at", a.lookAt, "Point looked at x,y,z (default: centre of the bounds)");
-    cmd.add_option("--up", a.up, "World up direction")->capture_default_str();
+    cmd.add_option("--up", a.up,
+                   "World up: x,y,z, or auto (read from the normals: floors and ground). Default: auto when the "
+                   "normals are at hand (in the file or estimated for shading), else +Z (-Y for depth-camera PCDs)");
     cmd.add_option("--fov", r.fovYDegrees, "Vertical field of view in degrees")->capture_default_str();
     cmd.add_flag("--ortho", r.orthographic, "Orthographic projection");
     cmd.add_option("--ortho-height", r.orthoHeight, "Visible height of the orthographic view, world units");
     cmd.add_option("--opacity", a.opacity,
                    "Target opacity in (0,1) of every surface seen face-on (Eq. 1), reached by drawing each point in "
-                   "as many subsets as its local density needs")
+                   "as many subsets as its local density needs; A,B,... gives one per input, in order")
         ->capture_default_str();
+    cmd.add_option("--opacity-by", a.opacityBy,
+                   "Target opacity by an integer attribute, ATTR=VALUE:A,VALUE:A,... (e.g. class=2:0.8,6:0; 0 hides "
+                   "those points; unlisted values keep --opacity); density is estimated within each target's points");
     cmd.add_flag("--natural-density", a.naturalDensity,
                  "No opacity control: each point in one subset, so opacity follows the scan's own density (Eq. 1)");
     cmd.add_option("--point-size", a.pointSize,
@@ -112,6 +138,8 @@ bool GivenOnCommandLine(const RenderOptionArgs& a, std::string_view field) {
 
 Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& inputs, const RenderOptionArgs& a,
                                       pipelines::RenderRequest& request, bool quiet) {
+    // The count of --opacity values is known before any file is read.
+    if (auto counted = pipelines::ValidateInputCount(request, inputs.size()); !counted) return Fail(FlagError(counted.error()));
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(quiet);
@@ -132,14 +160,18 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
     auto bg = shading::ParseColour(a.bg);
     if (!bg) return Fail(FlagError(bg.error()));
     r.background = *bg;
-    auto up = ParseVec3(a.up, "--up");
-    LUCENT_TRY(up);
-    r.up = *up;
+    if (a.up == "auto") {
+        r.upRule = pipelines::UpRule::Auto;
+    } else if (!a.up.empty()) {
+        auto up = ParseVec3(a.up, "--up");
+        LUCENT_TRY(up);
+        r.up = *up;
+    }
     auto space = shading::ParseLightSpace(a.lightSpace);
     if (!space) return Fail(FlagError(space.error()));
     // No --light: the space's natural default, front (view) or top (world).
     const std::string lightText = !a.light.empty() ? a.light : *space == shading::LightSpace::View ? "front" : "top";
-    auto light = shading::ParseLight(lightText, *space, r.up);
+    auto light = shading::ParseLight(lightText, *space, r.up.value_or(Eigen::Vector3d::UnitZ()));
     if (!light) return Fail(FlagError(light.error()));
     r.light = *light;
     if (!a.eye.empty()) {
@@ -155,8 +187,18 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
     auto pointSize = ParsePointSize(a.pointSize);
     LUCENT_TRY(pointSize);
     r.pointSizePx = *pointSize;
+    auto opacities = ParseOpacities(a.opacity);
+    LUCENT_TRY(opacities);
+    if (opacities->size() > 1 && a.naturalDensity)
+        return Fail("--natural-density: not with one --opacity per input (give one value, or none)");
     if (a.naturalDensity) r.opacity.reset();
-    else r.opacity = a.opacity;
+    else if (opacities->size() == 1) r.opacity = opacities->front();
+    else r.inputOpacity = std::move(*opacities);
+    if (!a.opacityBy.empty()) {
+        auto by = pipelines::ParseOpacityBy(a.opacityBy);
+        if (!by) return Fail(FlagError(by.error()));
+        r.opacityBy = std::move(*by);
+    }
     if (!a.colour.empty()) {
         auto mode = ParseColourMode(a.colour);
         if (!mode) return Fail(FlagError(mode.error()));

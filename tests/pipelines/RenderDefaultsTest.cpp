@@ -67,6 +67,28 @@ TEST(RenderDefaults, ASparsePlaneReachesTheTargetOpacityWithNoOption) {
     EXPECT_LT(InteriorOpacity(thin->image), 0.05);
 }
 
+// Targets per input: auto measures each point against its own group's target and
+// density. One target for both inputs is one group, the render of a single target.
+TEST(RenderDefaults, AutoPointSizeWithATargetPerInput) {
+    RenderRequest r = FaceOn(1024);
+    r.inputOpacity = {0.25, 0.25};
+    auto same = RenderCloud(Plane(20000), r, {}, {10000, 20000});
+    ASSERT_TRUE(same) << same.error();
+    EXPECT_EQ(same->report.pointSizePx, 6.0);
+    std::vector<std::string> notes;
+    JobControl job;
+    job.warn = [&](std::string_view w) { notes.emplace_back(w); };
+    r.inputOpacity = {0.25, 0.1};
+    auto two = RenderCloud(Plane(20000), r, job, {10000, 20000});
+    ASSERT_TRUE(two) << two.error();
+    EXPECT_GT(two->report.pointSizePx, 1.0);
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [&](const std::string& n) {
+        return n.starts_with(fmt::format("point size {} px (auto: ", two->report.pointSizePx)) &&
+               n.find("their target opacity") != std::string::npos;
+    }));
+    std::printf("two inputs at 0.25 and 0.1: point size %g px\n", two->report.pointSizePx);
+}
+
 // Where 1 px closes the surface the image is the one a given 1 gives, bit for bit.
 TEST(RenderDefaults, ADenseCloudKeepsOnePixelPoints) {
     RenderRequest r = FaceOn(128);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numeric>
+#include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -115,6 +117,32 @@ TEST(OpacityControl, AutoPointSizeClimbsTheLadderByArea) {
     // Out of the image it does not count.
     cloud.x[0] = 100.f;
     EXPECT_EQ(ChoosePointSize(cloud, area, cam, 0.25).pointSizePx, 1.0);
+}
+
+// With a target per group, a point counts with its own group's opacity; hidden points
+// and points at their natural density do not count at all.
+TEST(OpacityControl, AutoPointSizeCountsEachPointWithItsGroupsTarget) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 1000, -4, 4, -4, 4, 0.f, PackRgb(255, 255, 255), 9);
+    const camera::Camera cam = TopDownOrtho(10, 100);  // f = 0.1
+    const double f2 = 0.01, perQ = f2 / -std::log(1 - 0.25);
+    std::vector<float> area(cloud.Size(), float(0.5 * perQ));  // q = 0.5 at 0.25
+    for (std::size_t i = 0; i < 20; ++i) area[i] = float(5 * perQ);  // q = 5: 3 px at 0.25 (above)
+    std::vector<std::uint16_t> group(cloud.Size(), 1);
+    for (std::size_t i = 0; i < 20; ++i) group[i] = 0;
+    const std::optional<double> one[2] = {0.25, 0.25};
+    const PointSizeChoice same = ChoosePointSize(cloud, area, group, one, cam);
+    EXPECT_EQ(same.pointSizePx, 3.0);  // as with one target for all
+    EXPECT_EQ(same.shortAreaFraction, ChoosePointSize(cloud, area, cam, 0.25).shortAreaFraction);
+    for (const std::optional<double> off : {std::optional<double>(0.0), std::optional<double>()}) {
+        const std::optional<double> targets[2] = {off, 0.25};  // the sparse 20 hidden, or at natural density
+        EXPECT_EQ(ChoosePointSize(cloud, area, group, targets, cam).pointSizePx, 1.0);
+    }
+    // A lower target for the sparse ones: q = 5 ln(0.9) / ln(0.75) = 1.83, short at 1 and 1.25 px only.
+    const std::optional<double> lower[2] = {0.1, 0.25};
+    EXPECT_EQ(ChoosePointSize(cloud, area, group, lower, cam).pointSizePx, 1.5);
+    const std::optional<double> none[2] = {std::nullopt, 0.0};
+    EXPECT_EQ(ChoosePointSize(cloud, area, group, none, cam).pointSizePx, 1.0);
 }
 
 TEST(OpacityControl, Eq1MatchesItsDefinition) {

@@ -13,10 +13,12 @@ TEST(ViewState, SavedViewReadsBackFieldForField) {
     ViewState v;
     v.camera.eye = {1.5, -2.25, 3}, v.camera.lookAt = {0.125, 0, -1}, v.camera.up = {0, 1, 0};
     v.camera.fovYDegrees = 33, v.camera.orthographic = true, v.camera.orthoHeight = 7.5;
-    v.request.light = {Eigen::Vector3d(0.1, 0.2, 0.9).normalized(), shading::LightSpace::World};
+    v.request.light = {Eigen::Vector3d(0.1, 0.2, 0.9).normalized(), shading::LightSpace::World, ""};
     v.request.kd = 0.6f, v.request.ka = 0.2f, v.request.repeat = 250, v.request.opacity = 0.3;
     v.request.pointSizePx = 2.5, v.request.shading = false, v.request.background = {1, 0.5f, 0.25f};
     v.request.seed = 99;
+    v.request.inputOpacity = {0.1, 0.8};
+    v.request.opacityBy = pipelines::OpacityByAttribute{"class", {{2, 0.5}, {7, 0}}};
     const auto path = Temp("view.json");
     ASSERT_TRUE(SaveView(v, path));
     auto back = LoadView(path, ViewState{});
@@ -38,6 +40,8 @@ TEST(ViewState, SavedViewReadsBackFieldForField) {
     EXPECT_FALSE(back->request.shading);
     EXPECT_EQ(back->request.background, v.request.background);
     EXPECT_EQ(back->request.seed, 99u);
+    EXPECT_EQ(back->request.inputOpacity, v.request.inputOpacity);
+    EXPECT_EQ(back->request.opacityBy, v.request.opacityBy);
 }
 
 TEST(ViewState, BadFilesGiveOneLineErrorsNamingTheFile) {

@@ -152,12 +152,12 @@ std::uint32_t ViridisColour(float t) {
     return PackRgb(mix(0), mix(1), mix(2));
 }
 
-Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba) {
-    return Colourize(cloud, mode, 0, cloud.Size(), uniformRgba);
+Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba, const Eigen::Vector3d& up) {
+    return Colourize(cloud, mode, 0, cloud.Size(), uniformRgba, up);
 }
 
 Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::size_t first, std::size_t count,
-                       std::uint32_t uniformRgba) {
+                       std::uint32_t uniformRgba, const Eigen::Vector3d& up) {
     const std::size_t n = cloud.Size();
     const std::size_t begin = std::min(first, n), end = begin + std::min(count, n - begin), m = end - begin;
     if (mode == ColourMode::Rgb) {
@@ -188,9 +188,11 @@ Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::size_t first, st
             break;
         }
         case ColourMode::Height: {
-            const auto [lo, hi] = Percentiles(m, [&](std::size_t i) { return double(cloud.z[begin + i]); });
+            const Eigen::Vector3f u = up.normalized().cast<float>();
+            const auto height = [&](std::size_t i) { return u.x() * cloud.x[i] + u.y() * cloud.y[i] + u.z() * cloud.z[i]; };
+            const auto [lo, hi] = Percentiles(m, [&](std::size_t i) { return double(height(begin + i)); });
             const float base = float(lo), k = float(1.0 / (hi - lo));
-            for (std::size_t i = 0; i < m; ++i) out[i] = ViridisColour((cloud.z[begin + i] - base) * k);
+            for (std::size_t i = 0; i < m; ++i) out[i] = ViridisColour((height(begin + i) - base) * k);
             break;
         }
         case ColourMode::Class:

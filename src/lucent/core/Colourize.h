@@ -4,8 +4,8 @@
 //   rgb        keep the file's colour (fails without one)
 //   intensity  grey ramp over the "intensity" column, stretched between its 1st and
 //              99th percentile so that a few specular returns do not darken the rest
-//   height     world z through a viridis-like map, stretched between z's 1st and 99th
-//              percentile
+//   height     height along the world up (+Z unless told) through a viridis-like map,
+//              stretched between its 1st and 99th percentile
 //   class      ASPRS LAS classes (ground brown, vegetation greens, buildings orange-red,
 //              water blue, ...) from the "classification" column; unknown classes grey
 //   uniform    one colour for every point (default light grey)
@@ -62,12 +62,15 @@ std::string ConstantColumnsNote(const ColourStats& stats);
 
 // Overwrites cloud.rgba (unless mode is rgb, which only checks). Fails when the column
 // the mode needs is missing: "no intensity column to colour by".
-Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba = PackRgb(200, 200, 200));
+Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniformRgba = PackRgb(200, 200, 200),
+                       const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
 
 // The same for points [first, first + count) only, their percentiles taken over those
-// points (one input of a merged scene); rgba is created (uniformRgba) if missing.
+// points (one input of a merged scene), height along `up` as above; rgba is created
+// (uniformRgba) if missing.
 Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::size_t first, std::size_t count,
-                       std::uint32_t uniformRgba = PackRgb(200, 200, 200));
+                       std::uint32_t uniformRgba = PackRgb(200, 200, 200),
+                       const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
 
 // The map height uses: t in [0, 1] (clamped) to 8-bit RGB.
 std::uint32_t ViridisColour(float t);

@@ -7,8 +7,11 @@
 
 #include <fmt/core.h>
 
+#include "lucent/analysis/SceneLights.h"
+#include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NormalEstimation.h"
+#include "lucent/pipelines/SceneAnalysis.h"
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
@@ -43,21 +46,165 @@ constexpr double kAutoShortArea = 0.01;
 
 std::string Percent(double fraction) { return fmt::format("{:.2g}%", 100 * fraction); }
 
-std::string AutoPointSizeNote(const spbr::PointSizeChoice& c, double opacity) {
+// target: "opacity 0.25", or "their target opacity" with one per input or class.
+std::string AutoPointSizeNote(const spbr::PointSizeChoice& c, const std::string& target) {
     const auto& ladder = spbr::kPointSizeLadderPx;
     const std::size_t k = std::size_t(std::find(ladder.begin(), ladder.end(), c.pointSizePx) - ladder.begin());
     std::string why;
     if (k == 0) {
-        why = fmt::format("points short of opacity {} however many subsets draw them carry {} of the visible area", opacity,
+        why = fmt::format("points short of {} however many subsets draw them carry {} of the visible area", target,
                           Percent(c.shortAreaFraction[0]));
     } else {
-        why = fmt::format("at {} px, points short of opacity {} however many subsets draw them would carry {} of the "
+        why = fmt::format("at {} px, points short of {} however many subsets draw them would carry {} of the "
                           "visible area; at {} px {}",
-                          ladder[k - 1], opacity, Percent(c.shortAreaFraction[k - 1]), c.pointSizePx,
+                          ladder[k - 1], target, Percent(c.shortAreaFraction[k - 1]), c.pointSizePx,
                           Percent(c.shortAreaFraction[k]));
     }
     if (!c.reached) why += fmt::format(", above the {} the ladder's largest side aims for", Percent(kAutoShortArea));
     return fmt::format("point size {} px (auto: {}; --point-size to override)", c.pointSizePx, why);
+}
+
+// The target of each input: one of inputOpacity per input, or the one for all.
+std::vector<std::optional<double>> InputTargets(const RenderRequest& r, std::size_t inputs) {
+    if (r.inputOpacity.empty()) return std::vector<std::optional<double>>(inputs, r.opacity);
+    if (r.inputOpacity.size() == 1) return std::vector<std::optional<double>>(inputs, r.inputOpacity[0]);
+    return {r.inputOpacity.begin(), r.inputOpacity.end()};
+}
+
+// Order-free key of a set of global ids: a group whose key is unchanged holds the same
+// points, so its cached density estimate still holds.
+std::vector<std::uint64_t> IdHashOfGroups(std::span<const std::uint16_t> groupOfPoint, std::size_t groups) {
+    std::vector<std::uint64_t> hash(groups, 0);
+    for (std::size_t i = 0; i < groupOfPoint.size(); ++i) hash[groupOfPoint[i]] += Mix64(i);
+    return hash;
+}
+
+// Fills prepared.areaPerPoint where it is not known for the groups' points: each group
+// with an opacity estimated among its own points (a group of every point, on the cloud
+// itself, as without groups).
+Result<void> EstimateAreaOfGroups(PreparedCloud& prepared, const OpacityGroups& groups, const RenderRequest& r,
+                                  const JobControl& job) {
+    const PointCloud& cloud = prepared.cloud;
+    const std::size_t n = cloud.Size();
+    std::vector<float>& area = prepared.areaPerPoint;
+    std::vector<std::pair<std::size_t, std::uint64_t>> keys;
+    const std::vector<std::uint64_t> hash =
+        groups.groupOfPoint.empty() ? std::vector<std::uint64_t>(1, 0) : IdHashOfGroups(groups.groupOfPoint, groups.target.size());
+    std::vector<bool> estimate(groups.target.size(), false);
+    for (std::size_t g = 0; g < groups.target.size(); ++g) {
+        if (!groups.target[g] || *groups.target[g] == 0.0) continue;  // no area needed
+        keys.emplace_back(groups.points[g], hash[g]);
+        const auto& known = prepared.areaGroups;
+        estimate[g] = area.size() != n || std::find(known.begin(), known.end(), keys.back()) == known.end();
+    }
+    if (area.size() != n) area.assign(n, 0.f);
+    prepared.areaGroups.clear();  // until every group is estimated
+    for (std::size_t g = 0; g < groups.target.size(); ++g) {
+        if (!estimate[g]) continue;
+        if (groups.groupOfPoint.empty()) {
+            area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, job.progress, job.cancel);
+        } else {
+            PointCloud members;  // positions only: all the estimate reads
+            members.origin = cloud.origin;
+            members.Reserve(groups.points[g]);
+            std::vector<std::size_t> ids;
+            ids.reserve(groups.points[g]);
+            for (std::size_t i = 0; i < n; ++i) {
+                if (groups.groupOfPoint[i] != g) continue;
+                ids.push_back(i);
+                members.x.push_back(cloud.x[i]), members.y.push_back(cloud.y[i]), members.z.push_back(cloud.z[i]);
+            }
+            const std::vector<float> own = spbr::EstimateAreaPerPoint(members, 64, r.threads, job.progress, job.cancel);
+            for (std::size_t k = 0; k < ids.size(); ++k) area[ids[k]] = own[k];
+        }
+        LUCENT_TRY(Cancelled(job));
+    }
+    prepared.areaGroups = std::move(keys);
+    return {};
+}
+
+// The request's targets grouped (OpacityGroups), with the area per point estimated
+// for every group that has an opacity.
+struct Targets {
+    OpacityGroups groups;
+    bool single = true;      // one group of every point (groups.groupOfPoint empty)
+    bool needsArea = false;  // some group has an opacity in (0, 1)
+    bool noSurface = false;  // ... and none of its points has an area (one point, or all at one place)
+};
+
+Result<Targets> TargetsOf(PreparedCloud& prepared, const RenderRequest& r, const JobControl& job) {
+    const PointCloud& cloud = prepared.cloud;
+    const std::size_t inputs = std::max<std::size_t>(prepared.inputEnds.size(), 1);
+    LUCENT_TRY(ValidateInputCount(r, inputs));
+    const std::vector<std::optional<double>> inputTarget = InputTargets(r, inputs);
+    auto groups = GroupPointsByOpacity(cloud, prepared.inputEnds, inputTarget, r.opacityBy ? &*r.opacityBy : nullptr);
+    if (!groups) return Fail(groups.error());
+    Targets t;
+    t.groups = std::move(*groups);
+    t.single = t.groups.groupOfPoint.empty();
+    const auto hasOpacity = [](const std::optional<double>& a) { return a && *a > 0.0; };
+    t.needsArea = std::any_of(t.groups.target.begin(), t.groups.target.end(), hasOpacity);
+    if (!t.needsArea) return t;
+    LUCENT_TRY(EstimateAreaOfGroups(prepared, t.groups, r, job));
+    const std::vector<float>& area = prepared.areaPerPoint;
+    if (t.single) {
+        t.noSurface = std::all_of(area.begin(), area.end(), [](float a) { return !(a > 0); });
+    } else {
+        t.noSurface = true;
+        for (std::size_t i = 0; i < area.size() && t.noSurface; ++i)
+            if (hasOpacity(t.groups.target[t.groups.groupOfPoint[i]]) && area[i] > 0) t.noSurface = false;
+    }
+    return t;
+}
+
+// The multiplicity of every point (empty: each drawn once) for the request's targets.
+// pointSizeGiven: the side is the user's (under auto the point size note has said how
+// much area stays short of the target).
+Result<std::vector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepared, const Targets& t,
+                                                  const RenderRequest& r, double crossSection, bool pointSizeGiven,
+                                                  const JobControl& job, RenderReport& report) {
+    const PointCloud& cloud = prepared.cloud;
+    const OpacityGroups& groups = t.groups;
+    if (t.single && !groups.target[0]) return std::vector<std::uint16_t>();
+    if (t.single && *groups.target[0] == 0.0) {
+        report.meanMultiplicity = 0;
+        return std::vector<std::uint16_t>(cloud.Size(), 0);
+    }
+    if (t.noSurface) {
+        // Drawn once, a point would show in 1 of L_R subsets, nearly black; drawn in
+        // every subset it shows at full colour.
+        job.Warn(fmt::format("no surface around the points ({} in one place): each is drawn in every subset, opaque",
+                             cloud.Size()));
+        if (t.single) return std::vector<std::uint16_t>(cloud.Size(), std::uint16_t(r.repeat));
+        std::vector<std::uint16_t> m(cloud.Size());
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            const std::optional<double>& target = groups.target[groups.groupOfPoint[i]];
+            m[i] = !target ? std::uint16_t(1) : *target == 0.0 ? std::uint16_t(0) : std::uint16_t(r.repeat);
+        }
+        return m;
+    }
+    spbr::OpacityOptions o;
+    o.crossSection = crossSection, o.repeat = r.repeat, o.seed = r.seed;
+    auto m = [&] {
+        const std::span<const float> area = t.needsArea ? std::span<const float>(prepared.areaPerPoint) : std::span<const float>();
+        if (!t.single) return spbr::MultiplicitiesForGroups(area, groups.groupOfPoint, groups.target, o);
+        o.opacity = *groups.target[0];
+        return spbr::MultiplicitiesForOpacity(prepared.areaPerPoint, o);
+    }();
+    if (!m) return Fail(m.error());
+    report.meanMultiplicity = m->mean;
+    // m / L_R does not depend on L_R: only a larger point closes such points.
+    if (m->capped && pointSizeGiven && t.single)
+        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}, which no L_R "
+                             "reaches at this point size: raise the point size (or --point-size auto) for full "
+                             "opacity there",
+                             m->capped, cloud.Size(), r.repeat, o.opacity));
+    else if (m->capped && pointSizeGiven)
+        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach their target opacity, "
+                             "which no L_R reaches at this point size: raise the point size (or --point-size auto) "
+                             "for full opacity there",
+                             m->capped, cloud.Size(), r.repeat));
+    return std::move(m->perPoint);
 }
 
 }  // namespace
@@ -72,12 +219,22 @@ Result<void> Validate(const RenderRequest& r) {
     if (!(r.fovYDegrees > 0 && r.fovYDegrees < 180)) return Fail(fmt::format("fov: must lie in (0, 180), got {}", r.fovYDegrees));
     if (r.orthoHeight && !(*r.orthoHeight > 0)) return Fail(fmt::format("ortho_height: must be positive, got {}", *r.orthoHeight));
     if (r.opacity && !(*r.opacity > 0 && *r.opacity < 1)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", *r.opacity));
+    for (const double a : r.inputOpacity)
+        if (!(a > 0 && a < 1)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", a));
+    if (r.opacityBy) LUCENT_TRY(ValidateOpacityBy(*r.opacityBy));
     if (r.pointSizePx && !(*r.pointSizePx > 0 && *r.pointSizePx <= 64))
         return Fail(fmt::format("point_size: must lie in (0, 64], got {}", *r.pointSizePx));
-    if (!(r.up.norm() > 0) || !r.up.allFinite()) return Fail("up: must be a non-zero direction");
+    if (r.up && (!(r.up->norm() > 0) || !r.up->allFinite())) return Fail("up: must be a non-zero direction");
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
     if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("eye: is the same point as look_at");
+    return {};
+}
+
+Result<void> ValidateInputCount(const RenderRequest& r, std::size_t inputs) {
+    if (r.inputOpacity.size() > 1 && r.inputOpacity.size() != inputs)
+        return Fail(fmt::format("opacity: {} values for {} input{}: give one for all inputs or one per input",
+                                r.inputOpacity.size(), inputs, inputs == 1 ? "" : "s"));
     return {};
 }
 
@@ -130,7 +287,7 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
         const Eigen::Vector3d centre = 0.5 * (lo + hi), half = Eigen::Vector3d::Constant(0.5 * kPointFramingSide);
         lo = centre - half, hi = centre + half;
     }
-    camera::Camera c = camera::FrameBounds(lo, hi, r.up, r.fovYDegrees, r.orthographic, r.width, r.height);
+    camera::Camera c = camera::FrameBounds(lo, hi, r.up.value_or(Eigen::Vector3d::UnitZ()), r.fovYDegrees, r.orthographic, r.width, r.height);
     if (r.lookAt) {
         const Eigen::Vector3d offset = c.eye - c.lookAt;
         c.lookAt = *r.lookAt;
@@ -154,12 +311,52 @@ spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Came
     return frame;
 }
 
-Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job) {
+Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job,
+                                   std::vector<std::size_t> inputEnds) {
     LUCENT_TRY(Validate(r));
+    LUCENT_CHECK(inputEnds.empty() || (std::is_sorted(inputEnds.begin(), inputEnds.end()) && inputEnds.back() == cloud.Size()));
+    LUCENT_TRY(ValidateInputCount(r, std::max<std::size_t>(inputEnds.size(), 1)));
+    if (r.opacityBy) {  // before the normals: a misspelt attribute should not cost their estimate
+        auto attribute = FindOpacityAttribute(cloud, r.opacityBy->attribute);
+        if (!attribute) return Fail(attribute.error());
+    }
     PreparedCloud prepared;
-    prepared.droppedPoints = index::DropNonFinitePoints(cloud);
+    prepared.droppedPoints = index::DropNonFinitePoints(cloud, inputEnds);
+    prepared.inputEnds = std::move(inputEnds);
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
+
+    const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName);
+    if (r.shading || r.upRule == UpRule::Auto || lightNeedsOrientations) {
+        prepared.estimatedNormals = !cloud.HasNormals();
+        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job));
+    }
+    LUCENT_TRY(Cancelled(job));
+
+    // Up: given; else from the data when the normals are at hand; else the convention.
+    const std::optional<Eigen::Vector3d> givenUp =
+        r.up ? std::optional<Eigen::Vector3d>(r.up->normalized()) : std::nullopt;
+    if ((!givenUp || lightNeedsOrientations) && cloud.HasNormals()) {
+        analysis::OrientationOptions options;
+        options.givenUp = givenUp;
+        options.convention = analysis::ConventionalUp(cloud);
+        prepared.orientations = analysis::AnalyseOrientations(analysis::SampleSurface(cloud), options);
+    }
+    if (givenUp) {
+        prepared.up = *givenUp;
+    } else if (prepared.orientations) {
+        prepared.up = prepared.orientations->up;
+        prepared.upNote = fmt::format("up {} (auto: {}; --up to override)", analysis::FormatDirection(prepared.up),
+                                      prepared.orientations->upReason);
+    } else {
+        const analysis::UpConvention convention = analysis::ConventionalUp(cloud);
+        prepared.up = convention.up;
+        prepared.upNote = fmt::format("up {} ({}: no normals to read it from without shading; --up auto to read it, "
+                                      "--up to override)",
+                                      analysis::FormatDirection(prepared.up), convention.name);
+    }
+    if (!prepared.upNote.empty()) job.Note(prepared.upNote);
+
     if (!r.colour) {
         // LoadScene has already judged each input of a scene; this is for a cloud given
         // directly, judged as one input.
@@ -171,31 +368,47 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     } else {
         prepared.colour = *r.colour;
     }
-    LUCENT_TRY(Colourize(cloud, prepared.colour));
-    if (r.shading && !cloud.HasNormals()) {
-        // Step 1 on the fly, with the defaults of `lucent normals`: the image is the one
-        // that rendering its output would give.
-        index::NormalOptions options;
-        options.threads = r.threads;
-        options.cancel = job.cancel;
-        auto normals = index::EstimateNormals(cloud, options, job.progress);
-        LUCENT_TRY(normals);
-        prepared.estimatedNormals = true;
-        job.Warn(fmt::format("the cloud has no normals: estimated them by PCA over a radius of {:.6g} ({:.1f} neighbours "
-                             "on average, {} points without a normal); save them with `lucent normals` to skip this",
-                             normals->radius, normals->meanNeighbours, normals->zeroNormals));
-    }
-    LUCENT_TRY(Cancelled(job));
+    LUCENT_TRY(Colourize(cloud, prepared.colour, PackRgb(200, 200, 200), prepared.up));
     prepared.cloud = std::move(cloud);
     return prepared;
 }
 
-Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& r, const JobControl& job) {
-    LUCENT_TRY(Validate(r));
+// The request as rendered: up made explicit, a scene-named light turned into its world
+// direction for the request's camera.
+Result<RenderRequest> ResolveRequest(const PreparedCloud& prepared, const RenderRequest& request) {
+    RenderRequest r = request;
+    r.up = prepared.up;
+    if (!r.light.sceneName.empty()) {
+        const camera::Camera camera = ResolveCamera(r, prepared.cloud);
+        analysis::SceneOrientations upOnly;
+        upOnly.up = prepared.up;
+        const analysis::SceneOrientations& o = prepared.orientations ? *prepared.orientations : upOnly;
+        auto direction = analysis::ResolveSceneLight(r.light.sceneName, o, camera);
+        LUCENT_TRY(direction);
+        r.light.direction = *direction;
+        r.light.space = shading::LightSpace::World;
+        // top and bottom keep their names (they follow --up in the equivalent command);
+        // the others become the vector they resolved to.
+        if (r.light.sceneName != "top" && r.light.sceneName != "bottom") r.light.sceneName.clear();
+    }
+    return r;
+}
+
+Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
+    LUCENT_TRY(Validate(request));
     const PointCloud& cloud = prepared.cloud;
     const auto start = std::chrono::steady_clock::now();
     PreparedRender out;
     RenderReport& report = out.report;
+    auto resolved = ResolveRequest(prepared, request);
+    LUCENT_TRY(resolved);
+    report.resolved = *resolved;
+    report.up = prepared.up;
+    const RenderRequest& r = report.resolved;
+    if (!request.light.sceneName.empty()) {
+        const Eigen::Vector3d& d = r.light.direction;
+        job.Note(fmt::format("light {}: {:.6g},{:.6g},{:.6g} (world)", request.light.sceneName, d.x(), d.y(), d.z()));
+    }
     report.points = cloud.Size();
     report.colour = prepared.colour;
     report.estimatedNormals = prepared.estimatedNormals;
@@ -203,55 +416,30 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
     if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) job.Warn(*w);
 
-    if (r.opacity) {
-        std::vector<float>& area = prepared.areaPerPoint;
-        if (area.size() != cloud.Size()) {
-            area = spbr::EstimateAreaPerPoint(cloud, 64, r.threads, job.progress, job.cancel);
-            if (IsCancelled(job.cancel)) area.clear();
-        }
-        LUCENT_TRY(Cancelled(job));
-    }
-    // One point, or all at one place: no area per point to reach an opacity with.
-    const bool noSurface = r.opacity && std::all_of(prepared.areaPerPoint.begin(), prepared.areaPerPoint.end(),
-                                                    [](float a) { return !(a > 0); });
+    auto targets = TargetsOf(prepared, r, job);
+    if (!targets) return Fail(targets.error());  // not LUCENT_TRY: it would copy
     report.pointSizePx = r.pointSizePx.value_or(1.0);
-    if (!r.pointSizePx && noSurface) {
+    if (!r.pointSizePx && targets->noSurface) {
         // Nothing for the ladder to measure; its largest side makes the points easy to find.
         report.pointSizePx = spbr::kPointSizeLadderPx.back();
         job.Warn(fmt::format("point size {} px (auto: no surface to close, the points coincide; --point-size to "
                              "override)", report.pointSizePx));
-    } else if (!r.pointSizePx && r.opacity) {
-        const spbr::PointSizeChoice choice =
-            spbr::ChoosePointSize(cloud, prepared.areaPerPoint, report.camera, *r.opacity, kAutoShortArea, r.threads);
+    } else if (!r.pointSizePx && targets->needsArea) {
+        // Each point counts with its group's target, on its group's own area estimate.
+        const OpacityGroups& g = targets->groups;
+        const spbr::PointSizeChoice choice = spbr::ChoosePointSize(cloud, prepared.areaPerPoint, g.groupOfPoint, g.target,
+                                                                   report.camera, kAutoShortArea, r.threads);
         report.pointSizePx = choice.pointSizePx;
-        job.Warn(AutoPointSizeNote(choice, *r.opacity));
+        job.Warn(AutoPointSizeNote(choice, targets->single ? fmt::format("opacity {}", *g.target[0])
+                                                           : std::string("their target opacity")));
     }
     out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, report.pointSizePx));
     const spbr::FrameSettings& frame = out.frame;
     report.crossSection = frame.crossSection;
 
-    std::vector<std::uint16_t> multiplicity;
-    if (noSurface) {
-        // Drawn once, a point would show in 1 of L_R subsets, nearly black; drawn in
-        // every subset it shows at full colour.
-        job.Warn(fmt::format("no surface around the points ({} in one place): each is drawn in every subset, opaque",
-                             cloud.Size()));
-        multiplicity.assign(cloud.Size(), std::uint16_t(r.repeat));
-    } else if (r.opacity) {
-        spbr::OpacityOptions o;
-        o.opacity = *r.opacity, o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed;
-        auto m = spbr::MultiplicitiesForOpacity(prepared.areaPerPoint, o);
-        if (!m) return Fail(m.error());  // not LUCENT_TRY: it would copy
-        report.meanMultiplicity = m->mean;
-        // Under auto the note above has said how much area stays short.
-        if (m->capped && r.pointSizePx)
-            job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}, which no L_R "
-                                 "reaches at this point size: raise the point size (or --point-size auto) for full "
-                                 "opacity there",
-                                 m->capped, cloud.Size(), r.repeat, *r.opacity));
-        multiplicity = std::move(m->perPoint);
-    }
-    out.buffer = spbr::BuildSplatBuffer(cloud, multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
+    auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, r.pointSizePx.has_value(), job, report);
+    if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
+    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
     LUCENT_TRY(Cancelled(job));
     report.storedSplats = out.buffer.splats.size();
     report.draws = out.buffer.DrawCount();
@@ -272,7 +460,8 @@ Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend,
 #endif
 }
 
-Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job) {
+Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job,
+                                 std::vector<std::size_t> inputEnds) {
     LUCENT_TRY(Validate(r));
 #ifdef LUCENT_HAVE_GL
     // The GPU path needs a context before anything large is built: the caller's current
@@ -284,7 +473,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
         context = std::move(*created);
     }
 #endif
-    auto preparedCloud = PrepareCloud(std::move(cloud), r, job);
+    auto preparedCloud = PrepareCloud(std::move(cloud), r, job, std::move(inputEnds));
     if (!preparedCloud) return Fail(preparedCloud.error());  // not LUCENT_TRY: it would copy
     auto prepared = PrepareRender(*preparedCloud, r, job);
     if (!prepared) return Fail(prepared.error());  // not LUCENT_TRY: it would copy
@@ -315,7 +504,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& r, const RenderReport& report) {
     std::vector<std::pair<std::string, std::string>> kv;
     kv.emplace_back("Software", "Lucent (SPBR, shading as opacity control)");
-    RenderRequest used = r;
+    RenderRequest used = report.resolved;
     used.pointSizePx = report.pointSizePx;  // auto resolved: the command reproduces the image whatever auto becomes
     kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(used, report.camera));
     kv.emplace_back("lucent:points", std::to_string(report.points));
@@ -333,13 +522,22 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
 
 std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     std::string s = fmt::format(" --size {}x{} --repeat {} --bg {} --kd {} --ka {} --light {} --light-space {}", r.width,
-                                r.height, r.repeat, Vecf(r.background), r.kd, r.ka, shading::FormatLight(r.light, r.up),
+                                r.height, r.repeat, Vecf(r.background), r.kd, r.ka, shading::FormatLight(r.light, r.up.value_or(Eigen::Vector3d::UnitZ())),
                                 r.light.space == shading::LightSpace::View ? "view" : "world");
-    s += fmt::format(" --eye {} --look-at {} --up {}", Vec(c.eye), Vec(c.lookAt), Vec(r.up));
+    s += fmt::format(" --eye {} --look-at {}", Vec(c.eye), Vec(c.lookAt));
+    if (r.up) s += fmt::format(" --up {}", Vec(*r.up));
+    else if (r.upRule == UpRule::Auto) s += " --up auto";
     if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
     else s += fmt::format(" --fov {}", c.fovYDegrees);
-    if (r.opacity) s += fmt::format(" --opacity {}", *r.opacity);
-    else s += " --natural-density";
+    if (!r.inputOpacity.empty()) {
+        s += " --opacity ";
+        for (std::size_t k = 0; k < r.inputOpacity.size(); ++k) s += fmt::format("{}{}", k ? "," : "", r.inputOpacity[k]);
+    } else if (r.opacity) {
+        s += fmt::format(" --opacity {}", *r.opacity);
+    } else {
+        s += " --natural-density";
+    }
+    if (r.opacityBy) s += " --opacity-by " + FormatOpacityBy(*r.opacityBy);
     s += r.pointSizePx ? fmt::format(" --point-size {}", *r.pointSizePx) : std::string(" --point-size auto");
     s += fmt::format(" --seed {}", r.seed);
     if (!r.shading) s += " --no-shading";

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/core.h>
 #include <omp.h>
 
+#include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
@@ -76,28 +78,47 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     return area;
 }
 
-Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& o) {
-    if (!(o.opacity > 0.0 && o.opacity < 1.0))
-        return Fail(fmt::format("opacity: must lie in (0, 1), got {}", o.opacity));
+namespace {
+
+// Opacity A needs m = -L_R ln(1 - A) a / s; this is m / a.
+double MultiplicityPerArea(double opacity, const OpacityOptions& o) {
+    return -double(o.repeat) * std::log(1.0 - opacity) / o.crossSection;
+}
+
+Result<void> CheckOpacity(double opacity, const OpacityOptions& o) {
+    if (!(opacity > 0.0 && opacity < 1.0)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", opacity));
     if (!(o.crossSection > 0.0)) return Fail("point cross-section must be positive");
+    return {};
+}
+
+// m rounded at random to floor(m) or ceil(m), by a draw keyed on the global id so that
+// its expectation is exact, and capped at L_R.
+std::uint16_t RoundedMultiplicity(double m, std::uint64_t globalId, const OpacityOptions& o, std::size_t& capped) {
+    // A point with no measurable neighbourhood (duplicates): draw it once.
+    if (!(m > 0.0) || !std::isfinite(m)) m = 1.0;
+    if (m > double(o.repeat)) {
+        m = double(o.repeat);
+        ++capped;
+    }
+    const double lo = std::floor(m);
+    const bool up = double(UnitFloat(HashIndex(o.seed, globalId, 7))) < m - lo;
+    return std::uint16_t(lo + (up ? 1.0 : 0.0));
+}
+
+}  // namespace
+
+Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& o) {
+    LUCENT_TRY(CheckOpacity(o.opacity, o));
     Multiplicities result;
     result.perPoint.resize(areaPerPoint.size());
-    const double factor = -double(o.repeat) * std::log(1.0 - o.opacity) / o.crossSection;
+    const double factor = MultiplicityPerArea(o.opacity, o);
     double sum = 0;
     std::size_t capped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : sum, capped)
     for (std::size_t i = 0; i < areaPerPoint.size(); ++i) {
-        double m = factor * double(areaPerPoint[i]);
-        // A point with no measurable neighbourhood (duplicates): draw it once.
-        if (!(m > 0.0) || !std::isfinite(m)) m = 1.0;
-        sum += m;
-        if (m > double(o.repeat)) {
-            m = double(o.repeat);
-            ++capped;
-        }
-        const double lo = std::floor(m);
-        const bool up = double(UnitFloat(HashIndex(o.seed, o.firstId + i, 7))) < m - lo;
-        result.perPoint[i] = std::uint16_t(lo + (up ? 1.0 : 0.0));
+        const double m = factor * double(areaPerPoint[i]);
+        sum += std::isfinite(m) && m > 0.0 ? m : 1.0;
+        result.perPoint[i] = RoundedMultiplicity(m, o.firstId + i, o, capped);
     }
     result.capped = capped;
     result.mean = areaPerPoint.empty() ? 0.0 : sum / double(areaPerPoint.size());
@@ -106,14 +127,30 @@ Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPo
 
 PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
                                 const camera::Camera& camera, double opacity, double maxShortFraction, int threads) {
+    const std::optional<double> target[1] = {opacity};
+    return ChoosePointSize(cloud, areaPerPoint, {}, target, camera, maxShortFraction, threads);
+}
+
+PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                                std::span<const std::uint16_t> groupOfPoint,
+                                std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
+                                double maxShortFraction, int threads) {
     constexpr std::size_t kRungs = kPointSizeLadderPx.size();
     PointSizeChoice choice;
     const std::size_t n = std::min(cloud.Size(), areaPerPoint.size());
+    LUCENT_CHECK(groupOfPoint.empty() ? !groupOpacity.empty() : groupOfPoint.size() >= n);
     // q = a -ln(1 - A) / f^2, f the pixel footprint at the look-at distance: a point is
-    // short at side p (pixels) when q > p^2.
+    // short at side p (pixels) when q > p^2. Per group; NaN where a group has no target.
     const double footprint = camera.PixelFootprintAt(camera.LookAtDistance());
-    if (n == 0 || !(opacity > 0 && opacity < 1) || !(footprint > 0)) return choice;
-    const double toQ = -std::log(1.0 - opacity) / (footprint * footprint);
+    std::vector<double> toQOfGroup(groupOpacity.size(), std::numeric_limits<double>::quiet_NaN());
+    bool anyTarget = false;
+    for (std::size_t g = 0; g < groupOpacity.size(); ++g) {
+        const std::optional<double>& opacity = groupOpacity[g];
+        if (!opacity || !(*opacity > 0 && *opacity < 1)) continue;
+        toQOfGroup[g] = -std::log(1.0 - *opacity) / (footprint * footprint);
+        anyTarget = true;
+    }
+    if (n == 0 || !anyTarget || !(footprint > 0)) return choice;
     // A point claims at most the area the ladder's largest side can close (q = 64 at
     // 8 px): beyond that its neighbourhood is empty space (a stray point, the fringe of
     // a scan) that no choice here changes, and 34 stray points of the lion scan would
@@ -137,6 +174,8 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
         const float scale = pr.orthographic ? pr.pxPerWorld : pr.focalPx / depth;
         const float px = pr.cx + scale * d.dot(pr.right), py = pr.cy - scale * d.dot(pr.up);
         if (!(px >= 0 && px < width && py >= 0 && py < height)) continue;
+        const double toQ = toQOfGroup[groupOfPoint.empty() ? 0 : groupOfPoint[i]];
+        if (!(toQ > 0)) continue;  // hidden, or at its natural density
         const double q = double(areaPerPoint[i]) * toQ;
         if (!(q > 0) || !std::isfinite(q)) continue;  // no measurable area (duplicates)
         std::size_t rungsShort = 0;
@@ -155,6 +194,46 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
     }
     if (!chosen) choice.pointSizePx = kPointSizeLadderPx.back(), choice.reached = false;
     return choice;
+}
+
+Result<Multiplicities> MultiplicitiesForGroups(std::span<const float> areaPerPoint,
+                                               std::span<const std::uint16_t> groupOfPoint,
+                                               std::span<const std::optional<double>> groupOpacity,
+                                               const OpacityOptions& o) {
+    // Per group: m / a, 0 for a hidden group, NaN for one at its natural density.
+    std::vector<double> factor(groupOpacity.size());
+    for (std::size_t g = 0; g < groupOpacity.size(); ++g) {
+        const auto& target = groupOpacity[g];
+        if (!target) factor[g] = std::numeric_limits<double>::quiet_NaN();
+        else if (*target == 0.0) factor[g] = 0.0;
+        else {
+            LUCENT_TRY(CheckOpacity(*target, o));
+            factor[g] = MultiplicityPerArea(*target, o);
+        }
+    }
+    const bool needsArea = std::any_of(factor.begin(), factor.end(), [](double f) { return f > 0.0; });
+    LUCENT_CHECK(areaPerPoint.size() == groupOfPoint.size() || !needsArea);
+    Multiplicities result;
+    result.perPoint.resize(groupOfPoint.size());
+    double sum = 0;
+    std::size_t capped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sum, capped)
+    for (std::size_t i = 0; i < groupOfPoint.size(); ++i) {
+        const std::size_t g = groupOfPoint[i];
+        LUCENT_DCHECK(g < factor.size());
+        if (std::isnan(factor[g])) {
+            result.perPoint[i] = 1, sum += 1.0;
+        } else if (factor[g] == 0.0) {
+            result.perPoint[i] = 0;
+        } else {
+            const double m = factor[g] * double(areaPerPoint[i]);
+            sum += std::isfinite(m) && m > 0.0 ? m : 1.0;
+            result.perPoint[i] = RoundedMultiplicity(m, o.firstId + i, o, capped);
+        }
+    }
+    result.capped = capped;
+    result.mean = groupOfPoint.empty() ? 0.0 : sum / double(groupOfPoint.size());
+    return result;
 }
 
 double SpbrOpacity(double crossSection, double surfaceArea, double points, int repeat) {

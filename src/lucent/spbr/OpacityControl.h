@@ -26,6 +26,7 @@
 // L_R: a point cannot be in more subsets than there are.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -88,6 +89,26 @@ struct PointSizeChoice {
 PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
                                 const camera::Camera& camera, double opacity, double maxShortFraction = 0.01,
                                 int threads = 0);
+
+// The same with a target per group of points (as MultiplicitiesForGroups takes them):
+// point i counts with the opacity of group groupOfPoint[i] (groupOfPoint empty: every
+// point in group 0), on an area estimated among its group's points; points of a hidden
+// group (0) or of one at its natural density (unset) reach for no target and do not count.
+PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                                std::span<const std::uint16_t> groupOfPoint,
+                                std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
+                                double maxShortFraction = 0.01, int threads = 0);
+
+// A target per group of points (per input, per class): point i takes the target of
+// group groupOfPoint[i], an opacity in (0, 1) reached from its area per point as above,
+// 0 to leave it out of every subset (m = 0), or unset to keep the scan's own density
+// (m = 1). options.opacity is not used. The area of a point matters only in a group
+// with an opacity, and must then be estimated among that group's points alone; it may
+// be empty when no group has one.
+Result<Multiplicities> MultiplicitiesForGroups(std::span<const float> areaPerPoint,
+                                               std::span<const std::uint16_t> groupOfPoint,
+                                               std::span<const std::optional<double>> groupOpacity,
+                                               const OpacityOptions& options);
 
 // Eq. 1 itself, for tests and tools.
 double SpbrOpacity(double crossSection, double surfaceArea, double points, int repeat);
