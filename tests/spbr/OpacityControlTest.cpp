@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numeric>
+#include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -87,6 +89,60 @@ TEST(OpacityControl, RegionsOfDifferentDensityBothReachTheTarget) {
         EXPECT_NEAR(controlled.first, target, 0.02) << "dense half, target " << target;
         EXPECT_NEAR(controlled.second, target, 0.02) << "sparse half, target " << target;
     }
+}
+
+// Planted areas: q = a -ln(1 - A) / f^2 decides the rung a point is short at.
+TEST(OpacityControl, AutoPointSizeClimbsTheLadderByArea) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 1000, -4, 4, -4, 4, 0.f, PackRgb(255, 255, 255), 9);
+    const camera::Camera cam = TopDownOrtho(10, 100);  // f = 0.1
+    const double f2 = 0.01, perQ = f2 / -std::log(1 - 0.25);
+    std::vector<float> area(cloud.Size(), float(0.5 * perQ));  // q = 0.5 everywhere: 1 px
+    EXPECT_EQ(ChoosePointSize(cloud, area, cam, 0.25).pointSizePx, 1.0);
+    // 20 points at q = 5 (short up to 2 px) hold 20 x 5 / (980 x 0.5 + 100) = 17% of the area.
+    for (std::size_t i = 0; i < 20; ++i) area[i] = float(5 * perQ);
+    PointSizeChoice c = ChoosePointSize(cloud, area, cam, 0.25);
+    EXPECT_EQ(c.pointSizePx, 3.0);
+    EXPECT_NEAR(c.shortAreaFraction[0], 100.0 / 590.0, 1e-4);
+    EXPECT_EQ(c.shortAreaFraction[4], 0.0);
+    // By count they are 2%; at a 20% tolerance 1 px passes.
+    EXPECT_EQ(ChoosePointSize(cloud, area, cam, 0.25, 0.2).pointSizePx, 1.0);
+    // A stray point claims at most what an 8 px point closes (q = 64), not its 10^6.
+    std::fill(area.begin(), area.begin() + 20, float(0.5 * perQ));
+    area[0] = float(1e6 * perQ);
+    c = ChoosePointSize(cloud, area, cam, 0.25);
+    EXPECT_NEAR(c.shortAreaFraction[7], 64.0 / (999 * 0.5 + 64), 1e-4);
+    EXPECT_FALSE(c.reached);
+    EXPECT_EQ(c.pointSizePx, 8.0);
+    // Out of the image it does not count.
+    cloud.x[0] = 100.f;
+    EXPECT_EQ(ChoosePointSize(cloud, area, cam, 0.25).pointSizePx, 1.0);
+}
+
+// With a target per group, a point counts with its own group's opacity; hidden points
+// and points at their natural density do not count at all.
+TEST(OpacityControl, AutoPointSizeCountsEachPointWithItsGroupsTarget) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 1000, -4, 4, -4, 4, 0.f, PackRgb(255, 255, 255), 9);
+    const camera::Camera cam = TopDownOrtho(10, 100);  // f = 0.1
+    const double f2 = 0.01, perQ = f2 / -std::log(1 - 0.25);
+    std::vector<float> area(cloud.Size(), float(0.5 * perQ));  // q = 0.5 at 0.25
+    for (std::size_t i = 0; i < 20; ++i) area[i] = float(5 * perQ);  // q = 5: 3 px at 0.25 (above)
+    std::vector<std::uint16_t> group(cloud.Size(), 1);
+    for (std::size_t i = 0; i < 20; ++i) group[i] = 0;
+    const std::optional<double> one[2] = {0.25, 0.25};
+    const PointSizeChoice same = ChoosePointSize(cloud, area, group, one, cam);
+    EXPECT_EQ(same.pointSizePx, 3.0);  // as with one target for all
+    EXPECT_EQ(same.shortAreaFraction, ChoosePointSize(cloud, area, cam, 0.25).shortAreaFraction);
+    for (const std::optional<double> off : {std::optional<double>(0.0), std::optional<double>()}) {
+        const std::optional<double> targets[2] = {off, 0.25};  // the sparse 20 hidden, or at natural density
+        EXPECT_EQ(ChoosePointSize(cloud, area, group, targets, cam).pointSizePx, 1.0);
+    }
+    // A lower target for the sparse ones: q = 5 ln(0.9) / ln(0.75) = 1.83, short at 1 and 1.25 px only.
+    const std::optional<double> lower[2] = {0.1, 0.25};
+    EXPECT_EQ(ChoosePointSize(cloud, area, group, lower, cam).pointSizePx, 1.5);
+    const std::optional<double> none[2] = {std::nullopt, 0.0};
+    EXPECT_EQ(ChoosePointSize(cloud, area, group, none, cam).pointSizePx, 1.0);
 }
 
 TEST(OpacityControl, Eq1MatchesItsDefinition) {

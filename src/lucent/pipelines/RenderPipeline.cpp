@@ -36,6 +36,34 @@ Result<void> Cancelled(const JobControl& job) {
     return {};
 }
 
+// The side of the box framed around a cloud with no extent (one point, or all in one
+// place), in world units: a metre in most scans, so the point sits amid a readable view.
+constexpr double kPointFramingSide = 1.0;
+
+// --point-size auto accepts a side when at most this share of the visible surface area
+// stays below the target opacity (the 1%: stray points and the edges of a scan).
+constexpr double kAutoShortArea = 0.01;
+
+std::string Percent(double fraction) { return fmt::format("{:.2g}%", 100 * fraction); }
+
+// target: "opacity 0.25", or "their target opacity" with one per input or class.
+std::string AutoPointSizeNote(const spbr::PointSizeChoice& c, const std::string& target) {
+    const auto& ladder = spbr::kPointSizeLadderPx;
+    const std::size_t k = std::size_t(std::find(ladder.begin(), ladder.end(), c.pointSizePx) - ladder.begin());
+    std::string why;
+    if (k == 0) {
+        why = fmt::format("points short of {} however many subsets draw them carry {} of the visible area", target,
+                          Percent(c.shortAreaFraction[0]));
+    } else {
+        why = fmt::format("at {} px, points short of {} however many subsets draw them would carry {} of the "
+                          "visible area; at {} px {}",
+                          ladder[k - 1], target, Percent(c.shortAreaFraction[k - 1]), c.pointSizePx,
+                          Percent(c.shortAreaFraction[k]));
+    }
+    if (!c.reached) why += fmt::format(", above the {} the ladder's largest side aims for", Percent(kAutoShortArea));
+    return fmt::format("point size {} px (auto: {}; --point-size to override)", c.pointSizePx, why);
+}
+
 // The target of each input: one of inputOpacity per input, or the one for all.
 std::vector<std::optional<double>> InputTargets(const RenderRequest& r, std::size_t inputs) {
     if (r.inputOpacity.empty()) return std::vector<std::optional<double>>(inputs, r.opacity);
@@ -95,41 +123,86 @@ Result<void> EstimateAreaOfGroups(PreparedCloud& prepared, const OpacityGroups& 
     return {};
 }
 
-// The multiplicity of every point (empty: each drawn once) for the request's targets.
-Result<std::vector<std::uint16_t>> MultiplicitiesOf(PreparedCloud& prepared, const RenderRequest& r, double crossSection,
-                                                  const JobControl& job, RenderReport& report) {
+// The request's targets grouped (OpacityGroups), with the area per point estimated
+// for every group that has an opacity.
+struct Targets {
+    OpacityGroups groups;
+    bool single = true;      // one group of every point (groups.groupOfPoint empty)
+    bool needsArea = false;  // some group has an opacity in (0, 1)
+    bool noSurface = false;  // ... and none of its points has an area (one point, or all at one place)
+};
+
+Result<Targets> TargetsOf(PreparedCloud& prepared, const RenderRequest& r, const JobControl& job) {
     const PointCloud& cloud = prepared.cloud;
     const std::size_t inputs = std::max<std::size_t>(prepared.inputEnds.size(), 1);
     LUCENT_TRY(ValidateInputCount(r, inputs));
     const std::vector<std::optional<double>> inputTarget = InputTargets(r, inputs);
     auto groups = GroupPointsByOpacity(cloud, prepared.inputEnds, inputTarget, r.opacityBy ? &*r.opacityBy : nullptr);
     if (!groups) return Fail(groups.error());
-    const bool single = groups->groupOfPoint.empty();
-    if (single && !groups->target[0]) return std::vector<std::uint16_t>();
-    if (single && *groups->target[0] == 0.0) {
+    Targets t;
+    t.groups = std::move(*groups);
+    t.single = t.groups.groupOfPoint.empty();
+    const auto hasOpacity = [](const std::optional<double>& a) { return a && *a > 0.0; };
+    t.needsArea = std::any_of(t.groups.target.begin(), t.groups.target.end(), hasOpacity);
+    if (!t.needsArea) return t;
+    LUCENT_TRY(EstimateAreaOfGroups(prepared, t.groups, r, job));
+    const std::vector<float>& area = prepared.areaPerPoint;
+    if (t.single) {
+        t.noSurface = std::all_of(area.begin(), area.end(), [](float a) { return !(a > 0); });
+    } else {
+        t.noSurface = true;
+        for (std::size_t i = 0; i < area.size() && t.noSurface; ++i)
+            if (hasOpacity(t.groups.target[t.groups.groupOfPoint[i]]) && area[i] > 0) t.noSurface = false;
+    }
+    return t;
+}
+
+// The multiplicity of every point (empty: each drawn once) for the request's targets.
+// pointSizeGiven: the side is the user's (under auto the point size note has said how
+// much area stays short of the target).
+Result<std::vector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepared, const Targets& t,
+                                                  const RenderRequest& r, double crossSection, bool pointSizeGiven,
+                                                  const JobControl& job, RenderReport& report) {
+    const PointCloud& cloud = prepared.cloud;
+    const OpacityGroups& groups = t.groups;
+    if (t.single && !groups.target[0]) return std::vector<std::uint16_t>();
+    if (t.single && *groups.target[0] == 0.0) {
         report.meanMultiplicity = 0;
         return std::vector<std::uint16_t>(cloud.Size(), 0);
     }
-    const bool needsArea = std::any_of(groups->target.begin(), groups->target.end(),
-                                       [](const std::optional<double>& t) { return t && *t > 0.0; });
-    if (needsArea) LUCENT_TRY(EstimateAreaOfGroups(prepared, *groups, r, job));
+    if (t.noSurface) {
+        // Drawn once, a point would show in 1 of L_R subsets, nearly black; drawn in
+        // every subset it shows at full colour.
+        job.Warn(fmt::format("no surface around the points ({} in one place): each is drawn in every subset, opaque",
+                             cloud.Size()));
+        if (t.single) return std::vector<std::uint16_t>(cloud.Size(), std::uint16_t(r.repeat));
+        std::vector<std::uint16_t> m(cloud.Size());
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            const std::optional<double>& target = groups.target[groups.groupOfPoint[i]];
+            m[i] = !target ? std::uint16_t(1) : *target == 0.0 ? std::uint16_t(0) : std::uint16_t(r.repeat);
+        }
+        return m;
+    }
     spbr::OpacityOptions o;
     o.crossSection = crossSection, o.repeat = r.repeat, o.seed = r.seed;
     auto m = [&] {
-        const std::span<const float> area = needsArea ? std::span<const float>(prepared.areaPerPoint) : std::span<const float>();
-        if (!single) return spbr::MultiplicitiesForGroups(area, groups->groupOfPoint, groups->target, o);
-        o.opacity = *groups->target[0];
+        const std::span<const float> area = t.needsArea ? std::span<const float>(prepared.areaPerPoint) : std::span<const float>();
+        if (!t.single) return spbr::MultiplicitiesForGroups(area, groups.groupOfPoint, groups.target, o);
+        o.opacity = *groups.target[0];
         return spbr::MultiplicitiesForOpacity(prepared.areaPerPoint, o);
     }();
     if (!m) return Fail(m.error());
     report.meanMultiplicity = m->mean;
-    if (m->capped && single)
-        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}: raise L_R "
-                             "(repeat) or the point size for full opacity there",
+    // m / L_R does not depend on L_R: only a larger point closes such points.
+    if (m->capped && pointSizeGiven && t.single)
+        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach opacity {}, which no L_R "
+                             "reaches at this point size: raise the point size (or --point-size auto) for full "
+                             "opacity there",
                              m->capped, cloud.Size(), r.repeat, o.opacity));
-    else if (m->capped)
-        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach their target opacity: "
-                             "raise L_R (repeat) or the point size for full opacity there",
+    else if (m->capped && pointSizeGiven)
+        job.Warn(fmt::format("{} of {} points would need more than L_R = {} subsets to reach their target opacity, "
+                             "which no L_R reaches at this point size: raise the point size (or --point-size auto) "
+                             "for full opacity there",
                              m->capped, cloud.Size(), r.repeat));
     return std::move(m->perPoint);
 }
@@ -149,7 +222,8 @@ Result<void> Validate(const RenderRequest& r) {
     for (const double a : r.inputOpacity)
         if (!(a > 0 && a < 1)) return Fail(fmt::format("opacity: must lie in (0, 1), got {}", a));
     if (r.opacityBy) LUCENT_TRY(ValidateOpacityBy(*r.opacityBy));
-    if (!(r.pointSizePx > 0 && r.pointSizePx <= 64)) return Fail(fmt::format("point_size: must lie in (0, 64], got {}", r.pointSizePx));
+    if (r.pointSizePx && !(*r.pointSizePx > 0 && *r.pointSizePx <= 64))
+        return Fail(fmt::format("point_size: must lie in (0, 64], got {}", *r.pointSizePx));
     if (r.up && (!(r.up->norm() > 0) || !r.up->allFinite())) return Fail("up: must be a non-zero direction");
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
@@ -205,7 +279,14 @@ Bounds FramingBounds(const PointCloud& cloud) {
 camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
     Bounds b = FramingBounds(cloud);
     if (b.Empty()) b.Extend(Eigen::Vector3f::Zero());
-    const Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
+    Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
+    // One point, or points that all coincide (to the float offsets' resolution there):
+    // no extent to fit, and an eye a micrometre away would sit on the point itself.
+    const double resolution = 1e-6 * std::max(1.0, double(b.min.cwiseAbs().cwiseMax(b.max.cwiseAbs()).maxCoeff()));
+    if ((hi - lo).maxCoeff() <= resolution) {
+        const Eigen::Vector3d centre = 0.5 * (lo + hi), half = Eigen::Vector3d::Constant(0.5 * kPointFramingSide);
+        lo = centre - half, hi = centre + half;
+    }
     camera::Camera c = camera::FrameBounds(lo, hi, r.up.value_or(Eigen::Vector3d::UnitZ()), r.fovYDegrees, r.orthographic, r.width, r.height);
     if (r.lookAt) {
         const Eigen::Vector3d offset = c.eye - c.lookAt;
@@ -276,7 +357,17 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     }
     if (!prepared.upNote.empty()) job.Note(prepared.upNote);
 
-    prepared.colour = r.colour.value_or(DefaultColourMode(cloud));
+    if (!r.colour) {
+        // LoadScene has already judged each input of a scene; this is for a cloud given
+        // directly, judged as one input.
+        const ColourStats stats = MeasureColour(cloud);
+        prepared.colour = DefaultColourMode(stats);
+        if (const std::string note = ConstantColumnsNote(stats); !note.empty())
+            job.Warn(fmt::format("the cloud's {}: colouring by {}", note,
+                                 prepared.colour == ColourMode::Uniform ? "uniform grey" : Name(prepared.colour)));
+    } else {
+        prepared.colour = *r.colour;
+    }
     LUCENT_TRY(Colourize(cloud, prepared.colour, PackRgb(200, 200, 200), prepared.up));
     prepared.cloud = std::move(cloud);
     return prepared;
@@ -325,11 +416,28 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
     if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) job.Warn(*w);
 
-    out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, r.pointSizePx));
+    auto targets = TargetsOf(prepared, r, job);
+    if (!targets) return Fail(targets.error());  // not LUCENT_TRY: it would copy
+    report.pointSizePx = r.pointSizePx.value_or(1.0);
+    if (!r.pointSizePx && targets->noSurface) {
+        // Nothing for the ladder to measure; its largest side makes the points easy to find.
+        report.pointSizePx = spbr::kPointSizeLadderPx.back();
+        job.Warn(fmt::format("point size {} px (auto: no surface to close, the points coincide; --point-size to "
+                             "override)", report.pointSizePx));
+    } else if (!r.pointSizePx && targets->needsArea) {
+        // Each point counts with its group's target, on its group's own area estimate.
+        const OpacityGroups& g = targets->groups;
+        const spbr::PointSizeChoice choice = spbr::ChoosePointSize(cloud, prepared.areaPerPoint, g.groupOfPoint, g.target,
+                                                                   report.camera, kAutoShortArea, r.threads);
+        report.pointSizePx = choice.pointSizePx;
+        job.Warn(AutoPointSizeNote(choice, targets->single ? fmt::format("opacity {}", *g.target[0])
+                                                           : std::string("their target opacity")));
+    }
+    out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, report.pointSizePx));
     const spbr::FrameSettings& frame = out.frame;
     report.crossSection = frame.crossSection;
 
-    auto multiplicity = MultiplicitiesOf(prepared, r, frame.crossSection, job, report);
+    auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, r.pointSizePx.has_value(), job, report);
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
     out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
     LUCENT_TRY(Cancelled(job));
@@ -396,7 +504,9 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequest& r, const RenderReport& report) {
     std::vector<std::pair<std::string, std::string>> kv;
     kv.emplace_back("Software", "Lucent (SPBR, shading as opacity control)");
-    kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(report.resolved, report.camera));
+    RenderRequest used = report.resolved;
+    used.pointSizePx = report.pointSizePx;  // auto resolved: the command reproduces the image whatever auto becomes
+    kv.emplace_back("lucent:command", "lucent render" + EquivalentOptions(used, report.camera));
     kv.emplace_back("lucent:points", std::to_string(report.points));
     kv.emplace_back("lucent:repeat", std::to_string(r.repeat));
     kv.emplace_back("lucent:kd", fmt::format("{}", r.kd));
@@ -404,6 +514,7 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:light-world", Vec(report.lightWorld));
     kv.emplace_back("lucent:background", Vecf(r.background));
     kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
+    kv.emplace_back("lucent:point-size", fmt::format("{}", report.pointSizePx));
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
     if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
     return kv;
@@ -427,7 +538,8 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
         s += " --natural-density";
     }
     if (r.opacityBy) s += " --opacity-by " + FormatOpacityBy(*r.opacityBy);
-    s += fmt::format(" --point-size {} --seed {}", r.pointSizePx, r.seed);
+    s += r.pointSizePx ? fmt::format(" --point-size {}", *r.pointSizePx) : std::string(" --point-size auto");
+    s += fmt::format(" --seed {}", r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));
     return s;

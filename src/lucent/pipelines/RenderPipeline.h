@@ -59,9 +59,9 @@ struct RenderRequest {
     // it at 0.8), in place of `opacity`; one value is for every input; empty: `opacity`.
     std::vector<double> inputOpacity;
     std::optional<OpacityByAttribute> opacityBy;       // per class, over the targets above
-    double pointSizePx = 1;                            // side at the look-at distance
+    std::optional<double> pointSizePx;                 // side at the look-at distance; unset: auto (see PrepareRender)
     bool shading = true;
-    std::optional<ColourMode> colour;                  // unset: rgb unless all black, else intensity unless all zero, else grey
+    std::optional<ColourMode> colour;                  // unset: rgb unless constant, else intensity unless constant, else grey
     std::uint64_t seed = 1;
     int threads = 0;
     Backend backend = Backend::Cpu;
@@ -90,7 +90,8 @@ std::vector<std::uint64_t> FramingSampleIds(std::uint64_t pointCount);
 
 // The camera the request asks for: FrameBounds over the bounds of the bulk of the
 // cloud (0.1% of stray points per axis and side left out), with each given option
-// replacing its default.
+// replacing its default. A cloud with no extent (one point, or points that coincide)
+// is framed as a cube of side 1 world unit centred on it.
 camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud);
 
 // The cloud as the renderer reads it, made once from the caller's cloud (which it
@@ -125,6 +126,7 @@ struct RenderReport {
     Eigen::Vector3d lightWorld;
     RenderRequest resolved;           // the request with up and a named light made explicit
     double crossSection = 0;          // s, world units squared
+    double pointSizePx = 1;           // the side s came from, at the look-at distance (auto resolved)
     std::size_t points = 0;           // input points (finite)
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
     std::size_t draws = 0;            // point draws over all subsets
@@ -157,6 +159,8 @@ struct PreparedRender {
 // the preparation's time), so a viewer rebuilding after such a change does not redo it.
 // With targets per input or class, each group of one target is estimated among its own
 // points, and again only when its points change (see OpacityGroups.h).
+// An unset point size is chosen here (spbr::ChoosePointSize over that estimate, 1 without
+// opacity control) and said in one note through job.warn.
 Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
 
 // A progressive renderer of the request's back end over `buffer` (which must outlive
@@ -181,7 +185,8 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
                                                                 const RenderReport& report);
 
 // The `lucent render` options that reproduce the request's view exactly (camera made
-// explicit), e.g. for the viewer's "copy as command".
+// explicit), e.g. for the viewer's "copy as command". An unset point size is written
+// `--point-size auto`; DescribeRender writes the size the render used.
 std::string EquivalentOptions(const RenderRequest& request, const camera::Camera& camera);
 
 }  // namespace lucent::pipelines

@@ -125,6 +125,77 @@ Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPo
     return result;
 }
 
+PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                                const camera::Camera& camera, double opacity, double maxShortFraction, int threads) {
+    const std::optional<double> target[1] = {opacity};
+    return ChoosePointSize(cloud, areaPerPoint, {}, target, camera, maxShortFraction, threads);
+}
+
+PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                                std::span<const std::uint16_t> groupOfPoint,
+                                std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
+                                double maxShortFraction, int threads) {
+    constexpr std::size_t kRungs = kPointSizeLadderPx.size();
+    PointSizeChoice choice;
+    const std::size_t n = std::min(cloud.Size(), areaPerPoint.size());
+    LUCENT_CHECK(groupOfPoint.empty() ? !groupOpacity.empty() : groupOfPoint.size() >= n);
+    // q = a -ln(1 - A) / f^2, f the pixel footprint at the look-at distance: a point is
+    // short at side p (pixels) when q > p^2. Per group; NaN where a group has no target.
+    const double footprint = camera.PixelFootprintAt(camera.LookAtDistance());
+    std::vector<double> toQOfGroup(groupOpacity.size(), std::numeric_limits<double>::quiet_NaN());
+    bool anyTarget = false;
+    for (std::size_t g = 0; g < groupOpacity.size(); ++g) {
+        const std::optional<double>& opacity = groupOpacity[g];
+        if (!opacity || !(*opacity > 0 && *opacity < 1)) continue;
+        toQOfGroup[g] = -std::log(1.0 - *opacity) / (footprint * footprint);
+        anyTarget = true;
+    }
+    if (n == 0 || !anyTarget || !(footprint > 0)) return choice;
+    // A point claims at most the area the ladder's largest side can close (q = 64 at
+    // 8 px): beyond that its neighbourhood is empty space (a stray point, the fringe of
+    // a scan) that no choice here changes, and 34 stray points of the lion scan would
+    // otherwise claim 8% of its area. So a weight is at most 2^18 units and no sum of
+    // fewer than 2^46 points overflows.
+    constexpr double kUnitsPerQ = 4096;
+    const double maxQ = kPointSizeLadderPx.back() * kPointSizeLadderPx.back();
+    std::array<double, kRungs> sideSquared;
+    for (std::size_t k = 0; k < kRungs; ++k) sideSquared[k] = kPointSizeLadderPx[k] * kPointSizeLadderPx[k];
+
+    const camera::PixelProjection pr = camera::MakePixelProjection(camera, cloud.origin);
+    const float width = float(camera.width), height = float(camera.height);
+    // area[b]: the area of the visible points short at the first b rungs exactly.
+    std::uint64_t area[kRungs + 1] = {};
+    const int threadCount = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel for num_threads(threadCount) schedule(static) reduction(+ : area[:kRungs + 1])
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3f d = cloud.Local(i) - pr.eye;
+        const float depth = d.dot(pr.forward);
+        if (!pr.orthographic && !(depth > 0)) continue;
+        const float scale = pr.orthographic ? pr.pxPerWorld : pr.focalPx / depth;
+        const float px = pr.cx + scale * d.dot(pr.right), py = pr.cy - scale * d.dot(pr.up);
+        if (!(px >= 0 && px < width && py >= 0 && py < height)) continue;
+        const double toQ = toQOfGroup[groupOfPoint.empty() ? 0 : groupOfPoint[i]];
+        if (!(toQ > 0)) continue;  // hidden, or at its natural density
+        const double q = double(areaPerPoint[i]) * toQ;
+        if (!(q > 0) || !std::isfinite(q)) continue;  // no measurable area (duplicates)
+        std::size_t rungsShort = 0;
+        while (rungsShort < kRungs && q > sideSquared[rungsShort]) ++rungsShort;
+        area[rungsShort] += std::uint64_t(std::round(std::min(q, maxQ) * kUnitsPerQ));
+    }
+    std::uint64_t total = 0;
+    for (std::uint64_t a : area) total += a;
+    if (total == 0) return choice;
+    std::uint64_t shortArea = total - area[0];  // short at rung 0: every bucket above 0
+    bool chosen = false;
+    for (std::size_t k = 0; k < kRungs; ++k) {
+        choice.shortAreaFraction[k] = double(shortArea) / double(total);
+        if (!chosen && choice.shortAreaFraction[k] <= maxShortFraction) choice.pointSizePx = kPointSizeLadderPx[k], chosen = true;
+        shortArea -= area[k + 1];
+    }
+    if (!chosen) choice.pointSizePx = kPointSizeLadderPx.back(), choice.reached = false;
+    return choice;
+}
+
 Result<Multiplicities> MultiplicitiesForGroups(std::span<const float> areaPerPoint,
                                                std::span<const std::uint16_t> groupOfPoint,
                                                std::span<const std::optional<double>> groupOpacity,

@@ -39,6 +39,13 @@ private:
     struct Size {
         int width = 0, height = 0;
     };
+    // The panel is a strip at the window's left, and the image fills the rest, so the
+    // first view (framed for that part) is not hidden behind it. Screen coordinates.
+    static constexpr int kPanelWidth = 340;
+    // The image's part of the framebuffer: x from `left`, full height.
+    struct ViewRegion {
+        int left = 0, width = 0, height = 0;
+    };
     // The progressive image in the window and the frame budget that refines it.
     struct Refinement {
         spbr::FrameSettings shown;  // what the back end's image is of
@@ -52,7 +59,8 @@ private:
         int repeat = 100;
         bool opacityOn = true;
         float opacity = 0.5f;
-        float pointSizePx = 1;
+        float pointSizePx = 1;       // shown: under auto, the side the last build chose
+        bool pointSizeAuto = true;   // rebuilds choose the side again (as --point-size auto)
         bool pending = false;  // rebuild before the next frame
         bool keepS = true;     // L_R, opacity: keep s; point size: derive s anew
         // One slider per input when there are several; used once one is moved (or the
@@ -107,6 +115,7 @@ private:
     Result<void> Prepare(bool keepCamera);
     Result<void> Rebuild();  // for the panel's points settings
     Size FramebufferSize() const;
+    ViewRegion View() const;
     spbr::FrameSettings CurrentFrame(int width, int height) const { return FrameWithLight(width, height, lightDir_); }
     spbr::FrameSettings FrameWithLight(int width, int height, const Eigen::Vector3d& light) const;
     int RefineImage(int fw, int fh);  // returns the subsets drawn
@@ -116,7 +125,7 @@ private:
     void SetLightFromView(const Eigen::Vector3d& viewDir);
     Eigen::Vector3d LightInView() const;
     static Eigen::Vector3d SpherePoint(double x, double y);
-    void PickAt(int px, int py);
+    void PickAt(int px, int py);  // pixel in the view region
     void ApplyPickedLayer();
     void DrawPickMarker();
     // Files and the command line.
@@ -127,7 +136,7 @@ private:
     std::string Command() const;
     void Note(std::string text);
     void TimingStep(double frameSeconds, int subsetsThisFrame);
-    Result<void> RunAutoActions(int fw, int fh);
+    Result<void> RunAutoActions();
     // The panel (ViewerPanel.cpp).
     void Panel();
     void LightWidget();
