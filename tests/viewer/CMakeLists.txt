@@ -1,5 +1,5 @@
 lucent_add_test(viewer
-  SOURCES ViewStateTest.cpp FrameEqualityTest.cpp
+  SOURCES ViewStateTest.cpp FrameEqualityTest.cpp HighlightListTest.cpp
   LIBS lucent::viewer lucent::render_cpu lucent::pipelines lucent::io)
 
 # The whole command under Xvfb (both back ends) and headless; label gpu like the GL tests.

@@ -44,4 +44,13 @@ EOF
   grep -Eq "^timing \($backend back end, 320x240, 20000 points, L_R = 24\): orbiting, median frame [0-9.]+ ms .* over 59 frames" \
     "$out/log.txt" || { echo "$backend: no timing line"; exit 1; }
 done
+# The Highlight list: one row sets the light by name (the same path as a click).
+"$lucent" generate building --points 60000 --normals -o "$work/building.ply" -q
+xvfb-run -a -s "-screen 0 800x600x24" "$lucent" view "$work/building.ply" --size 200x150 --repeat 4 --backend cpu \
+  --auto-frames 1 --auto-screenshot "$work/hl.png" --output-dir "$work" -q \
+  --auto-actions highlight:floors,highlight:walls-1,copy-command > "$work/hl.txt"
+cat "$work/hl.txt"
+grep -qxF "light floors: 0.0000,0.0000,1.0000 (world)" "$work/hl.txt" || { echo "highlight floors did not set the light"; exit 1; }
+grep -q "^light walls-1: " "$work/hl.txt" || { echo "highlight walls-1 did not set the light"; exit 1; }
+grep -q "^lucent render .* --light-space world" "$work/hl.txt" || { echo "the copied command lacks the highlight"; exit 1; }
 echo "ok"

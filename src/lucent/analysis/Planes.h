@@ -18,7 +18,7 @@ namespace lucent::analysis {
 struct Plane {
     double offset = 0;                    // d . p of its points (world), d the signed direction
     double fraction = 0;                  // of the sample's weight (area)
-    Eigen::Vector3d extentMin, extentMax; // bounds of its points, world
+    Eigen::Vector3d extentMin = Eigen::Vector3d::Zero(), extentMax = Eigen::Vector3d::Zero();  // bounds of its points, world
 };
 
 struct PlaneOptions {

@@ -500,6 +500,13 @@ Result<void> App::RunAutoActions() {
             if (points_.pending) LUCENT_TRY(Rebuild());
         } else if (action == "copy-command") {
             Note(Command());
+        } else if (action.rfind("highlight:", 0) == 0) {  // highlight:LABEL, a row of the Highlight list
+            if (!cloud_.orientations) return Fail("highlight: the scan has no orientations (no normals)");
+            const std::string label = action.substr(10);
+            bool found = false;
+            for (const HighlightRow& row : HighlightRows(*cloud_.orientations))
+                if (row.label == label && !found) Highlight(row), found = true;
+            if (!found) return Fail("highlight: no row '" + label + "' in the Highlight list");
         } else if (action == "timing") {
             timing_ = {};
             timing_.framesLeft = Timing::kFrames;

@@ -14,6 +14,7 @@
 #include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/spbr/FrameSettings.h"
 #include "lucent/spbr/Picking.h"
+#include "lucent/viewer/HighlightList.h"
 #include "lucent/viewer/RenderBackend.h"
 #include "lucent/viewer/Viewer.h"
 
@@ -140,6 +141,8 @@ private:
     // The panel (ViewerPanel.cpp).
     void Panel();
     void LightWidget();
+    void HighlightPanel();
+    void Highlight(const HighlightRow& row);  // sets the light; also the highlight:NAME action
 
     PointCloud input_;                  // the cloud as read, until the first Prepare cleans it into cloud_
     pipelines::PreparedCloud cloud_;    // cleaned once, with its density estimate, kept across rebuilds

@@ -8,6 +8,9 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include <fmt/core.h>
+
+#include "lucent/viewer/HighlightList.h"
 #include "lucent/viewer/ViewerApp.h"
 
 namespace lucent::viewer {
@@ -18,6 +21,51 @@ constexpr const char* kViewPresets[] = {"front", "back", "left", "right", "top",
 constexpr const char* kWorldPresets[] = {"top", "bottom", "+x", "-x", "+y", "-y", "+z", "-z"};
 
 }  // namespace
+
+// One click lights a part of the scan by what it is (HighlightList.h); planes are listed
+// under their direction's row, which opens them.
+void App::HighlightPanel() {
+    if (!cloud_.orientations || !ImGui::CollapsingHeader("Highlight", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    const auto rows = HighlightRows(*cloud_.orientations);
+    bool open = true;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const HighlightRow& row = rows[i];
+        const bool direction = row.light.rfind("dir:", 0) == 0 && !row.plane;
+        if (direction) {
+            ImGui::SetNextItemOpen(false, ImGuiCond_Once);
+            open = ImGui::TreeNodeEx(row.label.c_str(), ImGuiTreeNodeFlags_SpanAvailWidth, "%s  %.0f%%", row.label.c_str(),
+                                     100 * row.fraction);
+            if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) Highlight(row);
+            // The direction's planes follow; close its node after them.
+            std::size_t end = i + 1;
+            while (end < rows.size() && rows[end].plane) ++end;
+            if (open) {
+                for (std::size_t k = i + 1; k < end; ++k) {
+                    ImGui::PushID(int(k));
+                    if (ImGui::Selectable(fmt::format("{}  {:.1f}%", rows[k].label, 100 * rows[k].fraction).c_str()))
+                        Highlight(rows[k]);
+                    ImGui::PopID();
+                }
+                ImGui::TreePop();
+            }
+            i = end - 1;
+            continue;
+        }
+        ImGui::PushID(int(i));
+        if (ImGui::Selectable(fmt::format("{}  {:.0f}% of the surface", row.label, 100 * row.fraction).c_str())) Highlight(row);
+        ImGui::PopID();
+    }
+    ImGui::TextDisabled("right-click a direction to light it whole");
+}
+
+void App::Highlight(const HighlightRow& row) {
+    auto d = HighlightDirection(row, *cloud_.orientations, camera_);
+    if (!d) return Note(d.error());
+    request_.light.space = shading::LightSpace::World;
+    request_.light.sceneName.clear();
+    lightDir_ = *d;
+    Note(fmt::format("light {}: {:.4f},{:.4f},{:.4f} (world)", row.label, d->x(), d->y(), d->z()));
+}
 
 void App::Panel() {
     // A strip at the left, the image beside it (see kPanelWidth); it scrolls if the window is short.
@@ -62,6 +110,7 @@ void App::Panel() {
                                pick_.result.layers.size());
         else ImGui::TextDisabled("Ctrl+click a surface to light it");
     }
+    HighlightPanel();
     if (ImGui::CollapsingHeader("Shading", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::SliderFloat("k_d", &request_.kd, 0, 1);
         ImGui::SliderFloat("k_a", &request_.ka, 0, 1);
