@@ -130,6 +130,15 @@ TEST(UpDirection, TheCubeAndAPlaneGiveNoClearAnswerAndTheConventionIsSaid) {
     EXPECT_NE(p.upReason.find("-Y convention"), std::string::npos) << p.upReason;
 }
 
+TEST(UpDirection, AHandfulOfPointsKeepsTheConvention) {
+    PointCloud few = Generated(scene::SceneKind::Building, 900);
+    Rotate(few, Eigen::AngleAxisf(-float(M_PI) / 2, Eigen::Vector3f::UnitX()).toRotationMatrix());
+    const SceneOrientations o = Analyse(few);
+    EXPECT_FALSE(o.upFromData);
+    EXPECT_EQ(o.up, Eigen::Vector3d::UnitZ());
+    EXPECT_NE(o.upReason.find("too few points with normals (900)"), std::string::npos) << o.upReason;
+}
+
 TEST(UpDirection, DepthCameraImagesAreYDownByConvention) {
     PointCloud c;
     c.depthCameraImage = true;

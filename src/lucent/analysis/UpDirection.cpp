@@ -13,6 +13,7 @@
 namespace lucent::analysis {
 namespace {
 
+constexpr std::size_t kMinSamplePoints = 1000;  // fewer: a handful of points says nothing of up
 constexpr double kMinCandidateFraction = 0.08;
 constexpr double kMinEndPlaneFraction = 0.02;
 constexpr double kEndBand = 0.15;        // of the extent, at the bottom and at the top
@@ -118,6 +119,10 @@ UpChoice ChooseUp(const SurfaceSample& s, const NormalClusters& clusters, const 
     choice.up = convention.up;
     if (s.Size() == 0) {
         choice.reason = "no normals to read it from: " + convention.name;
+        return choice;
+    }
+    if (s.Size() < kMinSamplePoints) {
+        choice.reason = fmt::format("too few points with normals ({}) to read it from: {}", s.Size(), convention.name);
         return choice;
     }
     std::vector<Candidate> candidates;

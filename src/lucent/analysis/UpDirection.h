@@ -3,7 +3,8 @@
 // Y-up (graphics PLYs, some LAS exports) or Y-down (depth cameras), and a building framed
 // on its side is the first thing a new user sees.
 //
-// Rule: a candidate is a dominant direction (NormalClusters) holding at least 8% of the
+// Rule (on a sample of at least 1,000 points with normals; fewer keep the convention):
+// a candidate is a dominant direction (NormalClusters) holding at least 8% of the
 // surface, with another dominant direction perpendicular to it (walls standing on a
 // floor: a lone family of planes could be a floor or a wall seen face-on), along which
 // the cloud is not flat, and with a plane of at least 2% of the surface in the bottom or
