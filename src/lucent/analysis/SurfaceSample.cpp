@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 #include "lucent/core/Random.h"
 
 namespace lucent::analysis {
@@ -62,15 +64,30 @@ SurfaceSample SampleSurface(const PointCloud& cloud, std::uint64_t firstId, std:
     if (pointCount == 0) pointCount = cloud.Size();
     const std::uint64_t threshold = SampleThreshold(pointCount);
     const std::uint64_t key = StreamKey(kSurfaceSampleSeed, 0);
-    const std::size_t expected = std::size_t(std::min<std::uint64_t>(cloud.Size(), kMaxSurfaceSamples * 11 / 10));
-    s.position.reserve(expected), s.normal.reserve(expected);
-    for (std::size_t i = 0; i < cloud.Size(); ++i) {
-        if (HashWithKey(key, firstId + i) > threshold) continue;
-        const Eigen::Vector3f p = cloud.Local(i), n(cloud.nx[i], cloud.ny[i], cloud.nz[i]);
-        const float len = n.norm();
-        if (!p.allFinite() || !(len > 0.5f) || !std::isfinite(len)) continue;
-        s.position.push_back(p), s.normal.push_back(n / len);
+    // The members, found in parallel by contiguous chunks and joined in chunk order, so
+    // the sample's order is the ids' whatever the thread count.
+    const std::size_t size = cloud.Size();
+    const int chunks = std::max(1, std::min(omp_get_max_threads(), int(size / 65536) + 1));
+    std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(chunks));
+    const double fraction = std::min(1.0, double(kMaxSurfaceSamples) / double(std::max<std::uint64_t>(pointCount, 1)));
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+    for (int c = 0; c < chunks; ++c) {
+        const std::size_t begin = size * std::size_t(c) / std::size_t(chunks), end = size * std::size_t(c + 1) / std::size_t(chunks);
+        auto& mine = members[std::size_t(c)];
+        mine.reserve(std::size_t(1.1 * fraction * double(end - begin)) + 64);
+        for (std::size_t i = begin; i < end; ++i)
+            if (HashWithKey(key, firstId + i) <= threshold) mine.push_back(i);
     }
+    std::size_t total = 0;
+    for (const auto& m : members) total += m.size();
+    s.position.reserve(total), s.normal.reserve(total);
+    for (const auto& m : members)
+        for (const std::size_t i : m) {
+            const Eigen::Vector3f p = cloud.Local(i), n(cloud.nx[i], cloud.ny[i], cloud.nz[i]);
+            const float len = n.norm();
+            if (!p.allFinite() || !(len > 0.5f) || !std::isfinite(len)) continue;
+            s.position.push_back(p), s.normal.push_back(n / len);
+        }
     const std::size_t n = s.Size();
     if (n == 0) return s;
 

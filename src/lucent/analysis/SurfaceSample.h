@@ -1,6 +1,7 @@
 #pragma once
-// The sample of a cloud's surface that the orientation analysis reads: about 200,000
-// points with a normal (plenty for directions and for planes down to 1% of the surface), each weighted by the surface area it stands for.
+// The sample of a cloud's surface that the orientation analysis reads: about 100,000
+// points with a normal (plenty for directions, and 1,000 points for a plane of 1% of the
+// surface), each weighted by the surface area it stands for.
 //
 // Which points: point `id` (its global id) is in the sample when HashIndex(seed, id) falls
 // below a threshold set by the cloud's point count alone, so parts of a cloud held by
@@ -12,7 +13,7 @@
 // cloud can sum. The voxel side is chosen from the sample's bounds so that an occupied
 // voxel holds about 8 samples.
 //
-// Memory: 28 bytes per sampled point (6 MB at most), plus up to 28 during the voxel count.
+// Memory: 28 bytes per sampled point (3 MB at most), plus up to 28 during the voxel count.
 #include <cstdint>
 #include <vector>
 
@@ -23,7 +24,7 @@
 namespace lucent::analysis {
 
 inline constexpr std::uint64_t kSurfaceSampleSeed = 0x0417'5eed;
-inline constexpr std::uint64_t kMaxSurfaceSamples = 200'000;
+inline constexpr std::uint64_t kMaxSurfaceSamples = 100'000;
 
 // Whether point `id` of a cloud of `pointCount` points is in the sample (all of them
 // when pointCount <= kMaxSurfaceSamples).
