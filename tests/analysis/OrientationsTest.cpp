@@ -82,6 +82,26 @@ TEST(Orientations, TheBuildingHasItsFloorsWallsAndRoofSlopes) {
     EXPECT_LE(sum, 1.0 + 1e-6);  // float weights summed
 }
 
+// A floor 0.8 degrees off level under a level ceiling: one direction, and each is one
+// plane (the floor's offsets spread over 14 cm along the shared axis).
+TEST(Planes, APlaneSlightlyOffTheDirectionIsStillOnePlane) {
+    PointCloud c;
+    Rng rng(3);
+    const float slope = std::tan(0.8f * float(M_PI) / 180);
+    const Eigen::Vector3f tilted = Eigen::Vector3f(-slope, 0, 1).normalized();
+    for (int i = 0; i < 60000; ++i) {
+        const float x = rng.Uniform(0.f, 10.f), y = rng.Uniform(0.f, 10.f);
+        const bool floor = i % 2 == 0;
+        c.x.push_back(x), c.y.push_back(y), c.z.push_back(floor ? slope * x : 3.0f);
+        c.nx.push_back(floor ? tilted.x() : 0), c.ny.push_back(0), c.nz.push_back(floor ? tilted.z() : 1);
+    }
+    const SceneOrientations o = Analyse(c);
+    ASSERT_EQ(o.directions.size(), 1u);
+    ASSERT_EQ(o.directions[0].planes.size(), 2u);
+    EXPECT_NEAR(o.directions[0].planes[0].fraction, 0.5, 0.05);
+    EXPECT_NEAR(o.directions[0].planes[1].fraction, 0.5, 0.05);
+}
+
 TEST(Orientations, AreDeterministic) {
     const SceneOrientations a = Analyse(Building()), b = Analyse(Building());
     ASSERT_EQ(a.directions.size(), b.directions.size());

@@ -7,8 +7,10 @@
 namespace lucent::analysis {
 namespace {
 
-constexpr int kWindowHalf = 2;    // a plane: five bins
-constexpr int kSuppressHalf = 4;  // the next window centre 5 bins away: slabs never share a point
+constexpr std::size_t kWindowHalf = 2;    // a plane: five bins
+constexpr std::size_t kSuppressHalf = 4;  // the next window centre 5 bins away: slabs never share a point
+constexpr double kGrowShare = 0.25;      // a neighbouring bin joins a plane holding this share of its peak bin
+constexpr std::size_t kMaxSlabBins = 40;  // ... up to this thickness (4 voxel sides)
 constexpr std::size_t kMaxBins = 1 << 20;
 
 }  // namespace
@@ -23,14 +25,14 @@ std::vector<Plane> FindPlanes(const SurfaceSample& s, const NormalClusters& clus
     std::vector<float> offset(members.size());
     for (std::size_t k = 0; k < members.size(); ++k) offset[k] = nf.dot(s.position[members[k]]);
     const auto [lo, hi] = std::minmax_element(offset.begin(), offset.end());
-    const double first = *lo, range = double(*hi) - first;
+    const double lowest = *lo, range = double(*hi) - lowest;
 
     const double width = std::max({s.voxelSize / 10, range / double(kMaxBins - 1), 1e-9});
     const std::size_t bins = std::size_t(range / width) + 1;
     std::vector<std::uint32_t> binOf(members.size());
     std::vector<double> histogram(bins, 0);
     for (std::size_t k = 0; k < members.size(); ++k) {
-        binOf[k] = std::uint32_t(std::min(bins - 1, std::size_t((double(offset[k]) - first) / width)));
+        binOf[k] = std::uint32_t(std::min(bins - 1, std::size_t((double(offset[k]) - lowest) / width)));
         histogram[binOf[k]] += s.weight[members[k]];
     }
 
@@ -49,10 +51,19 @@ std::vector<Plane> FindPlanes(const SurfaceSample& s, const NormalClusters& clus
         for (std::size_t c = 0; c < bins; ++c)
             if (const double w = window(c); w > bestWeight) bestWeight = w, best = c;
         if (bestWeight < options.minFraction * s.totalWeight) break;
-        for (std::size_t b = best >= kWindowHalf ? best - kWindowHalf : 0; b <= std::min(bins - 1, best + kWindowHalf); ++b)
-            planeOfBin[b] = found;
-        for (std::size_t b = best >= kSuppressHalf ? best - kSuppressHalf : 0; b <= std::min(bins - 1, best + kSuppressHalf); ++b)
-            histogram[b] = 0;
+        std::size_t first = best >= kWindowHalf ? best - kWindowHalf : 0, last = std::min(bins - 1, best + kWindowHalf);
+        double peakBin = 0;
+        for (std::size_t b = first; b <= last; ++b) peakBin = std::max(peakBin, histogram[b]);
+        // Grow over neighbouring bins that are still well filled: a plane not quite
+        // parallel to the direction (a ceiling off level by a degree) spreads its offsets.
+        // A gap (the inside of a slab or a wall) stops it.
+        const auto filled = [&](std::size_t b) { return planeOfBin[b] == kNoPlane && histogram[b] >= kGrowShare * peakBin; };
+        while (first > 0 && last - first < kMaxSlabBins && filled(first - 1)) --first;
+        while (last + 1 < bins && last - first < kMaxSlabBins && filled(last + 1)) ++last;
+        for (std::size_t b = first; b <= last; ++b)
+            if (planeOfBin[b] == kNoPlane) planeOfBin[b] = found;
+        const std::size_t margin = kSuppressHalf - kWindowHalf;
+        for (std::size_t b = first >= margin ? first - margin : 0; b <= std::min(bins - 1, last + margin); ++b) histogram[b] = 0;
         ++found;
     }
 

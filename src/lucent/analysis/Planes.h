@@ -4,8 +4,11 @@
 //
 // Method: the offsets d . p (world units) of the direction's member points are binned at
 // a tenth of the sample's voxel side; the five-bin window holding the most weight is a
-// plane (its offset the weighted mean of its points), the bins within four of its centre
-// are then taken out (so planes never share points), and so on while a window holds `minFraction` of the sample.
+// plane, grown over the neighbouring bins holding a quarter of its peak bin (a plane a
+// degree off the direction spreads its offsets; the empty inside of a wall stops it) up
+// to 40 bins; its offset is the weighted mean of its points; the bins within two of it
+// are then taken out (so planes never share points), and so on while a window holds
+// `minFraction` of the sample.
 #include <vector>
 
 #include <Eigen/Core>
