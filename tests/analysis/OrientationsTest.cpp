@@ -135,6 +135,21 @@ TEST(UpDirection, FindsATiltedBuildingsUpWithinTwoDegrees) {
     }
 }
 
+TEST(UpDirection, WithinFiveDegreesOfTheConventionItIsTheConvention) {
+    for (const float degrees : {4.0f, 8.0f}) {
+        PointCloud cloud = Building();
+        const Eigen::Matrix3f tilt = Eigen::AngleAxisf(degrees * float(M_PI) / 180, Eigen::Vector3f::UnitY()).toRotationMatrix();
+        Rotate(cloud, tilt);
+        const SceneOrientations o = Analyse(cloud);
+        if (degrees < 5) {
+            EXPECT_EQ(o.up, Eigen::Vector3d::UnitZ()) << o.upReason;
+            EXPECT_NE(o.upReason.find("from the +Z convention, taken as it"), std::string::npos) << o.upReason;
+        } else {
+            EXPECT_LT(DegreesBetween(o.up, (tilt * Eigen::Vector3f::UnitZ()).cast<double>()), 2.0) << o.upReason;
+        }
+    }
+}
+
 TEST(UpDirection, TheCubeAndAPlaneGiveNoClearAnswerAndTheConventionIsSaid) {
     const SceneOrientations cube = Analyse(Generated(scene::SceneKind::Cube, 200000));
     EXPECT_FALSE(cube.upFromData);

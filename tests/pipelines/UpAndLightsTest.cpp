@@ -122,9 +122,10 @@ TEST(UpAuto, AGivenUpWinsAndNoShadingKeepsTheConvention) {
 //                       give no answer and the depth-camera convention decides.
 //   pcl_room_scan       +Z: a floor at z = -1.3 and a ceiling at 1.65; tables (z -0.2)
 //                       and chairs (-0.6) crowd toward the lower plane (a z histogram).
-//   everything else     +Z: aerial and terrestrial LAS, PTS and E57 (ground below; the
-//                       default renders show them upright), the lion statue on its
-//                       plinth (found 4 degrees off +Z, from its sloping base).
+//   everything else     +Z: aerial and terrestrial LAS and PTS (ground below; the default
+//                       renders show them upright), the lion statue on its plinth (its
+//                       base slopes 4 degrees; within 5 of the convention, so +Z exactly).
+// Every one comes out exactly on its axis.
 TEST(UpAuto, EveryRealScanStandsTheWayItWasScanned) {
     const fs::path root = LUCENT_SHARED_DATA_DIR;
     if (!fs::exists(root)) GTEST_SKIP() << root << " absent (shared data not checked out)";
@@ -143,7 +144,7 @@ TEST(UpAuto, EveryRealScanStandsTheWayItWasScanned) {
         job.note = [&](std::string_view n) { if (note.empty()) note = std::string(n); };
         auto result = RenderCloud(std::move(*cloud), r, job);
         ASSERT_TRUE(result) << entry.path() << ": " << result.error();
-        EXPECT_LT(Degrees(result->report.up, truth), 5.0) << entry.path() << ": " << note;
+        EXPECT_EQ(result->report.up, truth) << entry.path() << ": " << note;
         ++checked;
     }
     EXPECT_GE(checked, 10);

@@ -22,6 +22,7 @@ constexpr double kClearMargin = 1.5;
 constexpr double kMedianTie = 0.02;
 constexpr double kPerpendicularDegrees = 10;  // within this of 90 degrees
 constexpr double kConventionSignDegrees = 45;
+constexpr double kConventionSnapDegrees = 5;
 
 // Weighted 1%, 50% and 99% quantiles of the sample's offsets along a unit vector, from a
 // 4096-bin histogram over at most ~200k of them (exact enough for extents).
@@ -194,14 +195,22 @@ UpChoice ChooseUp(const SurfaceSample& s, const NormalClusters& clusters, const 
             sign = "floor and ceiling at its ends, the sign of " + convention.name;
         }
     }
-    const Eigen::Vector3d snapped = SnapToAxis(up);
-    const double offAxis = std::acos(std::clamp(snapped.dot(up.normalized()), -1.0, 1.0)) * 180 / std::numbers::pi;
+    // Near the convention: the convention itself (sloped ground, a plinth off level; a
+    // georeferenced scan is Z-up exactly). Else near an axis: that axis.
+    const Eigen::Vector3d unit = up.normalized();
+    const double offConvention = std::acos(std::clamp(unit.dot(convention.up), -1.0, 1.0)) * 180 / std::numbers::pi;
+    const bool toConvention = offConvention <= kConventionSnapDegrees;
+    const Eigen::Vector3d snapped = toConvention ? convention.up : SnapToAxis(up);
+    const double offAxis = std::acos(std::clamp(snapped.dot(unit), -1.0, 1.0)) * 180 / std::numbers::pi;
     choice.up = snapped;
     choice.fromData = true;
     choice.reason = fmt::format("planes at its ends, {:.0f}% of the surface faces along it, ", 100 * clusters.fraction[std::size_t(best.direction)]);
     choice.reason += candidates.size() > 1 ? fmt::format("{:.1f}x the next candidate", margin) : "the only candidate";
     choice.reason += "; " + sign;
-    if (snapped != up.normalized()) choice.reason += fmt::format("; snapped to the axis ({:.1f} deg off)", offAxis);
+    if (toConvention && snapped != unit)
+        choice.reason += fmt::format("; {:.1f} deg from {}, taken as it", offAxis, convention.name);
+    else if (snapped != unit)
+        choice.reason += fmt::format("; snapped to the axis ({:.1f} deg off)", offAxis);
     return choice;
 }
 

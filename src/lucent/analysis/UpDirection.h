@@ -12,7 +12,9 @@
 // fraction times sqrt(horizontal size / height) (scenes are wider than tall: rooms,
 // buildings, terrain). The best candidate wins when it scores at least 1.5 times the
 // next; otherwise the data give no clear answer and the convention of the file is used.
-// A winner within 2 degrees of a coordinate axis snaps to it (scans are usually
+// A winner within 5 degrees of the convention's up is the convention (a sloping ground
+// or plinth is likelier than a tilted scan, and georeferenced scans are Z-up exactly);
+// else within 2 degrees of a coordinate axis it snaps to that axis (scans are usually
 // levelled; axis-aligned scenes then render exactly as they would with --up).
 // Its sign: with an end plane at one end only, that end is the ground or floor (the top
 // of a scene is open: roof slopes, trees); with planes at both ends (floor and ceiling,
