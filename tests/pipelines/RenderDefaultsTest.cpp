@@ -48,6 +48,7 @@ TEST(RenderDefaults, ASparsePlaneReachesTheTargetOpacityWithNoOption) {
     std::vector<std::string> notes;
     JobControl job;
     job.warn = [&](std::string_view w) { notes.emplace_back(w); };
+    job.note = job.warn;
     auto result = RenderCloud(Plane(20000), FaceOn(1024), job);
     ASSERT_TRUE(result) << result.error();
     // q = 13.7 px^2 per point in the interior, so 4 px would close it; the points
@@ -78,6 +79,7 @@ TEST(RenderDefaults, AutoPointSizeWithATargetPerInput) {
     std::vector<std::string> notes;
     JobControl job;
     job.warn = [&](std::string_view w) { notes.emplace_back(w); };
+    job.note = job.warn;
     r.inputOpacity = {0.25, 0.1};
     auto two = RenderCloud(Plane(20000), r, job, {10000, 20000});
     ASSERT_TRUE(two) << two.error();

@@ -83,7 +83,7 @@ TEST(UpAuto, AYUpLasScanWithoutColourStandsUpAndIsNotBlack) {
     r.width = r.height = 256, r.repeat = 16;
     std::string note;
     JobControl job;
-    job.note = [&](std::string_view n) { if (note.empty()) note = std::string(n); };
+    job.note = [&](std::string_view n) { if (n.starts_with("up ")) note = std::string(n); };
     auto result = RenderCloud(std::move(*read), r, job);
     ASSERT_TRUE(result) << result.error();
     EXPECT_EQ(result->report.up, Eigen::Vector3d(0, 1, 0)) << note;
@@ -108,7 +108,7 @@ TEST(UpAuto, AGivenUpWinsAndNoShadingKeepsTheConvention) {
     r.up.reset(), r.shading = false;
     std::string note;
     JobControl job;
-    job.note = [&](std::string_view n) { note = std::string(n); };
+    job.note = [&](std::string_view n) { if (n.starts_with("up ")) note = std::string(n); };
     auto conventional = RenderCloud(bare, r, job);
     ASSERT_TRUE(conventional);
     EXPECT_EQ(conventional->report.up, Eigen::Vector3d(0, 0, 1));
@@ -141,7 +141,7 @@ TEST(UpAuto, EveryRealScanStandsTheWayItWasScanned) {
         r.width = r.height = 64, r.repeat = 4, r.opacity.reset();
         std::string note;
         JobControl job;
-        job.note = [&](std::string_view n) { if (note.empty()) note = std::string(n); };
+        job.note = [&](std::string_view n) { if (n.starts_with("up ")) note = std::string(n); };
         auto result = RenderCloud(std::move(*cloud), r, job);
         ASSERT_TRUE(result) << entry.path() << ": " << result.error();
         EXPECT_EQ(result->report.up, truth) << entry.path() << ": " << note;

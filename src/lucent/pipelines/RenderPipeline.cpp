@@ -407,7 +407,9 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     const RenderRequest& r = report.resolved;
     if (!request.light.sceneName.empty()) {
         const Eigen::Vector3d& d = r.light.direction;
-        job.Note(fmt::format("light {}: {:.6g},{:.6g},{:.6g} (world)", request.light.sceneName, d.x(), d.y(), d.z()));
+        // + 0.0 turns -0 into 0 for the printed line.
+        job.Note(fmt::format("light {}: {:.6g},{:.6g},{:.6g} (world)", request.light.sceneName, d.x() + 0.0, d.y() + 0.0,
+                             d.z() + 0.0));
     }
     report.points = cloud.Size();
     report.colour = prepared.colour;
@@ -422,7 +424,7 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     if (!r.pointSizePx && targets->noSurface) {
         // Nothing for the ladder to measure; its largest side makes the points easy to find.
         report.pointSizePx = spbr::kPointSizeLadderPx.back();
-        job.Warn(fmt::format("point size {} px (auto: no surface to close, the points coincide; --point-size to "
+        job.Note(fmt::format("point size {} px (auto: no surface to close, the points coincide; --point-size to "
                              "override)", report.pointSizePx));
     } else if (!r.pointSizePx && targets->needsArea) {
         // Each point counts with its group's target, on its group's own area estimate.
@@ -430,8 +432,11 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
         const spbr::PointSizeChoice choice = spbr::ChoosePointSize(cloud, prepared.areaPerPoint, g.groupOfPoint, g.target,
                                                                    report.camera, kAutoShortArea, r.threads);
         report.pointSizePx = choice.pointSizePx;
-        job.Warn(AutoPointSizeNote(choice, targets->single ? fmt::format("opacity {}", *g.target[0])
-                                                           : std::string("their target opacity")));
+        // A choice is a note; a ladder that ends short of its goal is a warning.
+        const std::string note = AutoPointSizeNote(
+            choice, targets->single ? fmt::format("opacity {}", *g.target[0]) : std::string("their target opacity"));
+        if (choice.reached) job.Note(note);
+        else job.Warn(note);
     }
     out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, report.pointSizePx));
     const spbr::FrameSettings& frame = out.frame;

@@ -64,7 +64,7 @@ void App::Highlight(const HighlightRow& row) {
     request_.light.space = shading::LightSpace::World;
     request_.light.sceneName.clear();
     lightDir_ = *d;
-    Note(fmt::format("light {}: {:.4f},{:.4f},{:.4f} (world)", row.label, d->x(), d->y(), d->z()));
+    Note(fmt::format("light {}: {:.4f},{:.4f},{:.4f} (world)", row.label, d->x() + 0.0, d->y() + 0.0, d->z() + 0.0));
 }
 
 void App::Panel() {
