@@ -24,55 +24,56 @@ constexpr double kPerpendicularDegrees = 10;  // within this of 90 degrees
 constexpr double kConventionSignDegrees = 45;
 constexpr double kConventionSnapDegrees = 5;
 
-// Weighted 1%, 50% and 99% quantiles of the sample's offsets along a unit vector, from a
-// 4096-bin histogram over at most ~200k of them (exact enough for extents).
+// Weighted histograms of the sample's offsets along a unit vector, over at most ~200k
+// of its points (quantiles need no more), in 4096 bins.
+constexpr int kHistogramBins = 4096;
+std::size_t HistogramStride(const SurfaceSample& s) { return std::max<std::size_t>(1, s.Size() / 200000); }
+
+struct OffsetHistogram {
+    double lo = 0, width = 1;
+    std::vector<double> bins = std::vector<double>(kHistogramBins, 0);
+    double total = 0;
+
+    void Add(int bin, double weight) { bins[std::size_t(std::min(kHistogramBins - 1, bin))] += weight, total += weight; }
+    // The centre of the first bin where the cumulative weight reaches q of the total;
+    // `otherwise` when the histogram is empty (or rounding never reaches it).
+    double Quantile(double q, double otherwise) const {
+        double sum = 0;
+        for (int b = 0; b < kHistogramBins && total > 0; ++b)
+            if ((sum += bins[std::size_t(b)]) >= q * total) return lo + (b + 0.5) * width;
+        return otherwise;
+    }
+};
+
+// Weighted 1%, 50% and 99% quantiles of the offsets (exact enough for extents).
 struct Spread {
     double low = 0, median = 0, high = 0;
     double Range() const { return high - low; }
 };
 
 Spread SpreadAlong(const SurfaceSample& s, const Eigen::Vector3d& axis) {
-    constexpr int kBins = 4096;
-    const std::size_t stride = std::max<std::size_t>(1, s.Size() / 200000);  // quantiles need no more
+    const std::size_t stride = HistogramStride(s);
     const Eigen::Vector3f a = axis.cast<float>();
     float lo = a.dot(s.position[0]), hi = lo;
     for (std::size_t i = 0; i < s.Size(); i += stride) lo = std::min(lo, a.dot(s.position[i])), hi = std::max(hi, a.dot(s.position[i]));
-    const double width = std::max(double(hi - lo), 1e-12) / kBins;
-    std::vector<double> histogram(kBins, 0);
-    for (std::size_t i = 0; i < s.Size(); i += stride)
-        histogram[std::size_t(std::min(kBins - 1, int(double(a.dot(s.position[i]) - lo) / width)))] += s.weight[i];
-    double total = 0;
-    for (double h : histogram) total += h;
-    const auto quantile = [&](double q) {
-        double sum = 0;
-        for (int b = 0; b < kBins; ++b) {
-            sum += histogram[std::size_t(b)];
-            if (sum >= q * total) return double(lo) + (b + 0.5) * width;
-        }
-        return double(hi);
-    };
-    return {quantile(0.01), quantile(0.5), quantile(0.99)};
+    OffsetHistogram h;
+    h.lo = double(lo), h.width = std::max(double(hi - lo), 1e-12) / kHistogramBins;
+    for (std::size_t i = 0; i < s.Size(); i += stride) h.Add(int(double(a.dot(s.position[i]) - lo) / h.width), s.weight[i]);
+    return {h.Quantile(0.01, hi), h.Quantile(0.5, hi), h.Quantile(0.99, hi)};
 }
 
-// The weighted median offset along axis of the points strictly between lo and hi (the
-// middle when there are none), from a histogram as above.
+// The weighted median offset of the points strictly between lo and hi (the middle when
+// there are none).
 double MedianBetween(const SurfaceSample& s, const Eigen::Vector3d& axis, double lo, double hi) {
-    constexpr int kBins = 4096;
-    const std::size_t stride = std::max<std::size_t>(1, s.Size() / 200000);
+    const std::size_t stride = HistogramStride(s);
     const Eigen::Vector3f a = axis.cast<float>();
-    const double width = std::max(hi - lo, 1e-12) / kBins;
-    std::vector<double> histogram(kBins, 0);
-    double total = 0;
+    OffsetHistogram h;
+    h.lo = lo, h.width = std::max(hi - lo, 1e-12) / kHistogramBins;
     for (std::size_t i = 0; i < s.Size(); i += stride) {
         const double t = double(a.dot(s.position[i]));
-        if (!(t > lo && t < hi)) continue;
-        histogram[std::size_t(std::min(kBins - 1, int((t - lo) / width)))] += s.weight[i];
-        total += s.weight[i];
+        if (t > lo && t < hi) h.Add(int((t - lo) / h.width), s.weight[i]);
     }
-    double sum = 0;
-    for (int b = 0; b < kBins; ++b)
-        if ((sum += histogram[std::size_t(b)]) >= total / 2 && total > 0) return lo + (b + 0.5) * width;
-    return 0.5 * (lo + hi);
+    return h.Quantile(0.5, 0.5 * (lo + hi));
 }
 
 void Perpendiculars(const Eigen::Vector3d& a, Eigen::Vector3d& u, Eigen::Vector3d& v) {

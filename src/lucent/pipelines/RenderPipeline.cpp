@@ -336,26 +336,20 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     // Up: given; else from the data when the normals are at hand; else the convention.
     const std::optional<Eigen::Vector3d> givenUp =
         r.up ? std::optional<Eigen::Vector3d>(r.up->normalized()) : std::nullopt;
-    if ((!givenUp || lightNeedsOrientations) && cloud.HasNormals()) {
-        analysis::OrientationOptions options;
-        options.givenUp = givenUp;
-        options.convention = analysis::ConventionalUp(cloud);
-        prepared.orientations = analysis::AnalyseOrientations(analysis::SampleSurface(cloud), options);
-    }
+    if ((!givenUp || lightNeedsOrientations) && cloud.HasNormals()) prepared.orientations = OrientationsOf(cloud, givenUp);
     if (givenUp) {
         prepared.up = *givenUp;
     } else if (prepared.orientations) {
         prepared.up = prepared.orientations->up;
-        prepared.upNote = fmt::format("up {} (auto: {}; --up to override)", analysis::FormatDirection(prepared.up),
-                                      prepared.orientations->upReason);
+        job.Note(fmt::format("up {} (auto: {}; --up to override)", analysis::FormatDirection(prepared.up),
+                             prepared.orientations->upReason));
     } else {
         const analysis::UpConvention convention = analysis::ConventionalUp(cloud);
         prepared.up = convention.up;
-        prepared.upNote = fmt::format("up {} ({}: no normals to read it from without shading; --up auto to read it, "
-                                      "--up to override)",
-                                      analysis::FormatDirection(prepared.up), convention.name);
+        job.Note(fmt::format("up {} ({}: no normals to read it from without shading; --up auto to read it, --up to "
+                             "override)",
+                             analysis::FormatDirection(prepared.up), convention.name));
     }
-    if (!prepared.upNote.empty()) job.Note(prepared.upNote);
 
     if (!r.colour) {
         // LoadScene has already judged each input of a scene; this is for a cloud given
@@ -373,25 +367,19 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     return prepared;
 }
 
-// The request as rendered: up made explicit, a scene-named light turned into its world
-// direction for the request's camera.
-Result<RenderRequest> ResolveRequest(const PreparedCloud& prepared, const RenderRequest& request) {
-    RenderRequest r = request;
-    r.up = prepared.up;
-    if (!r.light.sceneName.empty()) {
-        const camera::Camera camera = ResolveCamera(r, prepared.cloud);
-        analysis::SceneOrientations upOnly;
-        upOnly.up = prepared.up;
-        const analysis::SceneOrientations& o = prepared.orientations ? *prepared.orientations : upOnly;
-        auto direction = analysis::ResolveSceneLight(r.light.sceneName, o, camera);
-        LUCENT_TRY(direction);
-        r.light.direction = *direction;
-        r.light.space = shading::LightSpace::World;
-        // top and bottom keep their names (they follow --up in the equivalent command);
-        // the others become the vector they resolved to.
-        if (r.light.sceneName != "top" && r.light.sceneName != "bottom") r.light.sceneName.clear();
-    }
-    return r;
+// A scene-named light turned into its world direction for `camera`. top and bottom
+// keep their names (they follow --up in the equivalent command); the others become the
+// vector they resolved to.
+Result<void> ResolveNamedLight(const PreparedCloud& prepared, const camera::Camera& camera, shading::Light& light) {
+    if (light.sceneName.empty()) return {};
+    analysis::SceneOrientations upOnly;
+    upOnly.up = prepared.up;
+    auto direction = analysis::ResolveSceneLight(light.sceneName, prepared.orientations ? *prepared.orientations : upOnly, camera);
+    LUCENT_TRY(direction);
+    light.direction = *direction;
+    light.space = shading::LightSpace::World;
+    if (light.sceneName != "top" && light.sceneName != "bottom") light.sceneName.clear();
+    return {};
 }
 
 Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
@@ -400,10 +388,12 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     const auto start = std::chrono::steady_clock::now();
     PreparedRender out;
     RenderReport& report = out.report;
-    auto resolved = ResolveRequest(prepared, request);
-    LUCENT_TRY(resolved);
-    report.resolved = *resolved;
+    // The request as rendered: up made explicit, a named light resolved for its camera.
+    report.resolved = request;
+    report.resolved.up = prepared.up;
     report.up = prepared.up;
+    report.camera = ResolveCamera(report.resolved, cloud);
+    LUCENT_TRY(ResolveNamedLight(prepared, report.camera, report.resolved.light));
     const RenderRequest& r = report.resolved;
     if (!request.light.sceneName.empty()) {
         const Eigen::Vector3d& d = r.light.direction;
@@ -414,7 +404,6 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.points = cloud.Size();
     report.colour = prepared.colour;
     report.estimatedNormals = prepared.estimatedNormals;
-    report.camera = ResolveCamera(r, cloud);
     report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
     if (const auto w = shading::ValidateCoefficients(r.kd, r.ka); !w->empty()) job.Warn(*w);
 

@@ -109,7 +109,6 @@ struct PreparedCloud {
     std::size_t droppedPoints = 0;
     bool estimatedNormals = false;
     Eigen::Vector3d up{0, 0, 1};
-    std::string upNote;                      // "up +Y (auto: ...; --up to override)"
     std::optional<analysis::SceneOrientations> orientations;
     std::vector<std::size_t> inputEnds;  // as given, less the points dropped
     std::vector<float> areaPerPoint;     // the density estimate for opacity control, once computed

@@ -29,6 +29,13 @@ Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobCon
     return {};
 }
 
+analysis::SceneOrientations OrientationsOf(const PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp) {
+    analysis::OrientationOptions options;
+    options.givenUp = givenUp;
+    options.convention = analysis::ConventionalUp(cloud);
+    return analysis::AnalyseOrientations(analysis::SampleSurface(cloud), options);
+}
+
 Result<SceneAnalysis> AnalyseScene(PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp, int threads,
                                    const JobControl& job) {
     SceneAnalysis out;
@@ -38,10 +45,7 @@ Result<SceneAnalysis> AnalyseScene(PointCloud& cloud, const std::optional<Eigen:
     if (IsCancelled(job.cancel)) return Fail("cancelled");
     out.secondsNormals = SecondsSince(start);
     const auto analysisStart = std::chrono::steady_clock::now();
-    analysis::OrientationOptions options;
-    options.givenUp = givenUp;
-    options.convention = analysis::ConventionalUp(cloud);
-    out.orientations = analysis::AnalyseOrientations(analysis::SampleSurface(cloud), options);
+    out.orientations = OrientationsOf(cloud, givenUp);
     out.secondsAnalysis = SecondsSince(analysisStart);
     return out;
 }

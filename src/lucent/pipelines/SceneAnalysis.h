@@ -24,6 +24,10 @@ struct SceneAnalysis {
 Result<SceneAnalysis> AnalyseScene(PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp, int threads,
                                    const JobControl& job = {});
 
+// The orientations of a cloud that has normals, with the convention of its format for
+// when the data give no clear up. `givenUp` set: up is that.
+analysis::SceneOrientations OrientationsOf(const PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp);
+
 // Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives.
 Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job);
 
