@@ -45,6 +45,17 @@ struct PixelProjection {
     float pxPerWorld = 1;            // orthographic: pixels per world unit
     float cx = 0, cy = 0;            // image centre, in pixels
     bool orthographic = false;
+
+    // The pixel position (x right, y down) of a point given as an offset from the origin;
+    // false for a point at or behind the eye in perspective.
+    bool Project(const Eigen::Vector3f& offset, float& px, float& py) const {
+        const Eigen::Vector3f d = offset - eye;
+        const float depth = d.dot(forward);
+        if (!orthographic && !(depth > 0)) return false;
+        const float scale = orthographic ? pxPerWorld : focalPx / depth;
+        px = cx + scale * d.dot(right), py = cy - scale * d.dot(up);
+        return true;
+    }
 };
 
 PixelProjection MakePixelProjection(const Camera& camera, const Eigen::Vector3d& origin);

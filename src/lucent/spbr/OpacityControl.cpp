@@ -168,12 +168,8 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
     const int threadCount = threads > 0 ? threads : omp_get_max_threads();
 #pragma omp parallel for num_threads(threadCount) schedule(static) reduction(+ : area[:kRungs + 1])
     for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3f d = cloud.Local(i) - pr.eye;
-        const float depth = d.dot(pr.forward);
-        if (!pr.orthographic && !(depth > 0)) continue;
-        const float scale = pr.orthographic ? pr.pxPerWorld : pr.focalPx / depth;
-        const float px = pr.cx + scale * d.dot(pr.right), py = pr.cy - scale * d.dot(pr.up);
-        if (!(px >= 0 && px < width && py >= 0 && py < height)) continue;
+        float px = 0, py = 0;
+        if (!pr.Project(cloud.Local(i), px, py) || !(px >= 0 && px < width && py >= 0 && py < height)) continue;
         const double toQ = toQOfGroup[groupOfPoint.empty() ? 0 : groupOfPoint[i]];
         if (!(toQ > 0)) continue;  // hidden, or at its natural density
         const double q = double(areaPerPoint[i]) * toQ;

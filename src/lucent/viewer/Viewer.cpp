@@ -363,12 +363,9 @@ void App::DrawPickMarker() {
     const camera::PixelProjection pr =
         camera::MakePixelProjection(CurrentFrame(view.width, view.height).camera, Eigen::Vector3d::Zero());
     auto project = [&](const Eigen::Vector3d& p, ImVec2& out) {
-        const Eigen::Vector3f d = p.cast<float>() - pr.eye;
-        const float depth = d.dot(pr.forward);
-        if (!pr.orthographic && depth <= 0) return false;
-        const float s = pr.orthographic ? pr.pxPerWorld : pr.focalPx / depth;
-        out = ImVec2((float(view.left) + pr.cx + s * d.dot(pr.right)) / io.DisplayFramebufferScale.x,
-                     (pr.cy - s * d.dot(pr.up)) / io.DisplayFramebufferScale.y);
+        float px = 0, py = 0;
+        if (!pr.Project(p.cast<float>(), px, py)) return false;
+        out = ImVec2((float(view.left) + px) / io.DisplayFramebufferScale.x, py / io.DisplayFramebufferScale.y);
         return true;
     };
     ImVec2 a, b;
