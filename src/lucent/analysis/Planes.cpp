@@ -8,7 +8,7 @@ namespace lucent::analysis {
 namespace {
 
 constexpr std::size_t kWindowHalf = 2;    // a plane: five bins
-constexpr std::size_t kSuppressHalf = 4;  // the next window centre 5 bins away: slabs never share a point
+constexpr std::size_t kSuppressMargin = 2;  // bins cleared beyond a plane, so the next one starts clear of it
 constexpr double kGrowShare = 0.25;      // a neighbouring bin joins a plane holding this share of its peak bin
 constexpr std::size_t kMaxSlabBins = 40;  // ... up to this thickness (4 voxel sides)
 constexpr std::size_t kMaxBins = 1 << 20;
@@ -62,8 +62,8 @@ std::vector<Plane> FindPlanes(const SurfaceSample& s, const NormalClusters& clus
         while (last + 1 < bins && last - first < kMaxSlabBins && filled(last + 1)) ++last;
         for (std::size_t b = first; b <= last; ++b)
             if (planeOfBin[b] == kNoPlane) planeOfBin[b] = found;
-        const std::size_t margin = kSuppressHalf - kWindowHalf;
-        for (std::size_t b = first >= margin ? first - margin : 0; b <= std::min(bins - 1, last + margin); ++b) histogram[b] = 0;
+        for (std::size_t b = first >= kSuppressMargin ? first - kSuppressMargin : 0; b <= std::min(bins - 1, last + kSuppressMargin); ++b)
+            histogram[b] = 0;
         ++found;
     }
 
