@@ -20,7 +20,7 @@ target_link_libraries(lucent PRIVATE
   lucent::scene
   lucent::analysis
   nlohmann_json::nlohmann_json
-  CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
+  lucent_version CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
 if(LUCENT_VIEWER)
   target_link_libraries(lucent PRIVATE lucent::viewer lucent::render_gpu)
   target_compile_definitions(lucent PRIVATE LUCENT_HAVE_VIEWER)

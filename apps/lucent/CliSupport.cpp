@@ -56,23 +56,4 @@ ProgressFn TerminalProgress(bool quiet) {
     };
 }
 
-Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option) {
-    Eigen::Vector3d v;
-    std::string_view rest = text;
-    for (int i = 0; i < 3; ++i) {
-        const std::size_t comma = rest.find(',');
-        std::string_view item = rest.substr(0, comma);
-        while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-        while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
-        double value = 0;
-        auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-        if (ec != std::errc() || end != item.data() + item.size() || item.empty() || (i < 2 && comma == std::string_view::npos) ||
-            (i == 2 && comma != std::string_view::npos))
-            return Fail(fmt::format("{}: expected three comma-separated numbers x,y,z, got '{}'", option, text));
-        v[i] = value;
-        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-    }
-    return v;
-}
-
 }  // namespace lucent::cli

@@ -7,6 +7,7 @@
 
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/RenderOptions.h"
 
 namespace lucent::cli {
 
@@ -21,7 +22,9 @@ void Note(std::string_view message);
 // (so quick commands print nothing) and never when `quiet` or stderr is not a terminal.
 ProgressFn TerminalProgress(bool quiet);
 
-// "x,y,z" -> vector; error names the option.
-Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option);
+// "x,y,z" -> vector; error names the option (the library's parser, see RenderOptions.h).
+inline Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option) {
+    return pipelines::ParseVec3(text, option);
+}
 
 }  // namespace lucent::cli

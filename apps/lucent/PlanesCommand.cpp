@@ -7,7 +7,6 @@
 #include <vector>
 
 #include <fmt/core.h>
-#include <nlohmann/json.hpp>
 
 #include "CliSupport.h"
 #include "Commands.h"
@@ -26,27 +25,6 @@ struct PlanesArgs {
     int threads = 0;
     bool quiet = false;
 };
-
-nlohmann::json Vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-
-nlohmann::json ToJson(const analysis::SceneOrientations& o) {
-    nlohmann::json j;
-    j["up"] = Vec(o.up);
-    j["up_reason"] = o.upReason;
-    j["directions"] = nlohmann::json::array();
-    for (const auto& d : o.directions) {
-        nlohmann::json jd;
-        jd["normal"] = Vec(d.normal);
-        jd["fraction"] = d.fraction;
-        jd["kind"] = std::string(analysis::Name(d.kind));
-        jd["planes"] = nlohmann::json::array();
-        for (const auto& p : d.planes)
-            jd["planes"].push_back({{"offset", p.offset}, {"fraction", p.fraction}, {"extent_min", Vec(p.extentMin)},
-                                    {"extent_max", Vec(p.extentMax)}});
-        j["directions"].push_back(jd);
-    }
-    return j;
-}
 
 std::string PlaneLine(const analysis::Plane& p) {
     return fmt::format("    at {:>10.3f}  {:5.1f}%   x {:.2f}..{:.2f}  y {:.2f}..{:.2f}  z {:.2f}..{:.2f}", p.offset,
@@ -79,7 +57,7 @@ int RunPlanes(const PlanesArgs& args) {
     const analysis::SceneOrientations& o = analysed->orientations;
 
     if (args.json) {
-        fmt::print("{}\n", ToJson(o).dump(2));
+        fmt::print("{}\n", pipelines::OrientationsJson(o));
         return 0;
     }
     fmt::print("{}: {} points, {} sampled with normals (area-weighted); directions within {:g} degrees\n",

@@ -3,58 +3,8 @@
 #include <fmt/core.h>
 
 #include "CliSupport.h"
-#include "lucent/shading/Shading.h"
 
 namespace lucent::cli {
-namespace {
-
-// "A" or "A,B,...": numbers only; their ranges are the request's to check.
-Result<std::vector<double>> ParseOpacities(const std::string& text) {
-    std::vector<double> values;
-    std::size_t begin = 0;
-    while (true) {
-        const std::size_t comma = std::min(text.find(',', begin), text.size());
-        const std::string item = text.substr(begin, comma - begin);
-        try {
-            std::size_t used = 0;
-            values.push_back(std::stod(item, &used));
-            if (used != item.size()) throw std::invalid_argument(item);
-        } catch (const std::exception&) {
-            return Fail(fmt::format("--opacity: expected A or A,B,... (one per input), numbers in (0, 1), got '{}'", text));
-        }
-        if (comma == text.size()) return values;
-        begin = comma + 1;
-    }
-}
-
-Result<void> ParseSize(const std::string& text, int& width, int& height) {
-    const std::size_t x = text.find('x');
-    try {
-        std::size_t used = 0;
-        if (x == std::string::npos) throw std::invalid_argument(text);
-        width = std::stoi(text.substr(0, x), &used);
-        if (used != x) throw std::invalid_argument(text);
-        height = std::stoi(text.substr(x + 1), &used);
-        if (used != text.size() - x - 1) throw std::invalid_argument(text);
-    } catch (const std::exception&) {
-        return Fail(fmt::format("--size: expected WxH such as 1920x1080, got '{}'", text));
-    }
-    return {};
-}
-
-Result<std::optional<double>> ParsePointSize(const std::string& text) {
-    if (text == "auto") return std::optional<double>();
-    try {
-        std::size_t used = 0;
-        const double px = std::stod(text, &used);
-        if (used == text.size()) return std::optional<double>(px);
-    } catch (const std::exception&) {
-    }
-    return Fail(fmt::format("--point-size: expected a side in pixels or auto, got '{}'", text));
-}
-
-}  // namespace
-
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     auto& r = a.request;
     a.command = &cmd;
@@ -155,57 +105,9 @@ Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& 
 }
 
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
-    pipelines::RenderRequest r = a.request;
-    LUCENT_TRY(ParseSize(a.size, r.width, r.height));
-    auto bg = shading::ParseColour(a.bg);
-    if (!bg) return Fail(FlagError(bg.error()));
-    r.background = *bg;
-    if (a.up == "auto") {
-        r.upRule = pipelines::UpRule::Auto;
-    } else if (!a.up.empty()) {
-        auto up = ParseVec3(a.up, "--up");
-        LUCENT_TRY(up);
-        r.up = *up;
-    }
-    auto space = shading::ParseLightSpace(a.lightSpace);
-    if (!space) return Fail(FlagError(space.error()));
-    // No --light: the space's natural default, front (view) or top (world).
-    const std::string lightText = !a.light.empty() ? a.light : *space == shading::LightSpace::View ? "front" : "top";
-    auto light = shading::ParseLight(lightText, *space, r.up.value_or(Eigen::Vector3d::UnitZ()));
-    if (!light) return Fail(FlagError(light.error()));
-    r.light = *light;
-    if (!a.eye.empty()) {
-        auto v = ParseVec3(a.eye, "--eye");
-        LUCENT_TRY(v);
-        r.eye = *v;
-    }
-    if (!a.lookAt.empty()) {
-        auto v = ParseVec3(a.lookAt, "--look-at");
-        LUCENT_TRY(v);
-        r.lookAt = *v;
-    }
-    auto pointSize = ParsePointSize(a.pointSize);
-    LUCENT_TRY(pointSize);
-    r.pointSizePx = *pointSize;
-    auto opacities = ParseOpacities(a.opacity);
-    LUCENT_TRY(opacities);
-    if (opacities->size() > 1 && a.naturalDensity)
-        return Fail("--natural-density: not with one --opacity per input (give one value, or none)");
-    if (a.naturalDensity) r.opacity.reset();
-    else if (opacities->size() == 1) r.opacity = opacities->front();
-    else r.inputOpacity = std::move(*opacities);
-    if (!a.opacityBy.empty()) {
-        auto by = pipelines::ParseOpacityBy(a.opacityBy);
-        if (!by) return Fail(FlagError(by.error()));
-        r.opacityBy = std::move(*by);
-    }
-    if (!a.colour.empty()) {
-        auto mode = ParseColourMode(a.colour);
-        if (!mode) return Fail(FlagError(mode.error()));
-        r.colour = *mode;
-    }
-    if (auto valid = pipelines::Validate(r); !valid) return Fail(FlagError(valid.error()));
-    return r;
+    auto request = pipelines::ParseRenderOptions(a);
+    if (!request) return Fail(FlagError(request.error()));
+    return request;
 }
 
 }  // namespace lucent::cli

@@ -10,18 +10,16 @@
 #include <CLI/CLI.hpp>
 
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/RenderOptions.h"
 #include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/pipelines/Scene.h"
 
 namespace lucent::cli {
 
-struct RenderOptionArgs {
-    std::string size = "1024x1024", bg = "black", lightSpace = "view", light;
-    std::string eye, lookAt, up, colour, pointSize = "auto";  // up: empty (the default rule), auto or x,y,z
-    std::string opacity = "0.25", opacityBy;
-    bool naturalDensity = false;
-    pipelines::RenderRequest request;  // numeric options are parsed straight into it
-    CLI::App* command = nullptr;       // to ask which options the user gave
+// The flags fill the text options (parsed by the library, as the Python keywords are);
+// numeric options are parsed straight into `request`.
+struct RenderOptionArgs : pipelines::RenderOptionText {
+    CLI::App* command = nullptr;  // to ask which options the user gave
 };
 
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& args);

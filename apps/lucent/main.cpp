@@ -3,10 +3,13 @@
 #include <CLI/CLI.hpp>
 
 #include "Commands.h"
+#include "lucent/Version.h"
 
 int main(int argc, char** argv) {
     CLI::App app{"Lucent: transparent, depth-correct rendering of scanned point clouds"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("lucent " LUCENT_VERSION_STRING "\n" LUCENT_BUILD_OPTIONS),
+                         "Print the version and the build options (viewer, MPI, Python, arch) and exit");
     lucent::cli::Action action;
     // Subcommands register here.
     lucent::cli::AddRenderCommand(app, action);

@@ -24,10 +24,7 @@ ColourMode SetAsideConstantColumns(PointCloud& input, const std::filesystem::pat
     return mode;
 }
 
-struct InputRange {
-    std::size_t first = 0, count = 0;
-    ColourMode colour = ColourMode::Rgb;
-};
+using InputRange = SceneBuilder::InputRange;
 
 // Where the inputs' default modes differ, one mode for the merged cloud would colour
 // some inputs by what they lack (mid grey, or intensity 0: black); colour each input's
@@ -42,39 +39,55 @@ Result<void> ColourInputsByTheirOwnModes(PointCloud& cloud, std::span<const Inpu
 
 }  // namespace
 
+Result<void> SceneBuilder::Add(PointCloud next, const std::filesystem::path& path, bool forcedColour) {
+    if (!colour_ && !next.Empty()) {
+        const ColourMode mode = forcedColour ? ColourMode::Rgb : SetAsideConstantColumns(next, path, options_);
+        ranges_.push_back({scene_.cloud.Size(), next.Size(), mode});
+    }
+    if (scene_.cloud.Empty() && !scene_.cloud.HasColour()) scene_.cloud = std::move(next);
+    else scene_.cloud.Append(next);
+    scene_.inputEnds.push_back(scene_.cloud.Size());
+    return {};
+}
+
+Result<Scene> SceneBuilder::Finish(const std::string& firstName) {
+    if (scene_.cloud.Empty()) return Fail(firstName + ": no points to render");
+    LUCENT_TRY(ColourInputsByTheirOwnModes(scene_.cloud, ranges_));
+    return std::move(scene_);
+}
+
 Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options,
                         std::optional<ColourMode> colour) {
-    Scene scene;
-    std::vector<InputRange> ranges;
+    SceneBuilder builder(options, colour);
+    std::optional<io::SpbrSettings> spbr;
+    std::filesystem::path spbrPath;
     for (const auto& path : inputs) {
         bool forcedColour = false;
         Result<PointCloud> next = Fail("");
         if (io::LowerExtension(path) == ".spbr") {
             auto file = io::ReadSpbrFile(path, options);
             if (!file) return Fail(file.error());
-            if (file->settings.forcedColour) {
-                const auto& c = *file->settings.forcedColour;
-                file->cloud.rgba.assign(file->cloud.Size(), PackRgb(c[0], c[1], c[2]));
-                forcedColour = true;
-            }
-            if (!scene.spbr) scene.spbr = file->settings, scene.spbrPath = path;
+            forcedColour = ApplyForcedColour(*file);
+            if (!spbr) spbr = file->settings, spbrPath = path;
             next = std::move(file->cloud);
         } else {
             next = io::ReadPointCloud(path, options);
         }
         if (!next) return Fail(next.error());
-        if (!colour && !next->Empty()) {
-            const ColourMode mode = forcedColour ? ColourMode::Rgb : SetAsideConstantColumns(*next, path, options);
-            ranges.push_back({scene.cloud.Size(), next->Size(), mode});
-        }
-        if (scene.cloud.Empty() && !scene.cloud.HasColour()) scene.cloud = std::move(*next);
-        else scene.cloud.Append(*next);
-        scene.inputEnds.push_back(scene.cloud.Size());
+        LUCENT_TRY(builder.Add(std::move(*next), path, forcedColour));
     }
-    if (scene.cloud.Empty())
-        return Fail((inputs.empty() ? std::string("no input") : inputs.front().string()) + ": no points to render");
-    LUCENT_TRY(ColourInputsByTheirOwnModes(scene.cloud, ranges));
+    auto scene = builder.Finish(inputs.empty() ? std::string("no input") : inputs.front().string());
+    if (!scene) return Fail(scene.error());  // not LUCENT_TRY: it would copy
+    scene->spbr = std::move(spbr);
+    scene->spbrPath = std::move(spbrPath);
     return scene;
+}
+
+bool ApplyForcedColour(io::SpbrFile& file) {
+    if (!file.settings.forcedColour) return false;
+    const auto& c = *file.settings.forcedColour;
+    file.cloud.rgba.assign(file.cloud.Size(), PackRgb(c[0], c[1], c[2]));
+    return true;
 }
 
 std::vector<std::string> ApplySpbrSettings(const io::SpbrSettings& f, RenderRequest& r,

@@ -41,6 +41,32 @@ struct Scene {
 Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options = {},
                         std::optional<ColourMode> colour = std::nullopt);
 
+// Colours an SPBR file's points with its #/ColorRGB, if it has one (what LoadScene does
+// to such an input); returns whether it did.
+bool ApplyForcedColour(io::SpbrFile& file);
+
+// LoadScene's rules for inputs already in memory (the Python bindings' clouds): each
+// input judged and appended in turn (the input consumed; pass a copy to keep it).
+class SceneBuilder {
+public:
+    SceneBuilder(const io::ReadOptions& options, std::optional<ColourMode> colour) : options_(options), colour_(colour) {}
+    // `name` is for the warnings; forcedColour: the input's colour is its #/ColorRGB.
+    Result<void> Add(PointCloud input, const std::filesystem::path& name, bool forcedColour = false);
+    // The scene; fails when there are no points at all (the error names `firstName`).
+    Result<Scene> Finish(const std::string& firstName);
+
+    struct InputRange {
+        std::size_t first = 0, count = 0;
+        ColourMode colour = ColourMode::Rgb;
+    };
+
+private:
+    io::ReadOptions options_;
+    std::optional<ColourMode> colour_;
+    Scene scene_;
+    std::vector<InputRange> ranges_;
+};
+
 // Applies SPBR header settings to `request`, except to the fields `given` says the user
 // set (named as in RenderRequest's errors: "repeat", "opacity", "size", "bg", "kd", "ka",
 // "shading", "eye", "look_at", "fov", "ortho", "color"). Returns notes on directives Lucent does

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
 
 #include "lucent/index/NormalEstimation.h"
 
@@ -13,7 +14,30 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+nlohmann::json Vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+nlohmann::json ToJson(const analysis::SceneOrientations& o) {
+    nlohmann::json j;
+    j["up"] = Vec(o.up);
+    j["up_reason"] = o.upReason;
+    j["directions"] = nlohmann::json::array();
+    for (const auto& d : o.directions) {
+        nlohmann::json jd;
+        jd["normal"] = Vec(d.normal);
+        jd["fraction"] = d.fraction;
+        jd["kind"] = std::string(analysis::Name(d.kind));
+        jd["planes"] = nlohmann::json::array();
+        for (const auto& p : d.planes)
+            jd["planes"].push_back({{"offset", p.offset}, {"fraction", p.fraction}, {"extent_min", Vec(p.extentMin)},
+                                    {"extent_max", Vec(p.extentMax)}});
+        j["directions"].push_back(jd);
+    }
+    return j;
+}
+
 }  // namespace
+
+std::string OrientationsJson(const analysis::SceneOrientations& orientations) { return ToJson(orientations).dump(2); }
 
 Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job) {
     if (cloud.HasNormals()) return {};

@@ -3,6 +3,7 @@
 // defaults of `lucent normals`), then the sample and the analysis (analysis/). Behind
 // `lucent planes`, `--up auto`, the named lights and the viewer's Highlight list.
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -27,6 +28,11 @@ Result<SceneAnalysis> AnalyseScene(PointCloud& cloud, const std::optional<Eigen:
 // The orientations of a cloud that has normals, with the convention of its format for
 // when the data give no clear up. `givenUp` set: up is that.
 analysis::SceneOrientations OrientationsOf(const PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp);
+
+// The orientations as `lucent planes --json` prints them (and the Python bindings return):
+// up, up_reason, directions [{normal, fraction, kind, planes [{offset, fraction,
+// extent_min, extent_max}]}], indented by 2.
+std::string OrientationsJson(const analysis::SceneOrientations& orientations);
 
 // Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives.
 Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job);
