@@ -247,7 +247,7 @@ py::array RenderImage(const py::object& clouds, const py::object& progress, cons
 std::unique_ptr<PyPrepared> Prepare(const py::object& clouds, const py::object& progress, const py::kwargs& keywords) {
     const auto inputs = Inputs(clouds);
     auto out = std::make_unique<PyPrepared>();
-    out->keywords = py::dict(keywords);
+    out->keywords = keywords.attr("copy")();
     if (const io::SpbrSettings* s = SpbrOf(inputs)) out->spbr = *s;
     const pipelines::RenderRequest request = ToRequest(ParseRenderKeywords(keywords), out->spbr ? &*out->spbr : nullptr);
     out->key = KeyOf(request);
@@ -261,7 +261,7 @@ std::unique_ptr<PyPrepared> Prepare(const py::object& clouds, const py::object& 
 }
 
 py::array RenderPrepared(PyPrepared& p, const py::object& progress, const py::kwargs& overrides) {
-    py::dict merged(p.keywords);
+    py::dict merged = p.keywords.attr("copy")();  // py::dict(d) would alias d
     for (const auto& [key, value] : overrides) merged[key] = value;
     const pipelines::RenderRequest request = ToRequest(ParseRenderKeywords(merged), p.spbr ? &*p.spbr : nullptr);
     CheckSamePreparation(p.key, KeyOf(request), p.cloud);

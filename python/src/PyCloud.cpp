@@ -64,7 +64,7 @@ Attribute::Values AttributeValues(const std::string& name, const py::array& a, p
     if (dt.is(py::dtype::of<double>())) return ColumnOf<double>(a);
     throw py::value_error(fmt::format("{}: dtype {} is not a column type Lucent keeps (int8, uint8, int16, uint16, "
                                       "int32, uint32, float32, float64): convert it with .astype(...)",
-                                      name, py::repr(dt).cast<std::string>()));
+                                      name, py::str(py::object(dt)).cast<std::string>()));
 }
 
 std::vector<std::uint32_t> RgbaOf(const py::array& colour, py::ssize_t n) {
