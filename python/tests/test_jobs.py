@@ -26,8 +26,8 @@ def test_normals_equal_the_cli_normals(lucent_bin, tmp_path):
     np.testing.assert_array_equal(normals, lucent.read(tmp_path / "n.ply").normals)
     assert cloud.normals is None  # the cloud is not changed
     # floor points face +-z, wall points +-y (but where the two meet)
-    assert np.percentile(np.abs(normals[:4000, 2]), 5) > 0.99
-    assert np.percentile(np.abs(normals[4000:, 1]), 5) > 0.99
+    assert np.median(np.abs(normals[:4000, 2])) > 0.999
+    assert np.median(np.abs(normals[4000:, 1])) > 0.999
 
 
 def test_normals_default_radius_knn_and_curvature(lucent_bin, tmp_path):
