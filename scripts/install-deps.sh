@@ -10,6 +10,8 @@ packages=(
   libepoxy-dev libegl-dev libegl1-mesa-dev libegl-mesa0 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev
   nlohmann-json3-dev xvfb xauth
   liblzf-dev libpugixml-dev libboost-dev
+  # Python module and its tests (for /usr/bin/python3), man pages, the .deb's dependencies
+  pybind11-dev python3-dev python3-numpy python3-pytest help2man dpkg-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -31,7 +31,7 @@ lucent_render_error(RejectsOneOpacityPerInputTooMany "^lucent: --opacity: 3 valu
                     render a.ply b.ply -o out.png --opacity 0.1,0.2,0.3)
 lucent_render_error(RejectsAMalformedOpacityList "^lucent: --opacity: expected A or A,B,... \\(one per input\\), numbers in \\(0, 1\\), got '0.1,,0.2'"
                     render a.ply b.ply -o out.png --opacity 0.1,,0.2)
-lucent_render_error(RejectsOpacityPerInputWithNaturalDensity "^lucent: --natural-density: not with one --opacity per input"
+lucent_render_error(RejectsOpacityPerInputWithNaturalDensity "^lucent: --natural-density: not with one opacity per input"
                     render a.ply b.ply -o out.png --opacity 0.1,0.2 --natural-density)
 lucent_render_error(RejectsAnOpacityByWithoutAttribute "^lucent: --opacity-by: expected ATTR=VALUE:OPACITY,... such as class=2:0.8,6:0, got '2:0.5'"
                     render missing.ply -o out.png --opacity-by 2:0.5)

@@ -1,0 +1,25 @@
+# One man page from the CLI's help: cmake -DHELP2MAN= -DLUCENT= -DSUB= -DOUT= -P ManPage.cmake
+get_filename_component(_dir ${OUT} DIRECTORY)
+file(MAKE_DIRECTORY ${_dir})
+if(SUB STREQUAL "")
+  set(_help --help)
+  set(_name "transparent, depth-correct rendering of scanned point clouds")
+  set(_title LUCENT)
+else()
+  set(_help "${SUB} --help")
+  execute_process(COMMAND ${LUCENT} --help OUTPUT_VARIABLE _top)
+  # The subcommand's one-line description, from the list in `lucent --help`.
+  string(REGEX MATCH "\n  ${SUB} +([^\n]*)" _line "${_top}")
+  set(_name "${CMAKE_MATCH_1}")
+  string(TOUPPER "lucent-${SUB}" _title)
+endif()
+execute_process(COMMAND ${HELP2MAN} --no-info --section=1 --name=${_name} --help-option=${_help}
+                        --version-option=--version --output=${OUT}.tmp ${LUCENT}
+                RESULT_VARIABLE _rc)
+if(NOT _rc EQUAL 0)
+  message(FATAL_ERROR "help2man failed for '${SUB}'")
+endif()
+file(READ ${OUT}.tmp _page)
+string(REGEX REPLACE "\\.TH LUCENT " ".TH ${_title} " _page "${_page}")
+file(WRITE ${OUT} "${_page}")
+file(REMOVE ${OUT}.tmp)
