@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Prints the figures we report. Usage: bench/run.sh [render|render-e2e|viewer|all] [sizes]
+# Prints the figures we report. Usage: bench/run.sh [render|render-e2e|python|viewer|all] [sizes]
 #   render      Google Benchmark: SPBR L_R=100 vs one opaque z-buffer pass, 1920x1080,
 #               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M)
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
@@ -9,6 +9,8 @@
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
 #               frame while moving (1 or 5 subsets + resolve), CPU renderer and GL renderer
 #               (llvmpipe without a GPU); items/s = points/s (LUCENT_BENCH_POINTS, LUCENT_BENCH_SIZE)
+#   python      Python (lucent.render) vs `lucent render` on a real scan, and a prepared
+#               cloud's re-render with another light (bench/python/render_vs_cli.py)
 #   viewer-window  the real window under Xvfb, both back ends: orbit 60 frames, then
 #               converge (`lucent view --auto-actions timing`); sizes: E2E_POINTS
 # Threads: all cores unless OMP_NUM_THREADS is set. Builds first if needed.
@@ -28,6 +30,16 @@ if [[ $what == render || $what == all ]]; then
     awk '/_median/ {print; t[$1]=$2} END {
       for (k in t) if (k ~ /Spbr/) { o=k; sub(/BM_SpbrRepeat100/, "BM_OpaquePass", o);
         if (o in t) printf "ratio SPBR/opaque %s: %.2f\n", k, t[k]/t[o] } }'
+fi
+
+if [[ $what == python || $what == all ]] && [ -d build/python/lucent ]; then
+  echo "== Python vs CLI render (same image)"
+  scan=${PYTHON_BENCH_SCAN:-../shared/data/potree_lion_takanawa/lion_takanawa.las}
+  if [ -f "$scan" ]; then
+    PYTHONPATH=build/python /usr/bin/python3 bench/python/render_vs_cli.py "$lucent" "$scan" 5
+  else
+    echo "skipped: $scan absent (set PYTHON_BENCH_SCAN)"
+  fi
 fi
 
 if [[ $what == analysis || $what == all ]]; then

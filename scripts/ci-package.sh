@@ -10,7 +10,7 @@ if [ "${CI:-}" != "true" ] || [ "$(id -u)" -ne 0 ]; then
 fi
 start=$SECONDS
 rm -f build/lucent_*.deb
-(cd build && cpack -G DEB > cpack.log) || { cat build/cpack.log; exit 1; }
+(cd build && cpack -G DEB > cpack.log 2>&1) || { cat build/cpack.log; exit 1; }
 deb=$(ls build/lucent_*.deb)
 echo "ci-package: built $deb ($(du -k "$deb" | cut -f1) KiB)"
 dpkg-deb -f "$deb" Depends

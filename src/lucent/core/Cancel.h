@@ -3,6 +3,7 @@
 // thread: the viewer's "cancel", Ctrl+C in a Python session. Jobs poll it between
 // blocks of work (never per point), finish the OpenMP region they are in without
 // throwing, and report "cancelled"; what they return then is not to be used.
+// Stable API: CancelToken.
 #include <atomic>
 
 namespace lucent {

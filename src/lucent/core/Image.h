@@ -1,6 +1,7 @@
 #pragma once
 // A linear RGB float image, row 0 at the top. Values are what the renderer averaged,
 // normally in [0, 1]; no gamma is applied anywhere in Lucent.
+// Stable API: ImageRGB.
 #include <cstddef>
 #include <string>
 #include <vector>

@@ -8,6 +8,7 @@
 // Memory per point: 12 bytes of position, +4 with colour, +12 with normals, plus the
 // size of each extra attribute column (e.g. 2 for a uint16 intensity). A coloured cloud
 // with normals takes 28 bytes/point.
+// Stable API: PointCloud, Attribute, CoordinateSystem, Bounds.
 #include <cstdint>
 #include <limits>
 #include <span>

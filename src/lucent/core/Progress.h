@@ -2,6 +2,7 @@
 // Long operations report progress through a callback; the library never prints.
 // The CLI turns it into a bar on stderr. May be called from several threads at once
 // only when the operation says so; Lucent's own loops call it from one thread.
+// Stable API: ProgressFn.
 #include <functional>
 #include <string_view>
 

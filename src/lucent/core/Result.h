@@ -2,6 +2,7 @@
 // Result<T>: a value or a one-line error message, with the interface of C++23's
 // std::expected (has_value, value, error, operator*, operator->). Failures that the
 // input can cause are returned as Result; Lucent throws nothing itself.
+// Stable API: Result, Fail, LUCENT_TRY.
 #include <string>
 #include <utility>
 #include <variant>

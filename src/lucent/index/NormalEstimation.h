@@ -16,6 +16,7 @@
 // (4), and the NeighbourGrid (about 12 bytes/point on scans; 24 more during its sort,
 // before the normal columns are allocated). With an x, y, z cloud (12) the peak is
 // about 36 bytes/point either way: 36.6 measured (peak RSS) at 10^8 points.
+// Stable API: EstimateNormals, NormalOptions, NormalSummary, DropNonFinitePoints.
 #include <cstddef>
 #include <cstdint>
 #include <span>

@@ -1,6 +1,7 @@
 #pragma once
 // Writing an image by its extension: .png (8-bit RGB, no gamma, with text chunks) or
 // .pfm (the linear floats themselves). Both atomic (temporary file, then rename).
+// Stable API: WriteImage, CheckImageOutput.
 #include <filesystem>
 #include <string>
 #include <utility>

@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing point clouds by file extension. io/ReadPointCloud.cpp holds the
 // only list of formats: a new format is one reader file, one table row, one test file.
+// Stable API: ReadPointCloud(s), WritePointCloud and their options.
 #include <filesystem>
 #include <functional>
 #include <span>

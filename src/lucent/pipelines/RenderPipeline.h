@@ -6,6 +6,7 @@
 //
 // Errors name the request's field in snake_case ("opacity: must lie in (0, 1), got 2"),
 // the names the Python bindings use as keywords; the CLI maps them to its flags.
+// Stable API: RenderRequest, Validate, JobControl, RenderCloud, PrepareCloud, PrepareRender, MakeRenderer and their results.
 #include <cstdint>
 #include <functional>
 #include <memory>

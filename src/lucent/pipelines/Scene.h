@@ -3,6 +3,7 @@
 // the render settings an SPBR file's header carries (#/RepeatLevel, #/CameraPosition,
 // ...), which become the defaults of the fields the user did not set. One call for
 // `lucent render`, `lucent view` and library callers alike.
+// Stable API: Scene, LoadScene, SceneBuilder, ApplySpbrSettings.
 #include <filesystem>
 #include <functional>
 #include <optional>

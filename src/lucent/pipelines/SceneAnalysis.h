@@ -2,6 +2,7 @@
 // A cloud's orientations as a job: normals first when it has none (Step 1 with the
 // defaults of `lucent normals`), then the sample and the analysis (analysis/). Behind
 // `lucent planes`, `--up auto`, the named lights and the viewer's Highlight list.
+// Stable API: AnalyseScene, OrientationsJson.
 #include <optional>
 #include <string>
 

@@ -6,6 +6,7 @@
 // View space: x right, y up, z toward the viewer. View presets: front (0,0,1),
 // back (0,0,-1), right, left, top, bottom, and normalised sums joined by '-', such as
 // front-left. World presets: top = +up, bottom = -up, and the axes +x -x +y -y +z -z.
+// Stable API: Light, LightSpace, ParseLight, ParseLightSpace.
 #include <string>
 #include <string_view>
 
