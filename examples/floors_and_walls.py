@@ -61,9 +61,11 @@ for light in ("floors", "walls"):
 
 # %% Show them side by side (matplotlib), else save PNGs.
 try:
+    import os
+
     import matplotlib
-    if not matplotlib.get_backend() or "agg" in matplotlib.get_backend().lower():
-        matplotlib.use("Agg")
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        matplotlib.use("Agg")  # no screen: save the figure only
     import matplotlib.pyplot as plt
 except ImportError:
     plt = None

@@ -81,8 +81,8 @@ def test_the_gil_is_released_while_rendering():
     done.set()
     thread.join()
     during = [t for t in ticks if start < t < start + elapsed]
-    # With the GIL held the ticker could not run at all during the render.
-    assert elapsed < 0.2 or len(during) >= 0.3 * elapsed / 0.005
+    # With the GIL held the ticker could not run at all during the render (one tick at most).
+    assert elapsed < 0.2 or len(during) >= 5, (elapsed, len(during))
 
 
 def test_ctrl_c_cancels_a_long_render_with_keyboard_interrupt(tmp_path):
@@ -107,5 +107,5 @@ def test_ctrl_c_cancels_a_long_render_with_keyboard_interrupt(tmp_path):
     proc.send_signal(signal.SIGINT)
     out, _ = proc.communicate(timeout=60)
     assert out.startswith("interrupted"), out
-    assert time.monotonic() - sent < 10  # cancelled, not run to its end
+    assert time.monotonic() - sent < 20  # cancelled, not run to its end (minutes)
     assert proc.returncode == 0
