@@ -160,3 +160,13 @@ def png_pixels(path):
             idat += data[pos + 8:pos + 8 + length]
         pos += 12 + length
     return zlib.decompress(idat)
+
+
+def test_empty_input_and_bad_outputs_are_one_line_errors(tmp_path):
+    with pytest.raises(ValueError, match="^the cloud: no points to render$"):
+        lucent.render(lucent.PointCloud(np.zeros((0, 3))))
+    with pytest.raises(ValueError, match="^clouds: no cloud given$"):
+        lucent.render([])
+    with pytest.raises(ValueError, match=r"x\.jpg: output must end in \.png or \.pfm"):
+        lucent.save_png(tmp_path / "x.jpg", np.zeros((2, 2, 3), np.float32))
+    assert not (tmp_path / "x.jpg").exists()
