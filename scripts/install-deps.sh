@@ -9,6 +9,10 @@ packages=(
   # GL renderer and viewer (built by default when present; CI tests them on llvmpipe)
   libepoxy-dev libegl-dev libegl1-mesa-dev libegl-mesa0 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev
   nlohmann-json3-dev xvfb xauth
+  # lucent animate: H.264 video through the ffmpeg program (and ffprobe in the tests)
+  ffmpeg
+  # scale bars and north arrows on report figures (the font Cairo draws them with)
+  libcairo2-dev fonts-dejavu-core
   liblzf-dev libpugixml-dev libboost-dev
 )
 missing=()

@@ -10,6 +10,7 @@ add_executable(lucent
   ConvertCommand.cpp
   ViewCommand.cpp
   PlanesCommand.cpp
+  AnimateCommand.cpp
 )
 target_link_libraries(lucent PRIVATE
   lucent::core
@@ -19,6 +20,7 @@ target_link_libraries(lucent PRIVATE
   lucent::pipelines
   lucent::scene
   lucent::analysis
+  lucent::figures
   nlohmann_json::nlohmann_json
   CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
 if(LUCENT_VIEWER)

@@ -16,5 +16,6 @@ void AddInfoCommand(CLI::App& app, Action& action);
 void AddConvertCommand(CLI::App& app, Action& action);
 void AddViewCommand(CLI::App& app, Action& action);
 void AddPlanesCommand(CLI::App& app, Action& action);
+void AddAnimateCommand(CLI::App& app, Action& action);
 
 }  // namespace lucent::cli

@@ -8,6 +8,8 @@
 #include "CliSupport.h"
 #include "Commands.h"
 #include "RenderOptions.h"
+#include "lucent/figures/MapScale.h"
+#include "lucent/io/AtomicFile.h"
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/ImageFile.h"
 #include "lucent/pipelines/Scene.h"
@@ -18,13 +20,15 @@ namespace {
 struct RenderArgs {
     std::vector<std::filesystem::path> inputs;
     std::filesystem::path output;
-    bool quiet = false;
+    bool quiet = false, worldFile = false;
     RenderOptionArgs options;
 };
 
 int Run(const RenderArgs& a) {
     if (auto ok = io::CheckImageOutput(a.output); !ok) return ReportError(ok.error());
     if (auto ok = io::CheckNotAnInput(a.output, a.inputs); !ok) return ReportError(ok.error());
+    if (a.worldFile && io::LowerExtension(a.output) != ".png")
+        return ReportError("--world-file: goes beside a .png output (OUT.pgw)");
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
 
@@ -39,8 +43,24 @@ int Run(const RenderArgs& a) {
     auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
     if (!result) return ReportError(FlagError(result.error()));
     const auto& report = result->report;
-    if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report)); !written)
+    // The world file first: its check (a plan) should fail before an image is written.
+    std::string worldFile;
+    if (a.worldFile) {
+        auto text = figures::WorldFileText(report.camera);
+        if (!text) return ReportError(FlagError(text.error()));
+        worldFile = *text;
+    }
+    const double dpi = report.resolved.dpi.value_or(0);
+    if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report), dpi); !written)
         return ReportError(written.error());
+    if (a.worldFile) {
+        std::filesystem::path pgw = a.output;
+        pgw.replace_extension(".pgw");
+        auto file = io::AtomicFile::Create(pgw);
+        if (!file) return ReportError(file.error());
+        if (auto ok = file->Write(worldFile); !ok) return ReportError(ok.error());
+        if (auto ok = file->Commit(); !ok) return ReportError(ok.error());
+    }
     if (!a.quiet)
         fmt::print(stderr, "lucent: {} points ({} draws over L_R = {}), {}x{}: prepared in {:.2f} s, rendered in {:.2f} s -> {}\n",
                    report.points, report.draws, request->repeat, request->width, request->height,
@@ -56,6 +76,8 @@ void AddRenderCommand(CLI::App& app, Action& action) {
     cmd->add_option("inputs", args->inputs, "Point cloud files (rendered together as one scene)")->required();
     cmd->add_option("-o,--output", args->output, "Output image: .png (8-bit RGB) or .pfm (float, linear)")->required();
     AddRenderOptions(*cmd, args->options);
+    cmd->add_flag("--world-file", args->worldFile,
+                  "Write OUT.pgw beside the PNG, placing a plan (--ortho --view-from top, Z up) in the CRS's coordinates");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");
     cmd->callback([&action, args] { action = [args] { return Run(*args); }; });
 }

@@ -53,6 +53,18 @@ Result<std::optional<double>> ParsePointSize(const std::string& text) {
     return Fail(fmt::format("--point-size: expected a side in pixels or auto, got '{}'", text));
 }
 
+// "1:N" (or N alone), N > 0.
+Result<double> ParseScale(const std::string& text) {
+    const std::string number = text.rfind("1:", 0) == 0 ? text.substr(2) : text;
+    try {
+        std::size_t used = 0;
+        const double n = std::stod(number, &used);
+        if (used == number.size() && n > 0) return n;
+    } catch (const std::exception&) {
+    }
+    return Fail(fmt::format("--scale: expected 1:N such as 1:100, got '{}'", text));
+}
+
 }  // namespace
 
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
@@ -78,6 +90,17 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     cmd.add_option("--fov", r.fovYDegrees, "Vertical field of view in degrees")->capture_default_str();
     cmd.add_flag("--ortho", r.orthographic, "Orthographic projection");
     cmd.add_option("--ortho-height", r.orthoHeight, "Visible height of the orthographic view, world units");
+    cmd.add_option("--scale", a.scale,
+                   "Orthographic print scale 1:N (e.g. 1:100) at --dpi, in the CRS's unit (metres if it names none), "
+                   "in place of --ortho-height");
+    cmd.add_option("--dpi", r.dpi, "Print resolution for --scale (default 300), written into the PNG (pHYs)");
+    cmd.add_option("--m-per-px", r.metresPerPixel, "Orthographic scale as metres per pixel, in place of --ortho-height");
+    cmd.add_option("--view-from", a.viewFrom,
+                   "Named view: top (plan) | bottom | front | back | left | right, elevations square to the dominant "
+                   "walls (from the normals; see `lucent planes`)");
+    cmd.add_flag("--scale-bar", r.scaleBar,
+                 "Draw a scale bar (1-2-5 lengths in the cloud's unit) and, for a plan with a CRS, a north arrow "
+                 "(needs --ortho)");
     cmd.add_option("--opacity", a.opacity,
                    "Target opacity in (0,1) of every surface seen face-on (Eq. 1), reached by drawing each point in "
                    "as many subsets as its local density needs; A,B,... gives one per input, in order")
@@ -92,6 +115,9 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                    "1.25, 1.5, 2, 3, 4, 6, 8 at which at most 1% of the surface area stays below the target (1 "
                    "for dense clouds)")
         ->capture_default_str();
+    cmd.add_option("--cross-section", r.crossSection,
+                   "The point cross-section s itself, world units squared, in place of --point-size: keeps the "
+                   "opacity of a view fixed whatever its camera (animate and the viewer's copied commands write it)");
     cmd.add_flag("--no-shading", [&r](std::int64_t) { r.shading = false; }, "Draw every point with its colour (K = 1)");
     cmd.add_option("--color", a.colour,
                    "Colour points by rgb | intensity | height | class | uniform (default: rgb when the file has "
@@ -108,7 +134,7 @@ namespace {
 struct FieldFlag {
     std::string_view field, flag;
 };
-constexpr FieldFlag kFieldFlags[] = {{"shading", "--no-shading"}};
+constexpr FieldFlag kFieldFlags[] = {{"shading", "--no-shading"}, {"metres_per_pixel", "--m-per-px"}};
 
 std::string FlagOf(std::string_view field) {
     for (const auto& f : kFieldFlags)
@@ -183,6 +209,18 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
         auto v = ParseVec3(a.lookAt, "--look-at");
         LUCENT_TRY(v);
         r.lookAt = *v;
+    }
+    if (a.command && a.command->count("--cross-section") && a.command->count("--point-size"))
+        return Fail("--cross-section: not with --point-size (s already sets the size)");
+    if (!a.scale.empty()) {
+        auto scale = ParseScale(a.scale);
+        LUCENT_TRY(scale);
+        r.scale = *scale;
+    }
+    if (!a.viewFrom.empty()) {
+        auto view = figures::ParseNamedView(a.viewFrom);
+        if (!view) return Fail(FlagError(view.error()));
+        r.viewFrom = *view;
     }
     auto pointSize = ParsePointSize(a.pointSize);
     LUCENT_TRY(pointSize);

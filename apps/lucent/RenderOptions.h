@@ -19,6 +19,7 @@ struct RenderOptionArgs {
     std::string size = "1024x1024", bg = "black", lightSpace = "view", light;
     std::string eye, lookAt, up, colour, pointSize = "auto";  // up: empty (the default rule), auto or x,y,z
     std::string opacity = "0.25", opacityBy;
+    std::string scale, viewFrom;  // 1:N; top | bottom | front | back | left | right
     bool naturalDensity = false;
     pipelines::RenderRequest request;  // numeric options are parsed straight into it
     CLI::App* command = nullptr;       // to ask which options the user gave

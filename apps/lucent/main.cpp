@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     lucent::cli::AddConvertCommand(app, action);
     lucent::cli::AddViewCommand(app, action);
     lucent::cli::AddPlanesCommand(app, action);
+    lucent::cli::AddAnimateCommand(app, action);
     CLI11_PARSE(app, argc, argv);
     return action ? action() : 0;
 }

@@ -17,6 +17,7 @@ endfunction()
 #   shading <- core, camera
 #   spbr       <- core, camera, shading, index: the SPBR model every renderer shares
 #   render_cpu <- spbr; render_gpu <- spbr (GL)
+#   figures <- core, camera, analysis, Cairo: map scale, world file, named views, scale bar
 #   pipelines  <- everything above: whole jobs (render a cloud) for the CLI and viewer
 #   viewer <- all, GLFW, ImGui
 add_subdirectory(core)
@@ -26,6 +27,7 @@ add_subdirectory(io)
 add_subdirectory(index)
 add_subdirectory(scene)
 add_subdirectory(analysis)
+add_subdirectory(figures)
 add_subdirectory(spbr)
 add_subdirectory(render_cpu)
 add_subdirectory(pipelines)

@@ -50,3 +50,7 @@ add_test(NAME lucent_render.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/e2e)
 add_test(NAME lucent_planes.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planes_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/planes)
+add_test(NAME lucent_animate.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/animate_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/animate)
+add_test(NAME lucent_figures.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)

@@ -70,6 +70,18 @@ void HorizontalAxes(const Eigen::Vector3d& up, Eigen::Vector3d& h1, Eigen::Vecto
 Camera FrameBounds(const Eigen::Vector3d& boundsMin, const Eigen::Vector3d& boundsMax,
                    const Eigen::Vector3d& up, double fovYDegrees, bool orthographic,
                    int width, int height) {
+    // Above the (+h1, -h2) corner: for up = +Z that is the south-east corner seen from
+    // the south, i.e. a viewer standing at -Y, a little to +X, looking down at ~35 deg.
+    Eigen::Vector3d h1, h2;
+    const Eigen::Vector3d u = up.normalized();
+    HorizontalAxes(u, h1, h2);
+    const Eigen::Vector3d toEye = (0.55 * h1 - 1.0 * h2 + 0.8 * u).normalized();
+    return FrameBoundsFrom(boundsMin, boundsMax, toEye, up, fovYDegrees, orthographic, width, height);
+}
+
+Camera FrameBoundsFrom(const Eigen::Vector3d& boundsMin, const Eigen::Vector3d& boundsMax,
+                       const Eigen::Vector3d& toEye, const Eigen::Vector3d& up, double fovYDegrees,
+                       bool orthographic, int width, int height) {
     Camera c;
     c.up = up.normalized();
     c.fovYDegrees = fovYDegrees;
@@ -78,12 +90,6 @@ Camera FrameBounds(const Eigen::Vector3d& boundsMin, const Eigen::Vector3d& boun
     c.height = height;
     c.lookAt = 0.5 * (boundsMin + boundsMax);
     const double radius = std::max(0.5 * (boundsMax - boundsMin).norm(), 1e-6);
-
-    // Above the (+h1, -h2) corner: for up = +Z that is the south-east corner seen from
-    // the south, i.e. a viewer standing at -Y, a little to +X, looking down at ~35 deg.
-    Eigen::Vector3d h1, h2;
-    HorizontalAxes(c.up, h1, h2);
-    const Eigen::Vector3d toEye = (0.55 * h1 - 1.0 * h2 + 0.8 * c.up).normalized();
 
     // Fit the box's eight corners in both fields of view, with a 5% margin: a corner at
     // lateral offsets (x, y) and depth offset z from the look-at point needs an eye

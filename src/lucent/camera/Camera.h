@@ -68,6 +68,12 @@ Camera FrameBounds(const Eigen::Vector3d& boundsMin, const Eigen::Vector3d& boun
                    const Eigen::Vector3d& up, double fovYDegrees, bool orthographic,
                    int width, int height);
 
+// The same fit for an eye in the unit direction `toEye` from the box's centre, `up` the hint
+// for the screen's vertical (named views: a plan, an elevation square to the walls).
+Camera FrameBoundsFrom(const Eigen::Vector3d& boundsMin, const Eigen::Vector3d& boundsMax,
+                       const Eigen::Vector3d& toEye, const Eigen::Vector3d& up, double fovYDegrees,
+                       bool orthographic, int width, int height);
+
 // Two unit vectors orthogonal to `up` and each other: the "horizontal" axes used to
 // name directions (e.g. the world x axis projected, or y if up is along x).
 void HorizontalAxes(const Eigen::Vector3d& up, Eigen::Vector3d& h1, Eigen::Vector3d& h2);

@@ -1,7 +1,9 @@
 #pragma once
 // A linear RGB float image, row 0 at the top. Values are what the renderer averaged,
 // normally in [0, 1]; no gamma is applied anywhere in Lucent.
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,14 @@ struct ImageRGB {
         return {rgb[i], rgb[i + 1], rgb[i + 2]};
     }
 };
+
+// A linear value as an 8-bit display byte: round(clamp(v, 0, 1) * 255), NaN as 0, no
+// gamma (PNG files and video frames alike).
+inline std::uint8_t DisplayByte(float v) {
+    if (!(v > 0.f)) return 0;
+    if (v >= 1.f) return 255;
+    return std::uint8_t(std::lround(v * 255.f));
+}
 
 // Checks that the image is non-empty and its buffer matches its size, before a writer
 // turns it into `file`; the error names the file.

@@ -20,8 +20,9 @@ add_library(lucent_io STATIC
   PngFile.cpp
   ReadPointCloud.cpp
   SpbrReader.cpp
-  TextReaders.cpp)
+  TextReaders.cpp
+  VideoFile.cpp)
 add_library(lucent::io ALIAS lucent_io)
 lucent_module(lucent_io io)
 target_link_libraries(lucent_io PUBLIC lucent::core
-  PRIVATE PNG::PNG liblzf::liblzf pugixml::pugixml Boost::headers OpenMP::OpenMP_CXX lucent_warnings lucent_opt)
+  PRIVATE PNG::PNG liblzf::liblzf pugixml::pugixml Boost::headers OpenMP::OpenMP_CXX fmt::fmt lucent_warnings lucent_opt)

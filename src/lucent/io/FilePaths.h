@@ -16,4 +16,11 @@ std::string LowerExtension(const std::filesystem::path& path);
 // link or relative path).
 Result<void> CheckNotAnInput(const std::filesystem::path& output, std::span<const std::filesystem::path> inputs);
 
+// Numbered frames: a pattern holding one printf-style integer field, %d or %0Nd
+// (frame_%04d.png; %% is a literal %). Fails, naming the pattern, for none, two, or
+// another conversion.
+Result<void> CheckFramePattern(const std::filesystem::path& pattern);
+// The pattern with its field replaced by k (the pattern must have passed the check).
+std::filesystem::path FramePath(const std::filesystem::path& pattern, int k);
+
 }  // namespace lucent::io

@@ -13,9 +13,9 @@ Result<void> CheckImageOutput(const std::filesystem::path& path) {
 }
 
 Result<void> WriteImage(const ImageRGB& image, const std::filesystem::path& path,
-                        const std::vector<std::pair<std::string, std::string>>& text) {
+                        const std::vector<std::pair<std::string, std::string>>& text, double dpi) {
     LUCENT_TRY(CheckImageOutput(path));
-    if (LowerExtension(path) == ".png") return WritePng(image, path, text);
+    if (LowerExtension(path) == ".png") return WritePng(image, path, text, dpi);
     return WritePfm(image, path);
 }
 

@@ -15,7 +15,8 @@ namespace lucent::io {
 Result<void> CheckImageOutput(const std::filesystem::path& path);
 
 // `text` goes into the PNG's text chunks (a PFM has none).
+// dpi > 0 goes into the PNG's pHYs.
 Result<void> WriteImage(const ImageRGB& image, const std::filesystem::path& path,
-                        const std::vector<std::pair<std::string, std::string>>& text = {});
+                        const std::vector<std::pair<std::string, std::string>>& text = {}, double dpi = 0);
 
 }  // namespace lucent::io

@@ -49,22 +49,21 @@ void OnRead(png_structp png, png_bytep data, png_size_t length) {
     ctx->inPos += length;
 }
 
-inline png_byte ToByte(float v) {
-    if (!(v > 0.f)) return 0;  // also NaN
-    if (v >= 1.f) return 255;
-    return png_byte(std::lround(v * 255.f));
-}
-
-bool Encode(png_structp png, png_infop info, const ImageRGB& image, png_textp texts, int textCount, png_bytep row) {
+bool Encode(png_structp png, png_infop info, const ImageRGB& image, png_textp texts, int textCount, double dpi,
+            png_bytep row) {
     if (setjmp(png_jmpbuf(png))) return false;
     png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (textCount > 0) png_set_text(png, info, texts, textCount);
+    if (dpi > 0) {
+        const auto perMetre = png_uint_32(std::lround(dpi / 0.0254));
+        png_set_pHYs(png, info, perMetre, perMetre, PNG_RESOLUTION_METER);
+    }
     png_write_info(png, info);
     const std::size_t rowValues = std::size_t(image.width) * 3;
     for (int y = 0; y < image.height; ++y) {
         const float* src = image.rgb.data() + std::size_t(y) * rowValues;
-        for (std::size_t i = 0; i < rowValues; ++i) row[i] = ToByte(src[i]);
+        for (std::size_t i = 0; i < rowValues; ++i) row[i] = DisplayByte(src[i]);
         png_write_row(png, row);
     }
     png_write_end(png, info);
@@ -95,7 +94,7 @@ bool DecodePixels(png_structp png, png_infop info, png_bytepp rows) {
 
 }  // namespace
 
-Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, const PngText& text) {
+Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, const PngText& text, double dpi) {
     const std::string file = path.string();
     LUCENT_TRY(CheckImageShape(image, file));
     std::vector<png_text> texts;
@@ -124,7 +123,7 @@ Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, 
     }
     png_set_write_fn(png, &ctx, OnWrite, OnFlush);
     std::vector<png_byte> row(std::size_t(image.width) * 3);
-    const bool ok = Encode(png, info, image, texts.data(), int(texts.size()), row.data());
+    const bool ok = Encode(png, info, image, texts.data(), int(texts.size()), dpi, row.data());
     png_destroy_write_struct(&png, &info);
     if (!ok) {
         // An I/O error already names the file.
@@ -177,6 +176,10 @@ Result<PngImage> ReadPng(const std::filesystem::path& path) {
     const int textCount = png_get_text(png, info, &texts, nullptr);
     for (int i = 0; i < textCount; ++i)
         result.text.emplace_back(texts[i].key, std::string(texts[i].text, texts[i].text_length));
+    png_uint_32 resX = 0, resY = 0;
+    int unit = 0;
+    if (png_get_pHYs(png, info, &resX, &resY, &unit) && unit == PNG_RESOLUTION_METER && resX > 0)
+        result.dpi = double(resX) * 0.0254;
     png_destroy_read_struct(&png, &info, nullptr);
 
     result.image = ImageRGB(int(width), int(height));

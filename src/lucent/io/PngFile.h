@@ -15,11 +15,14 @@ namespace lucent::io {
 // tEXt key/value pairs in file order. Keys: 1-79 printable Latin-1 characters.
 using PngText = std::vector<std::pair<std::string, std::string>>;
 
-Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, const PngText& text = {});
+// dpi > 0: the print resolution, stored as pHYs in pixels per metre.
+Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, const PngText& text = {},
+                      double dpi = 0);
 
 struct PngImage {
     ImageRGB image;  // value = byte / 255
     PngText text;    // tEXt, zTXt and iTXt chunks
+    double dpi = 0;  // from pHYs in pixels per metre; 0 when absent
 };
 
 // Reads any PNG libpng reads (palette, grey, 16-bit, alpha) as 8-bit RGB; alpha is

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "lucent/analysis/SceneLights.h"
+#include "lucent/figures/ScaleBar.h"
 #include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NormalEstimation.h"
@@ -43,6 +44,8 @@ constexpr double kPointFramingSide = 1.0;
 // --point-size auto accepts a side when at most this share of the visible surface area
 // stays below the target opacity (the 1%: stray points and the edges of a scan).
 constexpr double kAutoShortArea = 0.01;
+// A print scale without --dpi: the usual resolution of print.
+constexpr double kDefaultPrintDpi = 300;
 
 std::string Percent(double fraction) { return fmt::format("{:.2g}%", 100 * fraction); }
 
@@ -224,6 +227,17 @@ Result<void> Validate(const RenderRequest& r) {
     if (r.opacityBy) LUCENT_TRY(ValidateOpacityBy(*r.opacityBy));
     if (r.pointSizePx && !(*r.pointSizePx > 0 && *r.pointSizePx <= 64))
         return Fail(fmt::format("point_size: must lie in (0, 64], got {}", *r.pointSizePx));
+    const int scaleWays = int(r.orthoHeight.has_value()) + int(r.scale.has_value()) + int(r.metresPerPixel.has_value());
+    if (scaleWays > 1) return Fail("scale: give one of ortho_height, scale and metres_per_pixel");
+    if ((r.scale || r.metresPerPixel) && !r.orthographic)
+        return Fail(fmt::format("{}: a map scale needs an orthographic view (ortho)", r.scale ? "scale" : "metres_per_pixel"));
+    if (r.scale && !(*r.scale > 0 && std::isfinite(*r.scale))) return Fail(fmt::format("scale: must be 1:N with N > 0, got {}", *r.scale));
+    if (r.dpi && !(*r.dpi > 0 && *r.dpi <= 100000)) return Fail(fmt::format("dpi: must lie in (0, 100000], got {}", *r.dpi));
+    if (r.metresPerPixel && !(*r.metresPerPixel > 0 && std::isfinite(*r.metresPerPixel)))
+        return Fail(fmt::format("metres_per_pixel: must be positive, got {}", *r.metresPerPixel));
+    if (r.scaleBar && !r.orthographic) return Fail("scale_bar: needs an orthographic view (ortho), where one length fits the whole image");
+    if (r.crossSection && !(*r.crossSection > 0 && std::isfinite(*r.crossSection)))
+        return Fail(fmt::format("cross_section: must be a positive area (world units squared), got {}", *r.crossSection));
     if (r.up && (!(r.up->norm() > 0) || !r.up->allFinite())) return Fail("up: must be a non-zero direction");
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
@@ -276,7 +290,7 @@ Bounds FramingBounds(const PointCloud& cloud) {
     return b;
 }
 
-camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
+camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud, const analysis::SceneOrientations* orientations) {
     Bounds b = FramingBounds(cloud);
     if (b.Empty()) b.Extend(Eigen::Vector3f::Zero());
     Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
@@ -287,7 +301,10 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
         const Eigen::Vector3d centre = 0.5 * (lo + hi), half = Eigen::Vector3d::Constant(0.5 * kPointFramingSide);
         lo = centre - half, hi = centre + half;
     }
-    camera::Camera c = camera::FrameBounds(lo, hi, r.up.value_or(Eigen::Vector3d::UnitZ()), r.fovYDegrees, r.orthographic, r.width, r.height);
+    const Eigen::Vector3d up = r.up.value_or(Eigen::Vector3d::UnitZ());
+    camera::Camera c = r.viewFrom ? figures::NamedViewCamera(*r.viewFrom, lo, hi, up, orientations, r.fovYDegrees,
+                                                             r.orthographic, r.width, r.height)
+                                  : camera::FrameBounds(lo, hi, up, r.fovYDegrees, r.orthographic, r.width, r.height);
     if (r.lookAt) {
         const Eigen::Vector3d offset = c.eye - c.lookAt;
         c.lookAt = *r.lookAt;
@@ -296,6 +313,24 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
     if (r.eye) c.eye = *r.eye;
     if (r.orthoHeight) c.orthoHeight = *r.orthoHeight;
     return c;
+}
+
+figures::MapScale MapScaleOf(const RenderRequest& r, const RenderReport& report) {
+    return figures::ScaleOf(report.camera, report.resolved.dpi ? report.resolved.dpi : r.dpi, report.unit);
+}
+
+// The on-screen direction of grid north (+Y of a projected CRS) in a plan, when the
+// cloud has a CRS and the view looks down it: nothing for elevations.
+std::optional<Eigen::Vector2d> NorthOnScreen(const RenderReport& report) {
+    const camera::Camera& c = report.camera;
+    if (!report.crsKnown || c.Forward().dot(Eigen::Vector3d(0, 0, -1)) < 0.99) return std::nullopt;
+    const Eigen::Vector2d d(c.Right().y(), -c.TrueUp().y());  // +Y in screen x (right) and y (down)
+    if (d.norm() < 1e-9) return std::nullopt;
+    return d.normalized();
+}
+
+void DrawOverlays(ImageRGB& image, const RenderRequest& r, const RenderReport& report) {
+    if (r.scaleBar) figures::DrawScaleBar(image, MapScaleOf(r, report), NorthOnScreen(report), r.background);
 }
 
 spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Camera& camera, double crossSection) {
@@ -326,7 +361,8 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
 
-    const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName);
+    // A scene-named light and a named view read the walls and floors from the normals.
+    const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName) || r.viewFrom.has_value();
     if (r.shading || r.upRule == UpRule::Auto || lightNeedsOrientations) {
         prepared.estimatedNormals = !cloud.HasNormals();
         LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job));
@@ -392,7 +428,19 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.resolved = request;
     report.resolved.up = prepared.up;
     report.up = prepared.up;
-    report.camera = ResolveCamera(report.resolved, cloud);
+    report.unit = figures::LinearUnitOf(cloud.crs);
+    report.crsKnown = !cloud.crs.Empty();
+    // A map scale is the view height in the cloud's unit.
+    if (request.scale) {
+        report.resolved.dpi = request.dpi.value_or(kDefaultPrintDpi);
+        report.resolved.orthoHeight =
+            figures::WorldPerPixelAtScale(*request.scale, *report.resolved.dpi, report.unit) * request.height;
+    } else if (request.metresPerPixel) {
+        report.resolved.orthoHeight = *request.metresPerPixel / report.unit.metres * request.height;
+    }
+    if ((request.scale || request.metresPerPixel || request.scaleBar) && !report.unit.fromCrs)
+        job.Note("unit: metres (the cloud names no CRS unit)");
+    report.camera = ResolveCamera(report.resolved, cloud, prepared.orientations ? &*prepared.orientations : nullptr);
     LUCENT_TRY(ResolveNamedLight(prepared, report.camera, report.resolved.light));
     const RenderRequest& r = report.resolved;
     if (!request.light.sceneName.empty()) {
@@ -410,7 +458,10 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     auto targets = TargetsOf(prepared, r, job);
     if (!targets) return Fail(targets.error());  // not LUCENT_TRY: it would copy
     report.pointSizePx = r.pointSizePx.value_or(1.0);
-    if (!r.pointSizePx && targets->noSurface) {
+    if (r.crossSection) {
+        // s given: the side it means at the look-at distance, for the report alone.
+        report.pointSizePx = spbr::PointSizeOfCrossSection(report.camera, *r.crossSection);
+    } else if (!r.pointSizePx && targets->noSurface) {
         // Nothing for the ladder to measure; its largest side makes the points easy to find.
         report.pointSizePx = spbr::kPointSizeLadderPx.back();
         job.Note(fmt::format("point size {} px (auto: no surface to close, the points coincide; --point-size to "
@@ -427,11 +478,13 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
         if (choice.reached) job.Note(note);
         else job.Warn(note);
     }
-    out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, report.pointSizePx));
+    out.frame = MakeFrameSettings(r, report.camera,
+                                  r.crossSection.value_or(spbr::DefaultCrossSection(report.camera, report.pointSizePx)));
     const spbr::FrameSettings& frame = out.frame;
     report.crossSection = frame.crossSection;
 
-    auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, r.pointSizePx.has_value(), job, report);
+    const bool sizeGiven = r.pointSizePx.has_value() || r.crossSection.has_value();
+    auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, sizeGiven, job, report);
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
     out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
     LUCENT_TRY(Cancelled(job));
@@ -492,6 +545,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 #endif
     }
     result.report.secondsRender = SecondsSince(renderStart);
+    DrawOverlays(result.image, r, result.report);
     return result;
 }
 
@@ -508,9 +562,10 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:light-world", Vec(report.lightWorld));
     kv.emplace_back("lucent:background", Vecf(r.background));
     kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
-    kv.emplace_back("lucent:point-size", fmt::format("{}", report.pointSizePx));
+    kv.emplace_back("lucent:point-size", fmt::format("{:.6g}", report.pointSizePx));
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
     if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
+    if (report.camera.orthographic) kv.emplace_back("lucent:scale", figures::Describe(MapScaleOf(r, report)));
     return kv;
 }
 
@@ -521,8 +576,13 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     s += fmt::format(" --eye {} --look-at {}", Vec(c.eye), Vec(c.lookAt));
     if (r.up) s += fmt::format(" --up {}", Vec(*r.up));
     else if (r.upRule == UpRule::Auto) s += " --up auto";
-    if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
+    if (r.viewFrom) s += fmt::format(" --view-from {}", figures::Name(*r.viewFrom));
+    if (c.orthographic && r.scale) s += fmt::format(" --ortho --scale 1:{} --dpi {}", *r.scale, r.dpi.value_or(kDefaultPrintDpi));
+    else if (c.orthographic && r.metresPerPixel) s += fmt::format(" --ortho --m-per-px {}", *r.metresPerPixel);
+    else if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
     else s += fmt::format(" --fov {}", c.fovYDegrees);
+    if (r.dpi && !r.scale) s += fmt::format(" --dpi {}", *r.dpi);
+    if (r.scaleBar) s += " --scale-bar";
     if (!r.inputOpacity.empty()) {
         s += " --opacity ";
         for (std::size_t k = 0; k < r.inputOpacity.size(); ++k) s += fmt::format("{}{}", k ? "," : "", r.inputOpacity[k]);
@@ -532,7 +592,8 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
         s += " --natural-density";
     }
     if (r.opacityBy) s += " --opacity-by " + FormatOpacityBy(*r.opacityBy);
-    s += r.pointSizePx ? fmt::format(" --point-size {}", *r.pointSizePx) : std::string(" --point-size auto");
+    if (r.crossSection) s += fmt::format(" --cross-section {}", *r.crossSection);  // shortest text that reads back exactly
+    else s += r.pointSizePx ? fmt::format(" --point-size {}", *r.pointSizePx) : std::string(" --point-size auto");
     s += fmt::format(" --seed {}", r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));

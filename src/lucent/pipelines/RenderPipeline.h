@@ -23,6 +23,9 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/figures/LinearUnit.h"
+#include "lucent/figures/MapScale.h"
+#include "lucent/figures/NamedViews.h"
 #include "lucent/pipelines/OpacityGroups.h"
 #include "lucent/shading/Light.h"
 #include "lucent/spbr/FrameSettings.h"
@@ -54,12 +57,21 @@ struct RenderRequest {
     double fovYDegrees = 45;
     bool orthographic = false;
     std::optional<double> orthoHeight;
+    // Orthographic figures at a known scale, in place of ortho_height (figures/MapScale.h):
+    // a print at 1:scale and dpi (300 when not given), or metres_per_pixel; the unit is
+    // the CRS's (metres when it names none). dpi also goes into the PNG (pHYs).
+    std::optional<double> scale, dpi, metresPerPixel;
+    std::optional<figures::NamedView> viewFrom;        // a plan or an elevation square to the walls
+    bool scaleBar = false;                             // draw a scale bar (and north arrow if the CRS is known)
     std::optional<double> opacity = 0.25;              // target surface opacity (Eq. 1); unset: natural density
     // One target per input, in order (e.g. a building scan at 0.1 and the statue inside
     // it at 0.8), in place of `opacity`; one value is for every input; empty: `opacity`.
     std::vector<double> inputOpacity;
     std::optional<OpacityByAttribute> opacityBy;       // per class, over the targets above
     std::optional<double> pointSizePx;                 // side at the look-at distance; unset: auto (see PrepareRender)
+    // s itself (world units squared), in place of the one point_size gives: fixes the
+    // opacity of a video's frames or of a view copied from the viewer after a zoom.
+    std::optional<double> crossSection;
     bool shading = true;
     std::optional<ColourMode> colour;                  // unset: rgb unless constant, else intensity unless constant, else grey
     std::uint64_t seed = 1;
@@ -92,7 +104,10 @@ std::vector<std::uint64_t> FramingSampleIds(std::uint64_t pointCount);
 // cloud (0.1% of stray points per axis and side left out), with each given option
 // replacing its default. A cloud with no extent (one point, or points that coincide)
 // is framed as a cube of side 1 world unit centred on it.
-camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud);
+// A named view (view_from) frames the same bounds from its direction, square to the
+// walls of `orientations` (figures/NamedViews.h).
+camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud,
+                             const analysis::SceneOrientations* orientations = nullptr);
 
 // The cloud as the renderer reads it, made once from the caller's cloud (which it
 // consumes): points with non-finite coordinates dropped (the index of a point after
@@ -131,11 +146,20 @@ struct RenderReport {
     std::size_t draws = 0;            // point draws over all subsets
     double meanMultiplicity = 1;
     bool estimatedNormals = false;    // the cloud had none: Step 1 ran first
+    figures::LinearUnit unit;         // of the cloud's coordinates
+    bool crsKnown = false;            // the cloud has a CRS (so +Y is grid north)
     ColourMode colour = ColourMode::Rgb;  // what the points were coloured by
     std::size_t bufferBytes = 0;
     double secondsPrepare = 0, secondsRender = 0;
     std::string renderer;             // "cpu" or the GL renderer's name
 };
+
+// The scale of a render's orthographic camera (dpi from the request), for the PNG's
+// text, the world file and the scale bar.
+figures::MapScale MapScaleOf(const RenderRequest& request, const RenderReport& report);
+
+// What a figure draws over the rendered image: the scale bar and north arrow (scale_bar).
+void DrawOverlays(ImageRGB& image, const RenderRequest& request, const RenderReport& report);
 
 // The per-frame settings of the request for `camera`: shading with the light turned
 // into world space for that camera, seed, threads, and the fixed cross-section s.

@@ -26,4 +26,8 @@ double DefaultCrossSection(const camera::Camera& camera, double pointSizePx) {
     return side * side;
 }
 
+double PointSizeOfCrossSection(const camera::Camera& camera, double crossSection) {
+    return std::sqrt(crossSection) / camera.PixelFootprintAt(camera.LookAtDistance());
+}
+
 }  // namespace lucent::spbr

@@ -46,5 +46,7 @@ SplatConstants MakeSplatConstants(const SplatBuffer& buffer, const FrameSettings
 
 // One pixel's area at the look-at distance, with its side scaled by pointSizePx.
 double DefaultCrossSection(const camera::Camera& camera, double pointSizePx);
+// The inverse: the side in pixels at the look-at distance of a point of cross-section s.
+double PointSizeOfCrossSection(const camera::Camera& camera, double crossSection);
 
 }  // namespace lucent::spbr

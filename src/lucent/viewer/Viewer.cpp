@@ -388,9 +388,8 @@ std::string App::Command() const {
     c.width = view.width, c.height = view.height;
     std::string cmd = "lucent render";
     for (const auto& in : options_.inputs) cmd += " ", cmd += in.string();
-    // The equivalent options keep s only through --point-size at the look-at distance:
-    // state it for this camera so the command reproduces the opacity too.
-    r.pointSizePx = std::sqrt(prepared_.frame.crossSection) / c.PixelFootprintAt(c.LookAtDistance());
+    // s itself, so the command reproduces the opacity whatever the zoom since it was fixed.
+    r.crossSection = prepared_.frame.crossSection;
     return cmd + pipelines::EquivalentOptions(r, c) + " -o view.png";
 }
 
