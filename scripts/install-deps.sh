@@ -10,6 +10,8 @@ packages=(
   libepoxy-dev libegl-dev libegl1-mesa-dev libegl-mesa0 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev
   nlohmann-json3-dev xvfb xauth
   liblzf-dev libpugixml-dev libboost-dev
+  # the independent LAZ decoder of the cross-checks: npm laz-perf (tests/lazperf) under node
+  nodejs npm
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -21,6 +21,7 @@ function(lucent_add_test module)
   endif()
 endfunction()
 
+add_subdirectory(lazperf)  # before the tests that decode with it
 add_subdirectory(core)
 add_subdirectory(camera)
 add_subdirectory(shading)

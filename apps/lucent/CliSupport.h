@@ -21,6 +21,9 @@ void Note(std::string_view message);
 // (so quick commands print nothing) and never when `quiet` or stderr is not a terminal.
 ProgressFn TerminalProgress(bool quiet);
 
+// The help text of --strict, which every command that reads inputs takes.
+inline constexpr const char* kStrictHelp = "Text inputs: stop at the first malformed line (default: skip and count them)";
+
 // "x,y,z" -> vector; error names the option.
 Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option);
 

@@ -24,6 +24,7 @@ struct ConvertArgs {
     std::string columns;  // for .xyz/.txt/.csv inputs
     bool ascii = false;
     bool quiet = false;
+    bool strict = false;
 };
 
 // Reads the inputs as one scene; text inputs use `columns` when it is given.
@@ -55,6 +56,7 @@ int RunConvert(const ConvertArgs& args) {
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
     readOptions.progress = progress;
+    readOptions.strict = args.strict;
     io::WriteOptions writeOptions;
     writeOptions.binary = !args.ascii;
     writeOptions.progress = progress;
@@ -83,6 +85,7 @@ void AddConvertCommand(CLI::App& app, Action& action) {
     cmd->add_option("inputs", args->inputs, "Point cloud files, merged into one")->required()->check(CLI::ExistingFile);
     cmd->add_option("-o,--output", args->output, "Output file: .ply, .las or .spbr")->required();
     cmd->add_option("--columns", args->columns, "Columns of .xyz/.txt/.csv inputs, e.g. x,y,z,r,g,b,i (default: detected)");
+    cmd->add_flag("--strict", args->strict, kStrictHelp);
     cmd->add_flag("--ascii", args->ascii, "PLY: write ascii instead of binary_little_endian");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");
     cmd->callback([args, &action] { action = [args] { return RunConvert(*args); }; });

@@ -33,6 +33,7 @@ struct InfoArgs {
     std::string columns;  // for .xyz/.txt/.csv inputs
     bool json = false;
     bool quiet = false;
+    bool strict = false;
 };
 
 constexpr std::size_t kSpacingSamples = 10000;
@@ -105,6 +106,7 @@ int RunInfo(const InfoArgs& args) {
         io::ReadOptions options;
         options.warn = Warn;
         options.progress = TerminalProgress(args.quiet);
+        options.strict = args.strict;
         const std::string ext = io::LowerExtension(path);
         const bool text = ext == ".xyz" || ext == ".txt" || ext == ".csv";
         auto cloud = layout && text ? io::ReadXyzColumns(path, options, *layout) : io::ReadPointCloud(path, options);
@@ -155,6 +157,7 @@ void AddInfoCommand(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("info", "Format, point count, attributes, bounds, coordinate system and spacing of files");
     cmd->add_option("inputs", args->inputs, "Point cloud files")->required()->check(CLI::ExistingFile);
     cmd->add_option("--columns", args->columns, "Columns of .xyz/.txt/.csv inputs, e.g. x,y,z,r,g,b,i (default: detected)");
+    cmd->add_flag("--strict", args->strict, kStrictHelp);
     cmd->add_flag("--json", args->json, "One JSON object per file, one per line");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunInfo(*args); }; });

@@ -33,6 +33,7 @@ struct NormalsArgs {
     int threads = 0;
     std::uint64_t seed = index::kDefaultNormalSeed;
     bool quiet = false;
+    bool strict = false;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -62,6 +63,7 @@ int RunNormals(const NormalsArgs& args) {
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
     readOptions.progress = progress;
+    readOptions.strict = args.strict;
     std::vector<std::filesystem::path> paths(args.inputs.begin(), args.inputs.end());
     auto cloud = io::ReadPointClouds(paths, readOptions);
     if (!cloud) return ReportError(cloud.error());
@@ -117,6 +119,7 @@ void AddNormalsCommand(CLI::App& app, Action& action) {
     cmd->add_flag("--curvature", args->curvature, "Add property 'curvature' = l0 / (l0 + l1 + l2)");
     cmd->add_option("--threads", args->threads, "Worker threads (0: all cores); the result is the same for any");
     cmd->add_option("--seed", args->seed, "Seed of the sample that picks the default radius");
+    cmd->add_flag("--strict", args->strict, kStrictHelp);
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunNormals(*args); }; });
 }

@@ -25,6 +25,7 @@ struct PlanesArgs {
     bool json = false;
     int threads = 0;
     bool quiet = false;
+    bool strict = false;
 };
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
@@ -65,6 +66,7 @@ int RunPlanes(const PlanesArgs& args) {
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
     readOptions.progress = TerminalProgress(args.quiet);
+    readOptions.strict = args.strict;
     const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
     auto scene = pipelines::LoadScene(inputs, readOptions);
     if (!scene) return ReportError(scene.error());
@@ -111,6 +113,7 @@ void AddPlanesCommand(CLI::App& app, Action& action) {
                                         "[{offset, fraction, extent_min, extent_max}]}]");
     cmd->add_option("--up", args->up, "Up direction x,y,z (default: auto, decided from the data)");
     cmd->add_option("--threads", args->threads, "Threads for the normal estimation (0: all)");
+    cmd->add_flag("--strict", args->strict, kStrictHelp);
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunPlanes(*args); }; });
 }

@@ -98,6 +98,7 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                    "colour, else intensity, else uniform grey)");
     cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
+    cmd.add_flag("--strict", a.strict, kStrictHelp);
 }
 
 namespace {
@@ -143,6 +144,7 @@ Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& 
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(quiet);
+    readOptions.strict = a.strict;
     auto scene = pipelines::LoadScene(inputs, readOptions, request.colour);
     if (!scene) return Fail(scene.error());
     if (scene->spbr) {

@@ -20,6 +20,7 @@ struct RenderOptionArgs {
     std::string eye, lookAt, up, colour, pointSize = "auto";  // up: empty (the default rule), auto or x,y,z
     std::string opacity = "0.25", opacityBy;
     bool naturalDensity = false;
+    bool strict = false;               // io::ReadOptions::strict
     pipelines::RenderRequest request;  // numeric options are parsed straight into it
     CLI::App* command = nullptr;       // to ask which options the user gave
 };

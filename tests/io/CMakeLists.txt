@@ -19,5 +19,8 @@ endfunction()
 if(TARGET lucent)
   lucent_io_cli_error(ConvertRefusesToOverwriteItsInput "^lucent: not_las.las: output would overwrite the input not_las.las"
                       convert not_las.las -o not_las.las)
+  # --strict stops at a text file's first malformed line (by default it is skipped).
+  lucent_io_cli_error(StrictStopsAtTheFirstMalformedLine "^lucent: one_bad_line.xyz:3: expected 3 fields, got 2"
+                      convert --strict one_bad_line.xyz -o strict_out.ply)
   lucent_io_cli_error(InfoNamesABrokenFile "^lucent: not_las.las: not a LAS file \\(no LASF signature\\)" info not_las.las)
 endif()

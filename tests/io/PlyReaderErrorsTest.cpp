@@ -38,6 +38,8 @@ TEST(PlyReaderErrors, RejectsMissingMagic) {
     EXPECT_EQ(ErrorFor("plx\nformat ascii 1.0\n"), "bad.ply: not a ply file (missing \"ply\" magic)");
     EXPECT_EQ(ErrorFor(""), "bad.ply: not a ply file (missing \"ply\" magic)");
     EXPECT_EQ(ErrorFor("\x89PNG\r\n\x1a\n"), "bad.ply: not a ply file (missing \"ply\" magic)");
+    EXPECT_EQ(ErrorFor("plyx\nformat ascii 1.0\n"), "bad.ply: not a ply file (missing \"ply\" magic)");
+    EXPECT_EQ(ErrorFor("ply"), "bad.ply: not a ply file (missing \"ply\" magic)");
 }
 
 TEST(PlyReaderErrors, RejectsUnknownFormat) {
@@ -67,7 +69,13 @@ TEST(PlyReaderErrors, RejectsMissingEndHeader) {
 
 TEST(PlyReaderErrors, RejectsHeaderWithoutVertexElement) {
     EXPECT_EQ(ErrorFor("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"),
-              "bad.ply: no vertex element");
+              "bad.ply: no vertex element, so no points to read (elements: face 0)");
+    // With a first line "ply " (trailing blank, which other readers accept) the reason is
+    // still the missing vertex element, not the magic.
+    EXPECT_EQ(ErrorFor("ply \nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+                       "element edge 2\nproperty int a\nend_header\n3 0 1 2\n1\n2\n"),
+              "bad.ply: no vertex element, so no points to read (elements: face 1, edge 2)");
+    EXPECT_EQ(ErrorFor("ply\nformat ascii 1.0\nend_header\n"), "bad.ply: no vertex element, so no points to read (elements: none)");
 }
 
 TEST(PlyReaderErrors, RejectsVerticesWithoutX) {

@@ -228,6 +228,17 @@ TEST(PlyReader, AcceptsCrlfHeadersAndEmptyClouds) {
     EXPECT_EQ(cloud->Size(), 0u);
 }
 
+TEST(PlyReader, AcceptsAMagicLineWithTrailingBlanks) {
+    const auto dir = test::TestDir();
+    for (const char* magic : {"ply \n", "ply\t \r\n"}) {
+        auto cloud = ReadText(dir / "t.ply", std::string(magic) + "format ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                                                  "property float y\nproperty float z\nend_header\n1 2 3\n4 5 6\n");
+        ASSERT_TRUE(cloud) << cloud.error();
+        ASSERT_EQ(cloud->Size(), 2u);
+        EXPECT_EQ(cloud->World(1), Eigen::Vector3d(4, 5, 6));
+    }
+}
+
 TEST(PlyReader, ReadsAsciiWithCrlfCommentsSignsAndNoFinalNewline) {
     const auto dir = test::TestDir();
     auto cloud = ReadText(dir / "w.ply",

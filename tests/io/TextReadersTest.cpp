@@ -16,6 +16,12 @@ std::span<const std::uint8_t> Bytes(std::string_view s) { return {reinterpret_ca
 
 using test::Warnings;
 
+ReadOptions Strict() {
+    ReadOptions o;
+    o.strict = true;
+    return o;
+}
+
 TEST(PtsReader, ReadsPositionsIntensityAndColour) {
     auto cloud = DecodePts(Bytes("2\n636110.300003 849345.050003 512.139999 -1613 52 70 64\n1 2 3 -5 0 0 255\n"), "s.pts", {});
     ASSERT_TRUE(cloud) << cloud.error();
@@ -47,25 +53,51 @@ TEST(PtsReader, ReadsSeveralBlocksWithDifferentColumns) {
     EXPECT_EQ(cloud->FindAttribute("intensity")->Get(1), 7);
 }
 
-TEST(PtsReader, RejectsLinesWithAnOddFieldCount) {
-    auto cloud = DecodePts(Bytes("2\n1 2 3\n1 2 3 4 5\n"), "scan.pts", {});
+TEST(PtsReader, RejectsLinesWithAnOddFieldCountWhenStrict) {
+    auto cloud = DecodePts(Bytes("2\n1 2 3\n1 2 3 4 5\n"), "scan.pts", Strict());
     ASSERT_FALSE(cloud);
     EXPECT_EQ(cloud.error(), "scan.pts:3: expected 3, 4, 6 or 7 fields, got 5");
 }
 
-TEST(PtsReader, RejectsNonNumbersWithTheirLine) {
-    auto cloud = DecodePts(Bytes("2\n1 2 3\n1 zwei 3\n"), "scan.pts", {});
+TEST(PtsReader, RejectsNonNumbersWithTheirLineWhenStrict) {
+    auto cloud = DecodePts(Bytes("2\n1 2 3\n1 zwei 3\n"), "scan.pts", Strict());
     ASSERT_FALSE(cloud);
     EXPECT_EQ(cloud.error(), "scan.pts:3: field 2 'zwei' is not a number");
 }
 
-TEST(PtsReader, ClampsColourOutsideEightBitsAndSaysSo) {
+TEST(PtsReader, SkipsAndCountsMalformedLines) {
     Warnings w;
-    auto cloud = DecodePts(Bytes("1\n1 2 3 0 300 -4 12\n"), "s.pts", w.Options());
+    auto cloud = DecodePts(Bytes("4\n1 2 3\n1 zwei 3\n4 5 6\n7 8 9 1 2\n10 11 12\n"), "scan.pts", w.Options());
     ASSERT_TRUE(cloud) << cloud.error();
-    EXPECT_EQ(cloud->rgba[0], PackRgb(255, 0, 12));
+    ASSERT_EQ(cloud->Size(), 3u);
+    EXPECT_EQ(cloud->World(2), Eigen::Vector3d(10, 11, 12));
+    ASSERT_EQ(w.seen.size(), 2u);
+    EXPECT_EQ(w.seen[0], "scan.pts: a count line says 4 points, the block holds 3; using 3");
+    EXPECT_EQ(w.seen[1], "scan.pts: 2 malformed lines skipped (first: line 3: field 2 'zwei' is not a number); --strict stops at the first");
+}
+
+TEST(PtsReader, ClampsNegativeColourAndSaysSo) {
+    Warnings w;
+    auto cloud = DecodePts(Bytes("1\n1 2 3 0 200 -4 12\n"), "s.pts", w.Options());
+    ASSERT_TRUE(cloud) << cloud.error();
+    EXPECT_EQ(cloud->rgba[0], PackRgb(200, 0, 12));
     ASSERT_EQ(w.seen.size(), 1u);
     EXPECT_EQ(w.seen[0], "s.pts: colour values outside 0-255 clamped");
+}
+
+TEST(PtsReader, ScalesSixteenBitColourAsLasDoes) {
+    // The third line shows the colour is 16-bit: every colour becomes value / 256, the
+    // lines before it too, and only values beyond 65535 are clamped.
+    Warnings w;
+    auto cloud = DecodePts(Bytes("1 2 3 0 255 128 0\n1 2 3 0 65535 512 300\n1 2 3 0 70000 256 255\n"), "s.pts", w.Options());
+    ASSERT_TRUE(cloud) << cloud.error();
+    ASSERT_EQ(cloud->Size(), 3u);
+    EXPECT_EQ(cloud->rgba[0], PackRgb(0, 0, 0));
+    EXPECT_EQ(cloud->rgba[1], PackRgb(255, 2, 1));
+    EXPECT_EQ(cloud->rgba[2], PackRgb(255, 1, 0));
+    ASSERT_EQ(w.seen.size(), 2u);
+    EXPECT_EQ(w.seen[0], "s.pts: colour values above 255: read as 16-bit colour (value / 256, as for LAS)");
+    EXPECT_EQ(w.seen[1], "s.pts: colour values outside 0-65535 clamped");
 }
 
 // A PTX scan of 2 x 2 with one missing return, rotated 90 degrees about z and moved.
@@ -176,10 +208,59 @@ TEST(XyzReader, RejectsPartialColour) {
     EXPECT_EQ(cloud.error(), "a.txt: the columns name only part of r, g, b");
 }
 
-TEST(XyzReader, RejectsLinesWithTheWrongFieldCount) {
-    auto cloud = DecodeXyz(Bytes("1 2 3\n\n4 5 6 7\n"), "a.xyz", {});
+TEST(XyzReader, RejectsLinesWithTheWrongFieldCountWhenStrict) {
+    auto cloud = DecodeXyz(Bytes("1 2 3\n\n4 5 6 7\n"), "a.xyz", Strict());
     ASSERT_FALSE(cloud);
     EXPECT_EQ(cloud.error(), "a.xyz:3: expected 3 fields, got 4");
+}
+
+TEST(XyzReader, SkipsOneMalformedLineAmongGoodOnesWithAWarning) {
+    Warnings w;
+    auto cloud = DecodeXyz(Bytes("1,2,3\n4,5,6\n7,8\n10,11,12\n"), "a.csv", w.Options());
+    ASSERT_TRUE(cloud) << cloud.error();
+    ASSERT_EQ(cloud->Size(), 3u);
+    EXPECT_EQ(cloud->World(2), Eigen::Vector3d(10, 11, 12));
+    ASSERT_EQ(w.seen.size(), 1u);
+    EXPECT_EQ(w.seen[0], "a.csv: 1 malformed line skipped (first: line 3: expected 3 fields, got 2); --strict stops at the first");
+}
+
+TEST(XyzReader, RefusesAFileWhoseLinesAreMostlyMalformed) {
+    auto cloud = DecodeXyz(Bytes("1 2 3\n4 5 x\n7 8\n1 2 3 4\n"), "a.xyz", {});
+    ASSERT_FALSE(cloud);
+    EXPECT_EQ(cloud.error(), "a.xyz:2: field 3 'x' is not a number (3 malformed lines, 1 good: not read)");
+}
+
+TEST(XyzReader, ReadsQuotedColumnNamesWithSpaces) {
+    // PDAL's text writer quotes the names; CloudCompare's M3C2 names hold blanks.
+    const char* csv = "\"X\",\"Y\",\"Z\",\"Red\",\"Green\",\"Blue\",\"M3C2 distance\"\n"
+                      "1.5,2.5,3.5,10,20,30,-0.25\n4,5,6,1,2,3,0.5\n";
+    auto cloud = DecodeXyz(Bytes(csv), "pdal.csv", {});
+    ASSERT_TRUE(cloud) << cloud.error();
+    ASSERT_EQ(cloud->Size(), 2u);
+    EXPECT_EQ(cloud->World(0), Eigen::Vector3d(1.5, 2.5, 3.5));
+    EXPECT_EQ(cloud->rgba[1], PackRgb(1, 2, 3));
+    const auto* distance = cloud->FindAttribute("m3c2_distance");
+    ASSERT_NE(distance, nullptr);
+    EXPECT_FLOAT_EQ(float(distance->Get(0)), -0.25f);
+    EXPECT_FLOAT_EQ(float(distance->Get(1)), 0.5f);
+}
+
+TEST(XyzReader, CallersQuotedColumnsReplaceTheHeaderLine) {
+    auto columns = TextColumns::Parse("\"z\",\"y\",\"x\",\"M3C2 distance\"");
+    ASSERT_TRUE(columns) << columns.error();
+    ASSERT_EQ(columns->columns.size(), 4u);
+    auto cloud = DecodeXyz(Bytes("\"X\",\"Y\",\"Z\",\"M3C2 distance\"\n1,2,3,7\n"), "pdal.csv", {}, &*columns);
+    ASSERT_TRUE(cloud) << cloud.error();
+    ASSERT_EQ(cloud->Size(), 1u);
+    EXPECT_EQ(cloud->World(0), Eigen::Vector3d(3, 2, 1));
+    ASSERT_NE(cloud->FindAttribute("m3c2_distance"), nullptr);
+    EXPECT_EQ(cloud->FindAttribute("m3c2_distance")->Get(0), 7);
+}
+
+TEST(XyzReader, ScalesSixteenBitColourAsLasDoes) {
+    auto cloud = DecodeXyz(Bytes("x y z r g b\n1 2 3 65535 32768 0\n"), "a.txt", {});
+    ASSERT_TRUE(cloud) << cloud.error();
+    EXPECT_EQ(cloud->rgba[0], PackRgb(255, 128, 0));
 }
 
 TEST(XyzReader, RejectsHeaderLinesWithoutPositions) {

@@ -83,9 +83,16 @@ Error Truncated(const std::string& file, const Element& e, std::uint64_t found) 
                 std::to_string(found));
 }
 
+// The first line is "ply"; trailing blanks (as some writers leave, "ply ") are allowed.
+bool HasPlyMagic(std::string_view text) {
+    if (!text.starts_with("ply")) return false;
+    const std::size_t newline = text.substr(0, 256).find('\n');
+    if (newline == std::string_view::npos) return false;
+    return text.substr(3, newline - 3).find_first_not_of(" \t\r") == std::string_view::npos;
+}
+
 Result<Header> ParseHeader(std::string_view text, const std::string& file) {
-    if (!(text.starts_with("ply\n") || text.starts_with("ply\r\n")))
-        return Fail(file + ": not a ply file (missing \"ply\" magic)");
+    if (!HasPlyMagic(text)) return Fail(file + ": not a ply file (missing \"ply\" magic)");
     Header header;
     bool haveFormat = false;
     std::unordered_set<std::string> propertyNames;  // of the current element
@@ -752,7 +759,13 @@ Result<PointCloud> ReadPlyBytes(std::span<const std::byte> bytes, const std::str
 
     const auto vertexIt = std::find_if(header->elements.begin(), header->elements.end(),
                                        [](const Element& e) { return e.name == "vertex"; });
-    if (vertexIt == header->elements.end()) return Fail(file + ": no vertex element");
+    if (vertexIt == header->elements.end()) {
+        std::string elements;
+        for (std::size_t i = 0; i < std::min<std::size_t>(header->elements.size(), 4); ++i)
+            elements += (i ? ", " : "") + header->elements[i].name + " " + std::to_string(header->elements[i].count);
+        if (header->elements.size() > 4) elements += ", ...";
+        return Fail(file + ": no vertex element, so no points to read (elements: " + (elements.empty() ? "none" : elements) + ")");
+    }
     const Element& vertex = *vertexIt;
 
     PointCloud cloud;

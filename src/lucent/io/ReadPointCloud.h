@@ -16,6 +16,8 @@ namespace lucent::io {
 struct ReadOptions {
     std::function<void(std::string_view)> warn;  // non-fatal notes ("... skipped"); may be empty
     ProgressFn progress;                         // may be empty
+    // Text readers: a malformed line stops the read (else it is skipped and counted).
+    bool strict = false;
 };
 
 struct WriteOptions {

@@ -23,6 +23,14 @@ std::string Lower(std::string_view s) {
     return out;
 }
 
+// An attribute name from a column name: lower case, blanks as '_' ("M3C2 distance" ->
+// "m3c2_distance"), since PLY property names cannot hold them.
+std::string AttributeName(std::string_view column) {
+    std::string out = Lower(column);
+    std::replace_if(out.begin(), out.end(), [](char c) { return c == ' ' || c == '\t'; }, '_');
+    return out;
+}
+
 std::optional<Role> RoleOf(std::string_view word) {
     const std::string w = Lower(word);
     if (w == "x") return Role::X;
@@ -84,6 +92,7 @@ public:
     void DropZeroPoints(bool drop) { dropZero_ = drop; }
     std::size_t ZeroPointsDropped() const { return zeroDropped_; }
     bool ColourClamped() const { return clamped_; }
+    bool SixteenBitColour() const { return sixteenBit_; }
 
     // Parses the fields of one line (already split); `line` numbers the error.
     Result<void> Add(const std::string_view* fields, std::size_t count, std::size_t line) {
@@ -128,13 +137,17 @@ public:
         cloud_.y.push_back(float(p[1] - cloud_.origin[1]));
         cloud_.z.push_back(float(p[2] - cloud_.origin[2]));
         if (colour_) {
-            std::uint8_t c[3];
+            std::uint32_t c[3];
             for (int a = 0; a < 3; ++a) {
                 const double v = std::isfinite(rgb[a]) ? rgb[a] : 0.0;
-                if (v > 255.0 || v < 0.0) clamped_ = true;
-                c[a] = std::uint8_t(std::lround(std::clamp(v, 0.0, 255.0)));
+                if (v > 65535.0 || v < 0.0) clamped_ = true;
+                c[a] = std::uint32_t(std::lround(std::clamp(v, 0.0, 65535.0)));
             }
-            cloud_.rgba.push_back(PackRgb(c[0], c[1], c[2]));
+            if (!sixteenBit_ && (c[0] > 255 || c[1] > 255 || c[2] > 255)) SwitchToSixteenBitColour();
+            const int shift = sixteenBit_ ? 8 : 0;
+            cloud_.rgba.push_back(PackRgb(std::uint8_t(c[0] >> shift), std::uint8_t(c[1] >> shift), std::uint8_t(c[2] >> shift)));
+            if (!colourRows_.empty() && colourRows_.back().second == cloud_.Size() - 1) ++colourRows_.back().second;
+            else colourRows_.push_back({cloud_.Size() - 1, cloud_.Size()});
         } else if (!cloud_.rgba.empty()) {
             cloud_.rgba.push_back(PackRgb(128, 128, 128));
         }
@@ -158,6 +171,18 @@ private:
         std::size_t attribute;
     };
 
+    // The first value above 255 shows the file holds 16-bit colour: the colours read so
+    // far (all 0-255, so kept exactly) become value / 256, as the LAS reader reads them.
+    void SwitchToSixteenBitColour() {
+        sixteenBit_ = true;
+        for (const auto& [begin, end] : colourRows_)
+            for (std::size_t i = begin; i < end; ++i) {
+                const std::uint32_t c = cloud_.rgba[i];
+                cloud_.rgba[i] = PackRgb(std::uint8_t((c & 0xFF) >> 8), std::uint8_t(((c >> 8) & 0xFF) >> 8),
+                                         std::uint8_t(((c >> 16) & 0xFF) >> 8));
+            }
+    }
+
     std::size_t AttributeSlot(const std::string& attributeName) {
         for (std::size_t i = 0; i < cloud_.attributes.size(); ++i)
             if (cloud_.attributes[i].name == attributeName) return i;
@@ -170,7 +195,9 @@ private:
     std::vector<Slot> roles_;
     std::array<double, kMaxFields> values_{};
     std::array<double, 16> transform_{};
+    std::vector<std::pair<std::size_t, std::size_t>> colourRows_;  // [begin, end) rows whose colour this sink read
     bool transformed_ = false, colour_ = false, normals_ = false, originSet_ = false, clamped_ = false, dropZero_ = false;
+    bool sixteenBit_ = false;
     std::size_t zeroDropped_ = 0;
 };
 
@@ -178,9 +205,52 @@ void Warn(const ReadOptions& options, const std::string& message) {
     if (options.warn) options.warn(message);
 }
 
-void WarnClamped(const RowSink& sink, const std::string& name, const ReadOptions& options) {
-    if (sink.ColourClamped()) Warn(options, name + ": colour values outside 0-255 clamped");
+void WarnColour(const RowSink& sink, const std::string& name, const ReadOptions& options) {
+    if (sink.SixteenBitColour()) Warn(options, name + ": colour values above 255: read as 16-bit colour (value / 256, as for LAS)");
+    if (sink.ColourClamped()) Warn(options, name + ": colour values outside " + (sink.SixteenBitColour() ? "0-65535" : "0-255") + " clamped");
 }
+
+// Malformed lines (a wrong field count, a field that is not a number). Strict: the first
+// stops the read. Otherwise each is skipped and counted, as PDAL does, and reported once
+// at the end; but when they are most of the lines the file is not what the reader takes,
+// and the read fails.
+class MalformedLines {
+public:
+    MalformedLines(const std::string& name, const ReadOptions& options) : name_(name), options_(options) {}
+
+    // `error` is "name:line: what"; returns it to stop the read, or nothing to skip the line.
+    // `good` is the count of lines read so far.
+    Result<void> Skip(const std::string& error, std::size_t good) {
+        if (options_.strict) return Fail(error);
+        if (count_++ == 0) first_ = error;
+        // A long run of nothing but bad lines (a binary file, the wrong format): stop early.
+        if (count_ >= kEarlyStop && count_ > 4 * good) return TooMany(good);
+        return {};
+    }
+
+    // After the last line, with `good` lines read.
+    Result<void> Finish(std::size_t good) const {
+        if (count_ == 0) return {};
+        if (count_ > good) return TooMany(good);
+        std::string first = first_;
+        if (first.starts_with(name_ + ":")) first = "line " + first.substr(name_.size() + 1);
+        Warn(options_, name_ + ": " + Num(count_) + (count_ == 1 ? " malformed line" : " malformed lines") +
+                           " skipped (first: " + first + "); --strict stops at the first");
+        return {};
+    }
+
+private:
+    static constexpr std::size_t kEarlyStop = 1000;
+
+    Error TooMany(std::size_t good) const {
+        return Fail(first_ + " (" + Num(count_) + " malformed lines, " + Num(good) + " good: not read)");
+    }
+
+    const std::string& name_;
+    const ReadOptions& options_;
+    std::size_t count_ = 0;
+    std::string first_;
+};
 
 // A line holding one whole number: a PTS/PTX count line.
 bool IsCountLine(const std::string_view* fields, std::size_t k, std::uint64_t& count) {
@@ -194,13 +264,17 @@ void ReportRows(const ReadOptions& options, const std::string& name, const TextS
 }  // namespace
 
 Result<TextColumns> TextColumns::Parse(std::string_view spec) {
-    TextColumns out;
     std::string_view fields[kMaxFields + 1];
     const std::size_t k = SplitFields(spec, fields, kMaxFields + 1);
     if (k > kMaxFields) return Fail("--columns: more than " + Num(kMaxFields) + " columns");
-    for (std::size_t i = 0; i < k; ++i) {
-        const auto role = RoleOf(fields[i]);
-        out.columns.push_back({role.value_or(Role::Attribute), role ? "" : Lower(fields[i])});
+    return FromNames(std::span(fields, k));
+}
+
+TextColumns TextColumns::FromNames(std::span<const std::string_view> names) {
+    TextColumns out;
+    for (const std::string_view name : names) {
+        const auto role = RoleOf(name);
+        out.columns.push_back({role.value_or(Role::Attribute), role ? "" : AttributeName(name)});
     }
     return out;
 }
@@ -227,6 +301,7 @@ Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::str
     TextScanner text(bytes);
     PointCloud cloud;
     RowSink sink(cloud, name);
+    MalformedLines bad(name, options);
     std::string_view line, fields[kMaxFields];
     std::uint64_t promised = 0;   // count line of the current block
     std::size_t blockStart = 0;   // cloud size when the block began
@@ -245,10 +320,11 @@ Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::str
             promised = count, blockStart = cloud.Size(), inBlock = true;
             continue;
         }
-        if (k > kMaxFields) return Fail(name + ":" + Num(text.LineNumber()) + ": more than " + Num(kMaxFields) + " fields");
         if (k != sink.FieldCount()) {
-            if (k != 3 && k != 4 && k != 6 && k != 7)
-                return Fail(name + ":" + Num(text.LineNumber()) + ": expected 3, 4, 6 or 7 fields, got " + Num(k));
+            if (k != 3 && k != 4 && k != 6 && k != 7) {
+                LUCENT_TRY(bad.Skip(name + ":" + Num(text.LineNumber()) + ": expected 3, 4, 6 or 7 fields, got " + Num(k), cloud.Size()));
+                continue;
+            }
             // PTS is x y z [i [r g b]]; a 6-field line is x y z r g b.
             TextColumns layout;
             for (Role r : {Role::X, Role::Y, Role::Z}) layout.columns.push_back({r, ""});
@@ -257,11 +333,15 @@ Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::str
             if (auto ok = sink.SetColumns(layout); !ok) return Fail(ok.error());
             if (cloud.Empty()) sink.Reserve(std::min<std::size_t>(promised, (text.Size() - text.Offset()) / 6 + 1));
         }
-        if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) return Fail(ok.error());
+        if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) {
+            LUCENT_TRY(bad.Skip(ok.error(), cloud.Size()));
+            continue;
+        }
         ReportRows(options, name, text, cloud.Size());
     }
     closeBlock();
-    WarnClamped(sink, name, options);
+    LUCENT_TRY(bad.Finish(cloud.Size()));
+    WarnColour(sink, name, options);
     return cloud;
 }
 
@@ -269,6 +349,7 @@ Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::str
     TextScanner text(bytes);
     PointCloud cloud;
     RowSink sink(cloud, name);
+    MalformedLines bad(name, options);
     sink.DropZeroPoints(true);
     std::string_view line, fields[kMaxFields];
     auto nextData = [&]() -> std::size_t {  // fields of the next non-empty line, 0 at the end
@@ -314,13 +395,19 @@ Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::str
                 break;
             }
             if (k != sink.FieldCount()) {
-                if (k != 4 && k != 7) return Fail(name + ":" + Num(text.LineNumber()) + ": expected 4 or 7 fields, got " + Num(k));
+                if (k != 4 && k != 7) {
+                    LUCENT_TRY(bad.Skip(name + ":" + Num(text.LineNumber()) + ": expected 4 or 7 fields, got " + Num(k), got));
+                    continue;
+                }
                 TextColumns layout;
                 for (Role r : {Role::X, Role::Y, Role::Z, Role::Intensity}) layout.columns.push_back({r, ""});
                 if (k == 7) for (Role r : {Role::Red, Role::Green, Role::Blue}) layout.columns.push_back({r, ""});
                 if (auto ok = sink.SetColumns(layout); !ok) return Fail(ok.error());
             }
-            if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) return Fail(ok.error());
+            if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) {
+                LUCENT_TRY(bad.Skip(ok.error(), got));
+                continue;
+            }
             ++got;
             ReportRows(options, name, text, cloud.Size());
         }
@@ -328,8 +415,9 @@ Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::str
             Warn(options, name + ": scan " + Num(scan) + " promises " + Num(columns) + " x " + Num(rows) + " = " + Num(promised) +
                               " points, holds " + Num(got) + "; using " + Num(got));
     }
+    LUCENT_TRY(bad.Finish(cloud.Size() + sink.ZeroPointsDropped()));
     if (sink.ZeroPointsDropped() > 0) Warn(options, name + ": " + Num(sink.ZeroPointsDropped()) + " points without a return (0 0 0) dropped");
-    WarnClamped(sink, name, options);
+    WarnColour(sink, name, options);
     return cloud;
 }
 
@@ -338,8 +426,9 @@ Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::str
     TextScanner text(bytes);
     PointCloud cloud;
     RowSink sink(cloud, name);
+    MalformedLines bad(name, options);
     std::string_view line, fields[kMaxFields + 1];
-    bool configured = false;
+    bool configured = false, firstLine = true;
     while (text.NextLine(line)) {
         // CloudCompare names the columns in a comment: "//X,Y,Z,R,G,B".
         if (!configured && !columns && Trim(line).substr(0, 2) == "//") {
@@ -354,19 +443,23 @@ Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::str
         }
         if (IsComment(line)) continue;
         const std::size_t k = SplitFields(line, fields, kMaxFields + 1);
-        if (k > kMaxFields) return Fail(name + ":" + Num(text.LineNumber()) + ": more than " + Num(kMaxFields) + " fields");
+        if (k > kMaxFields) {
+            LUCENT_TRY(bad.Skip(name + ":" + Num(text.LineNumber()) + ": more than " + Num(kMaxFields) + " fields", cloud.Size()));
+            continue;
+        }
+        double v;
+        // The caller's columns replace a header line of names: skip it.
+        const bool header = firstLine && !ParseNumber(fields[0], v);
+        firstLine = false;
+        if (columns && header) continue;
         if (!configured) {
-            double v;
             TextColumns layout;
             if (columns) {
                 layout = *columns;
-            } else if (!ParseNumber(fields[0], v)) {
-                // A header line of names: "X,Y,Z,Red,Green,Blue" or "//X Y Z".
-                std::string spec;
-                for (std::size_t i = 0; i < k; ++i) spec += std::string(fields[i]) + ",";
-                auto named = TextColumns::Parse(spec);
-                if (!named) return Fail(named.error());
-                if (auto ok = sink.SetColumns(*named); !ok)
+            } else if (header) {
+                // A header line of names: "X,Y,Z,Red,Green,Blue" or "X","Y","Z","M3C2 distance".
+                const TextColumns named = TextColumns::FromNames(std::span(fields, k));
+                if (auto ok = sink.SetColumns(named); !ok)
                     return Fail(name + ":" + Num(text.LineNumber()) + ": header line does not name x, y and z");
                 configured = true;
                 continue;
@@ -379,10 +472,14 @@ Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::str
             // what the bytes could hold.
             sink.Reserve((text.Size() - text.Offset()) / std::max<std::size_t>(line.size(), 6) + 1);
         }
-        if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) return Fail(ok.error());
+        if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) {
+            LUCENT_TRY(bad.Skip(ok.error(), cloud.Size()));
+            continue;
+        }
         ReportRows(options, name, text, cloud.Size());
     }
-    WarnClamped(sink, name, options);
+    LUCENT_TRY(bad.Finish(cloud.Size()));
+    WarnColour(sink, name, options);
     return cloud;
 }
 

@@ -10,9 +10,14 @@
 //       4x4 row-vector transform (4 lines), then columns x rows lines "x y z i [r g b]"
 //       in the scanner's frame; the transform is applied. "0 0 0" marks no return
 //       (dropped and counted).
-//  XYZ/TXT/CSV: columns named by a header line ("x,y,z,red,...") or by `columns`, else
-//       guessed from the first line's field count (see TextColumns::Guess).
-// Intensity is kept as a float32 "intensity" column; colour values are 8-bit (0-255).
+//  XYZ/TXT/CSV: columns named by a header line ("x,y,z,red,..." or quoted, as CSV
+//       writers put them: "X","Y","Z","M3C2 distance") or by `columns` (which then
+//       replace a header line), else guessed from the first line's field count (see
+//       TextColumns::Guess).
+// Intensity is kept as a float32 "intensity" column. Colour is 8-bit (0-255) unless a
+// value exceeds 255: then the file's colour is 16-bit, read as value / 256 as for LAS.
+// A malformed line is skipped and counted (one warning) unless most lines are; with
+// ReadOptions::strict the first one stops the read.
 #include <filesystem>
 #include <span>
 #include <string>
@@ -34,7 +39,10 @@ struct TextColumns {
 
     // "x,y,z,r,g,b,i,nx,ny,nz,-": names (also red/green/blue/intensity/normal_x...),
     // "-" or "_" to skip a field, any other word for a float32 attribute of that name.
+    // Names may be quoted ("X","M3C2 distance"); blanks in a name become '_'.
     static Result<TextColumns> Parse(std::string_view spec);
+    // The same from names already split (a header line's fields).
+    static TextColumns FromNames(std::span<const std::string_view> names);
     // From a first data line's fields: 3 x y z; 4 + intensity; 6 + r g b when fields 4-6
     // are integers 0-255, else normals; 7 x y z i r g b; 9 x y z r g b nx ny nz; more:
     // extra fields become attributes "field_<n>" (1-based).

@@ -2,6 +2,7 @@
 // Line and field scanning over mapped text, for the ASCII readers (PCD ascii, PTS, PTX,
 // XYZ, SPBR ascii). Numbers go through std::from_chars: no locale, no allocation, no
 // iostream, and several hundred MB/s.
+#include <algorithm>
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
@@ -49,16 +50,26 @@ private:
 constexpr bool IsFieldSeparator(char c) { return c == ' ' || c == '\t' || c == ',' || c == ';' || c == '\r'; }
 
 // Splits `line` into at most `max` fields separated by blanks, tabs, commas or
-// semicolons; returns how many there were (counting past `max`).
+// semicolons; returns how many there were (counting past `max`). A field in double
+// quotes, as CSV writers put column names ("X","M3C2 distance"), may hold separators;
+// the quotes are not part of the field (a doubled "" inside stays as it is).
 inline std::size_t SplitFields(std::string_view line, std::string_view* fields, std::size_t max) {
     std::size_t count = 0, i = 0;
     const std::size_t n = line.size();
     while (true) {
         while (i < n && IsFieldSeparator(line[i])) ++i;
         if (i >= n) break;
-        const std::size_t start = i;
-        while (i < n && !IsFieldSeparator(line[i])) ++i;
-        if (count < max) fields[count] = line.substr(start, i - start);
+        std::size_t start = i, stop;
+        if (line[i] == '"') {
+            start = ++i;
+            while (i < n && !(line[i] == '"' && (i + 1 >= n || line[i + 1] != '"'))) i += line[i] == '"' ? 2 : 1;
+            stop = std::min(i, n);
+            i = std::min(i + 1, n);  // past the closing quote
+        } else {
+            while (i < n && !IsFieldSeparator(line[i])) ++i;
+            stop = i;
+        }
+        if (count < max) fields[count] = line.substr(start, stop - start);
         ++count;
     }
     return count;
