@@ -20,7 +20,9 @@ add_library(lucent_io STATIC
   PngFile.cpp
   ReadPointCloud.cpp
   SpbrReader.cpp
-  TextReaders.cpp)
+  TextReaders.cpp
+  laz/ArithmeticModel.cpp
+  laz/IntegerCompressor.cpp)
 add_library(lucent::io ALIAS lucent_io)
 lucent_module(lucent_io io)
 target_link_libraries(lucent_io PUBLIC lucent::core

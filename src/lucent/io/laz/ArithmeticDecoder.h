@@ -1,0 +1,152 @@
+#pragma once
+// The range decoder of LAZ (32-bit base and length, byte-wise renormalisation), over any
+// byte span: a pointwise chunk after its raw first point, one layer of a layered chunk,
+// a chunk table. Inline, since every field of every point passes through it.
+//
+// Hostile input cannot make it misbehave: bytes past the span read as zero (LASzip
+// encoders end each stream with the zeros the decoder will read ahead), a value outside
+// the model's range is clamped and sets Failed(), and every loop is bounded. A caller
+// checks Failed() and Overrun() once per chunk, not per symbol.
+//
+// Not thread safe; one decoder per chunk being decoded.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "lucent/io/laz/ArithmeticModel.h"
+
+namespace lucent::io::laz {
+
+class ArithmeticDecoder {
+public:
+    ArithmeticDecoder() = default;
+    // Starts decoding at the first byte of `bytes` (reads the first four).
+    explicit ArithmeticDecoder(std::span<const std::uint8_t> bytes) { Start(bytes); }
+
+    void Start(std::span<const std::uint8_t> bytes) {
+        bytes_ = bytes;
+        at_ = 0;
+        failed_ = false;
+        length_ = kMaxLength;
+        value_ = std::uint32_t(NextByte()) << 24;
+        value_ |= std::uint32_t(NextByte()) << 16;
+        value_ |= std::uint32_t(NextByte()) << 8;
+        value_ |= std::uint32_t(NextByte());
+    }
+
+    std::uint32_t DecodeBit(BitModel& m) {
+        const std::uint32_t x = m.bit0Probability_ * (length_ >> kBitLengthShift);
+        const std::uint32_t bit = value_ >= x;
+        if (bit == 0) {
+            length_ = x;
+        } else {
+            value_ -= x;
+            length_ -= x;
+        }
+        if (length_ < kMinLength) Renormalise();
+        m.Count(bit);
+        return bit;
+    }
+
+    std::uint32_t DecodeSymbol(SymbolModel& m) {
+        std::uint32_t symbol, x, y = length_;
+        const std::uint32_t* dist = m.distribution_.data();
+        if (m.tableSize_ != 0) {
+            const std::uint32_t dv = value_ / (length_ >>= kSymbolLengthShift);
+            std::uint32_t t = dv >> m.tableShift_;
+            if (t > m.tableSize_) {  // only a corrupt stream puts the value past the interval
+                failed_ = true;
+                t = m.tableSize_;
+            }
+            symbol = m.decoderTable_[t];
+            std::uint32_t n = m.decoderTable_[t + 1] + 1;
+            while (n > symbol + 1) {
+                const std::uint32_t k = (symbol + n) >> 1;
+                if (dist[k] > dv) n = k; else symbol = k;
+            }
+            x = dist[symbol] * length_;
+            if (symbol != m.lastSymbol_) y = dist[symbol + 1] * length_;
+        } else {
+            x = symbol = 0;
+            length_ >>= kSymbolLengthShift;
+            std::uint32_t n = m.Symbols();
+            std::uint32_t k = n >> 1;
+            do {
+                const std::uint32_t z = length_ * dist[k];
+                if (z > value_) {
+                    n = k;
+                    y = z;
+                } else {
+                    symbol = k;
+                    x = z;
+                }
+            } while ((k = (symbol + n) >> 1) != symbol);
+        }
+        value_ -= x;
+        length_ = y - x;
+        if (length_ < kMinLength) Renormalise();
+        m.Count(symbol);
+        return symbol;
+    }
+
+    // `bits` (1..32) equiprobable bits; more than 19 are read as 16 + the rest.
+    std::uint32_t ReadBits(unsigned bits) {
+        if (bits > 19) {
+            const std::uint32_t low = ReadShort();
+            return (ReadBits(bits - 16) << 16) | low;
+        }
+        return ReadRaw(bits);
+    }
+    std::uint8_t ReadByte() { return std::uint8_t(ReadRaw(8)); }
+    std::uint16_t ReadShort() { return std::uint16_t(ReadRaw(16)); }
+    std::uint32_t ReadInt() {
+        const std::uint32_t low = ReadShort();
+        return (std::uint32_t(ReadShort()) << 16) | low;
+    }
+    std::uint64_t ReadInt64() {
+        const std::uint64_t low = ReadInt();
+        return (std::uint64_t(ReadInt()) << 32) | low;
+    }
+
+    // True once a symbol fell outside its model: the stream is corrupt. Items that find
+    // an impossible sequence of symbols mark it too.
+    bool Failed() const { return failed_; }
+    void MarkFailed() { failed_ = true; }
+    // Bytes taken from the span so far, including the four read ahead. After the last
+    // symbol of a LASzip-written stream this is the stream's length.
+    std::size_t BytesConsumed() const { return at_; }
+    // True when the decoder has read more than the four bytes of look-ahead past the end
+    // of its span: the stream was cut short.
+    bool Overrun() const { return at_ > bytes_.size() + 4; }
+
+private:
+    static constexpr std::uint32_t kMinLength = 0x01000000u;
+    static constexpr std::uint32_t kMaxLength = 0xFFFFFFFFu;
+
+    std::uint8_t NextByte() {
+        const std::size_t i = at_++;
+        return i < bytes_.size() ? bytes_[i] : std::uint8_t(0);
+    }
+    void Renormalise() {
+        do {
+            value_ = (value_ << 8) | NextByte();
+        } while ((length_ <<= 8) < kMinLength);
+    }
+    std::uint32_t ReadRaw(unsigned bits) {
+        std::uint32_t v = value_ / (length_ >>= bits);
+        value_ -= length_ * v;
+        if (length_ < kMinLength) Renormalise();
+        if (v >> bits) {
+            failed_ = true;
+            v &= (1u << bits) - 1;
+        }
+        return v;
+    }
+
+    std::span<const std::uint8_t> bytes_;
+    std::size_t at_ = 0;
+    std::uint32_t value_ = 0, length_ = kMaxLength;
+    bool failed_ = false;
+};
+
+}  // namespace lucent::io::laz

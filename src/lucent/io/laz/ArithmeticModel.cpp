@@ -1,0 +1,70 @@
+#include "lucent/io/laz/ArithmeticModel.h"
+
+#include "lucent/core/Check.h"
+
+namespace lucent::io::laz {
+
+SymbolModel::SymbolModel(std::uint32_t symbols) : symbols_(symbols) {
+    LUCENT_CHECK(symbols >= 2 && symbols <= (1u << 11));
+    lastSymbol_ = symbols - 1;
+    distribution_.resize(symbols);
+    counts_.resize(symbols);
+    if (symbols > 16) {
+        // About 4 symbols per table slot: the smallest power of two >= symbols / 4, at least 8.
+        std::uint32_t tableBits = 3;
+        while (symbols > (1u << (tableBits + 2))) ++tableBits;
+        tableSize_ = 1u << tableBits;
+        tableShift_ = kSymbolLengthShift - tableBits;
+        decoderTable_.resize(tableSize_ + 2);
+    }
+    Init();
+}
+
+void SymbolModel::Init() {
+    for (auto& c : counts_) c = 1;
+    totalCount_ = 0;
+    updateCycle_ = symbols_;
+    Update();
+    untilUpdate_ = updateCycle_ = (symbols_ + 6) >> 1;
+}
+
+void SymbolModel::Update() {
+    // Halve the counts (rounding up, so none reaches zero) when the total would pass 2^15.
+    if ((totalCount_ += updateCycle_) > kSymbolMaxCount) {
+        totalCount_ = 0;
+        for (auto& c : counts_) totalCount_ += (c = (c + 1) >> 1);
+    }
+    const std::uint32_t scale = 0x80000000u / totalCount_;
+    std::uint32_t sum = 0, slot = 0;
+    for (std::uint32_t k = 0; k < symbols_; ++k) {
+        distribution_[k] = (scale * sum) >> (31 - kSymbolLengthShift);
+        sum += counts_[k];
+        if (tableSize_ != 0) {
+            const std::uint32_t w = distribution_[k] >> tableShift_;
+            while (slot < w) decoderTable_[++slot] = k - 1;
+        }
+    }
+    if (tableSize_ != 0) {
+        decoderTable_[0] = 0;
+        while (slot <= tableSize_) decoderTable_[++slot] = symbols_ - 1;
+    }
+    updateCycle_ = (5 * updateCycle_) >> 2;
+    const std::uint32_t maxCycle = (symbols_ + 6) << 3;
+    if (updateCycle_ > maxCycle) updateCycle_ = maxCycle;
+    untilUpdate_ = updateCycle_;
+}
+
+void BitModel::Update() {
+    if ((bitCount_ += updateCycle_) > kBitMaxCount) {
+        bitCount_ = (bitCount_ + 1) >> 1;
+        bit0Count_ = (bit0Count_ + 1) >> 1;
+        if (bit0Count_ == bitCount_) ++bitCount_;
+    }
+    const std::uint32_t scale = 0x80000000u / bitCount_;
+    bit0Probability_ = (bit0Count_ * scale) >> (31 - kBitLengthShift);
+    updateCycle_ = (5 * updateCycle_) >> 2;
+    if (updateCycle_ > 64) updateCycle_ = 64;
+    untilUpdate_ = updateCycle_;
+}
+
+}  // namespace lucent::io::laz
