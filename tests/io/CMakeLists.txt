@@ -3,8 +3,8 @@ lucent_add_test(io
   SOURCES AllocationProbe.cpp AtomicFileTest.cpp ImageFileTest.cpp PlyReaderErrorsTest.cpp PlyReaderTest.cpp
           PlyWriterTest.cpp ReadPointCloudTest.cpp RealDataTest.cpp
           E57ReaderTest.cpp LasReaderTest.cpp LyingHeadersTest.cpp PcdReaderTest.cpp SpbrReaderTest.cpp TextReadersTest.cpp
-          LazCoderTest.cpp
-  LIBS lucent::io liblzf::liblzf)
+          LazCoderTest.cpp LazSamplesTest.cpp
+  LIBS lucent::io liblzf::liblzf OpenMP::OpenMP_CXX)
 
 # The CLI over the readers: convert round trips and info, on a real scan when present.
 if(TARGET lucent AND EXISTS "${LUCENT_SHARED_DATA_DIR}/pdal_autzen/autzen_trim.las")

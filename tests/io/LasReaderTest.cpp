@@ -204,11 +204,10 @@ TEST(LasReader, RejectsUnknownVersions) {
     EXPECT_EQ(ErrorOf(bytes), "test.las: unsupported LAS version 1.7");
 }
 
-TEST(LasReader, ExplainsThatLazIsCompressed) {
+TEST(LasReader, RejectsCompressedPointsWithoutALaszipVlr) {
     std::vector<std::uint8_t> bytes = MakeLas(2, 3, UtmPoints());
     bytes[104] |= 0x80;
-    EXPECT_EQ(ErrorOf(bytes), "test.las: LAZ (compressed LAS) is not supported; decompress it first, e.g. "
-                              "`laszip -i test.las -o out.las` or `pdal translate test.las out.las`");
+    EXPECT_EQ(ErrorOf(bytes), "test.las: point format byte marks the points compressed (LAZ) but there is no LASzip VLR");
 }
 
 TEST(LasReader, RejectsUnknownPointFormats) {
@@ -270,15 +269,16 @@ TEST(LasReader, WarnsAboutVlrsRunningIntoThePointData) {
     EXPECT_EQ(warning, "test.las: VLR 0 of 5 runs into the point data; rest ignored");
 }
 
-TEST(LasReader, RefusesLazFilesByExtension) {
+TEST(LasReader, ReadsAnUncompressedFileNamedLaz) {
+    // The header, not the name, says whether points are compressed.
     const fs::path path = fs::path(::testing::TempDir()) / "scan.laz";
+    const std::vector<std::uint8_t> bytes = MakeLas(2, 0, UtmPoints());
     {
-        const std::vector<std::uint8_t> bytes = MakeLas(2, 0, UtmPoints());
         std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
     }
     auto cloud = ReadLas(path, {});
-    ASSERT_FALSE(cloud);
-    EXPECT_NE(cloud.error().find("LAZ (compressed LAS) is not supported"), std::string::npos);
+    ASSERT_TRUE(cloud) << cloud.error();
+    EXPECT_EQ(cloud->Size(), Decode(bytes)->Size());
 }
 
 TEST(LasReader, NamesMissingFiles) {

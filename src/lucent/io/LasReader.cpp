@@ -1,13 +1,16 @@
 #include "lucent/io/LasReader.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "lucent/io/ByteReader.h"
 #include "lucent/io/ByteSource.h"
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/LasFormat.h"
+#include "lucent/io/laz/LazChunkReader.h"
 
 namespace lucent::io {
 namespace {
@@ -15,6 +18,10 @@ namespace {
 constexpr std::size_t kMinHeaderSize = 227;  // LAS 1.0-1.2
 constexpr std::size_t kVlrHeaderSize = 54;
 constexpr std::size_t kEvlrHeaderSize = 60;
+// LAZ columns are first sized for at most this many points per compressed byte (real
+// files hold well under one; identical points compress to ~0.01 bit each but are rare),
+// so that a header's count alone never sizes an allocation.
+constexpr std::uint64_t kPlausibleLazPointsPerByte = 16;
 
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
@@ -121,11 +128,6 @@ void KeepCrsRecord(std::string_view userId, std::uint16_t recordId, const std::u
     }
 }
 
-std::string LazHint(const std::string& name) {
-    return name + ": LAZ (compressed LAS) is not supported; decompress it first, e.g. `laszip -i " + name +
-           " -o out.las` or `pdal translate " + name + " out.las`";
-}
-
 }  // namespace
 
 namespace {
@@ -148,8 +150,8 @@ Result<LasHeader> ParseHeader(std::span<const std::uint8_t> head, std::uint64_t 
     const std::size_t headerSize = Load<std::uint16_t>(h + 94);
     header.pointDataOffset = Load<std::uint32_t>(h + 96);
     const std::uint8_t formatByte = h[104];
-    if (formatByte & 0xC0) return Fail(LazHint(name));  // LASzip sets the top bits
-    header.pointFormat = formatByte;
+    header.compressed = (formatByte & 0xC0) != 0;  // LASzip sets bit 7 (early versions bit 6)
+    header.pointFormat = formatByte & 0x3F;
     header.recordLength = Load<std::uint16_t>(h + 105);
     header.pointCount = Load<std::uint32_t>(h + 107);
     for (int a = 0; a < 3; ++a) {
@@ -187,10 +189,60 @@ Result<LasHeader> ParseHeader(std::span<const std::uint8_t> head, std::uint64_t 
     return header;
 }
 
+// The VLRs between the header and the point data: coordinate system records into `crs`,
+// the LASzip VLR (a LAZ file) parsed into `laszip`.
+Result<void> ReadVlrs(ByteSource& source, const LasHeader& header, const std::string& name, const ReadOptions& options,
+                      CoordinateSystem* crs, std::optional<laz::LaszipVlr>& laszip) {
+    auto preamble = source.View(0, std::size_t(header.pointDataOffset), name);
+    if (!preamble) return Fail(preamble.error());
+    const std::uint8_t* h = preamble->data();
+    std::size_t at = header.headerSize;
+    for (std::uint32_t v = 0; v < header.vlrCount; ++v) {
+        if (at + kVlrHeaderSize > header.pointDataOffset) {
+            if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
+            break;
+        }
+        const std::string_view userId = FixedString(h + at + 2, 16);
+        const std::uint16_t recordId = Load<std::uint16_t>(h + at + 18);
+        const std::size_t length = Load<std::uint16_t>(h + at + 20);
+        at += kVlrHeaderSize;
+        if (at + length > header.pointDataOffset) {
+            if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
+            break;
+        }
+        if (userId == laz::kLaszipUserId && recordId == laz::kLaszipRecordId) {
+            auto parsed = laz::ParseLaszipVlr({h + at, length}, name);
+            if (!parsed) return Fail(parsed.error());
+            laszip = std::move(*parsed);
+        } else if (crs) {
+            KeepCrsRecord(userId, recordId, h + at, length, *crs);
+        }
+        at += length;
+    }
+    if (header.compressed && !laszip)
+        return Fail(name + ": point format byte marks the points compressed (LAZ) but there is no LASzip VLR");
+    if (header.compressed)
+        LUCENT_TRY(laz::CheckAgainstHeader(*laszip, header.pointFormat, header.recordLength, name));
+    return {};
+}
+
 Result<LasHeader> ReadHeader(ByteSource& source, const std::string& name) {
     auto head = source.View(0, std::size_t(std::min<std::uint64_t>(source.Size(), 375)), name);
     if (!head) return Fail(head.error());
-    return ParseHeader(*head, source.Size(), name);
+    auto header = ParseHeader(*head, source.Size(), name);
+    if (!header || !header->compressed) return header;
+    std::optional<laz::LaszipVlr> laszip;
+    LUCENT_TRY(ReadVlrs(source, *header, name, {}, nullptr, laszip));
+    header->laszip = laz::Describe(*laszip);
+    return header;
+}
+
+// Where the point data of a LAZ file ends: at the first EVLR when it follows the points,
+// else at the end of the file.
+std::uint64_t LazDataEnd(const LasHeader& header, std::uint64_t fileSize) {
+    if (header.evlrCount > 0 && header.evlrOffset > header.pointDataOffset && header.evlrOffset <= fileSize)
+        return header.evlrOffset;
+    return fileSize;
 }
 
 Result<PointCloud> Decode(ByteSource& source, const std::string& name, const ReadOptions& options) {
@@ -199,34 +251,15 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     const LasHeader header = *parsed;
 
     PointCloud cloud;
-    {
-        // VLRs sit between the header and the point data.
-        auto preamble = source.View(0, std::size_t(header.pointDataOffset), name);
-        if (!preamble) return Fail(preamble.error());
-        const std::uint8_t* h = preamble->data();
-        std::size_t at = header.headerSize;
-        for (std::uint32_t v = 0; v < header.vlrCount; ++v) {
-            if (at + kVlrHeaderSize > header.pointDataOffset) {
-                if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
-                break;
-            }
-            const std::string_view userId = FixedString(h + at + 2, 16);
-            const std::uint16_t recordId = Load<std::uint16_t>(h + at + 18);
-            const std::size_t length = Load<std::uint16_t>(h + at + 20);
-            if (userId == "laszip encoded") return Fail(LazHint(name));
-            at += kVlrHeaderSize;
-            if (at + length > header.pointDataOffset) {
-                if (options.warn) options.warn(name + ": VLR " + Num(v) + " of " + Num(header.vlrCount) + " runs into the point data; rest ignored");
-                break;
-            }
-            KeepCrsRecord(userId, recordId, h + at, length, cloud.crs);
-            at += length;
-        }
-    }
+    std::optional<laz::LaszipVlr> laszip;
+    LUCENT_TRY(ReadVlrs(source, header, name, options, &cloud.crs, laszip));
+    const bool compressed = header.compressed;
 
-    const std::uint64_t available = (source.Size() - header.pointDataOffset) / header.recordLength;
-    if (header.pointCount > available)
-        return Fail(name + ": header promises " + Num(header.pointCount) + " points, file ends after " + Num(available));
+    if (!compressed) {
+        const std::uint64_t available = (source.Size() - header.pointDataOffset) / header.recordLength;
+        if (header.pointCount > available)
+            return Fail(name + ": header promises " + Num(header.pointCount) + " points, file ends after " + Num(available));
+    }
     const std::size_t n = std::size_t(header.pointCount);
 
     // LAS 1.4 EVLRs after the point data may carry the WKT.
@@ -255,7 +288,8 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
 
     const LasLayout layout = LasLayout::For(header.pointFormat);
     // Origin: the header's bounds centre when it is sane, else the first point; rounded
-    // to a metre so that offsets stay readable.
+    // to a metre so that offsets stay readable. A LAZ file's first point is stored raw
+    // at the start of its first chunk (after the 8-byte chunk table position).
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     bool boundsSane = true;
     for (int a = 0; a < 3; ++a)
@@ -264,7 +298,8 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     if (boundsSane) {
         for (int a = 0; a < 3; ++a) origin[a] = std::round(0.5 * (header.min[a] + header.max[a]));
     } else if (n > 0) {
-        auto first = source.View(header.pointDataOffset, 12, name);
+        const std::uint64_t firstAt = header.pointDataOffset + (compressed && laszip->compressor != laz::Compressor::Pointwise ? 8 : 0);
+        auto first = source.View(firstAt, 12, name);
         if (!first) return Fail(first.error());
         for (int a = 0; a < 3; ++a)
             origin[a] = std::round(double(Load<std::int32_t>(first->data() + 4 * a)) * header.scale[a] + header.offset[a]);
@@ -273,69 +308,154 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     Transform t;
     for (int a = 0; a < 3; ++a) t.scale[a] = header.scale[a], t.shift[a] = header.offset[a] - origin[a];
 
-    cloud.Resize(n);
+    // A LAZ header's count is checked only by decoding, so the columns start at what
+    // the compressed bytes can plausibly hold and grow if they hold more.
+    std::size_t rows = n;
+    if (compressed) {
+        const std::uint64_t bytes = LazDataEnd(header, source.Size()) - header.pointDataOffset;
+        rows = std::size_t(std::min<std::uint64_t>(n, bytes * kPlausibleLazPointsPerByte + (1u << 16)));
+    }
+    cloud.Resize(rows);
     auto column = [&](const char* columnName, ScalarType type) {
-        cloud.attributes.emplace_back(columnName, type, n);
+        cloud.attributes.emplace_back(columnName, type, rows);
         return &cloud.attributes.back();
     };
     // Reserve attribute slots first: emplace_back may move earlier attributes.
     cloud.attributes.reserve(9);
+    column("intensity", ScalarType::UInt16);
+    column("return_number", ScalarType::UInt8);
+    column("number_of_returns", ScalarType::UInt8);
+    column("classification", ScalarType::UInt8);
+    column("user_data", ScalarType::UInt8);
+    column("point_source_id", ScalarType::UInt16);
+    column("scan_angle", ScalarType::Float32);
+    if (layout.gpsTime >= 0) column("gps_time", ScalarType::Float64);
+    if (layout.nir >= 0) column("nir", ScalarType::UInt16);
+    if (layout.rgb >= 0) cloud.rgba.resize(rows);
     Columns c{};
-    c.x = cloud.x.data(), c.y = cloud.y.data(), c.z = cloud.z.data();
-    c.intensity = column("intensity", ScalarType::UInt16)->As<std::uint16_t>().data();
-    c.returnNumber = column("return_number", ScalarType::UInt8)->As<std::uint8_t>().data();
-    c.numberOfReturns = column("number_of_returns", ScalarType::UInt8)->As<std::uint8_t>().data();
-    c.classification = column("classification", ScalarType::UInt8)->As<std::uint8_t>().data();
-    c.userData = column("user_data", ScalarType::UInt8)->As<std::uint8_t>().data();
-    c.pointSourceId = column("point_source_id", ScalarType::UInt16)->As<std::uint16_t>().data();
-    c.scanAngle = column("scan_angle", ScalarType::Float32)->As<float>().data();
-    if (layout.gpsTime >= 0) c.gpsTime = column("gps_time", ScalarType::Float64)->As<double>().data();
-    if (layout.nir >= 0) c.nir = column("nir", ScalarType::UInt16)->As<std::uint16_t>().data();
-    if (layout.rgb >= 0) {
-        cloud.rgba.resize(n);
-        c.rgba = cloud.rgba.data();
-    }
+    auto bindColumns = [&] {
+        c.x = cloud.x.data(), c.y = cloud.y.data(), c.z = cloud.z.data();
+        c.intensity = cloud.attributes[0].As<std::uint16_t>().data();
+        c.returnNumber = cloud.attributes[1].As<std::uint8_t>().data();
+        c.numberOfReturns = cloud.attributes[2].As<std::uint8_t>().data();
+        c.classification = cloud.attributes[3].As<std::uint8_t>().data();
+        c.userData = cloud.attributes[4].As<std::uint8_t>().data();
+        c.pointSourceId = cloud.attributes[5].As<std::uint16_t>().data();
+        c.scanAngle = cloud.attributes[6].As<float>().data();
+        std::size_t next = 7;
+        if (layout.gpsTime >= 0) c.gpsTime = cloud.attributes[next++].As<double>().data();
+        if (layout.nir >= 0) c.nir = cloud.attributes[next++].As<std::uint16_t>().data();
+        if (layout.rgb >= 0) c.rgba = cloud.rgba.data();
+    };
+    bindColumns();
 
-    // Blocks of ~8 MiB read in turn, each decoded by all threads. Colour starts as
-    // 8-bit-in-16; the first value above 255 switches to 16-bit and re-reads the colour
-    // of earlier blocks (in practice none: 16-bit files show it in their first block).
     const DecodeFn decode = PickDecoder(layout);
     const std::size_t stride = header.recordLength;
-    const std::size_t blockRecords = BlockRecords(stride);
-    constexpr std::size_t kSlice = std::size_t(1) << 14;
     int rgbShift = 0;
-    for (std::size_t block = 0; block < n; block += blockRecords) {
-        const std::size_t count = std::min(n - block, blockRecords);
-        auto bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
-        if (!bytes) return Fail(bytes.error());
-        const std::uint8_t* records = bytes->data();
-        if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
-            rgbShift = 8;
-            for (std::size_t earlier = 0; earlier < block; earlier += blockRecords) {
-                const std::size_t m = std::min(block - earlier, blockRecords);
-                auto again = source.View(header.pointDataOffset + std::uint64_t(earlier) * stride, m * stride, name);
-                if (!again) return Fail(again.error());
-                for (std::size_t i = 0; i < m; ++i) {
-                    const std::uint8_t* p = again->data() + i * stride + layout.rgb;
-                    c.rgba[earlier + i] = PackRgb(std::uint8_t(Load<std::uint16_t>(p) >> 8), std::uint8_t(Load<std::uint16_t>(p + 2) >> 8),
-                                                  std::uint8_t(Load<std::uint16_t>(p + 4) >> 8));
-                }
+    if (compressed) {
+        laz::LazPointData data;
+        data.vlr = *laszip;
+        data.pointDataOffset = header.pointDataOffset;
+        data.dataEnd = LazDataEnd(header, source.Size());
+        data.pointCount = header.pointCount;
+        data.recordLength = stride;
+        // Colour depth as for LAS: 16-bit once any value exceeds 255. The first chunk,
+        // decoded alone, settles it; should a later chunk still show 16-bit values, the
+        // points are decoded again with the 16-bit shift (rare: LAS semantics make every
+        // earlier colour black then, as for LAS).
+        std::atomic<bool> lateSixteenBit{false};
+        auto grow = [&](std::uint64_t through) {
+            if (through <= cloud.Size()) return;
+            cloud.Resize(std::size_t(std::min<std::uint64_t>(n, std::max<std::uint64_t>(through, 2 * std::uint64_t(cloud.Size())))));
+            bindColumns();
+        };
+        auto sink = [&](std::uint64_t first, const std::uint8_t* records, std::size_t count) {
+            if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
+                if (first == 0) rgbShift = 8;
+                else lateSixteenBit = true;
             }
-            bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
+            decode(records, stride, layout, t, rgbShift, c, std::size_t(first), std::size_t(first) + count);
+        };
+        LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, grow, sink, options.warn, options.progress));
+        if (lateSixteenBit) {
+            rgbShift = 8;
+            LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, grow, sink, {}, options.progress));
+        }
+    } else {
+        // Blocks of ~8 MiB read in turn, each decoded by all threads. Colour starts as
+        // 8-bit-in-16; the first value above 255 switches to 16-bit. Earlier blocks' colour
+        // values were all below 256, so in 16-bit terms they are black.
+        const std::size_t blockRecords = BlockRecords(stride);
+        constexpr std::size_t kSlice = std::size_t(1) << 14;
+        for (std::size_t block = 0; block < n; block += blockRecords) {
+            const std::size_t count = std::min(n - block, blockRecords);
+            auto bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
             if (!bytes) return Fail(bytes.error());
-            records = bytes->data();
-        }
-        const std::int64_t slices = std::int64_t((count + kSlice - 1) / kSlice);
+            const std::uint8_t* records = bytes->data();
+            if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
+                rgbShift = 8;
+                std::fill(c.rgba, c.rgba + block, PackRgb(0, 0, 0));
+            }
+            const std::int64_t slices = std::int64_t((count + kSlice - 1) / kSlice);
 #pragma omp parallel for schedule(static)
-        for (std::int64_t sl = 0; sl < slices; ++sl) {
-            const std::size_t begin = std::size_t(sl) * kSlice, end = std::min(count, begin + kSlice);
-            decode(records + begin * stride, stride, layout, t, rgbShift, c, block + begin, block + end);
+            for (std::int64_t sl = 0; sl < slices; ++sl) {
+                const std::size_t begin = std::size_t(sl) * kSlice, end = std::min(count, begin + kSlice);
+                decode(records + begin * stride, stride, layout, t, rgbShift, c, block + begin, block + end);
+            }
+            ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
         }
-        ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
     }
     if (layout.rgb >= 0 && rgbShift == 0 && n > 0 && options.warn)
         options.warn(name + ": colour values are all below 256; read as 8-bit");
     return cloud;
+}
+
+Result<void> StreamRecords(ByteSource& source, const std::string& name, const RecordConsumer& consume, const ReadOptions& options) {
+    auto parsed = ReadHeader(source, name);
+    if (!parsed) return Fail(parsed.error());
+    const LasHeader header = *parsed;
+    std::optional<laz::LaszipVlr> laszip;
+    LUCENT_TRY(ReadVlrs(source, header, name, options, nullptr, laszip));
+    const std::size_t stride = header.recordLength;
+    const std::uint64_t n = header.pointCount;
+    if (!header.compressed) {
+        const std::uint64_t available = (source.Size() - header.pointDataOffset) / stride;
+        if (n > available) return Fail(name + ": header promises " + Num(n) + " points, file ends after " + Num(available));
+        const std::size_t blockRecords = BlockRecords(stride);
+        for (std::uint64_t block = 0; block < n; block += blockRecords) {
+            const std::size_t count = std::size_t(std::min<std::uint64_t>(n - block, blockRecords));
+            auto bytes = source.View(header.pointDataOffset + block * stride, count * stride, name);
+            if (!bytes) return Fail(bytes.error());
+            LUCENT_TRY(consume(bytes->data(), count));
+        }
+        return {};
+    }
+    // Chunks decode concurrently into their place in one batch's buffer, which is handed
+    // on whole, in order, before the next batch starts.
+    laz::LazPointData data;
+    data.vlr = *laszip;
+    data.pointDataOffset = header.pointDataOffset;
+    data.dataEnd = LazDataEnd(header, source.Size());
+    data.pointCount = n;
+    data.recordLength = stride;
+    std::vector<std::uint8_t> batch;
+    std::uint64_t batchFirst = 0, batchEnd = 0;
+    Result<void> status;
+    auto flush = [&] {
+        if (status && batchEnd > batchFirst) status = consume(batch.data(), std::size_t(batchEnd - batchFirst));
+    };
+    auto next = [&](std::uint64_t through) {
+        flush();
+        batchFirst = batchEnd;
+        batchEnd = through;
+        batch.resize(std::size_t(through - batchFirst) * stride);
+    };
+    auto sink = [&](std::uint64_t first, const std::uint8_t* records, std::size_t count) {
+        std::memcpy(batch.data() + (first - batchFirst) * stride, records, count * stride);
+    };
+    LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, next, sink, options.warn, options.progress));
+    flush();
+    return status;
 }
 
 }  // namespace
@@ -355,12 +475,22 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
     return Decode(source, name, options);
 }
 
-Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {
-    const std::string name = path.string();
-    const std::string ext = LowerExtension(path);
+Result<void> DecodeLasRecords(std::span<const std::uint8_t> bytes, const std::string& name, const RecordConsumer& consume,
+                              const ReadOptions& options) {
+    ByteSource source = ByteSource::Memory(bytes);
+    return StreamRecords(source, name, consume, options);
+}
+
+Result<void> ReadLasRecords(const std::filesystem::path& path, const RecordConsumer& consume, const ReadOptions& options) {
     auto source = ByteSource::File(path);
     if (!source) return Fail(source.error());
-    if (ext == ".laz") return Fail(LazHint(name));
+    return StreamRecords(*source, path.string(), consume, options);
+}
+
+Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {
+    const std::string name = path.string();
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
     return Decode(*source, name, options);
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// ASPRS LAS 1.0-1.4, point formats 0-10 (uncompressed; LAZ is refused with a hint).
+// ASPRS LAS 1.0-1.4, point formats 0-10, uncompressed or LAZ (decoded in parallel by chunk,
+// see laz/LazChunkReader.h).
 //
 // Positions: X * scale + offset in double, minus the cloud's origin (the header's bounds
 // centre, rounded to a metre), stored as float offsets, so UTM coordinates keep their
@@ -16,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -38,6 +40,8 @@ struct LasHeader {
     std::uint32_t vlrCount = 0;
     std::uint64_t evlrOffset = 0;  // LAS 1.4; 0 when none
     std::uint32_t evlrCount = 0;
+    bool compressed = false;  // LAZ: the point format byte's compression bits are set
+    std::string laszip;       // LAZ: the LASzip VLR described (laz::Describe); else empty
 };
 
 // Reads a LAS file in ~8 MiB blocks (pread), each decoded by all threads (OpenMP).
@@ -49,6 +53,14 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
                              const ReadOptions& options);
 
 Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
+
+// The point records of a LAS or LAZ file as stored (LAZ decompressed), in file order, in
+// blocks of a few MiB: `consume(records, count)` gets `count` records of the header's
+// record length. For lossless conversion and for comparing files record by record.
+using RecordConsumer = std::function<Result<void>(const std::uint8_t* records, std::size_t count)>;
+Result<void> ReadLasRecords(const std::filesystem::path& path, const RecordConsumer& consume, const ReadOptions& options);
+Result<void> DecodeLasRecords(std::span<const std::uint8_t> bytes, const std::string& name, const RecordConsumer& consume,
+                              const ReadOptions& options);
 Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name);
 
 }  // namespace lucent::io

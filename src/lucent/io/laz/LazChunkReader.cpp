@@ -1,0 +1,101 @@
+#include "lucent/io/laz/LazChunkReader.h"
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <omp.h>
+
+#include "lucent/io/laz/LazRegistry.h"
+
+namespace lucent::io::laz {
+namespace {
+
+std::string Num(std::uint64_t v) { return std::to_string(v); }
+
+constexpr std::uint64_t kBatchBytes = std::uint64_t(8) << 20;
+
+std::string ChunkWhere(const std::string& name, std::size_t k, std::size_t chunks, std::uint64_t start) {
+    return name + ": chunk " + Num(k) + " of " + Num(chunks) + " (from byte " + Num(start) + ")";
+}
+
+}  // namespace
+
+Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const ChunkRequest& request,
+                             const std::string& name, const BatchHook& beforeBatch, const ChunkSink& sink,
+                             const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
+    auto table = ReadChunkTable(source, data.pointDataOffset, data.dataEnd, data.vlr, data.pointCount, name, warn);
+    if (!table) return Fail(table.error());
+    const std::size_t chunks = table->Chunks();
+
+    // One decoder and one record buffer per thread, made before the parallel loop.
+    const int threads = std::max(1, omp_get_max_threads());
+    std::vector<std::unique_ptr<ChunkDecoder>> decoders;
+    for (int t = 0; t < threads; ++t) {
+        auto d = MakeChunkDecoder(data.vlr, request, name);
+        if (!d) return Fail(d.error());
+        decoders.push_back(std::move(*d));
+    }
+    std::vector<std::vector<std::uint8_t>> buffers;
+    buffers.resize(std::size_t(threads));
+    const std::string reading = "reading " + name;
+
+    std::uint64_t firstPoint = 0;
+    if (table->sequential) {
+        // No table: each chunk's end is known only once it is decoded. The window holds a
+        // chunk even if it compressed to more than its raw size.
+        std::uint64_t at = table->starts[0];
+        for (std::size_t k = 0; k < chunks; ++k) {
+            const std::uint64_t count = table->counts[k];
+            if (beforeBatch) beforeBatch(firstPoint + count);
+            const std::uint64_t window = std::min<std::uint64_t>(data.dataEnd - std::min(at, data.dataEnd),
+                                                                 count * data.recordLength * 2 + (64u << 10));
+            auto bytes = source.View(at, std::size_t(window), name);
+            if (!bytes) return Fail(bytes.error());
+            auto used = decoders[0]->Decode(*bytes, std::size_t(count), buffers[0]);
+            if (!used) return Fail(ChunkWhere(name, k, chunks, at) + ": " + used.error());
+            sink(firstPoint, buffers[0].data(), std::size_t(count));
+            at += *used;
+            firstPoint += count;
+            ReportProgress(progress, reading, double(firstPoint) / double(std::max<std::uint64_t>(1, data.pointCount)));
+        }
+        return {};
+    }
+
+    std::vector<std::uint64_t> firstOf(chunks + 1, 0);
+    for (std::size_t k = 0; k < chunks; ++k) firstOf[k + 1] = firstOf[k] + table->counts[k];
+    std::vector<std::optional<std::string>> errors(chunks);
+    for (std::size_t begin = 0; begin < chunks;) {
+        // A batch: consecutive chunks up to ~32 MiB of compressed bytes (at least one).
+        // The first batch is the first chunk alone, so that the caller can settle what
+        // the first records show (LAS colour depth) before chunks run concurrently.
+        std::size_t end = begin + 1;
+        while (begin > 0 && end < chunks && table->starts[end + 1] - table->starts[begin] <= kBatchBytes) ++end;
+        const std::uint64_t from = table->starts[begin];
+        if (beforeBatch) beforeBatch(firstOf[end]);
+        auto bytes = source.View(from, std::size_t(table->starts[end] - from), name);
+        if (!bytes) return Fail(bytes.error());
+        const std::span<const std::uint8_t> batch = *bytes;
+#pragma omp parallel for schedule(dynamic, 1)
+        for (std::int64_t kk = std::int64_t(begin); kk < std::int64_t(end); ++kk) {
+            const auto k = std::size_t(kk);
+            const int t = omp_get_thread_num();
+            const auto chunk = batch.subspan(std::size_t(table->starts[k] - from), std::size_t(table->starts[k + 1] - table->starts[k]));
+            auto& buffer = buffers[std::size_t(t)];
+            auto used = decoders[std::size_t(t)]->Decode(chunk, std::size_t(table->counts[k]), buffer);
+            if (!used) {
+                errors[k] = used.error();
+                continue;
+            }
+            sink(firstOf[k], buffer.data(), std::size_t(table->counts[k]));
+        }
+        for (std::size_t k = begin; k < end; ++k)
+            if (errors[k]) return Fail(ChunkWhere(name, k, chunks, table->starts[k]) + ": " + *errors[k]);
+        ReportProgress(progress, reading, double(firstOf[end]) / double(std::max<std::uint64_t>(1, data.pointCount)));
+        begin = end;
+    }
+    return {};
+}
+
+}  // namespace lucent::io::laz
