@@ -22,16 +22,21 @@ add_library(lucent_io STATIC
   SpbrReader.cpp
   TextReaders.cpp
   laz/ArithmeticModel.cpp
+  laz/Byte14V3.cpp
   laz/ByteV2.cpp
   laz/ChunkTable.cpp
   laz/GpsTime11V2.cpp
+  laz/GpsTime14V3.cpp
   laz/IntegerCompressor.cpp
   laz/LaszipVlr.cpp
+  laz/LayeredChunkCodec.cpp
   laz/LazChunkReader.cpp
   laz/LazRegistry.cpp
   laz/Point10V2.cpp
+  laz/Point14V3.cpp
   laz/PointwiseChunkCodec.cpp
-  laz/Rgb12V2.cpp)
+  laz/Rgb12V2.cpp
+  laz/Rgb14V3.cpp)
 add_library(lucent::io ALIAS lucent_io)
 lucent_module(lucent_io io)
 target_link_libraries(lucent_io PUBLIC lucent::core

@@ -12,11 +12,13 @@
 
 namespace lucent::io::laz {
 
-// What the caller will use of each record. Layered chunks may skip the layers of fields
-// nobody needs (LASzip's selective decompression); skipped bytes are left zero.
-// Pointwise chunks must decode everything and ignore it.
+// What the caller will use of each record. Layered chunks skip the layers of fields
+// nobody needs (LASzip's selective decompression); skipped fields are zero in every
+// record. Pointwise chunks must decode everything and ignore it. x, y, the return
+// numbers and the scanner channel share a layer that is always decoded.
 struct ChunkRequest {
-    bool allFields = true;
+    bool z = true, classification = true, flags = true, intensity = true, scanAngle = true, userData = true,
+         pointSource = true, gpsTime = true, rgb = true, nir = true, extraBytes = true;
 };
 
 class ChunkDecoder {

@@ -2,6 +2,7 @@
 
 #include "lucent/io/laz/ByteV2.h"
 #include "lucent/io/laz/GpsTime11V2.h"
+#include "lucent/io/laz/LayeredChunkCodec.h"
 #include "lucent/io/laz/Point10V2.h"
 #include "lucent/io/laz/PointwiseChunkCodec.h"
 #include "lucent/io/laz/Rgb12V2.h"
@@ -59,7 +60,7 @@ struct CompressorRow {
 constexpr CompressorRow kCompressors[] = {
     {Compressor::Pointwise, MakePointwiseDecoder, MakePointwiseEncoder},
     {Compressor::PointwiseChunked, MakePointwiseDecoder, MakePointwiseEncoder},
-    // {Compressor::LayeredChunked, MakeLayeredDecoder, MakeLayeredEncoder},  (LAS 1.4 layered items)
+    {Compressor::LayeredChunked, MakeLayeredDecoder, MakeLayeredEncoder},
 };
 
 const CompressorRow* FindCompressor(Compressor c) {
