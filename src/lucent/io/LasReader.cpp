@@ -352,6 +352,8 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     const DecodeFn decode = PickDecoder(layout);
     const std::size_t stride = header.recordLength;
     int rgbShift = 0;
+    const bool waveform = header.pointFormat == 4 || header.pointFormat == 5 || header.pointFormat >= 9;
+    if (waveform && options.warn) options.warn(name + ": point format " + Num(header.pointFormat) + ": the points are read, their waveform packets skipped");
     if (compressed) {
         laz::LazPointData data;
         data.vlr = *laszip;
@@ -430,6 +432,8 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
         }
         return {};
     }
+    if (header.pointFormat >= 9 && options.warn)
+        options.warn(name + ": point format " + Num(header.pointFormat) + ": waveform packets skipped (their descriptors are zero in the records)");
     // Chunks decode concurrently into their place in one batch's buffer, which is handed
     // on whole, in order, before the next batch starts.
     laz::LazPointData data;
