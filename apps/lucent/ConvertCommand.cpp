@@ -1,6 +1,7 @@
 // lucent convert: reads one or more clouds (as one scene, at the first file's origin)
-// and writes them in the format the output's extension names (.ply, .las, .spbr). A
-// single SPBR input written as SPBR keeps its render directives.
+// and writes them in the format the output's extension names (.ply, .las, .laz, .spbr).
+// A single SPBR input written as SPBR keeps its render directives; a single LAS or LAZ
+// written as LAS or LAZ keeps its header, VLRs, EVLRs and records as stored.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 #include "CliSupport.h"
 #include "lucent/io/FilePaths.h"
 #include "Commands.h"
+#include "lucent/io/LasTranscode.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/SpbrReader.h"
 #include "lucent/io/TextReaders.h"
@@ -66,9 +68,17 @@ int RunConvert(const ConvertArgs& args) {
         if (auto ok = io::WriteSpbrFile(file->cloud, file->settings, output, writeOptions); !ok) return ReportError(ok.error());
         return 0;
     }
+    // One LAS/LAZ to LAS/LAZ: the records are copied as stored (lossless, every field).
+    const auto lasLike = [](const std::string& ext) { return ext == ".las" || ext == ".laz"; };
+    if (args.inputs.size() == 1 && lasLike(outExt) && lasLike(io::LowerExtension(args.inputs[0]))) {
+        if (auto ok = io::TranscodeLas(args.inputs[0], output, outExt == ".laz", readOptions, writeOptions); !ok)
+            return ReportError(ok.error());
+        if (!args.quiet) fmt::print("{}: records copied from {}\n", output.string(), args.inputs[0]);
+        return 0;
+    }
     auto cloud = ReadInputs(args.inputs, args.columns, readOptions);
     if (!cloud) return ReportError(cloud.error());
-    if (!cloud->crs.Empty() && outExt != ".las")
+    if (!cloud->crs.Empty() && outExt != ".las" && outExt != ".laz")
         Warn(output.string() + ": the coordinate system (" + cloud->crs.Describe() + ") is not kept; only LAS stores it");
     if (auto ok = io::WritePointCloud(*cloud, output, writeOptions); !ok) return ReportError(ok.error());
     if (!args.quiet) fmt::print("{}: {} points\n", output.string(), cloud->Size());
@@ -79,9 +89,9 @@ int RunConvert(const ConvertArgs& args) {
 
 void AddConvertCommand(CLI::App& app, Action& action) {
     auto args = std::make_shared<ConvertArgs>();
-    CLI::App* cmd = app.add_subcommand("convert", "Convert point clouds between PLY, LAS and SPBR binary (by extension)");
+    CLI::App* cmd = app.add_subcommand("convert", "Convert point clouds between PLY, LAS, LAZ and SPBR binary (by extension)");
     cmd->add_option("inputs", args->inputs, "Point cloud files, merged into one")->required()->check(CLI::ExistingFile);
-    cmd->add_option("-o,--output", args->output, "Output file: .ply, .las or .spbr")->required();
+    cmd->add_option("-o,--output", args->output, "Output file: .ply, .las, .laz or .spbr")->required();
     cmd->add_option("--columns", args->columns, "Columns of .xyz/.txt/.csv inputs, e.g. x,y,z,r,g,b,i (default: detected)");
     cmd->add_flag("--ascii", args->ascii, "PLY: write ascii instead of binary_little_endian");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");

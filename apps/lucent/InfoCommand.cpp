@@ -123,18 +123,20 @@ int RunInfo(const InfoArgs& args) {
             for (const auto& a : attributes) attributeList += (attributeList.empty() ? "" : ", ") + JsonString(a);
             fmt::print("{{\"file\": {}, \"format\": {}, \"version\": {}, \"points\": {}, \"attributes\": [{}], "
                        "\"bounds_min\": {}, \"bounds_max\": {}, \"origin\": {}, \"crs\": {}, \"spacing\": {}, "
-                       "\"header_points\": {}, \"header_bounds_min\": {}, \"header_bounds_max\": {}}}\n",
+                       "\"header_points\": {}, \"header_bounds_min\": {}, \"header_bounds_max\": {}, \"compression\": {}}}\n",
                        JsonString(input), JsonString(d.format), JsonString(d.version), cloud->Size(), attributeList,
                        cloud->Empty() ? "null" : JsonVec(lo), cloud->Empty() ? "null" : JsonVec(hi), JsonVec(cloud->origin),
                        crs.empty() ? "null" : JsonString(crs), spacing ? JsonNumber(*spacing) : "null",
                        d.headerPoints ? std::to_string(*d.headerPoints) : "null",
-                       d.headerBounds ? JsonVec((*d.headerBounds)[0]) : "null", d.headerBounds ? JsonVec((*d.headerBounds)[1]) : "null");
+                       d.headerBounds ? JsonVec((*d.headerBounds)[0]) : "null", d.headerBounds ? JsonVec((*d.headerBounds)[1]) : "null",
+                       d.compression.empty() ? "null" : JsonString(d.compression));
             continue;
         }
         std::string attributeList;
         for (const auto& a : attributes) attributeList += (attributeList.empty() ? "" : ", ") + a;
         fmt::print("{}\n", input);
         fmt::print("  format:      {} {}\n", d.format, d.version);
+        if (!d.compression.empty()) fmt::print("  compression: {}\n", d.compression);
         fmt::print("  points:      {}", cloud->Size());
         if (d.headerPoints && *d.headerPoints != cloud->Size()) fmt::print(" (header: {})", *d.headerPoints);
         fmt::print("\n  attributes:  {}\n", attributeList.empty() ? "none" : attributeList);

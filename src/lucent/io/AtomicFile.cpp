@@ -108,6 +108,23 @@ Result<void> AtomicFile::Write(std::span<const std::byte> bytes) {
     return {};
 }
 
+Result<void> AtomicFile::WriteAt(std::uint64_t offset, std::span<const std::byte> bytes) {
+    if (fd_ < 0) return Fail(target_.string() + ": write after a failed or finished write");
+    LUCENT_TRY(Flush());
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t written = ::pwrite(fd_, bytes.data() + done, bytes.size() - done, off_t(offset + done));
+        if (written < 0) {
+            if (errno == EINTR) continue;
+            const int error = errno;
+            Abandon();
+            return Fail(Describe(target_, "cannot write", error));
+        }
+        done += std::size_t(written);
+    }
+    return {};
+}
+
 Result<void> AtomicFile::Commit() {
     if (fd_ < 0) return Fail(target_.string() + ": commit after a failed or finished write");
     LUCENT_TRY(Flush());

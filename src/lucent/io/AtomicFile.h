@@ -7,6 +7,7 @@
 //
 // Not thread safe; one writer per object. Writes are buffered (1 MiB).
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string_view>
@@ -28,6 +29,10 @@ public:
 
     Result<void> Write(std::span<const std::byte> bytes);
     Result<void> Write(std::string_view text) { return Write(std::as_bytes(std::span(text.data(), text.size()))); }
+
+    // Overwrites bytes already written (a header field known only at the end: LAZ's
+    // chunk table position). Flushes first; the next Write still appends.
+    Result<void> WriteAt(std::uint64_t offset, std::span<const std::byte> bytes);
 
     // Flushes, closes and renames the temporary over the target. After a failure the
     // temporary is gone and the target untouched.

@@ -10,7 +10,9 @@ add_library(lucent_io STATIC
   FileDescription.cpp
   FilePaths.cpp
   ImageFile.cpp
+  LasFileWriter.cpp
   LasReader.cpp
+  LasTranscode.cpp
   LasWriter.cpp
   MappedFile.cpp
   PcdReader.cpp

@@ -32,7 +32,8 @@ Result<FileDescription> DescribeFile(const std::filesystem::path& path) {
     if (ext == ".las" || ext == ".laz") {
         auto h = ReadLasHeader(path);
         if (!h) return Fail(h.error());
-        d.format = "LAS";
+        d.format = h->compressed ? "LAZ" : "LAS";
+        if (h->compressed) d.compression = "LASzip " + h->laszip;
         d.version = std::to_string(h->versionMajor) + "." + std::to_string(h->versionMinor) + ", point format " + std::to_string(h->pointFormat);
         d.headerPoints = h->pointCount;
         d.headerBounds = std::array<Eigen::Vector3d, 2>{Eigen::Vector3d(h->min[0], h->min[1], h->min[2]),

@@ -19,6 +19,7 @@ struct FileDescription {
     std::string version;  // "1.2, point format 3", "binary_little_endian 1.0", "0.7 binary_compressed", ...
     std::optional<std::uint64_t> headerPoints;
     std::optional<std::array<Eigen::Vector3d, 2>> headerBounds;  // world min, max
+    std::string compression;  // LAZ: "LASzip compressor 2 (pointwise chunked), ..."; else empty
 };
 
 Result<FileDescription> DescribeFile(const std::filesystem::path& path);

@@ -192,7 +192,8 @@ Result<LasHeader> ParseHeader(std::span<const std::uint8_t> head, std::uint64_t 
 // The VLRs between the header and the point data: coordinate system records into `crs`,
 // the LASzip VLR (a LAZ file) parsed into `laszip`.
 Result<void> ReadVlrs(ByteSource& source, const LasHeader& header, const std::string& name, const ReadOptions& options,
-                      CoordinateSystem* crs, std::optional<laz::LaszipVlr>& laszip) {
+                      CoordinateSystem* crs, std::optional<laz::LaszipVlr>& laszip,
+                      std::vector<std::vector<std::uint8_t>>* raw = nullptr) {
     auto preamble = source.View(0, std::size_t(header.pointDataOffset), name);
     if (!preamble) return Fail(preamble.error());
     const std::uint8_t* h = preamble->data();
@@ -214,8 +215,9 @@ Result<void> ReadVlrs(ByteSource& source, const LasHeader& header, const std::st
             auto parsed = laz::ParseLaszipVlr({h + at, length}, name);
             if (!parsed) return Fail(parsed.error());
             laszip = std::move(*parsed);
-        } else if (crs) {
-            KeepCrsRecord(userId, recordId, h + at, length, *crs);
+        } else {
+            if (crs) KeepCrsRecord(userId, recordId, h + at, length, *crs);
+            if (raw) raw->emplace_back(h + at - kVlrHeaderSize, h + at + length);
         }
         at += length;
     }
@@ -458,6 +460,36 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
     return status;
 }
 
+// The header, VLRs (but the LASzip VLR) and EVLRs as stored, for lossless conversion.
+Result<LasFileParts> ReadParts(ByteSource& source, const std::string& name, const ReadOptions& options) {
+    auto parsed = ReadHeader(source, name);
+    if (!parsed) return Fail(parsed.error());
+    const LasHeader& header = *parsed;
+    LasFileParts parts;
+    auto head = source.View(0, header.headerSize, name);
+    if (!head) return Fail(head.error());
+    parts.header.assign(head->begin(), head->end());
+    std::optional<laz::LaszipVlr> laszip;
+    LUCENT_TRY(ReadVlrs(source, header, name, options, nullptr, laszip, &parts.vlrs));
+    std::uint64_t at = header.evlrOffset;
+    for (std::uint32_t v = 0; v < header.evlrCount && at != 0; ++v) {
+        if (at > source.Size() || source.Size() - at < kEvlrHeaderSize) break;
+        auto e = source.View(at, kEvlrHeaderSize, name);
+        if (!e) return Fail(e.error());
+        const std::uint64_t length = Load<std::uint64_t>(e->data() + 20);
+        if (length > source.Size() - at - kEvlrHeaderSize) break;
+        auto whole = source.View(at, std::size_t(kEvlrHeaderSize + length), name);
+        if (!whole) return Fail(whole.error());
+        parts.evlrs.insert(parts.evlrs.end(), whole->begin(), whole->end());
+        ++parts.evlrCount;
+        at += kEvlrHeaderSize + length;
+    }
+    if (parts.evlrCount < header.evlrCount && options.warn)
+        options.warn(name + ": " + Num(header.evlrCount - parts.evlrCount) + " of " + Num(header.evlrCount) +
+                     " EVLRs run past the end of the file; not copied");
+    return parts;
+}
+
 }  // namespace
 
 Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name) {
@@ -485,6 +517,12 @@ Result<void> ReadLasRecords(const std::filesystem::path& path, const RecordConsu
     auto source = ByteSource::File(path);
     if (!source) return Fail(source.error());
     return StreamRecords(*source, path.string(), consume, options);
+}
+
+Result<LasFileParts> ReadLasParts(const std::filesystem::path& path, const ReadOptions& options) {
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
+    return ReadParts(*source, path.string(), options);
 }
 
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {

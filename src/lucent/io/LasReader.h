@@ -22,6 +22,7 @@
 #include <string>
 
 #include "lucent/core/PointCloud.h"
+#include "lucent/io/LasFileWriter.h"
 #include "lucent/io/ReadPointCloud.h"
 
 namespace lucent::io {
@@ -59,6 +60,9 @@ Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
 // record length. For lossless conversion and for comparing files record by record.
 using RecordConsumer = std::function<Result<void>(const std::uint8_t* records, std::size_t count)>;
 Result<void> ReadLasRecords(const std::filesystem::path& path, const RecordConsumer& consume, const ReadOptions& options);
+// Everything but the points as stored: the header, the VLRs (without the LASzip VLR)
+// and the EVLRs, for writing the same file with or without compression.
+Result<LasFileParts> ReadLasParts(const std::filesystem::path& path, const ReadOptions& options);
 Result<void> DecodeLasRecords(std::span<const std::uint8_t> bytes, const std::string& name, const RecordConsumer& consume,
                               const ReadOptions& options);
 Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name);

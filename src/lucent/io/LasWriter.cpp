@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "lucent/io/LasFormat.h"
-#include "lucent/io/AtomicFile.h"
+#include "lucent/io/LasFileWriter.h"
 
 namespace lucent::io {
 namespace {
@@ -48,9 +48,8 @@ struct Source {
     double Get(std::size_t i, double fallback = 0) const { return attribute ? attribute->Get(i) : fallback; }
 };
 
-}  // namespace
-
-Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
+Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options,
+                           bool compress) {
     const std::string name = path.string();
     LUCENT_TRY(cloud.Validate());
     const std::size_t n = cloud.Size();
@@ -78,13 +77,10 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
     }
 
     const std::vector<Vlr> vlrs = CrsRecords(cloud.crs);
-    std::size_t vlrBytes = 0;
-    for (const auto& v : vlrs) {
+    for (const auto& v : vlrs)
         if (v.data.size() > 65535) return Fail(name + ": coordinate system record of " + std::to_string(v.data.size()) + " bytes does not fit a LAS VLR");
-        vlrBytes += 54 + v.data.size();
-    }
 
-    std::vector<std::uint8_t> header(headerSize + vlrBytes, 0);
+    std::vector<std::uint8_t> header(headerSize, 0);
     std::uint8_t* h = header.data();
     std::memcpy(h, "LASF", 4);
     if (v14 && !cloud.crs.wkt.empty()) Put<std::uint16_t>(h + 6, 1u << 4);  // WKT bit
@@ -92,8 +88,6 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
     PutString(h + 26, "lucent", 32);
     PutString(h + 58, "lucent", 32);
     Put<std::uint16_t>(h + 94, std::uint16_t(headerSize));
-    Put<std::uint32_t>(h + 96, std::uint32_t(headerSize + vlrBytes));
-    Put<std::uint32_t>(h + 100, std::uint32_t(vlrs.size()));
     h[104] = std::uint8_t(format);
     Put<std::uint16_t>(h + 105, std::uint16_t(layout.size));
     if (n <= std::numeric_limits<std::uint32_t>::max() && format < 6) Put<std::uint32_t>(h + 107, std::uint32_t(n));
@@ -104,14 +98,8 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
         Put<double>(h + 187 + 16 * a, bounds.Empty() ? 0.0 : offset[a] + double(bounds.min[a]));
     }
     if (v14) Put<std::uint64_t>(h + 247, n);
-    std::size_t at = headerSize;
-    for (const auto& v : vlrs) {
-        PutString(h + at + 2, "LASF_Projection", 16);
-        Put<std::uint16_t>(h + at + 18, v.recordId);
-        Put<std::uint16_t>(h + at + 20, std::uint16_t(v.data.size()));
-        std::memcpy(h + at + 54, v.data.data(), v.data.size());
-        at += 54 + v.data.size();
-    }
+    LasFileParts parts;
+    for (const auto& v : vlrs) parts.vlrs.push_back(MakeVlr("LASF_Projection", v.recordId, "", v.data));
 
     const Source intensity{cloud.FindAttribute("intensity")}, returnNumber{cloud.FindAttribute("return_number")},
         numberOfReturns{cloud.FindAttribute("number_of_returns")}, classification{cloud.FindAttribute("classification")},
@@ -132,9 +120,9 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
             Put<std::uint32_t>(h + 111 + 4 * k, std::uint32_t(std::min<std::uint64_t>(byReturn[std::size_t(k)], 0xFFFFFFFFu)));
     }
 
-    auto out = AtomicFile::Create(path);
+    parts.header = std::move(header);
+    auto out = LasFileWriter::Create(path, std::move(parts), compress, options);
     if (!out) return Fail(out.error());
-    LUCENT_TRY(out->Write(std::as_bytes(std::span(header))));
 
     constexpr std::size_t kChunk = 1 << 16;
     std::vector<std::uint8_t> buffer(kChunk * layout.size);
@@ -173,11 +161,21 @@ Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path
                 Put<std::uint16_t>(r + layout.rgb + 4, std::uint16_t(Blue(c) * 257));
             }
         }
-        LUCENT_TRY(out->Write(std::as_bytes(std::span(buffer.data(), (end - begin) * layout.size))));
+        LUCENT_TRY(out->Append(buffer.data(), end - begin));
         ReportProgress(options.progress, "writing " + name, double(end) / double(n));
     }
 
-    return out->Commit();
+    return out->Finish();
+}
+
+}  // namespace
+
+Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
+    return WriteLasOrLaz(cloud, path, options, false);
+}
+
+Result<void> WriteLaz(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
+    return WriteLasOrLaz(cloud, path, options, true);
 }
 
 }  // namespace lucent::io

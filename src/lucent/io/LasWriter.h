@@ -14,5 +14,7 @@ namespace lucent::io {
 
 // Writes atomically (temporary file beside `path`, then rename).
 Result<void> WriteLas(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options);
+// The same as LAZ (compressor 2 for formats 0-3; formats 6-8 need compressor 3).
+Result<void> WriteLaz(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options);
 
 }  // namespace lucent::io

@@ -28,13 +28,14 @@ struct WriterRow {
 
 // The only list of formats. A new format is one row here (plus its reader file).
 constexpr ReaderRow kReaders[] = {
-    {".ply", ReadPly},   {".las", ReadLas},   {".laz", ReadLas},  // ReadLas explains that LAZ needs decompressing
+    {".ply", ReadPly},   {".las", ReadLas},   {".laz", ReadLas},
     {".pcd", ReadPcd},   {".pts", ReadPts},   {".ptx", ReadPtx},   {".xyz", ReadXyz},
     {".txt", ReadXyz},   {".csv", ReadXyz},   {".spbr", ReadSpbr}, {".e57", ReadE57},
 };
 constexpr WriterRow kWriters[] = {
     {".ply", WritePly},
     {".las", WriteLas},
+    {".laz", WriteLaz},
     {".spbr", WriteSpbr},
 };
 
