@@ -19,6 +19,7 @@ lucent::Result<lucent::PointCloud> Decode(std::span<const std::uint8_t> bytes, c
     using namespace lucent::io;
 #define LUCENT_FUZZ_IS(name) (std::string_view(LUCENT_FUZZ_READER) == name)
     if constexpr (LUCENT_FUZZ_IS("las")) return DecodeLas(bytes, "fuzz.las", options);
+    else if constexpr (LUCENT_FUZZ_IS("laz")) return DecodeLas(bytes, "fuzz.laz", options);
     else if constexpr (LUCENT_FUZZ_IS("pcd")) return DecodePcd(bytes, "fuzz.pcd", options);
     else if constexpr (LUCENT_FUZZ_IS("pts")) return DecodePts(bytes, "fuzz.pts", options);
     else if constexpr (LUCENT_FUZZ_IS("ptx")) return DecodePtx(bytes, "fuzz.ptx", options);

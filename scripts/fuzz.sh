@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-20}"
 shift || true
 readers=("$@")
-((${#readers[@]})) || readers=(ply las pcd pts ptx xyz spbr e57)
+((${#readers[@]})) || readers=(ply las laz pcd pts ptx xyz spbr e57)
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ is needed (apt-get install clang libclang-rt-dev)"; exit 1; }
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLUCENT_BUILD_FUZZERS=ON \
@@ -30,6 +30,7 @@ for r in "${readers[@]}"; do
   fi
   case "$r" in
     ply) cp fuzz/corpus/*.ply "$corpus/" ;;
+    laz) cp fuzz/corpus/*.laz "$corpus/" ;;
     pts) printf '2\n1 2 3 4 5 6 7\n1.5 2.5 3.5 -4 0 0 255\n' > "$corpus/seed.pts" ;;
     ptx) printf '1\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n10 20 30 1\n1 2 3 0.5\n0 0 0 0.5\n' > "$corpus/seed.ptx" ;;
     xyz) printf 'x,y,z,r,g,b\n1,2,3,4,5,6\n7,8,9,10,11,12\n' > "$corpus/seed.xyz" ;;

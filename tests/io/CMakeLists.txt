@@ -3,7 +3,7 @@ lucent_add_test(io
   SOURCES AllocationProbe.cpp AtomicFileTest.cpp ImageFileTest.cpp PlyReaderErrorsTest.cpp PlyReaderTest.cpp
           PlyWriterTest.cpp ReadPointCloudTest.cpp RealDataTest.cpp
           E57ReaderTest.cpp LasReaderTest.cpp LyingHeadersTest.cpp PcdReaderTest.cpp SpbrReaderTest.cpp TextReadersTest.cpp
-          LazCoderTest.cpp LazRoundTripTest.cpp LazSamplesTest.cpp
+          LazCoderTest.cpp LazHostileTest.cpp LazRoundTripTest.cpp LazSamplesTest.cpp
   LIBS lucent::io liblzf::liblzf OpenMP::OpenMP_CXX)
 
 # The CLI over the readers: convert round trips and info, on a real scan when present.

@@ -90,7 +90,10 @@ Result<ChunkTable> ReadChunkTable(ByteSource& source, std::uint64_t pointDataOff
         t.counts.push_back(count);
         total += count;
     }
-    if (total != pointCount || (!vlr.VariableChunks() && chunks != (pointCount + vlr.chunkSize - 1) / vlr.chunkSize))
+    if (!vlr.VariableChunks() && chunks != (pointCount + vlr.chunkSize - 1) / vlr.chunkSize)
+        return Fail(what + ": " + Num(chunks) + " chunks of " + Num(vlr.chunkSize) + " points do not fit the header's " +
+                    Num(pointCount) + " points");
+    if (total != pointCount)
         return Fail(what + ": " + Num(chunks) + " chunks hold " + Num(total) + " points, header says " + Num(pointCount));
     return t;
 }

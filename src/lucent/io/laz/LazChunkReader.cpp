@@ -88,6 +88,14 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
                 errors[k] = used.error();
                 continue;
             }
+            // Writers end each chunk where its decoder stops (LASzip checks the same): a
+            // mismatch means a wrong point count (the header's, for fixed-size chunks) or
+            // a corrupt chunk.
+            if (*used != chunk.size()) {
+                errors[k] = "decoding its " + Num(table->counts[k]) + " points took " + Num(*used) +
+                            " bytes, the chunk table gives it " + Num(chunk.size()) + " (wrong point count or corrupt chunk)";
+                continue;
+            }
             sink(firstOf[k], buffer.data(), std::size_t(table->counts[k]));
         }
         for (std::size_t k = begin; k < end; ++k)
