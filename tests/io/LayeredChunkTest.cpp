@@ -6,11 +6,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 #include <gtest/gtest.h>
 
 #include "LazSamples.h"
+#include "SurveyRecords.h"
 #include "lucent/io/ByteReader.h"
 #include "lucent/io/laz/Point14Record.h"
 
@@ -19,57 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Records of a format-6..8 survey: several scanner channels interleaved, multiple returns
-// sharing a GPS time, flight-line jumps in time and position, colour changing slowly, NIR,
-// and `extra` extra bytes of which some never change (so their layers are empty).
 std::vector<std::uint8_t> Survey(int format, std::size_t extra, std::size_t count, unsigned seed) {
-    const std::size_t length = 30 + (format == 7 ? 6 : format == 8 ? 8 : 0) + extra;
-    std::vector<std::uint8_t> records(count * length);
-    std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> small(-40, 40);
-    double time = 400000.0;
-    std::int32_t x = 1000000, y = -2000000, z = 5000;
-    std::uint16_t r = 30000, g = 20000, b = 10000, nir = 500;
-    unsigned channel = 0, returns = 1, ret = 1;
-    for (std::size_t i = 0; i < count; ++i) {
-        if (ret > returns) {
-            returns = 1 + unsigned(rng() % 4);
-            ret = 1;
-            time += (rng() % 50 == 0) ? 1e6 : 1e-5 * double(1 + rng() % 3);  // a rare jump: a new time sequence
-            if (rng() % 7 == 0) channel = rng() % 4;
-        }
-        x += small(rng), y += small(rng), z += small(rng) / 4;
-        if (rng() % 1000 == 0) x += 5000000;  // a jump to another flight line
-        Point14Record p;
-        p.x = x, p.y = y, p.z = z;
-        p.intensity = std::uint16_t(1000 + rng() % 200);
-        p.returnNumber = std::uint8_t(ret), p.numberOfReturns = std::uint8_t(returns);
-        p.classificationFlags = std::uint8_t(rng() % 64 == 0 ? 1 : 0);
-        p.channel = std::uint8_t(channel);
-        p.scanDirection = std::uint8_t((i / 300) & 1);
-        p.edgeOfFlightLine = std::uint8_t(i % 1000 == 999);
-        p.classification = std::uint8_t(ret == returns ? 2 : 5);
-        p.userData = std::uint8_t(i / 5000);
-        p.scanAngle = std::int16_t(int(i % 3000) - 1500);
-        p.pointSourceId = std::uint16_t(7 + i / 20000);
-        std::memcpy(&p.gpsTime, &time, 8);
-        std::uint8_t* rec = records.data() + i * length;
-        p.Store(rec);
-        std::size_t at = 30;
-        if (format >= 7) {
-            if (rng() % 3 == 0) r += std::uint16_t(small(rng)), g += std::uint16_t(small(rng)), b += std::uint16_t(small(rng));
-            std::memcpy(rec + at, &r, 2), std::memcpy(rec + at + 2, &g, 2), std::memcpy(rec + at + 4, &b, 2);
-            at += 6;
-        }
-        if (format == 8) {
-            nir = std::uint16_t(nir + small(rng));
-            std::memcpy(rec + at, &nir, 2);
-            at += 2;
-        }
-        for (std::size_t e = 0; e < extra; ++e) rec[at + e] = e % 2 ? std::uint8_t(i * (e + 1)) : std::uint8_t(e);
-        ++ret;
-    }
-    return records;
+    return test::SurveyRecords(format, extra, count, seed);
 }
 
 std::unique_ptr<LayeredChunkCodec> CodecFor(int format, std::size_t extra, const ChunkRequest& request = {}) {

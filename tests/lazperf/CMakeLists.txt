@@ -8,3 +8,11 @@ set_tests_properties(lazperf.Install PROPERTIES FIXTURES_SETUP lazperf SKIP_RETU
 add_test(NAME lazperf.DecodesTheSamplesToTheirReferences
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_samples.sh ${LUCENT_LAZPERF_DIR} ${LUCENT_SHARED_DATA_DIR}/laz_samples)
 set_tests_properties(lazperf.DecodesTheSamplesToTheirReferences PROPERTIES FIXTURES_REQUIRED lazperf SKIP_RETURN_CODE 77)
+
+# Lucent-written LAZ decoded by laz-perf (the tests need the fixture above).
+add_executable(lucent_lazperf_tests LazPerfCrossCheckTest.cpp)
+target_include_directories(lucent_lazperf_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
+target_link_libraries(lucent_lazperf_tests PRIVATE lucent::io GTest::gtest_main lucent_warnings lucent_opt)
+target_compile_definitions(lucent_lazperf_tests PRIVATE LUCENT_SHARED_DATA_DIR="${LUCENT_SHARED_DATA_DIR}"
+                           LUCENT_LAZPERF_DIR="${LUCENT_LAZPERF_DIR}")
+gtest_discover_tests(lucent_lazperf_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES FIXTURES_REQUIRED lazperf)

@@ -38,6 +38,7 @@ add_library(lucent_io STATIC
   laz/Point14V3.cpp
   laz/PointwiseChunkCodec.cpp
   laz/Rgb12V2.cpp
+  laz/RgbCoder.cpp
   laz/Rgb14V3.cpp)
 add_library(lucent::io ALIAS lucent_io)
 lucent_module(lucent_io io)

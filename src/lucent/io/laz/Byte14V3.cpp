@@ -10,19 +10,28 @@ namespace lucent::io::laz {
 Byte14V3::Byte14V3(std::size_t offset, std::size_t size)
     : offset_(offset), size_(size), dec_(size), decode_(size), out_(size), enc_(size), changed_(size) {}
 
-Byte14V3::Channel& Byte14V3::Switch(unsigned c, const std::uint8_t* from) {
-    current_ = c;
+void Byte14V3::Start(unsigned c, const std::uint8_t* from) {
     if (!channels_[c]) {
         channels_[c] = std::make_unique<Channel>();
         channels_[c]->models.assign(size_, SymbolModel(256));
     }
     Channel& ch = *channels_[c];
-    if (!used_[c]) {
-        used_[c] = true;
-        for (auto& m : ch.models) m.Init();
-        ch.last.assign(from, from + size_);
+    used_[c] = true;
+    for (auto& m : ch.models) m.Init();
+    ch.last.assign(from, from + size_);
+}
+
+Byte14V3::Channel& Byte14V3::Follow(const std::uint8_t* record) {
+    const unsigned c = ChannelOf(record);
+    Channel* owner = channels_[current_].get();
+    if (c != current_) {
+        current_ = c;
+        if (!used_[c]) {
+            Start(c, owner->last.data());
+            owner = channels_[c].get();
+        }
     }
-    return ch;
+    return *owner;
 }
 
 void Byte14V3::StartDecode(std::uint8_t* first, std::span<const std::span<const std::uint8_t>> layers,
@@ -33,7 +42,8 @@ void Byte14V3::StartDecode(std::uint8_t* first, std::span<const std::span<const 
         dec_[i].Start(layers[i]);
     }
     used_.fill(false);
-    Switch(ChannelOf(first), first + offset_);
+    current_ = ChannelOf(first);
+    Start(current_, first + offset_);
 }
 
 bool Byte14V3::Failed() const {
@@ -46,10 +56,11 @@ void Byte14V3::DecodeBlock(std::uint8_t* records, std::size_t count, std::size_t
     for (std::size_t p = 0; p < count; ++p) {
         std::uint8_t* record = records + p * stride;
         std::uint8_t* item = record + offset_;
-        Channel& c = ChannelOf(record) == current_ ? *channels_[current_] : Switch(ChannelOf(record), item - stride);
+        Channel& last = Follow(record);
+        Channel& models = *channels_[current_];
         for (std::size_t i = 0; i < size_; ++i) {
-            if (decode_[i]) c.last[i] = FoldByte(int(c.last[i]) + int(dec_[i].DecodeSymbol(c.models[i])));
-            item[i] = c.last[i];
+            if (decode_[i]) last.last[i] = FoldByte(int(last.last[i]) + int(dec_[i].DecodeSymbol(models.models[i])));
+            item[i] = last.last[i];
         }
     }
 }
@@ -61,18 +72,20 @@ void Byte14V3::StartEncode(const std::uint8_t* first) {
         changed_[i] = false;
     }
     used_.fill(false);
-    Switch(ChannelOf(first), first + offset_);
+    current_ = ChannelOf(first);
+    Start(current_, first + offset_);
 }
 
 void Byte14V3::EncodeBlock(const std::uint8_t* records, std::size_t count, std::size_t stride) {
     for (std::size_t p = 0; p < count; ++p) {
         const std::uint8_t* record = records + p * stride;
         const std::uint8_t* item = record + offset_;
-        Channel& c = ChannelOf(record) == current_ ? *channels_[current_] : Switch(ChannelOf(record), item - stride);
+        Channel& last = Follow(record);
+        Channel& models = *channels_[current_];
         for (std::size_t i = 0; i < size_; ++i) {
-            enc_[i]->EncodeSymbol(c.models[i], FoldByte(int(item[i]) - int(c.last[i])));
-            changed_[i] |= item[i] != c.last[i];
-            c.last[i] = item[i];
+            enc_[i]->EncodeSymbol(models.models[i], FoldByte(int(item[i]) - int(last.last[i])));
+            changed_[i] |= item[i] != last.last[i];
+            last.last[i] = item[i];
         }
     }
 }

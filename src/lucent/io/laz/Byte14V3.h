@@ -1,7 +1,9 @@
 #pragma once
 // BYTE14 item version 3: a record's extra bytes (formats 6-10), each byte in its own layer
 // (so each extra-bytes field can be skipped), coded as its difference from the same byte
-// of the channel's last point.
+// of the channel's last point. Channel switches follow LASzip as RGB14 does (Rgb14V3.h):
+// a switch back to a channel already seen codes against the last bytes of the channel it
+// leaves.
 #include <array>
 #include <memory>
 #include <optional>
@@ -28,7 +30,10 @@ private:
         std::vector<SymbolModel> models;  // one per byte
         std::vector<std::uint8_t> last;
     };
-    Channel& Switch(unsigned c, const std::uint8_t* from);
+    void Start(unsigned c, const std::uint8_t* from);
+    // The point's channel becomes current; returns the channel whose last bytes it is
+    // coded against.
+    Channel& Follow(const std::uint8_t* record);
 
     std::size_t offset_, size_;
     std::array<std::unique_ptr<Channel>, 4> channels_;

@@ -3,24 +3,39 @@
 #include <cstring>
 
 #include "lucent/io/laz/Point14Record.h"
+#include "lucent/io/laz/PointwiseItem.h"
 
 namespace lucent::io::laz {
 
 Rgb14V3::Rgb14V3(std::size_t offset, bool nir) : offset_(offset), nir_(nir) {}
 
-Rgb14V3::Channel& Rgb14V3::Switch(unsigned c, const std::uint8_t* from) {
-    current_ = c;
+void Rgb14V3::Start(unsigned c, const Channel* from, const std::uint8_t* item) {
     if (!channels_[c]) channels_[c] = std::make_unique<Channel>();
     Channel& ch = *channels_[c];
-    if (!used_[c]) {
-        used_[c] = true;
-        ch.rgb.Init(from);
-        std::memcpy(ch.lastRgb.data(), from, 6);
-        ch.nirBytesUsed.Init();
-        for (auto& m : ch.nirDiff) m.Init();
-        if (nir_) std::memcpy(&ch.lastNir, from + 6, 2);
+    used_[c] = true;
+    ch.rgb.Init();
+    ch.nirBytesUsed.Init();
+    for (auto& m : ch.nirDiff) m.Init();
+    if (from) {
+        ch.lastRgb = from->lastRgb;
+        ch.lastNir = from->lastNir;
+    } else {
+        std::memcpy(ch.lastRgb.data(), item, 6);
+        if (nir_) std::memcpy(&ch.lastNir, item + 6, 2);
     }
-    return ch;
+}
+
+Rgb14V3::Channel& Rgb14V3::Follow(const std::uint8_t* record) {
+    const unsigned c = ChannelOf(record);
+    Channel* owner = channels_[current_].get();
+    if (c != current_) {
+        current_ = c;
+        if (!used_[c]) {
+            Start(c, owner, nullptr);
+            owner = channels_[c].get();
+        }
+    }
+    return *owner;
 }
 
 void Rgb14V3::StartDecode(std::uint8_t* first, std::span<const std::span<const std::uint8_t>> layers,
@@ -33,33 +48,32 @@ void Rgb14V3::StartDecode(std::uint8_t* first, std::span<const std::span<const s
     decodeNir_ = nir_ && !skip[1] && !layers[1].empty();
     if (nir_) nirDec_.Start(layers[1]);
     used_.fill(false);
-    Switch(ChannelOf(first), item);
+    current_ = ChannelOf(first);
+    Start(current_, nullptr, item);
 }
 
 bool Rgb14V3::Failed() const {
     return (decodeRgb_ && (rgbDec_.Failed() || rgbDec_.Overrun())) || (decodeNir_ && (nirDec_.Failed() || nirDec_.Overrun()));
 }
 
-void Rgb14V3::DecodeNir(Channel& c, std::uint8_t* item) {
-    const std::uint32_t used = nirDec_.DecodeSymbol(c.nirBytesUsed);
-    int low = c.lastNir & 0xFF, high = c.lastNir >> 8;
-    if (used & 1) low = FoldByte(int(nirDec_.DecodeSymbol(c.nirDiff[0])) + low);
-    if (used & 2) high = FoldByte(int(nirDec_.DecodeSymbol(c.nirDiff[1])) + high);
-    c.lastNir = std::uint16_t(low | high << 8);
-    std::memcpy(item + 6, &c.lastNir, 2);
-}
-
 void Rgb14V3::DecodeBlock(std::uint8_t* records, std::size_t count, std::size_t stride) {
     for (std::size_t i = 0; i < count; ++i) {
         std::uint8_t* record = records + i * stride;
         std::uint8_t* item = record + offset_;
-        const std::uint8_t* previous = item - stride;  // the point before: the last of the current channel
-        Channel& c = ChannelOf(record) == current_ ? *channels_[current_] : Switch(ChannelOf(record), previous);
-        // A layer absent from the chunk (or skipped) never changes: its value repeats.
-        if (decodeRgb_) c.rgb.Decode(rgbDec_, item);
-        else std::memcpy(item, previous, 6);
-        if (decodeNir_) DecodeNir(c, item);
-        else if (nir_) std::memcpy(item + 6, previous + 6, 2);
+        Channel& last = Follow(record);
+        Channel& models = *channels_[current_];
+        // A layer absent from the chunk (or skipped) never changes: its last value repeats.
+        if (decodeRgb_) last.lastRgb = DecodeRgb(rgbDec_, models.rgb, last.lastRgb);
+        std::memcpy(item, last.lastRgb.data(), 6);
+        if (!nir_) continue;
+        if (decodeNir_) {
+            const std::uint32_t used = nirDec_.DecodeSymbol(models.nirBytesUsed);
+            int low = last.lastNir & 0xFF, high = last.lastNir >> 8;
+            if (used & 1) low = FoldByte(int(nirDec_.DecodeSymbol(models.nirDiff[0])) + low);
+            if (used & 2) high = FoldByte(int(nirDec_.DecodeSymbol(models.nirDiff[1])) + high);
+            last.lastNir = std::uint16_t(low | high << 8);
+        }
+        std::memcpy(item + 6, &last.lastNir, 2);
     }
 }
 
@@ -70,32 +84,31 @@ void Rgb14V3::StartEncode(const std::uint8_t* first) {
     nirEnc_.emplace(nirOut_);
     rgbChanged_ = nirChanged_ = false;
     used_.fill(false);
-    Switch(ChannelOf(first), first + offset_);
-}
-
-void Rgb14V3::EncodeNir(Channel& c, const std::uint8_t* item) {
-    std::uint16_t v;
-    std::memcpy(&v, item + 6, 2);
-    const int low = v & 0xFF, high = v >> 8, lastLow = c.lastNir & 0xFF, lastHigh = c.lastNir >> 8;
-    const std::uint32_t used = (low != lastLow ? 1u : 0u) | (high != lastHigh ? 2u : 0u);
-    nirEnc_->EncodeSymbol(c.nirBytesUsed, used);
-    if (used & 1) nirEnc_->EncodeSymbol(c.nirDiff[0], FoldByte(low - lastLow));
-    if (used & 2) nirEnc_->EncodeSymbol(c.nirDiff[1], FoldByte(high - lastHigh));
-    nirChanged_ |= used != 0;
-    c.lastNir = v;
+    current_ = ChannelOf(first);
+    Start(current_, nullptr, first + offset_);
 }
 
 void Rgb14V3::EncodeBlock(const std::uint8_t* records, std::size_t count, std::size_t stride) {
     for (std::size_t i = 0; i < count; ++i) {
         const std::uint8_t* record = records + i * stride;
         const std::uint8_t* item = record + offset_;
-        Channel& c = ChannelOf(record) == current_ ? *channels_[current_] : Switch(ChannelOf(record), item - stride);
+        Channel& last = Follow(record);
+        Channel& models = *channels_[current_];
+        Rgb colour;
+        std::memcpy(colour.data(), item, 6);
         // As LASzip decides: the layer is kept when a colour changes or is not grey.
-        const bool grey = std::memcmp(item, item + 2, 2) == 0 && std::memcmp(item, item + 4, 2) == 0;
-        rgbChanged_ |= !grey || std::memcmp(c.lastRgb.data(), item, 6) != 0;
-        std::memcpy(c.lastRgb.data(), item, 6);
-        c.rgb.Encode(*rgbEnc_, item);
-        if (nir_) EncodeNir(c, item);
+        rgbChanged_ |= EncodeRgb(*rgbEnc_, models.rgb, last.lastRgb, colour) != 0;
+        last.lastRgb = colour;
+        if (!nir_) continue;
+        std::uint16_t v;
+        std::memcpy(&v, item + 6, 2);
+        const int low = v & 0xFF, high = v >> 8, lastLow = last.lastNir & 0xFF, lastHigh = last.lastNir >> 8;
+        const std::uint32_t used = (low != lastLow ? 1u : 0u) | (high != lastHigh ? 2u : 0u);
+        nirEnc_->EncodeSymbol(models.nirBytesUsed, used);
+        if (used & 1) nirEnc_->EncodeSymbol(models.nirDiff[0], FoldByte(low - lastLow));
+        if (used & 2) nirEnc_->EncodeSymbol(models.nirDiff[1], FoldByte(high - lastHigh));
+        nirChanged_ |= used != 0;
+        last.lastNir = v;
     }
 }
 

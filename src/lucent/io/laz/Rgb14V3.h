@@ -1,14 +1,19 @@
 #pragma once
 // RGB14 and RGBNIR14 items version 3: the colour of formats 7 and 8 (and NIR of 8). The
-// RGB layer codes each point's colour exactly as RGB12 v2 does, with one RGB12 coder per
-// scanner channel; the NIR layer codes the 16-bit NIR value byte by byte (which bytes
-// changed, then each changed byte's difference).
+// RGB layer codes a colour as RGB12 v2 does (RgbCoder.h); the NIR layer codes the 16-bit
+// value byte by byte (which bytes changed, then each changed byte's difference). Each
+// scanner channel has its own models and last value.
+//
+// A channel switch, as LASzip (and so every LAZ file) does it: a channel's first point
+// in the chunk starts from the last value of the channel before; but a switch back to a
+// channel already seen predicts from, and updates, the last value of the channel it
+// leaves, while coding with its own models. Its own last value waits for its next point.
 #include <array>
 #include <memory>
 #include <optional>
 
 #include "lucent/io/laz/LayeredItem.h"
-#include "lucent/io/laz/Rgb12V2.h"
+#include "lucent/io/laz/RgbCoder.h"
 
 namespace lucent::io::laz {
 
@@ -28,16 +33,17 @@ public:
 
 private:
     struct Channel {
-        Rgb12V2 rgb;
+        RgbModels rgb;
         SymbolModel nirBytesUsed{4};
         std::array<SymbolModel, 2> nirDiff{SymbolModel(256), SymbolModel(256)};
+        Rgb lastRgb{};
         std::uint16_t lastNir = 0;
-        std::array<std::uint8_t, 6> lastRgb{};  // encoding: to tell whether the layer is needed
     };
-    // Makes channel c current, starting from the item bytes `from` (the previous point's).
-    Channel& Switch(unsigned c, const std::uint8_t* from);
-    void DecodeNir(Channel& c, std::uint8_t* item);
-    void EncodeNir(Channel& c, const std::uint8_t* item);
+    // Starts channel c from `from` (the channel's first point in the chunk).
+    void Start(unsigned c, const Channel* from, const std::uint8_t* item);
+    // The channel of the point with `record` becomes current; returns the channel whose
+    // last value the point is coded against.
+    Channel& Follow(const std::uint8_t* record);
 
     std::size_t offset_;
     bool nir_;

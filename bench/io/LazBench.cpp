@@ -1,0 +1,131 @@
+// LAZ decode and encode speed, for bench/laz_vs_lazperf.sh (which runs npm laz-perf on
+// the same files beside it). Decodes the whole file into raw records in memory through
+// the reader's path (chunk table, one decoder per thread, chunks in parallel), the file
+// already in memory: the start-up (reading the file, header, VLRs) is timed apart.
+//
+//   lucent_laz_bench FILE.laz [--runs N] [--threads T] [--skip-layers] [--encode]
+// --skip-layers: decode only x, y, z, classification and colour (layered chunks skip
+// the rest, as a renderer needs). --encode: also re-encode the decoded records into
+// chunks of 50,000 (in parallel) and time that. Prints one line per figure.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "LazSamples.h"
+#include "lucent/io/laz/LazChunkReader.h"
+#include "lucent/io/laz/LazRegistry.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double Median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace lucent;
+    using namespace lucent::io;
+    if (argc < 2) {
+        std::fprintf(stderr, "usage: lucent_laz_bench FILE.laz [--runs N] [--threads T] [--skip-layers] [--encode]\n");
+        return 1;
+    }
+    int runs = 3, threads = omp_get_max_threads();
+    bool skipLayers = false, encode = false;
+    for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--threads" && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--skip-layers") skipLayers = true;
+        else if (a == "--encode") encode = true;
+    }
+    omp_set_num_threads(threads);
+
+    const auto start = Clock::now();
+    auto laz = test::LazSample::Read(argv[1]);
+    if (!laz) {
+        std::fprintf(stderr, "%s\n", laz.error().c_str());
+        return 1;
+    }
+    const double startup = Since(start);
+    const std::size_t stride = laz->vlr.RecordLength();
+    const std::uint64_t n = laz->pointCount;
+    laz::LazPointData data;
+    data.vlr = laz->vlr;
+    data.pointDataOffset = Load<std::uint32_t>(laz->bytes.data() + 96);
+    data.dataEnd = laz->table.dataEnd;
+    data.pointCount = n;
+    data.recordLength = stride;
+    laz::ChunkRequest request;
+    if (skipLayers)
+        request.intensity = request.flags = request.scanAngle = request.userData = request.pointSource = request.gpsTime =
+            request.nir = request.extraBytes = false;
+
+    std::vector<std::uint8_t> records(std::size_t(n) * stride);
+    std::vector<double> seconds;
+    for (int r = 0; r < runs; ++r) {
+        ByteSource source = ByteSource::Memory(laz->bytes);
+        const auto t0 = Clock::now();
+        auto ok = laz::DecodeLazPoints(
+            source, data, request, argv[1], [](std::uint64_t) {},
+            [&](std::uint64_t first, const std::uint8_t* rec, std::size_t count) {
+                std::memcpy(records.data() + first * stride, rec, count * stride);
+            },
+            {}, {});
+        seconds.push_back(Since(t0));
+        if (!ok) {
+            std::fprintf(stderr, "%s\n", ok.error().c_str());
+            return 1;
+        }
+    }
+    std::uint32_t checksum = 0;
+    for (std::uint8_t b : records) checksum += b;
+    const double decode = Median(seconds);
+    std::printf("lucent decode: %llu points, format %d, %zu B/record, threads %d%s, startup %.3f s, decode median of %d %.3f s = %.2f M points/s (checksum %u)\n",
+                (unsigned long long)n, laz->pointFormat, stride, threads, skipLayers ? ", layers skipped" : "", startup, runs,
+                decode, double(n) / decode / 1e6, checksum);
+    if (!encode) return 0;
+
+    // Re-encode into chunks of 50,000 points, one encoder per thread.
+    laz::LaszipVlr vlr = laz->vlr;
+    vlr.chunkSize = 50000;
+    const std::size_t chunkPoints = 50000;
+    const std::size_t chunks = std::size_t((n + chunkPoints - 1) / chunkPoints);
+    std::vector<std::unique_ptr<laz::ChunkEncoder>> encoders;
+    for (int t = 0; t < threads; ++t) {
+        auto e = laz::MakeChunkEncoder(vlr, argv[1]);
+        if (!e) {
+            std::fprintf(stderr, "%s\n", e.error().c_str());
+            return 1;
+        }
+        encoders.push_back(std::move(*e));
+    }
+    std::vector<std::vector<std::uint8_t>> out(chunks);
+    seconds.clear();
+    std::size_t bytes = 0;
+    for (int r = 0; r < runs; ++r) {
+        const auto t0 = Clock::now();
+#pragma omp parallel for schedule(dynamic, 1)
+        for (std::int64_t k = 0; k < std::int64_t(chunks); ++k) {
+            const std::size_t first = std::size_t(k) * chunkPoints, count = std::min<std::size_t>(chunkPoints, std::size_t(n) - first);
+            out[std::size_t(k)].clear();
+            encoders[std::size_t(omp_get_thread_num())]->Encode(records.data() + first * stride, count, out[std::size_t(k)]);
+        }
+        seconds.push_back(Since(t0));
+        bytes = 0;
+        for (const auto& o : out) bytes += o.size();
+    }
+    const double enc = Median(seconds);
+    std::printf("lucent encode: %llu points, threads %d, median of %d %.3f s = %.2f M points/s, %zu bytes (%.1f%% of the records)\n",
+                (unsigned long long)n, threads, runs, enc, double(n) / enc / 1e6, bytes, 100.0 * double(bytes) / double(records.size()));
+    return 0;
+}
