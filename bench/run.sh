@@ -9,6 +9,9 @@
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
 #               frame while moving (1 or 5 subsets + resolve), CPU renderer and GL renderer
 #               (llvmpipe without a GPU); items/s = points/s (LUCENT_BENCH_POINTS, LUCENT_BENCH_SIZE)
+#   laz         LAZ decode beside npm laz-perf (Node) on a >= 10M-point format-3 file and a
+#               format-7 copy of the generated building, scaling 1 -> 2 threads, layers
+#               skipped, encode speed (bench/laz_vs_lazperf.sh; RUNS, POINTS)
 #   viewer-window  the real window under Xvfb, both back ends: orbit 60 frames, then
 #               converge (`lucent view --auto-actions timing`); sizes: E2E_POINTS
 # Threads: all cores unless OMP_NUM_THREADS is set. Builds first if needed.
@@ -87,4 +90,9 @@ if [[ $what == render-e2e || $what == all ]]; then
     measure "render natural density" $lucent render "$ply" -o "$tmp/natural.png" --size 1920x1080 --repeat 100 --natural-density -q
     measure "render --opacity 0.25 (default)" $lucent render "$ply" -o "$tmp/opacity.png" --size 1920x1080 --repeat 100 -q
   done
+fi
+
+if [[ $what == laz || $what == all ]]; then
+  echo "== LAZ decode: Lucent beside npm laz-perf, raw records in memory"
+  bash bench/laz_vs_lazperf.sh
 fi

@@ -19,17 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kSamples = fs::path(LUCENT_SHARED_DATA_DIR) / "laz_samples";
 
-std::vector<std::uint8_t> Records(const fs::path& path, const ReadOptions& options = {}) {
-    std::vector<std::uint8_t> all;
-    const std::size_t stride = ReadLasHeader(path)->recordLength;
-    auto ok = ReadLasRecords(path, [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
-        all.insert(all.end(), r, r + count * stride);
-        return {};
-    }, options);
-    EXPECT_TRUE(ok) << ok.error();
-    return all;
-}
-
 class Laz14Samples : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Laz14Samples, RecordsEqualTheReferenceWithOneAndTwoThreads) {
@@ -39,7 +28,7 @@ TEST_P(Laz14Samples, RecordsEqualTheReferenceWithOneAndTwoThreads) {
     ASSERT_FALSE(expected.empty());
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
-        const std::vector<std::uint8_t> got = Records(laz);
+        const std::vector<std::uint8_t> got = test::LasRecords(laz);
         ASSERT_EQ(got.size(), expected.size()) << threads << " threads";
         EXPECT_TRUE(got == expected) << threads << " threads: records differ";
     }
@@ -74,8 +63,8 @@ TEST(Laz14Samples, CopcFilesHoldEveryPointOnce) {
     const fs::path a = kSamples / "simple.copc.laz", b = kSamples / "simple_with_page.copc.laz";
     if (!fs::exists(a)) GTEST_SKIP() << kSamples << " is absent (shared data lives outside the repo)";
     // The one-page and two-page hierarchies share their point chunks.
-    EXPECT_TRUE(Records(a) == Records(b));
-    EXPECT_EQ(Records(a).size(), 1065u * 36u);
+    EXPECT_TRUE(test::LasRecords(a) == test::LasRecords(b));
+    EXPECT_EQ(test::LasRecords(a).size(), 1065u * 36u);
 }
 
 TEST(Laz14Samples, WaveformFileMatchesItsHeaderAndSaysThePacketsAreSkipped) {
@@ -85,7 +74,7 @@ TEST(Laz14Samples, WaveformFileMatchesItsHeaderAndSaysThePacketsAreSkipped) {
     auto header = ReadLasHeader(laz);
     ASSERT_TRUE(header) << header.error();
     test::Warnings w;
-    const std::vector<std::uint8_t> records = Records(laz, w.Options());
+    const std::vector<std::uint8_t> records = test::LasRecords(laz, w.Options());
     const std::size_t stride = header->recordLength;
     ASSERT_EQ(stride, 67u);
     ASSERT_EQ(records.size() / stride, 10750u);

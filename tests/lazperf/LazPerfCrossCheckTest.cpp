@@ -55,17 +55,6 @@ std::vector<std::uint8_t> LazPerfRecords(const fs::path& laz) {
     return test::FileBytes(out);
 }
 
-std::vector<std::uint8_t> LucentRecords(const fs::path& path) {
-    std::vector<std::uint8_t> all;
-    const std::size_t stride = ReadLasHeader(path)->recordLength;
-    auto ok = ReadLasRecords(path, [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
-        all.insert(all.end(), r, r + count * stride);
-        return {};
-    }, {});
-    EXPECT_TRUE(ok) << ok.error();
-    return all;
-}
-
 struct Case {
     int format;
     std::size_t extra;
@@ -87,7 +76,7 @@ TEST_P(LazPerfReadsLucentLaz, SynthesisedRecordsComeBackExactly) {
     ASSERT_TRUE(writer) << writer.error();
     ASSERT_TRUE(writer->Append(records.data(), count));
     ASSERT_TRUE(writer->Finish());
-    EXPECT_TRUE(LucentRecords(laz) == records) << "Lucent's decoder";
+    EXPECT_TRUE(test::LasRecords(laz) == records) << "Lucent's decoder";
     const std::vector<std::uint8_t> theirs = LazPerfRecords(laz);
     ASSERT_EQ(theirs.size(), records.size()) << "laz-perf failed or decoded another count";
     EXPECT_TRUE(theirs == records) << "laz-perf's decoding differs";
@@ -113,8 +102,8 @@ TEST(LazPerfReadsLucentLaz, EverySharedLasFileConvertsToLazItDecodesExactly) {
         const fs::path laz = WorkDir() / (p.stem().string() + ".laz");
         auto ok = TranscodeLas(p, laz, true, {}, {});
         ASSERT_TRUE(ok) << ok.error();
-        const std::vector<std::uint8_t> original = LucentRecords(p);
-        EXPECT_TRUE(LucentRecords(laz) == original) << "Lucent's decoder";
+        const std::vector<std::uint8_t> original = test::LasRecords(p);
+        EXPECT_TRUE(test::LasRecords(laz) == original) << "Lucent's decoder";
         const std::vector<std::uint8_t> theirs = LazPerfRecords(laz);
         ASSERT_EQ(theirs.size(), original.size()) << "laz-perf failed or decoded another count";
         EXPECT_TRUE(theirs == original) << "laz-perf's decoding differs";

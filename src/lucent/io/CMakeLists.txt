@@ -28,7 +28,7 @@ add_library(lucent_io STATIC
   laz/ByteV2.cpp
   laz/ChunkTable.cpp
   laz/GpsTime11V2.cpp
-  laz/GpsTime14V3.cpp
+  laz/GpsTimeCoder.cpp
   laz/IntegerCompressor.cpp
   laz/LaszipVlr.cpp
   laz/LayeredChunkCodec.cpp

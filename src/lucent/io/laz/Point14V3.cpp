@@ -63,7 +63,7 @@ struct Point14V3::Channel {
     std::array<std::uint16_t, 8> lastIntensity{};
     IntegerCompressor scanAngle{16, 2};
     IntegerCompressor pointSourceId{16};
-    GpsTime14V3 gpsTime;
+    GpsTimeCoder gpsTime{false};
 
     void Init(const Point14Record& from) {
         last = from;

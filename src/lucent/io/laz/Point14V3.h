@@ -12,7 +12,7 @@
 #include <memory>
 #include <optional>
 
-#include "lucent/io/laz/GpsTime14V3.h"
+#include "lucent/io/laz/GpsTimeCoder.h"
 #include "lucent/io/laz/LayeredItem.h"
 #include "lucent/io/laz/Point10V2.h"
 #include "lucent/io/laz/Point14Record.h"
