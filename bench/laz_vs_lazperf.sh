@@ -17,7 +17,7 @@ runs=${RUNS:-3}
 points=${POINTS:-10000000}
 data=build/bench-data
 mkdir -p "$data"
-[ -x build/bench/io/lucent_laz_bench ] || cmake --build build --target lucent_laz_bench lucent > /dev/null
+[ -x build/bench/io/lucent_laz_vs_lazperf_bench ] || cmake --build build --target lucent_laz_vs_lazperf_bench lucent > /dev/null
 lucent=build/apps/lucent/lucent
 lazperf=build/tests/lazperf/install
 [ -f "$lazperf/node_modules/laz-perf/package.json" ] || bash tests/lazperf/install.sh "$lazperf" > /dev/null
@@ -89,7 +89,7 @@ for file in autzen10m building7; do
   printf "laz-perf decode (1 thread, WASM in node %s): start-up %.3f s + open %.3f s, decode median %.3f s = %.2f M points/s\n" \
     "$(node --version)" "$lpstart" "$lpopen" "$lp" "$(echo "$n $lp" | awk '{print $1 / $2 / 1e6}')"
   for t in 1 2; do
-    line=$(build/bench/io/lucent_laz_bench "$laz" --threads "$t" --runs "$runs")
+    line=$(build/bench/io/lucent_laz_vs_lazperf_bench "$laz" --threads "$t" --runs "$runs")
     echo "$line"
     s=$(echo "$line" | sed 's/.*median of [0-9]* \([0-9.]*\) s.*/\1/')
     echo "  ratio Lucent ($t thread$([ "$t" = 2 ] && echo s)) / laz-perf: $(echo "$lp $s" | awk '{printf "%.2f", $1 / $2}')"
@@ -97,10 +97,10 @@ for file in autzen10m building7; do
     [ "$t" = 2 ] && echo "  Lucent scaling 1 -> 2 threads: $(echo "$one $s" | awk '{printf "%.2f", $1 / $2}')"
   done
   if [ "$file" = building7 ]; then
-    line=$(build/bench/io/lucent_laz_bench "$laz" --threads 1 --runs "$runs" --skip-layers)
+    line=$(build/bench/io/lucent_laz_vs_lazperf_bench "$laz" --threads 1 --runs "$runs" --skip-layers)
     echo "$line"
     s=$(echo "$line" | sed 's/.*median of [0-9]* \([0-9.]*\) s.*/\1/')
     echo "  ratio Lucent (1 thread, layers skipped) / laz-perf: $(echo "$lp $s" | awk '{printf "%.2f", $1 / $2}')"
   fi
-  build/bench/io/lucent_laz_bench "$laz" --threads 1 --runs "$runs" --encode | tail -1
+  build/bench/io/lucent_laz_vs_lazperf_bench "$laz" --threads 1 --runs "$runs" --encode | tail -1
 done

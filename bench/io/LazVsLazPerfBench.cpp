@@ -3,7 +3,7 @@
 // the reader's path (chunk table, one decoder per thread, chunks in parallel), the file
 // already in memory: the start-up (reading the file, header, VLRs) is timed apart.
 //
-//   lucent_laz_bench FILE.laz [--runs N] [--threads T] [--skip-layers] [--encode]
+//   lucent_laz_vs_lazperf_bench FILE.laz [--runs N] [--threads T] [--skip-layers] [--encode]
 // --skip-layers: decode only x, y, z, classification and colour (layered chunks skip
 // the rest, as a renderer needs). --encode: also re-encode the decoded records into
 // chunks of 50,000 (in parallel) and time that. Prints one line per figure.
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     using namespace lucent;
     using namespace lucent::io;
     if (argc < 2) {
-        std::fprintf(stderr, "usage: lucent_laz_bench FILE.laz [--runs N] [--threads T] [--skip-layers] [--encode]\n");
+        std::fprintf(stderr, "usage: lucent_laz_vs_lazperf_bench FILE.laz [--runs N] [--threads T] [--skip-layers] [--encode]\n");
         return 1;
     }
     int runs = 3, threads = omp_get_max_threads();
