@@ -5,3 +5,7 @@ add_executable(lucent_io_bench ReaderBench.cpp PlyReaderBench.cpp)
 # E57Builder.h is shared with the E57 tests, so both build files the same way.
 target_include_directories(lucent_io_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
 target_link_libraries(lucent_io_bench PRIVATE lucent::io liblzf::liblzf benchmark::benchmark lucent_warnings lucent_opt)
+# LAZ decode/encode points per second at 1 and 2 threads on a large generated file
+# (bench/laz.sh makes it; the binary skips without LUCENT_LAZ_BENCH_SOURCE).
+add_executable(lucent_laz_bench LazBench.cpp)
+target_link_libraries(lucent_laz_bench PRIVATE lucent::io benchmark::benchmark OpenMP::OpenMP_CXX lucent_warnings lucent_opt)

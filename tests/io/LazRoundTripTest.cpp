@@ -19,6 +19,7 @@
 #include "lucent/io/LasReader.h"
 #include "lucent/io/LasTranscode.h"
 #include "lucent/io/LasWriter.h"
+#include "lucent/io/ReadPointCloud.h"
 
 namespace lucent::io {
 namespace {
@@ -192,6 +193,37 @@ TEST(LazRoundTrip, ACloudWrittenAsLazReadsAsTheSameCloudWrittenAsLas) {
     EXPECT_EQ(ReadLasHeader(dir / "cloud.laz")->laszip,
               "compressor 2 (pointwise chunked), coder 0, version 3.4r3, options 0x00000000, chunk size 50000, "
               "items POINT10/20B/v2 GPSTIME11/8B/v2 RGB12/6B/v2");
+}
+
+TEST(LazRoundTrip, NormalsAndCurvatureTravelAsExtraBytes) {
+    const fs::path dir = fs::path(::testing::TempDir()) / "laz_round_trip";
+    fs::create_directories(dir);
+    PointCloud cloud;
+    const std::size_t n = 70000;
+    cloud.Resize(n);
+    cloud.nx.resize(n), cloud.ny.resize(n), cloud.nz.resize(n);
+    cloud.attributes.emplace_back("curvature", ScalarType::Float32, n);
+    std::mt19937 rng(2);
+    for (std::size_t i = 0; i < n; ++i) {
+        cloud.x[i] = float(i % 300) * 0.01f, cloud.y[i] = float(i / 300) * 0.01f, cloud.z[i] = 0.5f;
+        const float a = float(rng() % 6283) * 1e-3f;
+        cloud.nx[i] = std::cos(a) * 0.6f, cloud.ny[i] = std::sin(a) * 0.6f, cloud.nz[i] = 0.8f;
+        cloud.attributes[0].As<float>()[i] = float(rng() % 1000) * 1e-4f;
+    }
+    for (const char* file : {"normals.las", "normals.laz"}) {
+        SCOPED_TRACE(file);
+        const fs::path path = dir / file;
+        ASSERT_TRUE(WritePointCloud(cloud, path, {}));
+        EXPECT_EQ(ReadLasHeader(path)->recordLength, 20u + 16u);  // format 0 + four float32
+        auto read = ReadLas(path, {});
+        ASSERT_TRUE(read) << read.error();
+        EXPECT_EQ(read->nx, cloud.nx);
+        EXPECT_EQ(read->ny, cloud.ny);
+        EXPECT_EQ(read->nz, cloud.nz);
+        const Attribute* curvature = read->FindAttribute("curvature");
+        ASSERT_NE(curvature, nullptr);
+        EXPECT_TRUE(curvature->values == cloud.attributes[0].values);
+    }
 }
 
 TEST(LazRoundTrip, SharedLasFilesGoThroughLazUnchanged) {

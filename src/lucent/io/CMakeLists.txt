@@ -10,6 +10,7 @@ add_library(lucent_io STATIC
   FileDescription.cpp
   FilePaths.cpp
   ImageFile.cpp
+  LasExtraBytes.cpp
   LasFileWriter.cpp
   LasReader.cpp
   LasTranscode.cpp

@@ -9,6 +9,7 @@
 #include "lucent/io/ByteReader.h"
 #include "lucent/io/ByteSource.h"
 #include "lucent/io/FilePaths.h"
+#include "lucent/io/LasExtraBytes.h"
 #include "lucent/io/LasFormat.h"
 #include "lucent/io/laz/LazChunkReader.h"
 
@@ -109,6 +110,43 @@ bool UsesSixteenBitColour(const std::uint8_t* records, std::size_t stride, std::
     return false;
 }
 
+// Extra bytes Lucent reads: the normals (nx, ny, nz, all three) and curvature, each a
+// float or double inside the record. Offsets are from the record's start.
+struct ExtraFloats {
+    const ExtraBytesField* normals[3] = {};
+    const ExtraBytesField* curvature = nullptr;
+    std::size_t start = 0;
+};
+
+ExtraFloats FindExtraFloats(const std::vector<ExtraBytesField>& fields, std::size_t standard, std::size_t recordLength) {
+    ExtraFloats e;
+    e.start = standard;
+    const char* names[3] = {"nx", "ny", "nz"};
+    for (const auto& f : fields) {
+        if ((f.type != 9 && f.type != 10) || standard + f.offset + f.size > recordLength) continue;
+        for (int a = 0; a < 3; ++a)
+            if (f.name == names[a]) e.normals[a] = &f;
+        if (f.name == "curvature") e.curvature = &f;
+    }
+    if (!e.normals[0] || !e.normals[1] || !e.normals[2]) e.normals[0] = e.normals[1] = e.normals[2] = nullptr;
+    return e;
+}
+
+inline float ExtraValue(const std::uint8_t* record, std::size_t start, const ExtraBytesField& f) {
+    const std::uint8_t* p = record + start + f.offset;
+    const double v = f.type == 9 ? double(Load<float>(p)) : Load<double>(p);
+    return float(v * f.scale + f.add);
+}
+
+void DecodeExtraFloats(const std::uint8_t* records, std::size_t stride, const ExtraFloats& e, float* const normals[3],
+                       float* curvature, std::size_t first, std::size_t count) {
+    if (e.normals[0])
+        for (std::size_t i = 0; i < count; ++i)
+            for (int a = 0; a < 3; ++a) normals[a][first + i] = ExtraValue(records + i * stride, e.start, *e.normals[a]);
+    if (e.curvature)
+        for (std::size_t i = 0; i < count; ++i) curvature[first + i] = ExtraValue(records + i * stride, e.start, *e.curvature);
+}
+
 // Coordinate system records: GeoTIFF keys and WKT (LASF_Projection), the rest ignored.
 void KeepCrsRecord(std::string_view userId, std::uint16_t recordId, const std::uint8_t* data, std::size_t size,
                    CoordinateSystem& crs) {
@@ -193,7 +231,7 @@ Result<LasHeader> ParseHeader(std::span<const std::uint8_t> head, std::uint64_t 
 // the LASzip VLR (a LAZ file) parsed into `laszip`.
 Result<void> ReadVlrs(ByteSource& source, const LasHeader& header, const std::string& name, const ReadOptions& options,
                       CoordinateSystem* crs, std::optional<laz::LaszipVlr>& laszip,
-                      std::vector<std::vector<std::uint8_t>>* raw = nullptr) {
+                      std::vector<std::vector<std::uint8_t>>* raw = nullptr, std::vector<ExtraBytesField>* extras = nullptr) {
     auto preamble = source.View(0, std::size_t(header.pointDataOffset), name);
     if (!preamble) return Fail(preamble.error());
     const std::uint8_t* h = preamble->data();
@@ -217,6 +255,7 @@ Result<void> ReadVlrs(ByteSource& source, const LasHeader& header, const std::st
             laszip = std::move(*parsed);
         } else {
             if (crs) KeepCrsRecord(userId, recordId, h + at, length, *crs);
+            if (extras && userId == "LASF_Spec" && recordId == kExtraBytesRecordId) *extras = ParseExtraBytes({h + at, length});
             if (raw) raw->emplace_back(h + at - kVlrHeaderSize, h + at + length);
         }
         at += length;
@@ -254,7 +293,8 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
 
     PointCloud cloud;
     std::optional<laz::LaszipVlr> laszip;
-    LUCENT_TRY(ReadVlrs(source, header, name, options, &cloud.crs, laszip));
+    std::vector<ExtraBytesField> extras;
+    LUCENT_TRY(ReadVlrs(source, header, name, options, &cloud.crs, laszip, nullptr, &extras));
     const bool compressed = header.compressed;
 
     if (!compressed) {
@@ -323,7 +363,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
         return &cloud.attributes.back();
     };
     // Reserve attribute slots first: emplace_back may move earlier attributes.
-    cloud.attributes.reserve(9);
+    cloud.attributes.reserve(10);
     column("intensity", ScalarType::UInt16);
     column("return_number", ScalarType::UInt8);
     column("number_of_returns", ScalarType::UInt8);
@@ -334,7 +374,12 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     if (layout.gpsTime >= 0) column("gps_time", ScalarType::Float64);
     if (layout.nir >= 0) column("nir", ScalarType::UInt16);
     if (layout.rgb >= 0) cloud.rgba.resize(rows);
+    const ExtraFloats extra = FindExtraFloats(extras, layout.size, header.recordLength);
+    if (extra.normals[0]) cloud.nx.resize(rows), cloud.ny.resize(rows), cloud.nz.resize(rows);
+    if (extra.curvature) column("curvature", ScalarType::Float32);
     Columns c{};
+    float* normalOut[3] = {};
+    float* curvatureOut = nullptr;
     auto bindColumns = [&] {
         c.x = cloud.x.data(), c.y = cloud.y.data(), c.z = cloud.z.data();
         c.intensity = cloud.attributes[0].As<std::uint16_t>().data();
@@ -348,6 +393,8 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
         if (layout.gpsTime >= 0) c.gpsTime = cloud.attributes[next++].As<double>().data();
         if (layout.nir >= 0) c.nir = cloud.attributes[next++].As<std::uint16_t>().data();
         if (layout.rgb >= 0) c.rgba = cloud.rgba.data();
+        if (extra.normals[0]) normalOut[0] = cloud.nx.data(), normalOut[1] = cloud.ny.data(), normalOut[2] = cloud.nz.data();
+        if (extra.curvature) curvatureOut = cloud.attributes[next].As<float>().data();
     };
     bindColumns();
 
@@ -377,6 +424,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
                 else lateSixteenBit = true;
             }
             decode(records, stride, layout, t, rgbShift, c, std::size_t(first), std::size_t(first) + count);
+            DecodeExtraFloats(records, stride, extra, normalOut, curvatureOut, std::size_t(first), count);
         };
         LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, grow, sink, options.warn, options.progress));
         if (lateSixteenBit) {
@@ -403,6 +451,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
             for (std::int64_t sl = 0; sl < slices; ++sl) {
                 const std::size_t begin = std::size_t(sl) * kSlice, end = std::min(count, begin + kSlice);
                 decode(records + begin * stride, stride, layout, t, rgbShift, c, block + begin, block + end);
+                DecodeExtraFloats(records + begin * stride, stride, extra, normalOut, curvatureOut, block + begin, end - begin);
             }
             ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
         }

@@ -6,8 +6,9 @@
 // centre, rounded to a metre), stored as float offsets, so UTM coordinates keep their
 // millimetres. Colour: 16-bit RGB shifted to 8 bits, unless no value exceeds 255 (writers
 // that store 8-bit values in the 16-bit fields). The coordinate system VLRs/EVLRs
-// (GeoTIFF keys 34735-34737, WKT 2112) go to cloud.crs. Extra bytes and waveform packets
-// are skipped.
+// (GeoTIFF keys 34735-34737, WKT 2112) go to cloud.crs. Extra bytes named nx, ny, nz
+// (float or double, per the extra-bytes VLR) become the normals, "curvature" an
+// attribute; other extra bytes and waveform packets are skipped.
 //
 // Attribute columns (memory per point): intensity uint16 (2), return_number uint8,
 // number_of_returns uint8, classification uint8 (class value without the flag bits),

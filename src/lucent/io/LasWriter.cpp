@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "lucent/io/LasExtraBytes.h"
 #include "lucent/io/LasFormat.h"
 #include "lucent/io/LasFileWriter.h"
 
@@ -66,6 +67,12 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
     const int format = nir ? 8 : v14 ? (rgb ? 7 : 6) : (gps ? (rgb ? 3 : 1) : (rgb ? 2 : 0));
     const LasLayout layout = LasLayout::For(format);
     const std::size_t headerSize = v14 ? 375 : 227;
+    // Normals (and curvature) go in float32 extra bytes, described by an extra-bytes VLR.
+    std::vector<std::string> extraNames;
+    const Attribute* curvature = cloud.FindAttribute("curvature");
+    if (cloud.HasNormals()) extraNames = {"nx", "ny", "nz"};
+    if (curvature) extraNames.push_back("curvature");
+    const std::size_t recordLength = layout.size + 4 * extraNames.size();
 
     // 0.1 mm steps around the origin, coarser by tens while the extent overflows int32.
     std::array<double, 3> scale{}, offset{};
@@ -89,7 +96,7 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
     PutString(h + 58, "lucent", 32);
     Put<std::uint16_t>(h + 94, std::uint16_t(headerSize));
     h[104] = std::uint8_t(format);
-    Put<std::uint16_t>(h + 105, std::uint16_t(layout.size));
+    Put<std::uint16_t>(h + 105, std::uint16_t(recordLength));
     if (n <= std::numeric_limits<std::uint32_t>::max() && format < 6) Put<std::uint32_t>(h + 107, std::uint32_t(n));
     for (int a = 0; a < 3; ++a) {
         Put<double>(h + 131 + 8 * a, scale[a]);
@@ -100,6 +107,8 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
     if (v14) Put<std::uint64_t>(h + 247, n);
     LasFileParts parts;
     for (const auto& v : vlrs) parts.vlrs.push_back(MakeVlr("LASF_Projection", v.recordId, "", v.data));
+    if (!extraNames.empty())
+        parts.vlrs.push_back(MakeVlr("LASF_Spec", kExtraBytesRecordId, "normals", FloatExtraBytes(extraNames)));
 
     const Source intensity{cloud.FindAttribute("intensity")}, returnNumber{cloud.FindAttribute("return_number")},
         numberOfReturns{cloud.FindAttribute("number_of_returns")}, classification{cloud.FindAttribute("classification")},
@@ -125,12 +134,12 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
     if (!out) return Fail(out.error());
 
     constexpr std::size_t kChunk = 1 << 16;
-    std::vector<std::uint8_t> buffer(kChunk * layout.size);
+    std::vector<std::uint8_t> buffer(kChunk * recordLength);
     for (std::size_t begin = 0; begin < n; begin += kChunk) {
         const std::size_t end = std::min(n, begin + kChunk);
         std::fill(buffer.begin(), buffer.end(), 0);
         for (std::size_t i = begin; i < end; ++i) {
-            std::uint8_t* r = buffer.data() + (i - begin) * layout.size;
+            std::uint8_t* r = buffer.data() + (i - begin) * recordLength;
             const float local[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
             for (int a = 0; a < 3; ++a)
                 Put<std::int32_t>(r + 4 * a, std::int32_t(std::llround(double(local[a]) / scale[a])));
@@ -160,6 +169,12 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
                 Put<std::uint16_t>(r + layout.rgb + 2, std::uint16_t(Green(c) * 257));
                 Put<std::uint16_t>(r + layout.rgb + 4, std::uint16_t(Blue(c) * 257));
             }
+            if (cloud.HasNormals()) {
+                Put<float>(r + layout.size, cloud.nx[i]);
+                Put<float>(r + layout.size + 4, cloud.ny[i]);
+                Put<float>(r + layout.size + 8, cloud.nz[i]);
+            }
+            if (curvature) Put<float>(r + recordLength - 4, float(curvature->Get(i)));
         }
         LUCENT_TRY(out->Append(buffer.data(), end - begin));
         ReportProgress(options.progress, "writing " + name, double(end) / double(n));

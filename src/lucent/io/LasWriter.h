@@ -4,7 +4,8 @@
 // points. Format: with gps_time -> 1/3/6, with colour -> 2/3/7. Coordinates are
 // quantised to 0.1 mm (coarser only when the extent would overflow int32) with the
 // cloud's origin as offset. The LAS attribute columns the reader makes (intensity,
-// classification, ...) are written back under the same names; others are dropped.
+// classification, ...) are written back under the same names; normals and "curvature"
+// as float32 extra bytes (nx, ny, nz, curvature) with an extra-bytes VLR; others are dropped.
 #include <filesystem>
 
 #include "lucent/core/PointCloud.h"
