@@ -1,6 +1,7 @@
 // lucent normals: paper Step 1 as a command. Reads one or more clouds (as one scene),
 // drops points with NaN/Inf coordinates, estimates a PCA normal per point and writes
-// every input column plus nx, ny, nz (and curvature) as binary PLY.
+// every input column plus nx, ny, nz (and curvature) as binary PLY, or as LAS/LAZ with
+// the normals (and curvature) in float32 extra bytes.
 //
 // The progress bar goes to stderr; the summary (what was chosen and counted, and the
 // time of each step) goes to stdout, since the result itself goes to a file.
@@ -108,7 +109,7 @@ void AddNormalsCommand(CLI::App& app, Action& action) {
     auto args = std::make_shared<NormalsArgs>();
     CLI::App* cmd = app.add_subcommand("normals", "Estimate a PCA normal per point (paper Step 1) and write binary PLY");
     cmd->add_option("inputs", args->inputs, "Point cloud files, read as one scene")->required();
-    cmd->add_option("-o,--output", args->output, "Output .ply (every input column plus nx, ny, nz)")->required();
+    cmd->add_option("-o,--output", args->output, "Output .ply (every input column plus nx, ny, nz), or .las/.laz (LAS fields plus nx, ny, nz as extra bytes)")->required();
     args->radiusOption = cmd->add_option(
         "--radius", args->radius, "Ball radius in the cloud's units (default: median distance to the 20th nearest neighbour)");
     args->knnOption = cmd->add_option("--knn", args->knn, "Use the K nearest points (the point included) instead of a ball");

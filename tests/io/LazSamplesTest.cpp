@@ -73,6 +73,21 @@ TEST(LazSamples, PointwiseFilesDecodeToTheirReferenceRecords) {
     omp_set_num_threads(omp_get_num_procs());
 }
 
+TEST(LazSamples, LaszipOnePointTwoItemVersionOneDecodesToTheSimpleRecords) {
+    // Compressor 1 (one stream, no chunk table), items version 1. No laz-perf reference
+    // exists; SOURCE.txt gives the records md5 of the "simple" samples it should equal.
+    const fs::path laz = kSamples / "simple-laszip-compressor-version-1.2r0.laz";
+    const fs::path simple = kSamples / "laspy_simple.decoded.las";
+    if (!fs::exists(laz) || !fs::exists(simple)) GTEST_SKIP() << kSamples << " is absent (shared data lives outside the repo)";
+    const std::vector<std::uint8_t> expected = Records(simple);
+    ASSERT_EQ(expected.size(), 1065u * 34u);
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        EXPECT_TRUE(Records(laz) == expected) << threads << " threads";
+    }
+    omp_set_num_threads(omp_get_num_procs());
+}
+
 TEST(LazSamples, PointwiseFilesReadAsTheirReferencesRead) {
     const auto samples = Samples(true);
     if (samples.empty()) GTEST_SKIP() << kSamples << " is absent (shared data lives outside the repo)";

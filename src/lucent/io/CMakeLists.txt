@@ -29,6 +29,7 @@ add_library(lucent_io STATIC
   laz/ChunkTable.cpp
   laz/GpsTime11V2.cpp
   laz/IntegerCompressor.cpp
+  laz/ItemsV1.cpp
   laz/LaszipVlr.cpp
   laz/LazChunkReader.cpp
   laz/LazRegistry.cpp

@@ -22,7 +22,7 @@ constexpr std::size_t kEvlrHeaderSize = 60;
 // LAZ columns are first sized for at most this many points per compressed byte (real
 // files hold well under one; identical points compress to ~0.01 bit each but are rare),
 // so that a header's count alone never sizes an allocation.
-constexpr std::uint64_t kPlausibleLazPointsPerByte = 16;
+constexpr std::uint64_t kPlausibleLazPointsPerByte = 4;
 
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 

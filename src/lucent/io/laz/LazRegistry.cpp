@@ -2,6 +2,7 @@
 
 #include "lucent/io/laz/ByteV2.h"
 #include "lucent/io/laz/GpsTime11V2.h"
+#include "lucent/io/laz/ItemsV1.h"
 #include "lucent/io/laz/Point10V2.h"
 #include "lucent/io/laz/PointwiseChunkCodec.h"
 #include "lucent/io/laz/Rgb12V2.h"
@@ -10,23 +11,32 @@ namespace lucent::io::laz {
 namespace {
 
 // Pointwise items: (type, version) -> codec. The item's size is passed for BYTE.
+// Version 1 (LASzip 1.x) is read only.
 struct PointwiseItemRow {
     ItemType type;
     std::uint16_t version;
     std::uint16_t size;  // 0: any size (BYTE)
     std::unique_ptr<PointwiseItem> (*make)(std::size_t size);
 };
+template <class Item>
+std::unique_ptr<PointwiseItem> Make(std::size_t) {
+    return std::make_unique<Item>();
+}
 constexpr PointwiseItemRow kPointwiseItems[] = {
-    {ItemType::Point10, 2, 20, [](std::size_t) -> std::unique_ptr<PointwiseItem> { return std::make_unique<Point10V2>(); }},
-    {ItemType::GpsTime11, 2, 8, [](std::size_t) -> std::unique_ptr<PointwiseItem> { return std::make_unique<GpsTime11V2>(); }},
-    {ItemType::Rgb12, 2, 6, [](std::size_t) -> std::unique_ptr<PointwiseItem> { return std::make_unique<Rgb12V2>(); }},
+    {ItemType::Point10, 1, 20, Make<Point10V1>},
+    {ItemType::GpsTime11, 1, 8, Make<GpsTime11V1>},
+    {ItemType::Rgb12, 1, 6, Make<Rgb12V1>},
+    {ItemType::Byte, 1, 0, [](std::size_t n) -> std::unique_ptr<PointwiseItem> { return std::make_unique<ByteV1>(n); }},
+    {ItemType::Point10, 2, 20, Make<Point10V2>},
+    {ItemType::GpsTime11, 2, 8, Make<GpsTime11V2>},
+    {ItemType::Rgb12, 2, 6, Make<Rgb12V2>},
     {ItemType::Byte, 2, 0, [](std::size_t n) -> std::unique_ptr<PointwiseItem> { return std::make_unique<ByteV2>(n); }},
 };
 
-Result<PointwiseItems> MakePointwiseItems(const LaszipVlr& vlr, const std::string& name) {
+Result<PointwiseItems> MakePointwiseItems(const LaszipVlr& vlr, const std::string& name, bool encoding) {
     PointwiseItems items;
     for (const LaszipItem& item : vlr.items) {
-        auto codec = MakePointwiseItem(item);
+        auto codec = encoding && item.version == 1 ? nullptr : MakePointwiseItem(item);
         if (!codec)
             return Fail(name + ": LASzip VLR: item " + ItemName(item.type) + " version " + std::to_string(item.version) +
                         " of " + std::to_string(item.size) + " bytes is not supported by the pointwise compressor");
@@ -38,13 +48,13 @@ Result<PointwiseItems> MakePointwiseItems(const LaszipVlr& vlr, const std::strin
 }
 
 Result<std::unique_ptr<ChunkDecoder>> MakePointwiseDecoder(const LaszipVlr& vlr, const ChunkRequest&, const std::string& name) {
-    auto items = MakePointwiseItems(vlr, name);
+    auto items = MakePointwiseItems(vlr, name, false);
     if (!items) return Fail(items.error());
     return std::unique_ptr<ChunkDecoder>(std::make_unique<PointwiseChunkDecoder>(std::move(*items)));
 }
 
 Result<std::unique_ptr<ChunkEncoder>> MakePointwiseEncoder(const LaszipVlr& vlr, const std::string& name) {
-    auto items = MakePointwiseItems(vlr, name);
+    auto items = MakePointwiseItems(vlr, name, true);
     if (!items) return Fail(items.error());
     return std::unique_ptr<ChunkEncoder>(std::make_unique<PointwiseChunkEncoder>(std::move(*items)));
 }
