@@ -3,7 +3,9 @@
 // (bench/laz.sh generates `lucent generate building --points 10000000`), which is given
 // a GPS time per point in scan order and written once as LAZ to $TMPDIR/lucent_laz_bench.
 // Decoding: to raw records (BM_LazDecodeRecords, what laz-perf does) and to Lucent's
-// columns (BM_LazReadCloud, what `lucent render` pays). Encoding: records to LAZ bytes.
+// columns (BM_LazReadCloud, what `lucent render` pays). Encoding: records to a LAZ file
+// in $TMPDIR (page cache). Times are wall clock; on a shared machine read the CPU column
+// too (1 thread: CPU time = that thread's time).
 #include <omp.h>
 
 #include <cstdio>
@@ -15,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "lucent/io/ByteSource.h"
 #include "lucent/io/LasFileWriter.h"
 #include "lucent/io/LasReader.h"
 #include "lucent/io/LasWriter.h"
@@ -81,20 +84,21 @@ const Inputs& GetInputs() {
     return inputs;
 }
 
+// Decoding to raw records, each chunk into its thread's buffer (as laz-perf decodes
+// into the caller's buffer), no copy after.
 void BM_LazDecodeRecords(benchmark::State& state) {
     const Inputs& in = GetInputs();
     if (!in.ok) return state.SkipWithError("set LUCENT_LAZ_BENCH_SOURCE (see bench/laz.sh)");
     omp_set_num_threads(int(state.range(0)));
-    std::size_t seen = 0;
+    auto layout = DecodeLazLayout(in.laz, "bench.laz");
+    if (!layout) return state.SkipWithError(layout.error().c_str());
     for (auto _ : state) {
-        auto ok = DecodeLasRecords(in.laz, "bench.laz", [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
-            benchmark::DoNotOptimize(r);
-            seen += count;
-            return {};
-        }, {});
+        ByteSource source = ByteSource::Memory(in.laz);
+        auto ok = laz::DecodeLazPoints(source, *layout, {}, "bench.laz", {},
+                                       [](std::uint64_t, const std::uint8_t* r, std::size_t) { benchmark::DoNotOptimize(r); }, {}, {});
         if (!ok) return state.SkipWithError(ok.error().c_str());
     }
-    state.SetItemsProcessed(std::int64_t(seen));
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(in.points));
 }
 
 void BM_LazReadCloud(benchmark::State& state) {

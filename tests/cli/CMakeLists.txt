@@ -48,5 +48,8 @@ lucent_render_error(RejectsAnOpacityByValueGivenTwice "^lucent: --opacity-by: va
 
 add_test(NAME lucent_render.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/e2e)
+add_test(NAME lucent_laz.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/laz_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/laz
+                 ${LUCENT_SHARED_DATA_DIR})
 add_test(NAME lucent_planes.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planes_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/planes)

@@ -278,6 +278,18 @@ Result<LasHeader> ReadHeader(ByteSource& source, const std::string& name) {
     return header;
 }
 
+std::uint64_t LazDataEnd(const LasHeader& header, std::uint64_t fileSize);
+
+laz::LazPointData LazLayout(const LasHeader& header, const laz::LaszipVlr& vlr, std::uint64_t fileSize) {
+    laz::LazPointData data;
+    data.vlr = vlr;
+    data.pointDataOffset = header.pointDataOffset;
+    data.dataEnd = LazDataEnd(header, fileSize);
+    data.pointCount = header.pointCount;
+    data.recordLength = header.recordLength;
+    return data;
+}
+
 // Where the point data of a LAZ file ends: at the first EVLR when it follows the points,
 // else at the end of the file.
 std::uint64_t LazDataEnd(const LasHeader& header, std::uint64_t fileSize) {
@@ -402,12 +414,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     const std::size_t stride = header.recordLength;
     int rgbShift = 0;
     if (compressed) {
-        laz::LazPointData data;
-        data.vlr = *laszip;
-        data.pointDataOffset = header.pointDataOffset;
-        data.dataEnd = LazDataEnd(header, source.Size());
-        data.pointCount = header.pointCount;
-        data.recordLength = stride;
+        const laz::LazPointData data = LazLayout(header, *laszip, source.Size());
         // Colour depth as for LAS: 16-bit once any value exceeds 255. The first chunk,
         // decoded alone, settles it; should a later chunk still show 16-bit values, the
         // points are decoded again with the 16-bit shift (rare: LAS semantics make every
@@ -483,12 +490,7 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
     }
     // Chunks decode concurrently into their place in one batch's buffer, which is handed
     // on whole, in order, before the next batch starts.
-    laz::LazPointData data;
-    data.vlr = *laszip;
-    data.pointDataOffset = header.pointDataOffset;
-    data.dataEnd = LazDataEnd(header, source.Size());
-    data.pointCount = n;
-    data.recordLength = stride;
+    const laz::LazPointData data = LazLayout(header, *laszip, source.Size());
     std::vector<std::uint8_t> batch;
     std::uint64_t batchFirst = 0, batchEnd = 0;
     Result<void> status;
@@ -554,6 +556,16 @@ Result<LasHeader> ReadLasHeader(const std::filesystem::path& path) {
 Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
     ByteSource source = ByteSource::Memory(bytes);
     return Decode(source, name, options);
+}
+
+Result<laz::LazPointData> DecodeLazLayout(std::span<const std::uint8_t> bytes, const std::string& name) {
+    ByteSource source = ByteSource::Memory(bytes);
+    auto header = ReadHeader(source, name);
+    if (!header) return Fail(header.error());
+    if (!header->compressed) return Fail(name + ": not LAZ (the point format byte has no compression bits)");
+    std::optional<laz::LaszipVlr> laszip;
+    LUCENT_TRY(ReadVlrs(source, *header, name, {}, nullptr, laszip));
+    return LazLayout(*header, *laszip, source.Size());
 }
 
 Result<void> DecodeLasRecords(std::span<const std::uint8_t> bytes, const std::string& name, const RecordConsumer& consume,

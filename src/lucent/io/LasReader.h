@@ -25,6 +25,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/io/LasFileWriter.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/laz/LazChunkReader.h"
 
 namespace lucent::io {
 
@@ -61,6 +62,10 @@ Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
 // record length. For lossless conversion and for comparing files record by record.
 using RecordConsumer = std::function<Result<void>(const std::uint8_t* records, std::size_t count)>;
 Result<void> ReadLasRecords(const std::filesystem::path& path, const RecordConsumer& consume, const ReadOptions& options);
+// Where a LAZ file's compressed points are and how they are coded (for benchmarks and
+// tools that drive laz::DecodeLazPoints themselves). Errors for a LAS file name it.
+Result<laz::LazPointData> DecodeLazLayout(std::span<const std::uint8_t> bytes, const std::string& name);
+
 // Everything but the points as stored: the header, the VLRs (without the LASzip VLR)
 // and the EVLRs, for writing the same file with or without compression.
 Result<LasFileParts> ReadLasParts(const std::filesystem::path& path, const ReadOptions& options);
