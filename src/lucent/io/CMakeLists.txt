@@ -10,6 +10,7 @@ add_library(lucent_io STATIC
   FileDescription.cpp
   FilePaths.cpp
   ImageFile.cpp
+  LasExtraBytes.cpp
   LasFileWriter.cpp
   LasReader.cpp
   LasTranscode.cpp
@@ -30,6 +31,7 @@ add_library(lucent_io STATIC
   laz/GpsTime11V2.cpp
   laz/GpsTimeCoder.cpp
   laz/IntegerCompressor.cpp
+  laz/ItemsV1.cpp
   laz/LaszipVlr.cpp
   laz/LayeredChunkCodec.cpp
   laz/LazChunkReader.cpp

@@ -6,8 +6,9 @@
 // centre, rounded to a metre), stored as float offsets, so UTM coordinates keep their
 // millimetres. Colour: 16-bit RGB shifted to 8 bits, unless no value exceeds 255 (writers
 // that store 8-bit values in the 16-bit fields). The coordinate system VLRs/EVLRs
-// (GeoTIFF keys 34735-34737, WKT 2112) go to cloud.crs. Extra bytes and waveform packets
-// are skipped.
+// (GeoTIFF keys 34735-34737, WKT 2112) go to cloud.crs. Extra bytes named nx, ny, nz
+// (float or double, per the extra-bytes VLR) become the normals, "curvature" an
+// attribute; other extra bytes and waveform packets are skipped.
 //
 // Attribute columns (memory per point): intensity uint16 (2), return_number uint8,
 // number_of_returns uint8, classification uint8 (class value without the flag bits),
@@ -24,6 +25,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/io/LasFileWriter.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/laz/LazChunkReader.h"
 
 namespace lucent::io {
 
@@ -60,6 +62,10 @@ Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
 // record length. For lossless conversion and for comparing files record by record.
 using RecordConsumer = std::function<Result<void>(const std::uint8_t* records, std::size_t count)>;
 Result<void> ReadLasRecords(const std::filesystem::path& path, const RecordConsumer& consume, const ReadOptions& options);
+// Where a LAZ file's compressed points are and how they are coded (for benchmarks and
+// tools that drive laz::DecodeLazPoints themselves). Errors for a LAS file name it.
+Result<laz::LazPointData> DecodeLazLayout(std::span<const std::uint8_t> bytes, const std::string& name);
+
 // Everything but the points as stored: the header, the VLRs (without the LASzip VLR)
 // and the EVLRs, for writing the same file with or without compression.
 Result<LasFileParts> ReadLasParts(const std::filesystem::path& path, const ReadOptions& options);
