@@ -14,6 +14,8 @@ packages=(
   # scale bars and north arrows on report figures (the font Cairo draws them with)
   libcairo2-dev fonts-dejavu-core
   liblzf-dev libpugixml-dev libboost-dev
+  # the independent LAZ decoder of the cross-checks: npm laz-perf (tests/lazperf) under node
+  nodejs npm
 )
 missing=()
 for p in "${packages[@]}"; do

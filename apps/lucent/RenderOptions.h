@@ -21,6 +21,7 @@ struct RenderOptionArgs {
     std::string opacity = "0.25", opacityBy;
     std::string scale, viewFrom;  // 1:N; top | bottom | front | back | left | right
     bool naturalDensity = false;
+    bool strict = false;               // io::ReadOptions::strict
     pipelines::RenderRequest request;  // numeric options are parsed straight into it
     CLI::App* command = nullptr;       // to ask which options the user gave
 };

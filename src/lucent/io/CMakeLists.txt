@@ -10,7 +10,10 @@ add_library(lucent_io STATIC
   FileDescription.cpp
   FilePaths.cpp
   ImageFile.cpp
+  LasExtraBytes.cpp
+  LasFileWriter.cpp
   LasReader.cpp
+  LasTranscode.cpp
   LasWriter.cpp
   MappedFile.cpp
   PcdReader.cpp
@@ -21,6 +24,24 @@ add_library(lucent_io STATIC
   ReadPointCloud.cpp
   SpbrReader.cpp
   TextReaders.cpp
+  laz/ArithmeticModel.cpp
+  laz/Byte14V3.cpp
+  laz/ByteV2.cpp
+  laz/ChunkTable.cpp
+  laz/GpsTime11V2.cpp
+  laz/GpsTimeCoder.cpp
+  laz/IntegerCompressor.cpp
+  laz/ItemsV1.cpp
+  laz/LaszipVlr.cpp
+  laz/LayeredChunkCodec.cpp
+  laz/LazChunkReader.cpp
+  laz/LazRegistry.cpp
+  laz/Point10V2.cpp
+  laz/Point14V3.cpp
+  laz/PointwiseChunkCodec.cpp
+  laz/Rgb12V2.cpp
+  laz/RgbCoder.cpp
+  laz/Rgb14V3.cpp
   VideoFile.cpp)
 add_library(lucent::io ALIAS lucent_io)
 lucent_module(lucent_io io)
