@@ -16,6 +16,8 @@ packages=(
   liblzf-dev libpugixml-dev libboost-dev
   # the independent LAZ decoder of the cross-checks: npm laz-perf (tests/lazperf) under node
   nodejs npm
+  # Python module and its tests (for /usr/bin/python3), man pages, the .deb's dependencies
+  pybind11-dev python3-dev python3-numpy python3-pytest help2man dpkg-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -7,6 +7,7 @@
 
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/RenderOptions.h"
 
 namespace lucent::cli {
 
@@ -24,7 +25,9 @@ ProgressFn TerminalProgress(bool quiet);
 // The help text of --strict, which every command that reads inputs takes.
 inline constexpr const char* kStrictHelp = "Text inputs: stop at the first malformed line (default: skip and count them)";
 
-// "x,y,z" -> vector; error names the option.
-Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option);
+// "x,y,z" -> vector; error names the option (the library's parser, see RenderOptions.h).
+inline Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view option) {
+    return pipelines::ParseVec3(text, option);
+}
 
 }  // namespace lucent::cli
