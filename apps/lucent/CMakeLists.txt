@@ -3,6 +3,7 @@ add_executable(lucent
   main.cpp
   CliSupport.cpp
   RenderOptions.cpp
+  FigureOptions.cpp
   RenderCommand.cpp
   GenerateCommand.cpp
   NormalsCommand.cpp

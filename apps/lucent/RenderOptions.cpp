@@ -98,6 +98,7 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                    "colour, else intensity, else uniform grey)");
     cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
+    AddFigureOptions(cmd, a.figures);
 }
 
 namespace {
@@ -204,6 +205,7 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
         if (!mode) return Fail(FlagError(mode.error()));
         r.colour = *mode;
     }
+    if (auto figures = ApplyFigureOptions(a.figures, r); !figures) return Fail(FlagError(figures.error()));
     if (auto valid = pipelines::Validate(r); !valid) return Fail(FlagError(valid.error()));
     return r;
 }

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "FigureOptions.h"
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/pipelines/Scene.h"
@@ -21,6 +22,7 @@ struct RenderOptionArgs {
     std::string opacity = "0.25", opacityBy;
     bool naturalDensity = false;
     pipelines::RenderRequest request;  // numeric options are parsed straight into it
+    FigureOptionArgs figures;          // clip and edges (FigureOptions.h)
     CLI::App* command = nullptr;       // to ask which options the user gave
 };
 

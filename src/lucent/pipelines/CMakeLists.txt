@@ -1,8 +1,8 @@
-add_library(lucent_pipelines STATIC RenderPipeline.cpp OpacityGroups.cpp Scene.cpp SceneAnalysis.cpp Export.cpp)
+add_library(lucent_pipelines STATIC RenderPipeline.cpp Clipping.cpp StoreySlab.cpp OpacityGroups.cpp Scene.cpp SceneAnalysis.cpp Export.cpp)
 add_library(lucent::pipelines ALIAS lucent_pipelines)
 lucent_module(lucent_pipelines pipelines)
 target_link_libraries(lucent_pipelines PUBLIC lucent::spbr lucent::render_cpu lucent::io lucent::analysis
-                      PRIVATE fmt::fmt lucent_warnings lucent_opt)
+                      PRIVATE OpenMP::OpenMP_CXX fmt::fmt lucent_warnings lucent_opt)
 # The GPU back end of RenderCloud / MakeRenderer, where the GL renderer is built.
 if(LUCENT_VIEWER)
   target_link_libraries(lucent_pipelines PRIVATE lucent::render_gpu)

@@ -185,6 +185,7 @@ Result<std::vector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepare
     }
     spbr::OpacityOptions o;
     o.crossSection = crossSection, o.repeat = r.repeat, o.seed = r.seed;
+    o.ids = prepared.globalIds;
     auto m = [&] {
         const std::span<const float> area = t.needsArea ? std::span<const float>(prepared.areaPerPoint) : std::span<const float>();
         if (!t.single) return spbr::MultiplicitiesForGroups(area, groups.groupOfPoint, groups.target, o);
@@ -228,6 +229,8 @@ Result<void> Validate(const RenderRequest& r) {
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
     if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("eye: is the same point as look_at");
+    LUCENT_TRY(ValidateClip(r.clip));
+    if (r.edges.enabled) LUCENT_TRY(spbr::ValidateEdges(r.edges));
     return {};
 }
 
@@ -325,11 +328,18 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     prepared.inputEnds = std::move(inputEnds);
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
+    if (r.clip.Active()) {  // before anything reads the cloud: removed points contribute nothing
+        const std::size_t before = cloud.Size();
+        auto kept = ClipCloud(cloud, r.clip, prepared.inputEnds, prepared.globalIds, r.threads);
+        LUCENT_TRY(kept);
+        prepared.clippedPoints = before - *kept;
+        job.Note(fmt::format("clip: kept {} of {} points", *kept, before));
+    }
 
     const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName);
     if (r.shading || r.upRule == UpRule::Auto || lightNeedsOrientations) {
         prepared.estimatedNormals = !cloud.HasNormals();
-        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job));
+        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job, r.edges.enabled));
     }
     LUCENT_TRY(Cancelled(job));
 
@@ -367,6 +377,34 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     return prepared;
 }
 
+Result<PreparedCloud> ClipPreparedCloud(const PreparedCloud& full, const ClipRegion& clip, int threads,
+                                        const JobControl& job) {
+    PreparedCloud out;
+    out.cloud = full.cloud;
+    out.inputEnds = full.inputEnds;
+    out.globalIds = full.globalIds;
+    out.colour = full.colour, out.up = full.up, out.orientations = full.orientations;
+    out.droppedPoints = full.droppedPoints;
+    out.estimatedNormals = full.estimatedNormals;
+    std::vector<std::uint64_t> ids;
+    auto kept = ClipCloud(out.cloud, clip, out.inputEnds, ids, threads);
+    LUCENT_TRY(kept);
+    out.clippedPoints = full.cloud.Size() - *kept;
+    if (!ids.empty()) {  // ids of the kept points among full's: compose with full's own
+        if (!full.globalIds.empty())
+            for (std::uint64_t& id : ids) id = full.globalIds[std::size_t(id)];
+        out.globalIds = std::move(ids);
+    }
+    // Normals (and curvature) Lucent estimated came from neighbours the clip removed.
+    const bool hadCurvature = full.cloud.FindAttribute("curvature") != nullptr;
+    if (full.estimatedNormals && out.clippedPoints > 0) {
+        out.cloud.nx.clear(), out.cloud.ny.clear(), out.cloud.nz.clear();
+        std::erase_if(out.cloud.attributes, [](const Attribute& a) { return a.name == "curvature"; });
+        LUCENT_TRY(EstimateMissingNormals(out.cloud, threads, job, hadCurvature));
+    }
+    return out;
+}
+
 // A scene-named light turned into its world direction for `camera`. top and bottom
 // keep their names (they follow --up in the equivalent command); the others become the
 // vector they resolved to.
@@ -384,8 +422,14 @@ Result<void> ResolveNamedLight(const PreparedCloud& prepared, const camera::Came
 
 Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
     LUCENT_TRY(Validate(request));
-    const PointCloud& cloud = prepared.cloud;
     const auto start = std::chrono::steady_clock::now();
+    std::span<const float> feature;
+    if (request.edges.enabled) {  // first: it may add the curvature column to the cloud
+        auto f = EnsureCurvature(prepared.cloud, request.threads, job);
+        LUCENT_TRY(f);
+        feature = *f;
+    }
+    const PointCloud& cloud = prepared.cloud;
     PreparedRender out;
     RenderReport& report = out.report;
     // The request as rendered: up made explicit, a named light resolved for its camera.
@@ -433,7 +477,18 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
 
     auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, r.pointSizePx.has_value(), job, report);
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
-    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
+    spbr::SplatBufferPart part;
+    part.ids = prepared.globalIds;
+    std::vector<std::uint32_t> edgeColours;
+    if (r.edges.enabled) {
+        if (multiplicity->empty()) multiplicity->assign(cloud.Size(), 1);  // natural density: each drawn once
+        report.edgePoints = spbr::RaiseEdgeMultiplicities(*multiplicity, feature, r.edges, r.repeat, r.seed, prepared.globalIds);
+        job.Note(fmt::format("edges: {} of {} points above surface variation {}", report.edgePoints, cloud.Size(),
+                             r.edges.threshold));
+        if (r.edges.colour) edgeColours = spbr::EdgeColours(cloud.rgba, feature, r.edges), part.rgba = edgeColours;
+    }
+    report.clippedPoints = prepared.clippedPoints;
+    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, part, job.cancel);
     LUCENT_TRY(Cancelled(job));
     report.storedSplats = out.buffer.splats.size();
     report.draws = out.buffer.DrawCount();
@@ -510,6 +565,8 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
     kv.emplace_back("lucent:point-size", fmt::format("{}", report.pointSizePx));
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
+    if (r.clip.Active()) kv.emplace_back("lucent:clipped-points", std::to_string(report.clippedPoints));
+    if (r.edges.enabled) kv.emplace_back("lucent:edge-points", std::to_string(report.edgePoints));
     if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
     return kv;
 }
@@ -536,6 +593,11 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     s += fmt::format(" --seed {}", r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));
+    s += ClipOptions(r.clip);
+    if (r.edges.enabled) {
+        s += fmt::format(" --edges --edge-strength {} --edge-threshold {}", r.edges.strength, r.edges.threshold);
+        if (r.edges.colour) s += " --edge-color " + Vecf(*r.edges.colour);
+    }
     return s;
 }
 

@@ -23,8 +23,10 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/Clipping.h"
 #include "lucent/pipelines/OpacityGroups.h"
 #include "lucent/shading/Light.h"
+#include "lucent/spbr/EdgeHighlight.h"
 #include "lucent/spbr/FrameSettings.h"
 #include "lucent/spbr/ProgressiveRenderer.h"
 #include "lucent/spbr/SplatBuffer.h"
@@ -65,6 +67,8 @@ struct RenderRequest {
     std::uint64_t seed = 1;
     int threads = 0;
     Backend backend = Backend::Cpu;
+    ClipRegion clip;                                   // clip_box, clip_slab, section, clip_invert (Clipping.h)
+    spbr::EdgeHighlight edges;                         // edges, edge_strength, edge_threshold, edge_color
 };
 
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
@@ -115,9 +119,20 @@ struct PreparedCloud {
     // The groups of points (of one target opacity) it was estimated within, each as
     // (points, sum of Mix64 of their global ids); every point: (Size(), 0).
     std::vector<std::pair<std::size_t, std::uint64_t>> areaGroups;
+    // After a clip (RenderRequest::clip): the global id of each point kept, ascending;
+    // empty: point i has id i. The points removed are gone from `cloud`.
+    std::vector<std::uint64_t> globalIds;
+    std::size_t clippedPoints = 0;       // removed by the clip
 };
 Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {},
                                    std::vector<std::size_t> inputEnds = {});
+
+// The viewer's clip: the points of `full` (prepared without a clip) that `clip` keeps,
+// with their global ids, up, orientations and colours; normals Lucent estimated (and the
+// curvature) are estimated again on the kept points, as PrepareCloud with the clip would.
+// Costs a copy of the kept points.
+Result<PreparedCloud> ClipPreparedCloud(const PreparedCloud& full, const ClipRegion& clip, int threads,
+                                        const JobControl& job = {});
 
 struct RenderReport {
     camera::Camera camera;
@@ -128,6 +143,8 @@ struct RenderReport {
     double pointSizePx = 1;           // the side s came from, at the look-at distance (auto resolved)
     std::size_t points = 0;           // input points (finite)
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
+    std::size_t clippedPoints = 0;    // removed by the clip
+    std::size_t edgePoints = 0;       // with an edge weight > 0 (RenderRequest::edges)
     std::size_t draws = 0;            // point draws over all subsets
     double meanMultiplicity = 1;
     bool estimatedNormals = false;    // the cloud had none: Step 1 ran first

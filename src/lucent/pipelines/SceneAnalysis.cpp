@@ -15,18 +15,42 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job) {
+Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job, bool curvature) {
     if (cloud.HasNormals()) return {};
     // The defaults of `lucent normals`: the image is the one rendering its output would give.
     index::NormalOptions options;
     options.threads = threads;
     options.cancel = job.cancel;
+    options.curvature = curvature;
     auto normals = index::EstimateNormals(cloud, options, job.progress);
     LUCENT_TRY(normals);
     job.Warn(fmt::format("the cloud has no normals: estimated them by PCA over a radius of {:.6g} ({:.1f} neighbours "
                          "on average, {} points without a normal); save them with `lucent normals` to skip this",
                          normals->radius, normals->meanNeighbours, normals->zeroNormals));
     return {};
+}
+
+Result<std::span<const float>> EnsureCurvature(PointCloud& cloud, int threads, const JobControl& job) {
+    const auto floats = [&]() -> const std::vector<float>* {
+        const Attribute* a = cloud.FindAttribute("curvature");
+        return a && a->Type() == ScalarType::Float32 ? &a->As<float>() : nullptr;
+    };
+    if (const auto* c = floats()) return std::span<const float>(*c);
+    if (cloud.FindAttribute("curvature"))
+        return Fail("edges: the cloud's attribute 'curvature' is not float32 (write it with `lucent normals --curvature`)");
+    index::NormalOptions options;
+    options.threads = threads;
+    options.cancel = job.cancel;
+    options.curvature = true;
+    PointCloud positions;  // the file's normals stay; only the surface variation is wanted
+    positions.origin = cloud.origin;
+    positions.x = cloud.x, positions.y = cloud.y, positions.z = cloud.z;
+    auto summary = index::EstimateNormals(positions, options, job.progress);
+    LUCENT_TRY(summary);
+    cloud.attributes.push_back(std::move(*positions.FindAttribute("curvature")));
+    job.Warn(fmt::format("edges: the cloud has no surface variation: estimated it by PCA over a radius of {:.6g}; "
+                         "save it with `lucent normals --curvature` to skip this", summary->radius));
+    return std::span<const float>(floats()->data(), floats()->size());
 }
 
 analysis::SceneOrientations OrientationsOf(const PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp) {

@@ -3,6 +3,7 @@
 // defaults of `lucent normals`), then the sample and the analysis (analysis/). Behind
 // `lucent planes`, `--up auto`, the named lights and the viewer's Highlight list.
 #include <optional>
+#include <span>
 
 #include <Eigen/Core>
 
@@ -28,7 +29,13 @@ Result<SceneAnalysis> AnalyseScene(PointCloud& cloud, const std::optional<Eigen:
 // when the data give no clear up. `givenUp` set: up is that.
 analysis::SceneOrientations OrientationsOf(const PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp);
 
-// Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives.
-Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job);
+// Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives;
+// `curvature`: the "curvature" attribute too (as `lucent normals --curvature`).
+Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job, bool curvature = false);
+
+// The surface variation --edges reads: the cloud's float "curvature" attribute when it
+// has one, else estimated as `lucent normals --curvature` would (on a copy of the
+// positions when the cloud has normals, which are kept) and added, with a note.
+Result<std::span<const float>> EnsureCurvature(PointCloud& cloud, int threads, const JobControl& job);
 
 }  // namespace lucent::pipelines

@@ -109,6 +109,7 @@ std::uint16_t RoundedMultiplicity(double m, std::uint64_t globalId, const Opacit
 
 Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPoint, const OpacityOptions& o) {
     LUCENT_TRY(CheckOpacity(o.opacity, o));
+    LUCENT_CHECK(o.ids.empty() || o.ids.size() == areaPerPoint.size());
     Multiplicities result;
     result.perPoint.resize(areaPerPoint.size());
     const double factor = MultiplicityPerArea(o.opacity, o);
@@ -118,7 +119,7 @@ Result<Multiplicities> MultiplicitiesForOpacity(std::span<const float> areaPerPo
     for (std::size_t i = 0; i < areaPerPoint.size(); ++i) {
         const double m = factor * double(areaPerPoint[i]);
         sum += std::isfinite(m) && m > 0.0 ? m : 1.0;
-        result.perPoint[i] = RoundedMultiplicity(m, o.firstId + i, o, capped);
+        result.perPoint[i] = RoundedMultiplicity(m, o.ids.empty() ? o.firstId + i : o.ids[i], o, capped);
     }
     result.capped = capped;
     result.mean = areaPerPoint.empty() ? 0.0 : sum / double(areaPerPoint.size());
@@ -224,7 +225,7 @@ Result<Multiplicities> MultiplicitiesForGroups(std::span<const float> areaPerPoi
         } else {
             const double m = factor[g] * double(areaPerPoint[i]);
             sum += std::isfinite(m) && m > 0.0 ? m : 1.0;
-            result.perPoint[i] = RoundedMultiplicity(m, o.firstId + i, o, capped);
+            result.perPoint[i] = RoundedMultiplicity(m, o.ids.empty() ? o.firstId + i : o.ids[i], o, capped);
         }
     }
     result.capped = capped;

@@ -53,6 +53,7 @@ struct OpacityOptions {
     int repeat = 100;           // L_R
     std::uint64_t seed = 1;
     std::uint64_t firstId = 0;  // global id of the first point (the rounding draw is keyed on it)
+    std::span<const std::uint64_t> ids;  // not empty: the global id of each point instead (a clipped cloud's)
 };
 
 struct Multiplicities {

@@ -178,13 +178,15 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     ReportProgress(progress, "ordering points", 0.9);
 
     buffer.splats.resize(stored);
-    const bool colour = cloud.HasColour(), normals = cloud.HasNormals();
+    const bool colour = cloud.HasColour() || !part.rgba.empty(), normals = cloud.HasNormals();
+    const std::span<const std::uint32_t> rgba = part.rgba.empty() ? std::span<const std::uint32_t>(cloud.rgba) : part.rgba;
+    LUCENT_CHECK(rgba.empty() || rgba.size() == n);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::size_t i = 0; i < n; ++i) {
         if (slot[i] == kNotInOrder) continue;
         Splat s;
         s.x = cloud.x[i], s.y = cloud.y[i], s.z = cloud.z[i];
-        s.rgba = colour ? cloud.rgba[i] : PackRgb(255, 255, 255);
+        s.rgba = colour ? rgba[i] : PackRgb(255, 255, 255);
         if (normals) {
             s.n[0] = ToSnorm16(cloud.nx[i]), s.n[1] = ToSnorm16(cloud.ny[i]), s.n[2] = ToSnorm16(cloud.nz[i]);
         } else {

@@ -85,6 +85,8 @@ struct SplatBufferPart {
     // Keep only the points drawn in at least one subset of [subsetBegin, subsetEnd);
     // subsetEnd <= 0: every subset.
     int subsetBegin = 0, subsetEnd = 0;
+    // Not empty: the colour of each point in place of cloud.rgba (edges in their own colour).
+    std::span<const std::uint32_t> rgba;
 };
 
 // Builds the buffer. `multiplicity` is empty (every point drawn once) or one value per

@@ -111,13 +111,18 @@ App::ViewRegion App::View() const {
 Result<void> App::Prepare(bool keepCamera) {
     const pipelines::JobControl job{warn_, options_.progress, nullptr, log_};
     if (!cloudPrepared_) {  // once: the rebuilds reuse the cleaned cloud and its density estimate
-        auto cloud = pipelines::PrepareCloud(std::move(input_), request_, job, options_.inputEnds);
+        pipelines::RenderRequest whole = request_;
+        whole.clip = {};  // the clip panel cuts the whole cloud, again on every change
+        auto cloud = pipelines::PrepareCloud(std::move(input_), whole, job, options_.inputEnds);
         if (!cloud) return Fail(cloud.error());
         cloud_ = std::move(*cloud);
         cloudPrepared_ = true;
         points_.Describe(cloud_, request_);
+        clip_.Describe(cloud_.cloud, cloud_.up);
+        clip_.Read(request_.clip, cloud_.cloud.origin);
+        LUCENT_TRY(ClipWholeCloud());
     }
-    auto prepared = pipelines::PrepareRender(cloud_, request_, job);
+    auto prepared = pipelines::PrepareRender(clipped_ ? *clipped_ : cloud_, request_, job);
     if (!prepared) return Fail(prepared.error());
     backend_.reset();  // it reads the old buffer
     prepared_ = std::move(*prepared);
@@ -428,9 +433,10 @@ Result<void> App::LoadViewFile() {
     const std::filesystem::path p = options_.outputDir / panel_.viewPath;
     auto v = LoadView(p, ViewState{camera_, request_});
     if (!v) return Fail(v.error());
+    const bool reclip = v->request.clip != request_.clip;
     const bool rebuild = v->request.repeat != request_.repeat || v->request.opacity != request_.opacity ||
                          v->request.inputOpacity != request_.inputOpacity || v->request.opacityBy != request_.opacityBy ||
-                         v->request.pointSizePx != request_.pointSizePx;
+                         v->request.pointSizePx != request_.pointSizePx || v->request.edges != request_.edges;
     const int w = camera_.width, h = camera_.height;  // the window's, not the file's
     camera_ = v->camera;
     camera_.width = w, camera_.height = h;
@@ -438,6 +444,7 @@ Result<void> App::LoadViewFile() {
     lightDir_ = request_.light.direction;
     points_.Read(request_);
     if (rebuild) points_.pending = true, points_.keepS = false;
+    if (reclip) clip_.Read(request_.clip, cloud_.cloud.origin), clip_.pending = true;
     const Eigen::Vector3f& bg = request_.background;
     Note(fmt::format("view loaded from {}: light {} ({} space), background {},{},{}, L_R = {}", p.string(), LightText(lightDir_),
                      request_.light.space == shading::LightSpace::View ? "view" : "world", bg.x(), bg.y(), bg.z(),
@@ -504,6 +511,13 @@ Result<void> App::RunAutoActions() {
             for (const HighlightRow& row : HighlightRows(*cloud_.orientations))
                 if (row.label == label && !found) Highlight(row), found = true;
             if (!found) return Fail("highlight: no row '" + label + "' in the Highlight list");
+        } else if (action == "slab-storey") {
+            StoreySlab();
+            ApplyClipEdit();
+            if (points_.pending) LUCENT_TRY(Rebuild());
+        } else if (action.rfind("clip-", 0) == 0 || action.rfind("section:", 0) == 0 || action.rfind("edges", 0) == 0) {
+            LUCENT_TRY(ClipAction(action));
+            if (points_.pending) LUCENT_TRY(Rebuild());
         } else if (action == "timing") {
             timing_ = {};
             timing_.framesLeft = Timing::kFrames;
@@ -563,6 +577,7 @@ Result<void> App::Run() {
             image_.moving = true;
         }
         Panel();
+        if (clip_.pending) ApplyClipEdit();
         if (points_.pending) LUCENT_TRY(Rebuild());
 
         const Size fb = FramebufferSize();

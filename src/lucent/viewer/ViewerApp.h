@@ -3,6 +3,7 @@
 // holds the window, the frame loop and the actions; ViewerPanel.cpp the ImGui panel.
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -84,6 +85,27 @@ private:
         void Read(const pipelines::RenderRequest& r);
         void Write(pipelines::RenderRequest& r) const;
     };
+    // The Clip panel (ClipPanel.cpp): one box, one section plane and one slab, edited in
+    // offsets from the cloud's origin (float sliders keep their precision there) and
+    // turned into a world-frame ClipRegion; clips of the request beyond the first of each
+    // kind are kept as they are. A change derives the clipped cloud from the whole one.
+    struct ClipEdit {
+        bool boxOn = false, sectionOn = false, slabOn = false, invert = false;
+        Eigen::Vector3f boxMin = Eigen::Vector3f::Zero(), boxMax = Eigen::Vector3f::Zero();
+        Eigen::Vector3f sectionNormal = Eigen::Vector3f::UnitX();
+        float sectionOffset = 0;  // n.(p - origin)
+        Eigen::Vector3f slabNormal = Eigen::Vector3f::UnitZ();
+        float slabOffset = 0, slabThickness = 1;
+        pipelines::ClipRegion extra;  // the request's further boxes, slabs and sections
+        Bounds bounds;                // of the whole cloud: the sliders' ranges
+        bool pending = false;         // derive the clipped cloud before the next frame
+        // The whole cloud's bounds and a first box, section and slab spanning it.
+        void Describe(const PointCloud& whole, const Eigen::Vector3d& up);
+        void Read(const pipelines::ClipRegion& clip, const Eigen::Vector3d& origin);
+        pipelines::ClipRegion Region(const Eigen::Vector3d& origin) const;
+        // The range of n.(p - origin) over the bounds' corners.
+        std::pair<float, float> OffsetRange(const Eigen::Vector3f& normal) const;
+    };
     struct LightSweep {
         bool live = false;  // turning in the window
         float degreesPerSecond = 45;
@@ -115,6 +137,9 @@ private:
     Result<void> OpenWindow();
     Result<void> Prepare(bool keepCamera);
     Result<void> Rebuild();  // for the panel's points settings
+    Result<void> ClipWholeCloud();  // clipped_ from cloud_ for request_.clip (reset when none)
+    void ApplyClipEdit();           // the Clip panel's region: clipped anew, then rebuilt; errors are notes
+    const pipelines::PreparedCloud& Shown() const { return clipped_ ? *clipped_ : cloud_; }
     Size FramebufferSize() const;
     ViewRegion View() const;
     spbr::FrameSettings CurrentFrame(int width, int height) const { return FrameWithLight(width, height, lightDir_); }
@@ -142,10 +167,15 @@ private:
     void Panel();
     void LightWidget();
     void HighlightPanel();
+    void ClipPanel();
+    void EdgesWidgets();  // in the Points panel
+    void StoreySlab();    // "slab = this storey"; also the slab-storey action
+    Result<void> ClipAction(std::string_view action);  // clip-box:..., section:..., clip-slab:..., clip-invert
     void Highlight(const HighlightRow& row);  // sets the light; also the highlight:NAME action
 
     PointCloud input_;                  // the cloud as read, until the first Prepare cleans it into cloud_
-    pipelines::PreparedCloud cloud_;    // cleaned once, with its density estimate, kept across rebuilds
+    pipelines::PreparedCloud cloud_;    // cleaned once, with its density estimate, kept across rebuilds (never clipped)
+    std::optional<pipelines::PreparedCloud> clipped_;  // the points request_.clip keeps, when it is active
     bool cloudPrepared_ = false;
     pipelines::RenderRequest request_;  // the current parameters (light as x,y,z text)
     ViewerOptions options_;
@@ -159,6 +189,7 @@ private:
     Eigen::Vector3d lightDir_{0, 0, 1};
     Refinement image_;
     PointsEdit points_;
+    ClipEdit clip_;
     LightSweep sweep_;
     Pick pick_;
     PanelState panel_;

@@ -1,4 +1,4 @@
-// The ImGui panel: light, shading, points (rebuilds), camera and files.
+// The ImGui panel: light, shading, points (rebuilds), camera and files (the Clip panel: ClipPanel.cpp).
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -111,6 +111,7 @@ void App::Panel() {
         else ImGui::TextDisabled("Ctrl+click a surface to light it");
     }
     HighlightPanel();
+    ClipPanel();
     if (ImGui::CollapsingHeader("Shading", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::SliderFloat("k_d", &request_.kd, 0, 1);
         ImGui::SliderFloat("k_a", &request_.ka, 0, 1);
@@ -165,6 +166,7 @@ void App::Panel() {
         ImGui::SameLine();
         ImGui::SliderFloat("point size", &points_.pointSizePx, 0.25f, 16.f, points_.pointSizeAuto ? "auto: %.2f px" : "%.2f px");
         if (ImGui::IsItemDeactivatedAfterEdit()) points_.pending = true, points_.keepS = false, points_.pointSizeAuto = false;
+        EdgesWidgets();
         ImGui::TextDisabled("s = %.3g (fixed while zooming)", prepared_.frame.crossSection);
     }
     if (ImGui::CollapsingHeader("Camera & output", ImGuiTreeNodeFlags_DefaultOpen)) {
