@@ -50,3 +50,20 @@ add_test(NAME lucent_render.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/e2e)
 add_test(NAME lucent_planes.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planes_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/planes)
+# Clip and edge options (FigureOptions.h): each malformed token says what is wrong.
+lucent_render_error(RejectsAShortClipBox "^lucent: --clip-box: expected xmin,ymin,zmin,xmax,ymax,zmax \\(world units\\), got '1,2,3'"
+                    render missing.ply -o out.png --clip-box 1,2,3)
+lucent_render_error(RejectsAnInsideOutClipBox "^lucent: --clip-box: each min must be <= its max, got '1,0,0,0,1,1'"
+                    render missing.ply -o out.png --clip-box 1,0,0,0,1,1)
+lucent_render_error(RejectsANegativeSlab "^lucent: --clip-slab: the thickness must be >= 0, got 'z:0:-3'"
+                    render missing.ply -o out.png --clip-slab z:0:-3)
+lucent_render_error(RejectsASectionWithoutOffset "^lucent: --section: expected nx,ny,nz:OFFSET or AXIS:OFFSET"
+                    render missing.ply -o out.png --section 1,0,0)
+lucent_render_error(RejectsInvertWithoutAClip "^lucent: --clip-invert: there is no clip box, slab or section to invert"
+                    render missing.ply -o out.png --clip-invert)
+lucent_render_error(RejectsEdgeOptionsWithoutEdges "^lucent: --edges: --edge-strength, --edge-threshold and --edge-color need --edges"
+                    render missing.ply -o out.png --edge-strength 2)
+lucent_render_error(RejectsAnEdgeThresholdOutOfRange "^lucent: --edge-threshold: must lie in \\(0, 1/3\\)"
+                    render missing.ply -o out.png --edges --edge-threshold 0.5)
+add_test(NAME lucent_render.FiguresEndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)

@@ -48,7 +48,7 @@ Result<std::span<const float>> EnsureCurvature(PointCloud& cloud, int threads, c
     auto summary = index::EstimateNormals(positions, options, job.progress);
     LUCENT_TRY(summary);
     cloud.attributes.push_back(std::move(*positions.FindAttribute("curvature")));
-    job.Warn(fmt::format("edges: the cloud has no surface variation: estimated it by PCA over a radius of {:.6g}; "
+    job.Warn(fmt::format("the cloud has no surface variation for --edges: estimated it by PCA over a radius of {:.6g}; "
                          "save it with `lucent normals --curvature` to skip this", summary->radius));
     return std::span<const float>(floats()->data(), floats()->size());
 }
