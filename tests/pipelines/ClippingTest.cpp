@@ -9,6 +9,7 @@
 
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/pipelines/RenderPipeline.h"
+#include "lucent/pipelines/StoreySlab.h"
 #include "lucent/scene/SceneGenerator.h"
 
 namespace lucent::pipelines {
@@ -201,6 +202,30 @@ TEST(Clipping, NormalsOfKeptPointsAreEstimatedOnTheKeptPoints) {
     std::size_t differ = 0;
     for (std::size_t k = 0; k < ids.size(); ++k) differ += whole->cloud.nz[ids[k]] != own.nz[k];
     EXPECT_GT(differ, 0u);
+}
+
+// "Slab = this storey": the building's ground floor (z = 0) to its ceiling (2.8), and
+// its upper floor (3.0) to the eaves' ceiling (5.5).
+TEST(Clipping, StoreySlabSpansAFloorToTheCeilingAboveIt) {
+    RenderRequest r;
+    r.threads = 2;
+    auto prepared = PrepareCloud(Building(200000, true), r);
+    ASSERT_TRUE(prepared && prepared->orientations);
+    const auto ground = StoreySlab(*prepared->orientations, {10, 6, 1.5});
+    ASSERT_TRUE(ground);
+    EXPECT_NEAR(ground->normal.z(), 1.0, 1e-3);
+    EXPECT_NEAR(ground->offset, -0.03 * 2.8, 0.02);
+    EXPECT_NEAR(ground->thickness, 2.8, 0.02);
+    const auto upper = StoreySlab(*prepared->orientations, {10, 6, 4.0});
+    ASSERT_TRUE(upper);
+    EXPECT_NEAR(upper->offset, 3.0 - 0.03 * 2.5, 0.02);
+    EXPECT_NEAR(upper->thickness, 2.5, 0.02);
+    // Kept: the floor and the walls on it, not the ceiling.
+    ClipRegion clip;
+    clip.slabs = {*ground};
+    EXPECT_TRUE(KeepsPoint(clip, {10, 6, 0.0}));
+    EXPECT_TRUE(KeepsPoint(clip, {10, 6, 2.7}));
+    EXPECT_FALSE(KeepsPoint(clip, {10, 6, 2.8}));
 }
 
 TEST(Clipping, TheEquivalentCommandCarriesTheClip) {

@@ -53,4 +53,23 @@ cat "$work/hl.txt"
 grep -qxF "light floors: 0.0000,0.0000,1.0000 (world)" "$work/hl.txt" || { echo "highlight floors did not set the light"; exit 1; }
 grep -q "^light walls-1: " "$work/hl.txt" || { echo "highlight walls-1 did not set the light"; exit 1; }
 grep -q "^lucent render .* --light-space world" "$work/hl.txt" || { echo "the copied command lacks the highlight"; exit 1; }
+# The Clip panel: "slab = this storey" around the look-at (the upper storey, floor at
+# z = 3, eaves at 5.5), a section, edges; the copied command carries them and `lucent
+# render` of it keeps the same points and draws as the viewer's rebuild.
+xvfb-run -a -s "-screen 0 800x600x24" "$lucent" view "$work/building.ply" --size 200x150 --repeat 4 --backend cpu \
+  --auto-frames 1 --auto-screenshot "$work/clip.png" --output-dir "$work" -q \
+  --auto-actions slab-storey,section:x:12,edges,copy-command > "$work/clip.txt"
+cat "$work/clip.txt"
+command=$(grep -m1 "^lucent render " "$work/clip.txt")
+case "$command" in
+  *" --clip-slab z:2.9"*":2.49"*" --section x:12 --edges --edge-strength 4 --edge-threshold 0.04 -o view.png") ;;
+  *) echo "the copied command lacks the clip or the edges: $command"; exit 1 ;;
+esac
+kept=$(grep "^clip: kept" "$work/clip.txt" | tail -1 | sed 's/ of .*//')
+draws=$(grep "^rebuilt: " "$work/clip.txt" | tail -1 | sed 's/.* stored points, \([0-9]*\) draws/\1/')
+args=${command#lucent render }
+eval "\"\$lucent\" render ${args% -o view.png} -o \"\$work/again.png\"" 2> "$work/again.txt" ||
+  { cat "$work/again.txt"; echo "render of the copied command failed"; exit 1; }
+grep -q "^lucent: $kept of 60000 points$" "$work/again.txt" || { cat "$work/again.txt"; echo "render kept other points than the viewer ($kept)"; exit 1; }
+grep -q "^lucent: [0-9]* points ($draws draws over" "$work/again.txt" || { cat "$work/again.txt"; echo "render drew other than the viewer ($draws)"; exit 1; }
 echo "ok"
