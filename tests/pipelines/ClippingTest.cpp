@@ -198,6 +198,10 @@ TEST(Clipping, NormalsOfKeptPointsAreEstimatedOnTheKeptPoints) {
     EXPECT_EQ(viewer->cloud.nx, clipped->cloud.nx);
     EXPECT_EQ(viewer->globalIds, clipped->globalIds);
     EXPECT_EQ(viewer->clippedPoints, clipped->clippedPoints);
+    EXPECT_EQ(viewer->cloud.rgba, clipped->cloud.rgba);
+    ASSERT_NE(viewer->cloud.FindAttribute("part"), nullptr);
+    EXPECT_EQ(viewer->cloud.FindAttribute("part")->As<std::uint8_t>(), clipped->cloud.FindAttribute("part")->As<std::uint8_t>());
+    EXPECT_EQ(whole->cloud.Size(), building.Size());  // the whole prepared cloud is left as it was
     // ... and differ from the whole cloud's at the cut (the slab's bottom face lost its floor).
     std::size_t differ = 0;
     for (std::size_t k = 0; k < ids.size(); ++k) differ += whole->cloud.nz[ids[k]] != own.nz[k];

@@ -140,9 +140,29 @@ std::vector<char> KeptMask(const PointCloud& cloud, const ClipRegion& clip, int 
     return keep;
 }
 
-std::size_t KeepPoints(PointCloud& cloud, std::span<const char> keep, std::span<std::size_t> rangeEnds,
-                       std::vector<std::uint64_t>& ids) {
-    const std::size_t n = cloud.Size();
+namespace {
+
+// to = the values of `from` whose flag is set, in order; `to` may be `from` itself (the
+// writes then trail the reads).
+template <class T>
+void GatherKept(const std::vector<T>& from, std::vector<T>& to, std::span<const char> keep, std::size_t kept) {
+    if (from.empty()) {
+        to.clear();
+        return;
+    }
+    if (&from != &to) to.resize(kept);
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < keep.size(); ++i)
+        if (keep[i]) to[out++] = from[i];
+    to.resize(kept);
+    to.shrink_to_fit();
+}
+
+// Every column of `from` gathered into `to` (which may be `from`), and the range ends and
+// ids moved to the kept points.
+std::size_t GatherKeptPoints(const PointCloud& from, PointCloud& to, std::span<const char> keep,
+                             std::span<std::size_t> rangeEnds, std::vector<std::uint64_t>& ids) {
+    const std::size_t n = from.Size();
     LUCENT_CHECK(keep.size() == n && (ids.empty() || ids.size() == n));
     if (ids.empty()) {
         ids.resize(n);
@@ -154,20 +174,39 @@ std::size_t KeepPoints(PointCloud& cloud, std::span<const char> keep, std::span<
         kept += keep[i] != 0;
     }
     for (; range < rangeEnds.size(); ++range) rangeEnds[range] = kept;
-    const auto compact = [&](auto& column) {  // in place, order kept
-        if (column.empty()) return;
-        std::size_t out = 0;
-        for (std::size_t i = 0; i < n; ++i)
-            if (keep[i]) column[out++] = column[i];
-        column.resize(out);
-        column.shrink_to_fit();
-    };
-    compact(cloud.x), compact(cloud.y), compact(cloud.z);
-    compact(cloud.rgba);
-    compact(cloud.nx), compact(cloud.ny), compact(cloud.nz);
-    for (auto& a : cloud.attributes) std::visit(compact, a.values);
-    compact(ids);
+    if (&from != &to) {
+        to.origin = from.origin, to.crs = from.crs, to.depthCameraImage = from.depthCameraImage;
+        to.attributes.clear();
+        for (const Attribute& a : from.attributes) to.attributes.emplace_back(a.name, a.Type());
+    }
+    GatherKept(from.x, to.x, keep, kept), GatherKept(from.y, to.y, keep, kept), GatherKept(from.z, to.z, keep, kept);
+    GatherKept(from.rgba, to.rgba, keep, kept);
+    GatherKept(from.nx, to.nx, keep, kept), GatherKept(from.ny, to.ny, keep, kept), GatherKept(from.nz, to.nz, keep, kept);
+    for (std::size_t k = 0; k < from.attributes.size(); ++k)
+        std::visit([&](const auto& values) {
+            GatherKept(values, std::get<std::decay_t<decltype(values)>>(to.attributes[k].values), keep, kept);
+        }, from.attributes[k].values);
+    GatherKept(ids, ids, keep, kept);
     return kept;
+}
+
+}  // namespace
+
+std::size_t KeepPoints(PointCloud& cloud, std::span<const char> keep, std::span<std::size_t> rangeEnds,
+                       std::vector<std::uint64_t>& ids) {
+    return GatherKeptPoints(cloud, cloud, keep, rangeEnds, ids);
+}
+
+std::size_t CopyKeptPoints(const PointCloud& cloud, std::span<const char> keep, PointCloud& kept,
+                           std::span<std::size_t> rangeEnds, std::vector<std::uint64_t>& ids) {
+    LUCENT_CHECK(&cloud != &kept);
+    return GatherKeptPoints(cloud, kept, keep, rangeEnds, ids);
+}
+
+std::string NothingKeptMessage(const ClipRegion& clip, std::size_t points) {
+    const std::string_view field = !clip.boxes.empty() ? "clip_box" : !clip.slabs.empty() ? "clip_slab" : "section";
+    return fmt::format("{}: keeps none of the cloud's {} points (coordinates are world ones, as `lucent info` prints "
+                       "the bounds){}", field, points, clip.invert ? ", with clip_invert" : "");
 }
 
 Result<std::size_t> ClipCloud(PointCloud& cloud, const ClipRegion& clip, std::span<std::size_t> rangeEnds,
@@ -176,11 +215,7 @@ Result<std::size_t> ClipCloud(PointCloud& cloud, const ClipRegion& clip, std::sp
     const std::size_t n = cloud.Size();
     const std::vector<char> keep = KeptMask(cloud, clip, threads);
     const std::size_t kept = std::size_t(std::count(keep.begin(), keep.end(), char(1)));
-    if (kept == 0) {
-        const std::string_view field = !clip.boxes.empty() ? "clip_box" : !clip.slabs.empty() ? "clip_slab" : "section";
-        return Fail(fmt::format("{}: keeps none of the cloud's {} points (coordinates are world ones, as `lucent info` "
-                                "prints the bounds){}", field, n, clip.invert ? ", with clip_invert" : ""));
-    }
+    if (kept == 0) return Fail(NothingKeptMessage(clip, n));
     ids.clear();
     if (kept == n) return kept;
     return KeepPoints(cloud, keep, rangeEnds, ids);

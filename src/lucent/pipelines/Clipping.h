@@ -85,10 +85,18 @@ std::vector<char> KeptMask(const PointCloud& cloud, const ClipRegion& clip, int 
 std::size_t KeepPoints(PointCloud& cloud, std::span<const char> keep, std::span<std::size_t> rangeEnds,
                        std::vector<std::uint64_t>& ids);
 
+// The same into `kept` (another cloud), leaving `cloud` as it is: a copy of the kept
+// points only.
+std::size_t CopyKeptPoints(const PointCloud& cloud, std::span<const char> keep, PointCloud& kept,
+                           std::span<std::size_t> rangeEnds, std::vector<std::uint64_t>& ids);
+
 // KeptMask and KeepPoints on a cloud whose point i has global id i (after
 // DropNonFinitePoints): `ids` gets the kept points' ids, or stays empty when every point
 // is kept. Fails ("clip_box: ...", naming the first option given) when none is.
 Result<std::size_t> ClipCloud(PointCloud& cloud, const ClipRegion& clip, std::span<std::size_t> rangeEnds,
                               std::vector<std::uint64_t>& ids, int threads = 0);
+
+// "clip_box: keeps none of the cloud's N points ...", naming the first option given.
+std::string NothingKeptMessage(const ClipRegion& clip, std::size_t points);
 
 }  // namespace lucent::pipelines

@@ -379,22 +379,18 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
 
 Result<PreparedCloud> ClipPreparedCloud(const PreparedCloud& full, const ClipRegion& clip, int threads,
                                         const JobControl& job) {
+    LUCENT_TRY(ValidateClip(clip));
+    const std::vector<char> keep = KeptMask(full.cloud, clip, threads);
     PreparedCloud out;
-    out.cloud = full.cloud;
     out.inputEnds = full.inputEnds;
-    out.globalIds = full.globalIds;
     out.colour = full.colour, out.up = full.up, out.orientations = full.orientations;
     out.droppedPoints = full.droppedPoints;
     out.estimatedNormals = full.estimatedNormals;
-    std::vector<std::uint64_t> ids;
-    auto kept = ClipCloud(out.cloud, clip, out.inputEnds, ids, threads);
-    LUCENT_TRY(kept);
-    out.clippedPoints = full.cloud.Size() - *kept;
-    if (!ids.empty()) {  // ids of the kept points among full's: compose with full's own
-        if (!full.globalIds.empty())
-            for (std::uint64_t& id : ids) id = full.globalIds[std::size_t(id)];
-        out.globalIds = std::move(ids);
-    }
+    out.globalIds = full.globalIds;  // composed: the kept points' ids among the original's
+    const std::size_t kept = CopyKeptPoints(full.cloud, keep, out.cloud, out.inputEnds, out.globalIds);
+    if (kept == 0) return Fail(NothingKeptMessage(clip, full.cloud.Size()));
+    out.clippedPoints = full.cloud.Size() - kept;
+    if (out.clippedPoints == 0 && full.globalIds.empty()) out.globalIds.clear();  // ids are the indices
     // Normals (and curvature) Lucent estimated came from neighbours the clip removed.
     const bool hadCurvature = full.cloud.FindAttribute("curvature") != nullptr;
     if (full.estimatedNormals && out.clippedPoints > 0) {
