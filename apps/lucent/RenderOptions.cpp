@@ -62,6 +62,7 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                    "colour, else intensity, else uniform grey)");
     cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
+    AddFigureOptions(cmd, a.figures);
 }
 
 namespace {
@@ -121,6 +122,8 @@ Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& 
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
     auto request = pipelines::ParseRenderOptions(a);
     if (!request) return Fail(FlagError(request.error()));
+    if (auto figures = ApplyFigureOptions(a.figures, *request); !figures) return Fail(FlagError(figures.error()));
+    if (auto valid = pipelines::Validate(*request); !valid) return Fail(FlagError(valid.error()));
     return request;
 }
 

@@ -55,5 +55,23 @@ add_test(NAME lucent_planes.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planes_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/planes)
 add_test(NAME lucent_animate.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/animate_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/animate)
+
+# Clip and edge options (FigureOptions.h): each malformed token says what is wrong.
+lucent_render_error(RejectsAShortClipBox "^lucent: --clip-box: expected xmin,ymin,zmin,xmax,ymax,zmax \\(world units\\), got '1,2,3'"
+                    render missing.ply -o out.png --clip-box 1,2,3)
+lucent_render_error(RejectsAnInsideOutClipBox "^lucent: --clip-box: each min must be <= its max, got '1,0,0,0,1,1'"
+                    render missing.ply -o out.png --clip-box 1,0,0,0,1,1)
+lucent_render_error(RejectsANegativeSlab "^lucent: --clip-slab: the thickness must be >= 0, got 'z:0:-3'"
+                    render missing.ply -o out.png --clip-slab z:0:-3)
+lucent_render_error(RejectsASectionWithoutOffset "^lucent: --section: expected nx,ny,nz:OFFSET or AXIS:OFFSET"
+                    render missing.ply -o out.png --section 1,0,0)
+lucent_render_error(RejectsInvertWithoutAClip "^lucent: --clip-invert: there is no clip box, slab or section to invert"
+                    render missing.ply -o out.png --clip-invert)
+lucent_render_error(RejectsEdgeOptionsWithoutEdges "^lucent: --edges: --edge-strength, --edge-threshold and --edge-color need --edges"
+                    render missing.ply -o out.png --edge-strength 2)
+lucent_render_error(RejectsAnEdgeThresholdOutOfRange "^lucent: --edge-threshold: must lie in \\(0, 1/3\\)"
+                    render missing.ply -o out.png --edges --edge-threshold 0.5)
 add_test(NAME lucent_figures.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)
+add_test(NAME lucent_clip.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clip_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/clip)

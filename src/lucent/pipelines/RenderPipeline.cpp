@@ -188,6 +188,7 @@ Result<std::vector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepare
     }
     spbr::OpacityOptions o;
     o.crossSection = crossSection, o.repeat = r.repeat, o.seed = r.seed;
+    o.ids = prepared.globalIds;
     auto m = [&] {
         const std::span<const float> area = t.needsArea ? std::span<const float>(prepared.areaPerPoint) : std::span<const float>();
         if (!t.single) return spbr::MultiplicitiesForGroups(area, groups.groupOfPoint, groups.target, o);
@@ -242,6 +243,8 @@ Result<void> Validate(const RenderRequest& r) {
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
     if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("eye: is the same point as look_at");
+    LUCENT_TRY(ValidateClip(r.clip));
+    if (r.edges.enabled) LUCENT_TRY(spbr::ValidateEdges(r.edges));
     return {};
 }
 
@@ -360,12 +363,19 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     prepared.inputEnds = std::move(inputEnds);
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
+    if (r.clip.Active()) {  // before anything reads the cloud: removed points contribute nothing
+        const std::size_t before = cloud.Size();
+        auto kept = ClipCloud(cloud, r.clip, prepared.inputEnds, prepared.globalIds, r.threads);
+        LUCENT_TRY(kept);
+        prepared.clippedPoints = before - *kept;
+        job.Note(fmt::format("clip: kept {} of {} points", *kept, before));
+    }
 
     // A scene-named light and a named view read the walls and floors from the normals.
     const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName) || r.viewFrom.has_value();
     if (r.shading || r.upRule == UpRule::Auto || lightNeedsOrientations) {
         prepared.estimatedNormals = !cloud.HasNormals();
-        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job));
+        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job, r.edges.enabled));
     }
     LUCENT_TRY(Cancelled(job));
 
@@ -403,6 +413,30 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     return prepared;
 }
 
+Result<PreparedCloud> ClipPreparedCloud(const PreparedCloud& full, const ClipRegion& clip, int threads,
+                                        const JobControl& job) {
+    LUCENT_TRY(ValidateClip(clip));
+    const std::vector<char> keep = KeptMask(full.cloud, clip, threads);
+    PreparedCloud out;
+    out.inputEnds = full.inputEnds;
+    out.colour = full.colour, out.up = full.up, out.orientations = full.orientations;
+    out.droppedPoints = full.droppedPoints;
+    out.estimatedNormals = full.estimatedNormals;
+    out.globalIds = full.globalIds;  // composed: the kept points' ids among the original's
+    const std::size_t kept = CopyKeptPoints(full.cloud, keep, out.cloud, out.inputEnds, out.globalIds);
+    if (kept == 0) return Fail(NothingKeptMessage(clip, full.cloud.Size()));
+    out.clippedPoints = full.cloud.Size() - kept;
+    if (out.clippedPoints == 0 && full.globalIds.empty()) out.globalIds.clear();  // ids are the indices
+    // Normals (and curvature) Lucent estimated came from neighbours the clip removed.
+    const bool hadCurvature = full.cloud.FindAttribute("curvature") != nullptr;
+    if (full.estimatedNormals && out.clippedPoints > 0) {
+        out.cloud.nx.clear(), out.cloud.ny.clear(), out.cloud.nz.clear();
+        std::erase_if(out.cloud.attributes, [](const Attribute& a) { return a.name == "curvature"; });
+        LUCENT_TRY(EstimateMissingNormals(out.cloud, threads, job, hadCurvature));
+    }
+    return out;
+}
+
 // A scene-named light turned into its world direction for `camera`. top and bottom
 // keep their names (they follow --up in the equivalent command); the others become the
 // vector they resolved to.
@@ -420,8 +454,14 @@ Result<void> ResolveNamedLight(const PreparedCloud& prepared, const camera::Came
 
 Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
     LUCENT_TRY(Validate(request));
-    const PointCloud& cloud = prepared.cloud;
     const auto start = std::chrono::steady_clock::now();
+    std::span<const float> feature;
+    if (request.edges.enabled) {  // first: it may add the curvature column to the cloud
+        auto f = EnsureCurvature(prepared.cloud, request.threads, job);
+        LUCENT_TRY(f);
+        feature = *f;
+    }
+    const PointCloud& cloud = prepared.cloud;
     PreparedRender out;
     RenderReport& report = out.report;
     // The request as rendered: up made explicit, a named light resolved for its camera.
@@ -486,7 +526,18 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     const bool sizeGiven = r.pointSizePx.has_value() || r.crossSection.has_value();
     auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, sizeGiven, job, report);
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
-    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
+    spbr::SplatBufferPart part;
+    part.ids = prepared.globalIds;
+    std::vector<std::uint32_t> edgeColours;
+    if (r.edges.enabled) {
+        if (multiplicity->empty()) multiplicity->assign(cloud.Size(), 1);  // natural density: each drawn once
+        report.edgePoints = spbr::RaiseEdgeMultiplicities(*multiplicity, feature, r.edges, r.repeat, r.seed, prepared.globalIds);
+        job.Note(fmt::format("edges: {} of {} points above surface variation {}", report.edgePoints, cloud.Size(),
+                             r.edges.threshold));
+        if (r.edges.colour) edgeColours = spbr::EdgeColours(cloud.rgba, feature, r.edges), part.rgba = edgeColours;
+    }
+    report.clippedPoints = prepared.clippedPoints;
+    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, part, job.cancel);
     LUCENT_TRY(Cancelled(job));
     report.storedSplats = out.buffer.splats.size();
     report.draws = out.buffer.DrawCount();
@@ -564,6 +615,8 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
     kv.emplace_back("lucent:point-size", fmt::format("{:.6g}", report.pointSizePx));
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
+    if (r.clip.Active()) kv.emplace_back("lucent:clipped-points", std::to_string(report.clippedPoints));
+    if (r.edges.enabled) kv.emplace_back("lucent:edge-points", std::to_string(report.edgePoints));
     if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
     if (report.camera.orthographic) kv.emplace_back("lucent:scale", figures::Describe(MapScaleOf(r, report)));
     return kv;
@@ -597,6 +650,11 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     s += fmt::format(" --seed {}", r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));
+    s += ClipOptions(r.clip);
+    if (r.edges.enabled) {
+        s += fmt::format(" --edges --edge-strength {} --edge-threshold {}", r.edges.strength, r.edges.threshold);
+        if (r.edges.colour) s += " --edge-color " + Vecf(*r.edges.colour);
+    }
     return s;
 }
 
