@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "lucent/io/PngFile.h"
 
 namespace lucent::pipelines {
@@ -69,6 +71,13 @@ TEST(Export, LightSweepWritesOneFramePerLightAndTheFfmpegLine) {
     ASSERT_TRUE(files) << files.error();
     EXPECT_EQ(seen, lights);
     EXPECT_EQ(files->folder, dir / "lucent-sweep-0000");
+    // The video beside the frames, where Debian's ffmpeg is installed.
+    if (std::system("command -v ffmpeg > /dev/null") == 0) {
+        EXPECT_EQ(files->video, dir / "lucent-sweep-0000.mp4");
+        EXPECT_TRUE(std::filesystem::exists(files->video));
+    } else {
+        EXPECT_TRUE(files->video.empty());
+    }
     for (int f = 0; f < 4; ++f) {
         auto png = io::ReadPng(files->folder / ("frame-000" + std::to_string(f) + ".png"));
         ASSERT_TRUE(png) << png.error();

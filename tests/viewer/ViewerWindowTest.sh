@@ -38,7 +38,8 @@ EOF
     "$out/log.txt" || { echo "$backend: load-view did not apply the view file"; exit 1; }
   grep -q "^rebuilt: L_R = 24," "$out/log.txt" || { echo "$backend: load-view did not rebuild for its L_R"; exit 1; }
   grep -q '"lightSpace": "world"' "$out/view.json" || { echo "$backend: picking did not switch the light to world space"; exit 1; }
-  grep -q "ffmpeg -framerate" "$out/log.txt" || { echo "$backend: no ffmpeg command printed"; exit 1; }
+  grep -Eq "video: (ffmpeg -framerate|.*lucent-sweep-[0-9]+\.mp4)" "$out/log.txt" || { echo "$backend: no video or ffmpeg command"; exit 1; }
+  if command -v ffmpeg > /dev/null; then ls "$out"/lucent-sweep-*.mp4 > /dev/null || { echo "$backend: no sweep video"; exit 1; }; fi
   grep -q "^lucent render .* --repeat 24 --bg 0.25,0.5,0.75 .* --eye .* -o view.png" "$out/log.txt" ||
     { echo "$backend: no equivalent command with the loaded view"; exit 1; }
   grep -Eq "^timing \($backend back end, 320x240, 20000 points, L_R = 24\): orbiting, median frame [0-9.]+ ms .* over 59 frames" \

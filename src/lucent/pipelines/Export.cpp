@@ -1,12 +1,14 @@
 #include "lucent/pipelines/Export.h"
 
 #include <numbers>
+#include <optional>
 #include <system_error>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
 
 #include "lucent/io/PngFile.h"
+#include "lucent/io/VideoFile.h"
 
 namespace lucent::pipelines {
 
@@ -41,9 +43,18 @@ Result<SweepFiles> WriteLightSweep(const std::filesystem::path& dir, const std::
     std::error_code ec;
     std::filesystem::create_directories(out.folder, ec);
     if (ec) return Fail(fmt::format("{}: cannot create the folder: {}", out.folder.string(), ec.message()));
-    for (std::size_t f = 0; f < lights.size(); ++f)
-        LUCENT_TRY(io::WritePng(render(lights[f]), out.folder / fmt::format("frame-{:04d}.png", f)));
     const std::string folder = out.folder.string();
+    std::optional<io::VideoWriter> video;
+    for (std::size_t f = 0; f < lights.size(); ++f) {
+        const ImageRGB frame = render(lights[f]);
+        LUCENT_TRY(io::WritePng(frame, out.folder / fmt::format("frame-{:04d}.png", f)));
+        if (f == 0)
+            if (auto opened = io::VideoWriter::Open(folder + ".mp4", frame.width, frame.height, 24)) video = std::move(*opened);
+        // The video is a convenience beside the frames: if ffmpeg fails, the frames and
+        // the command line printed for them remain.
+        if (video && !video->Write(frame)) video.reset();
+    }
+    if (video && video->Finish()) out.video = folder + ".mp4";
     out.ffmpeg = fmt::format("ffmpeg -framerate 24 -i {}/frame-%04d.png -pix_fmt yuv420p -c:v libx264 {}.mp4", folder, folder);
     return out;
 }

@@ -33,10 +33,12 @@ std::vector<Eigen::Vector3d> SweepDirections(const Eigen::Vector3d& start, const
 
 struct SweepFiles {
     std::filesystem::path folder;  // holds frame-0000.png, frame-0001.png, ...
-    std::string ffmpeg;            // the command line that turns them into folder.mp4
+    std::filesystem::path video;   // folder.mp4 (H.264, 24 frames/s); empty when ffmpeg could not start
+    std::string ffmpeg;            // the command line that turns the frames into folder.mp4
 };
 
-// Renders one frame per light with `render` into a new `lucent-sweep-NNNN` folder of `dir`.
+// Renders one frame per light with `render` into a new `lucent-sweep-NNNN` folder of `dir`,
+// and the same frames into the video beside it when Debian's ffmpeg is installed.
 Result<SweepFiles> WriteLightSweep(const std::filesystem::path& dir, const std::vector<Eigen::Vector3d>& lights,
                                    const std::function<ImageRGB(const Eigen::Vector3d& light)>& render);
 

@@ -416,7 +416,7 @@ void App::ExportSweep() {
     image_.haveShown = false;
     if (!files) Note(files.error());
     else Note(fmt::format("sweep: {} frames at L_R = {} in {}; video: {}", lights.size(), request_.repeat,
-                          files->folder.string(), files->ffmpeg));
+                          files->folder.string(), files->video.empty() ? files->ffmpeg : files->video.string()));
 }
 
 Result<void> App::SaveViewFile() {
