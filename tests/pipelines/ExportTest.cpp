@@ -1,13 +1,12 @@
 #include "lucent/pipelines/Export.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
-
-#include <cstdlib>
 
 #include "lucent/io/PngFile.h"
 
