@@ -21,10 +21,12 @@ function(lucent_add_test module)
   endif()
 endfunction()
 
+add_subdirectory(lazperf)  # before the tests that decode with it
 add_subdirectory(core)
 add_subdirectory(camera)
 add_subdirectory(shading)
 add_subdirectory(analysis)
+add_subdirectory(figures)
 add_subdirectory(spbr)
 add_subdirectory(render_cpu)
 add_subdirectory(io)

@@ -3,6 +3,7 @@ add_executable(lucent
   main.cpp
   CliSupport.cpp
   RenderOptions.cpp
+  FigureOptions.cpp
   RenderCommand.cpp
   GenerateCommand.cpp
   NormalsCommand.cpp
@@ -10,6 +11,7 @@ add_executable(lucent
   ConvertCommand.cpp
   ViewCommand.cpp
   PlanesCommand.cpp
+  AnimateCommand.cpp
 )
 target_link_libraries(lucent PRIVATE
   lucent::core
@@ -19,6 +21,7 @@ target_link_libraries(lucent PRIVATE
   lucent::pipelines
   lucent::scene
   lucent::analysis
+  lucent::figures
   nlohmann_json::nlohmann_json
   lucent_version CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
 if(LUCENT_VIEWER)

@@ -38,7 +38,8 @@ EOF
     "$out/log.txt" || { echo "$backend: load-view did not apply the view file"; exit 1; }
   grep -q "^rebuilt: L_R = 24," "$out/log.txt" || { echo "$backend: load-view did not rebuild for its L_R"; exit 1; }
   grep -q '"lightSpace": "world"' "$out/view.json" || { echo "$backend: picking did not switch the light to world space"; exit 1; }
-  grep -q "ffmpeg -framerate" "$out/log.txt" || { echo "$backend: no ffmpeg command printed"; exit 1; }
+  grep -Eq "video: (ffmpeg -framerate|.*lucent-sweep-[0-9]+\.mp4)" "$out/log.txt" || { echo "$backend: no video or ffmpeg command"; exit 1; }
+  if command -v ffmpeg > /dev/null; then ls "$out"/lucent-sweep-*.mp4 > /dev/null || { echo "$backend: no sweep video"; exit 1; }; fi
   grep -q "^lucent render .* --repeat 24 --bg 0.25,0.5,0.75 .* --eye .* -o view.png" "$out/log.txt" ||
     { echo "$backend: no equivalent command with the loaded view"; exit 1; }
   grep -Eq "^timing \($backend back end, 320x240, 20000 points, L_R = 24\): orbiting, median frame [0-9.]+ ms .* over 59 frames" \
@@ -53,4 +54,23 @@ cat "$work/hl.txt"
 grep -qxF "light floors: 0.0000,0.0000,1.0000 (world)" "$work/hl.txt" || { echo "highlight floors did not set the light"; exit 1; }
 grep -q "^light walls-1: " "$work/hl.txt" || { echo "highlight walls-1 did not set the light"; exit 1; }
 grep -q "^lucent render .* --light-space world" "$work/hl.txt" || { echo "the copied command lacks the highlight"; exit 1; }
+# The Clip panel: "slab = this storey" around the look-at (the upper storey, floor at
+# z = 3, eaves at 5.5), a section, edges; the copied command carries them and `lucent
+# render` of it keeps the same points and draws as the viewer's rebuild.
+xvfb-run -a -s "-screen 0 800x600x24" "$lucent" view "$work/building.ply" --size 200x150 --repeat 4 --backend cpu \
+  --auto-frames 1 --auto-screenshot "$work/clip.png" --output-dir "$work" -q \
+  --auto-actions slab-storey,section:x:12,edges,copy-command > "$work/clip.txt"
+cat "$work/clip.txt"
+command=$(grep -m1 "^lucent render " "$work/clip.txt")
+case "$command" in
+  *" --clip-slab z:2.9"*":2.49"*" --section x:12 --edges --edge-strength 4 --edge-threshold 0.04 -o view.png") ;;
+  *) echo "the copied command lacks the clip or the edges: $command"; exit 1 ;;
+esac
+kept=$(grep "^clip: kept" "$work/clip.txt" | tail -1 | sed 's/ of .*//')
+draws=$(grep "^rebuilt: " "$work/clip.txt" | tail -1 | sed 's/.* stored points, \([0-9]*\) draws/\1/')
+args=${command#lucent render }
+eval "\"\$lucent\" render ${args% -o view.png} -o \"\$work/again.png\"" 2> "$work/again.txt" ||
+  { cat "$work/again.txt"; echo "render of the copied command failed"; exit 1; }
+grep -q "^lucent: $kept of 60000 points$" "$work/again.txt" || { cat "$work/again.txt"; echo "render kept other points than the viewer ($kept)"; exit 1; }
+grep -q "^lucent: [0-9]* points ($draws draws over" "$work/again.txt" || { cat "$work/again.txt"; echo "render drew other than the viewer ($draws)"; exit 1; }
 echo "ok"

@@ -1,12 +1,14 @@
 #pragma once
-// ASPRS LAS 1.0-1.4, point formats 0-10 (uncompressed; LAZ is refused with a hint).
+// ASPRS LAS 1.0-1.4, point formats 0-10, uncompressed or LAZ (decoded in parallel by chunk,
+// see laz/LazChunkReader.h).
 //
 // Positions: X * scale + offset in double, minus the cloud's origin (the header's bounds
 // centre, rounded to a metre), stored as float offsets, so UTM coordinates keep their
 // millimetres. Colour: 16-bit RGB shifted to 8 bits, unless no value exceeds 255 (writers
 // that store 8-bit values in the 16-bit fields). The coordinate system VLRs/EVLRs
-// (GeoTIFF keys 34735-34737, WKT 2112) go to cloud.crs. Extra bytes and waveform packets
-// are skipped.
+// (GeoTIFF keys 34735-34737, WKT 2112) go to cloud.crs. Extra bytes named nx, ny, nz
+// (float or double, per the extra-bytes VLR) become the normals, "curvature" an
+// attribute; other extra bytes and waveform packets are skipped.
 //
 // Attribute columns (memory per point): intensity uint16 (2), return_number uint8,
 // number_of_returns uint8, classification uint8 (class value without the flag bits),
@@ -16,11 +18,14 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 
 #include "lucent/core/PointCloud.h"
+#include "lucent/io/LasFileWriter.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/laz/LazChunkReader.h"
 
 namespace lucent::io {
 
@@ -38,6 +43,8 @@ struct LasHeader {
     std::uint32_t vlrCount = 0;
     std::uint64_t evlrOffset = 0;  // LAS 1.4; 0 when none
     std::uint32_t evlrCount = 0;
+    bool compressed = false;  // LAZ: the point format byte's compression bits are set
+    std::string laszip;       // LAZ: the LASzip VLR described (laz::Describe); else empty
 };
 
 // Reads a LAS file in ~8 MiB blocks (pread), each decoded by all threads (OpenMP).
@@ -49,6 +56,21 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
                              const ReadOptions& options);
 
 Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
+
+// The point records of a LAS or LAZ file as stored (LAZ decompressed), in file order, in
+// blocks of a few MiB: `consume(records, count)` gets `count` records of the header's
+// record length. For lossless conversion and for comparing files record by record.
+using RecordConsumer = std::function<Result<void>(const std::uint8_t* records, std::size_t count)>;
+Result<void> ReadLasRecords(const std::filesystem::path& path, const RecordConsumer& consume, const ReadOptions& options);
+// Where a LAZ file's compressed points are and how they are coded (for benchmarks and
+// tools that drive laz::DecodeLazPoints themselves). Errors for a LAS file name it.
+Result<laz::LazPointData> DecodeLazLayout(std::span<const std::uint8_t> bytes, const std::string& name);
+
+// Everything but the points as stored: the header, the VLRs (without the LASzip VLR)
+// and the EVLRs, for writing the same file with or without compression.
+Result<LasFileParts> ReadLasParts(const std::filesystem::path& path, const ReadOptions& options);
+Result<void> DecodeLasRecords(std::span<const std::uint8_t> bytes, const std::string& name, const RecordConsumer& consume,
+                              const ReadOptions& options);
 Result<LasHeader> DecodeLasHeader(std::span<const std::uint8_t> bytes, const std::string& name);
 
 }  // namespace lucent::io

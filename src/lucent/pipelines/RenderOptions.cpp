@@ -76,6 +76,18 @@ Result<Eigen::Vector3d> ParseVec3(std::string_view text, std::string_view field)
     return v;
 }
 
+// "1:N" (or N alone), N > 0.
+Result<double> ParseScale(const std::string& text) {
+    const std::string number = text.rfind("1:", 0) == 0 ? text.substr(2) : text;
+    try {
+        std::size_t used = 0;
+        const double n = std::stod(number, &used);
+        if (used == number.size() && n > 0) return n;
+    } catch (const std::exception&) {
+    }
+    return Fail(fmt::format("scale: expected 1:N such as 1:100, got '{}'", text));
+}
+
 Result<RenderRequest> ParseRenderOptions(const RenderOptionText& a) {
     RenderRequest r = a.request;
     LUCENT_TRY(ParseSize(a.size, r.width, r.height));
@@ -109,6 +121,17 @@ Result<RenderRequest> ParseRenderOptions(const RenderOptionText& a) {
     auto pointSize = ParsePointSize(a.pointSize);
     LUCENT_TRY(pointSize);
     r.pointSizePx = *pointSize;
+    if (r.crossSection && r.pointSizePx) return Fail("cross_section: not with point_size (s already sets the size)");
+    if (!a.scale.empty()) {
+        auto scale = ParseScale(a.scale);
+        LUCENT_TRY(scale);
+        r.scale = *scale;
+    }
+    if (!a.viewFrom.empty()) {
+        auto view = figures::ParseNamedView(a.viewFrom);
+        LUCENT_TRY(view);
+        r.viewFrom = *view;
+    }
     auto opacities = ParseOpacities(a.opacity);
     LUCENT_TRY(opacities);
     if (opacities->size() > 1 && a.naturalDensity)

@@ -22,6 +22,7 @@ struct RenderOptionText {
     std::string size = "1024x1024", bg = "black", lightSpace = "view", light;  // light empty: front (view), top (world)
     std::string eye, lookAt, up, colour, pointSize = "auto";  // up: empty (the default rule), auto or x,y,z
     std::string opacity = "0.25", opacityBy;                  // opacity: A or A,B,... (one per input)
+    std::string scale, viewFrom;                              // 1:N; top | bottom | front | back | left | right
     bool naturalDensity = false;
     RenderRequest request;  // the numeric fields, parsed by the caller
 };

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "lucent/analysis/SceneLights.h"
+#include "lucent/figures/ScaleBar.h"
 #include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
 #include "lucent/index/NormalEstimation.h"
@@ -43,6 +44,8 @@ constexpr double kPointFramingSide = 1.0;
 // --point-size auto accepts a side when at most this share of the visible surface area
 // stays below the target opacity (the 1%: stray points and the edges of a scan).
 constexpr double kAutoShortArea = 0.01;
+// A print scale without --dpi: the usual resolution of print.
+constexpr double kDefaultPrintDpi = 300;
 
 std::string Percent(double fraction) { return fmt::format("{:.2g}%", 100 * fraction); }
 
@@ -185,6 +188,7 @@ Result<std::vector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepare
     }
     spbr::OpacityOptions o;
     o.crossSection = crossSection, o.repeat = r.repeat, o.seed = r.seed;
+    o.ids = prepared.globalIds;
     auto m = [&] {
         const std::span<const float> area = t.needsArea ? std::span<const float>(prepared.areaPerPoint) : std::span<const float>();
         if (!t.single) return spbr::MultiplicitiesForGroups(area, groups.groupOfPoint, groups.target, o);
@@ -224,10 +228,23 @@ Result<void> Validate(const RenderRequest& r) {
     if (r.opacityBy) LUCENT_TRY(ValidateOpacityBy(*r.opacityBy));
     if (r.pointSizePx && !(*r.pointSizePx > 0 && *r.pointSizePx <= 64))
         return Fail(fmt::format("point_size: must lie in (0, 64], got {}", *r.pointSizePx));
+    const int scaleWays = int(r.orthoHeight.has_value()) + int(r.scale.has_value()) + int(r.metresPerPixel.has_value());
+    if (scaleWays > 1) return Fail("scale: give one of ortho_height, scale and metres_per_pixel");
+    if ((r.scale || r.metresPerPixel) && !r.orthographic)
+        return Fail(fmt::format("{}: a map scale needs an orthographic view (ortho)", r.scale ? "scale" : "metres_per_pixel"));
+    if (r.scale && !(*r.scale > 0 && std::isfinite(*r.scale))) return Fail(fmt::format("scale: must be 1:N with N > 0, got {}", *r.scale));
+    if (r.dpi && !(*r.dpi > 0 && *r.dpi <= 100000)) return Fail(fmt::format("dpi: must lie in (0, 100000], got {}", *r.dpi));
+    if (r.metresPerPixel && !(*r.metresPerPixel > 0 && std::isfinite(*r.metresPerPixel)))
+        return Fail(fmt::format("metres_per_pixel: must be positive, got {}", *r.metresPerPixel));
+    if (r.scaleBar && !r.orthographic) return Fail("scale_bar: needs an orthographic view (ortho), where one length fits the whole image");
+    if (r.crossSection && !(*r.crossSection > 0 && std::isfinite(*r.crossSection)))
+        return Fail(fmt::format("cross_section: must be a positive area (world units squared), got {}", *r.crossSection));
     if (r.up && (!(r.up->norm() > 0) || !r.up->allFinite())) return Fail("up: must be a non-zero direction");
     if (!(r.light.direction.norm() > 0) || !r.light.direction.allFinite()) return Fail("light: must be a non-zero direction");
     if (r.threads < 0) return Fail(fmt::format("threads: must be >= 0, got {}", r.threads));
     if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("eye: is the same point as look_at");
+    LUCENT_TRY(ValidateClip(r.clip));
+    if (r.edges.enabled) LUCENT_TRY(spbr::ValidateEdges(r.edges));
     return {};
 }
 
@@ -276,7 +293,7 @@ Bounds FramingBounds(const PointCloud& cloud) {
     return b;
 }
 
-camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
+camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud, const analysis::SceneOrientations* orientations) {
     Bounds b = FramingBounds(cloud);
     if (b.Empty()) b.Extend(Eigen::Vector3f::Zero());
     Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
@@ -287,7 +304,10 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
         const Eigen::Vector3d centre = 0.5 * (lo + hi), half = Eigen::Vector3d::Constant(0.5 * kPointFramingSide);
         lo = centre - half, hi = centre + half;
     }
-    camera::Camera c = camera::FrameBounds(lo, hi, r.up.value_or(Eigen::Vector3d::UnitZ()), r.fovYDegrees, r.orthographic, r.width, r.height);
+    const Eigen::Vector3d up = r.up.value_or(Eigen::Vector3d::UnitZ());
+    camera::Camera c = r.viewFrom ? figures::NamedViewCamera(*r.viewFrom, lo, hi, up, orientations, r.fovYDegrees,
+                                                             r.orthographic, r.width, r.height)
+                                  : camera::FrameBounds(lo, hi, up, r.fovYDegrees, r.orthographic, r.width, r.height);
     if (r.lookAt) {
         const Eigen::Vector3d offset = c.eye - c.lookAt;
         c.lookAt = *r.lookAt;
@@ -296,6 +316,24 @@ camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud) {
     if (r.eye) c.eye = *r.eye;
     if (r.orthoHeight) c.orthoHeight = *r.orthoHeight;
     return c;
+}
+
+figures::MapScale MapScaleOf(const RenderRequest& r, const RenderReport& report) {
+    return figures::ScaleOf(report.camera, report.resolved.dpi ? report.resolved.dpi : r.dpi, report.unit);
+}
+
+// The on-screen direction of grid north (+Y of a projected CRS) in a plan, when the
+// cloud has a CRS and the view looks down it: nothing for elevations.
+std::optional<Eigen::Vector2d> NorthOnScreen(const RenderReport& report) {
+    const camera::Camera& c = report.camera;
+    if (!report.crsKnown || c.Forward().dot(Eigen::Vector3d(0, 0, -1)) < 0.99) return std::nullopt;
+    const Eigen::Vector2d d(c.Right().y(), -c.TrueUp().y());  // +Y in screen x (right) and y (down)
+    if (d.norm() < 1e-9) return std::nullopt;
+    return d.normalized();
+}
+
+void DrawOverlays(ImageRGB& image, const RenderRequest& r, const RenderReport& report) {
+    if (r.scaleBar) figures::DrawScaleBar(image, MapScaleOf(r, report), NorthOnScreen(report), r.background);
 }
 
 spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Camera& camera, double crossSection) {
@@ -325,11 +363,19 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     prepared.inputEnds = std::move(inputEnds);
     if (prepared.droppedPoints)
         job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", prepared.droppedPoints));
+    if (r.clip.Active()) {  // before anything reads the cloud: removed points contribute nothing
+        const std::size_t before = cloud.Size();
+        auto kept = ClipCloud(cloud, r.clip, prepared.inputEnds, prepared.globalIds, r.threads);
+        LUCENT_TRY(kept);
+        prepared.clippedPoints = before - *kept;
+        job.Note(fmt::format("clip: kept {} of {} points", *kept, before));
+    }
 
-    const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName);
+    // A scene-named light and a named view read the walls and floors from the normals.
+    const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName) || r.viewFrom.has_value();
     if (r.shading || r.upRule == UpRule::Auto || lightNeedsOrientations) {
         prepared.estimatedNormals = !cloud.HasNormals();
-        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job));
+        LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job, r.edges.enabled));
     }
     LUCENT_TRY(Cancelled(job));
 
@@ -367,6 +413,30 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
     return prepared;
 }
 
+Result<PreparedCloud> ClipPreparedCloud(const PreparedCloud& full, const ClipRegion& clip, int threads,
+                                        const JobControl& job) {
+    LUCENT_TRY(ValidateClip(clip));
+    const std::vector<char> keep = KeptMask(full.cloud, clip, threads);
+    PreparedCloud out;
+    out.inputEnds = full.inputEnds;
+    out.colour = full.colour, out.up = full.up, out.orientations = full.orientations;
+    out.droppedPoints = full.droppedPoints;
+    out.estimatedNormals = full.estimatedNormals;
+    out.globalIds = full.globalIds;  // composed: the kept points' ids among the original's
+    const std::size_t kept = CopyKeptPoints(full.cloud, keep, out.cloud, out.inputEnds, out.globalIds);
+    if (kept == 0) return Fail(NothingKeptMessage(clip, full.cloud.Size()));
+    out.clippedPoints = full.cloud.Size() - kept;
+    if (out.clippedPoints == 0 && full.globalIds.empty()) out.globalIds.clear();  // ids are the indices
+    // Normals (and curvature) Lucent estimated came from neighbours the clip removed.
+    const bool hadCurvature = full.cloud.FindAttribute("curvature") != nullptr;
+    if (full.estimatedNormals && out.clippedPoints > 0) {
+        out.cloud.nx.clear(), out.cloud.ny.clear(), out.cloud.nz.clear();
+        std::erase_if(out.cloud.attributes, [](const Attribute& a) { return a.name == "curvature"; });
+        LUCENT_TRY(EstimateMissingNormals(out.cloud, threads, job, hadCurvature));
+    }
+    return out;
+}
+
 // A scene-named light turned into its world direction for `camera`. top and bottom
 // keep their names (they follow --up in the equivalent command); the others become the
 // vector they resolved to.
@@ -384,15 +454,33 @@ Result<void> ResolveNamedLight(const PreparedCloud& prepared, const camera::Came
 
 Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
     LUCENT_TRY(Validate(request));
-    const PointCloud& cloud = prepared.cloud;
     const auto start = std::chrono::steady_clock::now();
+    std::span<const float> feature;
+    if (request.edges.enabled) {  // first: it may add the curvature column to the cloud
+        auto f = EnsureCurvature(prepared.cloud, request.threads, job);
+        LUCENT_TRY(f);
+        feature = *f;
+    }
+    const PointCloud& cloud = prepared.cloud;
     PreparedRender out;
     RenderReport& report = out.report;
     // The request as rendered: up made explicit, a named light resolved for its camera.
     report.resolved = request;
     report.resolved.up = prepared.up;
     report.up = prepared.up;
-    report.camera = ResolveCamera(report.resolved, cloud);
+    report.unit = figures::LinearUnitOf(cloud.crs);
+    report.crsKnown = !cloud.crs.Empty();
+    // A map scale is the view height in the cloud's unit.
+    if (request.scale) {
+        report.resolved.dpi = request.dpi.value_or(kDefaultPrintDpi);
+        report.resolved.orthoHeight =
+            figures::WorldPerPixelAtScale(*request.scale, *report.resolved.dpi, report.unit) * request.height;
+    } else if (request.metresPerPixel) {
+        report.resolved.orthoHeight = *request.metresPerPixel / report.unit.metres * request.height;
+    }
+    if ((request.scale || request.metresPerPixel || request.scaleBar) && !report.unit.fromCrs)
+        job.Note("unit: metres (the cloud names no CRS unit)");
+    report.camera = ResolveCamera(report.resolved, cloud, prepared.orientations ? &*prepared.orientations : nullptr);
     LUCENT_TRY(ResolveNamedLight(prepared, report.camera, report.resolved.light));
     const RenderRequest& r = report.resolved;
     if (!request.light.sceneName.empty()) {
@@ -410,7 +498,10 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     auto targets = TargetsOf(prepared, r, job);
     if (!targets) return Fail(targets.error());  // not LUCENT_TRY: it would copy
     report.pointSizePx = r.pointSizePx.value_or(1.0);
-    if (!r.pointSizePx && targets->noSurface) {
+    if (r.crossSection) {
+        // s given: the side it means at the look-at distance, for the report alone.
+        report.pointSizePx = spbr::PointSizeOfCrossSection(report.camera, *r.crossSection);
+    } else if (!r.pointSizePx && targets->noSurface) {
         // Nothing for the ladder to measure; its largest side makes the points easy to find.
         report.pointSizePx = spbr::kPointSizeLadderPx.back();
         job.Note(fmt::format("point size {} px (auto: no surface to close, the points coincide; --point-size to "
@@ -427,13 +518,26 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
         if (choice.reached) job.Note(note);
         else job.Warn(note);
     }
-    out.frame = MakeFrameSettings(r, report.camera, spbr::DefaultCrossSection(report.camera, report.pointSizePx));
+    out.frame = MakeFrameSettings(r, report.camera,
+                                  r.crossSection.value_or(spbr::DefaultCrossSection(report.camera, report.pointSizePx)));
     const spbr::FrameSettings& frame = out.frame;
     report.crossSection = frame.crossSection;
 
-    auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, r.pointSizePx.has_value(), job, report);
+    const bool sizeGiven = r.pointSizePx.has_value() || r.crossSection.has_value();
+    auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, sizeGiven, job, report);
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
-    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, {}, job.cancel);
+    spbr::SplatBufferPart part;
+    part.ids = prepared.globalIds;
+    std::vector<std::uint32_t> edgeColours;
+    if (r.edges.enabled) {
+        if (multiplicity->empty()) multiplicity->assign(cloud.Size(), 1);  // natural density: each drawn once
+        report.edgePoints = spbr::RaiseEdgeMultiplicities(*multiplicity, feature, r.edges, r.repeat, r.seed, prepared.globalIds);
+        job.Note(fmt::format("edges: {} of {} points above surface variation {}", report.edgePoints, cloud.Size(),
+                             r.edges.threshold));
+        if (r.edges.colour) edgeColours = spbr::EdgeColours(cloud.rgba, feature, r.edges), part.rgba = edgeColours;
+    }
+    report.clippedPoints = prepared.clippedPoints;
+    out.buffer = spbr::BuildSplatBuffer(cloud, *multiplicity, r.repeat, r.seed, job.progress, part, job.cancel);
     LUCENT_TRY(Cancelled(job));
     report.storedSplats = out.buffer.splats.size();
     report.draws = out.buffer.DrawCount();
@@ -492,6 +596,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 #endif
     }
     result.report.secondsRender = SecondsSince(renderStart);
+    DrawOverlays(result.image, r, result.report);
     return result;
 }
 
@@ -508,9 +613,12 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:light-world", Vec(report.lightWorld));
     kv.emplace_back("lucent:background", Vecf(r.background));
     kv.emplace_back("lucent:cross-section", fmt::format("{:.9g}", report.crossSection));
-    kv.emplace_back("lucent:point-size", fmt::format("{}", report.pointSizePx));
+    kv.emplace_back("lucent:point-size", fmt::format("{:.6g}", report.pointSizePx));
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
+    if (r.clip.Active()) kv.emplace_back("lucent:clipped-points", std::to_string(report.clippedPoints));
+    if (r.edges.enabled) kv.emplace_back("lucent:edge-points", std::to_string(report.edgePoints));
     if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
+    if (report.camera.orthographic) kv.emplace_back("lucent:scale", figures::Describe(MapScaleOf(r, report)));
     return kv;
 }
 
@@ -521,8 +629,13 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
     s += fmt::format(" --eye {} --look-at {}", Vec(c.eye), Vec(c.lookAt));
     if (r.up) s += fmt::format(" --up {}", Vec(*r.up));
     else if (r.upRule == UpRule::Auto) s += " --up auto";
-    if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
+    if (r.viewFrom) s += fmt::format(" --view-from {}", figures::Name(*r.viewFrom));
+    if (c.orthographic && r.scale) s += fmt::format(" --ortho --scale 1:{} --dpi {}", *r.scale, r.dpi.value_or(kDefaultPrintDpi));
+    else if (c.orthographic && r.metresPerPixel) s += fmt::format(" --ortho --m-per-px {}", *r.metresPerPixel);
+    else if (c.orthographic) s += fmt::format(" --ortho --ortho-height {:.9g}", c.orthoHeight);
     else s += fmt::format(" --fov {}", c.fovYDegrees);
+    if (r.dpi && !r.scale) s += fmt::format(" --dpi {}", *r.dpi);
+    if (r.scaleBar) s += " --scale-bar";
     if (!r.inputOpacity.empty()) {
         s += " --opacity ";
         for (std::size_t k = 0; k < r.inputOpacity.size(); ++k) s += fmt::format("{}{}", k ? "," : "", r.inputOpacity[k]);
@@ -532,10 +645,16 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
         s += " --natural-density";
     }
     if (r.opacityBy) s += " --opacity-by " + FormatOpacityBy(*r.opacityBy);
-    s += r.pointSizePx ? fmt::format(" --point-size {}", *r.pointSizePx) : std::string(" --point-size auto");
+    if (r.crossSection) s += fmt::format(" --cross-section {}", *r.crossSection);  // shortest text that reads back exactly
+    else s += r.pointSizePx ? fmt::format(" --point-size {}", *r.pointSizePx) : std::string(" --point-size auto");
     s += fmt::format(" --seed {}", r.seed);
     if (!r.shading) s += " --no-shading";
     if (r.colour) s += fmt::format(" --color {}", Name(*r.colour));
+    s += ClipOptions(r.clip);
+    if (r.edges.enabled) {
+        s += fmt::format(" --edges --edge-strength {} --edge-threshold {}", r.edges.strength, r.edges.threshold);
+        if (r.edges.colour) s += " --edge-color " + Vecf(*r.edges.colour);
+    }
     return s;
 }
 

@@ -24,8 +24,13 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/figures/LinearUnit.h"
+#include "lucent/figures/MapScale.h"
+#include "lucent/figures/NamedViews.h"
+#include "lucent/pipelines/Clipping.h"
 #include "lucent/pipelines/OpacityGroups.h"
 #include "lucent/shading/Light.h"
+#include "lucent/spbr/EdgeHighlight.h"
 #include "lucent/spbr/FrameSettings.h"
 #include "lucent/spbr/ProgressiveRenderer.h"
 #include "lucent/spbr/SplatBuffer.h"
@@ -55,17 +60,28 @@ struct RenderRequest {
     double fovYDegrees = 45;
     bool orthographic = false;
     std::optional<double> orthoHeight;
+    // Orthographic figures at a known scale, in place of ortho_height (figures/MapScale.h):
+    // a print at 1:scale and dpi (300 when not given), or metres_per_pixel; the unit is
+    // the CRS's (metres when it names none). dpi also goes into the PNG (pHYs).
+    std::optional<double> scale, dpi, metresPerPixel;
+    std::optional<figures::NamedView> viewFrom;        // a plan or an elevation square to the walls
+    bool scaleBar = false;                             // draw a scale bar (and north arrow if the CRS is known)
     std::optional<double> opacity = 0.25;              // target surface opacity (Eq. 1); unset: natural density
     // One target per input, in order (e.g. a building scan at 0.1 and the statue inside
     // it at 0.8), in place of `opacity`; one value is for every input; empty: `opacity`.
     std::vector<double> inputOpacity;
     std::optional<OpacityByAttribute> opacityBy;       // per class, over the targets above
     std::optional<double> pointSizePx;                 // side at the look-at distance; unset: auto (see PrepareRender)
+    // s itself (world units squared), in place of the one point_size gives: fixes the
+    // opacity of a video's frames or of a view copied from the viewer after a zoom.
+    std::optional<double> crossSection;
     bool shading = true;
     std::optional<ColourMode> colour;                  // unset: rgb unless constant, else intensity unless constant, else grey
     std::uint64_t seed = 1;
     int threads = 0;
     Backend backend = Backend::Cpu;
+    ClipRegion clip;                                   // clip_box, clip_slab, section, clip_invert (Clipping.h)
+    spbr::EdgeHighlight edges;                         // edges, edge_strength, edge_threshold, edge_color
 };
 
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
@@ -93,7 +109,10 @@ std::vector<std::uint64_t> FramingSampleIds(std::uint64_t pointCount);
 // cloud (0.1% of stray points per axis and side left out), with each given option
 // replacing its default. A cloud with no extent (one point, or points that coincide)
 // is framed as a cube of side 1 world unit centred on it.
-camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud);
+// A named view (view_from) frames the same bounds from its direction, square to the
+// walls of `orientations` (figures/NamedViews.h).
+camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud,
+                             const analysis::SceneOrientations* orientations = nullptr);
 
 // The cloud as the renderer reads it, made once from the caller's cloud (which it
 // consumes): points with non-finite coordinates dropped (the index of a point after
@@ -116,9 +135,20 @@ struct PreparedCloud {
     // The groups of points (of one target opacity) it was estimated within, each as
     // (points, sum of Mix64 of their global ids); every point: (Size(), 0).
     std::vector<std::pair<std::size_t, std::uint64_t>> areaGroups;
+    // After a clip (RenderRequest::clip): the global id of each point kept, ascending;
+    // empty: point i has id i. The points removed are gone from `cloud`.
+    std::vector<std::uint64_t> globalIds;
+    std::size_t clippedPoints = 0;       // removed by the clip
 };
 Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& request, const JobControl& job = {},
                                    std::vector<std::size_t> inputEnds = {});
+
+// The viewer's clip: the points of `full` (prepared without a clip) that `clip` keeps,
+// with their global ids, up, orientations and colours; normals Lucent estimated (and the
+// curvature) are estimated again on the kept points, as PrepareCloud with the clip would.
+// Costs a copy of the kept points.
+Result<PreparedCloud> ClipPreparedCloud(const PreparedCloud& full, const ClipRegion& clip, int threads,
+                                        const JobControl& job = {});
 
 struct RenderReport {
     camera::Camera camera;
@@ -129,14 +159,25 @@ struct RenderReport {
     double pointSizePx = 1;           // the side s came from, at the look-at distance (auto resolved)
     std::size_t points = 0;           // input points (finite)
     std::size_t storedSplats = 0;     // points kept (multiplicity > 0)
+    std::size_t clippedPoints = 0;    // removed by the clip
+    std::size_t edgePoints = 0;       // with an edge weight > 0 (RenderRequest::edges)
     std::size_t draws = 0;            // point draws over all subsets
     double meanMultiplicity = 1;
     bool estimatedNormals = false;    // the cloud had none: Step 1 ran first
+    figures::LinearUnit unit;         // of the cloud's coordinates
+    bool crsKnown = false;            // the cloud has a CRS (so +Y is grid north)
     ColourMode colour = ColourMode::Rgb;  // what the points were coloured by
     std::size_t bufferBytes = 0;
     double secondsPrepare = 0, secondsRender = 0;
     std::string renderer;             // "cpu" or the GL renderer's name
 };
+
+// The scale of a render's orthographic camera (dpi from the request), for the PNG's
+// text, the world file and the scale bar.
+figures::MapScale MapScaleOf(const RenderRequest& request, const RenderReport& report);
+
+// What a figure draws over the rendered image: the scale bar and north arrow (scale_bar).
+void DrawOverlays(ImageRGB& image, const RenderRequest& request, const RenderReport& report);
 
 // The per-frame settings of the request for `camera`: shading with the light turned
 // into world space for that camera, seed, threads, and the fixed cross-section s.

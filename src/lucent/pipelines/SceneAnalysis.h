@@ -5,6 +5,7 @@
 // Stable API: AnalyseScene, OrientationsJson.
 #include <optional>
 #include <string>
+#include <span>
 
 #include <Eigen/Core>
 
@@ -35,7 +36,13 @@ analysis::SceneOrientations OrientationsOf(const PointCloud& cloud, const std::o
 // extent_min, extent_max}]}], indented by 2.
 std::string OrientationsJson(const analysis::SceneOrientations& orientations);
 
-// Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives.
-Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job);
+// Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives;
+// `curvature`: the "curvature" attribute too (as `lucent normals --curvature`).
+Result<void> EstimateMissingNormals(PointCloud& cloud, int threads, const JobControl& job, bool curvature = false);
+
+// The surface variation --edges reads: the cloud's float "curvature" attribute when it
+// has one, else estimated as `lucent normals --curvature` would (on a copy of the
+// positions when the cloud has normals, which are kept) and added, with a note.
+Result<std::span<const float>> EnsureCurvature(PointCloud& cloud, int threads, const JobControl& job);
 
 }  // namespace lucent::pipelines
