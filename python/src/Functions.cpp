@@ -93,7 +93,8 @@ struct PreparationKey {
 PreparationKey KeyOf(const pipelines::RenderRequest& r) {
     PreparationKey k;
     k.up = r.up, k.upRule = r.upRule, k.colour = r.colour;
-    k.needsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName);
+    // As PrepareCloud: a scene light or a named view (view_from) reads the orientations.
+    k.needsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName) || r.viewFrom.has_value();
     k.needsNormals = r.shading || r.upRule == pipelines::UpRule::Auto || k.needsOrientations;
     return k;
 }
@@ -265,6 +266,7 @@ py::array RenderPrepared(PyPrepared& p, const py::object& progress, const py::kw
     for (const auto& [key, value] : overrides) merged[key] = value;
     const pipelines::RenderRequest request = ToRequest(ParseRenderKeywords(merged), p.spbr ? &*p.spbr : nullptr);
     CheckSamePreparation(p.key, KeyOf(request), p.cloud);
+    if (request.scaleBar) throw py::value_error("scale_bar: not drawn by Prepared.render; use lucent.render");
     Job job(progress);
     pipelines::RenderReport report;
     ImageRGB image = job.Run<ImageRGB>([&]() -> Result<ImageRGB> {

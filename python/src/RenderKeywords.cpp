@@ -69,13 +69,15 @@ std::string* TextField(pipelines::RenderOptionText& t, std::string_view name) {
     if (name == "up") return &t.up;
     if (name == "color") return &t.colour;
     if (name == "opacity_by") return &t.opacityBy;
+    if (name == "scale") return &t.scale;
+    if (name == "view_from") return &t.viewFrom;
     return nullptr;
 }
 
 const std::vector<Keyword>& Keywords() {
     static const std::vector<Keyword> table = [] {
         std::vector<Keyword> k;
-        for (std::string_view name : {"bg", "light", "light_space", "eye", "look_at", "up", "color", "opacity_by"})
+        for (std::string_view name : {"bg", "light", "light_space", "eye", "look_at", "up", "color", "opacity_by", "scale", "view_from"})
             k.push_back({name, name, [name](RenderKeywords& r, const py::handle& v) {
                              *TextField(r.text, name) = OptionText(name, v);
                          }});
@@ -106,6 +108,16 @@ const std::vector<Keyword>& Keywords() {
                          if (v.is_none()) r.text.request.orthoHeight.reset();
                          else r.text.request.orthoHeight = Cast<double>("ortho_height", v, "a number or None");
                      }});
+        const auto optionalNumber = [](std::string_view name, std::optional<double> pipelines::RenderRequest::*field) {
+            return Keyword{name, name, [name, field](RenderKeywords& r, const py::handle& v) {
+                               if (v.is_none()) (r.text.request.*field).reset();
+                               else r.text.request.*field = Cast<double>(name, v, "a number or None");
+                           }};
+        };
+        k.push_back(optionalNumber("dpi", &pipelines::RenderRequest::dpi));
+        k.push_back(optionalNumber("m_per_px", &pipelines::RenderRequest::metresPerPixel));
+        k.push_back(optionalNumber("cross_section", &pipelines::RenderRequest::crossSection));
+        k.push_back({"scale_bar", "scale_bar", [](RenderKeywords& r, const py::handle& v) { r.text.request.scaleBar = Cast<bool>("scale_bar", v, "True or False"); }});
         k.push_back({"shading", "shading", [](RenderKeywords& r, const py::handle& v) { r.text.request.shading = Cast<bool>("shading", v, "True or False"); }});
         k.push_back({"seed", "seed", [](RenderKeywords& r, const py::handle& v) { r.text.request.seed = Cast<std::uint64_t>("seed", v, "a non-negative integer"); }});
         k.push_back({"threads", "threads", [](RenderKeywords& r, const py::handle& v) { r.text.request.threads = Cast<int>("threads", v, "an integer"); }});

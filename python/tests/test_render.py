@@ -38,6 +38,9 @@ def test_an_array_renders_as_the_cli_renders_its_double_ply(lucent_bin, tmp_path
          ["--natural-density", "--no-shading", "--color", "height", "--seed", "5"]),
         (dict(ortho=True, light=(0.2, -1, 0.5), light_space="world", kd=0.5, ka=0.5),
          ["--ortho", "--light", "0.2,-1,0.5", "--light-space", "world", "--kd", "0.5", "--ka", "0.5"]),
+        (dict(ortho=True, scale="1:200", dpi=100, view_from="top", scale_bar=True),
+         ["--ortho", "--scale", "1:200", "--dpi", "100", "--view-from", "top", "--scale-bar"]),
+        (dict(cross_section=0.0004, m_per_px=None), ["--cross-section", "0.0004"]),
     ],
 )
 def test_options_match_the_cli_flags(lucent_bin, tmp_path, options, flags):
