@@ -6,7 +6,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 # The modules a library caller gets (the viewer is the GLFW/ImGui window's, not API).
-set(LUCENT_PUBLIC_MODULES core camera shading io index scene analysis spbr render_cpu pipelines)
+set(LUCENT_PUBLIC_MODULES core camera shading io index scene analysis figures spbr render_cpu pipelines)
 
 # One shared library of the modules' static archives, taken whole (-fPIC is on for them).
 # The CLI and the Python module keep linking the archives: nothing to find at run time.
