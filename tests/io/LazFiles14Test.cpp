@@ -51,8 +51,9 @@ TEST_P(Laz14Samples, ReadsAsItsReferenceReads) {
         EXPECT_TRUE(a->attributes[k].values == b->attributes[k].values) << a->attributes[k].name;
 }
 
+// "extra" is a LAS 1.4 header over pointwise format-3 chunks with 27 extra bytes.
 INSTANTIATE_TEST_SUITE_P(SharedData, Laz14Samples,
-                         ::testing::Values("1_4_w_evlr", "simple.copc", "simple_with_page.copc", "lion_takanawa.copc"),
+                         ::testing::Values("1_4_w_evlr", "extra", "simple.copc", "simple_with_page.copc", "lion_takanawa.copc"),
                          [](const auto& param) {
                              std::string s = param.param;
                              for (char& c : s) if (c == '.') c = '_';
