@@ -17,6 +17,7 @@
 #include "lucent/io/LasFileWriter.h"
 #include "lucent/io/LasFormat.h"
 #include "lucent/io/LasReader.h"
+#include "TestFiles.h"
 #include "lucent/io/LasTranscode.h"
 #include "lucent/io/LasWriter.h"
 #include "lucent/io/ReadPointCloud.h"
@@ -104,16 +105,7 @@ std::vector<std::uint8_t> FileBytes(const fs::path& p) {
     return {std::istreambuf_iterator<char>(in), {}};
 }
 
-std::vector<std::uint8_t> Records(const fs::path& path) {
-    std::vector<std::uint8_t> all;
-    const std::size_t stride = ReadLasHeader(path)->recordLength;
-    auto ok = ReadLasRecords(path, [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
-        all.insert(all.end(), r, r + count * stride);
-        return {};
-    }, {});
-    EXPECT_TRUE(ok) << ok.error();
-    return all;
-}
+std::vector<std::uint8_t> Records(const fs::path& path) { return test::LasRecords(path); }
 
 // Writes the records in pieces of `piece` records, as LAZ or LAS.
 void Write(const fs::path& path, int format, std::size_t extra, const std::vector<std::uint8_t>& records, bool compress,

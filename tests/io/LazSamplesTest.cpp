@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lucent/io/LasReader.h"
+#include "TestFiles.h"
 
 namespace lucent::io {
 namespace {
@@ -19,16 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kSamples = fs::path(LUCENT_SHARED_DATA_DIR) / "laz_samples";
 
-std::vector<std::uint8_t> Records(const fs::path& path) {
-    std::vector<std::uint8_t> all;
-    const std::size_t stride = ReadLasHeader(path)->recordLength;
-    auto ok = ReadLasRecords(path, [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
-        all.insert(all.end(), r, r + count * stride);
-        return {};
-    }, {});
-    EXPECT_TRUE(ok) << ok.error();
-    return all;
-}
+std::vector<std::uint8_t> Records(const fs::path& path) { return test::LasRecords(path); }
 
 // The point format byte without the compression bits.
 int PointFormatOf(const fs::path& path) {

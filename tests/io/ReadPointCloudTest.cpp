@@ -31,13 +31,13 @@ TEST(ReadPointCloud, UnknownExtensionListsTheKnownOnes) {
     EXPECT_EQ(r.error(), "scan: no file extension to pick a reader by (known: .ply, .las, .laz, .pcd, .pts, .ptx, .xyz, .txt, .csv, .spbr, .e57)");
     auto w = WritePointCloud(PointCloud{}, "out.obj");
     ASSERT_FALSE(w);
-    EXPECT_EQ(w.error(), "out.obj: no point cloud writer for '.obj' (known: .ply, .las, .spbr)");
+    EXPECT_EQ(w.error(), "out.obj: no point cloud writer for '.obj' (known: .ply, .las, .laz, .spbr)");
 }
 
 TEST(ReadPointCloud, ListsExtensionsForHelpTexts) {
     EXPECT_EQ(ReadableExtensions(), (std::vector<std::string_view>{".ply", ".las", ".laz", ".pcd", ".pts", ".ptx",
                                                                   ".xyz", ".txt", ".csv", ".spbr", ".e57"}));
-    EXPECT_EQ(WritableExtensions(), (std::vector<std::string_view>{".ply", ".las", ".spbr"}));
+    EXPECT_EQ(WritableExtensions(), (std::vector<std::string_view>{".ply", ".las", ".laz", ".spbr"}));
 }
 
 TEST(ReadPointCloud, SeveralFilesMergeIntoOneSceneAtTheFirstOrigin) {

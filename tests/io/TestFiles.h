@@ -19,6 +19,7 @@
 
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/ScalarType.h"
+#include "lucent/io/LasReader.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/PlyFormat.h"
 
@@ -183,6 +184,21 @@ inline std::string MakePly(Encoding encoding, const std::vector<TestElement>& el
 
 inline TestElement XyzVertices(std::vector<std::vector<double>> rows, ScalarType type = ScalarType::Float32) {
     return {"vertex", {{"x", type}, {"y", type}, {"z", type}}, std::move(rows)};
+}
+
+// Every point record of a LAS or LAZ file as stored (LAZ decoded), back to back.
+inline std::vector<std::uint8_t> LasRecords(const std::filesystem::path& path) {
+    std::vector<std::uint8_t> all;
+    auto header = ReadLasHeader(path);
+    EXPECT_TRUE(header) << header.error();
+    if (!header) return all;
+    const std::size_t stride = header->recordLength;
+    auto ok = ReadLasRecords(path, [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
+        all.insert(all.end(), r, r + count * stride);
+        return {};
+    }, {});
+    EXPECT_TRUE(ok) << ok.error();
+    return all;
 }
 
 }  // namespace lucent::io::test

@@ -485,6 +485,7 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
             auto bytes = source.View(header.pointDataOffset + block * stride, count * stride, name);
             if (!bytes) return Fail(bytes.error());
             LUCENT_TRY(consume(bytes->data(), count));
+            ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
         }
         return {};
     }
