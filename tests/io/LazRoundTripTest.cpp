@@ -153,6 +153,52 @@ TEST(LazRoundTrip, SynthesisedFormatsZeroToThreeDecodeToTheirRecords) {
     omp_set_num_threads(omp_get_num_procs());
 }
 
+TEST(LazRoundTrip, Las14HeadersVlrsAndEvlrsSurviveConversion) {
+    // LAS 1.4, legacy format 1, a user VLR and a WKT EVLR after the points (after the
+    // chunk table in LAZ): LAS -> LAZ -> LAS keeps each, and the reader finds the WKT.
+    const fs::path dir = fs::path(::testing::TempDir()) / "laz_round_trip";
+    fs::create_directories(dir);
+    const std::size_t count = 60001;
+    const std::vector<std::uint8_t> records = ScanRecords(1, 0, count, 3);
+    LasFileParts parts;
+    parts.header = Header(1, 0, count);
+    parts.header.resize(375, 0);
+    parts.header[25] = 4;
+    Put<std::uint16_t>(parts.header.data() + 94, 375);
+    Put<std::uint64_t>(parts.header.data() + 247, count);
+    const std::uint8_t user[] = {1, 2, 3, 4, 5};
+    parts.vlrs.push_back(MakeVlr("lucent_test", 7, "five bytes", user));
+    const std::string wkt = "PROJCS[\"test\"]";
+    std::vector<std::uint8_t> evlr(60 + wkt.size() + 1, 0);
+    std::memcpy(evlr.data() + 2, "LASF_Projection", 15);
+    Put<std::uint16_t>(evlr.data() + 18, 2112);
+    Put<std::uint64_t>(evlr.data() + 20, wkt.size() + 1);
+    std::memcpy(evlr.data() + 60, wkt.data(), wkt.size());
+    parts.evlrs = evlr;
+    parts.evlrCount = 1;
+    auto writer = LasFileWriter::Create(dir / "v14.las", parts, false, {});
+    ASSERT_TRUE(writer);
+    ASSERT_TRUE(writer->Append(records.data(), count));
+    ASSERT_TRUE(writer->Finish());
+    ASSERT_TRUE(TranscodeLas(dir / "v14.las", dir / "v14.laz", true, {}, {}));
+    ASSERT_TRUE(TranscodeLas(dir / "v14.laz", dir / "v14_back.las", false, {}, {}));
+    EXPECT_TRUE(Records(dir / "v14.laz") == records);
+    EXPECT_TRUE(FileBytes(dir / "v14.las") == FileBytes(dir / "v14_back.las"));
+    for (const char* file : {"v14.las", "v14.laz"}) {
+        SCOPED_TRACE(file);
+        auto back = ReadLasParts(dir / file, {});
+        ASSERT_TRUE(back) << back.error();
+        ASSERT_EQ(back->vlrs.size(), 1u);
+        EXPECT_TRUE(back->vlrs[0] == parts.vlrs[0]);
+        EXPECT_EQ(back->evlrCount, 1u);
+        EXPECT_TRUE(back->evlrs == evlr);
+        auto cloud = ReadLas(dir / file, {});
+        ASSERT_TRUE(cloud) << cloud.error();
+        EXPECT_EQ(cloud->crs.wkt, wkt);
+        EXPECT_EQ(cloud->Size(), count);
+    }
+}
+
 TEST(LazRoundTrip, TinyFilesRoundTrip) {
     const fs::path dir = fs::path(::testing::TempDir()) / "laz_round_trip";
     fs::create_directories(dir);
