@@ -9,7 +9,6 @@
 
 #include "lucent/io/ByteReader.h"
 #include "lucent/io/ByteSource.h"
-#include "lucent/io/LasReader.h"
 #include "lucent/io/laz/ChunkTable.h"
 #include "lucent/io/laz/LaszipVlr.h"
 
@@ -27,21 +26,6 @@ inline std::vector<std::uint8_t> ReferenceRecords(const std::filesystem::path& p
     if (bytes.size() < 100) return {};
     const std::uint32_t offset = Load<std::uint32_t>(bytes.data() + 96);
     return {bytes.begin() + std::ptrdiff_t(std::min<std::size_t>(offset, bytes.size())), bytes.end()};
-}
-
-// The decoded point records of a LAS or LAZ file, as the LAS reader streams them; empty
-// when it fails.
-inline std::vector<std::uint8_t> LasRecords(const std::filesystem::path& path, const ReadOptions& options = {}) {
-    std::vector<std::uint8_t> all;
-    auto header = ReadLasHeader(path);
-    if (!header) return {};
-    const std::size_t stride = header->recordLength;
-    auto ok = ReadLasRecords(path, [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
-        all.insert(all.end(), r, r + count * stride);
-        return {};
-    }, options);
-    if (!ok) return {};
-    return all;
 }
 
 struct LazSample {

@@ -187,7 +187,7 @@ inline TestElement XyzVertices(std::vector<std::vector<double>> rows, ScalarType
 }
 
 // Every point record of a LAS or LAZ file as stored (LAZ decoded), back to back.
-inline std::vector<std::uint8_t> LasRecords(const std::filesystem::path& path) {
+inline std::vector<std::uint8_t> LasRecords(const std::filesystem::path& path, const ReadOptions& options = {}) {
     std::vector<std::uint8_t> all;
     auto header = ReadLasHeader(path);
     EXPECT_TRUE(header) << header.error();
@@ -196,7 +196,7 @@ inline std::vector<std::uint8_t> LasRecords(const std::filesystem::path& path) {
     auto ok = ReadLasRecords(path, [&](const std::uint8_t* r, std::size_t count) -> Result<void> {
         all.insert(all.end(), r, r + count * stride);
         return {};
-    }, {});
+    }, options);
     EXPECT_TRUE(ok) << ok.error();
     return all;
 }

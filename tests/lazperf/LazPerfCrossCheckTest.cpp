@@ -18,6 +18,7 @@
 #include <string>
 
 #include "LazSamples.h"
+#include "TestFiles.h"
 #include "SurveyRecords.h"
 #include "lucent/io/LasFileWriter.h"
 #include "lucent/io/LasReader.h"
