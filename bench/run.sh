@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Prints the figures we report. Usage: bench/run.sh [render|render-e2e|viewer|all] [sizes]
 #   render      Google Benchmark: SPBR L_R=100 vs one opaque z-buffer pass, 1920x1080,
-#               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M)
+#               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M);
+#               then the real L_R=100 pass beside its ceiling (bare projection, 1-pixel
+#               packed min-store) on the same draws of the generated building, natural
+#               density and opacity 0.25, with the ratio per draw (LUCENT_BENCH_SIZE)
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
 #               peak RSS per stage via /usr/bin/time (sizes: E2E_POINTS, default 10000000)
 #   analysis    the orientation pass (sample, clusters, up, planes) next to the normal pass,
@@ -28,6 +31,8 @@ if [[ $what == render || $what == all ]]; then
     awk '/_median/ {print; t[$1]=$2} END {
       for (k in t) if (k ~ /Spbr/) { o=k; sub(/BM_SpbrRepeat100/, "BM_OpaquePass", o);
         if (o in t) printf "ratio SPBR/opaque %s: %.2f\n", k, t[k]/t[o] } }'
+  echo "== the real L_R = 100 pass beside its ceiling on the same draws, ${LUCENT_BENCH_SIZE:-1920x1080}"
+  build/bench/render_cpu/lucent_render_ceiling_bench
 fi
 
 if [[ $what == analysis || $what == all ]]; then
