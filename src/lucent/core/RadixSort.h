@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <omp.h>
@@ -58,6 +59,41 @@ void RadixSortPairs(Keys& keys, Values& values, int keyBits, int threads) {
     }
 }
 
+
+// The same on one thread, for runs that fit in cache (e.g. one bucket of a larger sort):
+// a stable LSD radix sort of the n pairs (keys[i], values[i]) by the low keyBits of the
+// keys, 12 bits per pass, ping-ponging with the caller's scratch of n each. Returns
+// whether the sorted pairs ended in the scratch (true) or in place (false).
+inline bool RadixSortPairsSerial(std::uint64_t* keys, std::uint32_t* values, std::uint64_t* keysScratch,
+                                 std::uint32_t* valuesScratch, std::size_t n, int keyBits) {
+    constexpr int kDigitBits = 12;
+    constexpr std::size_t kBuckets = std::size_t(1) << kDigitBits;
+    constexpr int kMaxPasses = (64 + kDigitBits - 1) / kDigitBits;
+    const int passes = std::min(kMaxPasses, (keyBits + kDigitBits - 1) / kDigitBits);
+    std::vector<std::uint32_t> count(std::size_t(passes) * kBuckets, 0);  // every digit's histogram, one read
+    for (std::size_t i = 0; i < n; ++i)
+        for (int p = 0; p < passes; ++p) ++count[std::size_t(p) * kBuckets + ((keys[i] >> (p * kDigitBits)) & (kBuckets - 1))];
+    bool inScratch = false;
+    for (int p = 0; p < passes; ++p) {
+        std::uint32_t* c = &count[std::size_t(p) * kBuckets];
+        const int shift = p * kDigitBits;
+        if (n == 0 || c[(keys[0] >> shift) & (kBuckets - 1)] == n) continue;  // one digit value for all keys
+        std::uint32_t offset = 0;
+        for (std::size_t b = 0; b < kBuckets; ++b) {
+            const std::uint32_t k = c[b];
+            c[b] = offset;
+            offset += k;
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint32_t at = c[(keys[i] >> shift) & (kBuckets - 1)]++;
+            keysScratch[at] = keys[i];
+            valuesScratch[at] = values[i];
+        }
+        std::swap(keys, keysScratch), std::swap(values, valuesScratch);
+        inScratch = !inScratch;
+    }
+    return inScratch;
+}
 
 constexpr std::uint32_t kNotInOrder = std::numeric_limits<std::uint32_t>::max();
 

@@ -20,6 +20,46 @@ std::int16_t ToSnorm16(float v) {
     return std::int16_t(std::lround(std::clamp(v, -1.f, 1.f) * 32767.f));
 }
 
+// A bucket this small is always sorted on its own (its scratch is at most 1.5 MiB per thread).
+constexpr std::size_t kSmallBucket = std::size_t(1) << 16;
+
+// The Morton code of a position, 16 bits per axis in a box (the same for all parts of a cloud).
+class MortonOfPosition {
+public:
+    static constexpr int kAxisBits = 16;
+    static constexpr int kBits = 3 * kAxisBits;
+    explicit MortonOfPosition(const Bounds& bounds)
+        : lo_(bounds.Empty() ? Eigen::Vector3f::Zero() : bounds.min),
+          scale_(kCells / (bounds.Empty() ? 1.f : std::max(bounds.Extent().maxCoeff(), 1e-30f))) {}
+    std::uint64_t operator()(float x, float y, float z) const {
+        const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale_, 0.f, kCells)); };
+        return MortonCode3(q(x, lo_.x()), q(y, lo_.y()), q(z, lo_.z()));
+    }
+
+private:
+    static constexpr float kCells = float((std::uint32_t(1) << kAxisBits) - 1);
+    Eigen::Vector3f lo_;
+    float scale_;
+};
+
+// items[k] = old items[order[k]] for k < n, moving each item once along the cycles of the
+// permutation (order is consumed).
+void PermuteInPlace(Splat* items, std::uint32_t* order, std::size_t n) {
+    for (std::size_t start = 0; start < n; ++start) {
+        if (order[start] == start) continue;
+        const Splat first = items[start];
+        std::size_t at = start;
+        while (order[at] != start) {
+            const std::size_t from = order[at];
+            items[at] = items[from];
+            order[at] = std::uint32_t(at);
+            at = from;
+        }
+        items[at] = first;
+        order[at] = std::uint32_t(at);
+    }
+}
+
 }  // namespace
 
 std::size_t SplatBuffer::DrawCount() const {
@@ -124,64 +164,9 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     // Sorted by (bucket, Morton code of the position, input order): nearby points, nearby
     // pixels, warm cache lines. The Morton code has 16 bits per axis in a box all parts
     // of a cloud share, so the order never depends on which points a part holds.
-    constexpr int kAxisBits = 16;
-    const Bounds bounds = part.mortonBounds ? *part.mortonBounds : ComputeBounds(cloud);
-    const Eigen::Vector3f lo = bounds.Empty() ? Eigen::Vector3f::Zero() : bounds.min;
-    const float extent = bounds.Empty() ? 1.f : std::max(bounds.Extent().maxCoeff(), 1e-30f);
-    const int bucketBits = std::max(1, int(std::bit_width(bucketCount)));
-    const float cells = float((std::uint32_t(1) << kAxisBits) - 1);
-    const float scale = cells / extent;
-    auto mortonOf = [&](std::size_t i) {
-        const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale, 0.f, cells)); };
-        return MortonCode3(q(cloud.x[i], lo.x()), q(cloud.y[i], lo.y()), q(cloud.z[i], lo.z()));
-    };
-    // One key when the bucket fits above the Morton code's 48 bits; otherwise the Morton
-    // code first and the bucket second (LSD order: the same result).
-    const bool oneKey = bucketBits <= 64 - 3 * kAxisBits;
-    // The stored points in input order (each thread's slice after the slices before it).
-    std::vector<std::size_t> storedBefore(std::size_t(threads) + 1, 0);
-    for (int t = 0; t < threads; ++t)
-        storedBefore[std::size_t(t) + 1] = storedBefore[std::size_t(t)] + (sliceOf(t).second - sliceOf(t).first) -
-                                           perThread[std::size_t(t)][bucketCount];
-    LargeVector<std::uint64_t> keys(stored);
-    LargeVector<std::uint32_t> order(stored);
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-    for (int t = 0; t < threads; ++t) {
-        const auto [begin, end] = sliceOf(t);
-        std::size_t k = storedBefore[std::size_t(t)];
-        for (std::size_t i = begin; i < end; ++i) {
-            if (bucketOfPoint[i] == bucketCount) continue;
-            order[k] = std::uint32_t(i);
-            keys[k] = (oneKey ? std::uint64_t(bucketOfPoint[i]) << (3 * kAxisBits) : 0) | mortonOf(i);
-            ++k;
-        }
-    }
-    if (cancelled()) return SplatBuffer{};
-    RadixSortPairs(keys, order, oneKey ? bucketBits + 3 * kAxisBits : 3 * kAxisBits, omp_get_max_threads());
-    if (!oneKey) {
-        if (cancelled()) return SplatBuffer{};
-#pragma omp parallel for schedule(static) num_threads(threads)
-        for (std::size_t k = 0; k < stored; ++k) keys[k] = bucketOfPoint[order[k]];
-        RadixSortPairs(keys, order, bucketBits, omp_get_max_threads());
-    }
-    LargeVector<std::uint32_t>().swap(bucketOfPoint);
-    LargeVector<std::uint64_t>().swap(keys);
-    if (cancelled()) return SplatBuffer{};
-    ReportProgress(progress, "ordering points", 0.8);
-
-    // Each input point's place in the buffer (kNotInOrder for m = 0), so the splats are
-    // written by scattering in input order: gathering in buffer order cost a random read
-    // per column (7 per point: 18 s instead of a few at 100M points).
-    const LargeVector<std::uint32_t> slot = InverseOrder(order, n, threads);
-    LargeVector<std::uint32_t>().swap(order);
-    if (cancelled()) return SplatBuffer{};
-    ReportProgress(progress, "ordering points", 0.9);
-
-    buffer.splats.resize(stored);
+    const MortonOfPosition morton(part.mortonBounds ? *part.mortonBounds : ComputeBounds(cloud));
     const bool colour = cloud.HasColour(), normals = cloud.HasNormals();
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::size_t i = 0; i < n; ++i) {
-        if (slot[i] == kNotInOrder) continue;
+    auto splatOf = [&](std::size_t i) {
         Splat s;
         s.x = cloud.x[i], s.y = cloud.y[i], s.z = cloud.z[i];
         s.rgba = colour ? cloud.rgba[i] : PackRgb(255, 255, 255);
@@ -192,7 +177,107 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         }
         s.unused = 0;
         s.drawKey = PointDrawKey(idOf(i));
-        buffer.splats[slot[i]] = s;
+        return s;
+    };
+    std::size_t largestBucket = 0;
+    for (std::size_t b = 0; b < bucketCount; ++b) largestBucket = std::max(largestBucket, bucketStart[b + 1] - bucketStart[b]);
+    // Per bucket, each thread sorts in its own scratch of 24 bytes per point of the largest
+    // bucket; allowed up to 4 bytes per stored point in all (so the peak stays that of the
+    // splats and the bucket of each point), else one sort of every stored point.
+    const std::size_t scratchPerPoint = 2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
+    const bool perBucket = largestBucket <= kSmallBucket ||
+                           largestBucket * scratchPerPoint * std::size_t(threads) <= 4 * stored;
+    buffer.splats.resize(stored);
+    if (perBucket) {
+        // Written bucket by bucket in input order (each slice after the slices before it):
+        // the writes go to one stream per bucket, not one random place per point.
+        std::vector<std::size_t> next(bucketStart.begin(), bucketStart.end() - 1);
+        for (auto& counts : perThread)  // each slice's count becomes its first place
+            for (std::size_t b = 0; b < bucketCount; ++b) {
+                const std::size_t k = counts[b];
+                counts[b] = next[b];
+                next[b] += k;
+            }
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+        for (int t = 0; t < threads; ++t) {
+            auto& at = perThread[std::size_t(t)];
+            const auto [begin, end] = sliceOf(t);
+            for (std::size_t i = begin; i < end; ++i) {
+                const std::uint32_t b = bucketOfPoint[i];
+                if (b == bucketCount) continue;
+                buffer.splats[at[b]++] = splatOf(i);
+            }
+        }
+        LargeVector<std::uint32_t>().swap(bucketOfPoint);
+        if (cancelled()) return SplatBuffer{};
+        ReportProgress(progress, "ordering points", 0.6);
+        // Each bucket sorted by Morton code, stably (its points are in input order), and
+        // permuted in place.
+        std::vector<LargeVector<std::uint64_t>> keys(static_cast<std::size_t>(threads));
+        std::vector<LargeVector<std::uint32_t>> order(static_cast<std::size_t>(threads));
+        for (int t = 0; t < threads; ++t) keys[std::size_t(t)].resize(2 * largestBucket), order[std::size_t(t)].resize(2 * largestBucket);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+        for (std::size_t b = 0; b < bucketCount; ++b) {
+            const std::size_t first = bucketStart[b], count = bucketStart[b + 1] - first;
+            if (count < 2) continue;
+            const std::size_t t = std::size_t(omp_get_thread_num());
+            std::uint64_t* key = keys[t].data();
+            std::uint32_t* index = order[t].data();
+            Splat* splats = buffer.splats.data() + first;
+            for (std::size_t k = 0; k < count; ++k) key[k] = morton(splats[k].x, splats[k].y, splats[k].z), index[k] = std::uint32_t(k);
+            if (RadixSortPairsSerial(key, index, key + largestBucket, index + largestBucket, count, MortonOfPosition::kBits))
+                index += largestBucket;
+            PermuteInPlace(splats, index, count);
+        }
+    } else {
+        // One bucket holds much of the buffer (few subsets): one parallel sort of every
+        // stored point by (bucket, Morton code), then a scatter in input order.
+        const int bucketBits = std::max(1, int(std::bit_width(bucketCount)));
+        // One key when the bucket fits above the Morton code's 48 bits; otherwise the Morton
+        // code first and the bucket second (LSD order: the same result).
+        const bool oneKey = bucketBits <= 64 - MortonOfPosition::kBits;
+        // The stored points in input order (each thread's slice after the slices before it).
+        std::vector<std::size_t> storedBefore(std::size_t(threads) + 1, 0);
+        for (int t = 0; t < threads; ++t)
+            storedBefore[std::size_t(t) + 1] = storedBefore[std::size_t(t)] + (sliceOf(t).second - sliceOf(t).first) -
+                                               perThread[std::size_t(t)][bucketCount];
+        LargeVector<std::uint64_t> keys(stored);
+        LargeVector<std::uint32_t> order(stored);
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+        for (int t = 0; t < threads; ++t) {
+            const auto [begin, end] = sliceOf(t);
+            std::size_t k = storedBefore[std::size_t(t)];
+            for (std::size_t i = begin; i < end; ++i) {
+                if (bucketOfPoint[i] == bucketCount) continue;
+                order[k] = std::uint32_t(i);
+                keys[k] = (oneKey ? std::uint64_t(bucketOfPoint[i]) << MortonOfPosition::kBits : 0) |
+                          morton(cloud.x[i], cloud.y[i], cloud.z[i]);
+                ++k;
+            }
+        }
+        if (cancelled()) return SplatBuffer{};
+        RadixSortPairs(keys, order, oneKey ? bucketBits + MortonOfPosition::kBits : MortonOfPosition::kBits, threads);
+        if (!oneKey) {
+            if (cancelled()) return SplatBuffer{};
+#pragma omp parallel for schedule(static) num_threads(threads)
+            for (std::size_t k = 0; k < stored; ++k) keys[k] = bucketOfPoint[order[k]];
+            RadixSortPairs(keys, order, bucketBits, threads);
+        }
+        LargeVector<std::uint32_t>().swap(bucketOfPoint);
+        LargeVector<std::uint64_t>().swap(keys);
+        if (cancelled()) return SplatBuffer{};
+        ReportProgress(progress, "ordering points", 0.8);
+
+        // Each input point's place in the buffer (kNotInOrder for m = 0), so the splats are
+        // written by scattering in input order: gathering in buffer order cost a random read
+        // per column (7 per point: 18 s instead of a few at 100M points).
+        const LargeVector<std::uint32_t> slot = InverseOrder(order, n, threads);
+        LargeVector<std::uint32_t>().swap(order);
+        if (cancelled()) return SplatBuffer{};
+        ReportProgress(progress, "ordering points", 0.9);
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (std::size_t i = 0; i < n; ++i)
+            if (slot[i] != kNotInOrder) buffer.splats[slot[i]] = splatOf(i);
     }
     for (std::size_t g = 0; g < buffer.groups.size(); ++g)
         buffer.groups[g].bucketStart.assign(bucketStart.begin() + std::ptrdiff_t(g * lr),
