@@ -28,6 +28,23 @@ void BM_NeighbourGridBuild(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// The default radius from the points around its sample (what DefaultRadius does) beside
+// the same answer from a grid of every point (what it did).
+void BM_DefaultRadius(benchmark::State& state) {
+    const ScanScene& scene = SceneOf(std::size_t(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(index::DefaultRadius(scene.cloud));
+    state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_DefaultRadiusFullGrid(benchmark::State& state) {
+    const ScanScene& scene = SceneOf(std::size_t(state.range(0)));
+    for (auto _ : state) {
+        auto grid = index::NeighbourGrid::Build(scene.cloud, scene.radius);
+        benchmark::DoNotOptimize(index::DefaultRadius(*grid, scene.cloud));
+    }
+    state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
 void RunNormals(benchmark::State& state, index::NormalOptions options, bool giveRadius) {
     const ScanScene& scene = SceneOf(std::size_t(state.range(0)));
     if (giveRadius) options.radius = scene.radius;
@@ -60,6 +77,8 @@ void BM_SolveSymmetricEigen(benchmark::State& state) {
 }
 
 BENCHMARK(BM_NeighbourGridBuild)->Arg(1'000'000)->Arg(10'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultRadius)->Arg(1'000'000)->Arg(10'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultRadiusFullGrid)->Arg(1'000'000)->Arg(10'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EstimateNormalsRadius)->Arg(1'000'000)->Arg(10'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EstimateNormalsDefaultRadius)->Arg(1'000'000)->Arg(10'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EstimateNormalsRadiusMax30)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();

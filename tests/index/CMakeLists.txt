@@ -1,5 +1,5 @@
 lucent_add_test(index
-  SOURCES NeighbourGridTest.cpp SymmetricEigenTest.cpp NormalEstimationTest.cpp
+  SOURCES NeighbourGridTest.cpp SymmetricEigenTest.cpp NormalEstimationTest.cpp KthDistanceNearQueriesTest.cpp
   LIBS lucent::index lucent::io)
 
 if(TARGET lucent)

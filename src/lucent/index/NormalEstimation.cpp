@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 #include <omp.h>
 
+#include "lucent/index/KthDistanceNearQueries.h"
 #include "lucent/index/SymmetricEigen.h"
 
 namespace lucent::index {
@@ -383,6 +384,13 @@ double DefaultRadius(const PointCloud& cloud, std::uint64_t seed, int threads, c
     const std::size_t finite = CountFinite(cloud, threads);
     if (finite < 2) return 0;
     const double cellSize = GuessNeighbourDistance(cloud, finite, kDefaultRadiusNeighbour, threads);
+    if (finite > kDefaultRadiusSamples) {
+        // Only the points around the sample, not a grid of every point; the same answer.
+        const std::vector<std::uint32_t> sample = DefaultRadiusSample(cloud, finite, seed);
+        if (const auto median = MedianKthDistanceNearQueries(cloud, sample, kDefaultRadiusNeighbour, 2 * cellSize, threads))
+            return *median;
+        if (IsCancelled(cancel)) return 0;
+    }
     auto grid = NeighbourGrid::Build(cloud, cellSize, threads, {}, cancel);
     if (IsCancelled(cancel)) return 0;
     if (!grid) grid = NeighbourGrid::Build(cloud, double(ComputeBounds(cloud).Extent().maxCoeff()) / 1000, threads, {}, cancel);
