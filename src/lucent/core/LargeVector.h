@@ -2,7 +2,8 @@
 // An allocator for large per-point and per-pixel arrays: allocations of 4 MiB and more
 // are aligned to 2 MiB and marked MADV_HUGEPAGE (Linux), which cuts page faults by 512x
 // (on this project's VMs a first-touch fault per 4 KiB page cost more than the work on
-// the data); and resize leaves new elements uninitialised, so use it only for arrays
+// the data), and come from RecycledMemory, which keeps the pages of freed blocks for the
+// next ones; and resize leaves new elements uninitialised, so use it only for arrays
 // written in full before they are read (assign(n, v) still fills).
 #include <cstddef>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 #include <new>
 #include <utility>
 #include <vector>
+
+#include "lucent/core/RecycledMemory.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -30,17 +33,11 @@ struct HugePageAllocator {
     T* allocate(std::size_t n) {
         const std::size_t bytes = n * sizeof(T);
         if (bytes < kThreshold) return static_cast<T*>(::operator new(bytes));
-        const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-        void* p = std::aligned_alloc(kHugePage, rounded);
-        if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-        ::madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure changes nothing
-#endif
-        return static_cast<T*>(p);
+        return static_cast<T*>(AllocateRecycled(bytes));  // huge pages, and pages already touched
     }
     void deallocate(T* p, std::size_t n) {
         if (n * sizeof(T) < kThreshold) ::operator delete(p);
-        else std::free(p);
+        else FreeRecycled(p, n * sizeof(T));
     }
     template <class U>
     void construct(U* p) noexcept {

@@ -33,6 +33,21 @@ int BitsFor(std::int32_t count) {  // bits needed for values 0 .. count - 1
     return bits;
 }
 
+// Points of a run of quantised positions within sqrt(rSquared) of -(ox, oy, oz). AVX2
+// (8 lanes) where the CPU has it; no FMA in either clone, so both count the same points.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+std::uint32_t CountInRun(const std::uint16_t* qx, const std::uint16_t* qy, const std::uint16_t* qz, std::uint32_t n,
+                         float ox, float oy, float oz, float rSquared) {
+    std::uint32_t count = 0;
+    for (std::uint32_t t = 0; t < n; ++t) {
+        const float ex = float(qx[t]) + ox, ey = float(qy[t]) + oy, ez = float(qz[t]) + oz;
+        count += ex * ex + ey * ey + ez * ez <= rSquared;
+    }
+    return count;
+}
+
 }  // namespace
 
 Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellSize, int threads,
@@ -129,17 +144,30 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     if (IsCancelled(cancel)) return Fail("cancelled");
     ReportProgress(progress, stage, 0.6);
 
-    // Cells: runs of equal keys.
-    std::size_t cellCount = 1;
-    for (std::size_t s = 1; s < indexed; ++s) cellCount += keys[s] != keys[s - 1];
-    grid.cellKeys_.reserve(cellCount);
-    grid.cellStart_.reserve(cellCount + 1);
-    for (std::size_t s = 0; s < indexed; ++s)
-        if (s == 0 || keys[s] != keys[s - 1]) {
-            grid.cellKeys_.push_back(keys[s]);
-            grid.cellStart_.push_back(std::uint32_t(s));
-        }
-    grid.cellStart_.push_back(std::uint32_t(indexed));
+    // Cells: runs of equal keys, counted then written slice by slice.
+    std::vector<std::size_t> cellsBefore(std::size_t(threads) + 1, 0);
+    const auto startsCell = [&](std::size_t s) { return s == 0 || keys[s] != keys[s - 1]; };
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int slice = 0; slice < threads; ++slice) {
+        const std::size_t t = std::size_t(slice);
+        const std::size_t begin = indexed * t / std::size_t(threads), end = indexed * (t + 1) / std::size_t(threads);
+        std::size_t cells = 0;
+        for (std::size_t s = begin; s < end; ++s) cells += startsCell(s);
+        cellsBefore[t + 1] = cells;
+    }
+    for (int t = 0; t < threads; ++t) cellsBefore[std::size_t(t) + 1] += cellsBefore[std::size_t(t)];
+    const std::size_t cellCount = cellsBefore[std::size_t(threads)];
+    grid.cellKeys_.resize(cellCount);
+    grid.cellStart_.resize(cellCount + 1);
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int slice = 0; slice < threads; ++slice) {
+        const std::size_t t = std::size_t(slice);
+        const std::size_t begin = indexed * t / std::size_t(threads), end = indexed * (t + 1) / std::size_t(threads);
+        std::size_t c = cellsBefore[t];
+        for (std::size_t s = begin; s < end; ++s)
+            if (startsCell(s)) grid.cellKeys_[c] = keys[s], grid.cellStart_[c] = std::uint32_t(s), ++c;
+    }
+    grid.cellStart_[cellCount] = std::uint32_t(indexed);
     decltype(keys)().swap(keys);
 
     for (std::size_t c = 0; c < cellCount; ++c) {
@@ -162,26 +190,34 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     if (IsCancelled(cancel)) return Fail("cancelled");
     ReportProgress(progress, stage, 0.7);
 
-    // Quantised positions within each cell, in sorted order, written by scattering in
-    // input order (see InverseOrder).
-    const LargeVector<std::uint32_t> slot = InverseOrder(order, n, threads);
-    if (IsCancelled(cancel)) return Fail("cancelled");
-    grid.qx_.resize(indexed), grid.qy_.resize(indexed), grid.qz_.resize(indexed);
+    // Quantised positions within each cell: packed per point in input order (reading the
+    // columns front to back), then gathered in sorted order, one read per point (reading
+    // the three columns there waited on three; scattering needed the inverse order first).
+    LargeVector<std::uint64_t> packed(n);
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t s = slot[i];
-        if (s == kNotInOrder) continue;
         // The cell as its key was made (CellOf, clamped to the grid), inline.
         const float p[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
         const std::int32_t last[3] = {cellsPerAxis.x - 1, cellsPerAxis.y - 1, cellsPerAxis.z - 1};
-        std::uint16_t q[3];
+        std::uint64_t q = 0;
+        if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {  // left out of the grid
+            packed[i] = 0;
+            continue;
+        }
         for (int a = 0; a < 3; ++a) {
             const double t = (double(p[a]) - grid.min_[a]) * invCell;
             const double cell = std::clamp(std::floor(t), 0.0, double(last[a]));
             const double u = t - cell;
-            q[a] = std::uint16_t(std::clamp(std::floor(u * double(kQuantSteps)), 0.0, double(kQuantSteps) - 1));
+            q |= std::uint64_t(std::clamp(std::floor(u * double(kQuantSteps)), 0.0, double(kQuantSteps) - 1)) << (16 * a);
         }
-        grid.qx_[s] = q[0], grid.qy_[s] = q[1], grid.qz_[s] = q[2];
+        packed[i] = q;
+    }
+    if (IsCancelled(cancel)) return Fail("cancelled");
+    grid.qx_.resize(indexed), grid.qy_.resize(indexed), grid.qz_.resize(indexed);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t s = 0; s < indexed; ++s) {
+        const std::uint64_t q = packed[order[s]];
+        grid.qx_[s] = std::uint16_t(q), grid.qy_[s] = std::uint16_t(q >> 16), grid.qz_[s] = std::uint16_t(q >> 32);
     }
     grid.sortedToOriginal_ = std::move(order);
     ReportProgress(progress, stage, 1.0);
@@ -272,10 +308,7 @@ std::uint32_t NeighbourGrid::CountWithin(std::size_t cell, std::uint32_t s, doub
     ForEachCellAround(cell, 1, [&](std::size_t other, int dx, int dy, int dz) {
         const float ox = float(dx) * steps - px, oy = float(dy) * steps - py, oz = float(dz) * steps - pz;
         const std::uint32_t begin = cellStart_[other], end = cellStart_[other + 1];
-        for (std::uint32_t t = begin; t < end; ++t) {
-            const float ex = float(qx_[t]) + ox, ey = float(qy_[t]) + oy, ez = float(qz_[t]) + oz;
-            count += ex * ex + ey * ey + ez * ez <= rSquared;
-        }
+        count += CountInRun(&qx_[begin], &qy_[begin], &qz_[begin], end - begin, ox, oy, oz, rSquared);
     });
     return count;
 }

@@ -10,6 +10,7 @@
 #include "lucent/analysis/SceneLights.h"
 #include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
+#include "lucent/core/RecycledMemory.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/pipelines/SceneAnalysis.h"
 #include "lucent/spbr/OpacityControl.h"
@@ -438,6 +439,7 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.storedSplats = out.buffer.splats.size();
     report.draws = out.buffer.DrawCount();
     report.bufferBytes = out.buffer.MemoryBytes();
+    ReleaseRecycledMemory();  // the preparation's temporaries: a viewer holds the buffer for long
     report.secondsPrepare = SecondsSince(start);
     return out;
 }

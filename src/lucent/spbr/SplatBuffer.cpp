@@ -42,24 +42,6 @@ private:
     float scale_;
 };
 
-// items[k] = old items[order[k]] for k < n, moving each item once along the cycles of the
-// permutation (order is consumed).
-void PermuteInPlace(Splat* items, std::uint32_t* order, std::size_t n) {
-    for (std::size_t start = 0; start < n; ++start) {
-        if (order[start] == start) continue;
-        const Splat first = items[start];
-        std::size_t at = start;
-        while (order[at] != start) {
-            const std::size_t from = order[at];
-            items[at] = items[from];
-            order[at] = std::uint32_t(at);
-            at = from;
-        }
-        items[at] = first;
-        order[at] = std::uint32_t(at);
-    }
-}
-
 }  // namespace
 
 std::size_t SplatBuffer::DrawCount() const {
@@ -181,10 +163,10 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     };
     std::size_t largestBucket = 0;
     for (std::size_t b = 0; b < bucketCount; ++b) largestBucket = std::max(largestBucket, bucketStart[b + 1] - bucketStart[b]);
-    // Per bucket, each thread sorts in its own scratch of 24 bytes per point of the largest
+    // Per bucket, each thread sorts in its own scratch of 52 bytes per point of the largest
     // bucket; allowed up to 4 bytes per stored point in all (so the peak stays that of the
     // splats and the bucket of each point), else one sort of every stored point.
-    const std::size_t scratchPerPoint = 2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t);
+    const std::size_t scratchPerPoint = 2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t) + sizeof(Splat);
     const bool perBucket = largestBucket <= kSmallBucket ||
                            largestBucket * scratchPerPoint * std::size_t(threads) <= 4 * stored;
     buffer.splats.resize(stored);
@@ -211,11 +193,14 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         LargeVector<std::uint32_t>().swap(bucketOfPoint);
         if (cancelled()) return SplatBuffer{};
         ReportProgress(progress, "ordering points", 0.6);
-        // Each bucket sorted by Morton code, stably (its points are in input order), and
-        // permuted in place.
+        // Each bucket sorted by Morton code, stably (its points are in input order).
         std::vector<LargeVector<std::uint64_t>> keys(static_cast<std::size_t>(threads));
         std::vector<LargeVector<std::uint32_t>> order(static_cast<std::size_t>(threads));
-        for (int t = 0; t < threads; ++t) keys[std::size_t(t)].resize(2 * largestBucket), order[std::size_t(t)].resize(2 * largestBucket);
+        std::vector<LargeVector<Splat>> sorted(static_cast<std::size_t>(threads));
+        for (int t = 0; t < threads; ++t) {
+            keys[std::size_t(t)].resize(2 * largestBucket), order[std::size_t(t)].resize(2 * largestBucket);
+            sorted[std::size_t(t)].resize(largestBucket);
+        }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
         for (std::size_t b = 0; b < bucketCount; ++b) {
             const std::size_t first = bucketStart[b], count = bucketStart[b + 1] - first;
@@ -227,7 +212,11 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
             for (std::size_t k = 0; k < count; ++k) key[k] = morton(splats[k].x, splats[k].y, splats[k].z), index[k] = std::uint32_t(k);
             if (RadixSortPairsSerial(key, index, key + largestBucket, index + largestBucket, count, MortonOfPosition::kBits))
                 index += largestBucket;
-            PermuteInPlace(splats, index, count);
+            // Gathered into scratch and copied back: independent reads, where following
+            // the permutation's cycles in place waited on each read in turn.
+            Splat* out = sorted[t].data();
+            for (std::size_t k = 0; k < count; ++k) out[k] = splats[index[k]];
+            std::copy_n(out, count, splats);
         }
     } else {
         // One bucket holds much of the buffer (few subsets): one parallel sort of every
