@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "lucent/core/Random.h"
+#include "lucent/render_cpu/StochasticRenderer.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -139,6 +140,31 @@ TEST(RenderPipeline, ReusesACachedDensityEstimate) {
 }
 
 // The library's defaults are the CLI's: opacity control at 0.25, front light in view space.
+TEST(RenderPipeline, AnotherLightOrBackgroundRendersFromThePreparedBufferAsAFreshRenderWould) {
+    RenderRequest r;
+    r.width = 96, r.height = 64, r.repeat = 8, r.threads = 2;
+    auto cloud = PrepareCloud(Box(20000), r);
+    ASSERT_TRUE(cloud);
+    auto prepared = PrepareRender(*cloud, r);
+    ASSERT_TRUE(prepared);
+    RenderRequest other = r;
+    other.light.direction = {0.6, -0.3, 0.7};
+    other.light.space = shading::LightSpace::World;
+    other.background = {0.2f, 0.3f, 0.4f};
+    other.kd = 0.5f, other.ka = 0.5f;
+    auto frame = FrameFor(*cloud, *prepared, other, prepared->report.camera);
+    ASSERT_TRUE(frame);
+    render_cpu::StochasticRenderer renderer(prepared->buffer);
+    const ImageRGB reused = renderer.Render(*frame);
+    auto fresh = RenderCloud(Box(20000), other);
+    ASSERT_TRUE(fresh);
+    EXPECT_EQ(reused.rgb, fresh->image.rgb);
+    // ... and differs from the first light's image, so the light did change.
+    EXPECT_NE(reused.rgb, renderer.Render(prepared->frame).rgb);
+    other.kd = -1;
+    EXPECT_FALSE(FrameFor(*cloud, *prepared, other, prepared->report.camera));
+}
+
 TEST(RenderPipeline, DefaultsAreThoseOfLucentRender) {
     const RenderRequest r;
     ASSERT_TRUE(r.opacity.has_value());

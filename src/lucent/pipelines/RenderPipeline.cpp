@@ -444,6 +444,17 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     return out;
 }
 
+Result<spbr::FrameSettings> FrameFor(const PreparedCloud& cloud, const PreparedRender& prepared,
+                                     const RenderRequest& request, const camera::Camera& camera) {
+    LUCENT_TRY(Validate(request));
+    RenderRequest r = request;
+    r.up = cloud.up;
+    LUCENT_TRY(ResolveNamedLight(cloud, camera, r.light));
+    spbr::FrameSettings frame = MakeFrameSettings(r, camera, prepared.frame.crossSection);
+    frame.seed = prepared.frame.seed;  // the buffer's subsets and splat sizes were drawn with it
+    return frame;
+}
+
 Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer) {
     if (backend == Backend::Cpu)
         return std::unique_ptr<spbr::ProgressiveRenderer>(std::make_unique<render_cpu::StochasticRenderer>(buffer));

@@ -162,6 +162,15 @@ struct PreparedRender {
 // opacity control) and said in one note through job.warn.
 Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
 
+// The frame settings of another view of a prepared render, without preparing again (a
+// light sweep, an orbit, a Python caller changing the light): `request`'s light (a named
+// one resolved with the prepared cloud's up and orientations for `camera`), k_d, k_a,
+// background, shading on or off and threads, for `camera`; the seed and the fixed
+// cross-section s stay the prepared ones, so the opacity is the one prepared. Checks the
+// request as Validate does.
+Result<spbr::FrameSettings> FrameFor(const PreparedCloud& cloud, const PreparedRender& prepared,
+                                     const RenderRequest& request, const camera::Camera& camera);
+
 // A progressive renderer of the request's back end over `buffer` (which must outlive
 // it). Gpu needs a current GL 3.3 context (see RenderCloud) or fails. The thread count
 // comes with each frame's settings.
