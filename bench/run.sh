@@ -6,7 +6,8 @@
 #               packed min-store) on the same draws of the generated building, natural
 #               density and opacity 0.25, with the ratio per draw (LUCENT_BENCH_SIZE)
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
-#               peak RSS per stage via /usr/bin/time (sizes: E2E_POINTS, default 10000000)
+#               peak RSS per stage via /usr/bin/time, then the preparation stage by stage
+#               (sizes: E2E_POINTS, default 10000000)
 #   analysis    the orientation pass (sample, clusters, up, planes) next to the normal pass,
 #               on the scanned-building-like cloud (LUCENT_BENCH_POINTS, default 1M,10M)
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
@@ -91,5 +92,7 @@ if [[ $what == render-e2e || $what == all ]]; then
     [ -f "$ply" ] || measure "generate --normals" $lucent generate building --points "$n" --normals -o "$ply" --quiet
     measure "render natural density" $lucent render "$ply" -o "$tmp/natural.png" --size 1920x1080 --repeat 100 --natural-density -q
     measure "render --opacity 0.25 (default)" $lucent render "$ply" -o "$tmp/opacity.png" --size 1920x1080 --repeat 100 -q
+    echo "-- stage by stage (wall and process CPU seconds), opacity 0.25"
+    build/bench/pipelines/lucent_prepare_stages_bench "$ply"
   done
 fi
