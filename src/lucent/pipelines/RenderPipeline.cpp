@@ -11,6 +11,7 @@
 #include "lucent/figures/ScaleBar.h"
 #include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
+#include "lucent/core/RecycledMemory.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/pipelines/SceneAnalysis.h"
 #include "lucent/spbr/OpacityControl.h"
@@ -542,8 +543,20 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.storedSplats = out.buffer.splats.size();
     report.draws = out.buffer.DrawCount();
     report.bufferBytes = out.buffer.MemoryBytes();
+    ReleaseRecycledMemory();  // the preparation's temporaries: a viewer holds the buffer for long
     report.secondsPrepare = SecondsSince(start);
     return out;
+}
+
+Result<spbr::FrameSettings> FrameFor(const PreparedCloud& cloud, const PreparedRender& prepared,
+                                     const RenderRequest& request, const camera::Camera& camera) {
+    LUCENT_TRY(Validate(request));
+    RenderRequest r = request;
+    r.up = cloud.up;
+    LUCENT_TRY(ResolveNamedLight(cloud, camera, r.light));
+    spbr::FrameSettings frame = MakeFrameSettings(r, camera, prepared.frame.crossSection);
+    frame.seed = prepared.frame.seed;  // the buffer's subsets and splat sizes were drawn with it
+    return frame;
 }
 
 Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend, const spbr::SplatBuffer& buffer) {
