@@ -49,7 +49,7 @@ install(FILES ${CMAKE_BINARY_DIR}/lucent.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/
 # Man pages made from the CLI's own --help by help2man (when installed): lucent(1) and
 # lucent-SUBCOMMAND(1) for each subcommand.
 find_program(HELP2MAN help2man)
-set(LUCENT_SUBCOMMANDS generate info convert normals planes render view)
+set(LUCENT_SUBCOMMANDS generate info convert normals planes render view animate)
 if(HELP2MAN)
   set(_pages "")
   set(_mandir ${CMAKE_BINARY_DIR}/man)

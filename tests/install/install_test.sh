@@ -14,7 +14,7 @@ grep -q '^lucent [0-9]' "$work/version"
 grep -q 'Python: ' "$work/version"
 test -f "$prefix/share/bash-completion/completions/lucent"
 if command -v help2man > /dev/null; then
-  for page in lucent lucent-render lucent-normals lucent-planes; do
+  for page in lucent lucent-render lucent-normals lucent-planes lucent-animate; do
     test -s "$prefix/share/man/man1/$page.1" || { echo "missing man page $page.1"; exit 1; }
   done
   grep -qF 'light\-space' "$prefix/share/man/man1/lucent-render.1"  # help2man escapes hyphens
