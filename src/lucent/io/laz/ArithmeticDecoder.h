@@ -53,9 +53,12 @@ public:
         const std::uint32_t* dist = m.distribution_.data();
         if (m.tableSize_ != 0) {
             const std::uint32_t dv = value_ / (length_ >>= kSymbolLengthShift);
+            // dv may pass 2^15 by up to 2^15 / 2^9 (length's remainder below the shift):
+            // that is the last symbol, which the table's last slots name. Far beyond, the
+            // value has left the interval: a corrupt stream.
             std::uint32_t t = dv >> m.tableShift_;
-            if (t > m.tableSize_) {  // only a corrupt stream puts the value past the interval
-                failed_ = true;
+            if (t > m.tableSize_) {
+                if (dv >= (2u << kSymbolLengthShift)) failed_ = true;
                 t = m.tableSize_;
             }
             symbol = m.decoderTable_[t];

@@ -6,7 +6,8 @@
 // and later ones cost little. Every constant here is part of the file format: a LAZ
 // stream decodes only if both sides recompute identical distributions at identical times.
 //
-// A SymbolModel of n symbols takes (2n + table) * 4 bytes (a 256-symbol model ~2.2 KB).
+// A SymbolModel of n symbols takes (2n + table) * 4 bytes, the table 2n slots above 16
+// symbols (a 256-symbol model ~4 KB).
 // Not thread safe; one model belongs to one chunk's coder at a time.
 #include <cstdint>
 #include <vector>
