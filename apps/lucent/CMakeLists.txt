@@ -11,6 +11,7 @@ add_executable(lucent
   ConvertCommand.cpp
   ViewCommand.cpp
   PlanesCommand.cpp
+  AnimateCommand.cpp
 )
 target_link_libraries(lucent PRIVATE
   lucent::core
@@ -20,8 +21,9 @@ target_link_libraries(lucent PRIVATE
   lucent::pipelines
   lucent::scene
   lucent::analysis
+  lucent::figures
   nlohmann_json::nlohmann_json
-  CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
+  lucent_version CLI11::CLI11 fmt::fmt lucent_warnings lucent_opt)
 if(LUCENT_VIEWER)
   target_link_libraries(lucent PRIVATE lucent::viewer lucent::render_gpu)
   target_compile_definitions(lucent PRIVATE LUCENT_HAVE_VIEWER)

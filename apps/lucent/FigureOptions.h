@@ -1,28 +1,13 @@
 #pragma once
-// The figure options of `lucent render` and `lucent view`: clip boxes, slabs and section
-// planes (pipelines/Clipping.h) and edge highlighting (spbr/EdgeHighlight.h), registered
-// with the other render options.
-#include <string>
-#include <vector>
-
+// The clip and edge flags of `lucent render` and `lucent view` (pipelines/Clipping.h,
+// spbr/EdgeHighlight.h), registered with the other render options; the library's
+// ParseRenderOptions reads what they fill.
 #include <CLI/CLI.hpp>
 
-#include "lucent/core/Result.h"
-#include "lucent/pipelines/RenderPipeline.h"
+#include "lucent/pipelines/RenderOptions.h"
 
 namespace lucent::cli {
 
-struct FigureOptionArgs {
-    std::vector<std::string> clipBoxes, clipSlabs, sections;
-    bool clipInvert = false;
-    bool edges = false;
-    double edgeStrength = spbr::EdgeHighlight{}.strength, edgeThreshold = spbr::EdgeHighlight{}.threshold;
-    std::string edgeColour;
-};
-
-void AddFigureOptions(CLI::App& cmd, FigureOptionArgs& args);
-
-// Parses the tokens into request.clip and request.edges; errors name the option.
-Result<void> ApplyFigureOptions(const FigureOptionArgs& args, pipelines::RenderRequest& request);
+void AddClipAndEdgeOptions(CLI::App& cmd, pipelines::RenderOptionText& text);
 
 }  // namespace lucent::cli

@@ -1,6 +1,7 @@
 // lucent normals: paper Step 1 as a command. Reads one or more clouds (as one scene),
 // drops points with NaN/Inf coordinates, estimates a PCA normal per point and writes
-// every input column plus nx, ny, nz (and curvature) as binary PLY.
+// every input column plus nx, ny, nz (and curvature) as binary PLY, or as LAS/LAZ with
+// the normals (and curvature) in float32 extra bytes.
 //
 // The progress bar goes to stderr; the summary (what was chosen and counted, and the
 // time of each step) goes to stdout, since the result itself goes to a file.
@@ -33,6 +34,7 @@ struct NormalsArgs {
     int threads = 0;
     std::uint64_t seed = index::kDefaultNormalSeed;
     bool quiet = false;
+    bool strict = false;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -62,6 +64,7 @@ int RunNormals(const NormalsArgs& args) {
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
     readOptions.progress = progress;
+    readOptions.strict = args.strict;
     std::vector<std::filesystem::path> paths(args.inputs.begin(), args.inputs.end());
     auto cloud = io::ReadPointClouds(paths, readOptions);
     if (!cloud) return ReportError(cloud.error());
@@ -108,7 +111,7 @@ void AddNormalsCommand(CLI::App& app, Action& action) {
     auto args = std::make_shared<NormalsArgs>();
     CLI::App* cmd = app.add_subcommand("normals", "Estimate a PCA normal per point (paper Step 1) and write binary PLY");
     cmd->add_option("inputs", args->inputs, "Point cloud files, read as one scene")->required();
-    cmd->add_option("-o,--output", args->output, "Output .ply (every input column plus nx, ny, nz)")->required();
+    cmd->add_option("-o,--output", args->output, "Output .ply (every input column plus nx, ny, nz), or .las/.laz (LAS fields plus nx, ny, nz as extra bytes)")->required();
     args->radiusOption = cmd->add_option(
         "--radius", args->radius, "Ball radius in the cloud's units (default: median distance to the 20th nearest neighbour)");
     args->knnOption = cmd->add_option("--knn", args->knn, "Use the K nearest points (the point included) instead of a ball");
@@ -117,6 +120,7 @@ void AddNormalsCommand(CLI::App& app, Action& action) {
     cmd->add_flag("--curvature", args->curvature, "Add property 'curvature' = l0 / (l0 + l1 + l2)");
     cmd->add_option("--threads", args->threads, "Worker threads (0: all cores); the result is the same for any");
     cmd->add_option("--seed", args->seed, "Seed of the sample that picks the default radius");
+    cmd->add_flag("--strict", args->strict, kStrictHelp);
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunNormals(*args); }; });
 }

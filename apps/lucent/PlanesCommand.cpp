@@ -7,7 +7,6 @@
 #include <vector>
 
 #include <fmt/core.h>
-#include <nlohmann/json.hpp>
 
 #include "CliSupport.h"
 #include "Commands.h"
@@ -25,28 +24,8 @@ struct PlanesArgs {
     bool json = false;
     int threads = 0;
     bool quiet = false;
+    bool strict = false;
 };
-
-nlohmann::json Vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-
-nlohmann::json ToJson(const analysis::SceneOrientations& o) {
-    nlohmann::json j;
-    j["up"] = Vec(o.up);
-    j["up_reason"] = o.upReason;
-    j["directions"] = nlohmann::json::array();
-    for (const auto& d : o.directions) {
-        nlohmann::json jd;
-        jd["normal"] = Vec(d.normal);
-        jd["fraction"] = d.fraction;
-        jd["kind"] = std::string(analysis::Name(d.kind));
-        jd["planes"] = nlohmann::json::array();
-        for (const auto& p : d.planes)
-            jd["planes"].push_back({{"offset", p.offset}, {"fraction", p.fraction}, {"extent_min", Vec(p.extentMin)},
-                                    {"extent_max", Vec(p.extentMax)}});
-        j["directions"].push_back(jd);
-    }
-    return j;
-}
 
 std::string PlaneLine(const analysis::Plane& p) {
     return fmt::format("    at {:>10.3f}  {:5.1f}%   x {:.2f}..{:.2f}  y {:.2f}..{:.2f}  z {:.2f}..{:.2f}", p.offset,
@@ -65,6 +44,7 @@ int RunPlanes(const PlanesArgs& args) {
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
     readOptions.progress = TerminalProgress(args.quiet);
+    readOptions.strict = args.strict;
     const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
     auto scene = pipelines::LoadScene(inputs, readOptions);
     if (!scene) return ReportError(scene.error());
@@ -79,7 +59,7 @@ int RunPlanes(const PlanesArgs& args) {
     const analysis::SceneOrientations& o = analysed->orientations;
 
     if (args.json) {
-        fmt::print("{}\n", ToJson(o).dump(2));
+        fmt::print("{}\n", pipelines::OrientationsJson(o));
         return 0;
     }
     fmt::print("{}: {} points, {} sampled with normals (area-weighted); directions within {:g} degrees\n",
@@ -111,6 +91,7 @@ void AddPlanesCommand(CLI::App& app, Action& action) {
                                         "[{offset, fraction, extent_min, extent_max}]}]");
     cmd->add_option("--up", args->up, "Up direction x,y,z (default: auto, decided from the data)");
     cmd->add_option("--threads", args->threads, "Threads for the normal estimation (0: all)");
+    cmd->add_flag("--strict", args->strict, kStrictHelp);
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunPlanes(*args); }; });
 }

@@ -3,58 +3,9 @@
 #include <fmt/core.h>
 
 #include "CliSupport.h"
-#include "lucent/shading/Shading.h"
+#include "FigureOptions.h"
 
 namespace lucent::cli {
-namespace {
-
-// "A" or "A,B,...": numbers only; their ranges are the request's to check.
-Result<std::vector<double>> ParseOpacities(const std::string& text) {
-    std::vector<double> values;
-    std::size_t begin = 0;
-    while (true) {
-        const std::size_t comma = std::min(text.find(',', begin), text.size());
-        const std::string item = text.substr(begin, comma - begin);
-        try {
-            std::size_t used = 0;
-            values.push_back(std::stod(item, &used));
-            if (used != item.size()) throw std::invalid_argument(item);
-        } catch (const std::exception&) {
-            return Fail(fmt::format("--opacity: expected A or A,B,... (one per input), numbers in (0, 1), got '{}'", text));
-        }
-        if (comma == text.size()) return values;
-        begin = comma + 1;
-    }
-}
-
-Result<void> ParseSize(const std::string& text, int& width, int& height) {
-    const std::size_t x = text.find('x');
-    try {
-        std::size_t used = 0;
-        if (x == std::string::npos) throw std::invalid_argument(text);
-        width = std::stoi(text.substr(0, x), &used);
-        if (used != x) throw std::invalid_argument(text);
-        height = std::stoi(text.substr(x + 1), &used);
-        if (used != text.size() - x - 1) throw std::invalid_argument(text);
-    } catch (const std::exception&) {
-        return Fail(fmt::format("--size: expected WxH such as 1920x1080, got '{}'", text));
-    }
-    return {};
-}
-
-Result<std::optional<double>> ParsePointSize(const std::string& text) {
-    if (text == "auto") return std::optional<double>();
-    try {
-        std::size_t used = 0;
-        const double px = std::stod(text, &used);
-        if (used == text.size()) return std::optional<double>(px);
-    } catch (const std::exception&) {
-    }
-    return Fail(fmt::format("--point-size: expected a side in pixels or auto, got '{}'", text));
-}
-
-}  // namespace
-
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     auto& r = a.request;
     a.command = &cmd;
@@ -78,6 +29,17 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
     cmd.add_option("--fov", r.fovYDegrees, "Vertical field of view in degrees")->capture_default_str();
     cmd.add_flag("--ortho", r.orthographic, "Orthographic projection");
     cmd.add_option("--ortho-height", r.orthoHeight, "Visible height of the orthographic view, world units");
+    cmd.add_option("--scale", a.scale,
+                   "Orthographic print scale 1:N (e.g. 1:100) at --dpi, in the CRS's unit (metres if it names none), "
+                   "in place of --ortho-height");
+    cmd.add_option("--dpi", r.dpi, "Print resolution for --scale (default 300), written into the PNG (pHYs)");
+    cmd.add_option("--m-per-px", r.metresPerPixel, "Orthographic scale as metres per pixel, in place of --ortho-height");
+    cmd.add_option("--view-from", a.viewFrom,
+                   "Named view: top (plan) | bottom | front | back | left | right, elevations square to the dominant "
+                   "walls (from the normals; see `lucent planes`)");
+    cmd.add_flag("--scale-bar", r.scaleBar,
+                 "Draw a scale bar (1-2-5 lengths in the cloud's unit) and, for a plan with a CRS, a north arrow "
+                 "(needs --ortho)");
     cmd.add_option("--opacity", a.opacity,
                    "Target opacity in (0,1) of every surface seen face-on (Eq. 1), reached by drawing each point in "
                    "as many subsets as its local density needs; A,B,... gives one per input, in order")
@@ -92,13 +54,16 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                    "1.25, 1.5, 2, 3, 4, 6, 8 at which at most 1% of the surface area stays below the target (1 "
                    "for dense clouds)")
         ->capture_default_str();
+    cmd.add_option("--cross-section", r.crossSection,
+                   "The point cross-section s itself, world units squared, in place of --point-size: keeps the "
+                   "opacity of a view fixed whatever its camera (animate and the viewer's copied commands write it)");
     cmd.add_flag("--no-shading", [&r](std::int64_t) { r.shading = false; }, "Draw every point with its colour (K = 1)");
     cmd.add_option("--color", a.colour,
                    "Colour points by rgb | intensity | height | class | uniform (default: rgb when the file has "
                    "colour, else intensity, else uniform grey)");
     cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
-    AddFigureOptions(cmd, a.figures);
+    AddClipAndEdgeOptions(cmd, a);
 }
 
 namespace {
@@ -109,7 +74,7 @@ namespace {
 struct FieldFlag {
     std::string_view field, flag;
 };
-constexpr FieldFlag kFieldFlags[] = {{"shading", "--no-shading"}};
+constexpr FieldFlag kFieldFlags[] = {{"shading", "--no-shading"}, {"metres_per_pixel", "--m-per-px"}};
 
 std::string FlagOf(std::string_view field) {
     for (const auto& f : kFieldFlags)
@@ -156,58 +121,9 @@ Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& 
 }
 
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
-    pipelines::RenderRequest r = a.request;
-    LUCENT_TRY(ParseSize(a.size, r.width, r.height));
-    auto bg = shading::ParseColour(a.bg);
-    if (!bg) return Fail(FlagError(bg.error()));
-    r.background = *bg;
-    if (a.up == "auto") {
-        r.upRule = pipelines::UpRule::Auto;
-    } else if (!a.up.empty()) {
-        auto up = ParseVec3(a.up, "--up");
-        LUCENT_TRY(up);
-        r.up = *up;
-    }
-    auto space = shading::ParseLightSpace(a.lightSpace);
-    if (!space) return Fail(FlagError(space.error()));
-    // No --light: the space's natural default, front (view) or top (world).
-    const std::string lightText = !a.light.empty() ? a.light : *space == shading::LightSpace::View ? "front" : "top";
-    auto light = shading::ParseLight(lightText, *space, r.up.value_or(Eigen::Vector3d::UnitZ()));
-    if (!light) return Fail(FlagError(light.error()));
-    r.light = *light;
-    if (!a.eye.empty()) {
-        auto v = ParseVec3(a.eye, "--eye");
-        LUCENT_TRY(v);
-        r.eye = *v;
-    }
-    if (!a.lookAt.empty()) {
-        auto v = ParseVec3(a.lookAt, "--look-at");
-        LUCENT_TRY(v);
-        r.lookAt = *v;
-    }
-    auto pointSize = ParsePointSize(a.pointSize);
-    LUCENT_TRY(pointSize);
-    r.pointSizePx = *pointSize;
-    auto opacities = ParseOpacities(a.opacity);
-    LUCENT_TRY(opacities);
-    if (opacities->size() > 1 && a.naturalDensity)
-        return Fail("--natural-density: not with one --opacity per input (give one value, or none)");
-    if (a.naturalDensity) r.opacity.reset();
-    else if (opacities->size() == 1) r.opacity = opacities->front();
-    else r.inputOpacity = std::move(*opacities);
-    if (!a.opacityBy.empty()) {
-        auto by = pipelines::ParseOpacityBy(a.opacityBy);
-        if (!by) return Fail(FlagError(by.error()));
-        r.opacityBy = std::move(*by);
-    }
-    if (!a.colour.empty()) {
-        auto mode = ParseColourMode(a.colour);
-        if (!mode) return Fail(FlagError(mode.error()));
-        r.colour = *mode;
-    }
-    if (auto figures = ApplyFigureOptions(a.figures, r); !figures) return Fail(FlagError(figures.error()));
-    if (auto valid = pipelines::Validate(r); !valid) return Fail(FlagError(valid.error()));
-    return r;
+    auto request = pipelines::ParseRenderOptions(a);
+    if (!request) return Fail(FlagError(request.error()));
+    return request;
 }
 
 }  // namespace lucent::cli

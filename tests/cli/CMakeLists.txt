@@ -31,7 +31,7 @@ lucent_render_error(RejectsOneOpacityPerInputTooMany "^lucent: --opacity: 3 valu
                     render a.ply b.ply -o out.png --opacity 0.1,0.2,0.3)
 lucent_render_error(RejectsAMalformedOpacityList "^lucent: --opacity: expected A or A,B,... \\(one per input\\), numbers in \\(0, 1\\), got '0.1,,0.2'"
                     render a.ply b.ply -o out.png --opacity 0.1,,0.2)
-lucent_render_error(RejectsOpacityPerInputWithNaturalDensity "^lucent: --natural-density: not with one --opacity per input"
+lucent_render_error(RejectsOpacityPerInputWithNaturalDensity "^lucent: --natural-density: not with one opacity per input"
                     render a.ply b.ply -o out.png --opacity 0.1,0.2 --natural-density)
 lucent_render_error(RejectsAnOpacityByWithoutAttribute "^lucent: --opacity-by: expected ATTR=VALUE:OPACITY,... such as class=2:0.8,6:0, got '2:0.5'"
                     render missing.ply -o out.png --opacity-by 2:0.5)
@@ -48,8 +48,15 @@ lucent_render_error(RejectsAnOpacityByValueGivenTwice "^lucent: --opacity-by: va
 
 add_test(NAME lucent_render.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/e2e)
+add_test(NAME lucent_laz.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/laz_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/laz
+                 ${LUCENT_SHARED_DATA_DIR})
 add_test(NAME lucent_planes.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planes_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/planes)
+add_test(NAME lucent_animate.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/animate_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/animate)
+add_test(NAME lucent_figures.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)
 # Clip and edge options (FigureOptions.h): each malformed token says what is wrong.
 lucent_render_error(RejectsAShortClipBox "^lucent: --clip-box: expected xmin,ymin,zmin,xmax,ymax,zmax \\(world units\\), got '1,2,3'"
                     render missing.ply -o out.png --clip-box 1,2,3)
@@ -61,9 +68,9 @@ lucent_render_error(RejectsASectionWithoutOffset "^lucent: --section: expected n
                     render missing.ply -o out.png --section 1,0,0)
 lucent_render_error(RejectsInvertWithoutAClip "^lucent: --clip-invert: there is no clip box, slab or section to invert"
                     render missing.ply -o out.png --clip-invert)
-lucent_render_error(RejectsEdgeOptionsWithoutEdges "^lucent: --edges: --edge-strength, --edge-threshold and --edge-color need --edges"
+lucent_render_error(RejectsEdgeOptionsWithoutEdges "^lucent: --edges: is off: the edge strength, threshold and colour need it"
                     render missing.ply -o out.png --edge-strength 2)
 lucent_render_error(RejectsAnEdgeThresholdOutOfRange "^lucent: --edge-threshold: must lie in \\(0, 1/3\\)"
                     render missing.ply -o out.png --edges --edge-threshold 0.5)
-add_test(NAME lucent_render.FiguresEndToEnd
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)
+add_test(NAME lucent_render.ClipAndEdgesEndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clip_edges_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/clip_edges)

@@ -1,44 +1,33 @@
 #!/usr/bin/env bash
-# Clip boxes, slabs, sections and edges as a user gives them: repeatable options among
-# the inputs, the clip and the edges in the PNG's
-# equivalent command, and that command giving itself again.
+# Report figures as a user makes them: a plan at 1:200 and 150 dpi with a scale bar and a
+# world file, an elevation square to the walls, and the one-line errors of a scale asked
+# of a perspective view.
 set -euo pipefail
 lucent=$1 dir=$2
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-# The PNG's command up to its last option, --section here (the chunk's CRC follows it).
-command_of() { grep -ao "lucent render [^[:cntrl:]]*" "$1" | head -1 | sed 's/^lucent render //; s/\(--section [^ ]*:24\).*/\1/'; }
 
-"$lucent" generate building -o building.ply --points 60000 --normals --quiet
-# Two boxes (their union), a storey slab and a diagonal section.
-"$lucent" render --clip-box 0,0,0,10,12,9 building.ply --clip-box 15,0,0,20,6,9 --clip-slab z:-0.1:2.8 \
-  --section 1,1,0:24 -o clip.png --size 120x90 --repeat 8 2> log.txt
-grep -q "^lucent: clip: kept [0-9]* of 60000 points$" log.txt || fail "no clip note: $(cat log.txt)"
-grep -aq -- "--clip-box 0,0,0,10,12,9 --clip-box 15,0,0,20,6,9 --clip-slab z:-0.10000000000000001:2.7999999999999998 --section 1,1,0:24" clip.png ||
-  fail "PNG lacks the clip: $(command_of clip.png)"
-grep -aq "lucent:clipped-points" clip.png || fail "PNG lacks the clipped point count"
-# The equivalent command gives the same request again (the clip round-trips).
-eval "\"$lucent\" render building.ply $(command_of clip.png | sed 's/ -o [^ ]*//') -o again.png -q"
-[ "$(command_of again.png)" = "$(command_of clip.png)" ] || fail "the equivalent command is not its own: $(command_of again.png)"
-# Inverted, the clip keeps the rest: the two counts add up to the cloud.
-"$lucent" render building.ply --section x:8 -o a.png --size 64x48 --repeat 4 2> a.txt
-"$lucent" render building.ply --section x:8 --clip-invert -o b.png --size 64x48 --repeat 4 2> b.txt
-kept_a=$(sed -n 's/^lucent: clip: kept \([0-9]*\) of.*/\1/p' a.txt)
-kept_b=$(sed -n 's/^lucent: clip: kept \([0-9]*\) of.*/\1/p' b.txt)
-[ $((kept_a + kept_b)) -eq 60000 ] || fail "section and its inverse keep $kept_a + $kept_b points"
-# A box over half the plane [-5, 5]^2 keeps half its points.
-"$lucent" generate plane -o plane.ply --points 20000 --quiet
-"$lucent" render plane.ply --clip-box -5,-5,-1,0,5,1 -o half.png --size 64x64 --repeat 4 --no-shading 2> half.txt
-half=$(sed -n 's/^lucent: clip: kept \([0-9]*\) of.*/\1/p' half.txt)
-[ "$half" -gt 9000 ] && [ "$half" -lt 11000 ] || fail "half the plane kept $half points"
-# Edges: the note, the PNG's command and count.
-"$lucent" generate cube -o cube.ply --points 40000 --normals --quiet
-"$lucent" render cube.ply --edges --edge-color 1,0,0 -o edges.png --size 96x72 --repeat 8 2> edges.txt
-grep -q "^lucent: warning: the cloud has no surface variation for --edges: estimated it" edges.txt || fail "no estimate note"
-grep -q "^lucent: edges: [0-9]* of 40000 points above surface variation 0.04$" edges.txt || fail "no edge note: $(cat edges.txt)"
-grep -aq -- "--edges --edge-strength 4 --edge-threshold 0.04 --edge-color 1,0,0" edges.png || fail "PNG lacks the edges"
-# A file's own curvature column is used as it is (no estimate).
-"$lucent" normals cube.ply -o cube_curv.ply --curvature --quiet
-"$lucent" render cube_curv.ply --edges -o edges2.png --size 96x72 --repeat 8 2> edges2.txt
-if grep -q "no surface variation" edges2.txt; then fail "estimated although the file has curvature"; fi
+"$lucent" generate building -o building.ply --points 40000 --normals --quiet
+"$lucent" render building.ply -o plan.png --size 160x120 --repeat 8 --ortho --view-from top --scale 1:200 --dpi 150 \
+  --scale-bar --world-file -q
+grep -aq "1:200 at 150 dpi; 0.0338667 m per pixel" plan.png || fail "PNG lacks the scale text"
+grep -aq -- "--view-from top --ortho --scale 1:200 --dpi 150 --scale-bar" plan.png || fail "PNG lacks the figure options"
+grep -aq "pHYs" plan.png || fail "PNG lacks pHYs"
+[ "$(wc -l < plan.pgw)" -eq 6 ] || fail "world file: $(cat plan.pgw)"
+# The same command without the bar: the bar's pixels are the only difference.
+"$lucent" render building.ply -o plain.png --size 160x120 --repeat 8 --ortho --view-from top --scale 1:200 --dpi 150 -q
+cmp -s plan.png plain.png && fail "the scale bar drew nothing"
+# An elevation square to the building's walls is a valid view, and names itself.
+"$lucent" render building.ply -o front.png --size 160x120 --repeat 8 --ortho --view-from front --m-per-px 0.05 -q
+grep -aq -- "--view-from front --ortho --m-per-px 0.05" front.png || fail "PNG lacks the elevation's options"
+
+if "$lucent" render building.ply -o x.png --scale 1:100 -q 2> err.txt; then fail "a scale without --ortho accepted"; fi
+grep -q "^lucent: --scale: a map scale needs an orthographic view (ortho)$" err.txt || fail "scale: $(cat err.txt)"
+if "$lucent" render building.ply -o x.png --ortho --view-from front --world-file -q 2> err.txt; then
+  fail "a world file of an elevation accepted"
+fi
+grep -q "^lucent: --world-file: needs a plan" err.txt || fail "world file: $(cat err.txt)"
+[ ! -e x.png ] || fail "an image was written despite the error"
+if "$lucent" render building.ply -o x.png --ortho --scale 1:100 --ortho-height 3 -q 2> err.txt; then fail "two scales accepted"; fi
+grep -q "give one of ortho_height, scale and metres_per_pixel" err.txt || fail "two scales: $(cat err.txt)"
 echo "figures end to end: ok"

@@ -1,6 +1,7 @@
 #pragma once
 // Writing an image by its extension: .png (8-bit RGB, no gamma, with text chunks) or
 // .pfm (the linear floats themselves). Both atomic (temporary file, then rename).
+// Stable API: WriteImage, CheckImageOutput.
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -15,7 +16,8 @@ namespace lucent::io {
 Result<void> CheckImageOutput(const std::filesystem::path& path);
 
 // `text` goes into the PNG's text chunks (a PFM has none).
+// dpi > 0 goes into the PNG's pHYs.
 Result<void> WriteImage(const ImageRGB& image, const std::filesystem::path& path,
-                        const std::vector<std::pair<std::string, std::string>>& text = {});
+                        const std::vector<std::pair<std::string, std::string>>& text = {}, double dpi = 0);
 
 }  // namespace lucent::io

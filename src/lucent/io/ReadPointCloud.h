@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing point clouds by file extension. io/ReadPointCloud.cpp holds the
 // only list of formats: a new format is one reader file, one table row, one test file.
+// Stable API: ReadPointCloud(s), WritePointCloud and their options.
 #include <filesystem>
 #include <functional>
 #include <span>
@@ -16,6 +17,8 @@ namespace lucent::io {
 struct ReadOptions {
     std::function<void(std::string_view)> warn;  // non-fatal notes ("... skipped"); may be empty
     ProgressFn progress;                         // may be empty
+    // Text readers: a malformed line stops the read (else it is skipped and counted).
+    bool strict = false;
 };
 
 struct WriteOptions {

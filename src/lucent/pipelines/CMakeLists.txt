@@ -1,8 +1,9 @@
-add_library(lucent_pipelines STATIC RenderPipeline.cpp Clipping.cpp StoreySlab.cpp OpacityGroups.cpp Scene.cpp SceneAnalysis.cpp Export.cpp)
+add_library(lucent_pipelines STATIC RenderPipeline.cpp RenderOptions.cpp Clipping.cpp StoreySlab.cpp OpacityGroups.cpp Scene.cpp
+            SceneAnalysis.cpp Export.cpp Animation.cpp)
 add_library(lucent::pipelines ALIAS lucent_pipelines)
 lucent_module(lucent_pipelines pipelines)
-target_link_libraries(lucent_pipelines PUBLIC lucent::spbr lucent::render_cpu lucent::io lucent::analysis
-                      PRIVATE OpenMP::OpenMP_CXX fmt::fmt lucent_warnings lucent_opt)
+target_link_libraries(lucent_pipelines PUBLIC lucent::spbr lucent::render_cpu lucent::io lucent::analysis lucent::figures
+                      PRIVATE OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json lucent_warnings lucent_opt)
 # The GPU back end of RenderCloud / MakeRenderer, where the GL renderer is built.
 if(LUCENT_VIEWER)
   target_link_libraries(lucent_pipelines PRIVATE lucent::render_gpu)

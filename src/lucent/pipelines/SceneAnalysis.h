@@ -2,8 +2,10 @@
 // A cloud's orientations as a job: normals first when it has none (Step 1 with the
 // defaults of `lucent normals`), then the sample and the analysis (analysis/). Behind
 // `lucent planes`, `--up auto`, the named lights and the viewer's Highlight list.
+// Stable API: AnalyseScene, OrientationsJson.
 #include <optional>
 #include <span>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -28,6 +30,11 @@ Result<SceneAnalysis> AnalyseScene(PointCloud& cloud, const std::optional<Eigen:
 // The orientations of a cloud that has normals, with the convention of its format for
 // when the data give no clear up. `givenUp` set: up is that.
 analysis::SceneOrientations OrientationsOf(const PointCloud& cloud, const std::optional<Eigen::Vector3d>& givenUp);
+
+// The orientations as `lucent planes --json` prints them (and the Python bindings return):
+// up, up_reason, directions [{normal, fraction, kind, planes [{offset, fraction,
+// extent_min, extent_max}]}], indented by 2.
+std::string OrientationsJson(const analysis::SceneOrientations& orientations);
 
 // Normals by Step 1 with the defaults of `lucent normals`, with the note RenderCloud gives;
 // `curvature`: the "curvature" attribute too (as `lucent normals --curvature`).
