@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include "CliSupport.h"
+#include "FigureOptions.h"
 
 namespace lucent::cli {
 void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
@@ -62,7 +63,7 @@ void AddRenderOptions(CLI::App& cmd, RenderOptionArgs& a) {
                    "colour, else intensity, else uniform grey)");
     cmd.add_option("--seed", r.seed, "Random seed (same seed, same image)")->capture_default_str();
     cmd.add_option("--threads", r.threads, "Threads (0: all)")->capture_default_str();
-    AddFigureOptions(cmd, a.figures);
+    AddClipAndEdgeOptions(cmd, a);
 }
 
 namespace {

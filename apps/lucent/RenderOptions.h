@@ -9,7 +9,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "FigureOptions.h"
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/RenderOptions.h"
 #include "lucent/pipelines/RenderPipeline.h"

@@ -40,6 +40,23 @@ std::string OptionText(std::string_view keyword, const py::handle& v) {
     return NumberText(keyword, v);
 }
 
+// One token or several (a clip box, slab or section each): a str, numbers ("a,b,c"), or a
+// list of those.
+std::vector<std::string> TokenList(std::string_view keyword, const py::handle& v) {
+    if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
+        const auto items = py::reinterpret_borrow<py::sequence>(v);
+        const auto isToken = [](const py::handle& item) {
+            return py::isinstance<py::str>(item) || py::isinstance<py::sequence>(item) || py::hasattr(item, "tolist");
+        };
+        if (items.size() > 0 && isToken(items[0])) {
+            std::vector<std::string> tokens;
+            for (const py::handle item : items) tokens.push_back(OptionText(keyword, item));
+            return tokens;
+        }
+    }
+    return {OptionText(keyword, v)};
+}
+
 template <class T> T Cast(std::string_view keyword, const py::handle& v, std::string_view expected) {
     if constexpr (std::is_same_v<T, bool>) {
         if (!py::isinstance<py::bool_>(v)) TypeError(keyword, expected, v);
@@ -120,6 +137,14 @@ const std::vector<Keyword>& Keywords() {
         k.push_back({"scale_bar", "scale_bar", [](RenderKeywords& r, const py::handle& v) { r.text.request.scaleBar = Cast<bool>("scale_bar", v, "True or False"); }});
         k.push_back({"shading", "shading", [](RenderKeywords& r, const py::handle& v) { r.text.request.shading = Cast<bool>("shading", v, "True or False"); }});
         k.push_back({"seed", "seed", [](RenderKeywords& r, const py::handle& v) { r.text.request.seed = Cast<std::uint64_t>("seed", v, "a non-negative integer"); }});
+        k.push_back({"clip_box", "clip_box", [](RenderKeywords& r, const py::handle& v) { r.text.clipBoxes = TokenList("clip_box", v); }});
+        k.push_back({"clip_slab", "clip_slab", [](RenderKeywords& r, const py::handle& v) { r.text.clipSlabs = TokenList("clip_slab", v); }});
+        k.push_back({"section", "section", [](RenderKeywords& r, const py::handle& v) { r.text.sections = TokenList("section", v); }});
+        k.push_back({"clip_invert", "clip_invert", [](RenderKeywords& r, const py::handle& v) { r.text.request.clip.invert = Cast<bool>("clip_invert", v, "True or False"); }});
+        k.push_back({"edges", "edges", [](RenderKeywords& r, const py::handle& v) { r.text.request.edges.enabled = Cast<bool>("edges", v, "True or False"); }});
+        k.push_back({"edge_strength", "edge_strength", [](RenderKeywords& r, const py::handle& v) { r.text.request.edges.strength = Cast<double>("edge_strength", v, "a number"); }});
+        k.push_back({"edge_threshold", "edge_threshold", [](RenderKeywords& r, const py::handle& v) { r.text.request.edges.threshold = Cast<double>("edge_threshold", v, "a number"); }});
+        k.push_back({"edge_color", "edge_color", [](RenderKeywords& r, const py::handle& v) { r.text.edgeColour = OptionText("edge_color", v); }});
         k.push_back({"threads", "threads", [](RenderKeywords& r, const py::handle& v) { r.text.request.threads = Cast<int>("threads", v, "an integer"); }});
         return k;
     }();

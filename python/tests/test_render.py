@@ -41,6 +41,11 @@ def test_an_array_renders_as_the_cli_renders_its_double_ply(lucent_bin, tmp_path
         (dict(ortho=True, scale="1:200", dpi=100, view_from="top", scale_bar=True),
          ["--ortho", "--scale", "1:200", "--dpi", "100", "--view-from", "top", "--scale-bar"]),
         (dict(cross_section=0.0004, m_per_px=None), ["--cross-section", "0.0004"]),
+        (dict(clip_box=[(500000.25, 4100000.75, 120, 500003.25, 4100005, 124), "500004,4100000,120,500006.5,4100005,124"],
+              clip_slab="z:120.4:2", section="1,0,0:500005.5", edges=True, edge_color=(1, 0, 0)),
+         ["--clip-box", "500000.25,4100000.75,120,500003.25,4100005,124", "--clip-box",
+          "500004,4100000,120,500006.5,4100005,124", "--clip-slab", "z:120.4:2", "--section", "1,0,0:500005.5",
+          "--edges", "--edge-color", "1,0,0"]),
     ],
 )
 def test_options_match_the_cli_flags(lucent_bin, tmp_path, options, flags):

@@ -88,6 +88,39 @@ Result<double> ParseScale(const std::string& text) {
     return Fail(fmt::format("scale: expected 1:N such as 1:100, got '{}'", text));
 }
 
+namespace {
+
+// The clip tokens into request.clip, the edge colour into request.edges; the edge
+// numbers and colour only with edges on.
+Result<void> ParseClipAndEdges(const RenderOptionText& a, RenderRequest& r) {
+    for (const std::string& text : a.clipBoxes) {
+        auto box = ParseClipBox(text);
+        LUCENT_TRY(box);
+        r.clip.boxes.push_back(*box);
+    }
+    for (const std::string& text : a.clipSlabs) {
+        auto slab = ParseClipSlab(text);
+        LUCENT_TRY(slab);
+        r.clip.slabs.push_back(*slab);
+    }
+    for (const std::string& text : a.sections) {
+        auto section = ParseSection(text);
+        LUCENT_TRY(section);
+        r.clip.sections.push_back(*section);
+    }
+    if (!a.edgeColour.empty()) {
+        auto colour = shading::ParseColour(a.edgeColour);
+        if (!colour) return Fail("edge_color: " + colour.error().substr(colour.error().find(": ") + 2));
+        r.edges.colour = *colour;
+    }
+    const spbr::EdgeHighlight defaults;
+    if (!r.edges.enabled && (r.edges.colour || r.edges.strength != defaults.strength || r.edges.threshold != defaults.threshold))
+        return Fail("edges: is off: the edge strength, threshold and colour need it");
+    return {};
+}
+
+}  // namespace
+
 Result<RenderRequest> ParseRenderOptions(const RenderOptionText& a) {
     RenderRequest r = a.request;
     LUCENT_TRY(ParseSize(a.size, r.width, r.height));
@@ -149,6 +182,7 @@ Result<RenderRequest> ParseRenderOptions(const RenderOptionText& a) {
         LUCENT_TRY(mode);
         r.colour = *mode;
     }
+    LUCENT_TRY(ParseClipAndEdges(a, r));
     LUCENT_TRY(Validate(r));
     return r;
 }

@@ -10,6 +10,7 @@
 // Stable API: RenderOptionText, ParseRenderOptions, ParseVec3.
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -24,6 +25,10 @@ struct RenderOptionText {
     std::string opacity = "0.25", opacityBy;                  // opacity: A or A,B,... (one per input)
     std::string scale, viewFrom;                              // 1:N; top | bottom | front | back | left | right
     bool naturalDensity = false;
+    // Clip tokens, each one box, slab or section as Clipping.h writes them (clip_box,
+    // clip_slab, section); clip_invert and the edges' flag and numbers are request fields.
+    std::vector<std::string> clipBoxes, clipSlabs, sections;
+    std::string edgeColour;  // edge_color, as bg
     RenderRequest request;  // the numeric fields, parsed by the caller
 };
 

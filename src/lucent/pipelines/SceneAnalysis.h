@@ -4,8 +4,8 @@
 // `lucent planes`, `--up auto`, the named lights and the viewer's Highlight list.
 // Stable API: AnalyseScene, OrientationsJson.
 #include <optional>
-#include <string>
 #include <span>
+#include <string>
 
 #include <Eigen/Core>
 
