@@ -123,8 +123,6 @@ Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& 
 Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& a) {
     auto request = pipelines::ParseRenderOptions(a);
     if (!request) return Fail(FlagError(request.error()));
-    if (auto figures = ApplyFigureOptions(a.figures, *request); !figures) return Fail(FlagError(figures.error()));
-    if (auto valid = pipelines::Validate(*request); !valid) return Fail(FlagError(valid.error()));
     return request;
 }
 

@@ -19,7 +19,6 @@ namespace lucent::cli {
 // The flags fill the text options (parsed by the library, as the Python keywords are);
 // numeric options are parsed straight into `request`.
 struct RenderOptionArgs : pipelines::RenderOptionText {
-    FigureOptionArgs figures;     // clip and edges (FigureOptions.h)
     CLI::App* command = nullptr;  // to ask which options the user gave
 };
 
