@@ -14,8 +14,6 @@ packages=(
   # scale bars and north arrows on report figures (the font Cairo draws them with)
   libcairo2-dev fonts-dejavu-core
   liblzf-dev libpugixml-dev libboost-dev
-  # the independent LAZ decoder of the cross-checks: npm laz-perf (tests/lazperf) under node
-  nodejs npm
   # Python module and its tests (for /usr/bin/python3), man pages, the .deb's dependencies
   pybind11-dev python3-dev python3-numpy python3-pytest help2man dpkg-dev
 )
@@ -23,6 +21,11 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The independent LAZ decoder of the cross-checks, npm laz-perf (tests/lazperf), runs under
+# node: Debian's nodejs and npm unless a node with its own npm is already installed (a
+# NodeSource nodejs bundles npm and conflicts with Debian's npm package).
+command -v node > /dev/null || missing+=(nodejs)
+command -v npm > /dev/null || missing+=(npm)
 if ((${#missing[@]})); then
   echo "installing: ${missing[*]}"
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
