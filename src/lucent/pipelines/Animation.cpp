@@ -13,12 +13,10 @@
 namespace lucent::pipelines {
 namespace {
 
-// v as the equivalent command writes it (9 significant digits) and the CLI reads it back.
-Eigen::Vector3d AsWritten(const Eigen::Vector3d& v) {
-    Eigen::Vector3d out;
-    for (int d = 0; d < 3; ++d) out[d] = std::stod(fmt::format("{:.9g}", v[d]));
-    return out;
-}
+// A number or vector as the equivalent command writes it (9 significant digits) and the
+// CLI reads it back.
+double AsWritten(double v) { return std::stod(fmt::format("{:.9g}", v)); }
+Eigen::Vector3d AsWritten(const Eigen::Vector3d& v) { return {AsWritten(v.x()), AsWritten(v.y()), AsWritten(v.z())}; }
 
 // The light `--light <its text>` parses to: its written text read back until the text no
 // longer changes (reading normalises, and a normalised vector may print differently).
@@ -69,14 +67,13 @@ AnimationFrame FrameOf(const PreparedRender& prepared, const AnimationPath& path
         f.request.light.sceneName.clear();  // top and bottom no longer name it once turned
         f.request.light = AsWritten(f.request.light, up);
     } else {
-        f.camera.lookAt = AsWritten(f.camera.lookAt);
-        f.camera.eye = AsWritten(f.camera.lookAt + turn * (prepared.report.camera.eye - prepared.report.camera.lookAt));
+        f.camera.eye = f.camera.lookAt + turn * (f.camera.eye - f.camera.lookAt);
     }
     f.camera.lookAt = AsWritten(f.camera.lookAt);
     f.camera.eye = AsWritten(f.camera.eye);
     f.request.eye = f.camera.eye, f.request.lookAt = f.camera.lookAt;
     if (f.camera.orthographic) {
-        f.camera.orthoHeight = std::stod(fmt::format("{:.9g}", f.camera.orthoHeight));
+        f.camera.orthoHeight = AsWritten(f.camera.orthoHeight);
         f.request.orthoHeight = f.camera.orthoHeight;
     }
     f.report = prepared.report;
