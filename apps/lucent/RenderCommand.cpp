@@ -12,6 +12,8 @@
 #include "lucent/io/AtomicFile.h"
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/ImageFile.h"
+#include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/OutOfCoreRender.h"
 #include "lucent/pipelines/Scene.h"
 
 namespace lucent::cli {
@@ -20,7 +22,8 @@ namespace {
 struct RenderArgs {
     std::vector<std::filesystem::path> inputs;
     std::filesystem::path output;
-    bool quiet = false, worldFile = false;
+    bool quiet = false, worldFile = false, outOfCore = false;
+    std::string memory;  // --memory SIZE; empty: what the machine has available
     RenderOptionArgs options;
 };
 
@@ -32,15 +35,29 @@ int Run(const RenderArgs& a) {
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
 
-    auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
-    if (!scene) return ReportError(scene.error());
+    // In core or out of core, decided before anything large is read.
+    std::uint64_t budget = pipelines::AvailableMemoryBytes();
+    if (!a.memory.empty()) {
+        auto given = pipelines::ParseMemorySize(a.memory);
+        if (!given) return ReportError("--" + given.error());
+        budget = *given;
+    }
+    auto plan = pipelines::PlanRenderMemory(a.inputs, *request, budget, a.outOfCore);
+    if (!plan) return ReportError(plan.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
-
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
     if (!a.quiet) job.note = Note;
-    auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+    Result<pipelines::RenderResult> result = Fail("");
+    if (plan->outOfCore) {
+        job.Note(pipelines::Describe(*plan));
+        result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+    } else {
+        auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
+        if (!scene) return ReportError(scene.error());
+        result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+    }
     if (!result) return ReportError(FlagError(result.error()));
     const auto& report = result->report;
     // The world file first: its check (a plan) should fail before an image is written.
@@ -78,6 +95,12 @@ void AddRenderCommand(CLI::App& app, Action& action) {
     AddRenderOptions(*cmd, args->options);
     cmd->add_flag("--world-file", args->worldFile,
                   "Write OUT.pgw beside the PNG, placing a plan (--ortho --view-from top, Z up) in the CRS's coordinates");
+    cmd->add_option("--memory", args->memory,
+                    "Memory the render may use (e.g. 8G, 512M; default: what the machine has available, the smaller "
+                    "of MemAvailable and the cgroup's limit). A render that would need more runs out of core: the "
+                    "file is read in passes and the subsets drawn in groups, with the same image");
+    cmd->add_flag("--out-of-core", args->outOfCore,
+                  "Render out of core whatever the memory estimate (the image is the same; for large files and tests)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");
     cmd->callback([&action, args] { action = [args] { return Run(*args); }; });
 }

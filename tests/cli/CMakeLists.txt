@@ -51,6 +51,8 @@ add_test(NAME lucent_render.EndToEnd
 add_test(NAME lucent_laz.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/laz_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/laz
                  ${LUCENT_SHARED_DATA_DIR})
+add_test(NAME lucent_out_of_core.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_core_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/out_of_core)
 add_test(NAME lucent_planes.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planes_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/planes)
 add_test(NAME lucent_animate.EndToEnd

@@ -57,7 +57,7 @@ bool InSurfaceSample(std::uint64_t id, std::uint64_t pointCount) {
     return HashIndex(kSurfaceSampleSeed, id) <= SampleThreshold(pointCount);
 }
 
-SurfaceSample SampleSurface(const PointCloud& cloud, std::uint64_t firstId, std::uint64_t pointCount) {
+SurfaceSample CollectSurfaceSample(const PointCloud& cloud, std::uint64_t firstId, std::uint64_t pointCount) {
     SurfaceSample s;
     s.origin = cloud.origin;
     if (!cloud.HasNormals()) return s;
@@ -88,8 +88,12 @@ SurfaceSample SampleSurface(const PointCloud& cloud, std::uint64_t firstId, std:
             if (!p.allFinite() || !(len > 0.5f) || !std::isfinite(len)) continue;
             s.position.push_back(p), s.normal.push_back(n / len);
         }
+    return s;
+}
+
+void WeighSurfaceSample(SurfaceSample& s) {
     const std::size_t n = s.Size();
-    if (n == 0) return s;
+    if (n == 0) return;
 
     Eigen::Vector3f lo = s.position[0], hi = s.position[0];
     for (const auto& p : s.position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -103,6 +107,11 @@ SurfaceSample SampleSurface(const PointCloud& cloud, std::uint64_t firstId, std:
     s.weight.resize(n);
     for (std::size_t i = 0; i < n; ++i) s.weight[i] = 1.0f / float(voxels.count[voxels.voxelOf[i]]);
     s.totalWeight = double(voxels.occupied);
+}
+
+SurfaceSample SampleSurface(const PointCloud& cloud, std::uint64_t firstId, std::uint64_t pointCount) {
+    SurfaceSample s = CollectSurfaceSample(cloud, firstId, pointCount);
+    WeighSurfaceSample(s);
     return s;
 }
 

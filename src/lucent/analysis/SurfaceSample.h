@@ -45,5 +45,9 @@ struct SurfaceSample {
 // `pointCount` points (0: the cloud is the whole). Points without a normal (zero or
 // non-finite) or with non-finite coordinates are left out. Needs normals: empty without.
 SurfaceSample SampleSurface(const PointCloud& cloud, std::uint64_t firstId = 0, std::uint64_t pointCount = 0);
+// SampleSurface in two steps, for a cloud seen in blocks: each block's members (no
+// weights), appended in id order, then the weights of the whole sample.
+SurfaceSample CollectSurfaceSample(const PointCloud& cloud, std::uint64_t firstId = 0, std::uint64_t pointCount = 0);
+void WeighSurfaceSample(SurfaceSample& sample);
 
 }  // namespace lucent::analysis

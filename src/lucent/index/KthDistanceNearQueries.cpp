@@ -10,70 +10,49 @@
 #include "lucent/index/NeighbourGrid.h"
 
 namespace lucent::index {
-namespace {
 
-constexpr int kAxisBits = 21;
-constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
-
-// The cells of the blocks as bits of a 2 MiB table indexed by a hash of the cell: a
-// point is kept when its cell's bit is set. Other cells sharing a bit only add points
-// (about 2% more at the 270,000 cells of 10,000 queries), which never changes a distance
-// found within a block; one table lookup per point, in cache, is the whole filter.
-class CellBits {
-public:
-    static constexpr int kBits = 24;
-    CellBits() : words_(std::size_t(1) << (kBits - 6), 0) {}
-    void Insert(std::uint64_t key) {
-        const std::size_t b = Bit(key);
-        words_[b >> 6] |= std::uint64_t(1) << (b & 63);
+NearQueriesFilter::NearQueriesFilter(std::span<const Eigen::Vector3f> queries, double cell)
+    : bits_(std::size_t(1) << (kFilterBits - 6), 0) {
+    if (queries.empty() || !(cell > 0) || !std::isfinite(cell)) return;
+    // Cells relative to the lowest query cell less one, so every cell of a block is >= 0.
+    inv_ = 1.0 / cell;
+    for (int a = 0; a < 3; ++a) base_[a] = std::numeric_limits<double>::infinity();
+    double top[3] = {-base_[0], -base_[0], -base_[0]};
+    for (const Eigen::Vector3f& p : queries)
+        for (int a = 0; a < 3; ++a) base_[a] = std::min(base_[a], CellOf(p[a]) - 1), top[a] = std::max(top[a], CellOf(p[a]) + 1);
+    for (int a = 0; a < 3; ++a)
+        if (!(top[a] - base_[a] < double(1 << (kAxisBits - 1)))) return;
+    for (int a = 0; a < 3; ++a) limit_[a] = top[a] - base_[a];
+    valid_ = true;
+    for (const Eigen::Vector3f& p : queries) {
+        const std::uint64_t centre = KeyOf(p.x(), p.y(), p.z());
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    Insert(centre + std::uint64_t(std::int64_t(dx) + (std::int64_t(dy) << kAxisBits) + (std::int64_t(dz) << (2 * kAxisBits))));
     }
-    bool Contains(std::uint64_t key) const {
-        const std::size_t b = Bit(key);
-        return (words_[b >> 6] >> (b & 63)) & 1;
+}
+
+std::uint64_t NearQueriesFilter::KeyOf(float x, float y, float z) const {
+    const double c[3] = {CellOf(x) - base_[0], CellOf(y) - base_[1], CellOf(z) - base_[2]};
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) {
+        if (!(c[a] >= 0 && c[a] <= limit_[a])) return kEmpty;  // also NaN
+        key |= std::uint64_t(c[a]) << (a * kAxisBits);
     }
-
-private:
-    static std::size_t Bit(std::uint64_t key) { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kBits)); }
-    std::vector<std::uint64_t> words_;
-};
-
-}  // namespace
+    return key;
+}
 
 std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std::span<const std::uint32_t> queries,
                                                    int k, double cell, int threads) {
     if (queries.empty() || !(cell > 0) || !std::isfinite(cell)) return std::nullopt;
-    // Cells relative to the lowest query cell less one, so every cell of a block is >= 0.
     const double inv = 1.0 / cell;
     const auto cellOf = [&](float v) { return std::floor(double(v) * inv); };
-    double base[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                      std::numeric_limits<double>::infinity()};
-    double top[3] = {-base[0], -base[0], -base[0]};
-    for (const std::uint32_t q : queries) {
-        const float p[3] = {cloud.x[q], cloud.y[q], cloud.z[q]};
-        for (int a = 0; a < 3; ++a) base[a] = std::min(base[a], cellOf(p[a]) - 1), top[a] = std::max(top[a], cellOf(p[a]) + 1);
-    }
-    for (int a = 0; a < 3; ++a)
-        if (!(top[a] - base[a] < double(1 << (kAxisBits - 1)))) return std::nullopt;
-    const double limit[3] = {top[0] - base[0], top[1] - base[1], top[2] - base[2]};
-    // Packed coordinates of a point's cell, or kEmpty outside the queries' range.
-    const auto keyOf = [&](float x, float y, float z) {
-        const double c[3] = {cellOf(x) - base[0], cellOf(y) - base[1], cellOf(z) - base[2]};
-        std::uint64_t key = 0;
-        for (int a = 0; a < 3; ++a) {
-            if (!(c[a] >= 0 && c[a] <= limit[a])) return kEmpty;  // also NaN
-            key |= std::uint64_t(c[a]) << (a * kAxisBits);
-        }
-        return key;
-    };
-    CellBits blocks;
-    for (const std::uint32_t q : queries) {
-        const std::uint64_t centre = keyOf(cloud.x[q], cloud.y[q], cloud.z[q]);
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx)
-                    blocks.Insert(centre + std::uint64_t(std::int64_t(dx) + (std::int64_t(dy) << kAxisBits) +
-                                                         (std::int64_t(dz) << (2 * kAxisBits))));
-    }
+    std::vector<Eigen::Vector3f> queryPoints;
+    queryPoints.reserve(queries.size());
+    for (const std::uint32_t q : queries) queryPoints.push_back(cloud.Local(q));
+    const NearQueriesFilter blocks(queryPoints, cell);
+    if (!blocks.Valid()) return std::nullopt;
 
     // The points in the blocks, slice by slice.
     const std::size_t n = cloud.Size();
@@ -83,8 +62,7 @@ std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std:
         PointCloud& mine = kept[t];
         const std::size_t begin = n * t / kept.size(), end = n * (t + 1) / kept.size();
         for (std::size_t i = begin; i < end; ++i) {
-            const std::uint64_t key = keyOf(cloud.x[i], cloud.y[i], cloud.z[i]);
-            if (key != kEmpty && blocks.Contains(key))
+            if (blocks.Keeps(cloud.x[i], cloud.y[i], cloud.z[i]))
                 mine.x.push_back(cloud.x[i]), mine.y.push_back(cloud.y[i]), mine.z.push_back(cloud.z[i]);
         }
     }

@@ -51,7 +51,7 @@ std::uint32_t CountInRun(const std::uint16_t* qx, const std::uint16_t* qy, const
 }  // namespace
 
 Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellSize, int threads,
-                                           const ProgressFn& progress, const CancelToken* cancel) {
+                                           const ProgressFn& progress, const CancelToken* cancel, const Bounds* frame) {
     if (!(cellSize > 0) || !std::isfinite(cellSize))
         return Fail(fmt::format("cell size must be positive and finite, got {}", cellSize));
     const std::size_t n = cloud.Size();
@@ -102,6 +102,7 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     }
 
     if (IsCancelled(cancel)) return Fail("cancelled");
+    if (frame) lo = frame->min, hi = frame->max;
     grid.min_ = lo.cast<double>();
     const double invCell = 1.0 / cellSize;
     std::int32_t* perAxis[3] = {&grid.cellsPerAxis_.x, &grid.cellsPerAxis_.y, &grid.cellsPerAxis_.z};

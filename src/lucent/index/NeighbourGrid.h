@@ -59,8 +59,14 @@ public:
     // cellSize is not positive or the cloud would need more than kMaxCellsPerAxis cells
     // along an axis, or holds 2^32 points or more. `cancel` is checked between the passes
     // over the points (each runs to its end); once seen, Build fails with "cancelled".
+    // `frame`, when given, places the cells instead of the points' own bounds: cell (0,0,0)
+    // starts at frame->min, and the grid spans to frame->max (the points must lie inside).
+    // A part of a cloud (a tile with its halo) indexed in the whole cloud's frame has the
+    // whole grid's cells, quantised positions and, with its points in the whole cloud's
+    // order, the same first point per cell.
     static Result<NeighbourGrid> Build(const PointCloud& cloud, double cellSize, int threads = 0,
-                                       const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
+                                       const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
+                                       const Bounds* frame = nullptr);
 
     // Every indexed point within `radius` of p (distance <= radius), in grid order.
     void RadiusQuery(const Eigen::Vector3f& p, float radius, std::vector<Neighbour>& out) const;

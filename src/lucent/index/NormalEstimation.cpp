@@ -52,23 +52,7 @@ double MedianKthDistance(const NeighbourGrid& grid, const PointCloud& cloud, std
 // distance in a strided subsample of at most 100000 points, scaled as for a surface
 // (distances shrink with the square root of density). Only speed depends on it.
 double GuessNeighbourDistance(const PointCloud& cloud, std::size_t finitePoints, int k, int threads) {
-    constexpr std::size_t kSubsample = 100000;
-    const std::size_t n = cloud.Size();
-    const std::size_t stride = std::max<std::size_t>(1, finitePoints / kSubsample);
-    PointCloud sub;
-    for (std::size_t i = 0; i < n; i += stride)
-        if (IsFinitePoint(cloud, i)) sub.x.push_back(cloud.x[i]), sub.y.push_back(cloud.y[i]), sub.z.push_back(cloud.z[i]);
-    const Bounds bounds = ComputeBounds(sub);
-    const double diagonal = bounds.Empty() ? 0.0 : double(bounds.Extent().norm());
-    if (!(diagonal > 0)) return 1.0;
-    auto grid = NeighbourGrid::Build(sub, diagonal / std::sqrt(double(sub.Size())), threads);
-    if (!grid) return diagonal / std::sqrt(double(finitePoints));
-    std::vector<std::uint32_t> queries;
-    const std::size_t queryStride = std::max<std::size_t>(1, sub.Size() / 256);
-    for (std::size_t i = 0; i < sub.Size(); i += queryStride) queries.push_back(std::uint32_t(i));
-    const double inSubsample = MedianKthDistance(*grid, sub, queries, k, threads);
-    const double guess = inSubsample * std::sqrt(double(sub.Size()) / double(finitePoints));
-    return guess > 0 ? guess : diagonal * 1e-3;
+    return GuessNeighbourDistanceFromSubsample(NeighbourDistanceSubsample(cloud, finitePoints), finitePoints, k, threads);
 }
 
 std::vector<std::uint32_t> DefaultRadiusSample(const PointCloud& cloud, std::size_t finitePoints, std::uint64_t seed) {
@@ -372,6 +356,45 @@ std::size_t CountFinite(const PointCloud& cloud, int threads) {
 }
 
 }  // namespace
+
+std::size_t NeighbourDistanceStride(std::size_t finitePoints) {
+    constexpr std::size_t kSubsample = 100000;
+    return std::max<std::size_t>(1, finitePoints / kSubsample);
+}
+
+PointCloud NeighbourDistanceSubsample(const PointCloud& cloud, std::size_t finitePoints, std::uint64_t firstId) {
+    const std::size_t stride = NeighbourDistanceStride(finitePoints);
+    PointCloud sub;
+    const std::size_t n = cloud.Size();
+    for (std::size_t i = std::size_t((stride - firstId % stride) % stride); i < n; i += stride)
+        if (IsFinitePoint(cloud, i)) sub.x.push_back(cloud.x[i]), sub.y.push_back(cloud.y[i]), sub.z.push_back(cloud.z[i]);
+    return sub;
+}
+
+double GuessNeighbourDistanceFromSubsample(const PointCloud& sub, std::size_t finitePoints, int k, int threads) {
+    const Bounds bounds = ComputeBounds(sub);
+    const double diagonal = bounds.Empty() ? 0.0 : double(bounds.Extent().norm());
+    if (!(diagonal > 0)) return 1.0;
+    auto grid = NeighbourGrid::Build(sub, diagonal / std::sqrt(double(sub.Size())), threads);
+    if (!grid) return diagonal / std::sqrt(double(finitePoints));
+    std::vector<std::uint32_t> queries;
+    const std::size_t queryStride = std::max<std::size_t>(1, sub.Size() / 256);
+    for (std::size_t i = 0; i < sub.Size(); i += queryStride) queries.push_back(std::uint32_t(i));
+    const double inSubsample = MedianKthDistance(*grid, sub, queries, k, threads);
+    const double guess = inSubsample * std::sqrt(double(sub.Size()) / double(finitePoints));
+    return guess > 0 ? guess : diagonal * 1e-3;
+}
+
+std::vector<std::uint64_t> DefaultRadiusSampleIds(std::uint64_t finitePoints, std::uint64_t seed) {
+    std::vector<std::uint64_t> ids;
+    std::uint64_t state = seed;
+    if (finitePoints <= kDefaultRadiusSamples) {
+        for (std::uint64_t i = 0; i < finitePoints; ++i) ids.push_back(i);
+        return ids;
+    }
+    while (ids.size() < kDefaultRadiusSamples) ids.push_back(SplitMix64(state) % finitePoints);
+    return ids;
+}
 
 double DefaultRadius(const NeighbourGrid& grid, const PointCloud& cloud, std::uint64_t seed) {
     const std::vector<std::uint32_t> sample = DefaultRadiusSample(cloud, grid.IndexedPoints(), seed);

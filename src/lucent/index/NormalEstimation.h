@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "lucent/core/Cancel.h"
 #include "lucent/core/PointCloud.h"
@@ -80,6 +81,16 @@ double DefaultRadius(const PointCloud& cloud, std::uint64_t seed = kDefaultNorma
                      const CancelToken* cancel = nullptr);
 // The same on an existing grid over `cloud` (any cell size gives the same answer).
 double DefaultRadius(const NeighbourGrid& grid, const PointCloud& cloud, std::uint64_t seed = kDefaultNormalSeed);
+
+// DefaultRadius's steps for a cloud of finite points seen in blocks (out of core), with
+// the answer of the whole: the subsample its cell size is guessed from (every
+// NeighbourDistanceStride-th point; a block's share, firstId its first point's index),
+// the guess from the whole subsample, and the ids of the sample whose median k-th
+// distance is the radius (index::MedianKthDistanceNearQueries with cell = 2 x guess).
+std::size_t NeighbourDistanceStride(std::size_t finitePoints);
+PointCloud NeighbourDistanceSubsample(const PointCloud& cloud, std::size_t finitePoints, std::uint64_t firstId = 0);
+double GuessNeighbourDistanceFromSubsample(const PointCloud& sub, std::size_t finitePoints, int k, int threads);
+std::vector<std::uint64_t> DefaultRadiusSampleIds(std::uint64_t finitePoints, std::uint64_t seed = kDefaultNormalSeed);
 
 // Removes points with a NaN or infinite coordinate (every column follows), keeping the
 // order of the rest; returns how many were removed. `rangeEnds` (ascending, e.g. where

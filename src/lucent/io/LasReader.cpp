@@ -298,23 +298,35 @@ std::uint64_t LazDataEnd(const LasHeader& header, std::uint64_t fileSize) {
     return fileSize;
 }
 
-Result<PointCloud> Decode(ByteSource& source, const std::string& name, const ReadOptions& options) {
+// Everything but the points that turning a file's records into columns needs: the
+// header, the extra bytes, the CRS (VLRs and EVLRs) and the origin. Shared by the whole
+// read (Decode) and the block-by-block one (StreamBlocks).
+struct RecordPlan {
+    LasHeader header;
+    LasLayout layout;
+    std::vector<ExtraBytesField> extras;
+    std::optional<laz::LaszipVlr> laszip;
+    CoordinateSystem crs;
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    Transform t{};
+    DecodeFn decode = nullptr;
+
+    ExtraFloats Extra() const { return FindExtraFloats(extras, layout.size, header.recordLength); }
+};
+
+Result<RecordPlan> PlanRecords(ByteSource& source, const std::string& name, const ReadOptions& options) {
     auto parsed = ReadHeader(source, name);
     if (!parsed) return Fail(parsed.error());
-    const LasHeader header = *parsed;
-
-    PointCloud cloud;
-    std::optional<laz::LaszipVlr> laszip;
-    std::vector<ExtraBytesField> extras;
-    LUCENT_TRY(ReadVlrs(source, header, name, options, &cloud.crs, laszip, nullptr, &extras));
+    RecordPlan plan;
+    plan.header = *parsed;
+    const LasHeader& header = plan.header;
+    LUCENT_TRY(ReadVlrs(source, header, name, options, &plan.crs, plan.laszip, nullptr, &plan.extras));
     const bool compressed = header.compressed;
-
     if (!compressed) {
         const std::uint64_t available = (source.Size() - header.pointDataOffset) / header.recordLength;
         if (header.pointCount > available)
             return Fail(name + ": header promises " + Num(header.pointCount) + " points, file ends after " + Num(available));
     }
-    const std::size_t n = std::size_t(header.pointCount);
 
     // LAS 1.4 EVLRs after the point data may carry the WKT.
     std::uint64_t evlrAt = header.evlrOffset;
@@ -335,45 +347,41 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
         if (userId == "LASF_Projection") {
             auto data = source.View(evlrAt + kEvlrHeaderSize, std::size_t(length), name);
             if (!data) return Fail(data.error());
-            KeepCrsRecord(userId, recordId, data->data(), data->size(), cloud.crs);
+            KeepCrsRecord(userId, recordId, data->data(), data->size(), plan.crs);
         }
         evlrAt += kEvlrHeaderSize + length;
     }
 
-    const LasLayout layout = LasLayout::For(header.pointFormat);
+    plan.layout = LasLayout::For(header.pointFormat);
     // Origin: the header's bounds centre when it is sane, else the first point; rounded
     // to a metre so that offsets stay readable. A LAZ file's first point is stored raw
     // at the start of its first chunk (after the 8-byte chunk table position).
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     bool boundsSane = true;
     for (int a = 0; a < 3; ++a)
         boundsSane = boundsSane && std::isfinite(header.min[a]) && std::isfinite(header.max[a]) &&
                      header.min[a] <= header.max[a] && std::abs(header.min[a]) < 1e12 && std::abs(header.max[a]) < 1e12;
     if (boundsSane) {
-        for (int a = 0; a < 3; ++a) origin[a] = std::round(0.5 * (header.min[a] + header.max[a]));
-    } else if (n > 0) {
-        const std::uint64_t firstAt = header.pointDataOffset + (compressed && laszip->compressor != laz::Compressor::Pointwise ? 8 : 0);
+        for (int a = 0; a < 3; ++a) plan.origin[a] = std::round(0.5 * (header.min[a] + header.max[a]));
+    } else if (header.pointCount > 0) {
+        const std::uint64_t firstAt =
+            header.pointDataOffset + (compressed && plan.laszip->compressor != laz::Compressor::Pointwise ? 8 : 0);
         auto first = source.View(firstAt, 12, name);
         if (!first) return Fail(first.error());
         for (int a = 0; a < 3; ++a)
-            origin[a] = std::round(double(Load<std::int32_t>(first->data() + 4 * a)) * header.scale[a] + header.offset[a]);
+            plan.origin[a] = std::round(double(Load<std::int32_t>(first->data() + 4 * a)) * header.scale[a] + header.offset[a]);
     }
-    cloud.origin = origin;
-    Transform t;
-    for (int a = 0; a < 3; ++a) t.scale[a] = header.scale[a], t.shift[a] = header.offset[a] - origin[a];
+    for (int a = 0; a < 3; ++a) plan.t.scale[a] = header.scale[a], plan.t.shift[a] = header.offset[a] - plan.origin[a];
+    plan.decode = PickDecoder(plan.layout);
+    return plan;
+}
 
-    // A LAZ header's count is checked only by decoding, so the columns start at what
-    // the compressed bytes can plausibly hold and grow if they hold more.
-    std::size_t rows = n;
-    if (compressed) {
-        const std::uint64_t bytes = LazDataEnd(header, source.Size()) - header.pointDataOffset;
-        rows = std::size_t(std::min<std::uint64_t>(n, bytes * kPlausibleLazPointsPerByte + (1u << 16)));
-    }
+// The cloud's columns for the plan's records, `rows` of each: positions, the attribute
+// columns (always in this order), rgba, normals and curvature from the extra bytes.
+void AddColumns(PointCloud& cloud, const RecordPlan& plan, std::size_t rows) {
+    const LasLayout& layout = plan.layout;
+    cloud.origin = plan.origin;
     cloud.Resize(rows);
-    auto column = [&](const char* columnName, ScalarType type) {
-        cloud.attributes.emplace_back(columnName, type, rows);
-        return &cloud.attributes.back();
-    };
+    auto column = [&](const char* columnName, ScalarType type) { cloud.attributes.emplace_back(columnName, type, rows); };
     // Reserve attribute slots first: emplace_back may move earlier attributes.
     cloud.attributes.reserve(10);
     column("intensity", ScalarType::UInt16);
@@ -386,37 +394,80 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     if (layout.gpsTime >= 0) column("gps_time", ScalarType::Float64);
     if (layout.nir >= 0) column("nir", ScalarType::UInt16);
     if (layout.rgb >= 0) cloud.rgba.resize(rows);
-    const ExtraFloats extra = FindExtraFloats(extras, layout.size, header.recordLength);
+    const ExtraFloats extra = plan.Extra();
     if (extra.normals[0]) cloud.nx.resize(rows), cloud.ny.resize(rows), cloud.nz.resize(rows);
     if (extra.curvature) column("curvature", ScalarType::Float32);
-    Columns c{};
-    float* normalOut[3] = {};
-    float* curvatureOut = nullptr;
-    auto bindColumns = [&] {
-        c.x = cloud.x.data(), c.y = cloud.y.data(), c.z = cloud.z.data();
-        c.intensity = cloud.attributes[0].As<std::uint16_t>().data();
-        c.returnNumber = cloud.attributes[1].As<std::uint8_t>().data();
-        c.numberOfReturns = cloud.attributes[2].As<std::uint8_t>().data();
-        c.classification = cloud.attributes[3].As<std::uint8_t>().data();
-        c.userData = cloud.attributes[4].As<std::uint8_t>().data();
-        c.pointSourceId = cloud.attributes[5].As<std::uint16_t>().data();
-        c.scanAngle = cloud.attributes[6].As<float>().data();
-        std::size_t next = 7;
-        if (layout.gpsTime >= 0) c.gpsTime = cloud.attributes[next++].As<double>().data();
-        if (layout.nir >= 0) c.nir = cloud.attributes[next++].As<std::uint16_t>().data();
-        if (layout.rgb >= 0) c.rgba = cloud.rgba.data();
-        if (extra.normals[0]) normalOut[0] = cloud.nx.data(), normalOut[1] = cloud.ny.data(), normalOut[2] = cloud.nz.data();
-        if (extra.curvature) curvatureOut = cloud.attributes[next].As<float>().data();
-    };
-    bindColumns();
+}
 
-    const DecodeFn decode = PickDecoder(layout);
+// Where the records of a cloud made by AddColumns go; bind again after it is resized.
+struct BoundColumns {
+    Columns c{};
+    float* normals[3] = {};
+    float* curvature = nullptr;
+};
+
+BoundColumns Bind(PointCloud& cloud, const RecordPlan& plan) {
+    const LasLayout& layout = plan.layout;
+    const ExtraFloats extra = plan.Extra();
+    BoundColumns b;
+    Columns& c = b.c;
+    c.x = cloud.x.data(), c.y = cloud.y.data(), c.z = cloud.z.data();
+    c.intensity = cloud.attributes[0].As<std::uint16_t>().data();
+    c.returnNumber = cloud.attributes[1].As<std::uint8_t>().data();
+    c.numberOfReturns = cloud.attributes[2].As<std::uint8_t>().data();
+    c.classification = cloud.attributes[3].As<std::uint8_t>().data();
+    c.userData = cloud.attributes[4].As<std::uint8_t>().data();
+    c.pointSourceId = cloud.attributes[5].As<std::uint16_t>().data();
+    c.scanAngle = cloud.attributes[6].As<float>().data();
+    std::size_t next = 7;
+    if (layout.gpsTime >= 0) c.gpsTime = cloud.attributes[next++].As<double>().data();
+    if (layout.nir >= 0) c.nir = cloud.attributes[next++].As<std::uint16_t>().data();
+    if (layout.rgb >= 0) c.rgba = cloud.rgba.data();
+    if (extra.normals[0]) b.normals[0] = cloud.nx.data(), b.normals[1] = cloud.ny.data(), b.normals[2] = cloud.nz.data();
+    if (extra.curvature) b.curvature = cloud.attributes[next].As<float>().data();
+    return b;
+}
+
+// Records [0, count) into rows [first, first + count) of the bound columns.
+void DecodeInto(const RecordPlan& plan, const ExtraFloats& extra, int rgbShift, const BoundColumns& b,
+                const std::uint8_t* records, std::size_t first, std::size_t count) {
+    plan.decode(records, plan.header.recordLength, plan.layout, plan.t, rgbShift, b.c, first, first + count);
+    DecodeExtraFloats(records, plan.header.recordLength, extra, b.normals, b.curvature, first, count);
+}
+
+void WarnWaveform(const LasHeader& header, const std::string& name, const ReadOptions& options) {
+    const bool waveform = header.pointFormat == 4 || header.pointFormat == 5 || header.pointFormat >= 9;
+    if (waveform && options.warn)
+        options.warn(name + ": point format " + Num(header.pointFormat) + ": the points are read, their waveform packets skipped");
+}
+
+Result<PointCloud> Decode(ByteSource& source, const std::string& name, const ReadOptions& options) {
+    auto planned = PlanRecords(source, name, options);
+    if (!planned) return Fail(planned.error());
+    const RecordPlan& plan = *planned;
+    const LasHeader& header = plan.header;
+    const LasLayout& layout = plan.layout;
+    const bool compressed = header.compressed;
+    const std::size_t n = std::size_t(header.pointCount);
+
+    PointCloud cloud;
+    cloud.crs = plan.crs;
+    // A LAZ header's count is checked only by decoding, so the columns start at what
+    // the compressed bytes can plausibly hold and grow if they hold more.
+    std::size_t rows = n;
+    if (compressed) {
+        const std::uint64_t bytes = LazDataEnd(header, source.Size()) - header.pointDataOffset;
+        rows = std::size_t(std::min<std::uint64_t>(n, bytes * kPlausibleLazPointsPerByte + (1u << 16)));
+    }
+    AddColumns(cloud, plan, rows);
+    BoundColumns bound = Bind(cloud, plan);
+    const ExtraFloats extra = plan.Extra();
+
     const std::size_t stride = header.recordLength;
     int rgbShift = 0;
-    const bool waveform = header.pointFormat == 4 || header.pointFormat == 5 || header.pointFormat >= 9;
-    if (waveform && options.warn) options.warn(name + ": point format " + Num(header.pointFormat) + ": the points are read, their waveform packets skipped");
+    WarnWaveform(header, name, options);
     if (compressed) {
-        const laz::LazPointData data = LazLayout(header, *laszip, source.Size());
+        const laz::LazPointData data = LazLayout(header, *plan.laszip, source.Size());
         // Colour depth as for LAS: 16-bit once any value exceeds 255. The first chunk,
         // decoded alone, settles it; should a later chunk still show 16-bit values, the
         // points are decoded again with the 16-bit shift (rare: LAS semantics make every
@@ -425,15 +476,14 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
         auto grow = [&](std::uint64_t through) {
             if (through <= cloud.Size()) return;
             cloud.Resize(std::size_t(std::min<std::uint64_t>(n, std::max<std::uint64_t>(through, 2 * std::uint64_t(cloud.Size())))));
-            bindColumns();
+            bound = Bind(cloud, plan);
         };
         auto sink = [&](std::uint64_t first, const std::uint8_t* records, std::size_t count) {
             if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
                 if (first == 0) rgbShift = 8;
                 else lateSixteenBit = true;
             }
-            decode(records, stride, layout, t, rgbShift, c, std::size_t(first), std::size_t(first) + count);
-            DecodeExtraFloats(records, stride, extra, normalOut, curvatureOut, std::size_t(first), count);
+            DecodeInto(plan, extra, rgbShift, bound, records, std::size_t(first), count);
         };
         LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, grow, sink, options.warn, options.progress));
         if (lateSixteenBit) {
@@ -453,14 +503,13 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
             const std::uint8_t* records = bytes->data();
             if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
                 rgbShift = 8;
-                std::fill(c.rgba, c.rgba + block, PackRgb(0, 0, 0));
+                std::fill(bound.c.rgba, bound.c.rgba + block, PackRgb(0, 0, 0));
             }
             const std::int64_t slices = std::int64_t((count + kSlice - 1) / kSlice);
 #pragma omp parallel for schedule(static)
             for (std::int64_t sl = 0; sl < slices; ++sl) {
                 const std::size_t begin = std::size_t(sl) * kSlice, end = std::min(count, begin + kSlice);
-                decode(records + begin * stride, stride, layout, t, rgbShift, c, block + begin, block + end);
-                DecodeExtraFloats(records + begin * stride, stride, extra, normalOut, curvatureOut, block + begin, end - begin);
+                DecodeInto(plan, extra, rgbShift, bound, records + begin * stride, block + begin, end - begin);
             }
             ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
         }
@@ -514,6 +563,56 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
     LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, next, sink, options.warn, options.progress));
     flush();
     return status;
+}
+
+// The points in blocks, each decoded into a cloud of its own (the whole read's columns,
+// origin and CRS), in file order.
+Result<void> StreamBlocks(ByteSource& source, const std::string& name, const ReadOptions& options,
+                          const BlockVisitor& visit) {
+    auto planned = PlanRecords(source, name, options);
+    if (!planned) return Fail(planned.error());
+    const RecordPlan& plan = *planned;
+    const LasLayout& layout = plan.layout;
+    const std::size_t stride = plan.header.recordLength;
+    // The colour depth of the whole file first, as the whole read settles it: 16-bit once
+    // any value exceeds 255. The scan stops at the first such value.
+    int rgbShift = 0;
+    if (layout.rgb >= 0) {
+        bool sixteen = false;
+        auto scan = [&](const std::uint8_t* records, std::size_t count) -> Result<void> {
+            if (UsesSixteenBitColour(records, stride, count, layout.rgb)) {
+                sixteen = true;
+                return Fail("found");  // stops the scan
+            }
+            return {};
+        };
+        const auto scanned = StreamRecords(source, name, scan, {});
+        if (!scanned && !sixteen) return scanned;
+        rgbShift = sixteen ? 8 : 0;
+        if (!sixteen && plan.header.pointCount > 0 && options.warn)
+            options.warn(name + ": colour values are all below 256; read as 8-bit");
+    }
+    const ExtraFloats extra = plan.Extra();
+    PointCloud block;
+    block.crs = plan.crs;
+    AddColumns(block, plan, 1);  // every column present (Resize keeps empty ones empty)
+    std::uint64_t first = 0;
+    auto consume = [&](const std::uint8_t* records, std::size_t count) -> Result<void> {
+        block.Resize(count);
+        const BoundColumns bound = Bind(block, plan);
+        constexpr std::size_t kSlice = std::size_t(1) << 14;
+        const std::int64_t slices = std::int64_t((count + kSlice - 1) / kSlice);
+#pragma omp parallel for schedule(static)
+        for (std::int64_t sl = 0; sl < slices; ++sl) {
+            const std::size_t begin = std::size_t(sl) * kSlice, end = std::min(count, begin + kSlice);
+            DecodeInto(plan, extra, rgbShift, bound, records + begin * stride, begin, end - begin);
+        }
+        LUCENT_TRY(visit(block, first));
+        first += count;
+        return {};
+    };
+    if (!plan.header.compressed) WarnWaveform(plan.header, name, options);  // StreamRecords says it for LAZ
+    return StreamRecords(source, name, consume, options);
 }
 
 // The header, VLRs (but the LASzip VLR) and EVLRs as stored, for lossless conversion.
@@ -589,6 +688,12 @@ Result<LasFileParts> ReadLasParts(const std::filesystem::path& path, const ReadO
     auto source = ByteSource::File(path);
     if (!source) return Fail(source.error());
     return ReadParts(*source, path.string(), options);
+}
+
+Result<void> StreamLas(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit) {
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
+    return StreamBlocks(*source, path.string(), options, visit);
 }
 
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {

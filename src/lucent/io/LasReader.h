@@ -57,6 +57,12 @@ Result<PointCloud> DecodeLas(std::span<const std::uint8_t> bytes, const std::str
 
 Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
 
+// The points in blocks of a few MiB of records, in file order, without holding the file:
+// each block is a cloud of its own with ReadLas's columns, origin and CRS. The colour
+// depth is settled for the whole file first (a scan that stops at the first value above
+// 255), so blocks carry the colours ReadLas gives.
+Result<void> StreamLas(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit);
+
 // The point records of a LAS or LAZ file as stored (LAZ decompressed), in file order, in
 // blocks of a few MiB: `consume(records, count)` gets `count` records of the header's
 // record length. For lossless conversion and for comparing files record by record.

@@ -1,5 +1,6 @@
 #include "lucent/io/MappedFile.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <string>
@@ -42,6 +43,14 @@ Result<MappedFile> MappedFile::Open(const std::filesystem::path& path) {
     if (data == MAP_FAILED) return SystemError(path, "cannot map", error);
     ::madvise(data, size, MADV_SEQUENTIAL);
     return MappedFile(static_cast<const std::byte*>(data), size);
+}
+
+void MappedFile::Release(std::size_t offset, std::size_t size) const {
+    if (!data_ || offset >= size_) return;
+    const std::size_t page = std::size_t(::sysconf(_SC_PAGESIZE));
+    const std::size_t begin = (offset + page - 1) / page * page;  // whole pages inside the range only
+    const std::size_t end = std::min(size_, offset + size) / page * page;
+    if (end > begin) ::madvise(const_cast<std::byte*>(data_) + begin, end - begin, MADV_DONTNEED);
 }
 
 MappedFile::MappedFile(MappedFile&& other) noexcept : data_(other.data_), size_(other.size_) {

@@ -27,6 +27,10 @@ public:
 
     std::span<const std::byte> Bytes() const { return {data_, size_}; }
     std::size_t Size() const { return size_; }
+    // Drops the resident pages of bytes [offset, offset + size) (a pass has read them),
+    // so that a pass over a file larger than memory keeps its RSS small. The bytes stay
+    // readable (the kernel reads them again on access).
+    void Release(std::size_t offset, std::size_t size) const;
 
 private:
     MappedFile(const std::byte* data, std::size_t size) : data_(data), size_(size) {}

@@ -746,6 +746,67 @@ Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::
 
 }  // namespace
 
+Result<std::uint64_t> ReadPlyVertexCount(const std::filesystem::path& path) {
+    auto mapped = MappedFile::Open(path);
+    if (!mapped) return Fail(mapped.error());
+    const std::string_view text(reinterpret_cast<const char*>(mapped->Bytes().data()), mapped->Size());
+    auto header = ParseHeader(text, path.string());
+    if (!header) return Fail(header.error());
+    for (const Element& e : header->elements)
+        if (e.name == "vertex") return e.count;
+    return std::uint64_t(0);
+}
+
+Result<void> StreamPly(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit) {
+    auto mapped = MappedFile::Open(path);
+    if (!mapped) return Fail(mapped.error());
+    const std::span<const std::byte> bytes = mapped->Bytes();
+    const std::string file = path.string();
+    const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    auto header = ParseHeader(text, file);
+    if (!header) return Fail(header.error());
+    const auto vertexIt = std::find_if(header->elements.begin(), header->elements.end(),
+                                       [](const Element& e) { return e.name == "vertex"; });
+    if (vertexIt == header->elements.end()) return Fail(file + ": no vertex element, so no points to read");
+    const Element& vertex = *vertexIt;
+    if (header->encoding == Encoding::Ascii || vertex.HasLists())
+        return Fail(file + ": read in blocks only from binary PLY without vertex list properties "
+                           "(lucent convert it to .las or binary .ply first)");
+    PointCloud block;
+    auto layout = PlanVertexColumns(vertex, file, options, block);
+    if (!layout) return Fail(layout.error());
+    const bool swap = (header->encoding == Encoding::BinaryBigEndian) != (std::endian::native == std::endian::big);
+    const std::byte* p = bytes.data() + header->bodyOffset;
+    const std::byte* end = bytes.data() + bytes.size();
+    for (auto e = header->elements.begin(); e != vertexIt; ++e) {
+        auto next = SkipBinaryElement(*e, p, end, swap, file);
+        if (!next) return Fail(next.error());
+        p = *next;
+    }
+    const std::size_t stride = layout->compactStride;
+    const std::uint64_t available = std::uint64_t(end - p) / stride;
+    if (vertex.count > available) return Truncated(file, vertex, available);
+    const std::uint64_t n = vertex.count;
+    if (n > 0) ChooseOrigin(p, swap, *layout, block);
+    const CommonLayout common = DetectCommonLayout(*layout, swap);
+    const std::string stage = "reading " + path.filename().string();
+    // Blocks of about 8 MiB of records: large enough for the passes' loops, small in memory.
+    const std::size_t blockPoints = BlockRecords(stride) * 32;
+    for (std::uint64_t first = 0; first < n; first += blockPoints) {
+        const std::size_t count = std::size_t(std::min<std::uint64_t>(blockPoints, n - first));
+        ResizeColumns(block, *layout, count);
+        if (layout->hasColour) std::fill(block.rgba.begin(), block.rgba.end(), 0xFF000000u);  // channels are OR-ed in
+        const std::byte* records = p + first * stride;
+        const std::size_t decodeBlock = BlockRecords(stride);
+        for (std::size_t at = 0; at < count; at += decodeBlock)
+            DecodeBlock(records + at * stride, stride, std::min(decodeBlock, count - at), swap, *layout, common, block, at);
+        LUCENT_TRY(visit(block, first));
+        mapped->Release(std::size_t(records - bytes.data()), count * stride);
+        ReportProgress(options.progress, stage, double(first + count) / double(n));
+    }
+    return {};
+}
+
 Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions& options) {
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());

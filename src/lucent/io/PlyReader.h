@@ -26,6 +26,13 @@ namespace lucent::io {
 // "scan.ply: header promises 12000000 vertices, file ends after 8400113".
 Result<PointCloud> ReadPly(const std::filesystem::path& path, const ReadOptions& options = {});
 
+// The vertex count the header states (0 without a vertex element).
+Result<std::uint64_t> ReadPlyVertexCount(const std::filesystem::path& path);
+
+// The points in blocks of about 32 MiB of records, in file order, without holding the
+// file (passed pages are released): binary bodies without vertex list properties only.
+Result<void> StreamPly(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit);
+
 // The same from bytes in memory (a fuzzer's input, an embedded file); `file` names them
 // in messages.
 Result<PointCloud> ReadPlyBytes(std::span<const std::byte> bytes, const std::string& file,

@@ -74,6 +74,18 @@ Result<PointCloud> ReadPointClouds(std::span<const std::filesystem::path> paths,
     return merged;
 }
 
+Result<void> StreamPointCloud(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit) {
+    const std::string ext = LowerExtension(path);
+    if (ext == ".ply") return StreamPly(path, options, visit);
+    if (ext == ".las" || ext == ".laz") return StreamLas(path, options, visit);
+    return Fail(path.string() + ": read in blocks only from PLY, LAS and LAZ files (lucent convert it to .las first)");
+}
+
+bool CanStreamPointCloud(const std::filesystem::path& path) {
+    const std::string ext = LowerExtension(path);
+    return ext == ".ply" || ext == ".las" || ext == ".laz";
+}
+
 Result<void> WritePointCloud(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
     const std::string ext = LowerExtension(path);
     for (const WriterRow& row : kWriters)

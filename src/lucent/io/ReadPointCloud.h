@@ -27,6 +27,11 @@ struct WriteOptions {
 };
 
 using ReaderFn = Result<PointCloud> (*)(const std::filesystem::path&, const ReadOptions&);
+
+// A block of a file's points, in file order: the points [firstPoint, firstPoint +
+// block.Size()) of the file with the columns, origin and CRS the whole read gives. The
+// block is only valid during the call.
+using BlockVisitor = std::function<Result<void>(const PointCloud& block, std::uint64_t firstPoint)>;
 using WriterFn = Result<void> (*)(const PointCloud&, const std::filesystem::path&, const WriteOptions&);
 
 // Picks the reader by extension (case-insensitive). Errors name the file; an unknown
@@ -42,6 +47,13 @@ Result<PointCloud> ReadPointClouds(std::span<const std::filesystem::path> paths,
 // caller's check: only it knows the inputs.)
 Result<void> WritePointCloud(const PointCloud& cloud, const std::filesystem::path& path,
                              const WriteOptions& options = {});
+
+// Reads the file in blocks without holding it (out-of-core passes): binary PLY, LAS and
+// LAZ. Other formats, and PLY files with ascii bodies or list properties, fail with a
+// message saying so. Each call is one pass over the file.
+Result<void> StreamPointCloud(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit);
+// Whether StreamPointCloud takes this file's format (by extension; a PLY may still fail).
+bool CanStreamPointCloud(const std::filesystem::path& path);
 
 // Extensions with a reader / writer, e.g. {".ply", ...}, for help texts.
 std::vector<std::string_view> ReadableExtensions();

@@ -271,18 +271,10 @@ std::vector<std::uint64_t> FramingSampleIds(std::uint64_t n) {
 // Bounds of the bulk of the cloud: per axis the 0.1% and 99.9% quantiles of a seeded
 // sample. Scans carry stray points (birds, reflections, a passer-by) far from the
 // subject; framing the full box would leave the subject small in the middle.
-Bounds FramingBounds(const PointCloud& cloud) {
-    const std::size_t n = cloud.Size();
-    if (n < 1000) return ComputeBounds(cloud);
-    const std::vector<std::uint64_t> ids = FramingSampleIds(n);
-    const std::size_t samples = ids.size();
-    std::array<std::vector<float>, 3> axis{std::vector<float>(samples), std::vector<float>(samples),
-                                           std::vector<float>(samples)};
-    for (std::size_t k = 0; k < samples; ++k) {
-        const std::size_t i = std::size_t(ids[k]);
-        axis[0][k] = cloud.x[i], axis[1][k] = cloud.y[i], axis[2][k] = cloud.z[i];
-    }
+Bounds FramingBoundsOfSample(std::array<std::vector<float>, 3> axis) {
     Bounds b;
+    const std::size_t samples = axis[0].size();
+    if (samples == 0) return b;
     for (int d = 0; d < 3; ++d) {
         auto& a = axis[std::size_t(d)];
         const std::size_t lo = samples / 1000, hi = samples - 1 - samples / 1000;
@@ -294,10 +286,28 @@ Bounds FramingBounds(const PointCloud& cloud) {
     return b;
 }
 
+Bounds FramingBounds(const PointCloud& cloud) {
+    const std::size_t n = cloud.Size();
+    if (n < kFramingSampleMinimum) return ComputeBounds(cloud);
+    const std::vector<std::uint64_t> ids = FramingSampleIds(n);
+    const std::size_t samples = ids.size();
+    std::array<std::vector<float>, 3> axis{std::vector<float>(samples), std::vector<float>(samples),
+                                           std::vector<float>(samples)};
+    for (std::size_t k = 0; k < samples; ++k) {
+        const std::size_t i = std::size_t(ids[k]);
+        axis[0][k] = cloud.x[i], axis[1][k] = cloud.y[i], axis[2][k] = cloud.z[i];
+    }
+    return FramingBoundsOfSample(std::move(axis));
+}
+
 camera::Camera ResolveCamera(const RenderRequest& r, const PointCloud& cloud, const analysis::SceneOrientations* orientations) {
-    Bounds b = FramingBounds(cloud);
+    return ResolveCamera(r, FramingBounds(cloud), cloud.origin, orientations);
+}
+
+camera::Camera ResolveCamera(const RenderRequest& r, Bounds b, const Eigen::Vector3d& origin,
+                             const analysis::SceneOrientations* orientations) {
     if (b.Empty()) b.Extend(Eigen::Vector3f::Zero());
-    Eigen::Vector3d lo = cloud.origin + b.min.cast<double>(), hi = cloud.origin + b.max.cast<double>();
+    Eigen::Vector3d lo = origin + b.min.cast<double>(), hi = origin + b.max.cast<double>();
     // One point, or points that all coincide (to the float offsets' resolution there):
     // no extent to fit, and an eye a micrometre away would sit on the point itself.
     const double resolution = 1e-6 * std::max(1.0, double(b.min.cwiseAbs().cwiseMax(b.max.cwiseAbs()).maxCoeff()));

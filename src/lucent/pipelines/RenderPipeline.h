@@ -7,6 +7,7 @@
 // Errors name the request's field in snake_case ("opacity: must lie in (0, 1), got 2"),
 // the names the Python bindings use as keywords; the CLI maps them to its flags.
 // Stable API: RenderRequest, Validate, JobControl, RenderCloud, PrepareCloud, PrepareRender, MakeRenderer and their results.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -114,6 +115,14 @@ std::vector<std::uint64_t> FramingSampleIds(std::uint64_t pointCount);
 camera::Camera ResolveCamera(const RenderRequest& request, const PointCloud& cloud,
                              const analysis::SceneOrientations* orientations = nullptr);
 
+// The same from the framing bounds (offsets from `origin`), for a cloud seen in parts:
+// ComputeBounds of a cloud of fewer than kFramingSampleMinimum points, else
+// FramingBoundsOfSample of the x, y and z of the points FramingSampleIds names.
+inline constexpr std::size_t kFramingSampleMinimum = 1000;
+Bounds FramingBoundsOfSample(std::array<std::vector<float>, 3> axis);
+camera::Camera ResolveCamera(const RenderRequest& request, Bounds framing, const Eigen::Vector3d& origin,
+                             const analysis::SceneOrientations* orientations = nullptr);
+
 // The cloud as the renderer reads it, made once from the caller's cloud (which it
 // consumes): points with non-finite coordinates dropped (the index of a point after
 // that is its global id), normals estimated (Step 1) when shading, the up rule or a
@@ -149,6 +158,10 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& reques
 // Costs a copy of the kept points.
 Result<PreparedCloud> ClipPreparedCloud(const PreparedCloud& full, const ClipRegion& clip, int threads,
                                         const JobControl& job = {});
+
+// A scene-named light (request.light.sceneName) turned into its world direction for
+// `camera`, from the cloud's up and orientations.
+Result<void> ResolveNamedLight(const PreparedCloud& prepared, const camera::Camera& camera, shading::Light& light);
 
 struct RenderReport {
     camera::Camera camera;

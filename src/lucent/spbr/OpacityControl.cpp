@@ -15,25 +15,19 @@
 #include "lucent/index/NormalEstimation.h"
 
 namespace lucent::spbr {
-std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
-                                        const ProgressFn& progress, const CancelToken* cancel) {
-    const std::size_t n = cloud.Size();
-    std::vector<float> area(n, 0.f);
-    if (n < 2 || IsCancelled(cancel)) return area;
-    const int wanted = std::max(neighbours, 1);
-    const int threadCount = threads > 0 ? threads : omp_get_max_threads();
-    ReportProgress(progress, "estimating point density", 0.0);
-    // The counting radius R holds about `wanted` points: R20 (the 20-neighbour
-    // radius) scaled by sqrt(wanted / 20), as on a surface the count grows with the
+
+constexpr std::size_t kRungs = kPointSizeLadderPx.size();
+
+double AreaRadius(double r20, double extent, int neighbours) {
+    // The counting radius R holds about `neighbours` points: R20 (the 20-neighbour
+    // radius) scaled by sqrt(neighbours / 20), as on a surface the count grows with the
     // square of the radius. Cells of side R, so the 27 cells around a point cover R.
-    const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount, cancel);
-    const double extent = double(ComputeBounds(cloud).Extent().maxCoeff());
-    const double radius = std::max(r20 > 0 ? r20 * std::sqrt(double(wanted) / 20.0) : extent / 1000, extent * 1e-6);
-    if (IsCancelled(cancel)) return area;
-    auto grid = index::NeighbourGrid::Build(cloud, radius, threadCount, {}, cancel);
-    if (!grid) return area;  // nothing indexable: callers then draw every point once
-    if (IsCancelled(cancel)) return area;
-    ReportProgress(progress, "estimating point density", 0.2);
+    const int wanted = std::max(neighbours, 1);
+    return std::max(r20 > 0 ? r20 * std::sqrt(double(wanted) / 20.0) : extent / 1000, extent * 1e-6);
+}
+
+CellAreaEstimate EstimateCellArea(const index::NeighbourGrid& grid, const PointCloud& cloud, std::size_t cell,
+                                  double radius, std::vector<index::Neighbour>& found) {
     // One estimate per grid cell, from the cell's first point, shared by the cell's
     // points: density varies over metres, a cell spans centimetres. With N the points
     // within R of it (itself included, so N >= 1), a = pi R^2 / N: the others are about
@@ -43,7 +37,35 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     // pi r_16^2 / 16 from the 16 nearest others, unbiased at any density but slower.
     constexpr std::uint32_t kMinCount = 16;
     constexpr int kFallbackNeighbours = 16;
-    const double disc = std::numbers::pi * radius * radius;
+    const std::uint32_t begin = grid.CellBegin(cell);
+    const std::uint32_t within = grid.CountWithin(cell, begin, radius);
+    CellAreaEstimate e;
+    if (within >= kMinCount) {
+        e.area = float(std::numbers::pi * radius * radius / double(within));
+        return e;
+    }
+    // k + 1: the point itself comes back first (distance 0)
+    grid.KnnQuery(cloud.Local(grid.OriginalIndex(begin)), kFallbackNeighbours + 1, found);
+    const float rk2 = found.empty() ? 0.f : found.back().distanceSquared;
+    e.area = float(std::numbers::pi) * rk2 / float(std::max<std::size_t>(found.size(), 2) - 1);
+    e.nearest = found.size() == std::size_t(kFallbackNeighbours) + 1 ? std::sqrt(double(rk2)) : std::numeric_limits<double>::infinity();
+    return e;
+}
+
+std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
+                                        const ProgressFn& progress, const CancelToken* cancel) {
+    const std::size_t n = cloud.Size();
+    std::vector<float> area(n, 0.f);
+    if (n < 2 || IsCancelled(cancel)) return area;
+    const int threadCount = threads > 0 ? threads : omp_get_max_threads();
+    ReportProgress(progress, "estimating point density", 0.0);
+    const double r20 = index::DefaultRadius(cloud, index::kDefaultNormalSeed, threadCount, cancel);
+    const double radius = AreaRadius(r20, double(ComputeBounds(cloud).Extent().maxCoeff()), neighbours);
+    if (IsCancelled(cancel)) return area;
+    auto grid = index::NeighbourGrid::Build(cloud, radius, threadCount, {}, cancel);
+    if (!grid) return area;  // nothing indexable: callers then draw every point once
+    if (IsCancelled(cancel)) return area;
+    ReportProgress(progress, "estimating point density", 0.2);
     const std::size_t cells = grid->CellCount();
     std::atomic<std::size_t> done{0};
     constexpr std::size_t kChunkCells = 1024;  // the schedule's chunk: a chunk starts at a multiple
@@ -55,17 +77,8 @@ std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
         for (std::size_t c = 0; c < cells; ++c) {
             if (!skipped && c % kChunkCells == 0) skipped = IsCancelled(cancel);
             if (skipped) continue;
-            const std::uint32_t begin = grid->CellBegin(c), end = grid->CellBegin(c + 1);
-            const std::uint32_t within = grid->CountWithin(c, begin, radius);
-            float a;
-            if (within >= kMinCount) {
-                a = float(disc / double(within));
-            } else {  // k + 1: the point itself comes back first (distance 0)
-                grid->KnnQuery(cloud.Local(grid->OriginalIndex(begin)), kFallbackNeighbours + 1, found);
-                const float rk2 = found.empty() ? 0.f : found.back().distanceSquared;
-                a = float(std::numbers::pi) * rk2 / float(std::max<std::size_t>(found.size(), 2) - 1);
-            }
-            for (std::uint32_t s = begin; s < end; ++s) area[grid->OriginalIndex(s)] = a;
+            const float a = EstimateCellArea(*grid, cloud, c, radius, found).area;
+            for (std::uint32_t s = grid->CellBegin(c); s < grid->CellBegin(c + 1); ++s) area[grid->OriginalIndex(s)] = a;
             if ((c & 0xFFF) == 0) {
                 done += 0x1000;
                 if (progress && omp_get_thread_num() == 0)
@@ -132,12 +145,11 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
     return ChoosePointSize(cloud, areaPerPoint, {}, target, camera, maxShortFraction, threads);
 }
 
-PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
-                                std::span<const std::uint16_t> groupOfPoint,
-                                std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
-                                double maxShortFraction, int threads) {
-    constexpr std::size_t kRungs = kPointSizeLadderPx.size();
-    PointSizeChoice choice;
+PointSizeTally TallyPointSizes(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                               std::span<const std::uint16_t> groupOfPoint,
+                               std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
+                               int threads) {
+    PointSizeTally tally;
     const std::size_t n = std::min(cloud.Size(), areaPerPoint.size());
     LUCENT_CHECK(groupOfPoint.empty() ? !groupOpacity.empty() : groupOfPoint.size() >= n);
     // q = a -ln(1 - A) / f^2, f the pixel footprint at the look-at distance: a point is
@@ -151,7 +163,7 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
         toQOfGroup[g] = -std::log(1.0 - *opacity) / (footprint * footprint);
         anyTarget = true;
     }
-    if (n == 0 || !anyTarget || !(footprint > 0)) return choice;
+    if (n == 0 || !anyTarget || !(footprint > 0)) return tally;
     // A point claims at most the area the ladder's largest side can close (q = 64 at
     // 8 px): beyond that its neighbourhood is empty space (a stray point, the fringe of
     // a scan) that no choice here changes, and 34 stray points of the lion scan would
@@ -179,18 +191,36 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
         while (rungsShort < kRungs && q > sideSquared[rungsShort]) ++rungsShort;
         area[rungsShort] += std::uint64_t(std::round(std::min(q, maxQ) * kUnitsPerQ));
     }
+    std::copy(std::begin(area), std::end(area), tally.area.begin());
+    return tally;
+}
+
+void PointSizeTally::Add(const PointSizeTally& other) {
+    for (std::size_t k = 0; k < area.size(); ++k) area[k] += other.area[k];
+}
+
+PointSizeChoice ChoosePointSize(const PointSizeTally& tally, double maxShortFraction) {
+    PointSizeChoice choice;
     std::uint64_t total = 0;
-    for (std::uint64_t a : area) total += a;
+    for (std::uint64_t a : tally.area) total += a;
     if (total == 0) return choice;
-    std::uint64_t shortArea = total - area[0];  // short at rung 0: every bucket above 0
+    std::uint64_t shortArea = total - tally.area[0];  // short at rung 0: every bucket above 0
     bool chosen = false;
     for (std::size_t k = 0; k < kRungs; ++k) {
         choice.shortAreaFraction[k] = double(shortArea) / double(total);
         if (!chosen && choice.shortAreaFraction[k] <= maxShortFraction) choice.pointSizePx = kPointSizeLadderPx[k], chosen = true;
-        shortArea -= area[k + 1];
+        shortArea -= tally.area[k + 1];
     }
     if (!chosen) choice.pointSizePx = kPointSizeLadderPx.back(), choice.reached = false;
     return choice;
+}
+
+PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                                std::span<const std::uint16_t> groupOfPoint,
+                                std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
+                                double maxShortFraction, int threads) {
+    return ChoosePointSize(TallyPointSizes(cloud, areaPerPoint, groupOfPoint, groupOpacity, camera, threads),
+                           maxShortFraction);
 }
 
 Result<Multiplicities> MultiplicitiesForGroups(std::span<const float> areaPerPoint,

@@ -35,6 +35,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/index/NeighbourGrid.h"
 
 namespace lucent::spbr {
 
@@ -46,6 +47,20 @@ namespace lucent::spbr {
 // and the values are then unspecified: callers check the token (IsCancelled).
 std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 64, int threads = 0,
                                         const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
+
+// EstimateAreaPerPoint in steps, for a cloud seen in parts (tiles with halos): the
+// counting radius R from the 20-neighbour radius and the cloud's largest extent, and
+// the estimate of one cell of a grid of side R shared by the cell's points.
+double AreaRadius(double r20, double extent, int neighbours = 64);
+struct CellAreaEstimate {
+    float area = 0;
+    // Where the sparse fallback ran: the distance to the 16th nearest other point (the
+    // neighbourhood the estimate read), +inf when the grid held fewer; 0 where the
+    // count within R decided (the 27 cells around the cell).
+    double nearest = 0;
+};
+CellAreaEstimate EstimateCellArea(const index::NeighbourGrid& grid, const PointCloud& cloud, std::size_t cell,
+                                  double radius, std::vector<index::Neighbour>& found);
 
 struct OpacityOptions {
     double opacity = 0.5;       // target alpha in (0, 1) of a surface seen face-on
@@ -99,6 +114,18 @@ PointSizeChoice ChoosePointSize(const PointCloud& cloud, std::span<const float> 
                                 std::span<const std::uint16_t> groupOfPoint,
                                 std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
                                 double maxShortFraction = 0.01, int threads = 0);
+
+// ChoosePointSize in two steps, for a cloud seen in parts (out of core, or one part
+// per process): each part's integer area sums, added, then the choice from the total.
+struct PointSizeTally {
+    std::array<std::uint64_t, kPointSizeLadderPx.size() + 1> area{};  // per number of rungs a point is short at
+    void Add(const PointSizeTally& other);
+};
+PointSizeTally TallyPointSizes(const PointCloud& cloud, std::span<const float> areaPerPoint,
+                               std::span<const std::uint16_t> groupOfPoint,
+                               std::span<const std::optional<double>> groupOpacity, const camera::Camera& camera,
+                               int threads = 0);
+PointSizeChoice ChoosePointSize(const PointSizeTally& tally, double maxShortFraction = 0.01);
 
 // A target per group of points (per input, per class): point i takes the target of
 // group groupOfPoint[i], an opacity in (0, 1) reached from its area per point as above,
