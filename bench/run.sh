@@ -8,6 +8,10 @@
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
 #               peak RSS per stage via /usr/bin/time, then the preparation stage by stage
 #               (sizes: E2E_POINTS, default 10000000)
+#   out-of-core lucent generate (streamed) -> render in core and with --memory 2G (out of
+#               core), 1920x1080 L_R=100, default opacity: time, peak RSS, the out-of-core
+#               run's peak anonymous memory, its ratio to in core, the images cmp'd
+#               (OOC_POINTS, default 100000000; OOC_MEMORY, default 2G)
 #   analysis    the orientation pass (sample, clusters, up, planes) next to the normal pass,
 #               on the scanned-building-like cloud (LUCENT_BENCH_POINTS, default 1M,10M)
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
@@ -90,6 +94,28 @@ if [[ $what == viewer-window || $what == all ]]; then
   else
     echo "(viewer-window needs xvfb-run and the viewer)"
   fi
+fi
+
+if [[ $what == out-of-core ]]; then
+  tmp=${TMPDIR:-/tmp}/lucent-bench; mkdir -p "$tmp"
+  n=${OOC_POINTS:-100000000} budget=${OOC_MEMORY:-2G}
+  ply=$tmp/building-$n.ply
+  timed() {  # label, command...: prints seconds and peak RSS; leaves the log in $tmp/log
+    local label=$1; shift
+    /usr/bin/time -f "%e %M" -o "$tmp/time" "$@" > /dev/null 2> "$tmp/log" || { cat "$tmp/log"; return 1; }
+    read -r secs kb < "$tmp/time"
+    echo "$secs" > "$tmp/secs-$label"
+    printf "%-34s %8.2f s  peak RSS %7.0f MiB\n" "$label" "$secs" "$((kb / 1024))"
+  }
+  echo "== $n points, building scene with normals; 1920x1080, L_R = 100, opacity 0.25"
+  [ -f "$ply" ] || timed generate $lucent generate building --points "$n" --normals -o "$ply" --quiet
+  for run in 1 2 3; do
+    timed in-core $lucent render "$ply" -o "$tmp/in.pfm" --size 1920x1080 --repeat 100
+    timed out-of-core $lucent render "$ply" -o "$tmp/out.pfm" --size 1920x1080 --repeat 100 --memory "$budget"
+    grep -o "out of core: .*" "$tmp/log" | tr '\r' '\n' | grep -v "%" | sed 's/^/    /'
+    cmp -s "$tmp/in.pfm" "$tmp/out.pfm" && echo "    images identical" || echo "    IMAGES DIFFER"
+    awk -v a="$(cat "$tmp/secs-out-of-core")" -v b="$(cat "$tmp/secs-in-core")" 'BEGIN { printf "    out of core / in core: %.2f\n", a / b }'
+  done
 fi
 
 if [[ $what == render-e2e || $what == all ]]; then

@@ -3,12 +3,15 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/core.h>
 
 #include "CliSupport.h"
 #include "Commands.h"
+#include "lucent/io/FilePaths.h"
+#include "lucent/io/PlyWriter.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/scene/SceneGenerator.h"
 
@@ -48,18 +51,38 @@ int Run(const GenerateArgs& a) {
 
     const ProgressFn progress = TerminalProgress(a.quiet);
     const auto start = std::chrono::steady_clock::now();
+    const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    if (io::LowerExtension(a.output) == ".ply") {
+        // Streamed: block by block into the file, never the whole cloud in memory, so a
+        // billion points take what one block of two million does.
+        std::optional<io::PlyStreamWriter> writer;
+        std::size_t blockBytes = 0;
+        auto generated = scene::GenerateSceneInBlocks(options, [&](const PointCloud& block) -> Result<void> {
+            if (!writer) {
+                auto created = io::PlyStreamWriter::Create(block, scene::PointCount(options), a.output);
+                if (!created) return Fail(created.error());
+                writer.emplace(std::move(*created));
+                blockBytes = block.MemoryBytes();
+            }
+            return writer->Append(block);
+        }, progress);
+        if (!generated) return ReportError(generated.error());
+        if (auto committed = writer->Commit(); !committed) return ReportError(committed.error());
+        if (!a.quiet)
+            fmt::print(stderr, "lucent: {} points of {} (streamed, {} MB in memory): generated and written in {:.2f} s -> {}\n",
+                       scene::PointCount(options), scene::Name(*kind), blockBytes / 1'000'000, seconds(), a.output.string());
+        return 0;
+    }
     auto cloud = scene::GenerateScene(options, progress);
     if (!cloud) return ReportError(cloud.error());
-    const auto generated = std::chrono::steady_clock::now();
+    const double generatedIn = seconds();
     io::WriteOptions writeOptions;
     writeOptions.progress = progress;
     if (auto written = io::WritePointCloud(*cloud, a.output, writeOptions); !written) return ReportError(written.error());
-    const auto done = std::chrono::steady_clock::now();
     if (!a.quiet)
         fmt::print(stderr, "lucent: {} points of {} ({} MB in memory): generated in {:.2f} s, written in {:.2f} s -> {}\n",
-                   cloud->Size(), scene::Name(*kind), cloud->MemoryBytes() / 1'000'000,
-                   std::chrono::duration<double>(generated - start).count(),
-                   std::chrono::duration<double>(done - generated).count(), a.output.string());
+                   cloud->Size(), scene::Name(*kind), cloud->MemoryBytes() / 1'000'000, generatedIn,
+                   seconds() - generatedIn, a.output.string());
     return 0;
 }
 
@@ -71,7 +94,7 @@ void AddGenerateCommand(CLI::App& app, Action& action) {
         "generate", "Generate a synthetic point cloud: the paper's cube with internal structure, a two-storey "
                     "building sampled like a scan, or a plane");
     cmd->add_option("scene", args->scene, "cube | building | plane")->required();
-    cmd->add_option("-o,--output", args->output, "Output point cloud (.ply), written atomically")->required();
+    cmd->add_option("-o,--output", args->output, "Output point cloud (.ply, streamed block by block, so any count fits in memory; .las, .laz: generated whole), written atomically")->required();
     args->pointsOption = cmd->add_option("--points", args->points,
                                          "Number of points, exactly (default: cube 500000, building 2000000, plane 1000000)");
     args->noiseOption = cmd->add_option("--noise", args->noiseSigmaM,

@@ -63,10 +63,10 @@ Result<void> CheckAttributeNames(const PointCloud& cloud, const std::string& fil
     return {};
 }
 
-std::string MakeHeader(const PointCloud& cloud, bool binary, bool positionsDouble) {
+std::string MakeHeader(const PointCloud& cloud, bool binary, bool positionsDouble, std::uint64_t count) {
     std::string h = "ply\nformat ";
     h += binary ? "binary_little_endian" : "ascii";
-    h += " 1.0\ncomment written by lucent\nelement vertex " + std::to_string(cloud.Size()) + "\n";
+    h += " 1.0\ncomment written by lucent\nelement vertex " + std::to_string(count) + "\n";
     const char* positionType = positionsDouble ? "double" : "float";
     for (const char* axis : {"x", "y", "z"}) h += std::string("property ") + positionType + " " + axis + "\n";
     if (cloud.HasColour()) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
@@ -155,6 +155,12 @@ void AppendAsciiRecord(const PointCloud& cloud, bool positionsDouble, std::size_
     out += '\n';
 }
 
+std::size_t BinaryStride(const PointCloud& cloud, bool positionsDouble) {
+    std::size_t stride = (positionsDouble ? 8 : 4) * 3 + (cloud.HasColour() ? 3 : 0) + (cloud.HasNormals() ? 12 : 0);
+    for (const Attribute& a : cloud.attributes) stride += SizeOf(a.Type());
+    return stride;
+}
+
 }  // namespace
 
 Result<void> WritePly(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {
@@ -166,14 +172,13 @@ Result<void> WritePly(const PointCloud& cloud, const std::filesystem::path& path
 
     auto out = AtomicFile::Create(path);
     if (!out) return Fail(out.error());
-    LUCENT_TRY(out->Write(MakeHeader(cloud, options.binary, positionsDouble)));
+    LUCENT_TRY(out->Write(MakeHeader(cloud, options.binary, positionsDouble, cloud.Size())));
 
     const std::string stage = "writing " + path.filename().string();
     const std::size_t n = cloud.Size();
     ReportProgress(options.progress, stage, 0.0);
     if (options.binary) {
-        std::size_t stride = (positionsDouble ? 8 : 4) * 3 + (cloud.HasColour() ? 3 : 0) + (cloud.HasNormals() ? 12 : 0);
-        for (const Attribute& a : cloud.attributes) stride += SizeOf(a.Type());
+        const std::size_t stride = BinaryStride(cloud, positionsDouble);
         std::vector<std::byte> block(kBlockPoints * stride);
         for (std::size_t first = 0; first < n; first += kBlockPoints) {
             const std::size_t count = std::min(kBlockPoints, n - first);
@@ -194,6 +199,47 @@ Result<void> WritePly(const PointCloud& cloud, const std::filesystem::path& path
     LUCENT_TRY(out->Commit());
     ReportProgress(options.progress, stage, 1.0);
     return {};
+}
+
+PlyStreamWriter::PlyStreamWriter(AtomicFile file, const PointCloud& layout, std::uint64_t count, std::string name)
+    : file_(std::move(file)), positionsDouble_(!layout.origin.isZero()), colour_(layout.HasColour()),
+      normals_(layout.HasNormals()), origin_(layout.origin), count_(count), name_(std::move(name)) {
+    for (const Attribute& a : layout.attributes) attributes_.emplace_back(a.name, a.Type());
+    stride_ = BinaryStride(layout, positionsDouble_);
+}
+
+Result<PlyStreamWriter> PlyStreamWriter::Create(const PointCloud& layout, std::uint64_t count,
+                                                const std::filesystem::path& path) {
+    LUCENT_TRY(CheckAttributeNames(layout, path.string()));
+    auto file = AtomicFile::Create(path);
+    if (!file) return Fail(file.error());
+    PlyStreamWriter writer(std::move(*file), layout, count, path.string());
+    LUCENT_TRY(writer.file_.Write(MakeHeader(layout, true, writer.positionsDouble_, count)));
+    return writer;
+}
+
+Result<void> PlyStreamWriter::Append(const PointCloud& block) {
+    bool same = block.HasColour() == colour_ && block.HasNormals() == normals_ && block.origin == origin_ &&
+                block.attributes.size() == attributes_.size();
+    for (std::size_t a = 0; same && a < attributes_.size(); ++a)
+        same = block.attributes[a].name == attributes_[a].first && block.attributes[a].Type() == attributes_[a].second;
+    if (!same) return Fail(name_ + ": a block's columns differ from the file's");
+    if (block.Size() > count_ - written_) return Fail(name_ + ": more points than the header promises");
+    if (auto valid = block.Validate(); !valid) return Fail(name_ + ": cannot write: " + valid.error());
+    buffer_.resize(kBlockPoints * stride_);
+    for (std::size_t first = 0; first < block.Size(); first += kBlockPoints) {
+        const std::size_t n = std::min(kBlockPoints, block.Size() - first);
+        FillBinaryBlock(block, positionsDouble_, stride_, first, n, buffer_.data());
+        LUCENT_TRY(file_.Write(std::span(buffer_.data(), n * stride_)));
+    }
+    written_ += block.Size();
+    return {};
+}
+
+Result<void> PlyStreamWriter::Commit() {
+    if (written_ != count_)
+        return Fail(name_ + ": " + std::to_string(written_) + " points written, the header promises " + std::to_string(count_));
+    return file_.Commit();
 }
 
 }  // namespace lucent::io

@@ -71,20 +71,40 @@ Result<void> VisitFinite(const PointCloud& block, std::uint64_t& nextId, PointCl
     return {};
 }
 
-// One pass over the input's finite points: visit(block, firstId).
-template <class F>
-Result<void> Pass(const std::filesystem::path& input, const JobControl& job, const std::string& stage, F&& visit) {
-    io::ReadOptions options;
-    options.progress = [&](std::string_view, double f) { ReportProgress(job.progress, stage, f); };
-    std::uint64_t nextId = 0;
-    PointCloud scratch;
-    LUCENT_TRY(io::StreamPointCloud(input, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
-        if (IsCancelled(job.cancel)) return Fail("cancelled");
-        return VisitFinite(block, nextId, scratch, visit);
-    }));
-    ReportProgress(job.progress, stage, 1.0);
-    return {};
-}
+// The passes over the input's finite points, with what they cost: the largest anonymous
+// resident memory seen after a block (the budget's measure; the kernel keeps no peak of
+// it) and their number.
+class InputPasses {
+public:
+    InputPasses(const std::filesystem::path& input, const JobControl& job) : input_(input), job_(job) {}
+    // One pass: visit(block, firstId) for each block of finite points.
+    template <class F>
+    Result<void> Run(const std::string& stage, F&& visit) {
+        io::ReadOptions options;
+        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
+        std::uint64_t nextId = 0;
+        PointCloud scratch;
+        auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+            if (IsCancelled(job_.cancel)) return Fail("cancelled");
+            auto visited = VisitFinite(block, nextId, scratch, visit);
+            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
+            return visited;
+        });
+        if (!streamed) return streamed;
+        ++passes_;
+        ReportProgress(job_.progress, stage, 1.0);
+        return {};
+    }
+    const std::filesystem::path& Input() const { return input_; }
+    std::uint64_t PeakAnonymous() const { return peakAnonymous_; }
+    int Count() const { return passes_; }
+
+private:
+    const std::filesystem::path& input_;
+    const JobControl& job_;
+    std::uint64_t peakAnonymous_ = 0;
+    int passes_ = 0;
+};
 
 // Pass 1: what the whole cloud says of itself.
 struct CloudSummary {
@@ -96,10 +116,10 @@ struct CloudSummary {
     bool hasNormals = false, hasColour = false;
 };
 
-Result<CloudSummary> Summarise(const std::filesystem::path& input, const JobControl& job) {
+Result<CloudSummary> Summarise(InputPasses& in) {
     CloudSummary s;
     bool first = true;
-    LUCENT_TRY(Pass(input, job, "out of core: counting", [&](const PointCloud& b, std::uint64_t) -> Result<void> {
+    LUCENT_TRY(in.Run("out of core: counting", [&](const PointCloud& b, std::uint64_t) -> Result<void> {
         if (first) s.origin = b.origin, s.crs = b.crs, s.hasNormals = b.HasNormals(), s.hasColour = b.HasColour(), first = false;
         const Bounds bb = ComputeBounds(b);
         if (!bb.Empty()) s.bounds.Extend(bb.min), s.bounds.Extend(bb.max);
@@ -158,8 +178,7 @@ std::size_t HistogramBin(float v, const Bounds& b, int axis) {
     return std::size_t(std::clamp(t * double(kHistogramBins), 0.0, double(kHistogramBins - 1)));
 }
 
-Result<Samples> DrawSamples(const std::filesystem::path& input, const CloudSummary& c, bool wantSurface,
-                            const JobControl& job) {
+Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface) {
     Samples s;
     const std::uint64_t n = c.points;
     const std::vector<std::uint64_t> framingIds = n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n);
@@ -169,7 +188,7 @@ Result<Samples> DrawSamples(const std::filesystem::path& input, const CloudSumma
     s.histogram.assign(kHistogramBins, 0);
     const int axis = LongestAxis(c.bounds);
     s.surface.origin = c.origin;
-    LUCENT_TRY(Pass(input, job, "out of core: sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+    LUCENT_TRY(in.Run("out of core: sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
         framing.Visit(b, firstId);
         radius.Visit(b, firstId);
         const PointCloud sub = index::NeighbourDistanceSubsample(b, std::size_t(n), firstId);
@@ -193,8 +212,7 @@ Result<Samples> DrawSamples(const std::filesystem::path& input, const CloudSumma
 }
 
 // Pass 3: the 20-neighbour radius of the radius sample, as index::DefaultRadius finds it.
-Result<double> DefaultRadiusOutOfCore(const std::filesystem::path& input, const CloudSummary& c, const Samples& s,
-                                      int threads, const JobControl& job) {
+Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads) {
     if (c.points <= index::kDefaultRadiusSamples)
         return Fail(fmt::format("out of core: {} points are too few to need it (give more --memory)", c.points));
     const double guess = index::GuessNeighbourDistanceFromSubsample(s.guessSubsample, std::size_t(c.points),
@@ -209,7 +227,7 @@ Result<double> DefaultRadiusOutOfCore(const std::filesystem::path& input, const 
     PointCloud near;
     near.origin = c.origin;
     std::vector<std::uint64_t> nearIds;
-    LUCENT_TRY(Pass(input, job, "out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+    LUCENT_TRY(in.Run("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
         for (std::size_t i = 0; i < b.Size(); ++i)
             if (filter.Keeps(b.x[i], b.y[i], b.z[i])) {
                 near.x.push_back(b.x[i]), near.y.push_back(b.y[i]), near.z.push_back(b.z[i]);
@@ -268,7 +286,8 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         return Fail("out of core: takes " + scope + " today");
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
-    auto summary = Summarise(input, job);
+    InputPasses in(input, job);
+    auto summary = Summarise(in);
     if (!summary) return Fail(summary.error());
     const CloudSummary& c = *summary;
     if (c.points == 0) return Fail(input.string() + ": no points to render");
@@ -281,7 +300,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     const std::optional<Eigen::Vector3d> givenUp =
         request.up ? std::optional<Eigen::Vector3d>(request.up->normalized()) : std::nullopt;
     const bool wantSurface = (!givenUp || lightNeedsOrientations) && c.hasNormals;
-    auto samples = DrawSamples(input, c, wantSurface, job);
+    auto samples = DrawSamples(in, c, wantSurface);
     if (!samples) return Fail(samples.error());
 
     PreparedCloud meta;  // no points: up, orientations and colour for the shared steps
@@ -344,7 +363,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     spbr::PointSizeTally tally;
     int tiles = 0, tilePasses = 0;
     if (target) {
-        auto r20 = DefaultRadiusOutOfCore(input, c, *samples, threads, job);
+        auto r20 = DefaultRadiusOutOfCore(in, c, *samples, threads);
         if (!r20) return Fail(r20.error());
         const double radius = spbr::AreaRadius(*r20, double(c.bounds.Extent().maxCoeff()), kAreaNeighbours);
         area.assign(std::size_t(c.points), 0.f);
@@ -387,7 +406,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 PointCloud tile;
                 tile.origin = c.origin;
                 std::vector<std::uint64_t> ids;
-                LUCENT_TRY(Pass(input, job, fmt::format("out of core: density, tile {}", tiles),
+                LUCENT_TRY(in.Run(fmt::format("out of core: density, tile {}", tiles),
                                 [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
                                     const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
                                     for (std::size_t i = 0; i < b.Size(); ++i) {
@@ -506,7 +525,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         std::vector<std::uint16_t> m;
         const bool normals = c.hasNormals;
         const bool colour = meta.colour == ColourMode::Rgb;
-        LUCENT_TRY(Pass(input, job, fmt::format("out of core: subsets {}-{}", b, e - 1),
+        LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
                         [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
                             for (std::size_t i = 0; i < block.Size(); ++i) {
                                 const std::uint64_t id = firstId + i;
@@ -535,8 +554,9 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         report.draws += renderer.Stats().draws;
         report.bufferBytes = std::max(report.bufferBytes, buffer.MemoryBytes());
     }
-    job.Note(fmt::format("out of core: {} group{} of subsets, peak resident {}", groups, groups == 1 ? "" : "s",
-                         FormatBytes(PeakResidentBytes())));
+    job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file; peak anonymous memory {} "
+                         "(resident {}, file pages included)",
+                         groups, groups == 1 ? "" : "s", in.Count(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
     result.image = spbr::Resolve(total, r.background, threads);
     report.renderer = "cpu";
     report.secondsPrepare = SecondsSince(start);

@@ -39,14 +39,29 @@ SceneDescription Describe(SceneKind kind) {
     return {};
 }
 
-Result<PointCloud> GenerateScene(const SceneOptions& options, const ProgressFn& progress) {
+namespace {
+
+SampleOptions SampleOptionsOf(const SceneOptions& options) {
     SampleOptions sample;
-    sample.points = options.points.value_or(DefaultPointCount(options.kind));
+    sample.points = PointCount(options);
     sample.noiseSigmaM = options.noiseSigmaM.value_or(DefaultNoiseSigmaM(options.kind));
     sample.seed = options.seed;
     sample.normals = options.normals;
     sample.threads = options.threads;
-    return SampleSurfaces(Describe(options.kind), sample, progress);
+    return sample;
+}
+
+}  // namespace
+
+std::size_t PointCount(const SceneOptions& options) { return options.points.value_or(DefaultPointCount(options.kind)); }
+
+Result<PointCloud> GenerateScene(const SceneOptions& options, const ProgressFn& progress) {
+    return SampleSurfaces(Describe(options.kind), SampleOptionsOf(options), progress);
+}
+
+Result<void> GenerateSceneInBlocks(const SceneOptions& options, const std::function<Result<void>(const PointCloud&)>& visit,
+                                   const ProgressFn& progress) {
+    return SampleSurfacesInBlocks(Describe(options.kind), SampleOptionsOf(options), visit, progress);
 }
 
 }  // namespace lucent::scene

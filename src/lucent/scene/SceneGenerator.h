@@ -46,5 +46,10 @@ SceneDescription Describe(SceneKind kind);
 
 // Describe(kind) sampled with the options; see SampleSurfaces for memory and threading.
 Result<PointCloud> GenerateScene(const SceneOptions& options, const ProgressFn& progress = {});
+// The same cloud in blocks (SampleSurfacesInBlocks), for writing more than fits in memory.
+Result<void> GenerateSceneInBlocks(const SceneOptions& options, const std::function<Result<void>(const PointCloud&)>& visit,
+                                   const ProgressFn& progress = {});
+// The points GenerateScene makes for these options.
+std::size_t PointCount(const SceneOptions& options);
 
 }  // namespace lucent::scene

@@ -165,8 +165,18 @@ std::uint32_t Shade(std::uint32_t rgba, double tone) {
 
 }  // namespace
 
-Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOptions& options,
-                                  const ProgressFn& progress) {
+namespace {
+
+// What every chunk draws from: the surfaces cut into pieces, each proposed by its area
+// times its density bound.
+struct Proposal {
+    DensityWeight weight;
+    std::vector<Eigen::Vector3d> normals;  // per surface
+    std::vector<Piece> pieces;
+    AliasTable pickPiece;
+};
+
+Result<Proposal> MakeProposal(const SceneDescription& scene, const SampleOptions& options) {
     const std::string& name = scene.name;
     if (options.points == 0) return Fail(fmt::format("{}: point count must be positive, got 0", name));
     if (!(options.noiseSigmaM >= 0.0) || !std::isfinite(options.noiseSigmaM))
@@ -203,46 +213,52 @@ Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOpt
         }
         proposal.push_back(PieceArea(p) * p.maxWeight);
     }
-    const AliasTable pickPiece(proposal);
+    AliasTable pickPiece(proposal);
+    return Proposal{weight, std::move(normals), std::move(pieces), std::move(pickPiece)};
+}
 
-    const std::size_t n = options.points;
+// The columns of `n` generated points.
+PointCloud GeneratedColumns(std::size_t n, bool normals) {
     PointCloud cloud;
     cloud.x.resize(n), cloud.y.resize(n), cloud.z.resize(n);
     cloud.rgba.resize(n);
-    if (options.normals) cloud.nx.resize(n), cloud.ny.resize(n), cloud.nz.resize(n);
+    if (normals) cloud.nx.resize(n), cloud.ny.resize(n), cloud.nz.resize(n);
     cloud.attributes.emplace_back(kPartAttribute, ScalarType::UInt8, n);
+    return cloud;
+}
+
+// Chunks [c0, c1) of the n points into `cloud`, chunk c0's first point at row 0.
+void FillChunks(const SceneDescription& scene, const Proposal& pr, const SampleOptions& options, std::int64_t c0,
+                std::int64_t c1, PointCloud& cloud, const std::function<void(std::int64_t)>& chunkDone) {
+    const std::size_t n = options.points;
     std::uint8_t* part = cloud.attributes.back().As<std::uint8_t>().data();
     float *x = cloud.x.data(), *y = cloud.y.data(), *z = cloud.z.data();
     float *nx = cloud.nx.data(), *ny = cloud.ny.data(), *nz = cloud.nz.data();
     std::uint32_t* rgba = cloud.rgba.data();
-
-    const std::int64_t chunks = std::int64_t((n + kChunkPoints - 1) / kChunkPoints);
+    const std::size_t base = std::size_t(c0) * kChunkPoints;
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-    const std::string stage = "generating " + name;
-    std::atomic<std::int64_t> chunksDone{0};
-    const bool uniform = weight.Uniform();
+    const bool uniform = pr.weight.Uniform();
     const double sigma = options.noiseSigmaM, jitter = scene.colourJitter;
     const bool wantNormals = options.normals;
-
-    ReportProgress(progress, stage, 0.0);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t c = 0; c < chunks; ++c) {
+    for (std::int64_t c = c0; c < c1; ++c) {
         Random random(HashIndex(options.seed, std::uint64_t(c)));
         const std::size_t begin = std::size_t(c) * kChunkPoints, end = std::min(n, begin + kChunkPoints);
-        for (std::size_t i = begin; i < end; ++i) {
+        for (std::size_t at = begin; at < end; ++at) {
+            const std::size_t i = at - base;
             // Rejection sampling: propose a surface by area x weight bound and a uniform
             // point on it, keep it with probability weight / bound.
             const Piece* piece;
             Eigen::Vector3d p;
             for (;;) {
-                piece = &pieces[pickPiece.Draw(random.Uniform())];
+                piece = &pr.pieces[pr.pickPiece.Draw(random.Uniform())];
                 double a = random.Uniform(), b = random.Uniform();
                 if (piece->triangle && a + b > 1.0) a = 1.0 - a, b = 1.0 - b;  // fold into the triangle
                 p = piece->corner + a * piece->edgeU + b * piece->edgeV;
-                if (uniform || random.Uniform() * piece->maxWeight < weight.At(p)) break;
+                if (uniform || random.Uniform() * piece->maxWeight < pr.weight.At(p)) break;
             }
             const Material& material = scene.surfaces[piece->surface].material;
-            const Eigen::Vector3d& normal = normals[piece->surface];
+            const Eigen::Vector3d& normal = pr.normals[piece->surface];
             double tone = PatternTone(material, p);
             if (sigma > 0.0) p += (sigma * random.Gaussian()) * normal;
             if (jitter > 0.0) tone *= 1.0 + jitter * (2.0 * random.Uniform() - 1.0);
@@ -251,11 +267,49 @@ Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOpt
             part[i] = std::uint8_t(material.part);
             if (wantNormals) nx[i] = float(normal.x()), ny[i] = float(normal.y()), nz[i] = float(normal.z());
         }
-        const std::int64_t done = chunksDone.fetch_add(1) + 1;
-        if (omp_get_thread_num() == 0) ReportProgress(progress, stage, double(done) / double(chunks));
+        if (chunkDone && omp_get_thread_num() == 0) chunkDone(c);
     }
+}
+
+}  // namespace
+
+Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOptions& options,
+                                  const ProgressFn& progress) {
+    auto proposal = MakeProposal(scene, options);
+    if (!proposal) return Fail(proposal.error());
+    const std::size_t n = options.points;
+    PointCloud cloud = GeneratedColumns(n, options.normals);
+    const std::int64_t chunks = std::int64_t((n + kChunkPoints - 1) / kChunkPoints);
+    const std::string stage = "generating " + scene.name;
+    std::atomic<std::int64_t> chunksDone{0};
+    ReportProgress(progress, stage, 0.0);
+    FillChunks(scene, *proposal, options, 0, chunks, cloud, [&](std::int64_t) {
+        ReportProgress(progress, stage, double(chunksDone.fetch_add(1) + 1) / double(chunks));
+    });
     ReportProgress(progress, stage, 1.0);
     return cloud;
+}
+
+Result<void> SampleSurfacesInBlocks(const SceneDescription& scene, const SampleOptions& options,
+                                    const std::function<Result<void>(const PointCloud& block)>& visit,
+                                    const ProgressFn& progress) {
+    auto proposal = MakeProposal(scene, options);
+    if (!proposal) return Fail(proposal.error());
+    const std::size_t n = options.points;
+    const std::int64_t chunks = std::int64_t((n + kChunkPoints - 1) / kChunkPoints);
+    const std::string stage = "generating " + scene.name;
+    constexpr std::int64_t kBlockChunks = 32;  // 2M points, 58 MB with normals
+    PointCloud block;
+    ReportProgress(progress, stage, 0.0);
+    for (std::int64_t c0 = 0; c0 < chunks; c0 += kBlockChunks) {
+        const std::int64_t c1 = std::min(chunks, c0 + kBlockChunks);
+        const std::size_t count = std::min(n, std::size_t(c1) * kChunkPoints) - std::size_t(c0) * kChunkPoints;
+        if (block.Size() != count) block = GeneratedColumns(count, options.normals);
+        FillChunks(scene, *proposal, options, c0, c1, block, {});
+        LUCENT_TRY(visit(block));
+        ReportProgress(progress, stage, double(c1) / double(chunks));
+    }
+    return {};
 }
 
 }  // namespace lucent::scene

@@ -2,6 +2,7 @@
 // Turns a list of surfaces into a point cloud "sampled like a scan": exactly N points,
 // density either uniform per area or falling off with distance from virtual scanner
 // stations, Gaussian noise along the normal, colour from each surface's material.
+#include <functional>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -55,5 +56,12 @@ inline constexpr std::size_t kChunkPoints = std::size_t(1) << 16;
 // Fails for 0 points, negative or non-finite noise, an empty or degenerate surface list.
 Result<PointCloud> SampleSurfaces(const SceneDescription& scene, const SampleOptions& options,
                                   const ProgressFn& progress = {});
+
+// The same points in blocks of 2M (32 chunks), in order, never all in memory: visit
+// gets each block (the columns above, valid during the call). Concatenated, the blocks
+// are SampleSurfaces' cloud.
+Result<void> SampleSurfacesInBlocks(const SceneDescription& scene, const SampleOptions& options,
+                                    const std::function<Result<void>(const PointCloud& block)>& visit,
+                                    const ProgressFn& progress = {});
 
 }  // namespace lucent::scene

@@ -1,0 +1,96 @@
+// io::StreamPointCloud: the blocks of a pass, concatenated, are the whole read, column
+// for column (positions, origin, colour, normals, attributes), for PLY, LAS and LAZ.
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "TestFiles.h"
+#include "lucent/io/ReadPointCloud.h"
+
+namespace lucent::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scan-like cloud far from the origin (LAS offsets matter), with 16-bit-range colour,
+// normals and an intensity column, large enough for several blocks.
+PointCloud ScanLikeCloud(std::size_t n) {
+    PointCloud cloud;
+    cloud.origin = Eigen::Vector3d(512000, 4100000, 80);
+    cloud.Resize(n);
+    cloud.rgba.resize(n);
+    cloud.nx.resize(n), cloud.ny.resize(n), cloud.nz.resize(n);
+    cloud.attributes.emplace_back("intensity", ScalarType::UInt16, n);
+    std::mt19937 rng(7);
+    for (std::size_t i = 0; i < n; ++i) {
+        cloud.x[i] = float(rng() % 100000) * 1e-3f, cloud.y[i] = float(rng() % 100000) * 1e-3f;
+        cloud.z[i] = float(rng() % 10000) * 1e-3f;
+        cloud.rgba[i] = PackRgb(std::uint8_t(rng()), std::uint8_t(rng()), std::uint8_t(rng()));
+        const float a = float(rng() % 6283) * 1e-3f;
+        cloud.nx[i] = std::cos(a) * 0.6f, cloud.ny[i] = std::sin(a) * 0.6f, cloud.nz[i] = 0.8f;
+        cloud.attributes[0].As<std::uint16_t>()[i] = std::uint16_t(rng());
+    }
+    return cloud;
+}
+
+PointCloud Concatenate(const fs::path& path, std::size_t& blocks) {
+    PointCloud all;
+    blocks = 0;
+    auto streamed = StreamPointCloud(path, {}, [&](const PointCloud& block, std::uint64_t first) -> Result<void> {
+        EXPECT_EQ(first, all.Size());
+        if (blocks++ == 0) all = block;
+        else all.Append(block);
+        return {};
+    });
+    EXPECT_TRUE(streamed) << streamed.error();
+    return all;
+}
+
+TEST(StreamPointCloud, BlocksConcatenatedAreTheWholeRead) {
+    const fs::path dir = test::TestDir();
+    const PointCloud cloud = ScanLikeCloud(600000);
+    for (const char* name : {"scan.ply", "scan.las", "scan.laz"}) {
+        SCOPED_TRACE(name);
+        const fs::path path = dir / name;
+        ASSERT_TRUE(WritePointCloud(cloud, path, {}));
+        auto whole = ReadPointCloud(path, {});
+        ASSERT_TRUE(whole) << whole.error();
+        std::size_t blocks = 0;
+        const PointCloud streamed = Concatenate(path, blocks);
+        EXPECT_GT(blocks, 1u);  // the file was read in parts
+        EXPECT_EQ(streamed.origin, whole->origin);
+        EXPECT_EQ(streamed.x, whole->x);
+        EXPECT_EQ(streamed.y, whole->y);
+        EXPECT_EQ(streamed.z, whole->z);
+        EXPECT_EQ(streamed.rgba, whole->rgba);
+        EXPECT_EQ(streamed.nx, whole->nx);
+        EXPECT_EQ(streamed.nz, whole->nz);
+        ASSERT_EQ(streamed.attributes.size(), whole->attributes.size());
+        for (std::size_t a = 0; a < whole->attributes.size(); ++a) {
+            EXPECT_EQ(streamed.attributes[a].name, whole->attributes[a].name);
+            EXPECT_TRUE(streamed.attributes[a].values == whole->attributes[a].values) << whole->attributes[a].name;
+        }
+        EXPECT_FALSE(StreamPointCloud(path, {}, [](const PointCloud&, std::uint64_t) -> Result<void> {
+            return Fail("stop");
+        }));  // the visitor's failure ends the pass
+    }
+}
+
+TEST(StreamPointCloud, RefusesFormatsItCannotReadInBlocks) {
+    const fs::path dir = test::TestDir();
+    PointCloud cloud = ScanLikeCloud(10);
+    WriteOptions ascii;
+    ascii.binary = false;
+    ASSERT_TRUE(WritePointCloud(cloud, dir / "ascii.ply", ascii));
+    auto asciiStream = StreamPointCloud(dir / "ascii.ply", {}, [](const PointCloud&, std::uint64_t) -> Result<void> { return {}; });
+    ASSERT_FALSE(asciiStream);
+    EXPECT_NE(asciiStream.error().find("binary PLY"), std::string::npos) << asciiStream.error();
+    auto xyz = StreamPointCloud(dir / "points.xyz", {}, [](const PointCloud&, std::uint64_t) -> Result<void> { return {}; });
+    ASSERT_FALSE(xyz);
+    EXPECT_NE(xyz.error().find("only from PLY, LAS and LAZ"), std::string::npos) << xyz.error();
+}
+
+}  // namespace
+}  // namespace lucent::io
