@@ -11,7 +11,7 @@
 #   out-of-core lucent generate (streamed) -> render in core and with --memory 2G (out of
 #               core), 1920x1080 L_R=100, default opacity: time, peak RSS, the out-of-core
 #               run's peak anonymous memory, its ratio to in core, the images cmp'd
-#               (OOC_POINTS, default 100000000; OOC_MEMORY, default 2G)
+#               (OOC_POINTS, default 100000000; OOC_MEMORY, default 2G; OOC_RUNS, default 3)
 #   analysis    the orientation pass (sample, clusters, up, planes) next to the normal pass,
 #               on the scanned-building-like cloud (LUCENT_BENCH_POINTS, default 1M,10M)
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
@@ -109,7 +109,7 @@ if [[ $what == out-of-core ]]; then
   }
   echo "== $n points, building scene with normals; 1920x1080, L_R = 100, opacity 0.25"
   [ -f "$ply" ] || timed generate $lucent generate building --points "$n" --normals -o "$ply" --quiet
-  for run in 1 2 3; do
+  for run in $(seq "${OOC_RUNS:-3}"); do
     timed in-core $lucent render "$ply" -o "$tmp/in.pfm" --size 1920x1080 --repeat 100
     timed out-of-core $lucent render "$ply" -o "$tmp/out.pfm" --size 1920x1080 --repeat 100 --memory "$budget"
     grep -o "out of core: .*" "$tmp/log" | tr '\r' '\n' | grep -v "%" | sed 's/^/    /'

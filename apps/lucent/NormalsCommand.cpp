@@ -17,6 +17,8 @@
 #include "Commands.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/OutOfCoreNormals.h"
 
 namespace lucent::cli {
 namespace {
@@ -35,6 +37,8 @@ struct NormalsArgs {
     std::uint64_t seed = index::kDefaultNormalSeed;
     bool quiet = false;
     bool strict = false;
+    std::string memory;  // --memory SIZE; empty: what the machine has available
+    bool outOfCore = false;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -53,6 +57,34 @@ Result<void> CheckArgs(const NormalsArgs& args) {
     return {};
 }
 
+std::string Neighbourhood(const index::NormalSummary& s, int maxNeighbours) {
+    std::string neighbourhood;
+    if (s.knn > 0) neighbourhood = fmt::format("{} nearest points", s.knn);
+    else
+        neighbourhood = fmt::format("radius {:.6g}{}", s.radius,
+                                    s.defaultRadius ? " (default: median distance to the 20th nearest neighbour)" : "");
+    if (s.knn == 0 && maxNeighbours > 0) neighbourhood += fmt::format(", at most {} points", maxNeighbours);
+    return neighbourhood;
+}
+
+int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, const pipelines::NormalsMemoryPlan& plan,
+                 const ProgressFn& progress, std::chrono::steady_clock::time_point start) {
+    pipelines::JobControl job;
+    job.progress = progress;
+    job.warn = Warn;
+    if (!args.quiet) Note(pipelines::Describe(plan));
+    auto done = pipelines::EstimateNormalsOutOfCore(args.inputs.front(), args.output, options, plan, job);
+    if (!done) return ReportError(done.error());
+    const index::NormalSummary& s = done->normals;
+    fmt::print("{}: {} points, {} (out of core: {} slabs, {} passes over the input, peak anonymous memory {})\n",
+               args.output, s.points, Neighbourhood(s, args.maxNeighbours), done->slabs, done->passes,
+               pipelines::FormatBytes(done->peakAnonymousBytes));
+    fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
+               s.zeroNormals, done->droppedPoints);
+    fmt::print("time: total {:.2f} s\n", SecondsSince(start));
+    return 0;
+}
+
 int RunNormals(const NormalsArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     if (auto valid = CheckArgs(args); !valid) return ReportError(valid.error());
@@ -61,6 +93,24 @@ int RunNormals(const NormalsArgs& args) {
     if (auto same = io::CheckNotAnInput(output, inputs); !same) return ReportError(same.error());
 
     const ProgressFn progress = TerminalProgress(args.quiet);
+    index::NormalOptions options;
+    options.radius = args.radius;
+    options.knn = args.knn;
+    options.maxNeighbours = args.maxNeighbours;
+    options.curvature = args.curvature;
+    options.threads = args.threads;
+    options.seed = args.seed;
+    // In core or out of core, decided before anything large is read.
+    std::uint64_t budget = pipelines::AvailableMemoryBytes();
+    if (!args.memory.empty()) {
+        auto given = pipelines::ParseMemorySize(args.memory);
+        if (!given) return ReportError("--" + given.error());
+        budget = *given;
+    }
+    auto plan = pipelines::PlanNormalsMemory(inputs, output, options, budget, args.outOfCore);
+    if (!plan) return ReportError(plan.error());
+    if (plan->outOfCore) return RunOutOfCore(args, options, *plan, progress, start);
+
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
     readOptions.progress = progress;
@@ -71,13 +121,6 @@ int RunNormals(const NormalsArgs& args) {
     const double readSeconds = SecondsSince(start);
 
     const std::size_t dropped = index::DropNonFinitePoints(*cloud);
-    index::NormalOptions options;
-    options.radius = args.radius;
-    options.knn = args.knn;
-    options.maxNeighbours = args.maxNeighbours;
-    options.curvature = args.curvature;
-    options.threads = args.threads;
-    options.seed = args.seed;
     const auto normalsStart = std::chrono::steady_clock::now();
     auto summary = index::EstimateNormals(*cloud, options, progress);
     if (!summary) return ReportError(args.inputs.front() + ": " + summary.error());
@@ -90,14 +133,8 @@ int RunNormals(const NormalsArgs& args) {
     const double writeSeconds = SecondsSince(writeStart);
 
     const index::NormalSummary& s = *summary;
-    std::string neighbourhood;
-    if (s.knn > 0) neighbourhood = fmt::format("{} nearest points", s.knn);
-    else
-        neighbourhood = fmt::format("radius {:.6g}{}", s.radius,
-                                    s.defaultRadius ? " (default: median distance to the 20th nearest neighbour)" : "");
-    if (s.knn == 0 && args.maxNeighbours > 0) neighbourhood += fmt::format(", at most {} points", args.maxNeighbours);
-    fmt::print("{}: {} points, {}, {:.1f} neighbours on average\n", output.string(), s.points, neighbourhood,
-               s.meanNeighbours);
+    fmt::print("{}: {} points, {}, {:.1f} neighbours on average\n", output.string(), s.points,
+               Neighbourhood(s, args.maxNeighbours), s.meanNeighbours);
     fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
                s.zeroNormals, dropped);
     fmt::print("time: read {:.2f} s, normals {:.2f} s, write {:.2f} s, total {:.2f} s\n", readSeconds, normalsSeconds,
@@ -121,6 +158,10 @@ void AddNormalsCommand(CLI::App& app, Action& action) {
     cmd->add_option("--threads", args->threads, "Worker threads (0: all cores); the result is the same for any");
     cmd->add_option("--seed", args->seed, "Seed of the sample that picks the default radius");
     cmd->add_flag("--strict", args->strict, kStrictHelp);
+    cmd->add_option("--memory", args->memory,
+                    "Memory the estimate may use (e.g. 8G; default: what the machine has available). Above it the "
+                    "normals are estimated out of core, slab by slab, with the same output file");
+    cmd->add_flag("--out-of-core", args->outOfCore, "Estimate out of core whatever the memory estimate (same output)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunNormals(*args); }; });
 }

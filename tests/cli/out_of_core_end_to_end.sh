@@ -2,8 +2,9 @@
 # Out of core as a user meets it: a render with a tiny --memory (many density tiles and
 # subset groups) gives the in-core image byte for byte (PFM and PNG, text included), for
 # PLY, LAS and LAZ, at the default opacity, at natural density and with a given point
-# size; a job that cannot fit fails before any work with one line; refusals name what is
-# not supported. Usage: SCRIPT LUCENT DIR
+# size; normals out of core write the in-core file byte for byte; a job that cannot fit
+# fails before any work with one line; refusals name what is not supported.
+# Usage: SCRIPT LUCENT DIR
 set -euo pipefail
 lucent=$1 dir=$2
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"
@@ -16,7 +17,7 @@ view="--size 160x120 --repeat 16 --threads 2"
 
 for input in building.ply building.las building.laz; do
   "$lucent" render "$input" -o in.pfm $view -q
-  "$lucent" render "$input" -o out.pfm $view --out-of-core --memory 24M 2> log.txt
+  "$lucent" render "$input" -o out.pfm $view --out-of-core --memory 40M 2> log.txt
   grep -q "out of core" log.txt || fail "$input: no out-of-core note: $(cat log.txt)"
   grep -Eq "density in [2-9][0-9]* tiles" log.txt || fail "$input: expected several density tiles: $(cat log.txt)"
   grep -Eq "[2-9][0-9]* groups of subsets" log.txt || fail "$input: expected several subset groups: $(cat log.txt)"
@@ -25,18 +26,18 @@ done
 
 # The PNG, its text (the equivalent command) included, is the same file.
 "$lucent" render building.ply -o in.png $view -q
-"$lucent" render building.ply -o out.png $view --out-of-core --memory 24M -q
+"$lucent" render building.ply -o out.png $view --out-of-core --memory 40M -q
 cmp -s in.png out.png || fail "the out-of-core PNG differs from the in-core one"
 
 # Natural density, a given point size, no shading, a named light.
 for extra in "--natural-density" "--point-size 2 --opacity 0.4" "--no-shading --up 0,0,1" "--light top"; do
   "$lucent" render building.ply -o in.pfm $view $extra -q
-  "$lucent" render building.ply -o out.pfm $view $extra --out-of-core --memory 24M -q
+  "$lucent" render building.ply -o out.pfm $view $extra --out-of-core --memory 40M -q
   cmp -s in.pfm out.pfm || fail "with $extra the out-of-core image differs"
 done
 
 # The memory estimate picks out of core by itself when the budget is below it.
-"$lucent" render building.ply -o auto.pfm $view --memory 30M 2> log.txt
+"$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt
 grep -q "memory: 300000 points, in core about" log.txt || fail "no memory note: $(cat log.txt)"
 "$lucent" render building.ply -o in.pfm $view -q
 cmp -s in.pfm auto.pfm || fail "the render that chose out of core differs"
@@ -47,9 +48,22 @@ if "$lucent" render building.ply -o none.png $view --memory 2M 2> err.txt; then 
 grep -q "need at least" err.txt || fail "unclear error: $(cat err.txt)"
 [ ! -e none.png ] || fail "an output was written"
 # Out of scope: said so.
-if "$lucent" render building.ply -o none.png $view --out-of-core --memory 24M --clip-box 0,0,0,1,1,1 2> err.txt; then
+if "$lucent" render building.ply -o none.png $view --out-of-core --memory 40M --clip-box 0,0,0,1,1,1 2> err.txt; then
   fail "a clip out of core should be refused"; fi
 grep -q "no clip" err.txt || fail "unclear refusal: $(cat err.txt)"
 if "$lucent" render building.ply -o none.png $view --memory 1X 2> err.txt; then fail "1X is not a size"; fi
 grep -q "is not a size" err.txt || fail "unclear size error: $(cat err.txt)"
+# Normals out of core: the output file of the in-core estimate, byte for byte, for the
+# default radius, a given radius with curvature and a LAS input; from a cloud with none.
+"$lucent" generate building -o bare.ply --points 300000 --quiet
+"$lucent" convert bare.ply -o bare.las -q
+for args in "bare.ply" "bare.ply --radius 0.08 --curvature" "bare.las"; do
+  "$lucent" normals $args -o in_normals.ply -q > /dev/null
+  "$lucent" normals $args -o out_normals.ply --out-of-core --memory 42M > summary.txt
+  grep -Eq "out of core: [2-9][0-9]* slabs" summary.txt || fail "normals $args: expected several slabs: $(cat summary.txt)"
+  cmp -s in_normals.ply out_normals.ply || fail "normals $args: the out-of-core output differs from the in-core one"
+done
+if "$lucent" normals bare.ply -o knn.ply --knn 12 --out-of-core --memory 42M 2> err.txt; then fail "--knn out of core should be refused"; fi
+grep -q "not --knn" err.txt || fail "unclear refusal: $(cat err.txt)"
+[ ! -e knn.ply ] || fail "a refused job wrote its output"
 echo "out of core end to end: ok"

@@ -444,14 +444,14 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
     double radius = options.radius;
     NeighbourGrid grid;
     if (finite > 0) {
-        double cellSize = radius;
+        double cellSize = options.cellSize > 0 ? options.cellSize : radius;
         if (cellSize == 0) {
             const int k = knnMode ? options.knn : kDefaultRadiusNeighbour;
             // 1.25: a guess a little large keeps the default radius within one cell.
             cellSize = 1.25 * GuessNeighbourDistance(cloud, finite, k, threads);
         }
         if (cancelled()) return Fail("cancelled");
-        auto built = NeighbourGrid::Build(cloud, cellSize, threads, progress, options.cancel);
+        auto built = NeighbourGrid::Build(cloud, cellSize, threads, progress, options.cancel, options.gridFrame);
         LUCENT_TRY(built);
         grid = std::move(*built);
         if (cancelled()) return Fail("cancelled");
@@ -462,7 +462,7 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
             if (radius > 0 && (radius > grid.CellSize() || radius < 0.5 * grid.CellSize())) {
                 grid = NeighbourGrid();
                 if (cancelled()) return Fail("cancelled");
-                auto rebuilt = NeighbourGrid::Build(cloud, radius, threads, progress, options.cancel);
+                auto rebuilt = NeighbourGrid::Build(cloud, radius, threads, progress, options.cancel, options.gridFrame);
                 LUCENT_TRY(rebuilt);
                 grid = std::move(*rebuilt);
             }

@@ -47,6 +47,11 @@ struct NormalOptions {
     // 64 grid cells of the normal pass; null: cannot be cancelled. The DefaultRadius
     // sample (10^4 queries) and a pass of the grid build run to their end.
     const CancelToken* cancel = nullptr;
+    // For a part of a cloud (a tile with its halo) to get the whole cloud's normals: the
+    // whole cloud's grid cell size (NormalSummary::cellSize; 0: chosen here) and its
+    // frame (the whole cloud's bounds; null: this cloud's). See NeighbourGrid::Build.
+    double cellSize = 0;
+    const Bounds* gridFrame = nullptr;
 };
 
 struct NormalSummary {

@@ -17,6 +17,7 @@
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
@@ -32,7 +33,7 @@ constexpr double kTilePointBytes = 64;
 constexpr double kGroupPointBytes = 120;
 // What the job holds besides the working sets: the blocks being read (8 MiB of
 // records), the samples and the radius sample's neighbourhoods.
-constexpr std::uint64_t kFixedBytes = std::uint64_t(16) << 20;
+constexpr std::uint64_t kFixedBytes = std::uint64_t(32) << 20;
 // The least working set worth running with.
 constexpr std::uint64_t kMinimumWorkingBytes = std::uint64_t(1) << 20;
 constexpr int kAreaNeighbours = 64;  // EstimateAreaPerPoint's default
@@ -51,202 +52,6 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
     if (r.backend != Backend::Cpu) return "the CPU back end";
     if (r.colour && *r.colour != ColourMode::Rgb && *r.colour != ColourMode::Uniform) return "--color rgb or uniform";
     return {};
-}
-
-// The finite points of a block (the ids the in-core render gives them), copied only when
-// the block has a non-finite one.
-template <class F>
-Result<void> VisitFinite(const PointCloud& block, std::uint64_t& nextId, PointCloud& scratch, F&& visit) {
-    bool allFinite = true;
-    for (std::size_t i = 0; i < block.Size() && allFinite; ++i)
-        allFinite = std::isfinite(block.x[i]) && std::isfinite(block.y[i]) && std::isfinite(block.z[i]);
-    const PointCloud* finite = &block;
-    if (!allFinite) {
-        scratch = block;
-        index::DropNonFinitePoints(scratch);
-        finite = &scratch;
-    }
-    LUCENT_TRY(visit(*finite, nextId));
-    nextId += finite->Size();
-    return {};
-}
-
-// The passes over the input's finite points, with what they cost: the largest anonymous
-// resident memory seen after a block (the budget's measure; the kernel keeps no peak of
-// it) and their number.
-class InputPasses {
-public:
-    InputPasses(const std::filesystem::path& input, const JobControl& job) : input_(input), job_(job) {}
-    // One pass: visit(block, firstId) for each block of finite points.
-    template <class F>
-    Result<void> Run(const std::string& stage, F&& visit) {
-        io::ReadOptions options;
-        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
-        std::uint64_t nextId = 0;
-        PointCloud scratch;
-        auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
-            if (IsCancelled(job_.cancel)) return Fail("cancelled");
-            auto visited = VisitFinite(block, nextId, scratch, visit);
-            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
-            return visited;
-        });
-        if (!streamed) return streamed;
-        ++passes_;
-        ReportProgress(job_.progress, stage, 1.0);
-        return {};
-    }
-    const std::filesystem::path& Input() const { return input_; }
-    std::uint64_t PeakAnonymous() const { return peakAnonymous_; }
-    int Count() const { return passes_; }
-
-private:
-    const std::filesystem::path& input_;
-    const JobControl& job_;
-    std::uint64_t peakAnonymous_ = 0;
-    int passes_ = 0;
-};
-
-// Pass 1: what the whole cloud says of itself.
-struct CloudSummary {
-    std::uint64_t points = 0;  // finite
-    Bounds bounds;             // offsets from origin
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    CoordinateSystem crs;
-    ColourStats colour;
-    bool hasNormals = false, hasColour = false;
-};
-
-Result<CloudSummary> Summarise(InputPasses& in) {
-    CloudSummary s;
-    bool first = true;
-    LUCENT_TRY(in.Run("out of core: counting", [&](const PointCloud& b, std::uint64_t) -> Result<void> {
-        if (first) s.origin = b.origin, s.crs = b.crs, s.hasNormals = b.HasNormals(), s.hasColour = b.HasColour(), first = false;
-        const Bounds bb = ComputeBounds(b);
-        if (!bb.Empty()) s.bounds.Extend(bb.min), s.bounds.Extend(bb.max);
-        s.colour.Merge(MeasureColour(b));
-        s.points += b.Size();
-        return {};
-    }));
-    return s;
-}
-
-// Pass 2: the samples the in-core render draws by global id.
-struct Samples {
-    std::array<std::vector<float>, 3> framing;  // FramingSampleIds' positions, in its order
-    PointCloud guessSubsample;                  // NeighbourDistanceSubsample of the whole
-    std::vector<std::uint64_t> radiusIds;       // DefaultRadiusSampleIds
-    std::vector<Eigen::Vector3f> radiusQueries; // ... and their positions, in its order
-    analysis::SurfaceSample surface;            // SampleSurface of the whole
-    std::vector<std::uint64_t> histogram;       // points per slice of the longest axis
-};
-
-// Positions of the points named by `ids` (any order, repeats allowed) as they pass.
-class IdGather {
-public:
-    explicit IdGather(std::span<const std::uint64_t> ids) : order_(ids.size()), ids_(ids.begin(), ids.end()) {
-        std::iota(order_.begin(), order_.end(), std::size_t(0));
-        std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return ids_[a] < ids_[b]; });
-        position_.resize(ids.size());
-    }
-    void Visit(const PointCloud& block, std::uint64_t firstId) {
-        while (next_ < order_.size() && ids_[order_[next_]] < firstId + block.Size()) {
-            position_[order_[next_]] = block.Local(std::size_t(ids_[order_[next_]] - firstId));
-            ++next_;
-        }
-    }
-    const std::vector<Eigen::Vector3f>& Positions() const { return position_; }
-
-private:
-    std::vector<std::size_t> order_;
-    std::vector<std::uint64_t> ids_;
-    std::vector<Eigen::Vector3f> position_;
-    std::size_t next_ = 0;
-};
-
-constexpr std::size_t kHistogramBins = 1 << 16;
-
-int LongestAxis(const Bounds& b) {
-    int axis = 0;
-    b.Extent().maxCoeff(&axis);
-    return axis;
-}
-
-std::size_t HistogramBin(float v, const Bounds& b, int axis) {
-    const double extent = double(b.max[axis]) - double(b.min[axis]);
-    if (!(extent > 0)) return 0;
-    const double t = (double(v) - double(b.min[axis])) / extent;
-    return std::size_t(std::clamp(t * double(kHistogramBins), 0.0, double(kHistogramBins - 1)));
-}
-
-Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface) {
-    Samples s;
-    const std::uint64_t n = c.points;
-    const std::vector<std::uint64_t> framingIds = n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n);
-    const std::vector<std::uint64_t> radiusIds = index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed);
-    IdGather framing(framingIds), radius(radiusIds);
-    s.radiusIds = radiusIds;
-    s.histogram.assign(kHistogramBins, 0);
-    const int axis = LongestAxis(c.bounds);
-    s.surface.origin = c.origin;
-    LUCENT_TRY(in.Run("out of core: sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-        framing.Visit(b, firstId);
-        radius.Visit(b, firstId);
-        const PointCloud sub = index::NeighbourDistanceSubsample(b, std::size_t(n), firstId);
-        s.guessSubsample.x.insert(s.guessSubsample.x.end(), sub.x.begin(), sub.x.end());
-        s.guessSubsample.y.insert(s.guessSubsample.y.end(), sub.y.begin(), sub.y.end());
-        s.guessSubsample.z.insert(s.guessSubsample.z.end(), sub.z.begin(), sub.z.end());
-        if (wantSurface && b.HasNormals()) {
-            const analysis::SurfaceSample part = analysis::CollectSurfaceSample(b, firstId, n);
-            s.surface.position.insert(s.surface.position.end(), part.position.begin(), part.position.end());
-            s.surface.normal.insert(s.surface.normal.end(), part.normal.begin(), part.normal.end());
-        }
-        const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
-        for (const float v : along) ++s.histogram[HistogramBin(v, c.bounds, axis)];
-        return {};
-    }));
-    for (const Eigen::Vector3f& p : framing.Positions())
-        for (int a = 0; a < 3; ++a) s.framing[std::size_t(a)].push_back(p[a]);
-    s.radiusQueries = radius.Positions();
-    if (wantSurface) analysis::WeighSurfaceSample(s.surface);
-    return s;
-}
-
-// Pass 3: the 20-neighbour radius of the radius sample, as index::DefaultRadius finds it.
-Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads) {
-    if (c.points <= index::kDefaultRadiusSamples)
-        return Fail(fmt::format("out of core: {} points are too few to need it (give more --memory)", c.points));
-    const double guess = index::GuessNeighbourDistanceFromSubsample(s.guessSubsample, std::size_t(c.points),
-                                                                    index::kDefaultRadiusNeighbour, threads);
-    const double cell = 2 * guess;
-    const index::NearQueriesFilter filter(s.radiusQueries, cell);
-    if (!filter.Valid())
-        return Fail("out of core: the default radius's sample is too spread out to settle from its neighbourhoods "
-                    "(give more --memory to render in core)");
-    // The points the whole cloud's call keeps, in id order, with their ids: each query is
-    // one of them (it lies in its own block).
-    PointCloud near;
-    near.origin = c.origin;
-    std::vector<std::uint64_t> nearIds;
-    LUCENT_TRY(in.Run("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-        for (std::size_t i = 0; i < b.Size(); ++i)
-            if (filter.Keeps(b.x[i], b.y[i], b.z[i])) {
-                near.x.push_back(b.x[i]), near.y.push_back(b.y[i]), near.z.push_back(b.z[i]);
-                nearIds.push_back(firstId + i);
-            }
-        return {};
-    }));
-    std::vector<std::uint32_t> queries;
-    queries.reserve(s.radiusIds.size());
-    for (const std::uint64_t id : s.radiusIds) {
-        const auto at = std::lower_bound(nearIds.begin(), nearIds.end(), id);
-        if (at == nearIds.end() || *at != id) return Fail("out of core: a radius query fell outside its own block");
-        queries.push_back(std::uint32_t(at - nearIds.begin()));
-    }
-    const auto median = index::MedianKthDistanceNearQueries(near, queries, index::kDefaultRadiusNeighbour, cell, threads);
-    if (!median)
-        return Fail("out of core: the default radius's sample is too spread out to settle from its neighbourhoods "
-                    "(give more --memory to render in core)");
-    return *median;
 }
 
 }  // namespace
@@ -368,61 +173,30 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         const double radius = spbr::AreaRadius(*r20, double(c.bounds.Extent().maxCoeff()), kAreaNeighbours);
         area.assign(std::size_t(c.points), 0.f);
         const int axis = LongestAxis(c.bounds);
-        const double lo = double(c.bounds.min[axis]);
-        const double inv = 1.0 / radius;
-        const auto cellOf = [&](float v, std::int64_t cells) {
-            return std::clamp<std::int64_t>(std::int64_t(std::floor((double(v) - lo) * inv)), 0, cells - 1);
-        };
-        const std::int64_t cells = std::int64_t(std::floor((double(c.bounds.max[axis]) - lo) * inv)) + 1;
-        // Points per cell along the axis, bounded above from the histogram's bins.
-        const auto pointsIn = [&](std::int64_t c0, std::int64_t c1) {  // cells [c0, c1)
-            c0 = std::max<std::int64_t>(c0, 0), c1 = std::min(c1, cells);
-            if (c1 <= c0) return std::uint64_t(0);
-            const float v0 = float(lo + double(c0) * radius), v1 = float(lo + double(c1) * radius);
-            std::uint64_t sum = 0;
-            for (std::size_t b = HistogramBin(v0, c.bounds, axis); b <= HistogramBin(v1, c.bounds, axis); ++b) sum += samples->histogram[b];
-            return sum;
-        };
+        const SlabGrid slabGrid(c.bounds, axis, radius);
+        const std::int64_t cells = slabGrid.Cells();
         const std::uint64_t maxTilePoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kTilePointBytes));
-        std::int64_t c0 = 0;
+        auto slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, maxTilePoints);
+        if (!slabs)
+            return Fail(fmt::format("out of core: density: {} (--memory {}); give more memory", slabs.error(),
+                                    FormatBytes(plan.budget)));
         const std::optional<double> groupTarget[1] = {target};
-        while (c0 < cells) {
-            // The widest slab [c0, c1) whose points with a one-cell halo fit.
-            std::int64_t c1 = c0 + 1;
-            if (pointsIn(c0 - 1, c1 + 1) > maxTilePoints)
-                return Fail(fmt::format("out of core: one slab of the density grid holds more points than --memory {} "
-                                        "allows; give more memory", FormatBytes(plan.budget)));
-            for (std::int64_t step = 1; c1 < cells;) {
-                const std::int64_t next = std::min(cells, c1 + step);
-                if (pointsIn(c0 - 1, next + 1) <= maxTilePoints) c1 = next, step *= 2;
-                else if (step == 1) break;
-                else step = 1;  // restart doubling from the current end
-            }
+        for (const auto& [c0, c1] : *slabs) {
             ++tiles;
             std::int64_t halo = 1;
             for (bool settled = false; !settled;) {
                 ++tilePasses;
                 const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
-                PointCloud tile;
-                tile.origin = c.origin;
-                std::vector<std::uint64_t> ids;
-                LUCENT_TRY(in.Run(fmt::format("out of core: density, tile {}", tiles),
-                                [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-                                    const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
-                                    for (std::size_t i = 0; i < b.Size(); ++i) {
-                                        const std::int64_t k = cellOf(along[i], cells);
-                                        if (k < h0 || k >= h1) continue;
-                                        tile.x.push_back(b.x[i]), tile.y.push_back(b.y[i]), tile.z.push_back(b.z[i]);
-                                        ids.push_back(firstId + i);
-                                    }
-                                    return {};
-                                }));
+                auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles));
+                if (!slab) return Fail(slab.error());
+                const PointCloud& tile = slab->points;
+                const std::vector<std::uint64_t>& ids = slab->ids;
                 if (tile.Size() == 0) break;
                 auto grid = index::NeighbourGrid::Build(tile, radius, threads, {}, job.cancel, &c.bounds);
                 if (!grid) return Fail("out of core: density grid: " + grid.error());
                 // The loaded slab's edges; none where it reaches the cloud's end.
-                const double lowEdge = h0 > 0 ? lo + double(h0) * radius : -std::numeric_limits<double>::infinity();
-                const double highEdge = h1 < cells ? lo + double(h1) * radius : std::numeric_limits<double>::infinity();
+                const double lowEdge = h0 > 0 ? slabGrid.Edge(h0) : -std::numeric_limits<double>::infinity();
+                const double highEdge = h1 < cells ? slabGrid.Edge(h1) : std::numeric_limits<double>::infinity();
                 std::vector<float> tileArea(tile.Size(), 0.f);
                 const std::vector<float>& tileAxis = axis == 0 ? tile.x : axis == 1 ? tile.y : tile.z;
                 double shortfall = 0;  // how far the widest unsettled neighbourhood reached past the slab
@@ -446,7 +220,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 }
                 if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
                     // A sparse cell's 16 nearest reach past the slab: load a wider halo.
-                    halo = std::isfinite(shortfall) && shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall * inv)) + 1 : cells;
+                    halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
                     continue;
                 }
                 for (std::size_t i = 0; i < tile.Size(); ++i)
@@ -454,7 +228,6 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
                 settled = true;
             }
-            c0 = c1;
         }
         job.Note(fmt::format("out of core: density in {} tiles ({} passes), radius {:.4g}", tiles, tilePasses, radius));
     }

@@ -1,0 +1,153 @@
+#pragma once
+// The passes an out-of-core job makes over its input file, and the statistics of the
+// whole cloud they gather from the same points and samples (by global id) the in-core
+// job uses, so that both give the same numbers. Shared by OutOfCoreRender and
+// OutOfCoreNormals; not a stable API.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lucent/analysis/SurfaceSample.h"
+#include "lucent/core/Colourize.h"
+#include "lucent/core/PointCloud.h"
+#include "lucent/core/Result.h"
+#include "lucent/index/NormalEstimation.h"
+#include "lucent/io/ReadPointCloud.h"
+#include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/RenderPipeline.h"
+
+namespace lucent::pipelines {
+
+// The finite points of a block (the ids the in-core render gives them), copied only when
+// the block has a non-finite one.
+template <class F>
+Result<void> VisitFinite(const PointCloud& block, std::uint64_t& nextId, PointCloud& scratch, F&& visit) {
+    bool allFinite = true;
+    for (std::size_t i = 0; i < block.Size() && allFinite; ++i)
+        allFinite = std::isfinite(block.x[i]) && std::isfinite(block.y[i]) && std::isfinite(block.z[i]);
+    const PointCloud* finite = &block;
+    if (!allFinite) {
+        scratch = block;
+        index::DropNonFinitePoints(scratch);
+        finite = &scratch;
+    }
+    LUCENT_TRY(visit(*finite, nextId));
+    nextId += finite->Size();
+    return {};
+}
+
+// The passes over the input's finite points, with what they cost: the largest anonymous
+// resident memory seen after a block (the budget's measure; the kernel keeps no peak of
+// it) and their number.
+class InputPasses {
+public:
+    InputPasses(const std::filesystem::path& input, const JobControl& job) : input_(input), job_(job) {}
+    // One pass: visit(block, firstId) for each block of finite points.
+    template <class F>
+    Result<void> Run(const std::string& stage, F&& visit) {
+        io::ReadOptions options;
+        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
+        std::uint64_t nextId = 0;
+        PointCloud scratch;
+        auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+            if (IsCancelled(job_.cancel)) return Fail("cancelled");
+            const std::uint64_t before = nextId;
+            auto visited = VisitFinite(block, nextId, scratch, visit);
+            dropped_ += block.Size() - (nextId - before);
+            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
+            return visited;
+        });
+        if (!streamed) return streamed;
+        ++passes_;
+        lastDropped_ = dropped_, dropped_ = 0;
+        ReportProgress(job_.progress, stage, 1.0);
+        return {};
+    }
+    const std::filesystem::path& Input() const { return input_; }
+    std::uint64_t PeakAnonymous() const { return peakAnonymous_; }
+    int Count() const { return passes_; }
+    // Points of the last pass left out for non-finite coordinates.
+    std::uint64_t Dropped() const { return lastDropped_; }
+
+private:
+    const std::filesystem::path& input_;
+    const JobControl& job_;
+    std::uint64_t peakAnonymous_ = 0;
+    int passes_ = 0;
+    std::uint64_t dropped_ = 0, lastDropped_ = 0;
+};
+
+// Pass 1: what the whole cloud says of itself.
+struct CloudSummary {
+    std::uint64_t points = 0;  // finite
+    Bounds bounds;             // offsets from origin
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    CoordinateSystem crs;
+    ColourStats colour;
+    bool hasNormals = false, hasColour = false;
+};
+Result<CloudSummary> Summarise(InputPasses& in);
+
+// Pass 2: the samples the in-core render draws by global id.
+struct Samples {
+    std::array<std::vector<float>, 3> framing;  // FramingSampleIds' positions, in its order
+    PointCloud guessSubsample;                  // NeighbourDistanceSubsample of the whole
+    std::vector<std::uint64_t> radiusIds;       // DefaultRadiusSampleIds
+    std::vector<Eigen::Vector3f> radiusQueries; // ... and their positions, in its order
+    analysis::SurfaceSample surface;            // SampleSurface of the whole
+    std::vector<std::uint64_t> histogram;       // points per slice of the longest axis
+};
+
+inline constexpr std::size_t kHistogramBins = 1 << 16;
+int LongestAxis(const Bounds& b);
+// The bin of a coordinate along `axis` among kHistogramBins over the bounds.
+std::size_t HistogramBin(float v, const Bounds& b, int axis);
+
+// Slabs of a grid's cells along `axis` (cell size `cellSize` from bounds.min, as
+// NeighbourGrid places them), for work done slab by slab with a halo of `halo` cells on
+// each side. Cells(): how many along the axis; CellOf: a coordinate's cell, clamped as
+// the grid clamps it.
+class SlabGrid {
+public:
+    SlabGrid(const Bounds& bounds, int axis, double cellSize);
+    std::int64_t Cells() const { return cells_; }
+    std::int64_t CellOf(float v) const {
+        return std::clamp<std::int64_t>(std::int64_t(std::floor((double(v) - lo_) * inv_)), 0, cells_ - 1);
+    }
+    int Axis() const { return axis_; }
+    // Where cell k starts along the axis.
+    double Edge(std::int64_t k) const { return lo_ + double(k) * cellSize_; }
+    // Consecutive slabs [c0, c1) covering every cell, each as wide as its points with the
+    // halo stay within maxPoints by the histogram's count (an upper bound); fails when one
+    // cell with its halo holds more.
+    Result<std::vector<std::pair<std::int64_t, std::int64_t>>> Plan(const std::vector<std::uint64_t>& histogram,
+                                                                    const Bounds& bounds, std::int64_t halo,
+                                                                    std::uint64_t maxPoints) const;
+
+private:
+    int axis_;
+    double lo_, cellSize_, inv_;
+    std::int64_t cells_;
+};
+
+// The positions and global ids of the points in cells [h0, h1) of the slab grid, in id
+// order (so a grid of them has the whole cloud's first point per cell).
+struct Slab {
+    PointCloud points;  // positions only
+    std::vector<std::uint64_t> ids;
+};
+Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, std::int64_t h1, const std::string& stage);
+
+// Pass 2 (wantSurface: the surface sample too, for up and orientations).
+Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface);
+
+// Pass 3: the 20-neighbour radius of the radius sample, as index::DefaultRadius finds it
+// (and EstimateNormals' default radius, the same median), from the points near the sample.
+Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads);
+
+}  // namespace lucent::pipelines
