@@ -30,7 +30,7 @@ namespace {
 // its position and id (20) and its grid entry with the build's sort (34); a group point
 // its copy (28), id and multiplicity (10) and its splat (28), with the build's sort.
 constexpr double kTilePointBytes = 64;
-constexpr double kGroupPointBytes = 120;
+constexpr double kGroupPointBytes = 100;
 // What the job holds besides the working sets: the blocks being read (8 MiB of
 // records), the samples and the radius sample's neighbourhoods.
 constexpr std::uint64_t kFixedBytes = std::uint64_t(32) << 20;
@@ -271,18 +271,54 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         const bool wrapped = end > r.repeat && end - r.repeat > b;
         return direct || wrapped;
     };
-    const std::uint64_t maxGroupPoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kGroupPointBytes));
-    int groups = 1;
-    for (;; groups *= 2) {
-        std::uint64_t largest = 0;
-        for (int g = 0; g < groups && largest <= maxGroupPoints; ++g) {
-            const int b = r.repeat * g / groups, e = r.repeat * (g + 1) / groups;
-            std::uint64_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(static)
-            for (std::uint64_t id = 0; id < c.points; ++id) count += drawnIn(id, b, e);
-            largest = std::max(largest, count);
+    // The points of each of `groups` groups in one pass over the multiplicities: a
+    // point's subsets f .. f + m - 1 (mod L_R) meet a run of groups, added to a
+    // difference array (a run that wraps onto itself meets every group, once).
+    const auto pointsPerGroup = [&](int groups) {
+        std::vector<int> groupOf(std::size_t(r.repeat));
+        for (int g = 0; g < groups; ++g)
+            for (int j = r.repeat * g / groups; j < r.repeat * (g + 1) / groups; ++j) groupOf[std::size_t(j)] = g;
+        std::vector<std::int64_t> diff(std::size_t(groups) + 1, 0);
+        std::int64_t everyGroup = 0;
+#pragma omp parallel
+        {
+            std::vector<std::int64_t> mine(diff.size(), 0);
+            std::int64_t all = 0;
+#pragma omp for schedule(static) nowait
+            for (std::uint64_t id = 0; id < c.points; ++id) {
+                const int m = multiplicity[std::size_t(id)];
+                if (m == 0) continue;
+                if (m >= r.repeat) { ++all; continue; }
+                const int f = int(spbr::FirstSubsetOf(r.seed, id, r.repeat)), last = f + m - 1;
+                const int g0 = groupOf[std::size_t(f)];
+                if (last < r.repeat) {
+                    ++mine[std::size_t(g0)], --mine[std::size_t(groupOf[std::size_t(last)]) + 1];
+                    continue;
+                }
+                const int g1 = groupOf[std::size_t(last - r.repeat)];
+                if (g1 >= g0) { ++all; continue; }
+                ++mine[std::size_t(g0)], --mine[std::size_t(groups)], ++mine[0], --mine[std::size_t(g1) + 1];
+            }
+#pragma omp critical
+            {
+                for (std::size_t g = 0; g < diff.size(); ++g) diff[g] += mine[g];
+                everyGroup += all;
+            }
         }
-        if (largest <= maxGroupPoints) break;
+        std::vector<std::uint64_t> count(static_cast<std::size_t>(groups), 0);
+        std::int64_t running = 0;
+        for (std::size_t g = 0; g < count.size(); ++g) running += diff[g], count[g] = std::uint64_t(running + everyGroup);
+        return count;
+    };
+    // The area is gone by now: the groups have its 4 bytes per point too.
+    const std::uint64_t groupReserved = 2 * c.points + 16 * pixels + kFixedBytes;
+    const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
+    const std::uint64_t maxGroupPoints = std::max<std::uint64_t>(1, std::uint64_t(double(groupWorking) / kGroupPointBytes));
+    int groups = 1;
+    std::vector<std::uint64_t> groupPoints;
+    for (;; groups = std::min(2 * groups, r.repeat)) {
+        groupPoints = pointsPerGroup(groups);
+        if (*std::max_element(groupPoints.begin(), groupPoints.end()) <= maxGroupPoints) break;
         if (groups >= r.repeat)
             return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
                                     FormatBytes(plan.budget)));
@@ -298,6 +334,11 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         std::vector<std::uint16_t> m;
         const bool normals = c.hasNormals;
         const bool colour = meta.colour == ColourMode::Rgb;
+        // Sized exactly: growing would copy, and hold twice the group for a moment.
+        const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
+        points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
+        if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
+        ids.reserve(expected), m.reserve(expected);
         LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
                         [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
                             for (std::size_t i = 0; i < block.Size(); ++i) {
