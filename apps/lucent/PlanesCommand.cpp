@@ -12,6 +12,9 @@
 #include "Commands.h"
 #include "lucent/analysis/UpDirection.h"
 #include "lucent/index/NormalEstimation.h"
+#include "lucent/io/ReadPointCloud.h"
+#include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/Scene.h"
 #include "lucent/pipelines/SceneAnalysis.h"
 
@@ -25,6 +28,8 @@ struct PlanesArgs {
     int threads = 0;
     bool quiet = false;
     bool strict = false;
+    std::string memory;  // --memory SIZE; empty: what the machine has available
+    bool outOfCore = false;
 };
 
 std::string PlaneLine(const analysis::Plane& p) {
@@ -46,16 +51,43 @@ int RunPlanes(const PlanesArgs& args) {
     readOptions.progress = TerminalProgress(args.quiet);
     readOptions.strict = args.strict;
     const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
-    auto scene = pipelines::LoadScene(inputs, readOptions);
-    if (!scene) return ReportError(scene.error());
-    PointCloud& cloud = scene->cloud;
-    const std::size_t dropped = index::DropNonFinitePoints(cloud);
-    if (dropped) Warn(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
     pipelines::JobControl job;
     job.warn = Warn;
     job.progress = readOptions.progress;
-    auto analysed = pipelines::AnalyseScene(cloud, givenUp, args.threads, job);
-    if (!analysed) return ReportError(args.inputs.front() + ": " + analysed.error());
+    // In core or out of core (from the surface sample alone, drawn in passes over a file
+    // with normals), decided before anything large is read.
+    std::uint64_t budget = pipelines::AvailableMemoryBytes();
+    if (!args.memory.empty()) {
+        auto given = pipelines::ParseMemorySize(args.memory);
+        if (!given) return ReportError("--" + given.error());
+        budget = *given;
+    }
+    const std::uint64_t points = pipelines::EstimatePointCount(inputs);
+    const std::uint64_t inCore = 80 * points + (std::uint64_t(32) << 20);  // the columns, and normals if estimated
+    std::optional<pipelines::SceneAnalysis> analysed;
+    std::size_t cloudPoints = 0;
+    if (args.outOfCore || inCore > budget) {
+        if (inputs.size() != 1 || !io::CanStreamPointCloud(inputs.front()))
+            return ReportError(fmt::format("memory: {} points need about {} in core, above --memory {}; out of core "
+                                           "takes one PLY, LAS or LAZ file with normals today",
+                                           points, pipelines::FormatBytes(inCore), pipelines::FormatBytes(budget)));
+        auto file = pipelines::AnalyseOrientationsOutOfCore(inputs.front(), givenUp, job);
+        if (!file) return ReportError(file.error());
+        if (file->droppedPoints) Warn(fmt::format("dropped {} points with NaN or infinite coordinates", file->droppedPoints));
+        analysed.emplace();
+        analysed->orientations = std::move(file->orientations);
+        cloudPoints = std::size_t(file->points);
+    } else {
+        auto scene = pipelines::LoadScene(inputs, readOptions);
+        if (!scene) return ReportError(scene.error());
+        PointCloud& cloud = scene->cloud;
+        const std::size_t dropped = index::DropNonFinitePoints(cloud);
+        if (dropped) Warn(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
+        auto inMemory = pipelines::AnalyseScene(cloud, givenUp, args.threads, job);
+        if (!inMemory) return ReportError(args.inputs.front() + ": " + inMemory.error());
+        analysed = std::move(*inMemory);
+        cloudPoints = cloud.Size();
+    }
     const analysis::SceneOrientations& o = analysed->orientations;
 
     if (args.json) {
@@ -64,7 +96,7 @@ int RunPlanes(const PlanesArgs& args) {
     }
     fmt::print("{}: {} points, {} sampled with normals (area-weighted); directions within {:g} degrees\n",
                args.inputs.size() == 1 ? args.inputs.front() : fmt::format("{} inputs", args.inputs.size()),
-               cloud.Size(), o.samplePoints, o.angleDegrees);
+               cloudPoints, o.samplePoints, o.angleDegrees);
     fmt::print("up {} ({}{})\n", analysis::FormatDirection(o.up), givenUp ? "given with --up" : "auto: " + o.upReason,
                givenUp ? "" : "; --up to override");
     for (std::size_t k = 0; k < o.directions.size(); ++k) {
@@ -92,6 +124,10 @@ void AddPlanesCommand(CLI::App& app, Action& action) {
     cmd->add_option("--up", args->up, "Up direction x,y,z (default: auto, decided from the data)");
     cmd->add_option("--threads", args->threads, "Threads for the normal estimation (0: all)");
     cmd->add_flag("--strict", args->strict, kStrictHelp);
+    cmd->add_option("--memory", args->memory,
+                    "Memory it may use (e.g. 8G; default: what the machine has available). Above it a file with "
+                    "normals is analysed out of core, from its surface sample, with the same result");
+    cmd->add_flag("--out-of-core", args->outOfCore, "Analyse out of core whatever the memory estimate (same result)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunPlanes(*args); }; });
 }

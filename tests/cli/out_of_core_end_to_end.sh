@@ -66,4 +66,8 @@ done
 if "$lucent" normals bare.ply -o knn.ply --knn 12 --out-of-core --memory 42M 2> err.txt; then fail "--knn out of core should be refused"; fi
 grep -q "not --knn" err.txt || fail "unclear refusal: $(cat err.txt)"
 [ ! -e knn.ply ] || fail "a refused job wrote its output"
+# Planes out of core: the same report, from the surface sample drawn in passes.
+"$lucent" planes building.las --json -q > in_planes.json
+"$lucent" planes building.las --json -q --out-of-core --memory 40M > out_planes.json
+cmp -s in_planes.json out_planes.json || fail "planes out of core differ: $(diff in_planes.json out_planes.json | head -5)"
 echo "out of core end to end: ok"

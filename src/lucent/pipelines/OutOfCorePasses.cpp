@@ -179,4 +179,24 @@ Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, co
     return *median;
 }
 
+Result<OrientationsOfFile> AnalyseOrientationsOutOfCore(const std::filesystem::path& input,
+                                                        const std::optional<Eigen::Vector3d>& givenUp,
+                                                        const JobControl& job) {
+    InputPasses in(input, job);
+    auto summary = Summarise(in);
+    if (!summary) return Fail(summary.error());
+    if (!summary->hasNormals) return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
+    OrientationsOfFile result;
+    result.droppedPoints = in.Dropped();
+    auto samples = DrawSamples(in, *summary, true);
+    if (!samples) return Fail(samples.error());
+    analysis::OrientationOptions options;  // as OrientationsOf: the convention of a file that is no depth image
+    options.givenUp = givenUp;
+    result.orientations = analysis::AnalyseOrientations(samples->surface, options);
+    result.points = summary->points;
+    result.passes = in.Count();
+    result.peakAnonymousBytes = in.PeakAnonymous();
+    return result;
+}
+
 }  // namespace lucent::pipelines

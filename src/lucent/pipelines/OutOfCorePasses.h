@@ -8,10 +8,12 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "lucent/analysis/Orientations.h"
 #include "lucent/analysis/SurfaceSample.h"
 #include "lucent/core/Colourize.h"
 #include "lucent/core/PointCloud.h"
@@ -149,5 +151,18 @@ Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSur
 // Pass 3: the 20-neighbour radius of the radius sample, as index::DefaultRadius finds it
 // (and EstimateNormals' default radius, the same median), from the points near the sample.
 Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads);
+
+// `lucent planes` on a file larger than memory: the surface sample drawn in passes, the
+// orientations the in-core analysis finds (the file must have normals). points: finite.
+struct OrientationsOfFile {
+    analysis::SceneOrientations orientations;
+    std::uint64_t points = 0;
+    std::uint64_t droppedPoints = 0;
+    int passes = 0;
+    std::uint64_t peakAnonymousBytes = 0;
+};
+Result<OrientationsOfFile> AnalyseOrientationsOutOfCore(const std::filesystem::path& input,
+                                                        const std::optional<Eigen::Vector3d>& givenUp,
+                                                        const JobControl& job = {});
 
 }  // namespace lucent::pipelines
