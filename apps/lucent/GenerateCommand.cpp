@@ -55,6 +55,9 @@ int Run(const GenerateArgs& a) {
     if (io::LowerExtension(a.output) == ".ply") {
         // Streamed: block by block into the file, never the whole cloud in memory, so a
         // billion points take what one block of two million does.
+        // 12 bytes of position, 3 of colour, 1 of part, 12 of normals per point.
+        const std::uint64_t bytes = std::uint64_t(scene::PointCount(options)) * (a.normals ? 28 : 16);
+        if (auto space = io::CheckFreeSpace(a.output, bytes); !space) return ReportError(space.error());
         std::optional<io::PlyStreamWriter> writer;
         std::size_t blockBytes = 0;
         auto generated = scene::GenerateSceneInBlocks(options, [&](const PointCloud& block) -> Result<void> {

@@ -70,4 +70,8 @@ grep -q "not --knn" err.txt || fail "unclear refusal: $(cat err.txt)"
 "$lucent" planes building.las --json -q > in_planes.json
 "$lucent" planes building.las --json -q --out-of-core --memory 40M > out_planes.json
 cmp -s in_planes.json out_planes.json || fail "planes out of core differ: $(diff in_planes.json out_planes.json | head -5)"
+# A file that cannot fit on the disk is refused before any work.
+if "$lucent" generate building --points 100000000000 -o huge.ply 2> err.txt; then fail "a 1.6 TB generate should be refused"; fi
+grep -q "GB free" err.txt || fail "unclear disk error: $(cat err.txt)"
+[ ! -e huge.ply ] || fail "a refused generate left a file"
 echo "out of core end to end: ok"

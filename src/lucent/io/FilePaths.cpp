@@ -78,4 +78,15 @@ std::filesystem::path FramePath(const std::filesystem::path& pattern, int k) {
     return out;
 }
 
+Result<void> CheckFreeSpace(const std::filesystem::path& output, std::uint64_t bytes) {
+    std::filesystem::path folder = output.parent_path();
+    if (folder.empty()) folder = ".";
+    std::error_code error;
+    const std::filesystem::space_info space = std::filesystem::space(folder, error);
+    if (error) return {};  // unknown: the write itself will say
+    if (space.available >= bytes) return {};
+    return Fail(fmt::format("{}: needs about {:.1f} GB on {}, which has {:.1f} GB free", output.string(), double(bytes) / 1e9,
+                            folder.string(), double(space.available) / 1e9));
+}
+
 }  // namespace lucent::io

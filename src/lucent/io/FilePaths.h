@@ -1,6 +1,7 @@
 #pragma once
 // What every command checks about the files it is given, in one place: the extension a
 // format is picked by, and that an output never overwrites an input.
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -19,6 +20,10 @@ Result<void> CheckNotAnInput(const std::filesystem::path& output, std::span<cons
 // Numbered frames: a pattern holding one printf-style integer field, %d or %0Nd
 // (frame_%04d.png; %% is a literal %). Fails, naming the pattern, for none, two, or
 // another conversion.
+// Fails, naming the folder, when the file system holding `output` has less than `bytes`
+// free for it (checked before a long job writes a large file, not after).
+Result<void> CheckFreeSpace(const std::filesystem::path& output, std::uint64_t bytes);
+
 Result<void> CheckFramePattern(const std::filesystem::path& pattern);
 // The pattern with its field replaced by k (the pattern must have passed the check).
 std::filesystem::path FramePath(const std::filesystem::path& pattern, int k);

@@ -69,6 +69,10 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     if (const std::string scope = OutOfScope({&input, 1}, output, options); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     const int threads = options.threads;
+    // The output: the input's records, about, plus 12 or 16 bytes a point.
+    std::error_code sizeError;
+    const std::uint64_t inputBytes = std::filesystem::file_size(input, sizeError);
+    LUCENT_TRY(io::CheckFreeSpace(output, (sizeError ? 0 : inputBytes) + PerPointBytes(options) * plan.points));
     InputPasses in(input, job);
     auto summary = Summarise(in);
     if (!summary) return Fail(summary.error());
