@@ -797,9 +797,14 @@ Result<void> StreamPly(const std::filesystem::path& path, const ReadOptions& opt
         ResizeColumns(block, *layout, count);
         if (layout->hasColour) std::fill(block.rgba.begin(), block.rgba.end(), 0xFF000000u);  // channels are OR-ed in
         const std::byte* records = p + first * stride;
+        // Cache-sized pieces decoded by all threads, each into its own rows.
         const std::size_t decodeBlock = BlockRecords(stride);
-        for (std::size_t at = 0; at < count; at += decodeBlock)
+        const std::int64_t pieces = std::int64_t((count + decodeBlock - 1) / decodeBlock);
+#pragma omp parallel for schedule(static)
+        for (std::int64_t k = 0; k < pieces; ++k) {
+            const std::size_t at = std::size_t(k) * decodeBlock;
             DecodeBlock(records + at * stride, stride, std::min(decodeBlock, count - at), swap, *layout, common, block, at);
+        }
         LUCENT_TRY(visit(block, first));
         mapped->Release(std::size_t(records - bytes.data()), count * stride);
         ReportProgress(options.progress, stage, double(first + count) / double(n));

@@ -326,6 +326,8 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     groups = std::min(groups, r.repeat);
 
     spbr::SubsetSums total(r.width, r.height, r.repeat);
+    const double secondsBefore = SecondsSince(start);
+    double secondsGather = 0, secondsBuild = 0, secondsRender = 0;
     for (int g = 0; g < groups; ++g) {
         const int b = r.repeat * g / groups, e = r.repeat * (g + 1) / groups;
         PointCloud points;
@@ -339,6 +341,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
         if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
         ids.reserve(expected), m.reserve(expected);
+        const auto gatherStart = std::chrono::steady_clock::now();
         LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
                         [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
                             for (std::size_t i = 0; i < block.Size(); ++i) {
@@ -356,18 +359,26 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         part.ids = ids;
         part.mortonBounds = c.bounds;
         part.subsetBegin = b, part.subsetEnd = e;
+        const auto buildStart = std::chrono::steady_clock::now();
+        secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
         spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
+        const auto renderStart = std::chrono::steady_clock::now();
+        secondsBuild += std::chrono::duration<double>(renderStart - buildStart).count();
         if (IsCancelled(job.cancel)) return Fail("cancelled");
         points = PointCloud(), std::vector<std::uint64_t>().swap(ids), std::vector<std::uint16_t>().swap(m);
         render_cpu::StochasticRenderer renderer(buffer);
         renderer.Begin(frame);
         renderer.RenderSubsets(b, e - b, job.progress, job.cancel);
+        secondsRender += SecondsSince(renderStart);
         if (IsCancelled(job.cancel)) return Fail("cancelled");
         LUCENT_TRY(total.Add(renderer.Sums()));
         report.storedSplats += buffer.splats.size();
         report.draws += renderer.Stats().draws;
         report.bufferBytes = std::max(report.bufferBytes, buffer.MemoryBytes());
     }
+    job.Note(fmt::format("out of core: {:.1f} s before the groups, then per group reading {:.1f} s, splat buffers "
+                         "{:.1f} s, drawing {:.1f} s in all",
+                         secondsBefore, secondsGather, secondsBuild, secondsRender));
     job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file; peak anonymous memory {} "
                          "(resident {}, file pages included)",
                          groups, groups == 1 ? "" : "s", in.Count(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
