@@ -21,6 +21,7 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)  # background photos (--bg-image), Debian's libjpeg62-turbo-dev
 find_package(nanoflann REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # `lucent planes --json`, the viewer's view files
 

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
-  libeigen3-dev libnanoflann-dev libcli11-dev libfmt-dev libpng-dev libtbb-dev libomp-dev
+  libeigen3-dev libnanoflann-dev libcli11-dev libfmt-dev libpng-dev libjpeg62-turbo-dev libtbb-dev libomp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # GL renderer and viewer (built by default when present; CI tests them on llvmpipe)
   libepoxy-dev libegl-dev libegl1-mesa-dev libegl-mesa0 libglx-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev

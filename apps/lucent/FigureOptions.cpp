@@ -25,6 +25,18 @@ void AddClipAndEdgeOptions(CLI::App& cmd, pipelines::RenderOptionText& a) {
                    "With --edges: surface variation at which edges begin (full strength at twice it)")
         ->capture_default_str();
     cmd.add_option("--edge-color", a.edgeColour, "With --edges: colour the edges (black | white | #rrggbb | r,g,b)");
+    cmd.add_option("--bg-image", a.bgImage,
+                   "Background photo (PNG or JPEG): each pixel's C_bg of Eq. 6 comes from it, so the model sits in "
+                   "its photographed surroundings (CPU back end)");
+    cmd.add_option("--bg-fit", a.bgFit,
+                   "How --bg-image fits the image: cover (scaled to cover it, centred, the excess cropped), contain "
+                   "(scaled to fit inside, centred, bars of --bg) or stretch (each axis scaled on its own)")
+        ->capture_default_str();
+    cmd.add_option("--bg-dim", r.bgDim, "Darken --bg-image by F in [0,1]: C_bg = (1 - F) x photo")->capture_default_str();
+    cmd.add_option("--tile-size", r.tileSize,
+                   "Print export: render in tiles of NxN pixels streamed to the PNG, which allows --size beyond 268M "
+                   "pixels (the default there, N = 2048); points are sized on the preview (longer side 1024 px), so "
+                   "the print is as opaque as its preview");
 }
 
 }  // namespace lucent::cli

@@ -1,6 +1,7 @@
 #pragma once
-// The clip and edge flags of `lucent render` and `lucent view` (pipelines/Clipping.h,
-// spbr/EdgeHighlight.h), registered with the other render options; the library's
+// The clip, edge, photo background and print tile flags of `lucent render` and `lucent
+// view` (pipelines/Clipping.h, spbr/EdgeHighlight.h, pipelines/PhotoBackground.h,
+// pipelines/TiledPrint.h), registered with the other render options; the library's
 // ParseRenderOptions reads what they fill.
 #include <CLI/CLI.hpp>
 

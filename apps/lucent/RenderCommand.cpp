@@ -13,6 +13,7 @@
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/ImageFile.h"
 #include "lucent/pipelines/Scene.h"
+#include "lucent/pipelines/TiledPrint.h"
 
 namespace lucent::cli {
 namespace {
@@ -31,6 +32,9 @@ int Run(const RenderArgs& a) {
         return ReportError("--world-file: goes beside a .png output (OUT.pgw)");
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
+    if (request->tileSize && io::LowerExtension(a.output) != ".png")
+        return ReportError(fmt::format("{}: a print in tiles (--tile-size, or --size beyond 268M pixels) is written as a .png",
+                                       a.output.string()));
 
     auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
     if (!scene) return ReportError(scene.error());
@@ -40,19 +44,35 @@ int Run(const RenderArgs& a) {
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
     if (!a.quiet) job.note = Note;
-    auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
-    if (!result) return ReportError(FlagError(result.error()));
-    const auto& report = result->report;
-    // The world file first: its check (a plan) should fail before an image is written.
     std::string worldFile;
-    if (a.worldFile) {
-        auto text = figures::WorldFileText(report.camera);
-        if (!text) return ReportError(FlagError(text.error()));
-        worldFile = *text;
+    pipelines::RenderReport report;
+    if (request->tileSize) {
+        // A print: rendered tile by tile straight into the PNG (pipelines/TiledPrint.h).
+        if (!a.quiet)
+            Note(fmt::format("print {}x{} in tiles of {} px (points sized on the preview, longer side 1024 px)",
+                             request->width, request->height, *request->tileSize));
+        auto tiled = pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job, std::move(scene->inputEnds));
+        if (!tiled) return ReportError(FlagError(tiled.error()));
+        report = tiled->render;
+        if (a.worldFile) {
+            auto text = figures::WorldFileText(report.camera);
+            if (!text) return ReportError(FlagError(text.error()));
+            worldFile = *text;
+        }
+    } else {
+        auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+        if (!result) return ReportError(FlagError(result.error()));
+        report = result->report;
+        // The world file first: its check (a plan) should fail before an image is written.
+        if (a.worldFile) {
+            auto text = figures::WorldFileText(report.camera);
+            if (!text) return ReportError(FlagError(text.error()));
+            worldFile = *text;
+        }
+        const double dpi = report.resolved.dpi.value_or(0);
+        if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report), dpi); !written)
+            return ReportError(written.error());
     }
-    const double dpi = report.resolved.dpi.value_or(0);
-    if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report), dpi); !written)
-        return ReportError(written.error());
     if (a.worldFile) {
         std::filesystem::path pgw = a.output;
         pgw.replace_extension(".pgw");

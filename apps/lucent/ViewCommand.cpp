@@ -61,6 +61,9 @@ int Run(const ViewArgs& a) {
 #endif
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
+    // A window changes size, and the GL path draws neither: both are `lucent render`'s.
+    if (!request->bgImage.empty()) return ReportError("--bg-image: not in the viewer yet; use lucent render");
+    if (request->tileSize) return ReportError("--tile-size: a print is rendered by lucent render, not the viewer");
 #ifdef LUCENT_HAVE_VIEWER
     // Headless: find out about OpenGL before reading what may be gigabytes of points;
     // RenderCloud then draws in this context.

@@ -1,5 +1,5 @@
 # module io: point cloud files by extension (ReadPointCloud.cpp holds the table), PLY,
-# LAS, PCD, PTS/PTX/XYZ, SPBR, image files (PNG, PFM), atomic writes.
+# LAS, PCD, PTS/PTX/XYZ, SPBR, image files (PNG, PFM; PNG and JPEG photos), atomic writes.
 find_package(liblzf CONFIG REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(Boost REQUIRED)  # header-only: Boost.CRC for E57 page checksums
@@ -20,6 +20,7 @@ add_library(lucent_io STATIC
   PfmFile.cpp
   PlyReader.cpp
   PlyWriter.cpp
+  PhotoFile.cpp
   PngFile.cpp
   ReadPointCloud.cpp
   SpbrReader.cpp
@@ -46,4 +47,4 @@ add_library(lucent_io STATIC
 add_library(lucent::io ALIAS lucent_io)
 lucent_module(lucent_io io)
 target_link_libraries(lucent_io PUBLIC lucent::core
-  PRIVATE PNG::PNG liblzf::liblzf pugixml::pugixml Boost::headers OpenMP::OpenMP_CXX fmt::fmt lucent_warnings lucent_opt)
+  PRIVATE PNG::PNG JPEG::JPEG liblzf::liblzf pugixml::pugixml Boost::headers OpenMP::OpenMP_CXX fmt::fmt lucent_warnings lucent_opt)

@@ -49,23 +49,27 @@ void OnRead(png_structp png, png_bytep data, png_size_t length) {
     ctx->inPos += length;
 }
 
-bool Encode(png_structp png, png_infop info, const ImageRGB& image, png_textp texts, int textCount, double dpi,
-            png_bytep row) {
+bool EncodeHeader(png_structp png, png_infop info, int width, int height, png_textp texts, int textCount, double dpi) {
     if (setjmp(png_jmpbuf(png))) return false;
-    png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (textCount > 0) png_set_text(png, info, texts, textCount);
     if (dpi > 0) {
         const auto perMetre = png_uint_32(std::lround(dpi / 0.0254));
         png_set_pHYs(png, info, perMetre, perMetre, PNG_RESOLUTION_METER);
     }
     png_write_info(png, info);
-    const std::size_t rowValues = std::size_t(image.width) * 3;
-    for (int y = 0; y < image.height; ++y) {
-        const float* src = image.rgb.data() + std::size_t(y) * rowValues;
-        for (std::size_t i = 0; i < rowValues; ++i) row[i] = DisplayByte(src[i]);
-        png_write_row(png, row);
-    }
+    return true;
+}
+
+bool EncodeRows(png_structp png, const std::uint8_t* rgb, std::size_t rows, std::size_t rowBytes) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    for (std::size_t y = 0; y < rows; ++y) png_write_row(png, rgb + y * rowBytes);
+    return true;
+}
+
+bool EncodeEnd(png_structp png, png_infop info) {
+    if (setjmp(png_jmpbuf(png))) return false;
     png_write_end(png, info);
     return true;
 }
@@ -94,9 +98,35 @@ bool DecodePixels(png_structp png, png_infop info, png_bytepp rows) {
 
 }  // namespace
 
-Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, const PngText& text, double dpi) {
+struct PngRowWriter::State {
+    std::string file;
+    AtomicFile out;
+    PngContext ctx;
+    png_structp png = nullptr;
+    png_infop info = nullptr;
+    std::size_t rowBytes = 0, rowsLeft = 0;
+
+    explicit State(AtomicFile file_) : out(std::move(file_)) {}
+    ~State() {
+        if (png) png_destroy_write_struct(&png, &info);
+    }
+    // libpng's message as our one line (an I/O error already names the file).
+    std::string Error() const {
+        if (ctx.error.starts_with(file)) return ctx.error;
+        return file + ": cannot write png (" + ctx.error + ")";
+    }
+};
+
+PngRowWriter::PngRowWriter(std::unique_ptr<State> state) : state_(std::move(state)) {}
+PngRowWriter::PngRowWriter(PngRowWriter&&) noexcept = default;
+PngRowWriter& PngRowWriter::operator=(PngRowWriter&&) noexcept = default;
+PngRowWriter::~PngRowWriter() = default;
+
+Result<PngRowWriter> PngRowWriter::Create(const std::filesystem::path& path, int width, int height, const PngText& text,
+                                          double dpi) {
     const std::string file = path.string();
-    LUCENT_TRY(CheckImageShape(image, file));
+    if (width <= 0 || height <= 0)
+        return Fail(file + ": cannot write an empty image (" + std::to_string(width) + "x" + std::to_string(height) + ")");
     std::vector<png_text> texts;
     for (const auto& [key, value] : text) {
         const bool printable = std::all_of(key.begin(), key.end(), [](char c) { return c >= 32 && c < 127; });
@@ -112,25 +142,50 @@ Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, 
 
     auto out = AtomicFile::Create(path);
     if (!out) return Fail(out.error());
-    PngContext ctx;
-    ctx.out = &*out;
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ctx, OnError, OnWarning);
-    if (!png) return Fail(file + ": cannot start libpng");
-    png_infop info = png_create_info_struct(png);
-    if (!info) {
-        png_destroy_write_struct(&png, nullptr);
-        return Fail(file + ": cannot start libpng");
+    auto state = std::make_unique<State>(std::move(*out));
+    state->file = file;
+    state->ctx.out = &state->out;
+    state->png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state->ctx, OnError, OnWarning);
+    if (!state->png) return Fail(file + ": cannot start libpng");
+    state->info = png_create_info_struct(state->png);
+    if (!state->info) return Fail(file + ": cannot start libpng");
+    png_set_write_fn(state->png, &state->ctx, OnWrite, OnFlush);
+    if (!EncodeHeader(state->png, state->info, width, height, texts.data(), int(texts.size()), dpi))
+        return Fail(state->Error());
+    state->rowBytes = std::size_t(width) * 3;
+    state->rowsLeft = std::size_t(height);
+    return PngRowWriter(std::move(state));
+}
+
+Result<void> PngRowWriter::WriteRows(std::span<const std::uint8_t> rgb) {
+    State& s = *state_;
+    const std::size_t rows = rgb.size() / s.rowBytes;
+    if (rgb.size() % s.rowBytes != 0 || rows > s.rowsLeft)
+        return Fail(s.file + ": png rows do not match the image (" + std::to_string(rgb.size()) + " bytes, " +
+                    std::to_string(s.rowsLeft) + " rows of " + std::to_string(s.rowBytes) + " left)");
+    if (!EncodeRows(s.png, rgb.data(), rows, s.rowBytes)) return Fail(s.Error());
+    s.rowsLeft -= rows;
+    return {};
+}
+
+Result<void> PngRowWriter::Commit() {
+    State& s = *state_;
+    if (s.rowsLeft > 0) return Fail(s.file + ": png ends " + std::to_string(s.rowsLeft) + " rows short");
+    if (!EncodeEnd(s.png, s.info)) return Fail(s.Error());
+    return s.out.Commit();
+}
+
+Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, const PngText& text, double dpi) {
+    LUCENT_TRY(CheckImageShape(image, path.string()));
+    auto writer = PngRowWriter::Create(path, image.width, image.height, text, dpi);
+    if (!writer) return Fail(writer.error());
+    std::vector<std::uint8_t> row(std::size_t(image.width) * 3);
+    for (int y = 0; y < image.height; ++y) {
+        const float* src = image.rgb.data() + std::size_t(y) * row.size();
+        for (std::size_t i = 0; i < row.size(); ++i) row[i] = DisplayByte(src[i]);
+        LUCENT_TRY(writer->WriteRows(row));
     }
-    png_set_write_fn(png, &ctx, OnWrite, OnFlush);
-    std::vector<png_byte> row(std::size_t(image.width) * 3);
-    const bool ok = Encode(png, info, image, texts.data(), int(texts.size()), dpi, row.data());
-    png_destroy_write_struct(&png, &info);
-    if (!ok) {
-        // An I/O error already names the file.
-        if (ctx.error.starts_with(file)) return Fail(ctx.error);
-        return Fail(file + ": cannot write png (" + ctx.error + ")");
-    }
-    return out->Commit();
+    return writer->Commit();
 }
 
 Result<PngImage> ReadPng(const std::filesystem::path& path) {

@@ -124,6 +124,12 @@ Result<void> ParseClipAndEdges(const RenderOptionText& a, RenderRequest& r) {
 Result<RenderRequest> ParseRenderOptions(const RenderOptionText& a) {
     RenderRequest r = a.request;
     LUCENT_TRY(ParseSize(a.size, r.width, r.height));
+    if (!r.tileSize && (r.width > 32768 || r.height > 32768 || std::int64_t(r.width) * r.height > kMaxUntiledPixels))
+        r.tileSize = kDefaultTileSize;
+    r.bgImage = a.bgImage;
+    auto fit = ParseBackgroundFit(a.bgFit);
+    LUCENT_TRY(fit);
+    r.bgFit = *fit;
     auto bg = shading::ParseColour(a.bg);
     LUCENT_TRY(bg);
     r.background = *bg;

@@ -29,10 +29,16 @@ struct RenderOptionText {
     // clip_slab, section); clip_invert and the edges' flag and numbers are request fields.
     std::vector<std::string> clipBoxes, clipSlabs, sections;
     std::string edgeColour;  // edge_color, as bg
+    std::string bgImage, bgFit = "cover";  // bg_image (a path; empty: none), bg_fit (PhotoBackground.h)
     RenderRequest request;  // the numeric fields, parsed by the caller
 };
 
-// The request the text options describe, validated (Validate).
+// The tile side of a print whose size is beyond one image (kMaxUntiledPixels, or a side
+// over 32768) when tile_size is not given: its sums take 64 MiB per tile.
+inline constexpr int kDefaultTileSize = 2048;
+
+// The request the text options describe, validated (Validate); a size beyond one image
+// renders in tiles of kDefaultTileSize unless tile_size says otherwise.
 Result<RenderRequest> ParseRenderOptions(const RenderOptionText& text);
 
 // "x,y,z" (spaces around the numbers allowed) -> vector; the error names `field`.

@@ -48,6 +48,33 @@ constexpr double kAutoShortArea = 0.01;
 // A print scale without --dpi: the usual resolution of print.
 constexpr double kDefaultPrintDpi = 300;
 
+// A path as one word of a shell command line: as it is when it needs no quoting, else
+// in single quotes.
+std::string ShellWord(const std::string& text) {
+    const bool plain = !text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                               "0123456789_./+-:,@%=") == std::string::npos;
+    if (plain) return text;
+    std::string quoted = "'";
+    for (const char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return quoted + "'";
+}
+
+// A tiled print's sides: PNG rows of up to 3 MiB; its tiles: a 8192^2 tile's sums take 1 GiB.
+constexpr int kMaxTiledSide = 1 << 20;
+constexpr int kMinTile = 16, kMaxTile = 8192;
+
+Result<void> ValidateTiledPrint(const RenderRequest& r) {
+    if (*r.tileSize < kMinTile || *r.tileSize > kMaxTile)
+        return Fail(fmt::format("tile_size: must lie in [{}, {}], got {}", kMinTile, kMaxTile, *r.tileSize));
+    if (r.width < 1 || r.height < 1 || r.width > kMaxTiledSide || r.height > kMaxTiledSide)
+        return Fail(fmt::format("size: {}x{} is out of range for a tiled print (each side 1..{})", r.width, r.height,
+                                kMaxTiledSide));
+    if (r.backend == Backend::Gpu) return Fail("tile_size: tiled prints render on the CPU back end");
+    if (r.scaleBar)
+        return Fail("scale_bar: not drawn on a tiled print yet; draw it on an untiled render (at most 268M pixels)");
+    return {};
+}
+
 std::string Percent(double fraction) { return fmt::format("{:.2g}%", 100 * fraction); }
 
 // target: "opacity 0.25", or "their target opacity" with one per input or class.
@@ -215,10 +242,14 @@ Result<std::vector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepare
 }  // namespace
 
 Result<void> Validate(const RenderRequest& r) {
-    if (r.width < 1 || r.height < 1 || r.width > 32768 || r.height > 32768 ||
-        std::int64_t(r.width) * r.height > (std::int64_t(1) << 28))
-        return Fail(fmt::format("size: {}x{} is out of range (each side 1..32768, at most 268M pixels)", r.width,
-                                r.height));
+    if (r.tileSize) {
+        LUCENT_TRY(ValidateTiledPrint(r));
+    } else if (r.width < 1 || r.height < 1 || r.width > 32768 || r.height > 32768 ||
+               std::int64_t(r.width) * r.height > kMaxUntiledPixels) {
+        return Fail(fmt::format("size: {}x{} is out of range (each side 1..32768, at most 268M pixels; larger prints "
+                                "render in tiles, tile_size)",
+                                r.width, r.height));
+    }
     if (r.repeat < 1 || r.repeat > 65536) return Fail(fmt::format("repeat: must lie in [1, 65536], got {}", r.repeat));
     LUCENT_TRY(shading::ValidateCoefficients(r.kd, r.ka));
     if (!(r.fovYDegrees > 0 && r.fovYDegrees < 180)) return Fail(fmt::format("fov: must lie in (0, 180), got {}", r.fovYDegrees));
@@ -246,7 +277,22 @@ Result<void> Validate(const RenderRequest& r) {
     if (r.eye && r.lookAt && (*r.eye - *r.lookAt).norm() == 0) return Fail("eye: is the same point as look_at");
     LUCENT_TRY(ValidateClip(r.clip));
     if (r.edges.enabled) LUCENT_TRY(spbr::ValidateEdges(r.edges));
+    if (!(r.bgDim >= 0 && r.bgDim <= 1)) return Fail(fmt::format("bg_dim: must lie in [0, 1], got {}", r.bgDim));
+    if (r.bgImage.empty() && (r.bgDim != 0 || r.bgFit != BackgroundFit::Cover))
+        return Fail(fmt::format("{}: needs a photo (bg_image)", r.bgDim != 0 ? "bg_dim" : "bg_fit"));
+    if (!r.bgImage.empty() && r.backend == Backend::Gpu)
+        return Fail("bg_image: the GPU back end draws no photo background yet; use the CPU back end");
     return {};
+}
+
+camera::Camera PreviewCamera(const RenderRequest& r, const camera::Camera& camera) {
+    constexpr int kPreviewLongSide = 1024;
+    if (!r.tileSize || std::max(camera.width, camera.height) <= kPreviewLongSide) return camera;
+    const double shrink = double(kPreviewLongSide) / double(std::max(camera.width, camera.height));
+    camera::Camera preview = camera;
+    preview.width = std::max(1, int(std::lround(camera.width * shrink)));
+    preview.height = std::max(1, int(std::lround(camera.height * shrink)));
+    return preview;
 }
 
 Result<void> ValidateInputCount(const RenderRequest& r, std::size_t inputs) {
@@ -453,8 +499,19 @@ Result<void> ResolveNamedLight(const PreparedCloud& prepared, const camera::Came
     return {};
 }
 
-Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
-    LUCENT_TRY(Validate(request));
+// The request's photo fitted to its image, when it has one and renders in one piece (a
+// tiled print fits each tile itself).
+Result<std::optional<PhotoBackground>> LoadPhotoOf(const RenderRequest& r) {
+    if (r.bgImage.empty() || r.tileSize) return std::optional<PhotoBackground>();
+    auto photo = PhotoBackground::Load(r.bgImage, r.bgFit, r.bgDim, r.background, r.width, r.height);
+    if (!photo) return Fail(photo.error());
+    return std::optional<PhotoBackground>(std::move(*photo));
+}
+
+// PrepareRender with the request's photo already read (RenderCloud reads it first, so a
+// bad photo fails before the cloud is prepared).
+Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job,
+                                         const std::optional<PhotoBackground>& photo) {
     const auto start = std::chrono::steady_clock::now();
     std::span<const float> feature;
     if (request.edges.enabled) {  // first: it may add the curvature column to the cloud
@@ -482,6 +539,7 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     if ((request.scale || request.metresPerPixel || request.scaleBar) && !report.unit.fromCrs)
         job.Note("unit: metres (the cloud names no CRS unit)");
     report.camera = ResolveCamera(report.resolved, cloud, prepared.orientations ? &*prepared.orientations : nullptr);
+    const camera::Camera sizing = PreviewCamera(request, report.camera);  // s and the auto point size
     LUCENT_TRY(ResolveNamedLight(prepared, report.camera, report.resolved.light));
     const RenderRequest& r = report.resolved;
     if (!request.light.sceneName.empty()) {
@@ -501,7 +559,7 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     report.pointSizePx = r.pointSizePx.value_or(1.0);
     if (r.crossSection) {
         // s given: the side it means at the look-at distance, for the report alone.
-        report.pointSizePx = spbr::PointSizeOfCrossSection(report.camera, *r.crossSection);
+        report.pointSizePx = spbr::PointSizeOfCrossSection(sizing, *r.crossSection);
     } else if (!r.pointSizePx && targets->noSurface) {
         // Nothing for the ladder to measure; its largest side makes the points easy to find.
         report.pointSizePx = spbr::kPointSizeLadderPx.back();
@@ -511,7 +569,7 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
         // Each point counts with its group's target, on its group's own area estimate.
         const OpacityGroups& g = targets->groups;
         const spbr::PointSizeChoice choice = spbr::ChoosePointSize(cloud, prepared.areaPerPoint, g.groupOfPoint, g.target,
-                                                                   report.camera, kAutoShortArea, r.threads);
+                                                                   sizing, kAutoShortArea, r.threads);
         report.pointSizePx = choice.pointSizePx;
         // A choice is a note; a ladder that ends short of its goal is a warning.
         const std::string note = AutoPointSizeNote(
@@ -520,7 +578,8 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
         else job.Warn(note);
     }
     out.frame = MakeFrameSettings(r, report.camera,
-                                  r.crossSection.value_or(spbr::DefaultCrossSection(report.camera, report.pointSizePx)));
+                                  r.crossSection.value_or(spbr::DefaultCrossSection(sizing, report.pointSizePx)));
+    if (photo) out.frame.backgroundImage = std::make_shared<const ImageRGB>(photo->Region(0, 0, r.width, r.height, r.threads));
     const spbr::FrameSettings& frame = out.frame;
     report.crossSection = frame.crossSection;
 
@@ -548,6 +607,13 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     return out;
 }
 
+Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
+    LUCENT_TRY(Validate(request));
+    auto photo = LoadPhotoOf(request);
+    if (!photo) return Fail(photo.error());
+    return PrepareRenderOver(prepared, request, job, *photo);
+}
+
 Result<spbr::FrameSettings> FrameFor(const PreparedCloud& cloud, const PreparedRender& prepared,
                                      const RenderRequest& request, const camera::Camera& camera) {
     LUCENT_TRY(Validate(request));
@@ -556,6 +622,7 @@ Result<spbr::FrameSettings> FrameFor(const PreparedCloud& cloud, const PreparedR
     LUCENT_TRY(ResolveNamedLight(cloud, camera, r.light));
     spbr::FrameSettings frame = MakeFrameSettings(r, camera, prepared.frame.crossSection);
     frame.seed = prepared.frame.seed;  // the buffer's subsets and splat sizes were drawn with it
+    frame.backgroundImage = prepared.frame.backgroundImage;  // fitted to the prepared size
     return frame;
 }
 
@@ -574,6 +641,9 @@ Result<std::unique_ptr<spbr::ProgressiveRenderer>> MakeRenderer(Backend backend,
 Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const JobControl& job,
                                  std::vector<std::size_t> inputEnds) {
     LUCENT_TRY(Validate(r));
+    if (r.tileSize) return Fail("tile_size: a tiled print streams to a PNG file (RenderTiledPrint, `lucent render -o OUT.png`)");
+    auto photo = LoadPhotoOf(r);  // before the cloud's preparation: a bad photo fails fast
+    if (!photo) return Fail(photo.error());
 #ifdef LUCENT_HAVE_GL
     // The GPU path needs a context before anything large is built: the caller's current
     // one (e.g. made before reading the files, to fail early), else a headless one.
@@ -586,7 +656,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 #endif
     auto preparedCloud = PrepareCloud(std::move(cloud), r, job, std::move(inputEnds));
     if (!preparedCloud) return Fail(preparedCloud.error());  // not LUCENT_TRY: it would copy
-    auto prepared = PrepareRender(*preparedCloud, r, job);
+    auto prepared = PrepareRenderOver(*preparedCloud, r, job, *photo);
     if (!prepared) return Fail(prepared.error());  // not LUCENT_TRY: it would copy
     *preparedCloud = PreparedCloud();  // the buffer holds everything the renderer reads
     RenderResult result;
@@ -630,6 +700,7 @@ std::vector<std::pair<std::string, std::string>> DescribeRender(const RenderRequ
     kv.emplace_back("lucent:seed", std::to_string(r.seed));
     if (r.clip.Active()) kv.emplace_back("lucent:clipped-points", std::to_string(report.clippedPoints));
     if (r.edges.enabled) kv.emplace_back("lucent:edge-points", std::to_string(report.edgePoints));
+    if (!r.bgImage.empty()) kv.emplace_back("lucent:bg-image", r.bgImage.string());
     if (!report.renderer.empty()) kv.emplace_back("lucent:renderer", report.renderer);
     if (report.camera.orthographic) kv.emplace_back("lucent:scale", figures::Describe(MapScaleOf(r, report)));
     return kv;
@@ -668,6 +739,9 @@ std::string EquivalentOptions(const RenderRequest& r, const camera::Camera& c) {
         s += fmt::format(" --edges --edge-strength {} --edge-threshold {}", r.edges.strength, r.edges.threshold);
         if (r.edges.colour) s += " --edge-color " + Vecf(*r.edges.colour);
     }
+    if (!r.bgImage.empty())
+        s += fmt::format(" --bg-image {} --bg-fit {} --bg-dim {}", ShellWord(r.bgImage.string()), Name(r.bgFit), r.bgDim);
+    if (r.tileSize) s += fmt::format(" --tile-size {}", *r.tileSize);
     return s;
 }
 

@@ -8,6 +8,7 @@
 // the names the Python bindings use as keywords; the CLI maps them to its flags.
 // Stable API: RenderRequest, Validate, JobControl, RenderCloud, PrepareCloud, PrepareRender, MakeRenderer and their results.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -29,6 +30,7 @@
 #include "lucent/figures/NamedViews.h"
 #include "lucent/pipelines/Clipping.h"
 #include "lucent/pipelines/OpacityGroups.h"
+#include "lucent/pipelines/PhotoBackground.h"
 #include "lucent/shading/Light.h"
 #include "lucent/spbr/EdgeHighlight.h"
 #include "lucent/spbr/FrameSettings.h"
@@ -82,7 +84,22 @@ struct RenderRequest {
     Backend backend = Backend::Cpu;
     ClipRegion clip;                                   // clip_box, clip_slab, section, clip_invert (Clipping.h)
     spbr::EdgeHighlight edges;                         // edges, edge_strength, edge_threshold, edge_color
+    // A photo behind the model, Eq. 6 with C_bg per pixel (PhotoBackground.h); CPU only.
+    std::filesystem::path bgImage;                     // empty: `background` everywhere
+    BackgroundFit bgFit = BackgroundFit::Cover;
+    double bgDim = 0;                                  // in [0, 1]: C_bg = (1 - bg_dim) x photo
+    // A print rendered in tiles of tile_size^2 pixels and streamed to a PNG (TiledPrint.h),
+    // which lifts the one-image pixel cap; s is then sized on the preview (PreviewCamera).
+    std::optional<int> tileSize;
 };
+
+// The largest image rendered in one piece (its sums take 16 bytes per pixel: 4 GiB).
+inline constexpr std::int64_t kMaxUntiledPixels = std::int64_t(1) << 28;
+
+// The camera a tiled print sizes its points on, so that it is as opaque as its preview:
+// the same view with the longer side at most 1024 pixels (`lucent render`'s default
+// size; smaller images are their own preview). Untiled requests: the camera itself.
+camera::Camera PreviewCamera(const RenderRequest& request, const camera::Camera& camera);
 
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
 Result<void> Validate(const RenderRequest& request);

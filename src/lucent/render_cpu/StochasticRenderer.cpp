@@ -17,6 +17,33 @@ namespace {
 
 int ThreadCount(int requested) { return requested > 0 ? requested : omp_get_max_threads(); }
 
+// Eq. 6 against a per-pixel background: the sums hold K * C_org and K, so
+// C = (sum K C_org + C_bg (subsets - sum K)) / subsets, which is ResolveChannel with the
+// sum of K in place of the coverage (an uncovered subset adds C_bg, as K = 0 would).
+void ResolveOverPhoto(const TiledSums& sums, int subsetsDone, const ImageRGB& photo, int threads, ImageRGB& image) {
+    LUCENT_CHECK(photo.width == sums.Width() && photo.height == sums.Height());
+    const int width = sums.Width(), tilesX = sums.TilesX();
+    constexpr int kTile = TiledSums::kTile;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int y = 0; y < sums.Height(); ++y) {
+        const int ty = y / kTile, ly = y % kTile;
+        for (int tx = 0; tx < tilesX; ++tx) {
+            const std::uint32_t* tile = sums.TileOrNull(ty * tilesX + tx);
+            const std::uint32_t* weights = sums.WeightsOrNull(ty * tilesX + tx);
+            for (int x = tx * kTile; x < std::min((tx + 1) * kTile, width); ++x) {
+                const std::size_t px = std::size_t(y) * std::size_t(width) + std::size_t(x);
+                const std::size_t local = std::size_t(ly * kTile + (x - tx * kTile));
+                const double weight = tile ? double(weights[local]) / double(spbr::kColourScale) : 0.0;
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double colour = tile ? double(tile[local * 4 + std::size_t(ch)]) / double(spbr::kColourScale) : 0.0;
+                    image.rgb[px * 3 + std::size_t(ch)] = float(
+                        spbr::ResolveChannel(colour, weight, subsetsDone, double(photo.rgb[px * 3 + std::size_t(ch)])));
+                }
+            }
+        }
+    }
+}
+
 }  // namespace
 
 StochasticRenderer::StochasticRenderer(const SplatBuffer& buffer) : buffer_(buffer) {}
@@ -24,10 +51,10 @@ StochasticRenderer::~StochasticRenderer() = default;
 
 void StochasticRenderer::Begin(const FrameSettings& settings) {
     settings_ = settings;
-    const std::size_t pixels = std::size_t(settings.camera.width) * std::size_t(settings.camera.height);
+    const std::size_t pixels = std::size_t(settings.Width()) * std::size_t(settings.Height());
     LUCENT_CHECK(pixels < std::numeric_limits<std::uint32_t>::max());
     threads_ = ThreadCount(settings.threads);
-    sums_.Reset(settings.camera.width, settings.camera.height);
+    sums_.Reset(settings.Width(), settings.Height(), settings.backgroundImage != nullptr);
     subsetsDone_ = 0;
     drawn_.assign(std::size_t(buffer_.repeat), false);
     stats_ = {};
@@ -55,19 +82,26 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
 }
 
 spbr::SubsetSums StochasticRenderer::Sums() const {
-    spbr::SubsetSums sums(settings_.camera.width, settings_.camera.height, buffer_.repeat);
+    spbr::SubsetSums sums(settings_.Width(), settings_.Height(), buffer_.repeat);
     sums.drawn = drawn_;
+    if (settings_.backgroundImage) sums.weights.assign(sums.values.size() / 4, 0u);
+    constexpr int kTile = TiledSums::kTile;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int y = 0; y < sums.height; ++y)
         sums_.ForEachPixelOfRow(y, [&](std::size_t px, const std::uint32_t* sum) {
-            if (sum) std::copy_n(sum, 4, &sums.values[px * 4]);
+            if (!sum) return;
+            std::copy_n(sum, 4, &sums.values[px * 4]);
+            if (sums.weights.empty()) return;
+            const int x = int(px % std::size_t(sums.width));
+            sums.weights[px] = sums_.WeightsOrNull((y / kTile) * sums_.TilesX() + x / kTile)[(y % kTile) * kTile + x % kTile];
         });
     return sums;
 }
 
 void StochasticRenderer::Resolve(ImageRGB& image) const {
-    const int width = settings_.camera.width, height = settings_.camera.height;
+    const int width = settings_.Width(), height = settings_.Height();
     if (image.width != width || image.height != height) image = ImageRGB(width, height);
+    if (settings_.backgroundImage) return ResolveOverPhoto(sums_, subsetsDone_, *settings_.backgroundImage, threads_, image);
     const Eigen::Vector3d bg = settings_.shading.background.cast<double>();
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int y = 0; y < height; ++y) {
@@ -81,7 +115,7 @@ void StochasticRenderer::Resolve(ImageRGB& image) const {
 }
 
 ImageRGB StochasticRenderer::Resolve() const {
-    ImageRGB image(settings_.camera.width, settings_.camera.height);
+    ImageRGB image(settings_.Width(), settings_.Height());
     Resolve(image);
     return image;
 }
@@ -99,11 +133,16 @@ ImageRGB RenderOpaque(const SplatBuffer& buffer, const FrameSettings& settings, 
     // point stored first.
     const Layer all{0, {{0, buffer.splats.size()}}};
     TiledSums sums;
-    sums.Reset(c.width, c.height);
+    sums.Reset(c.width, c.height, c.perPixelBackground);
     TiledRasterizer rasterizer;
     RenderStats drawn;
     rasterizer.Draw(buffer, c, std::span(&all, 1), threads, sums, drawn);
     ImageRGB image(c.width, c.height);
+    if (stats) *stats = drawn;
+    if (settings.backgroundImage) {
+        ResolveOverPhoto(sums, 1, *settings.backgroundImage, threads, image);
+        return image;
+    }
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int y = 0; y < c.height; ++y) {
         sums.ForEachPixelOfRow(y, [&](std::size_t px, const std::uint32_t* sum) {

@@ -47,6 +47,7 @@ struct SplatBlock {
     int side[kSize], squareX[kSize], squareY[kSize], shiftX[kSize], shiftY[kSize];
     float pHigh[kSize];
     std::uint64_t colour[kSize];                     // Eqs. 2, 6, 7, 16 bits per channel
+    std::uint32_t weight[kSize] = {};                // K in 16 bits, with a per-pixel background (else 0)
 
     // Projects splats [first, first + n) and clips the squares they may cover (side
     // floor(a) or ceil(a)) to the image; a splat behind the near plane, or too far outside
@@ -54,7 +55,8 @@ struct SplatBlock {
     // kSquares: also what the tile pass needs (side, pHigh, square corner, shifts).
     template <bool kPerspective, bool kSquares>
     [[gnu::always_inline]] inline void Project(const Splat* splats, int n, const SplatConstants& c);
-    // Shades the splats of the last Project.
+    // Shades the splats of the last Project; kWeights: also keeps K (a per-pixel background).
+    template <bool kWeights>
     [[gnu::always_inline]] inline void Shade(const Splat* splats, const SplatConstants& c);
 
 private:
@@ -70,6 +72,10 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         dx[i] = p.x - pr.eye.x(), dy[i] = p.y - pr.eye.y(), dz[i] = p.z - pr.eye.z();
     }
     const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
+    // Positions are the whole image's pixels; the window (a tile of a print) is cut out
+    // in integers after the floors, so a tile sees the very squares the whole image does.
+    const float xMin = float(c.windowX) - reach, xMax = float(c.windowX + c.width) + reach;
+    const float yMin = float(c.windowY) - reach, yMax = float(c.windowY + c.height) + reach;
     for (int i = 0; i < kSize; ++i) {
         const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
         const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
@@ -88,7 +94,7 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
             y = pr.cy - pr.pxPerWorld * u;
             a = c.sideScale;
         }
-        shown = shown & (x > -reach) & (y > -reach) & (x < float(c.width) + reach) & (y < float(c.height) + reach);
+        shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
         x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
         // The pixels a square of either side may cover (side at least 1 here).
         const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
@@ -97,10 +103,10 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         const float hi = capped ? maxSplat : lo + 1.f;
         const float xLo = spbr::SquareStart(x, lo), xHi = spbr::SquareStart(x, hi);
         const float yLo = spbr::SquareStart(y, lo), yHi = spbr::SquareStart(y, hi);
-        const int left = std::max(int(std::min(xLo, xHi)), 0);
-        const int top = std::max(int(std::min(yLo, yHi)), 0);
-        const int right = std::min(int(std::max(xLo + lo, xHi + hi)), c.width);
-        const int bottom = std::min(int(std::max(yLo + lo, yHi + hi)), c.height);
+        const int left = std::max(int(std::min(xLo, xHi)) - c.windowX, 0);
+        const int top = std::max(int(std::min(yLo, yHi)) - c.windowY, 0);
+        const int right = std::min(int(std::max(xLo + lo, xHi + hi)) - c.windowX, c.width);
+        const int bottom = std::min(int(std::max(yLo + lo, yHi + hi)) - c.windowY, c.height);
         depth[i] = d;
         x0[i] = left, y0[i] = top;
         x1[i] = shown ? right : 0, y1[i] = shown ? bottom : 0;
@@ -110,12 +116,13 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         const float sStart = spbr::SquareStart(x, s), tStart = spbr::SquareStart(y, s);
         side[i] = int(s);
         pHigh[i] = drawn.pHigh;
-        squareX[i] = int(sStart), squareY[i] = int(tStart);
+        squareX[i] = int(sStart) - c.windowX, squareY[i] = int(tStart) - c.windowY;
         shiftX[i] = int(sStart - spbr::SquareStart(x, s + 1.f));
         shiftY[i] = int(tStart - spbr::SquareStart(y, s + 1.f));
     }
 }
 
+template <bool kWeights>
 inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
     float nx[kSize], ny[kSize], nz[kSize], org[3][kSize];
     for (int i = 0; i < kSize; ++i) {
@@ -144,6 +151,8 @@ inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
         }
     for (int i = 0; i < kSize; ++i)
         colour[i] = std::uint64_t(q[0][i]) | std::uint64_t(q[1][i]) << 16 | std::uint64_t(q[2][i]) << 32;
+    if constexpr (kWeights)
+        for (int i = 0; i < kSize; ++i) weight[i] = std::uint32_t(k[i] * kColourScale + 0.5f);  // K in [0, 1]
 }
 
 // The block loops compiled twice on x86-64 with GCC: for AVX2 (8 floats per instruction,
@@ -167,7 +176,8 @@ LUCENT_VECTOR_CLONES void ProjectBlock(SplatBlock& block, const Splat* splats, i
 }
 
 LUCENT_VECTOR_CLONES void ShadeBlock(SplatBlock& block, const Splat* splats, const SplatConstants& c) {
-    block.Shade(splats, c);
+    if (c.perPixelBackground) block.Shade<true>(splats, c);
+    else block.Shade<false>(splats, c);
 }
 
 // Calls visit(begin, n) for consecutive runs of at most `block` splats covering the
@@ -199,7 +209,7 @@ struct alignas(64) TileScratch {
 
 }  // namespace
 
-void TiledSums::Reset(int width, int height) {
+void TiledSums::Reset(int width, int height, bool weights) {
     width_ = width, height_ = height;
     tilesX_ = (width + kTile - 1) / kTile;
     tilesY_ = (height + kTile - 1) / kTile;
@@ -209,6 +219,7 @@ void TiledSums::Reset(int width, int height) {
         tileEpoch_.assign(std::size_t(TileCount()), 0);
         epoch_ = 0;
     }
+    weights_.resize(weights ? values / 4 : 0);  // cleared with its tile, as the values are
     if (++epoch_ == 0) {  // wrapped: forget every tile
         std::fill(tileEpoch_.begin(), tileEpoch_.end(), 0);
         epoch_ = 1;
@@ -219,9 +230,21 @@ std::uint32_t* TiledSums::WritableTile(int t) {
     std::uint32_t* tile = values_.data() + std::size_t(t) * kTilePixels * 4;
     if (tileEpoch_[std::size_t(t)] != epoch_) {
         std::fill(tile, tile + kTilePixels * 4, 0u);
+        if (!weights_.empty()) std::fill_n(weights_.data() + std::size_t(t) * kTilePixels, kTilePixels, 0u);
         tileEpoch_[std::size_t(t)] = epoch_;
     }
     return tile;
+}
+
+std::uint32_t* TiledSums::WritableWeights(int t) {
+    if (weights_.empty()) return nullptr;
+    WritableTile(t);
+    return weights_.data() + std::size_t(t) * kTilePixels;
+}
+
+const std::uint32_t* TiledSums::WeightsOrNull(int t) const {
+    if (weights_.empty() || tileEpoch_[std::size_t(t)] != epoch_) return nullptr;
+    return weights_.data() + std::size_t(t) * kTilePixels;
 }
 
 const std::uint32_t* TiledSums::TileOrNull(int t) const {
@@ -356,7 +379,7 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                                 b.colour[slot] | std::uint64_t(b.side[slot]) << 48 | std::uint64_t(b.shiftX[slot]) << 56 |
                                     std::uint64_t(b.shiftY[slot]) << 57,
                                 b.pHigh[slot], std::uint16_t(b.squareX[slot] + kCornerBias),
-                                std::uint16_t(b.squareY[slot] + kCornerBias), buffer.splats[i].drawKey, 0};
+                                std::uint16_t(b.squareY[slot] + kCornerBias), buffer.splats[i].drawKey, b.weight[slot]};
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) records_[counts[std::size_t(ty * tilesX + tx)]++] = record;
         });
@@ -392,6 +415,7 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
             const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
             const int tx1 = std::min(tx0 + kTile, c.width), ty1 = std::min(ty0 + kTile, c.height);
             std::uint32_t* tileSums = sums.WritableTile(tile);
+            std::uint32_t* tileWeights = sums.WritableWeights(tile);  // null without a per-pixel background
             for (std::size_t l = 0; l < layers.size(); ++l) {
                 const spbr::SplatSizeDraw draw(c.seed, layers[l].subset);
                 std::size_t n = 0;
@@ -419,17 +443,24 @@ void TiledRasterizer::DrawBatch(const SplatBuffer& buffer, const SplatConstants&
                         }
                     }
                 }
-                // Add what the layer shows to the sums and clear only what it wrote.
-                for (std::size_t t = 0; t < n; ++t) {
-                    const std::uint32_t px = touched[t];
-                    const std::uint64_t col = recs[recBegin + std::uint32_t(keys[px])].packed;
-                    std::uint32_t* sum = tileSums + std::size_t(px) * 4;
-                    sum[0] += std::uint32_t(col & 0xFFFF);
-                    sum[1] += std::uint32_t((col >> 16) & 0xFFFF);
-                    sum[2] += std::uint32_t((col >> 32) & 0xFFFF);
-                    sum[3] += 1;
-                    keys[px] = kEmptyKey;
-                }
+                // Add what the layer shows to the sums and clear only what it wrote; the
+                // sum of K in its own loop, so the uniform background's loop stays as it was.
+                const auto addLayer = [&](auto withWeights) {
+                    for (std::size_t t = 0; t < n; ++t) {
+                        const std::uint32_t px = touched[t];
+                        const Record& shown = recs[recBegin + std::uint32_t(keys[px])];
+                        const std::uint64_t col = shown.packed;
+                        std::uint32_t* sum = tileSums + std::size_t(px) * 4;
+                        sum[0] += std::uint32_t(col & 0xFFFF);
+                        sum[1] += std::uint32_t((col >> 16) & 0xFFFF);
+                        sum[2] += std::uint32_t((col >> 32) & 0xFFFF);
+                        sum[3] += 1;
+                        if constexpr (decltype(withWeights)::value) tileWeights[px] += shown.weight;
+                        keys[px] = kEmptyKey;
+                    }
+                };
+                if (tileWeights) addLayer(std::true_type{});
+                else addLayer(std::false_type{});
             }
             if (tileDone) {
                 std::lock_guard lock(progressMutex);

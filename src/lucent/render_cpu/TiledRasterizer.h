@@ -39,12 +39,14 @@ namespace lucent::render_cpu {
 // Per-pixel sums of layer images, stored tile by tile (64 x 64 pixels, 4 values each:
 // R, G, B in 16-bit units and the number of layers covering). A tile is cleared the
 // first time it is written after Reset, so starting an image costs nothing up front.
+// With weights (a per-pixel background), a fifth sum per pixel, kept apart: the sum of
+// the shown splats' K (Eq. 7) in 16-bit units, 4 more bytes per pixel.
 class TiledSums {
 public:
     static constexpr int kTile = 64;
     static constexpr int kTilePixels = kTile * kTile;
 
-    void Reset(int width, int height);
+    void Reset(int width, int height, bool weights = false);
     int Width() const { return width_; }
     int Height() const { return height_; }
     int TilesX() const { return tilesX_; }
@@ -53,6 +55,10 @@ public:
     std::uint32_t* WritableTile(int t);
     // Sums of tile t, or null where nothing was drawn since Reset.
     const std::uint32_t* TileOrNull(int t) const;
+    // The K sums of tile t (clearing the tile first as WritableTile does); null without weights.
+    std::uint32_t* WritableWeights(int t);
+    // The K sums of tile t, or null where nothing was drawn since Reset or without weights.
+    const std::uint32_t* WeightsOrNull(int t) const;
     // Visits every pixel as (pixel index in row-major image order, its 4 sums or null).
     template <class F>
     void ForEachPixelOfRow(int y, F&& visit) const {
@@ -69,6 +75,7 @@ public:
 private:
     int width_ = 0, height_ = 0, tilesX_ = 0, tilesY_ = 0;
     LargeVector<std::uint32_t> values_;
+    LargeVector<std::uint32_t> weights_;  // 1 per pixel, tile by tile; empty without weights
     std::vector<std::uint32_t> tileEpoch_;
     std::uint32_t epoch_ = 0;
 };
@@ -121,7 +128,7 @@ private:
         float pHigh;
         std::uint16_t x0, y0;
         std::uint32_t drawKey;     // the splat's, for its size draws
-        std::uint32_t unused;
+        std::uint32_t weight;      // K in 16-bit units with a per-pixel background, else 0
     };
     static_assert(sizeof(Record) == 32);
     void DrawBatch(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,

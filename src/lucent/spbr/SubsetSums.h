@@ -6,7 +6,7 @@
 // of core, or one group per process) gives the image of the whole, bit for bit. Sums of
 // overlapping sets do not mean anything, and Add refuses them.
 //
-// Memory: 16 bytes per pixel.
+// Memory: 16 bytes per pixel, 20 with a per-pixel background (weights).
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +23,9 @@ struct SubsetSums {
     int repeat = 0;                    // L_R
     std::vector<bool> drawn;           // per subset of [0, L_R): included in these sums
     LargeVector<std::uint32_t> values; // 4 per pixel, row-major from the top: R, G, B, covered
+    // Per pixel, the sum of the shown splats' K in 16-bit units, kept only for a per-pixel
+    // background (FrameSettings::backgroundImage, whose colours then hold K * C_org): empty otherwise.
+    LargeVector<std::uint32_t> weights;
 
     SubsetSums() = default;
     SubsetSums(int w, int h, int lr);  // zero sums, no subset drawn
@@ -33,7 +36,9 @@ struct SubsetSums {
 };
 
 // The image: per channel (colour sum + background x uncovered subsets) / subsets drawn
-// (spbr::ResolveChannel), the background where no subset was drawn.
-ImageRGB Resolve(const SubsetSums& sums, const Eigen::Vector3f& background, int threads = 0);
+// (spbr::ResolveChannel), the background where no subset was drawn. With weights, the
+// background is `photo`'s pixel (the sums' size) and the sum of K stands for the coverage.
+ImageRGB Resolve(const SubsetSums& sums, const Eigen::Vector3f& background, int threads = 0,
+                 const ImageRGB* photo = nullptr);
 
 }  // namespace lucent::spbr

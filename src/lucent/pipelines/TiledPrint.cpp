@@ -1,0 +1,81 @@
+#include "lucent/pipelines/TiledPrint.h"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include <fmt/core.h>
+
+#include "lucent/io/FilePaths.h"
+#include "lucent/io/PngFile.h"
+#include "lucent/render_cpu/StochasticRenderer.h"
+
+namespace lucent::pipelines {
+
+Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest& r, const std::filesystem::path& png,
+                                          const JobControl& job, std::vector<std::size_t> inputEnds) {
+    LUCENT_TRY(Validate(r));
+    if (!r.tileSize) return Fail("tile_size: a tiled print needs a tile size");
+    if (io::LowerExtension(png) != ".png") return Fail(png.string() + ": a tiled print is written as a .png");
+    std::optional<PhotoBackground> photo;  // before the cloud's preparation: a bad photo fails fast
+    if (!r.bgImage.empty()) {
+        auto loaded = PhotoBackground::Load(r.bgImage, r.bgFit, r.bgDim, r.background, r.width, r.height);
+        if (!loaded) return Fail(loaded.error());
+        photo = std::move(*loaded);
+    }
+    auto preparedCloud = PrepareCloud(std::move(cloud), r, job, std::move(inputEnds));
+    if (!preparedCloud) return Fail(preparedCloud.error());  // not LUCENT_TRY: it would copy
+    auto prepared = PrepareRender(*preparedCloud, r, job);
+    if (!prepared) return Fail(prepared.error());
+    *preparedCloud = PreparedCloud();  // the buffer holds everything the renderer reads
+
+    TiledPrintReport out;
+    out.render = prepared->report;
+    out.render.renderer = "cpu";
+    const int tile = *r.tileSize;
+    out.tilesX = (r.width + tile - 1) / tile, out.tilesY = (r.height + tile - 1) / tile;
+    const std::size_t rowBytes = std::size_t(r.width) * 3;
+    std::vector<std::uint8_t> band(rowBytes * std::size_t(std::min(tile, r.height)));
+    out.bandBytes = band.size();
+    out.tileBytes = std::size_t(tile) * std::size_t(tile) * (16 + 12 + (photo ? 16 : 0));
+
+    auto writer = io::PngRowWriter::Create(png, r.width, r.height, DescribeRender(r, out.render),
+                                           out.render.resolved.dpi.value_or(0));
+    if (!writer) return Fail(writer.error());
+    const auto start = std::chrono::steady_clock::now();
+    render_cpu::StochasticRenderer renderer(prepared->buffer);
+    const spbr::SplatBuffer& buffer = prepared->buffer;
+    ImageRGB image;
+    const int tiles = out.tilesX * out.tilesY;
+    for (int ty = 0; ty < out.tilesY; ++ty) {
+        const int y0 = ty * tile, rows = std::min(tile, r.height - y0);
+        for (int tx = 0; tx < out.tilesX; ++tx) {
+            const int x0 = tx * tile, columns = std::min(tile, r.width - x0);
+            spbr::FrameSettings frame = prepared->frame;
+            frame.window = {x0, y0, columns, rows};
+            if (photo) frame.backgroundImage = std::make_shared<const ImageRGB>(photo->Region(x0, y0, columns, rows, r.threads));
+            const int done = ty * out.tilesX + tx;
+            renderer.Begin(frame);
+            renderer.RenderSubsets(buffer.subsetBegin, buffer.subsetEnd - buffer.subsetBegin,
+                                   [&](std::string_view, double fraction) {
+                                       ReportProgress(job.progress, "rendering tiles", (done + fraction) / tiles);
+                                   },
+                                   job.cancel);
+            if (IsCancelled(job.cancel)) return Fail("cancelled");
+            renderer.Resolve(image);
+            for (int y = 0; y < rows; ++y) {
+                const float* src = image.rgb.data() + std::size_t(y) * std::size_t(columns) * 3;
+                std::uint8_t* dst = band.data() + std::size_t(y) * rowBytes + std::size_t(x0) * 3;
+                for (std::size_t i = 0; i < std::size_t(columns) * 3; ++i) dst[i] = DisplayByte(src[i]);
+            }
+        }
+        LUCENT_TRY(writer->WriteRows(std::span(band.data(), rowBytes * std::size_t(rows))));
+    }
+    ReportProgress(job.progress, "rendering tiles", 1.0);
+    LUCENT_TRY(writer->Commit());
+    out.render.secondsRender = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+}  // namespace lucent::pipelines
