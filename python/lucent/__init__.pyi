@@ -87,6 +87,9 @@ class Prepared:
         edge_threshold: float = ...,
         edge_color: Vec3 = ...,
         seed: int = ...,
+        bg_image: Path = ...,
+        bg_fit: Literal["cover", "contain", "stretch"] = ...,
+        bg_dim: float = ...,
         threads: int = ...,
     ) -> npt.NDArray[np.float32]: ...
     @property
@@ -140,6 +143,9 @@ def render(
     shading: bool = True,
     color: Literal["rgb", "intensity", "height", "class", "uniform"] = ...,
     seed: int = 1,
+    bg_image: Path = ...,
+    bg_fit: Literal["cover", "contain", "stretch"] = "cover",
+    bg_dim: float = 0,
     threads: int = 0,
 ) -> npt.NDArray[np.float32]: ...
 def prepare(clouds: Clouds, *, progress: Progress = None, **options: Any) -> Prepared: ...

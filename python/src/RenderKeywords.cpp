@@ -145,6 +145,12 @@ const std::vector<Keyword>& Keywords() {
         k.push_back({"edge_strength", "edge_strength", [](RenderKeywords& r, const py::handle& v) { r.text.request.edges.strength = Cast<double>("edge_strength", v, "a number"); }});
         k.push_back({"edge_threshold", "edge_threshold", [](RenderKeywords& r, const py::handle& v) { r.text.request.edges.threshold = Cast<double>("edge_threshold", v, "a number"); }});
         k.push_back({"edge_color", "edge_color", [](RenderKeywords& r, const py::handle& v) { r.text.edgeColour = OptionText("edge_color", v); }});
+        k.push_back({"bg_image", "bg_image", [](RenderKeywords& r, const py::handle& v) {
+                         if (!py::isinstance<py::str>(v) && !py::hasattr(v, "__fspath__")) TypeError("bg_image", "a path", v);
+                         r.text.bgImage = py::str(py::module_::import("os").attr("fspath")(v));
+                     }});
+        k.push_back({"bg_fit", "bg_fit", [](RenderKeywords& r, const py::handle& v) { r.text.bgFit = OptionText("bg_fit", v); }});
+        k.push_back({"bg_dim", "bg_dim", [](RenderKeywords& r, const py::handle& v) { r.text.request.bgDim = Cast<double>("bg_dim", v, "a number"); }});
         k.push_back({"threads", "threads", [](RenderKeywords& r, const py::handle& v) { r.text.request.threads = Cast<int>("threads", v, "an integer"); }});
         return k;
     }();

@@ -178,3 +178,17 @@ def test_empty_input_and_bad_outputs_are_one_line_errors(tmp_path):
     with pytest.raises(ValueError, match=r"x\.jpg: output must end in \.png or \.pfm"):
         lucent.save_png(tmp_path / "x.jpg", np.zeros((2, 2, 3), np.float32))
     assert not (tmp_path / "x.jpg").exists()
+
+
+def test_a_photo_background_renders_as_the_cli_renders_it(lucent_bin, tmp_path):
+    xyz, rgb = wall_and_floor(12000)
+    write_double_ply(tmp_path / "room.ply", xyz, rgb)
+    photo = tmp_path / "photo.png"
+    lucent.save_png(photo, np.random.default_rng(3).random((40, 60, 3)).astype(np.float32))
+    cli = cli_render(lucent_bin, tmp_path / "room.ply", tmp_path / "cli.pfm", *SMALL_CLI, "--bg-image", str(photo),
+                     "--bg-fit", "contain", "--bg-dim", "0.25", "--bg", "0.1,0.2,0.3")
+    image = lucent.render(lucent.PointCloud(xyz, rgb=rgb), **SMALL, bg_image=photo, bg_fit="contain", bg_dim=0.25,
+                          bg=(0.1, 0.2, 0.3))
+    assert_same_image(image, cli)
+    # contain: the 60x40 photo fills the 96x72 image's width, with bars of --bg above and below it
+    assert np.allclose(image[0, 0], [0.1, 0.2, 0.3]) and not np.allclose(image[36, 0], [0.1, 0.2, 0.3])

@@ -4,8 +4,8 @@ lucent_add_test(io
           PlyWriterTest.cpp ReadPointCloudTest.cpp RealDataTest.cpp
           E57ReaderTest.cpp LasReaderTest.cpp LyingHeadersTest.cpp PcdReaderTest.cpp SpbrReaderTest.cpp TextReadersTest.cpp
           LazCoderTest.cpp LazHostileTest.cpp LazRoundTripTest.cpp LazSamplesTest.cpp LayeredChunkTest.cpp
-          LazFiles14Test.cpp
-  LIBS lucent::io liblzf::liblzf OpenMP::OpenMP_CXX)
+          LazFiles14Test.cpp PhotoFileTest.cpp
+  LIBS lucent::io liblzf::liblzf OpenMP::OpenMP_CXX JPEG::JPEG)
 
 # The CLI over the readers: convert round trips and info, on a real scan when present.
 if(TARGET lucent AND EXISTS "${LUCENT_SHARED_DATA_DIR}/pdal_autzen/autzen_trim.las")

@@ -2,6 +2,7 @@
 // formulas: a uniformly sampled plane whose density gives alpha = 0.5 by Eq. 1,
 // k_d = 1, k_a = 0, seen face-on.
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -43,8 +44,9 @@ struct PlaneRender {
 };
 
 PlaneRender RenderPlane(double alpha, const Eigen::Vector3f& light, const Eigen::Vector3f& bg, float kd = 1.f,
-                        float ka = 0.f, int repeat = kRepeat) {
+                        float ka = 0.f, int repeat = kRepeat, std::shared_ptr<const ImageRGB> photo = nullptr) {
     FrameSettings f;
+    f.backgroundImage = std::move(photo);
     f.camera = TopDownOrtho(kVisible, kPixels);
     f.crossSection = DefaultCrossSection(f.camera, 1.0);
     f.shading.kd = kd, f.shading.ka = ka;
@@ -91,6 +93,41 @@ TEST(PaperTables, Table2ColouredBackground) {
 TEST(PaperTables, Table2WhiteBackground) {
     const Eigen::Vector3f white(1, 1, 1);
     ExpectColour(RenderPlane(0.5, kLightHalf, white).image, (kOrg + 3 * Eigen::Vector3d::Ones()) / 4);
+}
+
+// Table 2 over a photo: each pixel resolves Eq. 6 against its own C_bg. The image is affine
+// in C_bg with the same points and draws, so per pixel it must be A + (W - A) x photo, A
+// and W the renders over black and over white; and each row of Table 2 holds for the
+// photo's colours, on average over the plane.
+TEST(PaperTables, Table2HoldsPixelByPixelOverAPhoto) {
+    auto photo = std::make_shared<ImageRGB>(kPixels, kPixels);
+    Rng rng(17);
+    for (float& v : photo->rgb) v = float(rng.Uniform(0.f, 1.f));
+    const Eigen::Vector3f black(0, 0, 0), white(1, 1, 1);
+    struct Row {
+        Eigen::Vector3f light;
+        double k;  // K: C = (K C_org + (1 - K) C_bg) at alpha 1; at alpha 0.5 half of it, half C_bg
+    };
+    for (const Row row : {Row{kLightParallel, 1.0}, Row{kLightHalf, 0.5}, Row{kLightPerpendicular, 0.0}}) {
+        const ImageRGB a = RenderPlane(0.5, row.light, black).image, w = RenderPlane(0.5, row.light, white).image;
+        const ImageRGB p = RenderPlane(0.5, row.light, black, 1.f, 0.f, kRepeat, photo).image;
+        double worst = 0;
+        Eigen::Vector3d residual = Eigen::Vector3d::Zero();
+        for (int y = 0; y < kPixels; ++y)
+            for (int x = 0; x < kPixels; ++x)
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double bg = photo->At(x, y)[ch];
+                    const double affine = a.At(x, y)[ch] + (w.At(x, y)[ch] - a.At(x, y)[ch]) * bg;
+                    worst = std::max(worst, std::abs(p.At(x, y)[ch] - affine));
+                    if (row.k == 0.0) EXPECT_EQ(p.At(x, y)[ch], photo->At(x, y)[ch]);  // K = 0: the photo itself
+                    const bool inner = x >= kInnerLo && x < kInnerHi && y >= kInnerLo && y < kInnerHi;
+                    const double tableRow = 0.5 * (row.k * kOrg[ch] + (1 - row.k) * bg) + 0.5 * bg;
+                    if (inner) residual[ch] += p.At(x, y)[ch] - tableRow;
+                }
+        EXPECT_LT(worst, 1e-4) << "K = " << row.k;  // 16-bit sums, rounded differently
+        residual /= double((kInnerHi - kInnerLo) * (kInnerHi - kInnerLo));
+        for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(residual[ch], 0.0, kTolerance) << "K = " << row.k << " channel " << ch;
+    }
 }
 
 // Eq. 1: the fraction of subsets that cover a pixel, for several n / L_R.
