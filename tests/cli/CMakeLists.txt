@@ -74,3 +74,5 @@ add_test(NAME lucent_figures.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)
 add_test(NAME lucent_render.ClipAndEdgesEndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clip_edges_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/clip_edges)
+add_test(NAME lucent_render.PhotoAndPrintEndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/photo_print_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/photo_print)
