@@ -74,8 +74,9 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
     const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
     // Positions are the whole image's pixels; the window (a tile of a print) is cut out
     // in integers after the floors, so a tile sees the very squares the whole image does.
-    const float xMin = float(c.windowX) - reach, xMax = float(c.windowX + c.width) + reach;
-    const float yMin = float(c.windowY) - reach, yMax = float(c.windowY + c.height) + reach;
+    const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
+    const float xMin = float(windowX) - reach, xMax = float(windowX + width) + reach;
+    const float yMin = float(windowY) - reach, yMax = float(windowY + height) + reach;
     for (int i = 0; i < kSize; ++i) {
         const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
         const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
@@ -103,10 +104,10 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         const float hi = capped ? maxSplat : lo + 1.f;
         const float xLo = spbr::SquareStart(x, lo), xHi = spbr::SquareStart(x, hi);
         const float yLo = spbr::SquareStart(y, lo), yHi = spbr::SquareStart(y, hi);
-        const int left = std::max(int(std::min(xLo, xHi)) - c.windowX, 0);
-        const int top = std::max(int(std::min(yLo, yHi)) - c.windowY, 0);
-        const int right = std::min(int(std::max(xLo + lo, xHi + hi)) - c.windowX, c.width);
-        const int bottom = std::min(int(std::max(yLo + lo, yHi + hi)) - c.windowY, c.height);
+        const int left = std::max(int(std::min(xLo, xHi)) - windowX, 0);
+        const int top = std::max(int(std::min(yLo, yHi)) - windowY, 0);
+        const int right = std::min(int(std::max(xLo + lo, xHi + hi)) - windowX, width);
+        const int bottom = std::min(int(std::max(yLo + lo, yHi + hi)) - windowY, height);
         depth[i] = d;
         x0[i] = left, y0[i] = top;
         x1[i] = shown ? right : 0, y1[i] = shown ? bottom : 0;
@@ -116,7 +117,7 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         const float sStart = spbr::SquareStart(x, s), tStart = spbr::SquareStart(y, s);
         side[i] = int(s);
         pHigh[i] = drawn.pHigh;
-        squareX[i] = int(sStart) - c.windowX, squareY[i] = int(tStart) - c.windowY;
+        squareX[i] = int(sStart) - windowX, squareY[i] = int(tStart) - windowY;
         shiftX[i] = int(sStart - spbr::SquareStart(x, s + 1.f));
         shiftY[i] = int(tStart - spbr::SquareStart(y, s + 1.f));
     }
