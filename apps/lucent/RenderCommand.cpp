@@ -44,6 +44,13 @@ int Run(const RenderArgs& a) {
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
     if (!a.quiet) job.note = Note;
+    // The world file of a plan, or empty without --world-file; fails for any other view.
+    const auto worldFileOf = [&](const pipelines::RenderReport& rendered) -> Result<std::string> {
+        if (!a.worldFile) return std::string();
+        auto text = figures::WorldFileText(rendered.camera);
+        if (!text) return Fail(FlagError(text.error()));
+        return *text;
+    };
     std::string worldFile;
     pipelines::RenderReport report;
     if (request->tileSize) {
@@ -54,21 +61,17 @@ int Run(const RenderArgs& a) {
         auto tiled = pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job, std::move(scene->inputEnds));
         if (!tiled) return ReportError(FlagError(tiled.error()));
         report = tiled->render;
-        if (a.worldFile) {
-            auto text = figures::WorldFileText(report.camera);
-            if (!text) return ReportError(FlagError(text.error()));
-            worldFile = *text;
-        }
+        auto text = worldFileOf(report);
+        if (!text) return ReportError(text.error());
+        worldFile = *text;
     } else {
         auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
         if (!result) return ReportError(FlagError(result.error()));
         report = result->report;
         // The world file first: its check (a plan) should fail before an image is written.
-        if (a.worldFile) {
-            auto text = figures::WorldFileText(report.camera);
-            if (!text) return ReportError(FlagError(text.error()));
-            worldFile = *text;
-        }
+        auto text = worldFileOf(report);
+        if (!text) return ReportError(text.error());
+        worldFile = *text;
         const double dpi = report.resolved.dpi.value_or(0);
         if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report), dpi); !written)
             return ReportError(written.error());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <memory>
 #include <optional>
 
@@ -36,8 +37,11 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
     const int tile = *r.tileSize;
     out.tilesX = (r.width + tile - 1) / tile, out.tilesY = (r.height + tile - 1) / tile;
     const std::size_t rowBytes = std::size_t(r.width) * 3;
-    std::vector<std::uint8_t> band(rowBytes * std::size_t(std::min(tile, r.height)));
-    out.bandBytes = band.size();
+    // Two bands: zlib compresses one (on its own thread: it is serial, about a fifth of a
+    // print's time) while the tiles of the next are rendered.
+    std::vector<std::uint8_t> bands[2];
+    for (auto& band : bands) band.resize(rowBytes * std::size_t(std::min(tile, r.height)));
+    out.bandBytes = 2 * bands[0].size();
     out.tileBytes = std::size_t(tile) * std::size_t(tile) * (16 + 12 + (photo ? 16 : 0));
 
     auto writer = io::PngRowWriter::Create(png, r.width, r.height, DescribeRender(r, out.render),
@@ -48,8 +52,11 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
     const spbr::SplatBuffer& buffer = prepared->buffer;
     ImageRGB image;
     const int tiles = out.tilesX * out.tilesY;
+    std::future<Result<void>> writing;  // the band before this one
+    const auto written = [&]() -> Result<void> { return writing.valid() ? writing.get() : Result<void>(); };
     for (int ty = 0; ty < out.tilesY; ++ty) {
         const int y0 = ty * tile, rows = std::min(tile, r.height - y0);
+        std::vector<std::uint8_t>& band = bands[ty % 2];
         for (int tx = 0; tx < out.tilesX; ++tx) {
             const int x0 = tx * tile, columns = std::min(tile, r.width - x0);
             spbr::FrameSettings frame = prepared->frame;
@@ -62,7 +69,10 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
                                        ReportProgress(job.progress, "rendering tiles", (done + fraction) / tiles);
                                    },
                                    job.cancel);
-            if (IsCancelled(job.cancel)) return Fail("cancelled");
+            if (IsCancelled(job.cancel)) {
+                (void)written();
+                return Fail("cancelled");
+            }
             renderer.Resolve(image);
             for (int y = 0; y < rows; ++y) {
                 const float* src = image.rgb.data() + std::size_t(y) * std::size_t(columns) * 3;
@@ -70,8 +80,12 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
                 for (std::size_t i = 0; i < std::size_t(columns) * 3; ++i) dst[i] = DisplayByte(src[i]);
             }
         }
-        LUCENT_TRY(writer->WriteRows(std::span(band.data(), rowBytes * std::size_t(rows))));
+        LUCENT_TRY(written());
+        writing = std::async(std::launch::async, [&writer, &band, bytes = rowBytes * std::size_t(rows)] {
+            return writer->WriteRows(std::span(band.data(), bytes));
+        });
     }
+    LUCENT_TRY(written());
     ReportProgress(job.progress, "rendering tiles", 1.0);
     LUCENT_TRY(writer->Commit());
     out.render.secondsRender = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -15,7 +15,8 @@
 // into 8-bit rows and written; then the next band. Memory, besides the splat buffer
 // (24 bytes per point): per tile pixel 16 bytes of sums + 12 of image (+ 4 of K sums and
 // 12 of photo with --bg-image); per band 3 bytes x width x tile side (a 2048-pixel band
-// of a 20000-pixel-wide print: 117 MiB); the photo itself at 3 bytes per pixel.
+// of a 20000-pixel-wide print: 117 MiB), twice (one band is compressed while the next is
+// rendered); the photo itself at 3 bytes per pixel.
 // Cost: each tile projects every splat (culling is per splat), so time grows with the
 // number of tiles as well as the pixels.
 #include <cstddef>
