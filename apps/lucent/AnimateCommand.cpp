@@ -77,6 +77,7 @@ int Run(const AnimateArgs& a) {
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
     if (request->backend != pipelines::Backend::Cpu) return ReportError("animate: renders on the CPU");
+    if (request->tileSize) return ReportError("--tile-size: animate renders whole frames (at most 268M pixels each)");
 
     auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
     if (!scene) return ReportError(scene.error());
