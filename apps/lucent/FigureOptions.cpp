@@ -29,7 +29,7 @@ void AddClipAndEdgeOptions(CLI::App& cmd, pipelines::RenderOptionText& a) {
                    "Background photo (PNG or JPEG): each pixel's C_bg of Eq. 6 comes from it, so the model sits in "
                    "its photographed surroundings (CPU back end)");
     cmd.add_option("--bg-fit", a.bgFit,
-                   "How --bg-image fits the image: cover (scaled to cover it, centred, the excess cropped), contain "
+                   "How --bg-image fits the image: cover (the default: scaled to cover it, centred, the excess cropped), contain "
                    "(scaled to fit inside, centred, bars of --bg) or stretch (each axis scaled on its own)")
         ->capture_default_str();
     cmd.add_option("--bg-dim", r.bgDim, "Darken --bg-image by F in [0,1]: C_bg = (1 - F) x photo")->capture_default_str();

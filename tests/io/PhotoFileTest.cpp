@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <jpeglib.h>
 
+#include "AllocationProbe.h"
 #include "lucent/io/PngFile.h"
 
 namespace lucent::io {
@@ -108,6 +109,39 @@ TEST(PhotoFile, RefusesAJpegWhoseHeaderIsCut) {
     auto photo = ReadPhoto(path);
     ASSERT_FALSE(photo);
     EXPECT_EQ(photo.error().rfind(path.string() + ": bad jpeg (", 0), 0u) << photo.error();
+}
+
+// A 40 x 30 JPEG whose frame header (SOF0) claims width x height.
+std::vector<unsigned char> LyingJpeg(int width, int height) {
+    auto jpeg = EncodeJpeg(40, 30, Gradient(40, 30));
+    for (std::size_t i = 0; i + 8 < jpeg.size(); ++i)
+        if (jpeg[i] == 0xFF && jpeg[i + 1] == 0xC0) {
+            jpeg[i + 5] = std::uint8_t(height >> 8), jpeg[i + 6] = std::uint8_t(height);
+            jpeg[i + 7] = std::uint8_t(width >> 8), jpeg[i + 8] = std::uint8_t(width);
+            return jpeg;
+        }
+    ADD_FAILURE() << "no SOF0 marker";
+    return jpeg;
+}
+
+TEST(PhotoFile, ALyingJpegHeaderCostsOnlyTheRowsTheFileHolds) {
+    const auto jpeg = LyingJpeg(8000, 10000);  // 240 MB promised, a few hundred bytes of data
+    const auto path = TempPath("lying.jpg");
+    WriteBytes(path, jpeg.data(), jpeg.size());
+    test::ResetLargestAllocation();
+    auto photo = ReadPhoto(path);
+    ASSERT_FALSE(photo);
+    EXPECT_EQ(photo.error().rfind(path.string() + ": bad jpeg (", 0), 0u) << photo.error();
+    EXPECT_LT(test::LargestAllocation(), std::size_t(16) << 20);
+}
+
+TEST(PhotoFile, RefusesAJpegLargerThanAnyPhoto) {
+    const auto jpeg = LyingJpeg(65000, 65000);
+    const auto path = TempPath("huge.jpg");
+    WriteBytes(path, jpeg.data(), jpeg.size());
+    auto photo = ReadPhoto(path);
+    ASSERT_FALSE(photo);
+    EXPECT_EQ(photo.error(), path.string() + ": jpeg of 65000x65000 pixels, more than the 268435456 a background photo may have");
 }
 
 TEST(PhotoFile, RefusesATruncatedPng) {

@@ -47,11 +47,16 @@ bool ReadJpegHeader(jpeg_decompress_struct* jpeg, JpegErrors* errors) {
     return jpeg->output_components == 3;
 }
 
-bool ReadJpegRows(jpeg_decompress_struct* jpeg, JpegErrors* errors, std::uint8_t* rgb) {
+// The pixels, into `rgb` as they are decoded: it grows row by row (geometrically, as
+// vectors do), so a header that lies about the size costs no more memory than the rows the
+// file really holds before its data runs out.
+bool ReadJpegRows(jpeg_decompress_struct* jpeg, JpegErrors* errors, std::vector<std::uint8_t>* rgb) {
     if (setjmp(errors->jump)) return false;
     const std::size_t stride = std::size_t(jpeg->output_width) * 3;
     while (jpeg->output_scanline < jpeg->output_height) {
-        JSAMPROW row = rgb + std::size_t(jpeg->output_scanline) * stride;
+        const std::size_t y = jpeg->output_scanline;
+        rgb->resize((y + 1) * stride);
+        JSAMPROW row = rgb->data() + y * stride;
         jpeg_read_scanlines(jpeg, &row, 1);
         if (errors->warned) return false;
     }
@@ -81,8 +86,7 @@ Result<PhotoRGB8> ReadJpeg(const MappedFile& mapped, const std::string& file) {
     }
     PhotoRGB8 photo;
     photo.width = int(jpeg.output_width), photo.height = int(jpeg.output_height);
-    photo.rgb.resize(std::size_t(pixels) * 3);
-    if (!ReadJpegRows(&jpeg, &errors, photo.rgb.data())) return fail(errors.message);
+    if (!ReadJpegRows(&jpeg, &errors, &photo.rgb)) return fail(errors.message);
     jpeg_destroy_decompress(&jpeg);
     return photo;
 }
