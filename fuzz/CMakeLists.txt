@@ -12,3 +12,7 @@ foreach(reader las laz pcd pts ptx xyz spbr e57)
   target_link_libraries(fuzz_${reader} PRIVATE lucent::io)
   target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# fuzz_photo: the --bg-image reader (PNG and JPEG) from memory; seeds written by scripts/fuzz.sh.
+add_executable(fuzz_photo PhotoFuzz.cpp)
+target_link_libraries(fuzz_photo PRIVATE lucent::io)
+target_link_options(fuzz_photo PRIVATE -fsanitize=fuzzer)

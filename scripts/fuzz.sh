@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-20}"
 shift || true
 readers=("$@")
-((${#readers[@]})) || readers=(ply las laz pcd pts ptx xyz spbr e57)
+((${#readers[@]})) || readers=(ply las laz pcd pts ptx xyz spbr e57 photo)
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ is needed (apt-get install clang libclang-rt-dev)"; exit 1; }
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLUCENT_BUILD_FUZZERS=ON \
@@ -23,7 +23,7 @@ for r in "${readers[@]}"; do
   mkdir -p "$corpus"
   # Seeds: the shared files of this format under 1 MB (copied into the build folder, never the repo).
   case "$r" in
-    xyz) pattern='*.xyz' ;; *) pattern="*.$r" ;;
+    xyz) pattern='*.xyz' ;; photo) pattern='*.png' ;; *) pattern="*.$r" ;;
   esac
   if [ -d "$data" ]; then
     find "$data" -name "$pattern" -size -1024k -exec cp -n {} "$corpus/" \; 2>/dev/null || true
@@ -35,6 +35,11 @@ for r in "${readers[@]}"; do
     ptx) printf '1\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n10 20 30 1\n1 2 3 0.5\n0 0 0 0.5\n' > "$corpus/seed.ptx" ;;
     xyz) printf 'x,y,z,r,g,b\n1,2,3,4,5,6\n7,8,9,10,11,12\n' > "$corpus/seed.xyz" ;;
     spbr) printf '#/SPBR_ASCII_Data\n#/RepeatLevel 10\n#/NumParticles 2\n#/EndHeader\n1 2 3 0 0 1 255 0 0\n4 5 6 1 0 0 0 255 0\n' > "$corpus/seed.spbr" ;;
+    photo)  # a PNG and, where ffmpeg is installed, a JPEG of it (the shared previews above are large)
+      printf '\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x01\0\0\0\x01\x08\x02\0\0\0\x90wS\xde\0\0\0\x0cIDATx\x9cc\xf8\xcf\xc0\0\0\x03\x01\x01\0\xc9\xfe\x92\xef\0\0\0\0IEND\xaeB`\x82' > "$corpus/seed.png"
+      if command -v ffmpeg > /dev/null; then
+        ffmpeg -loglevel error -y -f lavfi -i testsrc=size=32x24 -frames:v 1 "$corpus/seed.jpg" || true
+      fi ;;
     pcd) printf 'VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3 255\n4 5 6 65280\n' > "$corpus/seed.pcd" ;;
   esac
   dict=()

@@ -64,14 +64,14 @@ bool ReadJpegRows(jpeg_decompress_struct* jpeg, JpegErrors* errors, std::vector<
     return !errors->warned;
 }
 
-Result<PhotoRGB8> ReadJpeg(const MappedFile& mapped, const std::string& file) {
+Result<PhotoRGB8> ReadJpeg(std::span<const std::byte> bytes, const std::string& file) {
     jpeg_decompress_struct jpeg{};
     JpegErrors errors;
     jpeg.err = jpeg_std_error(&errors.base);
     errors.base.error_exit = OnJpegError;
     errors.base.emit_message = OnJpegMessage;
     jpeg_create_decompress(&jpeg);
-    jpeg_mem_src(&jpeg, reinterpret_cast<const unsigned char*>(mapped.Bytes().data()), static_cast<unsigned long>(mapped.Size()));
+    jpeg_mem_src(&jpeg, reinterpret_cast<const unsigned char*>(bytes.data()), static_cast<unsigned long>(bytes.size()));
     const auto fail = [&](const std::string& why) {
         jpeg_destroy_decompress(&jpeg);
         return Fail(fmt::format("{}: bad jpeg ({})", file, why));
@@ -94,16 +94,19 @@ Result<PhotoRGB8> ReadJpeg(const MappedFile& mapped, const std::string& file) {
 }  // namespace
 
 Result<PhotoRGB8> ReadPhoto(const std::filesystem::path& path) {
-    const std::string file = path.string();
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());
-    const auto* bytes = reinterpret_cast<const unsigned char*>(mapped->Bytes().data());
-    const std::size_t size = mapped->Size();
+    return DecodePhoto(mapped->Bytes(), path.string());
+}
+
+Result<PhotoRGB8> DecodePhoto(std::span<const std::byte> data, const std::string& file) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+    const std::size_t size = data.size();
     constexpr unsigned char kPngSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-    if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) return ReadJpeg(*mapped, file);
+    if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) return ReadJpeg(data, file);
     if (size < 8 || std::memcmp(bytes, kPngSignature, 8) != 0)
         return Fail(file + ": not a png or jpeg file (unknown signature)");
-    auto png = ReadPng(path);  // its errors name the file
+    auto png = DecodePng(data, file);  // its errors name the file
     if (!png) return Fail(png.error());
     if (std::int64_t(png->image.width) * png->image.height > kMaxPhotoPixels)
         return Fail(fmt::format("{}: png of {}x{} pixels, more than the {} a background photo may have", file,

@@ -5,6 +5,8 @@
 // nothing of either format's usual 8-bit files.
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "lucent/core/Result.h"
@@ -24,5 +26,7 @@ inline constexpr std::int64_t kMaxPhotoPixels = std::int64_t(1) << 28;
 // Errors are one line naming the file: not a photo, a damaged or truncated file, a
 // header claiming more pixels than kMaxPhotoPixels.
 Result<PhotoRGB8> ReadPhoto(const std::filesystem::path& path);
+// The same from bytes in memory (the fuzzer's way in); errors name `file`.
+Result<PhotoRGB8> DecodePhoto(std::span<const std::byte> bytes, const std::string& file);
 
 }  // namespace lucent::io

@@ -189,15 +189,18 @@ Result<void> WritePng(const ImageRGB& image, const std::filesystem::path& path, 
 }
 
 Result<PngImage> ReadPng(const std::filesystem::path& path) {
-    const std::string file = path.string();
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());
-    if (mapped->Size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(mapped->Bytes().data()), 0, 8) != 0)
+    return DecodePng(mapped->Bytes(), path.string());
+}
+
+Result<PngImage> DecodePng(std::span<const std::byte> encoded, const std::string& file) {
+    if (encoded.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(encoded.data()), 0, 8) != 0)
         return Fail(file + ": not a png file (bad signature)");
 
     PngContext ctx;
-    ctx.in = mapped->Bytes().data();
-    ctx.inSize = mapped->Size();
+    ctx.in = encoded.data();
+    ctx.inSize = encoded.size();
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ctx, OnError, OnWarning);
     if (!png) return Fail(file + ": cannot start libpng");
     png_infop info = png_create_info_struct(png);
@@ -214,7 +217,7 @@ Result<PngImage> ReadPng(const std::filesystem::path& path) {
     }
     // zlib expands at most ~1032:1, which bounds what an honest header can claim.
     const double pixels = double(width) * double(height);
-    if (pixels * 3 > 1100.0 * double(mapped->Size()) + 65536.0 || width > 1u << 30 || height > 1u << 30) {
+    if (pixels * 3 > 1100.0 * double(encoded.size()) + 65536.0 || width > 1u << 30 || height > 1u << 30) {
         png_destroy_read_struct(&png, &info, nullptr);
         return Fail(file + ": png header claims " + std::to_string(width) + "x" + std::to_string(height) +
                     " pixels, more than the file can hold");

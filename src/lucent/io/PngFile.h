@@ -54,5 +54,7 @@ struct PngImage {
 // Reads any PNG libpng reads (palette, grey, 16-bit, alpha) as 8-bit RGB; alpha is
 // dropped. Errors name the file.
 Result<PngImage> ReadPng(const std::filesystem::path& path);
+// The same from bytes in memory; errors name `file`.
+Result<PngImage> DecodePng(std::span<const std::byte> bytes, const std::string& file);
 
 }  // namespace lucent::io
