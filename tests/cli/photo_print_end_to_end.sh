@@ -62,5 +62,9 @@ grep -q "^lucent: --bg-dim: needs a photo (bg_image)$" err.txt || fail "bg-dim: 
 grep -aq -- "--tile-size 32" tiled.png || fail "PNG lacks --tile-size"
 if "$lucent" render building.ply -o x.pfm --size 150x100 --tile-size 32 -q 2> err.txt; then fail "tiled PFM accepted"; fi
 grep -q "^lucent: x.pfm: a print in tiles" err.txt || fail "tiled pfm: $(cat err.txt)"
-if "$lucent" render building.ply -o x.png --size 40000x30000 -q 2> /dev/null --ortho --scale-bar; then fail "scale bar on a print accepted"; fi
+# The scale bar of a plan at 1:200 crosses tiles as it lies on the whole image.
+"$lucent" render building.ply -o bar.png --size 150x100 --repeat 8 --ortho --view-from top --scale 1:200 --scale-bar -q
+"$lucent" render building.ply -o bar_tiled.png --size 150x100 --repeat 8 --ortho --view-from top --scale 1:200 --scale-bar \
+  --tile-size 32 -q
+[ "$(idat bar.png)" = "$(idat bar_tiled.png)" ] || fail "the tiled print's scale bar differs"
 echo "photo and print end to end: ok"

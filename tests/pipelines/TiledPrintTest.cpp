@@ -56,6 +56,14 @@ TEST(TiledPrint, OrthographicTilesWithAPhotoEqualTheWholeImage) {
     ExpectTiledEqualsUntiled(r, 33, "ortho_photo");
 }
 
+TEST(TiledPrint, TheScaleBarCrossesTilesAsOnTheWholeImage) {
+    // 10 px type at this size: the bar (x 10..60, y 121..131) and its labels cross the
+    // tile borders at x = 40 and y = 120.
+    RenderRequest r;
+    r.width = 203, r.height = 141, r.repeat = 8, r.orthographic = true, r.scaleBar = true, r.metresPerPixel = 0.08;
+    ExpectTiledEqualsUntiled(r, 40, "scale_bar");
+}
+
 TEST(TiledPrint, PointsAreSizedOnThePreview) {
     // A 3000 x 2000 print is sized on its 1024 x 683 preview: the s of that render.
     PointCloud building = Building(40000);
@@ -81,9 +89,7 @@ TEST(TiledPrint, RefusesWhatItCannotDo) {
     EXPECT_NE(tooBig.error().find("larger prints render in tiles, tile_size"), std::string::npos);
     r.tileSize = 2048;
     EXPECT_TRUE(Validate(r));
-    r.scaleBar = true, r.orthographic = true;
-    EXPECT_EQ(Validate(r).error(), "scale_bar: not drawn on a tiled print yet; draw it on an untiled render (at most 268M pixels)");
-    r.scaleBar = false, r.tileSize = 8;
+    r.tileSize = 8;
     EXPECT_EQ(Validate(r).error(), "tile_size: must lie in [16, 8192], got 8");
     r.tileSize = 64;
     EXPECT_EQ(RenderCloud(Building(1000), r).error().rfind("tile_size: a tiled print streams to a PNG file", 0), 0u);

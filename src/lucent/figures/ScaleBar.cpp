@@ -54,10 +54,16 @@ double TextWidth(cairo_t* cr, const std::string& text) {
 
 void DrawScaleBar(ImageRGB& image, const MapScale& scale, const std::optional<Eigen::Vector2d>& north,
                   const Eigen::Vector3f& background) {
-    const int w = image.width, h = image.height;
-    std::unique_ptr<cairo_surface_t, CairoFree> surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h));
+    DrawScaleBar(image, 0, 0, image.width, image.height, scale, north, background);
+}
+
+void DrawScaleBar(ImageRGB& image, int windowX, int windowY, int w, int h, const MapScale& scale,
+                  const std::optional<Eigen::Vector2d>& north, const Eigen::Vector3f& background) {
+    std::unique_ptr<cairo_surface_t, CairoFree> surface(
+        cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height));
     std::unique_ptr<cairo_t, CairoFree> cr(cairo_create(surface.get()));
     cairo_t* c = cr.get();
+    cairo_translate(c, -windowX, -windowY);  // whole pixels: the same coverage per pixel
     const double lum = 0.2126 * background.x() + 0.7152 * background.y() + 0.0722 * background.z();
     const Eigen::Vector3d ink = lum < 0.5 ? Eigen::Vector3d(1, 1, 1) : Eigen::Vector3d(0, 0, 0);
     const Eigen::Vector3d back = Eigen::Vector3d::Ones() - ink;
@@ -111,13 +117,13 @@ void DrawScaleBar(ImageRGB& image, const MapScale& scale, const std::optional<Ei
     cairo_surface_flush(surface.get());
     const unsigned char* data = cairo_image_surface_get_data(surface.get());
     const int stride = cairo_image_surface_get_stride(surface.get());
-    for (int y = 0; y < h; ++y) {
+    for (int y = 0; y < image.height; ++y) {
         const auto* row = reinterpret_cast<const std::uint32_t*>(data + std::ptrdiff_t(y) * stride);
-        for (int x = 0; x < w; ++x) {
+        for (int x = 0; x < image.width; ++x) {
             const std::uint32_t p = row[x];
             const float a = float(p >> 24) / 255.f;
             if (a == 0.f) continue;
-            float* px = &image.rgb[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3];
+            float* px = &image.rgb[(std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * 3];
             const float premultiplied[3] = {float((p >> 16) & 255) / 255.f, float((p >> 8) & 255) / 255.f,
                                             float(p & 255) / 255.f};
             for (int ch = 0; ch < 3; ++ch) px[ch] = px[ch] * (1 - a) + premultiplied[ch];

@@ -27,5 +27,10 @@ ScaleBarLength ChooseScaleBar(double worldPerPixel, double maxPixels, const Line
 // Ink is white on dark backgrounds, black on light ones, with a halo of the other.
 void DrawScaleBar(ImageRGB& image, const MapScale& scale, const std::optional<Eigen::Vector2d>& north,
                   const Eigen::Vector3f& background);
+// The same over `window`, the pixels from (x0, y0) of a width x height image (a tile of a
+// print): laid out for the whole image and shifted by whole pixels, so each pixel gets
+// what the whole image's would.
+void DrawScaleBar(ImageRGB& window, int x0, int y0, int width, int height, const MapScale& scale,
+                  const std::optional<Eigen::Vector2d>& north, const Eigen::Vector3f& background);
 
 }  // namespace lucent::figures

@@ -70,8 +70,6 @@ Result<void> ValidateTiledPrint(const RenderRequest& r) {
         return Fail(fmt::format("size: {}x{} is out of range for a tiled print (each side 1..{})", r.width, r.height,
                                 kMaxTiledSide));
     if (r.backend == Backend::Gpu) return Fail("tile_size: tiled prints render on the CPU back end");
-    if (r.scaleBar)
-        return Fail("scale_bar: not drawn on a tiled print yet; draw it on an untiled render (at most 268M pixels)");
     return {};
 }
 
@@ -379,8 +377,13 @@ std::optional<Eigen::Vector2d> NorthOnScreen(const RenderReport& report) {
     return d.normalized();
 }
 
-void DrawOverlays(ImageRGB& image, const RenderRequest& r, const RenderReport& report) {
-    if (r.scaleBar) figures::DrawScaleBar(image, MapScaleOf(r, report), NorthOnScreen(report), r.background);
+void DrawOverlays(ImageRGB& image, const RenderRequest& r, const RenderReport& report, const spbr::PixelWindow& window) {
+    if (!r.scaleBar) return;
+    if (window.width > 0)
+        figures::DrawScaleBar(image, window.x, window.y, r.width, r.height, MapScaleOf(r, report), NorthOnScreen(report),
+                              r.background);
+    else
+        figures::DrawScaleBar(image, MapScaleOf(r, report), NorthOnScreen(report), r.background);
 }
 
 spbr::FrameSettings MakeFrameSettings(const RenderRequest& r, const camera::Camera& camera, double crossSection) {

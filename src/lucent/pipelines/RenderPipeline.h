@@ -194,7 +194,9 @@ struct RenderReport {
 figures::MapScale MapScaleOf(const RenderRequest& request, const RenderReport& report);
 
 // What a figure draws over the rendered image: the scale bar and north arrow (scale_bar).
-void DrawOverlays(ImageRGB& image, const RenderRequest& request, const RenderReport& report);
+// With a window, `image` is that part of the request's image (a tile of a print).
+void DrawOverlays(ImageRGB& image, const RenderRequest& request, const RenderReport& report,
+                  const spbr::PixelWindow& window = {});
 
 // The per-frame settings of the request for `camera`: shading with the light turned
 // into world space for that camera, seed, threads, and the fixed cross-section s.

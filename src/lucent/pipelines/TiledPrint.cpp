@@ -74,6 +74,7 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
                 return Fail("cancelled");
             }
             renderer.Resolve(image);
+            DrawOverlays(image, r, out.render, frame.window);
             for (int y = 0; y < rows; ++y) {
                 const float* src = image.rgb.data() + std::size_t(y) * std::size_t(columns) * 3;
                 std::uint8_t* dst = band.data() + std::size_t(y) * rowBytes + std::size_t(x0) * 3;

@@ -9,7 +9,8 @@
 // its points are bigger in pixels, not denser. Each tile is a window of that camera
 // (spbr::PixelWindow): the splats are projected in the whole image's pixels and only
 // then offset and clipped, so a tile's pixels are the whole image's, bit for bit, and a
-// photo background is fitted per tile from each pixel's place in the whole image.
+// photo background is fitted per tile from each pixel's place in the whole image, and the
+// scale bar is laid out for the whole image and drawn into the tiles it crosses.
 //
 // Tiles go in bands: the tiles of one row of tiles are rendered left to right, turned
 // into 8-bit rows and written; then the next band. Memory, besides the splat buffer
