@@ -58,12 +58,17 @@ int Run(const RenderArgs& a) {
         if (!a.quiet)
             Note(fmt::format("print {}x{} in tiles of {} px (points sized on the preview, longer side 1024 px)",
                              request->width, request->height, *request->tileSize));
-        auto tiled = pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job, std::move(scene->inputEnds));
+        // The world file's check (a plan) runs before the first tile is drawn.
+        const auto checkWorldFile = [&](const pipelines::RenderReport& prepared) -> Result<void> {
+            auto text = worldFileOf(prepared);
+            if (!text) return Fail(text.error());
+            worldFile = *text;
+            return {};
+        };
+        auto tiled = pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job,
+                                                 std::move(scene->inputEnds), checkWorldFile);
         if (!tiled) return ReportError(FlagError(tiled.error()));
         report = tiled->render;
-        auto text = worldFileOf(report);
-        if (!text) return ReportError(text.error());
-        worldFile = *text;
     } else {
         auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
         if (!result) return ReportError(FlagError(result.error()));

@@ -67,4 +67,10 @@ grep -q "^lucent: x.pfm: a print in tiles" err.txt || fail "tiled pfm: $(cat err
 "$lucent" render building.ply -o bar_tiled.png --size 150x100 --repeat 8 --ortho --view-from top --scale 1:200 --scale-bar \
   --tile-size 32 -q
 [ "$(idat bar.png)" = "$(idat bar_tiled.png)" ] || fail "the tiled print's scale bar differs"
+# A world file needs a plan: a print of another view stops before any tile is drawn.
+if "$lucent" render building.ply -o wf.png --size 150x100 --ortho --tile-size 32 --world-file -q 2> err.txt; then
+  fail "a world file of a perspective print accepted"
+fi
+grep -q "^lucent: --world-file: needs a plan" err.txt || fail "print world file: $(cat err.txt)"
+[ ! -e wf.png ] || fail "a print was written despite the world file's error"
 echo "photo and print end to end: ok"

@@ -15,7 +15,8 @@
 namespace lucent::pipelines {
 
 Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest& r, const std::filesystem::path& png,
-                                          const JobControl& job, std::vector<std::size_t> inputEnds) {
+                                          const JobControl& job, std::vector<std::size_t> inputEnds,
+                                          const std::function<Result<void>(const RenderReport&)>& beforeRendering) {
     LUCENT_TRY(Validate(r));
     if (!r.tileSize) return Fail("tile_size: a tiled print needs a tile size");
     if (io::LowerExtension(png) != ".png") return Fail(png.string() + ": a tiled print is written as a .png");
@@ -34,6 +35,7 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
     TiledPrintReport out;
     out.render = prepared->report;
     out.render.renderer = "cpu";
+    if (beforeRendering) LUCENT_TRY(beforeRendering(out.render));
     const int tile = *r.tileSize;
     out.tilesX = (r.width + tile - 1) / tile, out.tilesY = (r.height + tile - 1) / tile;
     const std::size_t rowBytes = std::size_t(r.width) * 3;

@@ -22,6 +22,7 @@
 // number of tiles as well as the pixels.
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "lucent/core/PointCloud.h"
@@ -38,9 +39,12 @@ struct TiledPrintReport {
 
 // Renders request (tile_size set, CPU back end) of the cloud into `png`, written
 // atomically. The PNG's text is DescribeRender's, its pHYs the request's dpi. Progress
-// goes over the tiles; cancel is polled per tile and within each.
+// goes over the tiles; cancel is polled per tile and within each. `beforeRendering`, when
+// given, sees the prepared report (camera, s) first and may stop the job before any tile
+// is drawn (the CLI's world file needs a plan).
 Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest& request,
                                           const std::filesystem::path& png, const JobControl& job = {},
-                                          std::vector<std::size_t> inputEnds = {});
+                                          std::vector<std::size_t> inputEnds = {},
+                                          const std::function<Result<void>(const RenderReport&)>& beforeRendering = {});
 
 }  // namespace lucent::pipelines
