@@ -81,6 +81,24 @@ TEST(TiledPrint, PointsAreSizedOnThePreview) {
     EXPECT_EQ(b->buffer.DrawCount(), a->buffer.DrawCount());  // the same multiplicities
 }
 
+TEST(TiledPrint, ALargerPrintIsTheWholeImageOfItsCrossSection) {
+    // Past 1024 px the print's s comes from the preview; the untiled image given that s
+    // (as the print's own command line gives it) is the print, pixel for pixel.
+    RenderRequest r;
+    r.width = 1300, r.height = 500, r.repeat = 6, r.tileSize = 512;
+    auto print = RenderTiledPrint(Building(40000), r, Temp("wide_tiled.png"));
+    ASSERT_TRUE(print) << print.error();
+    RenderRequest whole = r;
+    whole.tileSize.reset();
+    whole.crossSection = print->render.crossSection;
+    auto image = RenderCloud(Building(40000), whole);
+    ASSERT_TRUE(image) << image.error();
+    ASSERT_TRUE(io::WritePng(image->image, Temp("wide_whole.png")));
+    const auto a = io::ReadPng(Temp("wide_whole.png")), b = io::ReadPng(Temp("wide_tiled.png"));
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(a->image.rgb == b->image.rgb);
+}
+
 TEST(TiledPrint, RefusesWhatItCannotDo) {
     RenderRequest r;
     r.width = 40000, r.height = 30000;
