@@ -1,6 +1,7 @@
 // lucent render INPUT... -o OUT.{png,pfm}: the transparent image of one or more clouds.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <fmt/core.h>
@@ -15,6 +16,7 @@
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCoreRender.h"
 #include "lucent/pipelines/Scene.h"
+#include "lucent/pipelines/TiledPrint.h"
 
 namespace lucent::cli {
 namespace {
@@ -34,6 +36,9 @@ int Run(const RenderArgs& a) {
         return ReportError("--world-file: goes beside a .png output (OUT.pgw)");
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
+    if (request->tileSize && io::LowerExtension(a.output) != ".png")
+        return ReportError(fmt::format("{}: a print in tiles (--tile-size, or --size beyond 268M pixels) is written as a .png",
+                                       a.output.string()));
 
     // In core or out of core, decided before anything large is read.
     std::uint64_t budget = pipelines::AvailableMemoryBytes();
@@ -49,27 +54,56 @@ int Run(const RenderArgs& a) {
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
     if (!a.quiet) job.note = Note;
-    Result<pipelines::RenderResult> result = Fail("");
+    // The world file of a plan, or empty without --world-file; fails for any other view.
+    const auto worldFileOf = [&](const pipelines::RenderReport& rendered) -> Result<std::string> {
+        if (!a.worldFile) return std::string();
+        auto text = figures::WorldFileText(rendered.camera);
+        if (!text) return Fail(FlagError(text.error()));
+        return *text;
+    };
+    std::string worldFile;
+    pipelines::RenderReport report;
+    // The untiled image, with the world file's check (a plan) before it is written.
+    const auto writeImage = [&](const pipelines::RenderResult& result) -> Result<void> {
+        report = result.report;
+        auto text = worldFileOf(report);
+        if (!text) return Fail(text.error());
+        worldFile = *text;
+        return io::WriteImage(result.image, a.output, pipelines::DescribeRender(*request, report),
+                              report.resolved.dpi.value_or(0));
+    };
+    std::optional<pipelines::Scene> scene;
+    if (!plan->outOfCore) {
+        auto loaded = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
+        if (!loaded) return ReportError(loaded.error());
+        scene = std::move(*loaded);
+    }
     if (plan->outOfCore) {
         job.Note(pipelines::Describe(*plan));
-        result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+        auto result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+        if (!result) return ReportError(FlagError(result.error()));
+        if (auto written = writeImage(*result); !written) return ReportError(written.error());
+    } else if (request->tileSize) {
+        // A print: rendered tile by tile straight into the PNG (pipelines/TiledPrint.h).
+        if (!a.quiet)
+            Note(fmt::format("print {}x{} in tiles of {} px (points sized on the preview, longer side 1024 px)",
+                             request->width, request->height, *request->tileSize));
+        // The world file's check (a plan) runs before the first tile is drawn.
+        const auto checkWorldFile = [&](const pipelines::RenderReport& prepared) -> Result<void> {
+            auto text = worldFileOf(prepared);
+            if (!text) return Fail(text.error());
+            worldFile = *text;
+            return {};
+        };
+        auto tiled = pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job,
+                                                 std::move(scene->inputEnds), checkWorldFile);
+        if (!tiled) return ReportError(FlagError(tiled.error()));
+        report = tiled->render;
     } else {
-        auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
-        if (!scene) return ReportError(scene.error());
-        result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+        auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+        if (!result) return ReportError(FlagError(result.error()));
+        if (auto written = writeImage(*result); !written) return ReportError(written.error());
     }
-    if (!result) return ReportError(FlagError(result.error()));
-    const auto& report = result->report;
-    // The world file first: its check (a plan) should fail before an image is written.
-    std::string worldFile;
-    if (a.worldFile) {
-        auto text = figures::WorldFileText(report.camera);
-        if (!text) return ReportError(FlagError(text.error()));
-        worldFile = *text;
-    }
-    const double dpi = report.resolved.dpi.value_or(0);
-    if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report), dpi); !written)
-        return ReportError(written.error());
     if (a.worldFile) {
         std::filesystem::path pgw = a.output;
         pgw.replace_extension(".pgw");

@@ -50,6 +50,8 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
     if (r.backend != Backend::Cpu) return "the CPU back end";
+    if (!r.bgImage.empty()) return "a uniform background (no --bg-image)";
+    if (r.tileSize) return "an image of one tile (no print tiles)";
     if (r.colour && *r.colour != ColourMode::Rgb && *r.colour != ColourMode::Uniform) return "--color rgb or uniform";
     return {};
 }
@@ -67,7 +69,9 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
     MemoryPlan plan;
     plan.budget = budget;
     plan.points = EstimatePointCount(inputs);
-    const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
+    // A print in tiles holds one tile's sums at a time.
+    const std::uint64_t pixels = r.tileSize ? std::uint64_t(*r.tileSize) * std::uint64_t(*r.tileSize)
+                                            : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
     plan.outOfCoreBytes = 6 * plan.points + 16 * pixels + kFixedBytes + kMinimumWorkingBytes;

@@ -9,6 +9,7 @@
 // Stable API: RenderRequest, Validate, JobControl, RenderCloud, PrepareCloud, PrepareRender, MakeRenderer and their results.
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -30,6 +31,7 @@
 #include "lucent/figures/NamedViews.h"
 #include "lucent/pipelines/Clipping.h"
 #include "lucent/pipelines/OpacityGroups.h"
+#include "lucent/pipelines/PhotoBackground.h"
 #include "lucent/shading/Light.h"
 #include "lucent/spbr/EdgeHighlight.h"
 #include "lucent/spbr/FrameSettings.h"
@@ -83,7 +85,22 @@ struct RenderRequest {
     Backend backend = Backend::Cpu;
     ClipRegion clip;                                   // clip_box, clip_slab, section, clip_invert (Clipping.h)
     spbr::EdgeHighlight edges;                         // edges, edge_strength, edge_threshold, edge_color
+    // A photo behind the model, Eq. 6 with C_bg per pixel (PhotoBackground.h); CPU only.
+    std::filesystem::path bgImage;                     // empty: `background` everywhere
+    BackgroundFit bgFit = BackgroundFit::Cover;
+    double bgDim = 0;                                  // in [0, 1]: C_bg = (1 - bg_dim) x photo
+    // A print rendered in tiles of tile_size^2 pixels and streamed to a PNG (TiledPrint.h),
+    // which lifts the one-image pixel cap; s is then sized on the preview (PreviewCamera).
+    std::optional<int> tileSize;
 };
+
+// The largest image rendered in one piece (its sums take 16 bytes per pixel: 4 GiB).
+inline constexpr std::int64_t kMaxUntiledPixels = std::int64_t(1) << 28;
+
+// The camera a tiled print sizes its points on, so that it is as opaque as its preview:
+// the same view with the longer side at most 1024 pixels (`lucent render`'s default
+// size; smaller images are their own preview). Untiled requests: the camera itself.
+camera::Camera PreviewCamera(const RenderRequest& request, const camera::Camera& camera);
 
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
 Result<void> Validate(const RenderRequest& request);
@@ -190,7 +207,9 @@ struct RenderReport {
 figures::MapScale MapScaleOf(const RenderRequest& request, const RenderReport& report);
 
 // What a figure draws over the rendered image: the scale bar and north arrow (scale_bar).
-void DrawOverlays(ImageRGB& image, const RenderRequest& request, const RenderReport& report);
+// With a window, `image` is that part of the request's image (a tile of a print).
+void DrawOverlays(ImageRGB& image, const RenderRequest& request, const RenderReport& report,
+                  const spbr::PixelWindow& window = {});
 
 // The per-frame settings of the request for `camera`: shading with the light turned
 // into world space for that camera, seed, threads, and the fixed cross-section s.
