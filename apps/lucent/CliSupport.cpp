@@ -1,5 +1,6 @@
 #include "CliSupport.h"
 
+#include <cmath>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -18,6 +19,15 @@ int ReportError(std::string_view message) {
 
 void Warn(std::string_view message) { fmt::print(stderr, "lucent: warning: {}\n", message); }
 void Note(std::string_view message) { fmt::print(stderr, "lucent: {}\n", message); }
+
+namespace {
+
+std::string MinutesSeconds(double seconds) {
+    const long s = std::lround(std::max(seconds, 0.0));
+    return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60) : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+}  // namespace
 
 ProgressFn TerminalProgress(bool quiet) {
     if (quiet || !isatty(STDERR_FILENO)) return {};
@@ -44,8 +54,15 @@ ProgressFn TerminalProgress(bool quiet) {
         state->lastDraw = now;
         const int width = 30;
         const int filled = int(std::clamp(fraction, 0.0, 1.0) * width);
-        fmt::print(stderr, "\r{:<28.28} [{:=<{}}{:<{}}] {:5.1f}%", stage, "", filled, "", width - filled,
-                   100.0 * std::clamp(fraction, 0.0, 1.0));
+        // Time left at the stage's pace so far, once there is a pace to go by; the time
+        // taken when it ends.
+        const double elapsed = std::chrono::duration<double>(now - state->start).count();
+        const double f = std::clamp(fraction, 0.0, 1.0);
+        std::string time;
+        if (finished) time = fmt::format(" in {}", MinutesSeconds(elapsed));
+        else if (f > 0.02) time = fmt::format(" ETA {}", MinutesSeconds(elapsed * (1 - f) / f));
+        fmt::print(stderr, "\r{:<28.28} [{:=<{}}{:<{}}] {:5.1f}%{:<12}", stage, "", filled, "", width - filled, 100.0 * f,
+                   time);
         state->drawn = true;
         if (finished) {
             fmt::print(stderr, "\n");
