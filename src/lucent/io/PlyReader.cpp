@@ -746,6 +746,28 @@ Result<void> ReadAsciiVertices(const Element& vertex, AsciiCursor& cursor, std::
 
 }  // namespace
 
+namespace {
+
+// Swap when the file's byte order is not the machine's.
+bool SwapsBytes(const Header& header) {
+    return (header.encoding == Encoding::BinaryBigEndian) != (std::endian::native == std::endian::big);
+}
+
+// Where a binary body's vertex records start: past the elements before them.
+Result<const std::byte*> SkipToVertices(const Header& header, std::vector<Element>::const_iterator vertex,
+                                        std::span<const std::byte> bytes, const std::string& file) {
+    const std::byte* p = bytes.data() + header.bodyOffset;
+    const std::byte* end = bytes.data() + bytes.size();
+    for (auto e = header.elements.begin(); e != vertex; ++e) {
+        auto next = SkipBinaryElement(*e, p, end, SwapsBytes(header), file);
+        if (!next) return Fail(next.error());
+        p = *next;
+    }
+    return p;
+}
+
+}  // namespace
+
 Result<std::uint64_t> ReadPlyVertexCount(const std::filesystem::path& path) {
     auto mapped = MappedFile::Open(path);
     if (!mapped) return Fail(mapped.error());
@@ -775,14 +797,11 @@ Result<void> StreamPly(const std::filesystem::path& path, const ReadOptions& opt
     PointCloud block;
     auto layout = PlanVertexColumns(vertex, file, options, block);
     if (!layout) return Fail(layout.error());
-    const bool swap = (header->encoding == Encoding::BinaryBigEndian) != (std::endian::native == std::endian::big);
-    const std::byte* p = bytes.data() + header->bodyOffset;
+    const bool swap = SwapsBytes(*header);
     const std::byte* end = bytes.data() + bytes.size();
-    for (auto e = header->elements.begin(); e != vertexIt; ++e) {
-        auto next = SkipBinaryElement(*e, p, end, swap, file);
-        if (!next) return Fail(next.error());
-        p = *next;
-    }
+    auto start = SkipToVertices(*header, vertexIt, bytes, file);
+    if (!start) return Fail(start.error());
+    const std::byte* p = *start;
     const std::size_t stride = layout->compactStride;
     const std::uint64_t available = std::uint64_t(end - p) / stride;
     if (vertex.count > available) return Truncated(file, vertex, available);
@@ -846,16 +865,11 @@ Result<PointCloud> ReadPlyBytes(std::span<const std::byte> bytes, const std::str
         LUCENT_TRY(ReadAsciiVertices(vertex, cursor, bytes.size() - header->bodyOffset - cursor.Offset(), *layout,
                                      file, stage, options, header->bodyOffset, bytes.size(), cloud));
     } else {
-        // Swap when the file's byte order is not the machine's.
-        const bool fileBig = header->encoding == Encoding::BinaryBigEndian;
-        const bool swap = fileBig != (std::endian::native == std::endian::big);
-        const std::byte* p = bytes.data() + header->bodyOffset;
+        const bool swap = SwapsBytes(*header);
         const std::byte* end = bytes.data() + bytes.size();
-        for (auto e = header->elements.begin(); e != vertexIt; ++e) {
-            auto next = SkipBinaryElement(*e, p, end, swap, file);
-            if (!next) return Fail(next.error());
-            p = *next;
-        }
+        auto start = SkipToVertices(*header, vertexIt, bytes, file);
+        if (!start) return Fail(start.error());
+        const std::byte* p = *start;
         LUCENT_TRY(ReadBinaryVertices(vertex, p, end, swap, *layout, file, stage, options, bytes.size(), bytes.data(),
                                       cloud));
     }
