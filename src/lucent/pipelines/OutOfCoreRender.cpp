@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include <fmt/core.h>
 #include <omp.h>
@@ -12,7 +11,6 @@
 #include "lucent/analysis/SceneLights.h"
 #include "lucent/analysis/SurfaceSample.h"
 #include "lucent/analysis/UpDirection.h"
-#include "lucent/index/KthDistanceNearQueries.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
