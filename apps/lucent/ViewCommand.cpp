@@ -115,7 +115,7 @@ void AddViewCommand(CLI::App& app, Action& action) {
     cmd->add_option("--auto-frames", args->autoFrames, "Testing: after N frames and convergence, save the window and quit");
     cmd->add_option("--auto-screenshot", args->autoScreenshot, "Testing: the PNG --auto-frames writes");
     cmd->add_option("--auto-actions", args->autoActions,
-                    "Testing: panel actions run once converged: pick screenshot sweep save-view load-view copy-command "
+                    "Testing: panel actions run once converged: pick screenshot screenshot:1 zoom:STEPS sweep save-view load-view copy-command "
                     "timing (orbit 60 frames, then report frame times and time to converge)")
         ->delimiter(',');
     AddRenderOptions(*cmd, args->options);

@@ -73,4 +73,24 @@ eval "\"\$lucent\" render ${args% -o view.png} -o \"\$work/again.png\"" 2> "$wor
   { cat "$work/again.txt"; echo "render of the copied command failed"; exit 1; }
 grep -q "^lucent: $kept of 60000 points$" "$work/again.txt" || { cat "$work/again.txt"; echo "render kept other points than the viewer ($kept)"; exit 1; }
 grep -q "^lucent: [0-9]* points ($draws draws over" "$work/again.txt" || { cat "$work/again.txt"; echo "render drew other than the viewer ($draws)"; exit 1; }
+# Zoom, then "copy as command": `lucent render` of the copied line gives the viewer's
+# screenshot of that view (CPU back end, its own size), pixel for pixel: the command
+# carries s itself, so the zoom changes the view but not the opacity.
+mkdir -p "$work/zoom"
+xvfb-run -a -s "-screen 0 800x600x24" "$lucent" view "$work/building.ply" --size 200x150 --repeat 8 --backend cpu \
+  --auto-frames 1 --auto-screenshot "$work/zoom-window.png" --output-dir "$work/zoom" -q \
+  --auto-actions zoom:3,screenshot:1,copy-command > "$work/zoom.txt" 2>&1 ||
+  { cat "$work/zoom.txt"; echo "the zoom run failed"; exit 1; }
+cat "$work/zoom.txt"
+shot=$(ls "$work"/zoom/lucent-shot-*.png | head -1)
+[ -s "$shot" ] || { echo "no screenshot after the zoom"; exit 1; }
+command=$(grep -m1 "^lucent render " "$work/zoom.txt")
+args=${command#lucent render }
+eval "\"\$lucent\" render ${args% -o view.png} -o \"\$work/zoom-render.png\" -q" ||
+  { echo "render of the copied command failed: $command"; exit 1; }
+if command -v ffmpeg > /dev/null; then
+  ffmpeg -loglevel error -y -i "$shot" -f rawvideo -pix_fmt rgb24 "$work/shot.rgb"
+  ffmpeg -loglevel error -y -i "$work/zoom-render.png" -f rawvideo -pix_fmt rgb24 "$work/render.rgb"
+  cmp -s "$work/shot.rgb" "$work/render.rgb" || { echo "render of the copied command differs from the zoomed screenshot"; exit 1; }
+fi
 echo "ok"

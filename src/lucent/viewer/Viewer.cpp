@@ -1,5 +1,6 @@
 #include "lucent/viewer/Viewer.h"
 
+#include <charconv>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -490,8 +491,14 @@ Result<void> App::RunAutoActions() {
         if (action == "pick") {
             PickAt(view.width / 2, view.height / 2);
             if (pick_.layer < 0) return Fail("auto pick: no point at the view's centre");
-        } else if (action == "screenshot") {
-            Screenshot(2);
+        } else if (action == "screenshot" || action == "screenshot:1") {
+            Screenshot(action == "screenshot" ? 2 : 1);  // :1 at the view's own size, as "copy as command" renders
+        } else if (action.rfind("zoom:", 0) == 0) {  // zoom:STEPS, as that many wheel steps
+            double steps = 0;
+            const std::string text = action.substr(5);
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), steps);
+            if (ec != std::errc() || end != text.data() + text.size()) return Fail("auto zoom: expected zoom:STEPS, got " + action);
+            camera::OrbitController(camera_).Zoom(steps);
         } else if (action == "sweep") {
             sweep_.frames = 4;
             ExportSweep();
