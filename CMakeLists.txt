@@ -55,6 +55,24 @@ else()
   set(LUCENT_VIEWER OFF)
 endif()
 
+# MPI (`mpirun -np P lucent render|normals`, apps/lucent/MpiRanks.cpp) is optional too:
+# AUTO builds it when Debian's OpenMPI (openmpi-bin, libopenmpi-dev) is installed. Only
+# the lucent command links it; the library (liblucent.so) never does.
+set(LUCENT_MPI AUTO CACHE STRING "Build the MPI front end of lucent render and normals: ON, OFF or AUTO")
+set_property(CACHE LUCENT_MPI PROPERTY STRINGS ON OFF AUTO)
+set(LUCENT_WITH_MPI OFF)
+if(NOT LUCENT_MPI STREQUAL "OFF")
+  enable_language(C)  # FindMPI's C component probes with the C compiler
+  find_package(MPI QUIET COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(LUCENT_WITH_MPI ON)
+  elseif(LUCENT_MPI STREQUAL "AUTO")
+    message(STATUS "Lucent: not building the MPI front end (no MPI C library: apt-get install openmpi-bin libopenmpi-dev)")
+  else()
+    message(FATAL_ERROR "LUCENT_MPI=ON but no MPI C library was found (apt-get install openmpi-bin libopenmpi-dev)")
+  endif()
+endif()
+
 # Shared compiler flags, carried by INTERFACE targets (as pbrt-v4 does).
 # -Wconversion is on for every module, apps, tests and benchmarks: a trial build with it
 # (g++ 12) gave one warning, in io (int to uint8_t), now fixed; 0 elsewhere. Not on:

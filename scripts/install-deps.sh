@@ -14,6 +14,8 @@ packages=(
   # scale bars and north arrows on report figures (the font Cairo draws them with)
   libcairo2-dev fonts-dejavu-core
   liblzf-dev libpugixml-dev libboost-dev
+  # mpirun -np P lucent render|normals (LUCENT_MPI, built when present; CI tests P = 2, 3)
+  openmpi-bin libopenmpi-dev
   # Python module and its tests (for /usr/bin/python3), man pages, the .deb's dependencies
   pybind11-dev python3-dev python3-numpy python3-pytest help2man dpkg-dev
 )

@@ -1,2 +1,2 @@
 lucent_add_test(pipelines SOURCES RenderPipelineTest.cpp OpacityGroupsTest.cpp UpAndLightsTest.cpp RenderDefaultsTest.cpp
-                SceneTest.cpp RealScansTest.cpp ExportTest.cpp ClippingTest.cpp EdgeHighlightTest.cpp LIBS lucent::pipelines lucent::scene fmt::fmt)
+                SceneTest.cpp RealScansTest.cpp ExportTest.cpp ClippingTest.cpp EdgeHighlightTest.cpp SubsetSharesTest.cpp LIBS lucent::pipelines lucent::scene fmt::fmt)

@@ -453,7 +453,8 @@ Result<void> ResolveNamedLight(const PreparedCloud& prepared, const camera::Came
     return {};
 }
 
-Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
+Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job,
+                                     SubsetShare share) {
     LUCENT_TRY(Validate(request));
     const auto start = std::chrono::steady_clock::now();
     std::span<const float> feature;
@@ -529,6 +530,7 @@ Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderReques
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
     spbr::SplatBufferPart part;
     part.ids = prepared.globalIds;
+    part.subsetBegin = share.begin, part.subsetEnd = share.end;
     std::vector<std::uint32_t> edgeColours;
     if (r.edges.enabled) {
         if (multiplicity->empty()) multiplicity->assign(cloud.Size(), 1);  // natural density: each drawn once

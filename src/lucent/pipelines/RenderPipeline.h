@@ -193,6 +193,14 @@ struct PreparedRender {
     RenderReport report;  // camera, light, s, counts, buffer size, secondsPrepare
 };
 
+// A share of a render split by subset (across MPI ranks, or in groups): only the points
+// drawn in subsets [begin, end) of [0, L_R) go into the buffer. Each share's integer sums
+// (spbr/SubsetSums.h) add up to the whole image bit for bit (pipelines/SubsetShares.h).
+// end <= 0: every subset, the whole render.
+struct SubsetShare {
+    int begin = 0, end = 0;
+};
+
 // Builds the buffer for a request from a prepared cloud, whose points it does not
 // change (the request's up rule and a named light are resolved with the cloud's up and
 // orientations, see RenderReport::resolved); it fills cloud.areaPerPoint the first time opacity control needs it and reuses
@@ -202,7 +210,10 @@ struct PreparedRender {
 // points, and again only when its points change (see OpacityGroups.h).
 // An unset point size is chosen here (spbr::ChoosePointSize over that estimate, 1 without
 // opacity control) and said in one note through job.warn.
-Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {});
+// `share`: the subsets whose points the buffer holds (every subset by default); the
+// report's storedSplats, draws and bufferBytes are then the share's.
+Result<PreparedRender> PrepareRender(PreparedCloud& cloud, const RenderRequest& request, const JobControl& job = {},
+                                     SubsetShare share = {});
 
 // The frame settings of another view of a prepared render, without preparing again (a
 // light sweep, an orbit, a Python caller changing the light): `request`'s light (a named
