@@ -193,6 +193,45 @@ TEST(NormalEstimation, GivesTheSameBitsForAnyThreadCount) {
     }
 }
 
+// As MPI ranks compute them: each range of points apart, the columns assembled.
+TEST(NormalEstimation, RangesComputedApartAssembleIntoTheWholeColumns) {
+    test::SceneBuilder scene(19, 0.01f);
+    scene.Building(40);
+    PointCloud withHoles = scene.Cloud();
+    withHoles.x[100] = std::numeric_limits<float>::quiet_NaN();  // a zero normal in the first range
+    for (const NormalOptions base : {NormalOptions{}, NormalOptions{.knn = 12}, NormalOptions{.radius = 0.3, .maxNeighbours = 8}}) {
+        NormalOptions options = base;
+        options.curvature = true;
+        NormalSummary whole;
+        const PointCloud expected = Estimate(withHoles, options, &whole);
+        const std::size_t n = withHoles.Size(), cuts[] = {0, n / 3, n / 3 + 1, n - 5, n};
+        PointCloud assembled = expected;
+        std::fill(assembled.nx.begin(), assembled.nx.end(), 2.f);
+        std::size_t zeroNormals = 0, rangePoints = 0;
+        std::uint64_t neighbours = 0;
+        for (std::size_t k = 0; k + 1 < std::size(cuts); ++k) {
+            options.pointsBegin = cuts[k], options.pointsEnd = cuts[k + 1];
+            NormalSummary part;
+            const PointCloud out = Estimate(withHoles, options, &part);
+            for (std::size_t i = 0; i < n; ++i) {
+                if (i >= cuts[k] && i < cuts[k + 1]) {
+                    assembled.nx[i] = out.nx[i], assembled.ny[i] = out.ny[i], assembled.nz[i] = out.nz[i];
+                } else {
+                    ASSERT_EQ(out.nx[i], 0.f);  // outside the range: left zero
+                }
+            }
+            zeroNormals += part.zeroNormals, neighbours += part.neighbours, rangePoints += part.rangePoints;
+        }
+        EXPECT_EQ(assembled.nx, expected.nx);
+        EXPECT_EQ(assembled.ny, expected.ny);
+        EXPECT_EQ(assembled.nz, expected.nz);
+        EXPECT_EQ(zeroNormals, whole.zeroNormals);
+        EXPECT_EQ(neighbours, whole.neighbours);
+        EXPECT_EQ(rangePoints, whole.rangePoints);
+        EXPECT_EQ(rangePoints, n - 1);
+    }
+}
+
 TEST(NormalEstimation, DefaultRadiusIsTheMedianTwentiethNeighbourDistance) {
     test::SceneBuilder scene(18, 0.01f);
     scene.Sphere({0, 0, 0}, 1, 3000);  // fewer than the sample size: every point is sampled

@@ -273,6 +273,16 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
     std::uint64_t neighbours = 0;
     constexpr std::size_t kChunkCells = 64;  // the schedule's chunk: a chunk starts at a multiple
     bool skipped = false;
+    const std::size_t rangeBegin = options.pointsBegin;
+    const std::size_t rangeEnd = options.pointsEnd > 0 ? std::min(options.pointsEnd, cloud.Size()) : cloud.Size();
+    const bool wholeCloud = rangeBegin == 0 && rangeEnd == cloud.Size();
+    const auto inRange = [&](std::uint32_t original) { return original >= rangeBegin && original < rangeEnd; };
+    // A range: cells without a point of it are skipped before their block is gathered.
+    const auto cellInRange = [&](std::size_t cell) {
+        for (std::uint32_t s = grid.CellBegin(cell); s < grid.CellBegin(cell + 1); ++s)
+            if (inRange(grid.OriginalIndex(s))) return true;
+        return false;
+    };
 
 #pragma omp parallel num_threads(threads) reduction(+ : zeroNormals, neighbours) reduction(|| : skipped)
     {
@@ -282,7 +292,7 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
 #pragma omp for schedule(dynamic, kChunkCells)
         for (std::size_t cell = 0; cell < cellCount; ++cell) {
             if (!skipped && cell % kChunkCells == 0) skipped = IsCancelled(options.cancel);
-            if (skipped) continue;
+            if (skipped || (!wholeCloud && !cellInRange(cell))) continue;
             const CellCoord coord = grid.Coord(cell);
             GatherBlock(grid, cell, block, scratch, scratch.block);
             const Candidates& c = scratch.block;
@@ -300,6 +310,7 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
 
             scratch.pending.clear();
             for (std::size_t own = c.ownBegin; own < c.ownEnd; ++own) {
+                if (!wholeCloud && !inRange(grid.OriginalIndex(firstSorted + (own - c.ownBegin)))) continue;
                 const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
                 if (!knnMode) {
                     Moments m = BallMoments(c.px.data(), c.py.data(), c.pz.data(), c.count, x0, y0, z0, radiusSquared);
@@ -415,6 +426,15 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
     summary.knn = options.knn;
     const std::size_t finite = CountFinite(cloud, threads);
     summary.nonFinite = n - finite;
+    // A range (NormalOptions::pointsBegin): its non-finite points count as its zero normals.
+    const std::size_t rangeBegin = std::min(options.pointsBegin, n);
+    const std::size_t rangeEnd = options.pointsEnd > 0 ? std::clamp(options.pointsEnd, rangeBegin, n) : n;
+    std::size_t rangeNonFinite = summary.nonFinite;
+    if (rangeBegin > 0 || rangeEnd < n) {
+        rangeNonFinite = 0;
+        for (std::size_t i = rangeBegin; i < rangeEnd; ++i) rangeNonFinite += !IsFinitePoint(cloud, i);
+    }
+    summary.rangePoints = rangeEnd - rangeBegin - rangeNonFinite;
 
     // The grid first, the output columns after: its sort is the memory peak.
     const bool knnMode = options.knn > 0;
@@ -466,9 +486,10 @@ Result<NormalSummary> EstimateNormals(PointCloud& cloud, const NormalOptions& op
         const PassTotals totals = RunPass(grid, cloud, options, radius, curvature, threads, progress);
         if (totals.cancelled) return Fail("cancelled");
         summary.zeroNormals = totals.zeroNormals;
-        summary.meanNeighbours = double(totals.neighbours) / double(finite);
+        summary.neighbours = totals.neighbours;
+        if (summary.rangePoints > 0) summary.meanNeighbours = double(totals.neighbours) / double(summary.rangePoints);
     }
-    summary.zeroNormals += summary.nonFinite;
+    summary.zeroNormals += rangeNonFinite;
     return summary;
 }
 

@@ -46,6 +46,11 @@ struct NormalOptions {
     // 64 grid cells of the normal pass; null: cannot be cancelled. The DefaultRadius
     // sample (10^4 queries) and a pass of the grid build run to their end.
     const CancelToken* cancel = nullptr;
+    // Only the points [pointsBegin, pointsEnd) (cloud indices) get normals; the others stay
+    // zero. Each is the normal the whole pass gives it (its neighbourhood is read from the
+    // whole cloud), so ranges computed apart (MPI ranks) assemble into the same columns.
+    // pointsEnd 0: to the last point.
+    std::size_t pointsBegin = 0, pointsEnd = 0;
 };
 
 struct NormalSummary {
@@ -56,6 +61,8 @@ struct NormalSummary {
     bool defaultRadius = false;    // radius was chosen by DefaultRadius
     int knn = 0;                   // neighbour count used in knn mode
     double meanNeighbours = 0;     // average neighbourhood size, the point itself included
+    std::uint64_t neighbours = 0;  // the sum of the neighbourhood sizes (of the range's finite points)
+    std::size_t rangePoints = 0;   // finite points of the range (all finite points without one)
     double cellSize = 0;           // of the grid used
     std::size_t gridBytes = 0;     // memory held by the grid during the pass
 };
