@@ -1,4 +1,5 @@
 #include "CliSupport.h"
+#include "Ranks.h"
 
 #include <charconv>
 #include <chrono>
@@ -11,16 +12,22 @@
 
 namespace lucent::cli {
 
+// Under mpirun only rank 0 prints: every rank meets the same warnings (they prepare the
+// same cloud), and errors are agreed on first (Ranks.h: Agree), so each is said once.
 int ReportError(std::string_view message) {
-    fmt::print(stderr, "lucent: {}\n", message);
+    if (ThisProcess().Root()) fmt::print(stderr, "lucent: {}\n", message);
     return 1;
 }
 
-void Warn(std::string_view message) { fmt::print(stderr, "lucent: warning: {}\n", message); }
-void Note(std::string_view message) { fmt::print(stderr, "lucent: {}\n", message); }
+void Warn(std::string_view message) {
+    if (ThisProcess().Root()) fmt::print(stderr, "lucent: warning: {}\n", message);
+}
+void Note(std::string_view message) {
+    if (ThisProcess().Root()) fmt::print(stderr, "lucent: {}\n", message);
+}
 
 ProgressFn TerminalProgress(bool quiet) {
-    if (quiet || !isatty(STDERR_FILENO)) return {};
+    if (quiet || !ThisProcess().Root() || !isatty(STDERR_FILENO)) return {};
     struct State {
         std::mutex mutex;
         std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();

@@ -11,7 +11,8 @@
 
 namespace lucent::cli {
 
-// Prints "lucent: <message>" on one line of stderr and returns the exit code 1.
+// Prints "lucent: <message>" on one line of stderr and returns the exit code 1. These
+// print on rank 0 only under mpirun (Ranks.h).
 int ReportError(std::string_view message);
 // Prints "lucent: warning: <message>" on stderr.
 void Warn(std::string_view message);

@@ -15,6 +15,7 @@
 #include "CliSupport.h"
 #include "lucent/io/FilePaths.h"
 #include "Commands.h"
+#include "Ranks.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
 
@@ -53,12 +54,36 @@ Result<void> CheckArgs(const NormalsArgs& args) {
     return {};
 }
 
+// Under mpirun (Ranks.h) every rank reads the cloud and builds the neighbour index, and
+// computes the normals of its contiguous range of points (NormalOptions::pointsBegin:
+// each as the whole pass gives it); rank 0 gathers the columns and writes the file.
+std::vector<std::size_t> RangeBegins(std::size_t points, int ranks) {
+    std::vector<std::size_t> begins(std::size_t(ranks) + 1);
+    const std::size_t p = std::size_t(ranks), base = points / p, extra = points % p;
+    for (std::size_t r = 0; r <= p; ++r) begins[r] = base * r + extra * r / p;  // points * r / p, without overflow
+    return begins;
+}
+
+// Rank 0 receives every rank's range of the normal (and curvature) columns and the
+// summary's counts summed.
+void GatherNormals(PointCloud& cloud, index::NormalSummary& summary) {
+    const Ranks& ranks = ThisProcess();
+    const std::vector<std::size_t> begins = RangeBegins(cloud.Size(), ranks.count);
+    GatherToRoot(cloud.nx, begins), GatherToRoot(cloud.ny, begins), GatherToRoot(cloud.nz, begins);
+    if (Attribute* curvature = cloud.FindAttribute("curvature")) GatherToRoot(curvature->As<float>(), begins);
+    summary.zeroNormals = std::size_t(SumToRoot(std::uint64_t(summary.zeroNormals)));
+    summary.neighbours = SumToRoot(summary.neighbours);
+    summary.rangePoints = std::size_t(SumToRoot(std::uint64_t(summary.rangePoints)));
+    summary.meanNeighbours = summary.rangePoints ? double(summary.neighbours) / double(summary.rangePoints) : 0.0;
+}
+
 int RunNormals(const NormalsArgs& args) {
     const auto start = std::chrono::steady_clock::now();
     if (auto valid = CheckArgs(args); !valid) return ReportError(valid.error());
     const std::filesystem::path output(args.output);
     const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
-    if (auto same = io::CheckNotAnInput(output, inputs); !same) return ReportError(same.error());
+    if (auto same = Agree(io::CheckNotAnInput(output, inputs)); !same) return ReportError(same.error());
+    const Ranks& ranks = ThisProcess();
 
     const ProgressFn progress = TerminalProgress(args.quiet);
     io::ReadOptions readOptions;
@@ -67,7 +92,7 @@ int RunNormals(const NormalsArgs& args) {
     readOptions.strict = args.strict;
     std::vector<std::filesystem::path> paths(args.inputs.begin(), args.inputs.end());
     auto cloud = io::ReadPointClouds(paths, readOptions);
-    if (!cloud) return ReportError(cloud.error());
+    if (auto read = Agree(cloud); !read) return ReportError(read.error());
     const double readSeconds = SecondsSince(start);
 
     const std::size_t dropped = index::DropNonFinitePoints(*cloud);
@@ -76,18 +101,26 @@ int RunNormals(const NormalsArgs& args) {
     options.knn = args.knn;
     options.maxNeighbours = args.maxNeighbours;
     options.curvature = args.curvature;
-    options.threads = args.threads;
+    options.threads = args.threads == 0 && ranks.mpi ? ThreadsPerRank() : args.threads;
     options.seed = args.seed;
+    if (ranks.mpi) {
+        const std::vector<std::size_t> begins = RangeBegins(cloud->Size(), ranks.count);
+        options.pointsBegin = begins[std::size_t(ranks.rank)], options.pointsEnd = begins[std::size_t(ranks.rank) + 1];
+    }
     const auto normalsStart = std::chrono::steady_clock::now();
     auto summary = index::EstimateNormals(*cloud, options, progress);
-    if (!summary) return ReportError(args.inputs.front() + ": " + summary.error());
+    if (!summary) summary = Fail(args.inputs.front() + ": " + summary.error());
+    if (auto estimated = Agree(summary); !estimated) return ReportError(estimated.error());
+    if (ranks.mpi) GatherNormals(*cloud, *summary);
     const double normalsSeconds = SecondsSince(normalsStart);
 
     const auto writeStart = std::chrono::steady_clock::now();
     io::WriteOptions writeOptions;
     writeOptions.progress = progress;
-    if (auto written = io::WritePointCloud(*cloud, output, writeOptions); !written) return ReportError(written.error());
+    if (auto written = Agree(ranks.Root() ? io::WritePointCloud(*cloud, output, writeOptions) : Result<void>()); !written)
+        return ReportError(written.error());
     const double writeSeconds = SecondsSince(writeStart);
+    if (!ranks.Root()) return 0;
 
     const index::NormalSummary& s = *summary;
     std::string neighbourhood;
@@ -100,8 +133,11 @@ int RunNormals(const NormalsArgs& args) {
                s.meanNeighbours);
     fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
                s.zeroNormals, dropped);
-    fmt::print("time: read {:.2f} s, normals {:.2f} s, write {:.2f} s, total {:.2f} s\n", readSeconds, normalsSeconds,
-               writeSeconds, SecondsSince(start));
+    fmt::print("time: read {:.2f} s, normals {:.2f} s, write {:.2f} s, total {:.2f} s{}\n", readSeconds, normalsSeconds,
+               writeSeconds, SecondsSince(start),
+               ranks.mpi ? fmt::format(" on {} rank{} ({} thread{} each)", ranks.count, ranks.count == 1 ? "" : "s",
+                                       options.threads, options.threads == 1 ? "" : "s")
+                         : std::string());
     return 0;
 }
 

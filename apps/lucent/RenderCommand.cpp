@@ -7,6 +7,8 @@
 
 #include "CliSupport.h"
 #include "Commands.h"
+#include "Ranks.h"
+#include "RenderOnRanks.h"
 #include "RenderOptions.h"
 #include "lucent/figures/MapScale.h"
 #include "lucent/io/AtomicFile.h"
@@ -24,47 +26,70 @@ struct RenderArgs {
     RenderOptionArgs options;
 };
 
-int Run(const RenderArgs& a) {
-    if (auto ok = io::CheckImageOutput(a.output); !ok) return ReportError(ok.error());
-    if (auto ok = io::CheckNotAnInput(a.output, a.inputs); !ok) return ReportError(ok.error());
+// The image (and world file) of a finished render, written atomically.
+Result<void> WriteOutputs(const RenderArgs& a, const pipelines::RenderRequest& request,
+                          const pipelines::RenderResult& result) {
+    const auto& report = result.report;
+    // The world file first: its check (a plan) should fail before an image is written.
+    std::string worldFile;
+    if (a.worldFile) {
+        auto text = figures::WorldFileText(report.camera);
+        if (!text) return Fail(FlagError(text.error()));
+        worldFile = *text;
+    }
+    const double dpi = report.resolved.dpi.value_or(0);
+    LUCENT_TRY(io::WriteImage(result.image, a.output, pipelines::DescribeRender(request, report), dpi));
+    if (a.worldFile) {
+        std::filesystem::path pgw = a.output;
+        pgw.replace_extension(".pgw");
+        auto file = io::AtomicFile::Create(pgw);
+        if (!file) return Fail(file.error());
+        LUCENT_TRY(file->Write(worldFile));
+        LUCENT_TRY(file->Commit());
+    }
+    return {};
+}
+
+Result<void> CheckOutputs(const RenderArgs& a) {
+    LUCENT_TRY(io::CheckImageOutput(a.output));
+    LUCENT_TRY(io::CheckNotAnInput(a.output, a.inputs));
     if (a.worldFile && io::LowerExtension(a.output) != ".png")
-        return ReportError("--world-file: goes beside a .png output (OUT.pgw)");
+        return Fail("--world-file: goes beside a .png output (OUT.pgw)");
+    return {};
+}
+
+int Run(const RenderArgs& a) {
+    // Agreed (Ranks.h): the file system may look different from another node.
+    if (auto ok = Agree(CheckOutputs(a)); !ok) return ReportError(ok.error());
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
+    // Under mpirun (Ranks.h) every rank reads and prepares the whole cloud and renders its
+    // share of the subsets; rank 0 alone prints and writes.
+    const Ranks& ranks = ThisProcess();
+    if (ranks.mpi && request->threads == 0) request->threads = ThreadsPerRank();
 
     auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
-    if (!scene) return ReportError(scene.error());
+    if (auto ok = Agree(scene); !ok) return ReportError(ok.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
 
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
     if (!a.quiet) job.note = Note;
-    auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+    auto result = ranks.mpi ? RenderOnRanks(std::move(scene->cloud), *request, job, std::move(scene->inputEnds))
+                            : pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
     if (!result) return ReportError(FlagError(result.error()));
+    if (auto ok = Agree(ranks.Root() ? WriteOutputs(a, *request, *result) : Result<void>()); !ok)
+        return ReportError(ok.error());
     const auto& report = result->report;
-    // The world file first: its check (a plan) should fail before an image is written.
-    std::string worldFile;
-    if (a.worldFile) {
-        auto text = figures::WorldFileText(report.camera);
-        if (!text) return ReportError(FlagError(text.error()));
-        worldFile = *text;
-    }
-    const double dpi = report.resolved.dpi.value_or(0);
-    if (auto written = io::WriteImage(result->image, a.output, pipelines::DescribeRender(*request, report), dpi); !written)
-        return ReportError(written.error());
-    if (a.worldFile) {
-        std::filesystem::path pgw = a.output;
-        pgw.replace_extension(".pgw");
-        auto file = io::AtomicFile::Create(pgw);
-        if (!file) return ReportError(file.error());
-        if (auto ok = file->Write(worldFile); !ok) return ReportError(ok.error());
-        if (auto ok = file->Commit(); !ok) return ReportError(ok.error());
-    }
-    if (!a.quiet)
-        fmt::print(stderr, "lucent: {} points ({} draws over L_R = {}), {}x{}: prepared in {:.2f} s, rendered in {:.2f} s -> {}\n",
+    if (!a.quiet && ranks.Root())
+        fmt::print(stderr, "lucent: {} points ({} draws over L_R = {}), {}x{}: prepared in {:.2f} s, rendered in {:.2f} s{} -> {}\n",
                    report.points, report.draws, request->repeat, request->width, request->height,
-                   report.secondsPrepare, report.secondsRender, a.output.string());
+                   report.secondsPrepare, report.secondsRender,
+                   ranks.mpi ? fmt::format(" on {} rank{} ({} thread{} each)", ranks.count, ranks.count == 1 ? "" : "s",
+                                           request->threads, request->threads == 1 ? "" : "s")
+                             : std::string(),
+                   a.output.string());
     return 0;
 }
 

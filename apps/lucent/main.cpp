@@ -2,10 +2,14 @@
 // opacity control). Each subcommand is registered from its own file.
 #include <CLI/CLI.hpp>
 
+#include "CliSupport.h"
 #include "Commands.h"
+#include "Ranks.h"
 #include "lucent/Version.h"
 
 int main(int argc, char** argv) {
+    // MPI_Init only when mpirun started this process; finalised on every return below.
+    const lucent::cli::RankSession ranks(argc, argv);
     CLI::App app{"Lucent: transparent, depth-correct rendering of scanned point clouds"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("lucent " LUCENT_VERSION_STRING "\n" LUCENT_BUILD_OPTIONS),
@@ -21,5 +25,9 @@ int main(int argc, char** argv) {
     lucent::cli::AddPlanesCommand(app, action);
     lucent::cli::AddAnimateCommand(app, action);
     CLI11_PARSE(app, argc, argv);
+    // The other commands would run once per rank, each writing the same output.
+    if (lucent::cli::ThisProcess().count > 1 && !app.got_subcommand("render") && !app.got_subcommand("normals"))
+        return lucent::cli::ReportError("under mpirun only render and normals split their work across ranks: run "
+                                        "this command as one process");
     return action ? action() : 0;
 }

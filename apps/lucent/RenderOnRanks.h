@@ -1,0 +1,20 @@
+#pragma once
+// `mpirun -np P lucent render`: the render split by subset across the ranks (Ranks.h,
+// pipelines/SubsetShares.h). Every rank reads and prepares the whole cloud (the same on
+// each: preparation is deterministic), keeps and renders only the points of its even
+// share of the L_R subsets, and the integer sums are added on rank 0 (16 bytes per
+// pixel from each rank), which resolves them: the image of one process, bit for bit.
+#include <cstddef>
+#include <vector>
+
+#include "lucent/core/PointCloud.h"
+#include "lucent/pipelines/RenderPipeline.h"
+
+namespace lucent::cli {
+
+// Collective. Rank 0 gets the image and the report (draws summed over the ranks); the
+// others an empty image. Every rank gets the same outcome: one failing rank fails all.
+Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines::RenderRequest& request,
+                                              const pipelines::JobControl& job, std::vector<std::size_t> inputEnds);
+
+}  // namespace lucent::cli
