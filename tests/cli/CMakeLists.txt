@@ -74,3 +74,9 @@ add_test(NAME lucent_figures.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)
 add_test(NAME lucent_render.ClipAndEdgesEndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clip_edges_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/clip_edges)
+# mpirun -np 1, 2, 3 against the plain binary (skips outside CI where MPI was not built;
+# fails there under CI=true).
+add_test(NAME lucent_mpi.EndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/mpi
+                 ${LUCENT_WITH_MPI})
+set_tests_properties(lucent_mpi.EndToEnd PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# mpirun -np P lucent render|normals on this machine (loopback, --oversubscribe): the
+# same bytes for P = 1, 2, 3 as the binary run plainly, one summary and one set of
+# warnings (rank 0's), and a failing input ends every rank with one message, no hang.
+# Arguments: lucent, a scratch folder, whether the build has MPI (ON/OFF). Under CI=true
+# a build without MPI fails here rather than skipping.
+set -euo pipefail
+lucent=$1 dir=$2 built=$3
+fail() { echo "FAIL: $*" >&2; exit 1; }
+if [ "$built" != ON ]; then
+  [ "${CI:-}" = true ] && fail "lucent was built without MPI (scripts/install-deps.sh installs openmpi-bin libopenmpi-dev)"
+  echo "skipped: lucent was built without MPI (LUCENT_MPI)"
+  exit 77
+fi
+command -v mpirun > /dev/null || fail "mpirun is not on PATH (openmpi-bin)"
+rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"
+
+# Containers: root, no CMA between processes, no network but loopback.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+export OMPI_MCA_btl=self,vader OMPI_MCA_oob_tcp_if_include=lo
+mpi=(mpirun --oversubscribe)
+[ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
+# A rank that waits for one that is gone would hang: every run is bounded.
+on() { local p=$1; shift; timeout 120 "${mpi[@]}" -np "$p" "$lucent" "$@"; }
+
+"$lucent" generate building -o bare.ply --points 200000 --quiet
+"$lucent" generate building -o normals.ply --points 200000 --normals --quiet
+view=(--size 320x240)
+
+# Render: PFM for P = 1, 2, 3 and PNG (its text too) against the plain run; without
+# normals in the input every rank estimates them, identically.
+for input in normals bare; do
+  "$lucent" render $input.ply -o $input.pfm "${view[@]}" -q
+  "$lucent" render $input.ply -o $input.png "${view[@]}" -q
+  for p in 1 2 3; do
+    on $p render $input.ply -o $input-$p.pfm "${view[@]}" 2> $input-$p.log || fail "$input, P = $p: exit $?"
+    cmp $input.pfm $input-$p.pfm || fail "$input: the PFM of P = $p differs from one process"
+    rank_word=ranks; [ $p -eq 1 ] && rank_word=rank
+    [ "$(grep -c "^lucent: 200000 points .* on $p $rank_word " $input-$p.log)" -eq 1 ] ||
+      fail "$input, P = $p: not one summary saying '$p $rank_word': $(cat $input-$p.log)"
+  done
+  on 2 render $input.ply -o $input-2.png "${view[@]}" -q
+  cmp $input.png $input-2.png || fail "$input: the PNG of P = 2 differs from one process"
+done
+[ "$(grep -c 'warning: the cloud has no normals' bare-3.log)" -eq 1 ] || fail "the normals warning is not said once: $(cat bare-3.log)"
+grep -aq "rank" normals-2.png && fail "the PNG text mentions ranks"
+
+# Normals: contiguous ranges per rank, gathered by rank 0; the same file.
+"$lucent" normals bare.ply -o n.ply --curvature > n.txt
+"$lucent" normals bare.ply -o k.ply --knn 12 > k.txt
+for p in 2 3; do
+  on $p normals bare.ply -o n-$p.ply --curvature > n-$p.txt
+  cmp n.ply n-$p.ply || fail "normals of P = $p differ from one process"
+  [ "$(sed -n 2p n.txt)" = "$(sed -n 2p n-$p.txt)" ] || fail "P = $p counts other zero normals: $(sed -n 2p n-$p.txt)"
+  grep -q "on $p ranks" n-$p.txt || fail "the normals summary does not say $p ranks"
+done
+on 2 normals bare.ply -o k-2.ply --knn 12 > /dev/null
+cmp k.ply k-2.ply || fail "knn normals of P = 2 differ from one process"
+
+# Failures: every rank fails (a bad file), or one of them does (MPMD: rank 1 reads a file
+# that is not there); each ends the job with one message and no output.
+echo "not a cloud" > bad.ply
+status=0; on 2 render bad.ply -o bad.png -q 2> bad.log || status=$?
+[ $status -ne 0 ] && [ $status -ne 124 ] || fail "a bad input under mpirun exited $status"
+[ "$(grep -c '^lucent: bad.ply: not a ply file' bad.log)" -eq 1 ] || fail "not one message: $(cat bad.log)"
+[ -e bad.png ] && fail "an output was written"
+status=0
+timeout 120 "${mpi[@]}" -np 1 "$lucent" render normals.ply -o one.png "${view[@]}" -q : \
+  -np 2 "$lucent" render missing.ply -o one.png "${view[@]}" -q 2> one.log || status=$?
+[ $status -ne 0 ] && [ $status -ne 124 ] || fail "one rank failing exited $status"
+[ "$(grep -c '^lucent: rank 1: missing.ply: cannot open' one.log)" -eq 1 ] || fail "not one message naming rank 1: $(cat one.log)"
+[ -e one.png ] && fail "an output was written although rank 1 failed"
+status=0; on 2 normals bad.ply -o bad-n.ply 2> badn.log || status=$?
+[ $status -ne 0 ] && [ $status -ne 124 ] || fail "normals of a bad input exited $status"
+grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message: $(cat badn.log)"
+status=0; on 2 info bare.ply > /dev/null 2> info.log || status=$?
+[ $status -ne 0 ] && grep -q "only render and normals" info.log || fail "info ran on 2 ranks"
+ls .*.tmp* > /dev/null 2>&1 && fail "a temporary file was left behind"
+echo "mpi end to end: ok"
