@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Prints the figures we report. Usage: bench/run.sh [render|render-e2e|python|viewer|all] [sizes]
+# Prints the figures we report. Usage: bench/run.sh [render|render-e2e|python|viewer|mpi|all] [sizes]
 #   render      Google Benchmark: SPBR L_R=100 vs one opaque z-buffer pass, 1920x1080,
 #               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M);
 #               then the real L_R=100 pass beside its ceiling (bare projection, 1-pixel
@@ -18,6 +18,9 @@
 #               skipped, encode speed (bench/laz_vs_lazperf.sh; RUNS, POINTS)
 #   python      Python (lucent.render) vs `lucent render` on a real scan, and a prepared
 #               cloud's re-render with another light (bench/python/render_vs_cli.py)
+#   mpi         strong scaling of mpirun -np 1, 2 lucent render beside the plain binary at
+#               1 and all threads, the 5M building at 1920x1080, L_R = 100, median of 3,
+#               images compared (bench/mpi_scaling.sh; MPI_POINTS, RUNS)
 #   viewer-window  the real window under Xvfb, both back ends: orbit 60 frames, then
 #               converge (`lucent view --auto-actions timing`); sizes: E2E_POINTS
 # Threads: all cores unless OMP_NUM_THREADS is set. Builds first if needed.
@@ -70,6 +73,11 @@ if [[ $what == viewer || $what == all ]]; then
   else
     echo "(viewer not built: no GL development packages)"
   fi
+fi
+
+if [[ $what == mpi || $what == all ]]; then
+  echo "== mpirun lucent render: strong scaling (the plain binary beside it)"
+  bash bench/mpi_scaling.sh "$lucent"
 fi
 
 if [[ $what == viewer-window || $what == all ]]; then
