@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include <fmt/core.h>
+
 #include "Ranks.h"
 #include "lucent/core/Check.h"
 #include "lucent/pipelines/SubsetShares.h"
@@ -12,6 +14,13 @@ Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines:
                                               const pipelines::JobControl& job, std::vector<std::size_t> inputEnds) {
     const Ranks& ranks = ThisProcess();
     const pipelines::SubsetShare mine = pipelines::EvenShare(request.repeat, ranks.rank, ranks.count);
+    const pipelines::SubsetShare last = pipelines::EvenShare(request.repeat, ranks.count - 1, ranks.count);
+    job.Note(fmt::format("{} rank{}, {} thread{} each: every rank prepares the whole cloud, then renders its {}{} of "
+                         "the {} subsets",
+                         ranks.count, ranks.count == 1 ? "" : "s", request.threads, request.threads == 1 ? "" : "s",
+                         mine.end - mine.begin, last.end - last.begin == mine.end - mine.begin
+                             ? "" : fmt::format(" (or {})", last.end - last.begin),
+                         request.repeat));
     auto share = pipelines::RenderShare(std::move(cloud), request, mine, job, std::move(inputEnds));
     LUCENT_TRY(Agree(share));
     const auto start = std::chrono::steady_clock::now();
