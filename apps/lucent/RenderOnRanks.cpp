@@ -30,6 +30,9 @@ Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines:
     std::vector<std::uint32_t> drawnBy(sums.drawn.begin(), sums.drawn.end());
     SumToRoot(drawnBy);
     const std::uint64_t draws = SumToRoot(std::uint64_t(share->report.draws));
+    const double sumSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    job.Note(fmt::format("sums added on rank 0 in {:.2f} s ({:.1f} MB from each rank)", sumSeconds,
+                         double(sums.values.size() * sizeof(std::uint32_t)) / 1e6));
     pipelines::RenderResult result{ImageRGB(), share->report};
     if (!ranks.Root()) return result;
     for (std::size_t j = 0; j < drawnBy.size(); ++j) {
