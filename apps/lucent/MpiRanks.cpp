@@ -87,6 +87,14 @@ Result<void> Agree(const Result<void>& local) {
     return Fail(std::move(message));
 }
 
+Result<void> AgreeOnFingerprint(std::uint64_t fingerprint, bool takesPart, const char* what) {
+    if (!world.mpi) return {};
+    std::uint64_t range[2] = {takesPart ? fingerprint : UINT64_MAX, takesPart ? ~fingerprint : UINT64_MAX};  // min, ~max
+    MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+    if (range[0] == ~range[1] || range[0] == UINT64_MAX) return {};
+    return Fail(fmt::format("{} (do the inputs or options differ between ranks?)", what));
+}
+
 void SumToRoot(std::span<std::uint32_t> values) {
     if (!world.mpi) return;
     for (std::size_t at = 0; at < values.size(); at += kChunk) {

@@ -5,6 +5,7 @@
 //
 // The progress bar goes to stderr; the summary (what was chosen and counted, and the
 // time of each step) goes to stdout, since the result itself goes to a file.
+#include <bit>
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -18,6 +19,7 @@
 #include "Ranks.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/core/Random.h"
 
 namespace lucent::cli {
 namespace {
@@ -111,6 +113,8 @@ int RunNormals(const NormalsArgs& args) {
     auto summary = index::EstimateNormals(*cloud, options, progress);
     if (!summary) summary = Fail(args.inputs.front() + ": " + summary.error());
     if (auto estimated = Agree(summary); !estimated) return ReportError(estimated.error());
+    const std::uint64_t fingerprint = Mix64(cloud->Size() ^ Mix64(std::bit_cast<std::uint64_t>(summary->radius)));
+    if (auto same = AgreeOnFingerprint(fingerprint, true, "the ranks read different clouds or chose different radii"); !same) return ReportError(same.error());
     if (ranks.mpi) GatherNormals(*cloud, *summary);
     const double normalsSeconds = SecondsSince(normalsStart);
 

@@ -48,6 +48,12 @@ Result<void> Agree(const Result<T>& local) {
     return Agree(local ? Result<void>() : Result<void>(Fail(local.error())));
 }
 
+// Collective: fails on every rank unless all ranks that take part passed the same
+// `fingerprint` (a hash of what they computed alike); `what` is the message's start
+// ("the ranks read different clouds").
+// A rank with nothing to compare passes takesPart = false.
+Result<void> AgreeOnFingerprint(std::uint64_t fingerprint, bool takesPart, const char* what);
+
 // Collective: adds every rank's `values` into rank 0's (exact: integers, any order);
 // the other ranks' values are left as they were.
 void SumToRoot(std::span<std::uint32_t> values);

@@ -1,14 +1,46 @@
 #include "RenderOnRanks.h"
 
+#include <algorithm>
+#include <bit>
 #include <chrono>
 
 #include <fmt/core.h>
 
 #include "Ranks.h"
 #include "lucent/core/Check.h"
+#include "lucent/core/Random.h"
 #include "lucent/pipelines/SubsetShares.h"
 
 namespace lucent::cli {
+namespace {
+
+std::uint64_t Bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+// What every rank's preparation decides alike: points, camera, s, opacity control.
+std::uint64_t FingerprintOf(const pipelines::RenderReport& r) {
+    std::uint64_t h = Mix64(r.points);
+    const auto add = [&](std::uint64_t v) { h = Mix64(h ^ v); };
+    for (const Eigen::Vector3d* v : {&r.camera.eye, &r.camera.lookAt, &r.up, &r.lightWorld})
+        for (int a = 0; a < 3; ++a) add(Bits((*v)[a]));
+    add(Bits(r.crossSection)), add(Bits(r.pointSizePx)), add(Bits(r.meanMultiplicity)), add(r.edgePoints);
+    add(r.estimatedNormals), add(std::uint64_t(r.colour));
+    return h;
+}
+
+// The cloud as read, from a sample of at most 2^20 evenly spaced points of every column
+// the renderer reads: tells apart ranks that read different files (a stale copy on one node).
+std::uint64_t FingerprintOf(const PointCloud& c) {
+    std::uint64_t h = Mix64(c.Size() ^ Mix64(Bits(c.origin.x()) ^ Bits(c.origin.y()) ^ Bits(c.origin.z())));
+    const std::size_t stride = std::max<std::size_t>(1, c.Size() >> 20);
+    const auto add = [&](const auto& column) {
+        h = Mix64(h ^ column.size());
+        for (std::size_t i = 0; i < column.size(); i += stride) h = Mix64(h ^ std::uint64_t(std::bit_cast<std::uint32_t>(column[i])));
+    };
+    add(c.x), add(c.y), add(c.z), add(c.rgba), add(c.nx), add(c.ny), add(c.nz);
+    return h;
+}
+
+}  // namespace
 
 Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines::RenderRequest& request,
                                               const pipelines::JobControl& job, std::vector<std::size_t> inputEnds) {
@@ -21,8 +53,11 @@ Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines:
                          mine.end - mine.begin, last.end - last.begin == mine.end - mine.begin
                              ? "" : fmt::format(" (or {})", last.end - last.begin),
                          request.repeat));
+    // Every rank must read the same cloud and prepare the same scene, or the sum means nothing.
+    LUCENT_TRY(AgreeOnFingerprint(FingerprintOf(cloud), true, "the ranks read different clouds"));
     auto share = pipelines::RenderShare(std::move(cloud), request, mine, job, std::move(inputEnds));
     LUCENT_TRY(Agree(share));
+    LUCENT_TRY(AgreeOnFingerprint(FingerprintOf(share->report), mine.begin < mine.end, "the ranks prepared different scenes"));
     const auto start = std::chrono::steady_clock::now();
     spbr::SubsetSums& sums = share->sums;
     SumToRoot(sums.values);

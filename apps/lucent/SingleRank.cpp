@@ -15,6 +15,7 @@ const Ranks& ThisProcess() {
 int ThreadsPerRank() { return 0; }  // all cores, as without ranks
 
 Result<void> Agree(const Result<void>& local) { return local; }
+Result<void> AgreeOnFingerprint(std::uint64_t, bool, const char*) { return {}; }
 void SumToRoot(std::span<std::uint32_t>) {}
 std::uint64_t SumToRoot(std::uint64_t value) { return value; }
 void GatherToRoot(std::span<float>, std::span<const std::size_t>) {}

@@ -70,6 +70,22 @@ timeout 120 "${mpi[@]}" -np 1 "$lucent" render normals.ply -o one.png "${view[@]
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "one rank failing exited $status"
 [ "$(grep -c '^lucent: rank 1: missing.ply: cannot open' one.log)" -eq 1 ] || fail "not one message naming rank 1: $(cat one.log)"
 [ -e one.png ] && fail "an output was written although rank 1 failed"
+# Ranks that read different clouds (one node's copy differs) or prepare different scenes
+# would add up a meaningless image: refused.
+status=0
+timeout 120 "${mpi[@]}" -np 1 "$lucent" render normals.ply -o mixed.png "${view[@]}" -q : \
+  -np 1 "$lucent" render bare.ply -o mixed.png "${view[@]}" -q 2> mixed.log || status=$?
+[ $status -ne 0 ] && grep -q '^lucent: the ranks read different clouds' mixed.log || fail "mixed clouds: $(cat mixed.log)"
+status=0
+timeout 120 "${mpi[@]}" -np 1 "$lucent" render normals.ply -o mixed.png "${view[@]}" -q : \
+  -np 1 "$lucent" render normals.ply -o mixed.png "${view[@]}" --opacity 0.3 -q 2> mixed.log || status=$?
+[ $status -ne 0 ] && grep -q '^lucent: the ranks prepared different scenes' mixed.log || fail "mixed options: $(cat mixed.log)"
+status=0
+timeout 120 "${mpi[@]}" -np 1 "$lucent" normals bare.ply -o mixed.ply : -np 1 "$lucent" normals bare.ply --radius 0.3 \
+  -o mixed.ply 2> mixed.log > /dev/null || status=$?
+[ $status -ne 0 ] && grep -q '^lucent: the ranks read different clouds or chose different radii' mixed.log ||
+  fail "mixed radii: $(cat mixed.log)"
+[ -e mixed.png ] || [ -e mixed.ply ] && fail "an output was written from mixed ranks"
 status=0; on 2 normals bad.ply -o bad-n.ply 2> badn.log || status=$?
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "normals of a bad input exited $status"
 grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message: $(cat badn.log)"
