@@ -66,8 +66,11 @@ Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines:
     SumToRoot(drawnBy);
     const std::uint64_t draws = SumToRoot(std::uint64_t(share->report.draws));
     const double sumSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    job.Note(fmt::format("sums added on rank 0 in {:.2f} s ({:.1f} MB from each rank)", sumSeconds,
-                         double(sums.values.size() * sizeof(std::uint32_t)) / 1e6));
+    const std::uint64_t stored = SumToRoot(std::uint64_t(share->report.storedSplats));
+    job.Note(fmt::format("sums added on rank 0 in {:.2f} s ({:.1f} MB from each rank); the ranks' buffers hold {} "
+                         "points, {:.2f} per input point",
+                         sumSeconds, double(sums.values.size() * sizeof(std::uint32_t)) / 1e6, stored,
+                         share->report.points ? double(stored) / double(share->report.points) : 0.0));
     pipelines::RenderResult result{ImageRGB(), share->report};
     if (!ranks.Root()) return result;
     for (std::size_t j = 0; j < drawnBy.size(); ++j) {
