@@ -14,6 +14,8 @@
 #include "lucent/io/AtomicFile.h"
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/ImageFile.h"
+#include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/OutOfCoreRender.h"
 #include "lucent/pipelines/Scene.h"
 
 namespace lucent::cli {
@@ -22,7 +24,8 @@ namespace {
 struct RenderArgs {
     std::vector<std::filesystem::path> inputs;
     std::filesystem::path output;
-    bool quiet = false, worldFile = false;
+    bool quiet = false, worldFile = false, outOfCore = false;
+    std::string memory;  // --memory SIZE; empty: what the machine has available
     RenderOptionArgs options;
 };
 
@@ -68,16 +71,38 @@ int Run(const RenderArgs& a) {
     const Ranks& ranks = ThisProcess();
     if (ranks.mpi && request->threads == 0) request->threads = ThreadsPerRank();
 
-    auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
-    if (auto ok = Agree(scene); !ok) return ReportError(ok.error());
+    // In core or out of core, decided before anything large is read. Ranks on one node
+    // share its memory.
+    std::uint64_t budget = pipelines::AvailableMemoryBytes() / std::uint64_t(ranks.onNode);
+    if (!a.memory.empty()) {
+        auto given = pipelines::ParseMemorySize(a.memory);
+        if (!given) return ReportError("--" + given.error());
+        budget = *given;
+    }
+    auto plan = pipelines::PlanRenderMemory(a.inputs, *request, budget, a.outOfCore);
+    // Under mpirun every rank holds the whole cloud; ranks out of core are not built yet.
+    Result<void> planned;
+    if (!plan) planned = Fail(plan.error());
+    else if (ranks.mpi && plan->outOfCore)
+        planned = Fail(fmt::format("{}; under mpirun every rank holds the whole cloud (ranks out of core are not "
+                                   "built yet): run it as one process, or give each rank more memory",
+                                   pipelines::Describe(*plan)));
+    if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
-
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
     if (!a.quiet) job.note = Note;
-    auto result = ranks.mpi ? RenderOnRanks(std::move(scene->cloud), *request, job, std::move(scene->inputEnds))
-                            : pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+    Result<pipelines::RenderResult> result = Fail("");
+    if (plan->outOfCore) {
+        job.Note(pipelines::Describe(*plan));
+        result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+    } else {
+        auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
+        if (auto ok = Agree(scene); !ok) return ReportError(ok.error());
+        result = ranks.mpi ? RenderOnRanks(std::move(scene->cloud), *request, job, std::move(scene->inputEnds))
+                           : pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+    }
     if (!result) return ReportError(FlagError(result.error()));
     if (auto ok = Agree(ranks.Root() ? WriteOutputs(a, *request, *result) : Result<void>()); !ok)
         return ReportError(ok.error());
@@ -103,6 +128,12 @@ void AddRenderCommand(CLI::App& app, Action& action) {
     AddRenderOptions(*cmd, args->options);
     cmd->add_flag("--world-file", args->worldFile,
                   "Write OUT.pgw beside the PNG, placing a plan (--ortho --view-from top, Z up) in the CRS's coordinates");
+    cmd->add_option("--memory", args->memory,
+                    "Memory the render may use (e.g. 8G, 512M; default: what the machine has available, the smaller "
+                    "of MemAvailable and the cgroup's limit). A render that would need more runs out of core: the "
+                    "file is read in passes and the subsets drawn in groups, with the same image");
+    cmd->add_flag("--out-of-core", args->outOfCore,
+                  "Render out of core whatever the memory estimate (the image is the same; for large files and tests)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");
     cmd->callback([&action, args] { action = [args] { return Run(*args); }; });
 }
