@@ -89,6 +89,9 @@ timeout 120 "${mpi[@]}" -np 1 "$lucent" normals bare.ply -o mixed.ply : -np 1 "$
 status=0; on 2 normals bad.ply -o bad-n.ply 2> badn.log || status=$?
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "normals of a bad input exited $status"
 grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message: $(cat badn.log)"
+# A render that must run out of core: not on ranks yet, said before any work.
+status=0; on 2 render normals.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
+[ $status -ne 0 ] && grep -q "under mpirun every rank holds the whole cloud" oc.log || fail "out of core on ranks: $(cat oc.log)"
 status=0; on 2 info bare.ply > /dev/null 2> info.log || status=$?
 [ $status -ne 0 ] && grep -q "only render and normals" info.log || fail "info ran on 2 ranks"
 ls .*.tmp* > /dev/null 2>&1 && fail "a temporary file was left behind"
