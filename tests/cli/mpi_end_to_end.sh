@@ -64,27 +64,25 @@ status=0; on 2 render bad.ply -o bad.png -q 2> bad.log || status=$?
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "a bad input under mpirun exited $status"
 [ "$(grep -c '^lucent: bad.ply: not a ply file' bad.log)" -eq 1 ] || fail "not one message: $(cat bad.log)"
 [ -e bad.png ] && fail "an output was written"
-status=0
-timeout 120 "${mpi[@]}" -np 1 "$lucent" render normals.ply -o one.png "${view[@]}" -q : \
-  -np 2 "$lucent" render missing.ply -o one.png "${view[@]}" -q 2> one.log || status=$?
-[ $status -ne 0 ] && [ $status -ne 124 ] || fail "one rank failing exited $status"
+# MPMD runs: rank 0 runs `lucent A`, the next N ranks `lucent B` (words split on spaces);
+# sets status, stderr in LOG.
+mpmd() {
+  local log=$1 a=$2 n=$3 b=$4; status=0
+  # shellcheck disable=SC2086
+  timeout 120 "${mpi[@]}" -np 1 "$lucent" $a : -np "$n" "$lucent" $b > /dev/null 2> "$log" || status=$?
+  [ $status -ne 0 ] && [ $status -ne 124 ] || fail "$log: exited $status"
+}
+mpmd one.log "render normals.ply -o one.png ${view[*]} -q" 2 "render missing.ply -o one.png ${view[*]} -q"
 [ "$(grep -c '^lucent: rank 1: missing.ply: cannot open' one.log)" -eq 1 ] || fail "not one message naming rank 1: $(cat one.log)"
 [ -e one.png ] && fail "an output was written although rank 1 failed"
 # Ranks that read different clouds (one node's copy differs) or prepare different scenes
 # would add up a meaningless image: refused.
-status=0
-timeout 120 "${mpi[@]}" -np 1 "$lucent" render normals.ply -o mixed.png "${view[@]}" -q : \
-  -np 1 "$lucent" render bare.ply -o mixed.png "${view[@]}" -q 2> mixed.log || status=$?
-[ $status -ne 0 ] && grep -q '^lucent: the ranks read different clouds' mixed.log || fail "mixed clouds: $(cat mixed.log)"
-status=0
-timeout 120 "${mpi[@]}" -np 1 "$lucent" render normals.ply -o mixed.png "${view[@]}" -q : \
-  -np 1 "$lucent" render normals.ply -o mixed.png "${view[@]}" --opacity 0.3 -q 2> mixed.log || status=$?
-[ $status -ne 0 ] && grep -q '^lucent: the ranks prepared different scenes' mixed.log || fail "mixed options: $(cat mixed.log)"
-status=0
-timeout 120 "${mpi[@]}" -np 1 "$lucent" normals bare.ply -o mixed.ply : -np 1 "$lucent" normals bare.ply --radius 0.3 \
-  -o mixed.ply 2> mixed.log > /dev/null || status=$?
-[ $status -ne 0 ] && grep -q '^lucent: the ranks read different clouds or chose different radii' mixed.log ||
-  fail "mixed radii: $(cat mixed.log)"
+mpmd mixed.log "render normals.ply -o mixed.png ${view[*]} -q" 1 "render bare.ply -o mixed.png ${view[*]} -q"
+grep -q '^lucent: the ranks read different clouds' mixed.log || fail "mixed clouds: $(cat mixed.log)"
+mpmd options.log "render normals.ply -o mixed.png ${view[*]} -q" 1 "render normals.ply -o mixed.png ${view[*]} --opacity 0.3 -q"
+grep -q '^lucent: the ranks prepared different scenes' options.log || fail "mixed options: $(cat options.log)"
+mpmd radii.log "normals bare.ply -o mixed.ply" 1 "normals bare.ply --radius 0.3 -o mixed.ply"
+grep -q '^lucent: the ranks read different clouds or chose different radii' radii.log || fail "mixed radii: $(cat radii.log)"
 [ -e mixed.png ] || [ -e mixed.ply ] && fail "an output was written from mixed ranks"
 status=0; on 2 normals bad.ply -o bad-n.ply 2> badn.log || status=$?
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "normals of a bad input exited $status"
