@@ -17,9 +17,11 @@
 #include "lucent/io/FilePaths.h"
 #include "Commands.h"
 #include "Ranks.h"
+#include "lucent/core/Random.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
-#include "lucent/core/Random.h"
+#include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/OutOfCoreNormals.h"
 
 namespace lucent::cli {
 namespace {
@@ -38,6 +40,8 @@ struct NormalsArgs {
     std::uint64_t seed = index::kDefaultNormalSeed;
     bool quiet = false;
     bool strict = false;
+    std::string memory;  // --memory SIZE; empty: what the machine has available
+    bool outOfCore = false;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -54,6 +58,34 @@ Result<void> CheckArgs(const NormalsArgs& args) {
     if (knnGiven && args.maxNeighboursOption->count() > 0) return Fail("--max-nn caps a radius neighbourhood; it does not apply to --knn");
     if (args.threads < 0) return Fail(fmt::format("--threads: must be 0 (all) or positive, got {}", args.threads));
     return {};
+}
+
+std::string Neighbourhood(const index::NormalSummary& s, int maxNeighbours) {
+    std::string neighbourhood;
+    if (s.knn > 0) neighbourhood = fmt::format("{} nearest points", s.knn);
+    else
+        neighbourhood = fmt::format("radius {:.6g}{}", s.radius,
+                                    s.defaultRadius ? " (default: median distance to the 20th nearest neighbour)" : "");
+    if (s.knn == 0 && maxNeighbours > 0) neighbourhood += fmt::format(", at most {} points", maxNeighbours);
+    return neighbourhood;
+}
+
+int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, const pipelines::NormalsMemoryPlan& plan,
+                 const ProgressFn& progress, std::chrono::steady_clock::time_point start) {
+    pipelines::JobControl job;
+    job.progress = progress;
+    job.warn = Warn;
+    if (!args.quiet) Note(pipelines::Describe(plan));
+    auto done = pipelines::EstimateNormalsOutOfCore(args.inputs.front(), args.output, options, plan, job);
+    if (!done) return ReportError(done.error());
+    const index::NormalSummary& s = done->normals;
+    fmt::print("{}: {} points, {} (out of core: {} slabs, {} passes over the input, peak anonymous memory {})\n",
+               args.output, s.points, Neighbourhood(s, args.maxNeighbours), done->slabs, done->passes,
+               pipelines::FormatBytes(done->peakAnonymousBytes));
+    fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
+               s.zeroNormals, done->droppedPoints);
+    fmt::print("time: total {:.2f} s\n", SecondsSince(start));
+    return 0;
 }
 
 // Under mpirun (Ranks.h) every rank reads the cloud and builds the neighbour index, and
@@ -88,6 +120,32 @@ int RunNormals(const NormalsArgs& args) {
     const Ranks& ranks = ThisProcess();
 
     const ProgressFn progress = TerminalProgress(args.quiet);
+    index::NormalOptions options;
+    options.radius = args.radius;
+    options.knn = args.knn;
+    options.maxNeighbours = args.maxNeighbours;
+    options.curvature = args.curvature;
+    options.threads = args.threads == 0 && ranks.mpi ? ThreadsPerRank() : args.threads;
+    options.seed = args.seed;
+    // In core or out of core, decided before anything large is read. Ranks on one node
+    // share its memory.
+    std::uint64_t budget = pipelines::AvailableMemoryBytes() / std::uint64_t(ranks.onNode);
+    if (!args.memory.empty()) {
+        auto given = pipelines::ParseMemorySize(args.memory);
+        if (!given) return ReportError("--" + given.error());
+        budget = *given;
+    }
+    auto plan = pipelines::PlanNormalsMemory(inputs, output, options, budget, args.outOfCore);
+    // Under mpirun every rank holds the whole cloud; ranks out of core are not built yet.
+    Result<void> planned;
+    if (!plan) planned = Fail(plan.error());
+    else if (ranks.mpi && plan->outOfCore)
+        planned = Fail(fmt::format("{}; under mpirun every rank holds the whole cloud (ranks out of core are not "
+                                   "built yet): run it as one process, or give each rank more memory",
+                                   pipelines::Describe(*plan)));
+    if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
+    if (plan->outOfCore) return RunOutOfCore(args, options, *plan, progress, start);
+
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
     readOptions.progress = progress;
@@ -98,13 +156,6 @@ int RunNormals(const NormalsArgs& args) {
     const double readSeconds = SecondsSince(start);
 
     const std::size_t dropped = index::DropNonFinitePoints(*cloud);
-    index::NormalOptions options;
-    options.radius = args.radius;
-    options.knn = args.knn;
-    options.maxNeighbours = args.maxNeighbours;
-    options.curvature = args.curvature;
-    options.threads = args.threads == 0 && ranks.mpi ? ThreadsPerRank() : args.threads;
-    options.seed = args.seed;
     if (ranks.mpi) {
         const std::vector<std::size_t> begins = RangeBegins(cloud->Size(), ranks.count);
         options.pointsBegin = begins[std::size_t(ranks.rank)], options.pointsEnd = begins[std::size_t(ranks.rank) + 1];
@@ -114,7 +165,8 @@ int RunNormals(const NormalsArgs& args) {
     if (!summary) summary = Fail(args.inputs.front() + ": " + summary.error());
     if (auto estimated = Agree(summary); !estimated) return ReportError(estimated.error());
     const std::uint64_t fingerprint = Mix64(cloud->Size() ^ Mix64(std::bit_cast<std::uint64_t>(summary->radius)));
-    if (auto same = AgreeOnFingerprint(fingerprint, true, "the ranks read different clouds or chose different radii"); !same) return ReportError(same.error());
+    if (auto same = AgreeOnFingerprint(fingerprint, true, "the ranks read different clouds or chose different radii"); !same)
+        return ReportError(same.error());
     if (ranks.mpi) GatherNormals(*cloud, *summary);
     const double normalsSeconds = SecondsSince(normalsStart);
 
@@ -127,14 +179,8 @@ int RunNormals(const NormalsArgs& args) {
     if (!ranks.Root()) return 0;
 
     const index::NormalSummary& s = *summary;
-    std::string neighbourhood;
-    if (s.knn > 0) neighbourhood = fmt::format("{} nearest points", s.knn);
-    else
-        neighbourhood = fmt::format("radius {:.6g}{}", s.radius,
-                                    s.defaultRadius ? " (default: median distance to the 20th nearest neighbour)" : "");
-    if (s.knn == 0 && args.maxNeighbours > 0) neighbourhood += fmt::format(", at most {} points", args.maxNeighbours);
-    fmt::print("{}: {} points, {}, {:.1f} neighbours on average\n", output.string(), s.points, neighbourhood,
-               s.meanNeighbours);
+    fmt::print("{}: {} points, {}, {:.1f} neighbours on average\n", output.string(), s.points,
+               Neighbourhood(s, args.maxNeighbours), s.meanNeighbours);
     fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
                s.zeroNormals, dropped);
     fmt::print("time: read {:.2f} s, normals {:.2f} s, write {:.2f} s, total {:.2f} s{}\n", readSeconds, normalsSeconds,
@@ -161,6 +207,10 @@ void AddNormalsCommand(CLI::App& app, Action& action) {
     cmd->add_option("--threads", args->threads, "Worker threads (0: all cores); the result is the same for any");
     cmd->add_option("--seed", args->seed, "Seed of the sample that picks the default radius");
     cmd->add_flag("--strict", args->strict, kStrictHelp);
+    cmd->add_option("--memory", args->memory,
+                    "Memory the estimate may use (e.g. 8G; default: what the machine has available). Above it the "
+                    "normals are estimated out of core, slab by slab, with the same output file");
+    cmd->add_flag("--out-of-core", args->outOfCore, "Estimate out of core whatever the memory estimate (same output)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunNormals(*args); }; });
 }

@@ -1,6 +1,7 @@
 // lucent render INPUT... -o OUT.{png,pfm}: the transparent image of one or more clouds.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <fmt/core.h>
@@ -17,6 +18,7 @@
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCoreRender.h"
 #include "lucent/pipelines/Scene.h"
+#include "lucent/pipelines/TiledPrint.h"
 
 namespace lucent::cli {
 namespace {
@@ -29,30 +31,6 @@ struct RenderArgs {
     RenderOptionArgs options;
 };
 
-// The image (and world file) of a finished render, written atomically.
-Result<void> WriteOutputs(const RenderArgs& a, const pipelines::RenderRequest& request,
-                          const pipelines::RenderResult& result) {
-    const auto& report = result.report;
-    // The world file first: its check (a plan) should fail before an image is written.
-    std::string worldFile;
-    if (a.worldFile) {
-        auto text = figures::WorldFileText(report.camera);
-        if (!text) return Fail(FlagError(text.error()));
-        worldFile = *text;
-    }
-    const double dpi = report.resolved.dpi.value_or(0);
-    LUCENT_TRY(io::WriteImage(result.image, a.output, pipelines::DescribeRender(request, report), dpi));
-    if (a.worldFile) {
-        std::filesystem::path pgw = a.output;
-        pgw.replace_extension(".pgw");
-        auto file = io::AtomicFile::Create(pgw);
-        if (!file) return Fail(file.error());
-        LUCENT_TRY(file->Write(worldFile));
-        LUCENT_TRY(file->Commit());
-    }
-    return {};
-}
-
 Result<void> CheckOutputs(const RenderArgs& a) {
     LUCENT_TRY(io::CheckImageOutput(a.output));
     LUCENT_TRY(io::CheckNotAnInput(a.output, a.inputs));
@@ -61,15 +39,18 @@ Result<void> CheckOutputs(const RenderArgs& a) {
     return {};
 }
 
+// Under mpirun (Ranks.h) every rank reads and prepares the whole cloud and renders its
+// share of the subsets; rank 0 alone prints and writes. Each step that may fail on one
+// rank only (files, memory) is agreed on, so all ranks stop together with one message.
 int Run(const RenderArgs& a) {
-    // Agreed (Ranks.h): the file system may look different from another node.
     if (auto ok = Agree(CheckOutputs(a)); !ok) return ReportError(ok.error());
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
-    // Under mpirun (Ranks.h) every rank reads and prepares the whole cloud and renders its
-    // share of the subsets; rank 0 alone prints and writes.
     const Ranks& ranks = ThisProcess();
     if (ranks.mpi && request->threads == 0) request->threads = ThreadsPerRank();
+    if (request->tileSize && io::LowerExtension(a.output) != ".png")
+        return ReportError(fmt::format("{}: a print in tiles (--tile-size, or --size beyond 268M pixels) is written as a .png",
+                                       a.output.string()));
 
     // In core or out of core, decided before anything large is read. Ranks on one node
     // share its memory.
@@ -87,26 +68,76 @@ int Run(const RenderArgs& a) {
         planned = Fail(fmt::format("{}; under mpirun every rank holds the whole cloud (ranks out of core are not "
                                    "built yet): run it as one process, or give each rank more memory",
                                    pipelines::Describe(*plan)));
+    else if (ranks.mpi && request->tileSize)
+        planned = Fail("--tile-size: a print in tiles runs as one process (not under mpirun yet)");
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
     job.progress = progress;
     if (!a.quiet) job.note = Note;
-    Result<pipelines::RenderResult> result = Fail("");
+    // The world file of a plan, or empty without --world-file; fails for any other view.
+    const auto worldFileOf = [&](const pipelines::RenderReport& rendered) -> Result<std::string> {
+        if (!a.worldFile) return std::string();
+        auto text = figures::WorldFileText(rendered.camera);
+        if (!text) return Fail(FlagError(text.error()));
+        return *text;
+    };
+    std::string worldFile;
+    pipelines::RenderReport report;
+    // The untiled image, with the world file's check (a plan) before it is written.
+    const auto writeImage = [&](const pipelines::RenderResult& result) -> Result<void> {
+        report = result.report;
+        auto text = worldFileOf(report);
+        if (!text) return Fail(text.error());
+        worldFile = *text;
+        return io::WriteImage(result.image, a.output, pipelines::DescribeRender(*request, report),
+                              report.resolved.dpi.value_or(0));
+    };
+    std::optional<pipelines::Scene> scene;
+    if (!plan->outOfCore) {
+        auto loaded = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
+        if (auto ok = Agree(loaded); !ok) return ReportError(ok.error());
+        scene = std::move(*loaded);
+    }
     if (plan->outOfCore) {
         job.Note(pipelines::Describe(*plan));
-        result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+        auto result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+        if (!result) return ReportError(FlagError(result.error()));
+        if (auto written = writeImage(*result); !written) return ReportError(written.error());
+    } else if (request->tileSize) {
+        // A print: rendered tile by tile straight into the PNG (pipelines/TiledPrint.h).
+        if (!a.quiet)
+            Note(fmt::format("print {}x{} in tiles of {} px (points sized on the preview, longer side 1024 px)",
+                             request->width, request->height, *request->tileSize));
+        // The world file's check (a plan) runs before the first tile is drawn.
+        const auto checkWorldFile = [&](const pipelines::RenderReport& prepared) -> Result<void> {
+            auto text = worldFileOf(prepared);
+            if (!text) return Fail(text.error());
+            worldFile = *text;
+            return {};
+        };
+        auto tiled = pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job,
+                                                 std::move(scene->inputEnds), checkWorldFile);
+        if (!tiled) return ReportError(FlagError(tiled.error()));
+        report = tiled->render;
     } else {
-        auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
-        if (auto ok = Agree(scene); !ok) return ReportError(ok.error());
-        result = ranks.mpi ? RenderOnRanks(std::move(scene->cloud), *request, job, std::move(scene->inputEnds))
-                           : pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+        auto result = ranks.mpi ? RenderOnRanks(std::move(scene->cloud), *request, job, std::move(scene->inputEnds))
+                                : pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+        if (!result) return ReportError(FlagError(result.error()));
+        if (auto written = Agree(ranks.Root() ? writeImage(*result) : Result<void>()); !written)
+            return ReportError(written.error());
     }
-    if (!result) return ReportError(FlagError(result.error()));
-    if (auto ok = Agree(ranks.Root() ? WriteOutputs(a, *request, *result) : Result<void>()); !ok)
-        return ReportError(ok.error());
-    const auto& report = result->report;
+    const auto writeWorldFile = [&]() -> Result<void> {
+        std::filesystem::path pgw = a.output;
+        pgw.replace_extension(".pgw");
+        auto file = io::AtomicFile::Create(pgw);
+        if (!file) return Fail(file.error());
+        LUCENT_TRY(file->Write(worldFile));
+        return file->Commit();
+    };
+    if (a.worldFile)
+        if (auto ok = Agree(ranks.Root() ? writeWorldFile() : Result<void>()); !ok) return ReportError(ok.error());
     if (!a.quiet && ranks.Root())
         fmt::print(stderr, "lucent: {} points ({} draws over L_R = {}), {}x{}: prepared in {:.2f} s, rendered in {:.2f} s{} -> {}\n",
                    report.points, report.draws, request->repeat, request->width, request->height,

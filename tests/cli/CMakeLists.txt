@@ -76,6 +76,8 @@ add_test(NAME lucent_figures.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figures_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/figures)
 add_test(NAME lucent_render.ClipAndEdgesEndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clip_edges_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/clip_edges)
+add_test(NAME lucent_render.PhotoAndPrintEndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/photo_print_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/photo_print)
 # mpirun -np 1, 2, 3 against the plain binary (skips outside CI where MPI was not built;
 # fails there under CI=true).
 add_test(NAME lucent_mpi.EndToEnd

@@ -17,6 +17,7 @@
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
@@ -29,10 +30,10 @@ namespace {
 // its position and id (20) and its grid entry with the build's sort (34); a group point
 // its copy (28), id and multiplicity (10) and its splat (28), with the build's sort.
 constexpr double kTilePointBytes = 64;
-constexpr double kGroupPointBytes = 120;
+constexpr double kGroupPointBytes = 100;
 // What the job holds besides the working sets: the blocks being read (8 MiB of
 // records), the samples and the radius sample's neighbourhoods.
-constexpr std::uint64_t kFixedBytes = std::uint64_t(16) << 20;
+constexpr std::uint64_t kFixedBytes = std::uint64_t(32) << 20;
 // The least working set worth running with.
 constexpr std::uint64_t kMinimumWorkingBytes = std::uint64_t(1) << 20;
 constexpr int kAreaNeighbours = 64;  // EstimateAreaPerPoint's default
@@ -49,204 +50,10 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
     if (r.backend != Backend::Cpu) return "the CPU back end";
+    if (!r.bgImage.empty()) return "a uniform background (no --bg-image)";
+    if (r.tileSize) return "an image of one tile (no print tiles)";
     if (r.colour && *r.colour != ColourMode::Rgb && *r.colour != ColourMode::Uniform) return "--color rgb or uniform";
     return {};
-}
-
-// The finite points of a block (the ids the in-core render gives them), copied only when
-// the block has a non-finite one.
-template <class F>
-Result<void> VisitFinite(const PointCloud& block, std::uint64_t& nextId, PointCloud& scratch, F&& visit) {
-    bool allFinite = true;
-    for (std::size_t i = 0; i < block.Size() && allFinite; ++i)
-        allFinite = std::isfinite(block.x[i]) && std::isfinite(block.y[i]) && std::isfinite(block.z[i]);
-    const PointCloud* finite = &block;
-    if (!allFinite) {
-        scratch = block;
-        index::DropNonFinitePoints(scratch);
-        finite = &scratch;
-    }
-    LUCENT_TRY(visit(*finite, nextId));
-    nextId += finite->Size();
-    return {};
-}
-
-// The passes over the input's finite points, with what they cost: the largest anonymous
-// resident memory seen after a block (the budget's measure; the kernel keeps no peak of
-// it) and their number.
-class InputPasses {
-public:
-    InputPasses(const std::filesystem::path& input, const JobControl& job) : input_(input), job_(job) {}
-    // One pass: visit(block, firstId) for each block of finite points.
-    template <class F>
-    Result<void> Run(const std::string& stage, F&& visit) {
-        io::ReadOptions options;
-        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
-        std::uint64_t nextId = 0;
-        PointCloud scratch;
-        auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
-            if (IsCancelled(job_.cancel)) return Fail("cancelled");
-            auto visited = VisitFinite(block, nextId, scratch, visit);
-            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
-            return visited;
-        });
-        if (!streamed) return streamed;
-        ++passes_;
-        ReportProgress(job_.progress, stage, 1.0);
-        return {};
-    }
-    const std::filesystem::path& Input() const { return input_; }
-    std::uint64_t PeakAnonymous() const { return peakAnonymous_; }
-    int Count() const { return passes_; }
-
-private:
-    const std::filesystem::path& input_;
-    const JobControl& job_;
-    std::uint64_t peakAnonymous_ = 0;
-    int passes_ = 0;
-};
-
-// Pass 1: what the whole cloud says of itself.
-struct CloudSummary {
-    std::uint64_t points = 0;  // finite
-    Bounds bounds;             // offsets from origin
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    CoordinateSystem crs;
-    ColourStats colour;
-    bool hasNormals = false, hasColour = false;
-};
-
-Result<CloudSummary> Summarise(InputPasses& in) {
-    CloudSummary s;
-    bool first = true;
-    LUCENT_TRY(in.Run("out of core: counting", [&](const PointCloud& b, std::uint64_t) -> Result<void> {
-        if (first) s.origin = b.origin, s.crs = b.crs, s.hasNormals = b.HasNormals(), s.hasColour = b.HasColour(), first = false;
-        const Bounds bb = ComputeBounds(b);
-        if (!bb.Empty()) s.bounds.Extend(bb.min), s.bounds.Extend(bb.max);
-        s.colour.Merge(MeasureColour(b));
-        s.points += b.Size();
-        return {};
-    }));
-    return s;
-}
-
-// Pass 2: the samples the in-core render draws by global id.
-struct Samples {
-    std::array<std::vector<float>, 3> framing;  // FramingSampleIds' positions, in its order
-    PointCloud guessSubsample;                  // NeighbourDistanceSubsample of the whole
-    std::vector<std::uint64_t> radiusIds;       // DefaultRadiusSampleIds
-    std::vector<Eigen::Vector3f> radiusQueries; // ... and their positions, in its order
-    analysis::SurfaceSample surface;            // SampleSurface of the whole
-    std::vector<std::uint64_t> histogram;       // points per slice of the longest axis
-};
-
-// Positions of the points named by `ids` (any order, repeats allowed) as they pass.
-class IdGather {
-public:
-    explicit IdGather(std::span<const std::uint64_t> ids) : order_(ids.size()), ids_(ids.begin(), ids.end()) {
-        std::iota(order_.begin(), order_.end(), std::size_t(0));
-        std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return ids_[a] < ids_[b]; });
-        position_.resize(ids.size());
-    }
-    void Visit(const PointCloud& block, std::uint64_t firstId) {
-        while (next_ < order_.size() && ids_[order_[next_]] < firstId + block.Size()) {
-            position_[order_[next_]] = block.Local(std::size_t(ids_[order_[next_]] - firstId));
-            ++next_;
-        }
-    }
-    const std::vector<Eigen::Vector3f>& Positions() const { return position_; }
-
-private:
-    std::vector<std::size_t> order_;
-    std::vector<std::uint64_t> ids_;
-    std::vector<Eigen::Vector3f> position_;
-    std::size_t next_ = 0;
-};
-
-constexpr std::size_t kHistogramBins = 1 << 16;
-
-int LongestAxis(const Bounds& b) {
-    int axis = 0;
-    b.Extent().maxCoeff(&axis);
-    return axis;
-}
-
-std::size_t HistogramBin(float v, const Bounds& b, int axis) {
-    const double extent = double(b.max[axis]) - double(b.min[axis]);
-    if (!(extent > 0)) return 0;
-    const double t = (double(v) - double(b.min[axis])) / extent;
-    return std::size_t(std::clamp(t * double(kHistogramBins), 0.0, double(kHistogramBins - 1)));
-}
-
-Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface) {
-    Samples s;
-    const std::uint64_t n = c.points;
-    const std::vector<std::uint64_t> framingIds = n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n);
-    const std::vector<std::uint64_t> radiusIds = index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed);
-    IdGather framing(framingIds), radius(radiusIds);
-    s.radiusIds = radiusIds;
-    s.histogram.assign(kHistogramBins, 0);
-    const int axis = LongestAxis(c.bounds);
-    s.surface.origin = c.origin;
-    LUCENT_TRY(in.Run("out of core: sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-        framing.Visit(b, firstId);
-        radius.Visit(b, firstId);
-        const PointCloud sub = index::NeighbourDistanceSubsample(b, std::size_t(n), firstId);
-        s.guessSubsample.x.insert(s.guessSubsample.x.end(), sub.x.begin(), sub.x.end());
-        s.guessSubsample.y.insert(s.guessSubsample.y.end(), sub.y.begin(), sub.y.end());
-        s.guessSubsample.z.insert(s.guessSubsample.z.end(), sub.z.begin(), sub.z.end());
-        if (wantSurface && b.HasNormals()) {
-            const analysis::SurfaceSample part = analysis::CollectSurfaceSample(b, firstId, n);
-            s.surface.position.insert(s.surface.position.end(), part.position.begin(), part.position.end());
-            s.surface.normal.insert(s.surface.normal.end(), part.normal.begin(), part.normal.end());
-        }
-        const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
-        for (const float v : along) ++s.histogram[HistogramBin(v, c.bounds, axis)];
-        return {};
-    }));
-    for (const Eigen::Vector3f& p : framing.Positions())
-        for (int a = 0; a < 3; ++a) s.framing[std::size_t(a)].push_back(p[a]);
-    s.radiusQueries = radius.Positions();
-    if (wantSurface) analysis::WeighSurfaceSample(s.surface);
-    return s;
-}
-
-// Pass 3: the 20-neighbour radius of the radius sample, as index::DefaultRadius finds it.
-Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads) {
-    if (c.points <= index::kDefaultRadiusSamples)
-        return Fail(fmt::format("out of core: {} points are too few to need it (give more --memory)", c.points));
-    const double guess = index::GuessNeighbourDistanceFromSubsample(s.guessSubsample, std::size_t(c.points),
-                                                                    index::kDefaultRadiusNeighbour, threads);
-    const double cell = 2 * guess;
-    const index::NearQueriesFilter filter(s.radiusQueries, cell);
-    if (!filter.Valid())
-        return Fail("out of core: the default radius's sample is too spread out to settle from its neighbourhoods "
-                    "(give more --memory to render in core)");
-    // The points the whole cloud's call keeps, in id order, with their ids: each query is
-    // one of them (it lies in its own block).
-    PointCloud near;
-    near.origin = c.origin;
-    std::vector<std::uint64_t> nearIds;
-    LUCENT_TRY(in.Run("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-        for (std::size_t i = 0; i < b.Size(); ++i)
-            if (filter.Keeps(b.x[i], b.y[i], b.z[i])) {
-                near.x.push_back(b.x[i]), near.y.push_back(b.y[i]), near.z.push_back(b.z[i]);
-                nearIds.push_back(firstId + i);
-            }
-        return {};
-    }));
-    std::vector<std::uint32_t> queries;
-    queries.reserve(s.radiusIds.size());
-    for (const std::uint64_t id : s.radiusIds) {
-        const auto at = std::lower_bound(nearIds.begin(), nearIds.end(), id);
-        if (at == nearIds.end() || *at != id) return Fail("out of core: a radius query fell outside its own block");
-        queries.push_back(std::uint32_t(at - nearIds.begin()));
-    }
-    const auto median = index::MedianKthDistanceNearQueries(near, queries, index::kDefaultRadiusNeighbour, cell, threads);
-    if (!median)
-        return Fail("out of core: the default radius's sample is too spread out to settle from its neighbourhoods "
-                    "(give more --memory to render in core)");
-    return *median;
 }
 
 }  // namespace
@@ -262,7 +69,9 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
     MemoryPlan plan;
     plan.budget = budget;
     plan.points = EstimatePointCount(inputs);
-    const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
+    // A print in tiles holds one tile's sums at a time.
+    const std::uint64_t pixels = r.tileSize ? std::uint64_t(*r.tileSize) * std::uint64_t(*r.tileSize)
+                                            : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
     plan.outOfCoreBytes = 6 * plan.points + 16 * pixels + kFixedBytes + kMinimumWorkingBytes;
@@ -368,61 +177,30 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         const double radius = spbr::AreaRadius(*r20, double(c.bounds.Extent().maxCoeff()), kAreaNeighbours);
         area.assign(std::size_t(c.points), 0.f);
         const int axis = LongestAxis(c.bounds);
-        const double lo = double(c.bounds.min[axis]);
-        const double inv = 1.0 / radius;
-        const auto cellOf = [&](float v, std::int64_t cells) {
-            return std::clamp<std::int64_t>(std::int64_t(std::floor((double(v) - lo) * inv)), 0, cells - 1);
-        };
-        const std::int64_t cells = std::int64_t(std::floor((double(c.bounds.max[axis]) - lo) * inv)) + 1;
-        // Points per cell along the axis, bounded above from the histogram's bins.
-        const auto pointsIn = [&](std::int64_t c0, std::int64_t c1) {  // cells [c0, c1)
-            c0 = std::max<std::int64_t>(c0, 0), c1 = std::min(c1, cells);
-            if (c1 <= c0) return std::uint64_t(0);
-            const float v0 = float(lo + double(c0) * radius), v1 = float(lo + double(c1) * radius);
-            std::uint64_t sum = 0;
-            for (std::size_t b = HistogramBin(v0, c.bounds, axis); b <= HistogramBin(v1, c.bounds, axis); ++b) sum += samples->histogram[b];
-            return sum;
-        };
+        const SlabGrid slabGrid(c.bounds, axis, radius);
+        const std::int64_t cells = slabGrid.Cells();
         const std::uint64_t maxTilePoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kTilePointBytes));
-        std::int64_t c0 = 0;
+        auto slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, maxTilePoints);
+        if (!slabs)
+            return Fail(fmt::format("out of core: density: {} (--memory {}); give more memory", slabs.error(),
+                                    FormatBytes(plan.budget)));
         const std::optional<double> groupTarget[1] = {target};
-        while (c0 < cells) {
-            // The widest slab [c0, c1) whose points with a one-cell halo fit.
-            std::int64_t c1 = c0 + 1;
-            if (pointsIn(c0 - 1, c1 + 1) > maxTilePoints)
-                return Fail(fmt::format("out of core: one slab of the density grid holds more points than --memory {} "
-                                        "allows; give more memory", FormatBytes(plan.budget)));
-            for (std::int64_t step = 1; c1 < cells;) {
-                const std::int64_t next = std::min(cells, c1 + step);
-                if (pointsIn(c0 - 1, next + 1) <= maxTilePoints) c1 = next, step *= 2;
-                else if (step == 1) break;
-                else step = 1;  // restart doubling from the current end
-            }
+        for (const auto& [c0, c1] : *slabs) {
             ++tiles;
             std::int64_t halo = 1;
             for (bool settled = false; !settled;) {
                 ++tilePasses;
                 const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
-                PointCloud tile;
-                tile.origin = c.origin;
-                std::vector<std::uint64_t> ids;
-                LUCENT_TRY(in.Run(fmt::format("out of core: density, tile {}", tiles),
-                                [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-                                    const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
-                                    for (std::size_t i = 0; i < b.Size(); ++i) {
-                                        const std::int64_t k = cellOf(along[i], cells);
-                                        if (k < h0 || k >= h1) continue;
-                                        tile.x.push_back(b.x[i]), tile.y.push_back(b.y[i]), tile.z.push_back(b.z[i]);
-                                        ids.push_back(firstId + i);
-                                    }
-                                    return {};
-                                }));
+                auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles));
+                if (!slab) return Fail(slab.error());
+                const PointCloud& tile = slab->points;
+                const std::vector<std::uint64_t>& ids = slab->ids;
                 if (tile.Size() == 0) break;
                 auto grid = index::NeighbourGrid::Build(tile, radius, threads, {}, job.cancel, &c.bounds);
                 if (!grid) return Fail("out of core: density grid: " + grid.error());
                 // The loaded slab's edges; none where it reaches the cloud's end.
-                const double lowEdge = h0 > 0 ? lo + double(h0) * radius : -std::numeric_limits<double>::infinity();
-                const double highEdge = h1 < cells ? lo + double(h1) * radius : std::numeric_limits<double>::infinity();
+                const double lowEdge = h0 > 0 ? slabGrid.Edge(h0) : -std::numeric_limits<double>::infinity();
+                const double highEdge = h1 < cells ? slabGrid.Edge(h1) : std::numeric_limits<double>::infinity();
                 std::vector<float> tileArea(tile.Size(), 0.f);
                 const std::vector<float>& tileAxis = axis == 0 ? tile.x : axis == 1 ? tile.y : tile.z;
                 double shortfall = 0;  // how far the widest unsettled neighbourhood reached past the slab
@@ -446,7 +224,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 }
                 if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
                     // A sparse cell's 16 nearest reach past the slab: load a wider halo.
-                    halo = std::isfinite(shortfall) && shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall * inv)) + 1 : cells;
+                    halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
                     continue;
                 }
                 for (std::size_t i = 0; i < tile.Size(); ++i)
@@ -454,7 +232,6 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
                 settled = true;
             }
-            c0 = c1;
         }
         job.Note(fmt::format("out of core: density in {} tiles ({} passes), radius {:.4g}", tiles, tilePasses, radius));
     }
@@ -498,18 +275,54 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         const bool wrapped = end > r.repeat && end - r.repeat > b;
         return direct || wrapped;
     };
-    const std::uint64_t maxGroupPoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kGroupPointBytes));
-    int groups = 1;
-    for (;; groups *= 2) {
-        std::uint64_t largest = 0;
-        for (int g = 0; g < groups && largest <= maxGroupPoints; ++g) {
-            const int b = r.repeat * g / groups, e = r.repeat * (g + 1) / groups;
-            std::uint64_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(static)
-            for (std::uint64_t id = 0; id < c.points; ++id) count += drawnIn(id, b, e);
-            largest = std::max(largest, count);
+    // The points of each of `groups` groups in one pass over the multiplicities: a
+    // point's subsets f .. f + m - 1 (mod L_R) meet a run of groups, added to a
+    // difference array (a run that wraps onto itself meets every group, once).
+    const auto pointsPerGroup = [&](int groups) {
+        std::vector<int> groupOf(std::size_t(r.repeat));
+        for (int g = 0; g < groups; ++g)
+            for (int j = r.repeat * g / groups; j < r.repeat * (g + 1) / groups; ++j) groupOf[std::size_t(j)] = g;
+        std::vector<std::int64_t> diff(std::size_t(groups) + 1, 0);
+        std::int64_t everyGroup = 0;
+#pragma omp parallel
+        {
+            std::vector<std::int64_t> mine(diff.size(), 0);
+            std::int64_t all = 0;
+#pragma omp for schedule(static) nowait
+            for (std::uint64_t id = 0; id < c.points; ++id) {
+                const int m = multiplicity[std::size_t(id)];
+                if (m == 0) continue;
+                if (m >= r.repeat) { ++all; continue; }
+                const int f = int(spbr::FirstSubsetOf(r.seed, id, r.repeat)), last = f + m - 1;
+                const int g0 = groupOf[std::size_t(f)];
+                if (last < r.repeat) {
+                    ++mine[std::size_t(g0)], --mine[std::size_t(groupOf[std::size_t(last)]) + 1];
+                    continue;
+                }
+                const int g1 = groupOf[std::size_t(last - r.repeat)];
+                if (g1 >= g0) { ++all; continue; }
+                ++mine[std::size_t(g0)], --mine[std::size_t(groups)], ++mine[0], --mine[std::size_t(g1) + 1];
+            }
+#pragma omp critical
+            {
+                for (std::size_t g = 0; g < diff.size(); ++g) diff[g] += mine[g];
+                everyGroup += all;
+            }
         }
-        if (largest <= maxGroupPoints) break;
+        std::vector<std::uint64_t> count(static_cast<std::size_t>(groups), 0);
+        std::int64_t running = 0;
+        for (std::size_t g = 0; g < count.size(); ++g) running += diff[g], count[g] = std::uint64_t(running + everyGroup);
+        return count;
+    };
+    // The area is gone by now: the groups have its 4 bytes per point too.
+    const std::uint64_t groupReserved = 2 * c.points + 16 * pixels + kFixedBytes;
+    const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
+    const std::uint64_t maxGroupPoints = std::max<std::uint64_t>(1, std::uint64_t(double(groupWorking) / kGroupPointBytes));
+    int groups = 1;
+    std::vector<std::uint64_t> groupPoints;
+    for (;; groups = std::min(2 * groups, r.repeat)) {
+        groupPoints = pointsPerGroup(groups);
+        if (*std::max_element(groupPoints.begin(), groupPoints.end()) <= maxGroupPoints) break;
         if (groups >= r.repeat)
             return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
                                     FormatBytes(plan.budget)));
@@ -517,6 +330,8 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     groups = std::min(groups, r.repeat);
 
     spbr::SubsetSums total(r.width, r.height, r.repeat);
+    const double secondsBefore = SecondsSince(start);
+    double secondsGather = 0, secondsBuild = 0, secondsRender = 0;
     for (int g = 0; g < groups; ++g) {
         const int b = r.repeat * g / groups, e = r.repeat * (g + 1) / groups;
         PointCloud points;
@@ -525,6 +340,12 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         std::vector<std::uint16_t> m;
         const bool normals = c.hasNormals;
         const bool colour = meta.colour == ColourMode::Rgb;
+        // Sized exactly: growing would copy, and hold twice the group for a moment.
+        const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
+        points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
+        if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
+        ids.reserve(expected), m.reserve(expected);
+        const auto gatherStart = std::chrono::steady_clock::now();
         LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
                         [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
                             for (std::size_t i = 0; i < block.Size(); ++i) {
@@ -542,18 +363,26 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         part.ids = ids;
         part.mortonBounds = c.bounds;
         part.subsetBegin = b, part.subsetEnd = e;
+        const auto buildStart = std::chrono::steady_clock::now();
+        secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
         spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
+        const auto renderStart = std::chrono::steady_clock::now();
+        secondsBuild += std::chrono::duration<double>(renderStart - buildStart).count();
         if (IsCancelled(job.cancel)) return Fail("cancelled");
         points = PointCloud(), std::vector<std::uint64_t>().swap(ids), std::vector<std::uint16_t>().swap(m);
         render_cpu::StochasticRenderer renderer(buffer);
         renderer.Begin(frame);
         renderer.RenderSubsets(b, e - b, job.progress, job.cancel);
+        secondsRender += SecondsSince(renderStart);
         if (IsCancelled(job.cancel)) return Fail("cancelled");
         LUCENT_TRY(total.Add(renderer.Sums()));
         report.storedSplats += buffer.splats.size();
         report.draws += renderer.Stats().draws;
         report.bufferBytes = std::max(report.bufferBytes, buffer.MemoryBytes());
     }
+    job.Note(fmt::format("out of core: {:.1f} s before the groups, then per group reading {:.1f} s, splat buffers "
+                         "{:.1f} s, drawing {:.1f} s in all",
+                         secondsBefore, secondsGather, secondsBuild, secondsRender));
     job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file; peak anonymous memory {} "
                          "(resident {}, file pages included)",
                          groups, groups == 1 ? "" : "s", in.Count(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));

@@ -17,6 +17,9 @@ Result<ShareResult> RenderShare(PointCloud cloud, const RenderRequest& request, 
                                 const JobControl& job, std::vector<std::size_t> inputEnds) {
     LUCENT_TRY(Validate(request));
     if (request.backend != Backend::Cpu) return Fail("backend: a render split by subset runs on the CPU back end");
+    // Not yet: a photo resolves with a per-pixel background and a print renders in tiles.
+    if (!request.bgImage.empty()) return Fail("bg_image: a render split by subset has no photo background yet");
+    if (request.tileSize) return Fail("tile_size: a render split by subset is not printed in tiles yet");
     ShareResult result;
     if (share.end > 0 && share.begin >= share.end) {  // more parts than subsets: nothing to draw
         result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);

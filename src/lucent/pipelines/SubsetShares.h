@@ -31,7 +31,8 @@ struct ShareResult {
 };
 
 // PrepareCloud, PrepareRender of the share's points, the share's subsets on the CPU.
-// Fails as RenderCloud does, and for the GPU back end (its sums stay on the GPU). An
+// Fails as RenderCloud does, and for the GPU back end (its sums stay on the GPU), a photo
+// background (bg_image) and a print in tiles (tile_size), which are not split yet. An
 // empty share prepares nothing: zero sums and an empty report.
 Result<ShareResult> RenderShare(PointCloud cloud, const RenderRequest& request, SubsetShare share,
                                 const JobControl& job = {}, std::vector<std::size_t> inputEnds = {});
