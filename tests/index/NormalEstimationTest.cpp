@@ -199,7 +199,7 @@ TEST(NormalEstimation, RangesComputedApartAssembleIntoTheWholeColumns) {
     scene.Building(40);
     PointCloud withHoles = scene.Cloud();
     withHoles.x[100] = std::numeric_limits<float>::quiet_NaN();  // a zero normal in the first range
-    for (const NormalOptions base : {NormalOptions{}, NormalOptions{.knn = 12}, NormalOptions{.radius = 0.3, .maxNeighbours = 8}}) {
+    for (const NormalOptions& base : {NormalOptions{}, NormalOptions{.knn = 12}, NormalOptions{.radius = 0.3, .maxNeighbours = 8}}) {
         NormalOptions options = base;
         options.curvature = true;
         NormalSummary whole;
