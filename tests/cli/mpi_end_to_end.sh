@@ -90,6 +90,12 @@ grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message
 # A render that must run out of core: not on ranks yet, said before any work.
 status=0; on 2 render normals.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
 [ $status -ne 0 ] && grep -q "under mpirun every rank holds the whole cloud" oc.log || fail "out of core on ranks: $(cat oc.log)"
+# Not split yet: a print in tiles and a photo background, each refused with its flag.
+status=0; on 2 render normals.ply -o tiles.png "${view[@]}" --tile-size 128 -q 2> tiles.log || status=$?
+[ $status -ne 0 ] && grep -q "^lucent: --tile-size: a print in tiles runs as one process" tiles.log || fail "tiles on ranks: $(cat tiles.log)"
+status=0; on 2 render normals.ply -o photo.png "${view[@]}" --bg-image normals.png -q 2> photo.log || status=$?
+[ $status -ne 0 ] && grep -q "^lucent: --bg-image: a render split by subset has no photo background yet" photo.log ||
+  fail "photo on ranks: $(cat photo.log)"
 status=0; on 2 info bare.ply > /dev/null 2> info.log || status=$?
 [ $status -ne 0 ] && grep -q "only render and normals" info.log || fail "info ran on 2 ranks"
 ls .*.tmp* > /dev/null 2>&1 && fail "a temporary file was left behind"
