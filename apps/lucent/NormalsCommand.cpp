@@ -136,13 +136,7 @@ int RunNormals(const NormalsArgs& args) {
         budget = *given;
     }
     auto plan = pipelines::PlanNormalsMemory(inputs, output, options, budget, args.outOfCore);
-    // Under mpirun every rank holds the whole cloud; ranks out of core are not built yet.
-    Result<void> planned;
-    if (!plan) planned = Fail(plan.error());
-    else if (ranks.mpi && plan->outOfCore)
-        planned = Fail(fmt::format("{}; under mpirun every rank holds the whole cloud (ranks out of core are not "
-                                   "built yet): run it as one process, or give each rank more memory",
-                                   pipelines::Describe(*plan)));
+    Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     if (plan->outOfCore) return RunOutOfCore(args, options, *plan, progress, start);
 

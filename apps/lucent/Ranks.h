@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include "lucent/core/Result.h"
 
@@ -53,6 +54,15 @@ Result<void> Agree(const Result<T>& local) {
 // ("the ranks read different clouds").
 // A rank with nothing to compare passes takesPart = false.
 Result<void> AgreeOnFingerprint(std::uint64_t fingerprint, bool takesPart, const char* what);
+
+// Under mpirun every rank holds the whole cloud: a job whose memory plan (`plan`, as the
+// pipeline describes it) needs out of core is refused there; ranks out of core are not
+// built yet. Not collective.
+inline Result<void> PlanFitsRanks(bool outOfCore, const std::string& plan) {
+    if (!ThisProcess().mpi || !outOfCore) return {};
+    return Fail(plan + "; under mpirun every rank holds the whole cloud (ranks out of core are not built yet): run "
+                       "it as one process, or give each rank more memory");
+}
 
 // Collective: adds every rank's `values` into rank 0's (exact: integers, any order);
 // the other ranks' values are left as they were.

@@ -61,14 +61,8 @@ int Run(const RenderArgs& a) {
         budget = *given;
     }
     auto plan = pipelines::PlanRenderMemory(a.inputs, *request, budget, a.outOfCore);
-    // Under mpirun every rank holds the whole cloud; ranks out of core are not built yet.
-    Result<void> planned;
-    if (!plan) planned = Fail(plan.error());
-    else if (ranks.mpi && plan->outOfCore)
-        planned = Fail(fmt::format("{}; under mpirun every rank holds the whole cloud (ranks out of core are not "
-                                   "built yet): run it as one process, or give each rank more memory",
-                                   pipelines::Describe(*plan)));
-    else if (ranks.mpi && request->tileSize)
+    Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
+    if (planned && ranks.mpi && request->tileSize)
         planned = Fail("--tile-size: a print in tiles runs as one process (not under mpirun yet)");
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
