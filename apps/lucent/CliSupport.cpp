@@ -1,4 +1,5 @@
 #include "CliSupport.h"
+#include "Ranks.h"
 
 #include <cmath>
 #include <charconv>
@@ -12,13 +13,19 @@
 
 namespace lucent::cli {
 
+// Under mpirun only rank 0 prints: every rank meets the same warnings (they prepare the
+// same cloud), and errors are agreed on first (Ranks.h: Agree), so each is said once.
 int ReportError(std::string_view message) {
-    fmt::print(stderr, "lucent: {}\n", message);
+    if (ThisProcess().Root()) fmt::print(stderr, "lucent: {}\n", message);
     return 1;
 }
 
-void Warn(std::string_view message) { fmt::print(stderr, "lucent: warning: {}\n", message); }
-void Note(std::string_view message) { fmt::print(stderr, "lucent: {}\n", message); }
+void Warn(std::string_view message) {
+    if (ThisProcess().Root()) fmt::print(stderr, "lucent: warning: {}\n", message);
+}
+void Note(std::string_view message) {
+    if (ThisProcess().Root()) fmt::print(stderr, "lucent: {}\n", message);
+}
 
 namespace {
 
@@ -30,7 +37,7 @@ std::string MinutesSeconds(double seconds) {
 }  // namespace
 
 ProgressFn TerminalProgress(bool quiet) {
-    if (quiet || !isatty(STDERR_FILENO)) return {};
+    if (quiet || !ThisProcess().Root() || !isatty(STDERR_FILENO)) return {};
     struct State {
         std::mutex mutex;
         std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();

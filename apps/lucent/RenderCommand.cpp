@@ -8,6 +8,8 @@
 
 #include "CliSupport.h"
 #include "Commands.h"
+#include "Ranks.h"
+#include "RenderOnRanks.h"
 #include "RenderOptions.h"
 #include "lucent/figures/MapScale.h"
 #include "lucent/io/AtomicFile.h"
@@ -29,26 +31,40 @@ struct RenderArgs {
     RenderOptionArgs options;
 };
 
-int Run(const RenderArgs& a) {
-    if (auto ok = io::CheckImageOutput(a.output); !ok) return ReportError(ok.error());
-    if (auto ok = io::CheckNotAnInput(a.output, a.inputs); !ok) return ReportError(ok.error());
+Result<void> CheckOutputs(const RenderArgs& a) {
+    LUCENT_TRY(io::CheckImageOutput(a.output));
+    LUCENT_TRY(io::CheckNotAnInput(a.output, a.inputs));
     if (a.worldFile && io::LowerExtension(a.output) != ".png")
-        return ReportError("--world-file: goes beside a .png output (OUT.pgw)");
+        return Fail("--world-file: goes beside a .png output (OUT.pgw)");
+    return {};
+}
+
+// Under mpirun (Ranks.h) every rank reads and prepares the whole cloud and renders its
+// share of the subsets; rank 0 alone prints and writes. Each step that may fail on one
+// rank only (files, memory) is agreed on, so all ranks stop together with one message.
+int Run(const RenderArgs& a) {
+    if (auto ok = Agree(CheckOutputs(a)); !ok) return ReportError(ok.error());
     auto request = ToRenderRequest(a.options);
     if (!request) return ReportError(request.error());
+    const Ranks& ranks = ThisProcess();
+    if (ranks.mpi && request->threads == 0) request->threads = ThreadsPerRank();
     if (request->tileSize && io::LowerExtension(a.output) != ".png")
         return ReportError(fmt::format("{}: a print in tiles (--tile-size, or --size beyond 268M pixels) is written as a .png",
                                        a.output.string()));
 
-    // In core or out of core, decided before anything large is read.
-    std::uint64_t budget = pipelines::AvailableMemoryBytes();
+    // In core or out of core, decided before anything large is read. Ranks on one node
+    // share its memory.
+    std::uint64_t budget = pipelines::AvailableMemoryBytes() / std::uint64_t(ranks.onNode);
     if (!a.memory.empty()) {
         auto given = pipelines::ParseMemorySize(a.memory);
         if (!given) return ReportError("--" + given.error());
         budget = *given;
     }
     auto plan = pipelines::PlanRenderMemory(a.inputs, *request, budget, a.outOfCore);
-    if (!plan) return ReportError(plan.error());
+    Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
+    if (planned && ranks.mpi && request->tileSize)
+        planned = Fail("--tile-size: a print in tiles runs as one process (not under mpirun yet)");
+    if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
@@ -75,7 +91,7 @@ int Run(const RenderArgs& a) {
     std::optional<pipelines::Scene> scene;
     if (!plan->outOfCore) {
         auto loaded = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
-        if (!loaded) return ReportError(loaded.error());
+        if (auto ok = Agree(loaded); !ok) return ReportError(ok.error());
         scene = std::move(*loaded);
     }
     if (plan->outOfCore) {
@@ -100,22 +116,30 @@ int Run(const RenderArgs& a) {
         if (!tiled) return ReportError(FlagError(tiled.error()));
         report = tiled->render;
     } else {
-        auto result = pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
+        auto result = ranks.mpi ? RenderOnRanks(std::move(scene->cloud), *request, job, std::move(scene->inputEnds))
+                                : pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));
         if (!result) return ReportError(FlagError(result.error()));
-        if (auto written = writeImage(*result); !written) return ReportError(written.error());
+        if (auto written = Agree(ranks.Root() ? writeImage(*result) : Result<void>()); !written)
+            return ReportError(written.error());
     }
-    if (a.worldFile) {
+    const auto writeWorldFile = [&]() -> Result<void> {
         std::filesystem::path pgw = a.output;
         pgw.replace_extension(".pgw");
         auto file = io::AtomicFile::Create(pgw);
-        if (!file) return ReportError(file.error());
-        if (auto ok = file->Write(worldFile); !ok) return ReportError(ok.error());
-        if (auto ok = file->Commit(); !ok) return ReportError(ok.error());
-    }
-    if (!a.quiet)
-        fmt::print(stderr, "lucent: {} points ({} draws over L_R = {}), {}x{}: prepared in {:.2f} s, rendered in {:.2f} s -> {}\n",
+        if (!file) return Fail(file.error());
+        LUCENT_TRY(file->Write(worldFile));
+        return file->Commit();
+    };
+    if (a.worldFile)
+        if (auto ok = Agree(ranks.Root() ? writeWorldFile() : Result<void>()); !ok) return ReportError(ok.error());
+    if (!a.quiet && ranks.Root())
+        fmt::print(stderr, "lucent: {} points ({} draws over L_R = {}), {}x{}: prepared in {:.2f} s, rendered in {:.2f} s{} -> {}\n",
                    report.points, report.draws, request->repeat, request->width, request->height,
-                   report.secondsPrepare, report.secondsRender, a.output.string());
+                   report.secondsPrepare, report.secondsRender,
+                   ranks.mpi ? fmt::format(" on {} rank{} ({} thread{} each)", ranks.count, ranks.count == 1 ? "" : "s",
+                                           request->threads, request->threads == 1 ? "" : "s")
+                             : std::string(),
+                   a.output.string());
     return 0;
 }
 

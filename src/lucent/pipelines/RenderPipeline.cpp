@@ -524,7 +524,7 @@ Result<std::optional<PhotoBackground>> LoadPhotoOf(const RenderRequest& r) {
 // PrepareRender with the request's photo already read (RenderCloud reads it first, so a
 // bad photo fails before the cloud is prepared).
 Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job,
-                                         const std::optional<PhotoBackground>& photo) {
+                                         const std::optional<PhotoBackground>& photo, SubsetShare share = {}) {
     const auto start = std::chrono::steady_clock::now();
     std::span<const float> feature;
     if (request.edges.enabled) {  // first: it may add the curvature column to the cloud
@@ -601,6 +601,7 @@ Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRe
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
     spbr::SplatBufferPart part;
     part.ids = prepared.globalIds;
+    part.subsetBegin = share.begin, part.subsetEnd = share.end;
     std::vector<std::uint32_t> edgeColours;
     if (r.edges.enabled) {
         if (multiplicity->empty()) multiplicity->assign(cloud.Size(), 1);  // natural density: each drawn once
@@ -620,11 +621,12 @@ Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRe
     return out;
 }
 
-Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job) {
+Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job,
+                                     SubsetShare share) {
     LUCENT_TRY(Validate(request));
     auto photo = LoadPhotoOf(request);
     if (!photo) return Fail(photo.error());
-    return PrepareRenderOver(prepared, request, job, *photo);
+    return PrepareRenderOver(prepared, request, job, *photo, share);
 }
 
 Result<spbr::FrameSettings> FrameFor(const PreparedCloud& cloud, const PreparedRender& prepared,
