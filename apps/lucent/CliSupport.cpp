@@ -1,15 +1,18 @@
 #include "CliSupport.h"
-#include "Ranks.h"
 
-#include <cmath>
+#include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <mutex>
 #include <unistd.h>
 
 #include <fmt/core.h>
+
+#include "Ranks.h"
+#include "lucent/pipelines/MemoryBudget.h"
 
 namespace lucent::cli {
 
@@ -78,6 +81,13 @@ ProgressFn TerminalProgress(bool quiet) {
         }
         std::fflush(stderr);
     };
+}
+
+Result<std::uint64_t> MemoryBudget(const std::string& text, int sharers) {
+    if (text.empty()) return pipelines::AvailableMemoryBytes() / std::uint64_t(std::max(sharers, 1));
+    auto given = pipelines::ParseMemorySize(text);
+    if (!given) return Fail("--" + given.error());
+    return *given;
 }
 
 }  // namespace lucent::cli

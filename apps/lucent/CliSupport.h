@@ -1,5 +1,6 @@
 #pragma once
 // What every subcommand shares: error printing, the progress bar, option parsing helpers.
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -22,6 +23,10 @@ void Note(std::string_view message);
 // A progress bar on stderr that appears only once an operation has run for a second
 // (so quick commands print nothing) and never when `quiet` or stderr is not a terminal.
 ProgressFn TerminalProgress(bool quiet);
+
+// The memory a job may use: `--memory SIZE` when given (text not empty), else the
+// machine's available memory shared by `sharers` processes (MPI ranks on one node).
+Result<std::uint64_t> MemoryBudget(const std::string& text, int sharers = 1);
 
 // The help text of --strict, which every command that reads inputs takes.
 inline constexpr const char* kStrictHelp = "Text inputs: stop at the first malformed line (default: skip and count them)";

@@ -129,12 +129,9 @@ int RunNormals(const NormalsArgs& args) {
     options.seed = args.seed;
     // In core or out of core, decided before anything large is read. Ranks on one node
     // share its memory.
-    std::uint64_t budget = pipelines::AvailableMemoryBytes() / std::uint64_t(ranks.onNode);
-    if (!args.memory.empty()) {
-        auto given = pipelines::ParseMemorySize(args.memory);
-        if (!given) return ReportError("--" + given.error());
-        budget = *given;
-    }
+    auto budgetOrError = MemoryBudget(args.memory, ranks.onNode);
+    if (!budgetOrError) return ReportError(budgetOrError.error());
+    const std::uint64_t budget = *budgetOrError;
     auto plan = pipelines::PlanNormalsMemory(inputs, output, options, budget, args.outOfCore);
     Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());

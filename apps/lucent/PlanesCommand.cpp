@@ -56,12 +56,9 @@ int RunPlanes(const PlanesArgs& args) {
     job.progress = readOptions.progress;
     // In core or out of core (from the surface sample alone, drawn in passes over a file
     // with normals), decided before anything large is read.
-    std::uint64_t budget = pipelines::AvailableMemoryBytes();
-    if (!args.memory.empty()) {
-        auto given = pipelines::ParseMemorySize(args.memory);
-        if (!given) return ReportError("--" + given.error());
-        budget = *given;
-    }
+    auto budgetOrError = MemoryBudget(args.memory);
+    if (!budgetOrError) return ReportError(budgetOrError.error());
+    const std::uint64_t budget = *budgetOrError;
     const std::uint64_t points = pipelines::EstimatePointCount(inputs);
     const std::uint64_t inCore = 80 * points + (std::uint64_t(32) << 20);  // the columns, and normals if estimated
     std::optional<pipelines::SceneAnalysis> analysed;

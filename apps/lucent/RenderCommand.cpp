@@ -54,12 +54,9 @@ int Run(const RenderArgs& a) {
 
     // In core or out of core, decided before anything large is read. Ranks on one node
     // share its memory.
-    std::uint64_t budget = pipelines::AvailableMemoryBytes() / std::uint64_t(ranks.onNode);
-    if (!a.memory.empty()) {
-        auto given = pipelines::ParseMemorySize(a.memory);
-        if (!given) return ReportError("--" + given.error());
-        budget = *given;
-    }
+    auto budgetOrError = MemoryBudget(a.memory, ranks.onNode);
+    if (!budgetOrError) return ReportError(budgetOrError.error());
+    const std::uint64_t budget = *budgetOrError;
     auto plan = pipelines::PlanRenderMemory(a.inputs, *request, budget, a.outOfCore);
     Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
     if (planned && ranks.mpi && request->tileSize)

@@ -69,7 +69,7 @@ TEST(MapScale, WorldFileOfARotatedPlanPutsPixelCentresWhereTheyProject) {
     double A, D, B, E, C, F;
     in >> A >> D >> B >> E >> C >> F;
     const camera::PixelProjection p = camera::MakePixelProjection(c, Eigen::Vector3d(1000, 2000, 0));
-    for (const auto [col, row] : {std::pair{0, 0}, std::pair{39, 0}, std::pair{7, 29}}) {
+    for (const auto& [col, row] : {std::pair{0, 0}, std::pair{39, 0}, std::pair{7, 29}}) {
         const Eigen::Vector3d world(A * col + B * row + C, D * col + E * row + F, 0);
         float px = 0, py = 0;
         ASSERT_TRUE(p.Project((world - Eigen::Vector3d(1000, 2000, 0)).cast<float>(), px, py));

@@ -141,18 +141,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
 
     RenderResult result;
     RenderReport& report = result.report;
-    report.resolved = request;
-    report.resolved.up = meta.up;
-    report.up = meta.up;
-    report.unit = figures::LinearUnitOf(c.crs);
-    report.crsKnown = !c.crs.Empty();
-    // Map scales and the camera as PrepareRender has them.
-    if (request.scale) {
-        report.resolved.dpi = request.dpi.value_or(300.0);
-        report.resolved.orthoHeight = figures::WorldPerPixelAtScale(*request.scale, *report.resolved.dpi, report.unit) * request.height;
-    } else if (request.metresPerPixel) {
-        report.resolved.orthoHeight = *request.metresPerPixel / report.unit.metres * request.height;
-    }
+    report = StartReport(request, meta.up, c.crs, job);
     const Bounds framing = c.points < kFramingSampleMinimum ? c.bounds : FramingBoundsOfSample(samples->framing);
     report.camera = ResolveCamera(report.resolved, framing, c.origin, meta.orientations ? &*meta.orientations : nullptr);
     LUCENT_TRY(ResolveNamedLight(meta, report.camera, report.resolved.light));

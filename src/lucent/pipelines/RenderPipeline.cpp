@@ -536,21 +536,7 @@ Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRe
     PreparedRender out;
     RenderReport& report = out.report;
     // The request as rendered: up made explicit, a named light resolved for its camera.
-    report.resolved = request;
-    report.resolved.up = prepared.up;
-    report.up = prepared.up;
-    report.unit = figures::LinearUnitOf(cloud.crs);
-    report.crsKnown = !cloud.crs.Empty();
-    // A map scale is the view height in the cloud's unit.
-    if (request.scale) {
-        report.resolved.dpi = request.dpi.value_or(kDefaultPrintDpi);
-        report.resolved.orthoHeight =
-            figures::WorldPerPixelAtScale(*request.scale, *report.resolved.dpi, report.unit) * request.height;
-    } else if (request.metresPerPixel) {
-        report.resolved.orthoHeight = *request.metresPerPixel / report.unit.metres * request.height;
-    }
-    if ((request.scale || request.metresPerPixel || request.scaleBar) && !report.unit.fromCrs)
-        job.Note("unit: metres (the cloud names no CRS unit)");
+    report = StartReport(request, prepared.up, cloud.crs, job);
     report.camera = ResolveCamera(report.resolved, cloud, prepared.orientations ? &*prepared.orientations : nullptr);
     const camera::Camera sizing = PreviewCamera(request, report.camera);  // s and the auto point size
     LUCENT_TRY(ResolveNamedLight(prepared, report.camera, report.resolved.light));
@@ -619,6 +605,27 @@ Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRe
     ReleaseRecycledMemory();  // the preparation's temporaries: a viewer holds the buffer for long
     report.secondsPrepare = SecondsSince(start);
     return out;
+}
+
+RenderReport StartReport(const RenderRequest& request, const Eigen::Vector3d& up, const CoordinateSystem& crs,
+                         const JobControl& job) {
+    RenderReport report;
+    report.resolved = request;
+    report.resolved.up = up;
+    report.up = up;
+    report.unit = figures::LinearUnitOf(crs);
+    report.crsKnown = !crs.Empty();
+    // A map scale is the view height in the cloud's unit.
+    if (request.scale) {
+        report.resolved.dpi = request.dpi.value_or(kDefaultPrintDpi);
+        report.resolved.orthoHeight =
+            figures::WorldPerPixelAtScale(*request.scale, *report.resolved.dpi, report.unit) * request.height;
+    } else if (request.metresPerPixel) {
+        report.resolved.orthoHeight = *request.metresPerPixel / report.unit.metres * request.height;
+    }
+    if ((request.scale || request.metresPerPixel || request.scaleBar) && !report.unit.fromCrs)
+        job.Note("unit: metres (the cloud names no CRS unit)");
+    return report;
 }
 
 Result<PreparedRender> PrepareRender(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job,

@@ -202,6 +202,12 @@ struct RenderReport {
     std::string renderer;             // "cpu" or the GL renderer's name
 };
 
+// A report begun for `request`: the request as it will be rendered (up made explicit,
+// a map scale or metres per pixel turned into the ortho height in the cloud's unit),
+// the unit and whether the CRS is known. Notes when a scale falls back to metres.
+RenderReport StartReport(const RenderRequest& request, const Eigen::Vector3d& up, const CoordinateSystem& crs,
+                         const JobControl& job);
+
 // The scale of a render's orthographic camera (dpi from the request), for the PNG's
 // text, the world file and the scale bar.
 figures::MapScale MapScaleOf(const RenderRequest& request, const RenderReport& report);
