@@ -70,7 +70,7 @@ std::string Neighbourhood(const index::NormalSummary& s, int maxNeighbours) {
     return neighbourhood;
 }
 
-int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, const pipelines::NormalsMemoryPlan& plan,
+int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, const pipelines::MemoryPlan& plan,
                  const ProgressFn& progress, std::chrono::steady_clock::time_point start) {
     pipelines::JobControl job;
     job.progress = progress;

@@ -12,7 +12,6 @@
 #include "Commands.h"
 #include "lucent/analysis/UpDirection.h"
 #include "lucent/index/NormalEstimation.h"
-#include "lucent/io/ReadPointCloud.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/Scene.h"
@@ -59,15 +58,17 @@ int RunPlanes(const PlanesArgs& args) {
     auto budgetOrError = MemoryBudget(args.memory);
     if (!budgetOrError) return ReportError(budgetOrError.error());
     const std::uint64_t budget = *budgetOrError;
-    const std::uint64_t points = pipelines::EstimatePointCount(inputs);
-    const std::uint64_t inCore = 80 * points + (std::uint64_t(32) << 20);  // the columns, and normals if estimated
+    pipelines::MemoryPlan estimate;
+    estimate.budget = budget;
+    estimate.points = pipelines::EstimatePointCount(inputs);
+    estimate.inCoreBytes = pipelines::InCoreNormalsBytes(estimate.points);  // the columns, and normals if estimated
+    estimate.outOfCoreBytes = pipelines::kOutOfCoreFixedBytes + pipelines::kOutOfCoreMinimumWorkingBytes;  // a sample
+    auto plan = pipelines::DecideMemoryPlan(estimate, args.outOfCore, fmt::format("{} points", estimate.points),
+                                            pipelines::OneStreamableInput(inputs));
+    if (!plan) return ReportError(plan.error());
     std::optional<pipelines::SceneAnalysis> analysed;
     std::size_t cloudPoints = 0;
-    if (args.outOfCore || inCore > budget) {
-        if (inputs.size() != 1 || !io::CanStreamPointCloud(inputs.front()))
-            return ReportError(fmt::format("memory: {} points need about {} in core, above --memory {}; out of core "
-                                           "takes one PLY, LAS or LAZ file with normals today",
-                                           points, pipelines::FormatBytes(inCore), pipelines::FormatBytes(budget)));
+    if (plan->outOfCore) {
         auto file = pipelines::AnalyseOrientationsOutOfCore(inputs.front(), givenUp, job);
         if (!file) return ReportError(file.error());
         if (file->droppedPoints) Warn(fmt::format("dropped {} points with NaN or infinite coordinates", file->droppedPoints));

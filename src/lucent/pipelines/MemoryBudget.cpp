@@ -12,6 +12,7 @@
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/LasReader.h"
 #include "lucent/io/PlyReader.h"
+#include "lucent/io/ReadPointCloud.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -113,6 +114,32 @@ std::uint64_t InCoreRenderBytes(std::uint64_t points, std::uint64_t pixels, bool
     // estimating the normals adds their grid and eigen pass (about 14 more).
     const double perPoint = estimatesNormals ? 80.0 : 66.0;
     return std::uint64_t(perPoint * double(points)) + 16 * pixels + (std::uint64_t(32) << 20);
+}
+
+std::uint64_t InCoreNormalsBytes(std::uint64_t points) { return 80 * points + (std::uint64_t(32) << 20); }
+
+std::string Describe(const MemoryPlan& p) {
+    return fmt::format("memory: {} points, in core about {}, out of core at least {}, budget {}: {}", p.points,
+                       FormatBytes(p.inCoreBytes), FormatBytes(p.outOfCoreBytes), FormatBytes(p.budget),
+                       p.outOfCore ? "out of core" : "in core");
+}
+
+Result<MemoryPlan> DecideMemoryPlan(MemoryPlan plan, bool force, const std::string& what, const std::string& outOfScope) {
+    plan.outOfCore = force || plan.inCoreBytes > plan.budget;
+    if (!plan.outOfCore) return plan;
+    if (plan.outOfCoreBytes > plan.budget)
+        return Fail(fmt::format("memory: {} need at least {} out of core (about {} in core); --memory is {}", what,
+                                FormatBytes(plan.outOfCoreBytes), FormatBytes(plan.inCoreBytes), FormatBytes(plan.budget)));
+    if (!outOfScope.empty())
+        return Fail(fmt::format("memory: {} need about {} in core, above --memory {}; out of core takes {} today", what,
+                                FormatBytes(plan.inCoreBytes), FormatBytes(plan.budget), outOfScope));
+    return plan;
+}
+
+std::string OneStreamableInput(std::span<const std::filesystem::path> inputs) {
+    if (inputs.size() != 1) return "one input file (merge them with lucent convert first)";
+    if (!io::CanStreamPointCloud(inputs[0])) return "PLY, LAS or LAZ input (lucent convert it to .las first)";
+    return {};
 }
 
 }  // namespace lucent::pipelines

@@ -37,5 +37,35 @@ std::uint64_t EstimatePointCount(std::span<const std::filesystem::path> inputs);
 // estimate and its grid, the multiplicities and the splat buffer, measured on the
 // generated building (about 66 bytes per point with normals), plus 16 bytes per pixel.
 std::uint64_t InCoreRenderBytes(std::uint64_t points, std::uint64_t pixels, bool estimatesNormals);
+// The in-core peak of `normals` (and of `planes` when it estimates them): the columns
+// read (about 28 bytes), the grid and its sort (34), the normals and curvature (16).
+std::uint64_t InCoreNormalsBytes(std::uint64_t points);
+
+// What an out-of-core job holds besides its per-point arrays and its working set (the
+// blocks being read, 8 MiB of records, the samples and the radius sample's
+// neighbourhoods), and the least working set (a slab or a group) worth running with.
+inline constexpr std::uint64_t kOutOfCoreFixedBytes = std::uint64_t(32) << 20;
+inline constexpr std::uint64_t kOutOfCoreMinimumWorkingBytes = std::uint64_t(1) << 20;
+
+// In core or out of core, decided before anything is read.
+struct MemoryPlan {
+    std::uint64_t budget = 0;          // bytes of anonymous memory the job may take
+    std::uint64_t points = 0;          // in the inputs, from their headers
+    std::uint64_t inCoreBytes = 0;     // the in-core job's estimated peak
+    std::uint64_t outOfCoreBytes = 0;  // the least the out-of-core job needs
+    bool outOfCore = false;
+};
+std::string Describe(const MemoryPlan& plan);
+
+// Out of core when `force` or the in-core estimate exceeds the budget; fails (one line)
+// when not even out of core fits, or when it is needed and `outOfScope` (what the
+// out-of-core job would need and lacks, see OneStreamableInput) is not empty. `what`
+// names the job in the messages: "300000 points at 160x120", "normals of 300000 points".
+Result<MemoryPlan> DecideMemoryPlan(MemoryPlan estimate, bool force, const std::string& what,
+                                    const std::string& outOfScope);
+
+// "" when the inputs are one file the out-of-core passes read (binary PLY, LAS, LAZ),
+// else what they need instead.
+std::string OneStreamableInput(std::span<const std::filesystem::path> inputs);
 
 }  // namespace lucent::pipelines

@@ -17,15 +17,12 @@ namespace {
 // A slab point holds its position and id (20 bytes), its grid entry with the build's
 // sort (34) and its normal and curvature in the slab's columns (16).
 constexpr double kSlabPointBytes = 72;
-constexpr std::uint64_t kFixedBytes = std::uint64_t(32) << 20;
-constexpr std::uint64_t kMinimumWorkingBytes = std::uint64_t(1) << 20;
 
 std::uint64_t PerPointBytes(const index::NormalOptions& o) { return o.curvature ? 16 : 12; }
 
 std::string OutOfScope(std::span<const std::filesystem::path> inputs, const std::filesystem::path& output,
                        const index::NormalOptions& o) {
-    if (inputs.size() != 1) return "one input file (merge them with lucent convert first)";
-    if (!io::CanStreamPointCloud(inputs[0])) return "PLY, LAS or LAZ input (lucent convert it to .las first)";
+    if (std::string input = OneStreamableInput(inputs); !input.empty()) return input;
     if (io::LowerExtension(output) != ".ply") return "a .ply output";
     if (o.knn > 0) return "ball neighbourhoods (--radius or the default; not --knn)";
     return {};
@@ -33,39 +30,21 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const std:
 
 }  // namespace
 
-std::string Describe(const NormalsMemoryPlan& p) {
-    return fmt::format("memory: {} points, in core about {}, out of core at least {}, budget {}: {}", p.points,
-                       FormatBytes(p.inCoreBytes), FormatBytes(p.outOfCoreBytes), FormatBytes(p.budget),
-                       p.outOfCore ? "out of core" : "in core");
-}
-
-Result<NormalsMemoryPlan> PlanNormalsMemory(std::span<const std::filesystem::path> inputs,
-                                            const std::filesystem::path& output, const index::NormalOptions& options,
-                                            std::uint64_t budget, bool force) {
-    NormalsMemoryPlan plan;
+Result<MemoryPlan> PlanNormalsMemory(std::span<const std::filesystem::path> inputs, const std::filesystem::path& output,
+                                     const index::NormalOptions& options, std::uint64_t budget, bool force) {
+    MemoryPlan plan;
     plan.budget = budget;
     plan.points = EstimatePointCount(inputs);
-    // In core: the columns read (about 28 bytes), the grid and its sort (34), the normals
-    // and curvature written (16).
-    plan.inCoreBytes = 80 * plan.points + (std::uint64_t(32) << 20);
-    plan.outOfCoreBytes = PerPointBytes(options) * plan.points + kFixedBytes + kMinimumWorkingBytes;
-    plan.outOfCore = force || plan.inCoreBytes > budget;
-    if (!plan.outOfCore) return plan;
-    if (plan.outOfCoreBytes > budget)
-        return Fail(fmt::format("memory: normals of {} points need at least {} out of core (about {} in core); --memory is {}",
-                                plan.points, FormatBytes(plan.outOfCoreBytes), FormatBytes(plan.inCoreBytes),
-                                FormatBytes(budget)));
-    if (const std::string scope = OutOfScope(inputs, output, options); !scope.empty())
-        return Fail(fmt::format("memory: normals of {} points need about {} in core, above --memory {}; out of core "
-                                "takes {} today",
-                                plan.points, FormatBytes(plan.inCoreBytes), FormatBytes(budget), scope));
-    return plan;
+    plan.inCoreBytes = InCoreNormalsBytes(plan.points);
+    plan.outOfCoreBytes = PerPointBytes(options) * plan.points + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
+    return DecideMemoryPlan(plan, force, fmt::format("normals of {} points", plan.points),
+                            OutOfScope(inputs, output, options));
 }
 
 Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::path& input,
                                                          const std::filesystem::path& output,
                                                          const index::NormalOptions& options,
-                                                         const NormalsMemoryPlan& plan, const JobControl& job) {
+                                                         const MemoryPlan& plan, const JobControl& job) {
     if (const std::string scope = OutOfScope({&input, 1}, output, options); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     const int threads = options.threads;
@@ -100,7 +79,7 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     result.normals.radius = radius;
     result.normals.cellSize = cellSize;
 
-    const std::uint64_t reserved = PerPointBytes(options) * c.points + kFixedBytes;
+    const std::uint64_t reserved = PerPointBytes(options) * c.points + kOutOfCoreFixedBytes;
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
     const std::uint64_t maxSlabPoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kSlabPointBytes));
     const int axis = LongestAxis(c.bounds);

@@ -20,20 +20,14 @@
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
 #include "lucent/index/NormalEstimation.h"
+#include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/RenderPipeline.h"
 
 namespace lucent::pipelines {
 
-struct NormalsMemoryPlan {
-    std::uint64_t budget = 0, points = 0, inCoreBytes = 0, outOfCoreBytes = 0;
-    bool outOfCore = false;
-};
-
 // In core or out of core, decided before anything is read (see PlanRenderMemory).
-Result<NormalsMemoryPlan> PlanNormalsMemory(std::span<const std::filesystem::path> inputs,
-                                            const std::filesystem::path& output, const index::NormalOptions& options,
-                                            std::uint64_t budget, bool force = false);
-std::string Describe(const NormalsMemoryPlan& plan);
+Result<MemoryPlan> PlanNormalsMemory(std::span<const std::filesystem::path> inputs, const std::filesystem::path& output,
+                                     const index::NormalOptions& options, std::uint64_t budget, bool force = false);
 
 struct OutOfCoreNormalsSummary {
     index::NormalSummary normals;  // points, zero normals, radius, cell size (no neighbour mean)
@@ -45,6 +39,6 @@ struct OutOfCoreNormalsSummary {
 Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::path& input,
                                                          const std::filesystem::path& output,
                                                          const index::NormalOptions& options,
-                                                         const NormalsMemoryPlan& plan, const JobControl& job = {});
+                                                         const MemoryPlan& plan, const JobControl& job = {});
 
 }  // namespace lucent::pipelines

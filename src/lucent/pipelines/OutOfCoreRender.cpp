@@ -29,11 +29,6 @@ namespace {
 // its copy (28), id and multiplicity (10) and its splat (28), with the build's sort.
 constexpr double kTilePointBytes = 64;
 constexpr double kGroupPointBytes = 100;
-// What the job holds besides the working sets: the blocks being read (8 MiB of
-// records), the samples and the radius sample's neighbourhoods.
-constexpr std::uint64_t kFixedBytes = std::uint64_t(32) << 20;
-// The least working set worth running with.
-constexpr std::uint64_t kMinimumWorkingBytes = std::uint64_t(1) << 20;
 constexpr int kAreaNeighbours = 64;  // EstimateAreaPerPoint's default
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -42,8 +37,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 // What the out-of-core render cannot do yet; empty when it can.
 std::string OutOfScope(std::span<const std::filesystem::path> inputs, const RenderRequest& r) {
-    if (inputs.size() != 1) return "one input file (merge them with lucent convert first)";
-    if (!io::CanStreamPointCloud(inputs[0])) return "PLY, LAS or LAZ input (lucent convert it to .las first)";
+    if (std::string input = OneStreamableInput(inputs); !input.empty()) return input;
     if (r.clip.Active()) return "no clip";
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
@@ -56,12 +50,6 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
 
 }  // namespace
 
-std::string Describe(const MemoryPlan& p) {
-    return fmt::format("memory: {} points, in core about {}, out of core at least {}, budget {}: {}", p.points,
-                       FormatBytes(p.inCoreBytes), FormatBytes(p.outOfCoreBytes), FormatBytes(p.budget),
-                       p.outOfCore ? "out of core" : "in core");
-}
-
 Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> inputs, const RenderRequest& r,
                                     std::uint64_t budget, bool force) {
     MemoryPlan plan;
@@ -72,18 +60,9 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
                                             : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
-    plan.outOfCoreBytes = 6 * plan.points + 16 * pixels + kFixedBytes + kMinimumWorkingBytes;
-    plan.outOfCore = force || plan.inCoreBytes > budget;
-    if (!plan.outOfCore) return plan;
-    if (plan.outOfCoreBytes > budget)
-        return Fail(fmt::format("memory: {} points at {}x{} need at least {} out of core (about {} in core); --memory is {}",
-                                plan.points, r.width, r.height, FormatBytes(plan.outOfCoreBytes),
-                                FormatBytes(plan.inCoreBytes), FormatBytes(budget)));
-    if (const std::string scope = OutOfScope(inputs, r); !scope.empty())
-        return Fail(fmt::format("memory: {} points need about {} in core, above --memory {}; rendering out of core "
-                                "takes {} today",
-                                plan.points, FormatBytes(plan.inCoreBytes), FormatBytes(budget), scope));
-    return plan;
+    plan.outOfCoreBytes = 6 * plan.points + 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
+    return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
+                            OutOfScope(inputs, r));
 }
 
 Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
@@ -153,7 +132,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     // The density estimate, tile by tile, when an opacity asks for it.
     const std::optional<double> target = r.inputOpacity.size() == 1 ? std::optional<double>(r.inputOpacity[0]) : r.opacity;
     const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
-    const std::uint64_t reserved = 6 * c.points + 16 * pixels + kFixedBytes;
+    const std::uint64_t reserved = 6 * c.points + 16 * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
     std::vector<float> area;
     spbr::PointSizeTally tally;
@@ -302,7 +281,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         return count;
     };
     // The area is gone by now: the groups have its 4 bytes per point too.
-    const std::uint64_t groupReserved = 2 * c.points + 16 * pixels + kFixedBytes;
+    const std::uint64_t groupReserved = 2 * c.points + 16 * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
     const std::uint64_t maxGroupPoints = std::max<std::uint64_t>(1, std::uint64_t(double(groupWorking) / kGroupPointBytes));
     int groups = 1;

@@ -25,17 +25,10 @@
 #include <string>
 
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/RenderPipeline.h"
 
 namespace lucent::pipelines {
-
-struct MemoryPlan {
-    std::uint64_t budget = 0;        // bytes of anonymous memory the job may take
-    std::uint64_t points = 0;        // in the inputs, from their headers
-    std::uint64_t inCoreBytes = 0;   // the in-core render's estimated peak
-    std::uint64_t outOfCoreBytes = 0;  // the least the out-of-core render needs
-    bool outOfCore = false;
-};
 
 // Decides in-core or out-of-core before anything is read (out of core when the
 // in-core estimate exceeds the budget, or `force`); fails (one line, before any work)
@@ -43,7 +36,6 @@ struct MemoryPlan {
 // are outside its scope.
 Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                     std::uint64_t budget, bool force = false);
-std::string Describe(const MemoryPlan& plan);
 
 Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job = {});
