@@ -40,7 +40,8 @@ EdgeRun Highlighted(PointCloud& cloud, double opacity) {
     auto f = pipelines::EnsureCurvature(cloud, 2, {});
     EXPECT_TRUE(f) << f.error();
     run.feature.assign(f->begin(), f->end());
-    run.area = spbr::EstimateAreaPerPoint(cloud, 64, 2);
+    const LargeVector<float> area = spbr::EstimateAreaPerPoint(cloud, 64, 2);
+    run.area.assign(area.begin(), area.end());
     std::vector<float> sorted = run.area;
     std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
     run.crossSection = 4.0 * double(sorted[sorted.size() / 2]);

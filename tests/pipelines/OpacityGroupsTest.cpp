@@ -178,7 +178,7 @@ TEST(OpacityPerInput, ReusesTheEstimateOfAGroupWhosePointsAreUnchanged) {
     ASSERT_EQ(prepared->areaGroups.size(), 2u);
     // m = -L_R ln(1 - A) a / s: plant a so that m = 2 exactly at A = 0.3 and 0.6.
     const double s = first->frame.crossSection;
-    std::vector<float>& area = prepared->areaPerPoint;
+    LargeVector<float>& area = prepared->areaPerPoint;
     std::fill(area.begin(), area.begin() + 20000, float(2.0 * s / (-32.0 * std::log(0.7))));
     std::fill(area.begin() + 20000, area.end(), float(2.0 * s / (-32.0 * std::log(0.4))));
     r.inputOpacity = {0.6, 0.3};  // the same two groups of points, their targets swapped

@@ -124,7 +124,7 @@ TEST(RenderPipeline, ReusesACachedDensityEstimate) {
     ASSERT_TRUE(cloud);
     auto first = PrepareRender(*cloud, r);
     ASSERT_TRUE(first);
-    std::vector<float>& area = cloud->areaPerPoint;
+    LargeVector<float>& area = cloud->areaPerPoint;
     ASSERT_EQ(area.size(), cloud->cloud.Size());
     auto fresh = PrepareCloud(Box(20000), r);
     EXPECT_EQ(PrepareRender(*fresh, r)->report.draws, first->report.draws);  // same as without a cache

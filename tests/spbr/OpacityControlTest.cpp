@@ -23,7 +23,7 @@ TEST(OpacityControl, AreaPerPointIsTheInverseDensity) {
     PointCloud cloud;
     AddHorizontalRect(cloud, 40000, 0, 10, 0, 10, 0.f, PackRgb(255, 255, 255), 1);  // 400 / m^2
     for (int neighbours : {64, 8}) {
-        const std::vector<float> area = EstimateAreaPerPoint(cloud, neighbours);
+        const LargeVector<float> area = EstimateAreaPerPoint(cloud, neighbours);
         // Away from the edges, where the neighbourhood is cut off.
         double sum = 0;
         std::size_t count = 0;

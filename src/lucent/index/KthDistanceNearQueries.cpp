@@ -44,7 +44,7 @@ std::uint64_t NearQueriesFilter::KeyOf(float x, float y, float z) const {
 }
 
 std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std::span<const std::uint32_t> queries,
-                                                   int k, double cell, int threads) {
+                                                   int k, double cell, int threads, const CancelToken* cancel) {
     if (queries.empty() || !(cell > 0) || !std::isfinite(cell)) return std::nullopt;
     const double inv = 1.0 / cell;
     const auto cellOf = [&](float v) { return std::floor(double(v) * inv); };
@@ -54,7 +54,9 @@ std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std:
     const NearQueriesFilter blocks(queryPoints, cell);
     if (!blocks.Valid()) return std::nullopt;
 
-    // The points in the blocks, slice by slice.
+    // The points in the blocks, slice by slice (polling `cancel` every 64k points: at
+    // 100M points this pass takes seconds).
+    constexpr std::size_t kPointsPerPoll = std::size_t(1) << 16;
     const std::size_t n = cloud.Size();
     std::vector<PointCloud> kept(std::size_t(std::max(threads, 1)));
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
@@ -62,10 +64,12 @@ std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std:
         PointCloud& mine = kept[t];
         const std::size_t begin = n * t / kept.size(), end = n * (t + 1) / kept.size();
         for (std::size_t i = begin; i < end; ++i) {
+            if ((i - begin) % kPointsPerPoll == 0 && IsCancelled(cancel)) break;
             if (blocks.Keeps(cloud.x[i], cloud.y[i], cloud.z[i]))
                 mine.x.push_back(cloud.x[i]), mine.y.push_back(cloud.y[i]), mine.z.push_back(cloud.z[i]);
         }
     }
+    if (IsCancelled(cancel)) return std::nullopt;
     PointCloud near;
     near.origin = cloud.origin;
     std::size_t total = 0;
@@ -77,19 +81,23 @@ std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std:
         near.z.insert(near.z.end(), part.z.begin(), part.z.end());
         part = PointCloud();
     }
-    auto grid = NeighbourGrid::Build(near, cell, threads);
-    if (!grid) return std::nullopt;
+    if (IsCancelled(cancel)) return std::nullopt;
+    auto grid = NeighbourGrid::Build(near, cell, threads, {}, cancel);
+    if (!grid || IsCancelled(cancel)) return std::nullopt;
 
     // Per query its distance, exact where the k-th neighbour lies within its block's reach
     // (less a margin for rounding); else +inf, with the reach as a lower bound.
     const float inf = std::numeric_limits<float>::infinity();
     std::vector<float> distance(queries.size());
     std::vector<double> lowerBound(queries.size(), std::numeric_limits<double>::infinity());
-#pragma omp parallel num_threads(threads)
+    bool skipped = false;
+#pragma omp parallel num_threads(threads) reduction(|| : skipped)
     {
         std::vector<Neighbour> found;
 #pragma omp for schedule(dynamic, 64)
         for (std::size_t j = 0; j < queries.size(); ++j) {
+            if (!skipped && j % 64 == 0) skipped = IsCancelled(cancel);
+            if (skipped) continue;
             const std::uint32_t q = queries[j];
             const float p[3] = {cloud.x[q], cloud.y[q], cloud.z[q]};
             double reach = std::numeric_limits<double>::infinity();
@@ -104,6 +112,7 @@ std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std:
             else distance[j] = inf, lowerBound[j] = reach;
         }
     }
+    if (skipped) return std::nullopt;
     const auto middle = distance.begin() + std::ptrdiff_t((distance.size() - 1) / 2);
     std::nth_element(distance.begin(), middle, distance.end());
     const double median = double(*middle);

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "lucent/core/Cancel.h"
 #include "lucent/core/PointCloud.h"
 
 namespace lucent::index {
@@ -57,8 +58,9 @@ private:
 // Median over `queries` (indices of finite points) of the distance to the k-th nearest
 // other finite point, in float as NeighbourGrid::KnnQuery computes it; blocks of cells of
 // side `cell` (about the expected distance). nullopt where that cell size does not
-// settle it (far too small, or more than 2^20 cells across the queries on an axis).
+// settle it (far too small, or more than 2^20 cells across the queries on an axis), and
+// once `cancel` is seen (polled between its passes and per 64 queries).
 std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std::span<const std::uint32_t> queries,
-                                                   int k, double cell, int threads);
+                                                   int k, double cell, int threads, const CancelToken* cancel = nullptr);
 
 }  // namespace lucent::index

@@ -421,7 +421,7 @@ double DefaultRadius(const PointCloud& cloud, std::uint64_t seed, int threads, c
     if (finite > kDefaultRadiusSamples) {
         // Only the points around the sample, not a grid of every point; the same answer.
         const std::vector<std::uint32_t> sample = DefaultRadiusSample(cloud, finite, seed);
-        if (const auto median = MedianKthDistanceNearQueries(cloud, sample, kDefaultRadiusNeighbour, 2 * cellSize, threads))
+        if (const auto median = MedianKthDistanceNearQueries(cloud, sample, kDefaultRadiusNeighbour, 2 * cellSize, threads, cancel))
             return *median;
         if (IsCancelled(cancel)) return 0;
     }

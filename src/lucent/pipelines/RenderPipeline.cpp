@@ -115,7 +115,7 @@ Result<void> EstimateAreaOfGroups(PreparedCloud& prepared, const OpacityGroups& 
                                   const JobControl& job) {
     const PointCloud& cloud = prepared.cloud;
     const std::size_t n = cloud.Size();
-    std::vector<float>& area = prepared.areaPerPoint;
+    LargeVector<float>& area = prepared.areaPerPoint;
     std::vector<std::pair<std::size_t, std::uint64_t>> keys;
     const std::vector<std::uint64_t> hash =
         groups.groupOfPoint.empty() ? std::vector<std::uint64_t>(1, 0) : IdHashOfGroups(groups.groupOfPoint, groups.target.size());
@@ -126,7 +126,9 @@ Result<void> EstimateAreaOfGroups(PreparedCloud& prepared, const OpacityGroups& 
         const auto& known = prepared.areaGroups;
         estimate[g] = area.size() != n || std::find(known.begin(), known.end(), keys.back()) == known.end();
     }
-    if (area.size() != n) area.assign(n, 0.f);
+    // (One group of every point: the estimate below replaces the whole vector, so a fill
+    // here would only touch 4 bytes per point of fresh memory for nothing.)
+    if (area.size() != n && !groups.groupOfPoint.empty()) area.assign(n, 0.f);
     prepared.areaGroups.clear();  // until every group is estimated
     for (std::size_t g = 0; g < groups.target.size(); ++g) {
         if (!estimate[g]) continue;
@@ -143,7 +145,7 @@ Result<void> EstimateAreaOfGroups(PreparedCloud& prepared, const OpacityGroups& 
                 ids.push_back(i);
                 members.x.push_back(cloud.x[i]), members.y.push_back(cloud.y[i]), members.z.push_back(cloud.z[i]);
             }
-            const std::vector<float> own = spbr::EstimateAreaPerPoint(members, 64, r.threads, job.progress, job.cancel);
+            const LargeVector<float> own = spbr::EstimateAreaPerPoint(members, 64, r.threads, job.progress, job.cancel);
             for (std::size_t k = 0; k < ids.size(); ++k) area[ids[k]] = own[k];
         }
         LUCENT_TRY(Cancelled(job));
@@ -175,7 +177,7 @@ Result<Targets> TargetsOf(PreparedCloud& prepared, const RenderRequest& r, const
     t.needsArea = std::any_of(t.groups.target.begin(), t.groups.target.end(), hasOpacity);
     if (!t.needsArea) return t;
     LUCENT_TRY(EstimateAreaOfGroups(prepared, t.groups, r, job));
-    const std::vector<float>& area = prepared.areaPerPoint;
+    const LargeVector<float>& area = prepared.areaPerPoint;
     if (t.single) {
         t.noSurface = std::all_of(area.begin(), area.end(), [](float a) { return !(a > 0); });
     } else {

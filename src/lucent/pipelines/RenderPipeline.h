@@ -23,6 +23,7 @@
 #include "lucent/core/Cancel.h"
 #include "lucent/core/Colourize.h"
 #include "lucent/core/Image.h"
+#include "lucent/core/LargeVector.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
@@ -157,7 +158,7 @@ struct PreparedCloud {
     Eigen::Vector3d up{0, 0, 1};
     std::optional<analysis::SceneOrientations> orientations;
     std::vector<std::size_t> inputEnds;  // as given, less the points dropped
-    std::vector<float> areaPerPoint;     // the density estimate for opacity control, once computed
+    LargeVector<float> areaPerPoint;     // the density estimate for opacity control, once computed
     // The groups of points (of one target opacity) it was estimated within, each as
     // (points, sum of Mix64 of their global ids); every point: (Size(), 0).
     std::vector<std::pair<std::size_t, std::uint64_t>> areaGroups;

@@ -52,10 +52,10 @@ CellAreaEstimate EstimateCellArea(const index::NeighbourGrid& grid, const PointC
     return e;
 }
 
-std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
+LargeVector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
                                         const ProgressFn& progress, const CancelToken* cancel) {
     const std::size_t n = cloud.Size();
-    std::vector<float> area(n, 0.f);
+    LargeVector<float> area(n, 0.f);
     if (n < 2 || IsCancelled(cancel)) return area;
     const int threadCount = threads > 0 ? threads : omp_get_max_threads();
     ReportProgress(progress, "estimating point density", 0.0);

@@ -32,6 +32,7 @@
 
 #include "lucent/camera/Camera.h"
 #include "lucent/core/Cancel.h"
+#include "lucent/core/LargeVector.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
@@ -45,7 +46,9 @@ namespace lucent::spbr {
 // `cancel` is polled between stages (DefaultRadius and the grid builds check it between
 // their passes) and once per 1024 grid cells; once it is seen the call returns early,
 // and the values are then unspecified: callers check the token (IsCancelled).
-std::vector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 64, int threads = 0,
+// The values live in LargeVector memory: at 100M points this is 400 MB, taken from the
+// pages the grid build just freed rather than fresh ones.
+LargeVector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours = 64, int threads = 0,
                                         const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
 
 // EstimateAreaPerPoint in steps, for a cloud seen in parts (tiles with halos): the
