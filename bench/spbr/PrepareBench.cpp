@@ -69,6 +69,14 @@ void BM_AreaPerPoint(benchmark::State& state) {
     const Prepared& p = PreparedOf(std::size_t(state.range(0)));
     for (auto _ : state) benchmark::DoNotOptimize(spbr::EstimateAreaPerPoint(p.cloud).data());
     state.SetItemsProcessed(state.iterations() * state.range(0));
+    // How the estimate splits: cells, and those sparse enough for the 16-nearest fallback.
+    auto grid = index::NeighbourGrid::Build(p.cloud, p.areaRadius);
+    std::size_t fallbacks = 0;
+    std::vector<index::Neighbour> found;
+    for (std::size_t c = 0; c < grid->CellCount(); ++c)
+        fallbacks += spbr::EstimateCellArea(*grid, p.cloud, c, p.areaRadius, found).nearest != 0;
+    state.counters["cells"] = double(grid->CellCount());
+    state.counters["fallbacks"] = double(fallbacks);
 }
 
 void BM_SplatBuffer(benchmark::State& state) {

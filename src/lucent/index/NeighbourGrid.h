@@ -108,6 +108,12 @@ public:
     // steps Morton codes, cheaper than encoding each cell.
     template <class F>
     void ForEachCellAround(std::size_t cell, int reach, F&& visit) const {
+        ForEachCellAround(cell, reach, [](int, int, int) { return true; }, visit);
+    }
+    // The same, looking up only the cells at offsets for which wanted(dx, dy, dz) holds
+    // (the lookup is most of the cost of an empty or far cell).
+    template <class W, class F>
+    void ForEachCellAround(std::size_t cell, int reach, W&& wanted, F&& visit) const {
         const CellCoord coord = Coord(cell);
         std::uint64_t keyZ = CellKey(cell);
         for (int i = 0; i < reach; ++i) keyZ = MortonStep(keyZ, 2, -1);
@@ -120,7 +126,7 @@ public:
                 std::uint64_t key = keyY;
                 for (int i = 0; i < reach; ++i) key = MortonStep(key, 0, -1);
                 for (int dx = -reach; dx <= reach; ++dx, key = MortonStep(key, 0, +1)) {
-                    if (unsigned(coord.x + dx) >= unsigned(cellsPerAxis_.x)) continue;
+                    if (unsigned(coord.x + dx) >= unsigned(cellsPerAxis_.x) || !wanted(dx, dy, dz)) continue;
                     if (const std::int64_t other = FindCellByKey(key); other >= 0) visit(std::size_t(other), dx, dy, dz);
                 }
             }
