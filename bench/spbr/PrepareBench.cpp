@@ -23,7 +23,7 @@ struct Prepared {
     PointCloud cloud;
     double areaRadius = 0;
     LargeVector<float> area;
-    std::vector<std::uint16_t> multiplicity;
+    LargeVector<std::uint16_t> multiplicity;
 };
 
 const Prepared& PreparedOf(std::size_t points) {

@@ -47,7 +47,8 @@ EdgeRun Highlighted(PointCloud& cloud, double opacity) {
     run.crossSection = 4.0 * double(sorted[sorted.size() / 2]);
     spbr::OpacityOptions o;
     o.opacity = opacity, o.crossSection = run.crossSection, o.repeat = kRepeat;
-    run.m = spbr::MultiplicitiesForOpacity(run.area, o)->perPoint;
+    const LargeVector<std::uint16_t> m = spbr::MultiplicitiesForOpacity(run.area, o)->perPoint;
+    run.m.assign(m.begin(), m.end());
     spbr::EdgeHighlight edges;
     edges.enabled = true;
     spbr::RaiseEdgeMultiplicities(run.m, run.feature, edges, kRepeat, 1);

@@ -108,7 +108,7 @@ TEST(PaperTables, Table2HoldsPixelByPixelOverAPhoto) {
         Eigen::Vector3f light;
         double k;  // K: C = (K C_org + (1 - K) C_bg) at alpha 1; at alpha 0.5 half of it, half C_bg
     };
-    for (const Row row : {Row{kLightParallel, 1.0}, Row{kLightHalf, 0.5}, Row{kLightPerpendicular, 0.0}}) {
+    for (const Row& row : {Row{kLightParallel, 1.0}, Row{kLightHalf, 0.5}, Row{kLightPerpendicular, 0.0}}) {
         const ImageRGB a = RenderPlane(0.5, row.light, black).image, w = RenderPlane(0.5, row.light, white).image;
         const ImageRGB p = RenderPlane(0.5, row.light, black, 1.f, 0.f, kRepeat, photo).image;
         double worst = 0;
@@ -119,7 +119,9 @@ TEST(PaperTables, Table2HoldsPixelByPixelOverAPhoto) {
                     const double bg = photo->At(x, y)[ch];
                     const double affine = a.At(x, y)[ch] + (w.At(x, y)[ch] - a.At(x, y)[ch]) * bg;
                     worst = std::max(worst, std::abs(p.At(x, y)[ch] - affine));
-                    if (row.k == 0.0) EXPECT_EQ(p.At(x, y)[ch], photo->At(x, y)[ch]);  // K = 0: the photo itself
+                    if (row.k == 0.0) {
+                        EXPECT_EQ(p.At(x, y)[ch], photo->At(x, y)[ch]);  // K = 0: the photo itself
+                    }
                     const bool inner = x >= kInnerLo && x < kInnerHi && y >= kInnerLo && y < kInnerHi;
                     const double tableRow = 0.5 * (row.k * kOrg[ch] + (1 - row.k) * bg) + 0.5 * bg;
                     if (inner) residual[ch] += p.At(x, y)[ch] - tableRow;

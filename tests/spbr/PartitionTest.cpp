@@ -40,7 +40,7 @@ std::vector<std::uint16_t> Multiplicities(const PointCloud& cloud, double crossS
     o.opacity = 0.6, o.crossSection = crossSection, o.repeat = kRepeat, o.seed = kSeed;
     auto m = MultiplicitiesForOpacity(EstimateAreaPerPoint(cloud), o);
     EXPECT_TRUE(m.has_value());
-    return m->perPoint;
+    return {m->perPoint.begin(), m->perPoint.end()};
 }
 
 FrameSettings Frame(bool orthographic) {

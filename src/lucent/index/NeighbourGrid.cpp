@@ -116,34 +116,26 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     const CellCoord cellsPerAxis = grid.cellsPerAxis_;
     const int keyBits = 3 * std::max({BitsFor(cellsPerAxis.x), BitsFor(cellsPerAxis.y), BitsFor(cellsPerAxis.z), 1});
 
-    // Morton keys of the finite points, in input order, and each point's position within
-    // its cell quantised to 16 bits per axis (packed, by input index), from one pass over
-    // the columns: both come from the same t = (p - min) / cell.
+    // Morton keys of the finite points, in input order.
     std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> keys(indexed);
     std::vector<std::uint32_t, HugePageAllocator<std::uint32_t>> order(indexed);
-    LargeVector<std::uint64_t> packed(n);
-    const double lastCell[3] = {double(cellsPerAxis.x - 1), double(cellsPerAxis.y - 1), double(cellsPerAxis.z - 1)};
+    const auto cellOf = [&](std::size_t i) {
+        CellCoord c = grid.CellOf({cloud.x[i], cloud.y[i], cloud.z[i]});
+        // The largest coordinate may round onto the far boundary.
+        c.x = std::clamp(c.x, 0, cellsPerAxis.x - 1);
+        c.y = std::clamp(c.y, 0, cellsPerAxis.y - 1);
+        c.z = std::clamp(c.z, 0, cellsPerAxis.z - 1);
+        return c;
+    };
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int slice = 0; slice < threads; ++slice) {
         const std::size_t t = std::size_t(slice);
         const std::size_t begin = n * t / std::size_t(threads), end = n * (t + 1) / std::size_t(threads);
         std::size_t k = finiteInChunk[t];
         for (std::size_t i = begin; i < end; ++i) {
-            const float p[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
-            if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) continue;  // left out of the grid
-            std::uint64_t cell[3], q = 0;
-            for (int a = 0; a < 3; ++a) {
-                // The cell as CellOf gives it, clamped to the grid (the largest coordinate
-                // may round onto the far boundary; a frame may leave points outside).
-                const double u = (double(p[a]) - grid.min_[a]) * invCell;
-                const double c = std::clamp(std::floor(u), 0.0, lastCell[a]);
-                cell[a] = std::uint64_t(c);
-                q |= std::uint64_t(std::clamp(std::floor((u - c) * double(kQuantSteps)), 0.0, double(kQuantSteps) - 1))
-                     << (16 * a);
-            }
-            keys[k] = MortonCode3(cell[0], cell[1], cell[2]);
+            if (!(std::isfinite(cloud.x[i]) && std::isfinite(cloud.y[i]) && std::isfinite(cloud.z[i]))) continue;
+            keys[k] = Morton(cellOf(i));
             order[k] = std::uint32_t(i);
-            packed[i] = q;
             ++k;
         }
     }
@@ -199,8 +191,29 @@ Result<NeighbourGrid> NeighbourGrid::Build(const PointCloud& cloud, double cellS
     if (IsCancelled(cancel)) return Fail("cancelled");
     ReportProgress(progress, stage, 0.7);
 
-    // Quantised positions gathered in sorted order, one read per point (reading the three
-    // columns there waited on three; scattering needed the inverse order first).
+    // Quantised positions within each cell: packed per point in input order (reading the
+    // columns front to back), then gathered in sorted order, one read per point (reading
+    // the three columns there waited on three; scattering needed the inverse order first).
+    LargeVector<std::uint64_t> packed(n);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        // The cell as its key was made (CellOf, clamped to the grid), inline.
+        const float p[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
+        const std::int32_t last[3] = {cellsPerAxis.x - 1, cellsPerAxis.y - 1, cellsPerAxis.z - 1};
+        std::uint64_t q = 0;
+        if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {  // left out of the grid
+            packed[i] = 0;
+            continue;
+        }
+        for (int a = 0; a < 3; ++a) {
+            const double t = (double(p[a]) - grid.min_[a]) * invCell;
+            const double cell = std::clamp(std::floor(t), 0.0, double(last[a]));
+            const double u = t - cell;
+            q |= std::uint64_t(std::clamp(std::floor(u * double(kQuantSteps)), 0.0, double(kQuantSteps) - 1)) << (16 * a);
+        }
+        packed[i] = q;
+    }
+    if (IsCancelled(cancel)) return Fail("cancelled");
     grid.qx_.resize(indexed), grid.qy_.resize(indexed), grid.qz_.resize(indexed);
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (std::size_t s = 0; s < indexed; ++s) {

@@ -13,6 +13,8 @@
 
 #include <sys/mman.h>
 
+#include <omp.h>
+
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/PlyFormat.h"
 
@@ -523,11 +525,16 @@ Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const
         ResizeColumns(cloud, layout, n);
         if (n > 0) ChooseOrigin(p, swap, layout, cloud);
         const CommonLayout common = DetectCommonLayout(layout, swap);
-        for (std::size_t first = 0; first < n; first += block) {
-            const std::size_t count = std::min(block, n - first);
+        // Blocks decode on every thread (each writes its own rows); the progress bar
+        // follows the first thread's blocks.
+        const std::size_t blocks = (n + block - 1) / block;
+#pragma omp parallel for schedule(dynamic, 4)
+        for (std::size_t b = 0; b < blocks; ++b) {
+            const std::size_t first = b * block, count = std::min(block, n - first);
             DecodeBlock(p + first * stride, stride, count, swap, layout, common, cloud, first);
-            progress(p + (first + count) * stride);
+            if (omp_get_thread_num() == 0) progress(p + (first + count) * stride);
         }
+        progress(p + n * stride);
         return {};
     }
     // Records with lists: copy each record's scalars into a compact block, then decode

@@ -223,7 +223,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         auto m = spbr::MultiplicitiesForOpacity(area, o);
         if (!m) return Fail(m.error());
         report.meanMultiplicity = m->mean;
-        multiplicity = std::move(m->perPoint);
+        multiplicity.assign(m->perPoint.begin(), m->perPoint.end());
         std::vector<float>().swap(area);
     } else {
         multiplicity.assign(std::size_t(c.points), 1);

@@ -191,23 +191,23 @@ Result<Targets> TargetsOf(PreparedCloud& prepared, const RenderRequest& r, const
 // The multiplicity of every point (empty: each drawn once) for the request's targets.
 // pointSizeGiven: the side is the user's (under auto the point size note has said how
 // much area stays short of the target).
-Result<std::vector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepared, const Targets& t,
+Result<LargeVector<std::uint16_t>> MultiplicitiesOf(const PreparedCloud& prepared, const Targets& t,
                                                   const RenderRequest& r, double crossSection, bool pointSizeGiven,
                                                   const JobControl& job, RenderReport& report) {
     const PointCloud& cloud = prepared.cloud;
     const OpacityGroups& groups = t.groups;
-    if (t.single && !groups.target[0]) return std::vector<std::uint16_t>();
+    if (t.single && !groups.target[0]) return LargeVector<std::uint16_t>();
     if (t.single && *groups.target[0] == 0.0) {
         report.meanMultiplicity = 0;
-        return std::vector<std::uint16_t>(cloud.Size(), 0);
+        return LargeVector<std::uint16_t>(cloud.Size(), 0);
     }
     if (t.noSurface) {
         // Drawn once, a point would show in 1 of L_R subsets, nearly black; drawn in
         // every subset it shows at full colour.
         job.Warn(fmt::format("no surface around the points ({} in one place): each is drawn in every subset, opaque",
                              cloud.Size()));
-        if (t.single) return std::vector<std::uint16_t>(cloud.Size(), std::uint16_t(r.repeat));
-        std::vector<std::uint16_t> m(cloud.Size());
+        if (t.single) return LargeVector<std::uint16_t>(cloud.Size(), std::uint16_t(r.repeat));
+        LargeVector<std::uint16_t> m(cloud.Size());
         for (std::size_t i = 0; i < m.size(); ++i) {
             const std::optional<double>& target = groups.target[groups.groupOfPoint[i]];
             m[i] = !target ? std::uint16_t(1) : *target == 0.0 ? std::uint16_t(0) : std::uint16_t(r.repeat);
@@ -523,10 +523,17 @@ Result<std::optional<PhotoBackground>> LoadPhotoOf(const RenderRequest& r) {
     return std::optional<PhotoBackground>(std::move(*photo));
 }
 
+// What PrepareRenderOver leaves in the prepared cloud: everything another render of it
+// reuses (a viewer, an animation), or only what this one needs (a single render drops
+// the density estimate before the splat buffer takes its memory: 4 bytes per point less
+// at the peak).
+enum class Reuse { Keep, OneRender };
+
 // PrepareRender with the request's photo already read (RenderCloud reads it first, so a
 // bad photo fails before the cloud is prepared).
 Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRequest& request, const JobControl& job,
-                                         const std::optional<PhotoBackground>& photo, SubsetShare share = {}) {
+                                         const std::optional<PhotoBackground>& photo, SubsetShare share = {},
+                                         Reuse reuse = Reuse::Keep) {
     const auto start = std::chrono::steady_clock::now();
     std::span<const float> feature;
     if (request.edges.enabled) {  // first: it may add the curvature column to the cloud
@@ -587,6 +594,10 @@ Result<PreparedRender> PrepareRenderOver(PreparedCloud& prepared, const RenderRe
     const bool sizeGiven = r.pointSizePx.has_value() || r.crossSection.has_value();
     auto multiplicity = MultiplicitiesOf(prepared, *targets, r, frame.crossSection, sizeGiven, job, report);
     if (!multiplicity) return Fail(multiplicity.error());  // not LUCENT_TRY: it would copy
+    if (reuse == Reuse::OneRender) {
+        LargeVector<float>().swap(prepared.areaPerPoint);  // its pages go to the splat buffer
+        prepared.areaGroups.clear();
+    }
     spbr::SplatBufferPart part;
     part.ids = prepared.globalIds;
     part.subsetBegin = share.begin, part.subsetEnd = share.end;
@@ -680,7 +691,7 @@ Result<RenderResult> RenderCloud(PointCloud cloud, const RenderRequest& r, const
 #endif
     auto preparedCloud = PrepareCloud(std::move(cloud), r, job, std::move(inputEnds));
     if (!preparedCloud) return Fail(preparedCloud.error());  // not LUCENT_TRY: it would copy
-    auto prepared = PrepareRenderOver(*preparedCloud, r, job, *photo);
+    auto prepared = PrepareRenderOver(*preparedCloud, r, job, *photo, {}, Reuse::OneRender);
     if (!prepared) return Fail(prepared.error());  // not LUCENT_TRY: it would copy
     *preparedCloud = PreparedCloud();  // the buffer holds everything the renderer reads
     RenderResult result;

@@ -75,7 +75,7 @@ struct OpacityOptions {
 };
 
 struct Multiplicities {
-    std::vector<std::uint16_t> perPoint;  // in [0, L_R]
+    LargeVector<std::uint16_t> perPoint;  // in [0, L_R]; pages recycled from the density grid
     std::size_t capped = 0;               // points that wanted more than L_R subsets
     double mean = 0;                      // mean of the unrounded m
 };

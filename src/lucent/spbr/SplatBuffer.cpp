@@ -123,17 +123,14 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         const int g = groupOfMultiplicity[std::size_t(multiplicityOf(i))];
         return g < 0 ? bucketCount : std::size_t(g) * lr + firstSubsetOf(i);
     };
-    LargeVector<std::uint32_t> bucketOfPoint(n);
+    // The bucket is computed again where it is needed rather than kept: a hash per point
+    // costs less than 4 bytes per point of memory at the peak (fresh pages, first touch).
     for (auto& counts : perThread) counts.assign(bucketCount + 1, 0);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
         auto& counts = perThread[std::size_t(t)];
         const auto [begin, end] = sliceOf(t);
-        for (std::size_t i = begin; i < end; ++i) {
-            const std::size_t b = bucketOf(i);
-            bucketOfPoint[i] = std::uint32_t(b);
-            ++counts[b];
-        }
+        for (std::size_t i = begin; i < end; ++i) ++counts[bucketOf(i)];
     }
     std::vector<std::size_t> bucketStart(bucketCount + 1, 0);
     for (const auto& counts : perThread)
@@ -166,8 +163,9 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     std::size_t largestBucket = 0;
     for (std::size_t b = 0; b < bucketCount; ++b) largestBucket = std::max(largestBucket, bucketStart[b + 1] - bucketStart[b]);
     // Per bucket, each thread sorts in its own scratch of 52 bytes per point of the largest
-    // bucket; allowed up to 4 bytes per stored point in all (so the peak stays that of the
-    // splats and the bucket of each point), else one sort of every stored point.
+    // bucket; allowed up to 4 bytes per stored point in all (so the peak stays below that
+    // of the splats plus a 4-byte bucket per point, the global sort's), else one sort of
+    // every stored point.
     const std::size_t scratchPerPoint = 2 * sizeof(std::uint64_t) + 2 * sizeof(std::uint32_t) + sizeof(Splat);
     const bool perBucket = largestBucket <= kSmallBucket ||
                            largestBucket * scratchPerPoint * std::size_t(threads) <= 4 * stored;
@@ -187,12 +185,11 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
             auto& at = perThread[std::size_t(t)];
             const auto [begin, end] = sliceOf(t);
             for (std::size_t i = begin; i < end; ++i) {
-                const std::uint32_t b = bucketOfPoint[i];
+                const std::size_t b = bucketOf(i);
                 if (b == bucketCount) continue;
                 buffer.splats[at[b]++] = splatOf(i);
             }
         }
-        LargeVector<std::uint32_t>().swap(bucketOfPoint);
         if (cancelled()) return SplatBuffer{};
         ReportProgress(progress, "ordering points", 0.6);
         // Each bucket sorted by Morton code, stably (its points are in input order).
@@ -239,9 +236,10 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
             const auto [begin, end] = sliceOf(t);
             std::size_t k = storedBefore[std::size_t(t)];
             for (std::size_t i = begin; i < end; ++i) {
-                if (bucketOfPoint[i] == bucketCount) continue;
+                const std::size_t b = bucketOf(i);
+                if (b == bucketCount) continue;
                 order[k] = std::uint32_t(i);
-                keys[k] = (oneKey ? std::uint64_t(bucketOfPoint[i]) << MortonOfPosition::kBits : 0) |
+                keys[k] = (oneKey ? std::uint64_t(b) << MortonOfPosition::kBits : 0) |
                           morton(cloud.x[i], cloud.y[i], cloud.z[i]);
                 ++k;
             }
@@ -251,10 +249,9 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         if (!oneKey) {
             if (cancelled()) return SplatBuffer{};
 #pragma omp parallel for schedule(static) num_threads(threads)
-            for (std::size_t k = 0; k < stored; ++k) keys[k] = bucketOfPoint[order[k]];
+            for (std::size_t k = 0; k < stored; ++k) keys[k] = bucketOf(order[k]);
             RadixSortPairs(keys, order, bucketBits, threads);
         }
-        LargeVector<std::uint32_t>().swap(bucketOfPoint);
         LargeVector<std::uint64_t>().swap(keys);
         if (cancelled()) return SplatBuffer{};
         ReportProgress(progress, "ordering points", 0.8);
