@@ -7,7 +7,9 @@
 #               density and opacity 0.25, with the ratio per draw (LUCENT_BENCH_SIZE)
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
 #               peak RSS per stage via /usr/bin/time, then the preparation stage by stage
-#               (sizes: E2E_POINTS, default 10000000)
+#               (sizes: E2E_POINTS, default 10000000); then each preparation step in memory
+#               (bench/spbr/PrepareBench: default radius, density grid and estimate with its
+#               cell and sparse-fallback counts, splat buffer; median of 3)
 #   out-of-core lucent generate (streamed) -> render in core and with --memory 2G (out of
 #               core), 1920x1080 L_R=100, default opacity: time, peak RSS, the out-of-core
 #               run's peak anonymous memory, its ratio to in core, the images cmp'd
@@ -144,6 +146,9 @@ if [[ $what == render-e2e || $what == all ]]; then
     echo "-- stage by stage (wall and process CPU seconds), opacity 0.25"
     build/bench/pipelines/lucent_prepare_stages_bench "$ply"
   done
+  echo "-- the preparation's steps in memory (default radius, density grid, whole density estimate, splat buffer)"
+  LUCENT_BENCH_POINTS=${E2E_POINTS:-10000000} build/bench/spbr/lucent_prepare_bench --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true 2>&1 | grep -E "median|^Run|Load"
 fi
 
 if [[ $what == laz || $what == all ]]; then
