@@ -110,9 +110,11 @@ std::uint64_t EstimatePointCount(std::span<const std::filesystem::path> inputs) 
 }
 
 std::uint64_t InCoreRenderBytes(std::uint64_t points, std::uint64_t pixels, bool estimatesNormals) {
-    // 65.9 bytes per point measured at 100M points with normals (bench/run.sh render);
-    // estimating the normals adds their grid and eigen pass (about 14 more).
-    const double perPoint = estimatesNormals ? 80.0 : 66.0;
+    // 58.7 bytes per point measured at 100M points with normals at opacity 0.25, 58.2 at
+    // natural density (bench/run.sh render-e2e), so 60 with a margin; estimating the
+    // normals adds their grid and eigen pass (about 14 more; 80 kept from before the
+    // render's peak fell by 8 B/point).
+    const double perPoint = estimatesNormals ? 80.0 : 60.0;
     return std::uint64_t(perPoint * double(points)) + 16 * pixels + (std::uint64_t(32) << 20);
 }
 

@@ -35,7 +35,7 @@ std::uint64_t EstimatePointCount(std::span<const std::filesystem::path> inputs);
 
 // The in-core render's peak for `points` at `pixels`: the cloud's columns, the density
 // estimate and its grid, the multiplicities and the splat buffer, measured on the
-// generated building (about 66 bytes per point with normals), plus 16 bytes per pixel.
+// generated building (about 60 bytes per point with normals), plus 16 bytes per pixel.
 std::uint64_t InCoreRenderBytes(std::uint64_t points, std::uint64_t pixels, bool estimatesNormals);
 // The in-core peak of `normals` (and of `planes` when it estimates them): the columns
 // read (about 28 bytes), the grid and its sort (34), the normals and curvature (16).
