@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -52,6 +53,56 @@ CellAreaEstimate EstimateCellArea(const index::NeighbourGrid& grid, const PointC
     return e;
 }
 
+namespace {
+
+// area[i] = cellArea[cell of point i] for every indexed point. Writing in the grid's
+// (cell) order would store to a random place per point, a cache miss each (90% of the
+// count stage's own time at 100M points); instead the (point, value) pairs are first
+// binned by blocks of 64k consecutive points (one write stream per block), then each
+// block is written where its 256 KB of values stay in cache.
+void WriteCellValuesToPoints(const index::NeighbourGrid& grid, std::span<const float> cellArea, std::span<float> area,
+                             int threads) {
+    constexpr int kBlockBits = 16;
+    const std::size_t cells = grid.CellCount(), blocks = (area.size() >> kBlockBits) + 1;
+    const std::span<const std::uint32_t> original = grid.SortedToOriginal();
+    // Thread t bins cells [cells t / T, cells (t + 1) / T): counts first, then places.
+    std::vector<std::vector<std::size_t>> at(std::size_t(threads), std::vector<std::size_t>(blocks, 0));
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+        auto& count = at[std::size_t(t)];
+        const std::size_t first = grid.CellBegin(cells * std::size_t(t) / std::size_t(threads));
+        const std::size_t last = grid.CellBegin(cells * std::size_t(t + 1) / std::size_t(threads));
+        for (std::size_t s = first; s < last; ++s) ++count[original[s] >> kBlockBits];
+    }
+    std::vector<std::size_t> blockStart(blocks + 1, 0);
+    for (std::size_t b = 0, next = 0; b < blocks; ++b) {
+        blockStart[b] = next;
+        for (auto& count : at) {
+            const std::size_t k = count[b];
+            count[b] = next;
+            next += k;
+        }
+        blockStart[b + 1] = next;
+    }
+    LargeVector<std::uint64_t> binned(original.size());  // point << 32 | the value's bits
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+        auto& place = at[std::size_t(t)];
+        const std::size_t c0 = cells * std::size_t(t) / std::size_t(threads), c1 = cells * std::size_t(t + 1) / std::size_t(threads);
+        for (std::size_t c = c0; c < c1; ++c) {
+            const std::uint64_t value = std::bit_cast<std::uint32_t>(cellArea[c]);
+            for (std::uint32_t s = grid.CellBegin(c); s < grid.CellBegin(c + 1); ++s)
+                binned[place[original[s] >> kBlockBits]++] = std::uint64_t(original[s]) << 32 | value;
+        }
+    }
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+    for (std::size_t b = 0; b < blocks; ++b)
+        for (std::size_t k = blockStart[b]; k < blockStart[b + 1]; ++k)
+            area[binned[k] >> 32] = std::bit_cast<float>(std::uint32_t(binned[k]));
+}
+
+}  // namespace
+
 LargeVector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours, int threads,
                                         const ProgressFn& progress, const CancelToken* cancel) {
     const std::size_t n = cloud.Size();
@@ -70,6 +121,7 @@ LargeVector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     std::atomic<std::size_t> done{0};
     constexpr std::size_t kChunkCells = 1024;  // the schedule's chunk: a chunk starts at a multiple
     bool skipped = false;
+    LargeVector<float> cellArea(cells);
 #pragma omp parallel num_threads(threadCount) reduction(|| : skipped)
     {
         std::vector<index::Neighbour> found;
@@ -77,16 +129,16 @@ LargeVector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
         for (std::size_t c = 0; c < cells; ++c) {
             if (!skipped && c % kChunkCells == 0) skipped = IsCancelled(cancel);
             if (skipped) continue;
-            const float a = EstimateCellArea(*grid, cloud, c, radius, found).area;
-            for (std::uint32_t s = grid->CellBegin(c); s < grid->CellBegin(c + 1); ++s) area[grid->OriginalIndex(s)] = a;
+            cellArea[c] = EstimateCellArea(*grid, cloud, c, radius, found).area;
             if ((c & 0xFFF) == 0) {
                 done += 0x1000;
                 if (progress && omp_get_thread_num() == 0)
-                    progress("estimating point density", 0.2 + 0.8 * double(done.load()) / double(cells));
+                    progress("estimating point density", 0.2 + 0.7 * double(done.load()) / double(cells));
             }
         }
     }
     if (skipped) return area;
+    WriteCellValuesToPoints(*grid, cellArea, area, threadCount);
     ReportProgress(progress, "estimating point density", 1.0);
     return area;
 }
