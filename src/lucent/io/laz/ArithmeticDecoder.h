@@ -11,6 +11,7 @@
 // Not thread safe; one decoder per chunk being decoded.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 
 #include "lucent/io/laz/ArithmeticModel.h"
@@ -43,51 +44,41 @@ public:
             value_ -= x;
             length_ -= x;
         }
-        if (length_ < kMinLength) Renormalise();
+        Renormalise();
         m.Count(bit);
         return bit;
     }
 
     std::uint32_t DecodeSymbol(SymbolModel& m) {
-        std::uint32_t symbol, x, y = length_;
         const std::uint32_t* dist = m.distribution_.data();
-        if (m.tableSize_ != 0) {
-            const std::uint32_t dv = value_ / (length_ >>= kSymbolLengthShift);
-            // dv may pass 2^15 by up to 2^15 / 2^9 (length's remainder below the shift):
-            // that is the last symbol, which the table's last slots name. Far beyond, the
-            // value has left the interval: a corrupt stream.
-            std::uint32_t t = dv >> m.tableShift_;
-            if (t > m.tableSize_) {
-                if (dv >= (2u << kSymbolLengthShift)) failed_ = true;
-                t = m.tableSize_;
-            }
-            symbol = m.decoderTable_[t];
-            std::uint32_t n = m.decoderTable_[t + 1] + 1;
-            while (n > symbol + 1) {
-                const std::uint32_t k = (symbol + n) >> 1;
-                if (dist[k] > dv) n = k; else symbol = k;
-            }
-            x = dist[symbol] * length_;
-            if (symbol != m.lastSymbol_) y = dist[symbol + 1] * length_;
-        } else {
-            x = symbol = 0;
-            length_ >>= kSymbolLengthShift;
-            std::uint32_t n = m.Symbols();
-            std::uint32_t k = n >> 1;
-            do {
-                const std::uint32_t z = length_ * dist[k];
-                if (z > value_) {
-                    n = k;
-                    y = z;
-                } else {
-                    symbol = k;
-                    x = z;
-                }
-            } while ((k = (symbol + n) >> 1) != symbol);
+        const std::uint32_t* table = m.decoderTable_.data();
+        const std::uint32_t full = length_;
+        length_ >>= kSymbolLengthShift;
+        const std::uint32_t dv = value_ / length_;
+        // dv may pass 2^15 by up to 2^15 / 2^9 (length's remainder below the shift):
+        // that is the last symbol, which the table's last slots name. Far beyond, the
+        // value has left the interval: a corrupt stream.
+        std::uint32_t t = dv >> m.tableShift_;
+        if (t > m.tableSize_) [[unlikely]] {
+            if (dv >= (2u << kSymbolLengthShift)) failed_ = true;
+            t = m.tableSize_;
         }
+        // The symbol lies in [table[t], table[t + 1]]: mostly one candidate, else a
+        // short bisection.
+        std::uint32_t symbol = table[t];
+        std::uint32_t n = table[t + 1] + 1;
+        while (n > symbol + 1) {
+            const std::uint32_t k = (symbol + n) >> 1;
+            if (dist[k] > dv) n = k; else symbol = k;
+        }
+        // The last symbol's interval ends at the full length (dist has an entry past the
+        // last symbol, so both ends can be read and one picked).
+        const std::uint32_t x = dist[symbol] * length_;
+        const std::uint32_t end = dist[symbol + 1] * length_;
+        const std::uint32_t y = symbol == m.lastSymbol_ ? full : end;
         value_ -= x;
         length_ = y - x;
-        if (length_ < kMinLength) Renormalise();
+        Renormalise();
         m.Count(symbol);
         return symbol;
     }
@@ -130,15 +121,30 @@ private:
         const std::size_t i = at_++;
         return i < bytes_.size() ? bytes_[i] : std::uint8_t(0);
     }
+    // Shifts in whole bytes until the length is at least 2^24 again (0 to 3 bytes),
+    // without a branch on how many: whether a symbol needs renormalising is as random
+    // as the symbol, and a mispredicted branch costs more than these few operations.
     void Renormalise() {
-        do {
-            value_ = (value_ << 8) | NextByte();
-        } while ((length_ <<= 8) < kMinLength);
+        const unsigned shift = unsigned(__builtin_clz(length_)) & ~7u;  // length_ is never 0
+        value_ = std::uint32_t(((std::uint64_t(value_) << 32) | NextFour()) >> (32 - shift));
+        length_ <<= shift;
+        at_ += shift >> 3;
+    }
+    // The four bytes from at_ as a big-endian number, zeros past the span.
+    std::uint32_t NextFour() const {
+        if (at_ + 4 <= bytes_.size()) [[likely]] {
+            std::uint32_t v;
+            std::memcpy(&v, bytes_.data() + at_, 4);
+            return __builtin_bswap32(v);
+        }
+        std::uint32_t v = 0;
+        for (std::size_t i = at_; i < at_ + 4; ++i) v = (v << 8) | (i < bytes_.size() ? bytes_[i] : 0u);
+        return v;
     }
     std::uint32_t ReadRaw(unsigned bits) {
         std::uint32_t v = value_ / (length_ >>= bits);
         value_ -= length_ * v;
-        if (length_ < kMinLength) Renormalise();
+        Renormalise();
         if (v >> bits) {
             failed_ = true;
             v &= (1u << bits) - 1;

@@ -7,19 +7,20 @@ namespace lucent::io::laz {
 SymbolModel::SymbolModel(std::uint32_t symbols) : symbols_(symbols) {
     LUCENT_CHECK(symbols >= 2 && symbols <= (1u << 11));
     lastSymbol_ = symbols - 1;
-    distribution_.resize(symbols);
+    // One entry past the last symbol, so that the decoder can read a symbol's end
+    // without testing whether it is the last (it then takes the full length instead).
+    distribution_.assign(symbols + 1, kSymbolMaxCount);
     counts_.resize(symbols);
-    if (symbols > 16) {
-        // Two table slots per symbol (the smallest power of two >= 2 x symbols): the slot
-        // then mostly names the symbol, sparing the bisection's mispredicted branches.
-        // LASzip uses a quarter slot per symbol; any size decodes the same symbols, and
-        // this one decodes the building's format-3 LAZ 12-15% faster (CPU time, 1 thread).
-        std::uint32_t tableBits = 3;
-        while (symbols > (1u << (tableBits - 1))) ++tableBits;
-        tableSize_ = 1u << tableBits;
-        tableShift_ = kSymbolLengthShift - tableBits;
-        decoderTable_.resize(tableSize_ + 2);
-    }
+    // Two table slots per symbol (the smallest power of two >= 2 x symbols, at least 8):
+    // the slot then mostly names the symbol, sparing the bisection's mispredicted
+    // branches. LASzip uses a quarter slot per symbol and bisects small alphabets; any
+    // size decodes the same symbols, and a table for every alphabet keeps the decoder
+    // to one path.
+    std::uint32_t tableBits = 3;
+    while (symbols > (1u << (tableBits - 1))) ++tableBits;
+    tableSize_ = 1u << tableBits;
+    tableShift_ = kSymbolLengthShift - tableBits;
+    decoderTable_.resize(tableSize_ + 2);
     Init();
 }
 
@@ -42,15 +43,11 @@ void SymbolModel::Update() {
     for (std::uint32_t k = 0; k < symbols_; ++k) {
         distribution_[k] = (scale * sum) >> (31 - kSymbolLengthShift);
         sum += counts_[k];
-        if (tableSize_ != 0) {
-            const std::uint32_t w = distribution_[k] >> tableShift_;
-            while (slot < w) decoderTable_[++slot] = k - 1;
-        }
+        const std::uint32_t w = distribution_[k] >> tableShift_;
+        while (slot < w) decoderTable_[++slot] = k - 1;
     }
-    if (tableSize_ != 0) {
-        decoderTable_[0] = 0;
-        while (slot <= tableSize_) decoderTable_[++slot] = symbols_ - 1;
-    }
+    decoderTable_[0] = 0;
+    while (slot <= tableSize_) decoderTable_[++slot] = symbols_ - 1;
     updateCycle_ = (5 * updateCycle_) >> 2;
     const std::uint32_t maxCycle = (symbols_ + 6) << 3;
     if (updateCycle_ > maxCycle) updateCycle_ = maxCycle;

@@ -6,8 +6,8 @@
 // and later ones cost little. Every constant here is part of the file format: a LAZ
 // stream decodes only if both sides recompute identical distributions at identical times.
 //
-// A SymbolModel of n symbols takes (2n + table) * 4 bytes, the table 2n slots above 16
-// symbols (a 256-symbol model ~4 KB).
+// A SymbolModel of n symbols takes (2n + table) * 4 bytes, the table 2n slots (at least
+// 8; a 256-symbol model ~4 KB).
 // Not thread safe; one model belongs to one chunk's coder at a time.
 #include <cstdint>
 #include <vector>
@@ -20,8 +20,8 @@ constexpr std::uint32_t kSymbolMaxCount = 1u << kSymbolLengthShift;
 constexpr unsigned kBitLengthShift = 13;
 constexpr std::uint32_t kBitMaxCount = 1u << kBitLengthShift;
 
-// An alphabet of 2..2048 symbols. The decoder's lookup table (for alphabets over 16)
-// narrows the search for a symbol to a few entries; the encoder ignores it.
+// An alphabet of 2..2048 symbols. The decoder's lookup table narrows the search for a
+// symbol to a few entries; the encoder ignores it.
 class SymbolModel {
 public:
     explicit SymbolModel(std::uint32_t symbols);
@@ -38,10 +38,11 @@ public:
     }
 
     // The cumulative distribution: distribution_[s] is the start of symbol s's interval,
-    // a 15-bit fraction; the interval of the last symbol ends at 1.
+    // a 15-bit fraction; the interval of the last symbol ends at 1 (the extra entry
+    // distribution_[symbols] = 2^15).
     std::vector<std::uint32_t> distribution_;
     // decoderTable_[t]: the first symbol whose interval may contain a value whose top
-    // bits are t (tableShift_ bits dropped); tableSize_ + 2 entries, empty when unused.
+    // bits are t (tableShift_ bits dropped); tableSize_ + 2 entries.
     std::vector<std::uint32_t> decoderTable_;
     std::uint32_t tableShift_ = 0, tableSize_ = 0;
     std::uint32_t lastSymbol_ = 0;

@@ -1,5 +1,6 @@
 #include "lucent/io/laz/Point10V2.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -26,55 +27,28 @@ inline unsigned ZContext(unsigned n, unsigned kxy) { return (n == 1) + (kxy < 18
 
 }  // namespace
 
+// a where the mask is all ones, b where it is zero: a select the compiler cannot turn
+// back into a branch.
+inline std::int32_t Select(std::int32_t mask, std::int32_t a, std::int32_t b) { return b ^ ((a ^ b) & mask); }
+
 void StreamingMedian5::Add(std::int32_t v) {
+    // LASzip's insertion, computed without branches: which side of the median v falls on
+    // is random, so branches here mispredict about every other point. The window stays
+    // sorted. High mode: a value below the median shifts the window up (the largest
+    // drops out); one at or above it replaces the largest and switches to low mode.
+    // Low mode mirrors this.
     auto& a = values_;
-    if (high_) {
-        if (v < a[2]) {
-            a[4] = a[3];
-            a[3] = a[2];
-            if (v < a[0]) {
-                a[2] = a[1];
-                a[1] = a[0];
-                a[0] = v;
-            } else if (v < a[1]) {
-                a[2] = a[1];
-                a[1] = v;
-            } else {
-                a[2] = v;
-            }
-        } else {
-            if (v < a[3]) {
-                a[4] = a[3];
-                a[3] = v;
-            } else {
-                a[4] = v;
-            }
-            high_ = false;
-        }
-    } else {
-        if (a[2] < v) {
-            a[0] = a[1];
-            a[1] = a[2];
-            if (a[4] < v) {
-                a[2] = a[3];
-                a[3] = a[4];
-                a[4] = v;
-            } else if (a[3] < v) {
-                a[2] = a[3];
-                a[3] = v;
-            } else {
-                a[2] = v;
-            }
-        } else {
-            if (a[1] < v) {
-                a[0] = a[1];
-                a[1] = v;
-            } else {
-                a[0] = v;
-            }
-            high_ = true;
-        }
-    }
+    const std::int32_t a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3], a4 = a[4];
+    const bool high = high_;
+    const bool shift = (high & (v < a2)) | (!high & (a2 < v));  // v is on the side that shifts the window
+    const std::int32_t h = -std::int32_t(high), s = -std::int32_t(shift);
+    using std::max, std::min;
+    a[0] = Select(h, Select(s, min(v, a0), a0), Select(s, a1, min(v, a1)));
+    a[1] = Select(h, Select(s, min(max(v, a0), a1), a1), Select(s, a2, max(v, a1)));
+    a[2] = Select(h, Select(s, max(v, a1), a2), Select(s, min(v, a3), a2));
+    a[3] = Select(h, Select(s, a2, min(v, a3)), Select(s, max(min(v, a4), a3), a3));
+    a[4] = Select(h, Select(s, a3, max(v, a3)), Select(s, max(v, a4), a4));
+    high_ = high == shift;
 }
 
 Point10V2::Point10V2() = default;
