@@ -49,6 +49,9 @@ int RunPlanes(const PlanesArgs& args) {
     readOptions.warn = Warn;
     readOptions.progress = TerminalProgress(args.quiet);
     readOptions.strict = args.strict;
+    // Planes look at positions and normals only (a layered LAZ read skips every other layer).
+    readOptions.fields = io::PointFields::None();
+    readOptions.fields.normals = true;
     const std::vector<std::filesystem::path> inputs(args.inputs.begin(), args.inputs.end());
     pipelines::JobControl job;
     job.warn = Warn;

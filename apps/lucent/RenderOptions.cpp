@@ -103,12 +103,13 @@ bool GivenOnCommandLine(const RenderOptionArgs& a, std::string_view field) {
 }
 
 Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& inputs, const RenderOptionArgs& a,
-                                      pipelines::RenderRequest& request, bool quiet) {
+                                      pipelines::RenderRequest& request, bool quiet, bool viewer) {
     // The count of --opacity values is known before any file is read.
     if (auto counted = pipelines::ValidateInputCount(request, inputs.size()); !counted) return Fail(FlagError(counted.error()));
     io::ReadOptions readOptions;
     readOptions.warn = [](std::string_view w) { Warn(w); };
     readOptions.progress = TerminalProgress(quiet);
+    readOptions.fields = pipelines::FieldsToRender(request, viewer);
     auto scene = pipelines::LoadScene(inputs, readOptions, request.colour);
     if (!scene) return Fail(scene.error());
     if (scene->spbr) {

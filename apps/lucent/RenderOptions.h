@@ -30,11 +30,12 @@ Result<pipelines::RenderRequest> ToRenderRequest(const RenderOptionArgs& args);
 // Whether the user gave the option behind a RenderRequest field name ("look_at", "bg").
 bool GivenOnCommandLine(const RenderOptionArgs& args, std::string_view field);
 
-// Reads the scene of `inputs` (warnings and progress on the terminal) and applies an
+// Reads the scene of `inputs` (warnings and progress on the terminal; only the columns
+// the request uses, pipelines::FieldsToRender, `viewer` for lucent view) and applies an
 // SPBR file's header settings to the request's fields the user did not give on the
 // command line; fails with the CLI's one-line error.
 Result<pipelines::Scene> LoadSceneFor(const std::vector<std::filesystem::path>& inputs, const RenderOptionArgs& args,
-                                      pipelines::RenderRequest& request, bool quiet);
+                                      pipelines::RenderRequest& request, bool quiet, bool viewer = false);
 
 // A library error "field: message" as the CLI says it: "--flag: message".
 std::string FlagError(std::string_view libraryError);

@@ -74,7 +74,7 @@ int Run(const ViewArgs& a) {
         context = std::move(*created);
     }
 #endif
-    auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
+    auto scene = LoadSceneFor(a.inputs, a.options, *request, a.quiet, /*viewer=*/true);
     if (!scene) return ReportError(scene.error());
     if (a.headless) return RunHeadless(a, std::move(*scene), *request);
 #ifdef LUCENT_HAVE_VIEWER

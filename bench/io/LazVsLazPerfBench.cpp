@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
                 decode, double(n) / decode / 1e6, Median(cpu), checksum);
     if (cloud) {
         ReadOptions options;
-        // TODO fields
+        if (skipLayers) options.fields = PointFields::None(), options.fields.colour = options.fields.classification = true;
         seconds.clear(), cpu.clear();
         for (int r = 0; r < runs; ++r) {
             const auto t0 = Clock::now();

@@ -87,18 +87,20 @@ async function main() {
     const runs = Number(target);
     const out = lazPerf._malloc(count * length);
     if (!out) fail(`${input}: cannot allocate ${count * length} bytes in the WASM heap`);
-    const times = [];
+    const times = [], cpu = [];
     for (let r = 0; r < runs; ++r) {
       const reader = r === 0 ? laszip : new lazPerf.LASZip();
       if (r > 0) reader.open(input_, file.length);
-      const t0 = process.hrtime.bigint();
+      const t0 = process.hrtime.bigint(), c0 = process.cpuUsage();
       for (let i = 0; i < count; ++i) reader.getPoint(out + i * length);
       times.push(seconds(t0, process.hrtime.bigint()));
+      const c = process.cpuUsage(c0);  // the process's CPU time (node's helper threads included)
+      cpu.push((c.user + c.system) / 1e6);
       reader.delete();
     }
     const checksum = lazPerf.HEAPU8.subarray(out, out + count * length).reduce((a, b) => (a + b) >>> 0, 0);
     process.stdout.write(JSON.stringify({ points: count, record: length, startup_s: seconds(started, loaded),
-                                          open_s: seconds(loaded, opened), decode_s: times, checksum }) + '\n');
+                                          open_s: seconds(loaded, opened), decode_s: times, cpu_s: cpu, checksum }) + '\n');
     return;
   }
 

@@ -113,5 +113,28 @@ TEST(LoadScene, ConstantsThatDifferBetweenInputsAreStillConstants) {
     EXPECT_EQ(DefaultColourMode(l.scene.cloud), ColourMode::Uniform);
 }
 
+TEST(FieldsToRender, AskForWhatTheColourModeAndOpacityGroupsUse) {
+    RenderRequest r;
+    io::PointFields f = FieldsToRender(r);  // default colour rules: rgb, else intensity
+    EXPECT_TRUE(f.colour && f.intensity && f.normals);
+    EXPECT_FALSE(f.classification || f.returns || f.gpsTime || f.userData || f.pointSource || f.scanAngle || f.nir);
+    r.colour = ColourMode::Class;
+    f = FieldsToRender(r);
+    EXPECT_TRUE(f.classification && f.normals);
+    EXPECT_FALSE(f.colour || f.intensity);
+    r.colour = ColourMode::Height;
+    f = FieldsToRender(r);
+    EXPECT_FALSE(f.colour || f.intensity || f.classification);
+    EXPECT_TRUE(FieldsToRender(r, /*viewer=*/true).classification);  // the viewer's class table
+    r.colour = ColourMode::Intensity;
+    r.opacityBy = OpacityByAttribute{"user_data", {{3, 0.5}}};
+    f = FieldsToRender(r);
+    EXPECT_TRUE(f.intensity && f.userData);
+    EXPECT_FALSE(f.colour || f.gpsTime);
+    r.opacityBy->attribute = "part";  // not a LAS column: everything
+    f = FieldsToRender(r);
+    EXPECT_TRUE(f.colour && f.gpsTime && f.pointSource && f.nir && f.returns);
+}
+
 }  // namespace
 }  // namespace lucent::pipelines

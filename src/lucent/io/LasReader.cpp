@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <mutex>
 #include <optional>
 
 #include "lucent/io/ByteReader.h"
@@ -27,16 +29,18 @@ constexpr std::uint64_t kPlausibleLazPointsPerByte = 4;
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
 // The point columns decoded in one pass over the records. Pointers are null for
-// columns the format lacks, so the loop below is instantiated per format family.
+// columns the format lacks or the caller did not ask for; the loop below is
+// instantiated per format family and tests the others (the same way for every point,
+// so the branches cost next to nothing).
 struct Columns {
-    float *x, *y, *z;
-    std::uint16_t* intensity;
-    std::uint8_t *returnNumber, *numberOfReturns, *classification, *userData;
-    std::uint16_t* pointSourceId;
-    float* scanAngle;
-    double* gpsTime;
-    std::uint32_t* rgba;
-    std::uint16_t* nir;
+    float *x = nullptr, *y = nullptr, *z = nullptr;
+    std::uint16_t* intensity = nullptr;
+    std::uint8_t *returnNumber = nullptr, *numberOfReturns = nullptr, *classification = nullptr, *userData = nullptr;
+    std::uint16_t* pointSourceId = nullptr;
+    float* scanAngle = nullptr;
+    double* gpsTime = nullptr;
+    std::uint32_t* rgba = nullptr;
+    std::uint16_t* nir = nullptr;
 };
 
 struct Transform {
@@ -52,22 +56,20 @@ void DecodeRange(const std::uint8_t* records, std::size_t stride, const LasLayou
         c.x[i] = float(double(Load<std::int32_t>(r + 0)) * t.scale[0] + t.shift[0]);
         c.y[i] = float(double(Load<std::int32_t>(r + 4)) * t.scale[1] + t.shift[1]);
         c.z[i] = float(double(Load<std::int32_t>(r + 8)) * t.scale[2] + t.shift[2]);
-        c.intensity[i] = Load<std::uint16_t>(r + 12);
+        if (c.intensity) c.intensity[i] = Load<std::uint16_t>(r + 12);
         const std::uint8_t returns = r[14];
         if constexpr (kExtended) {
-            c.returnNumber[i] = returns & 0x0F;
-            c.numberOfReturns[i] = returns >> 4;
-            c.classification[i] = r[16];
-            c.userData[i] = r[17];
-            c.scanAngle[i] = float(Load<std::int16_t>(r + 18)) * 0.006f;
-            c.pointSourceId[i] = Load<std::uint16_t>(r + 20);
+            if (c.returnNumber) c.returnNumber[i] = returns & 0x0F, c.numberOfReturns[i] = returns >> 4;
+            if (c.classification) c.classification[i] = r[16];
+            if (c.userData) c.userData[i] = r[17];
+            if (c.scanAngle) c.scanAngle[i] = float(Load<std::int16_t>(r + 18)) * 0.006f;
+            if (c.pointSourceId) c.pointSourceId[i] = Load<std::uint16_t>(r + 20);
         } else {
-            c.returnNumber[i] = returns & 0x07;
-            c.numberOfReturns[i] = (returns >> 3) & 0x07;
-            c.classification[i] = r[15] & 0x1F;
-            c.scanAngle[i] = float(std::int8_t(r[16]));
-            c.userData[i] = r[17];
-            c.pointSourceId[i] = Load<std::uint16_t>(r + 18);
+            if (c.returnNumber) c.returnNumber[i] = returns & 0x07, c.numberOfReturns[i] = (returns >> 3) & 0x07;
+            if (c.classification) c.classification[i] = r[15] & 0x1F;
+            if (c.scanAngle) c.scanAngle[i] = float(std::int8_t(r[16]));
+            if (c.userData) c.userData[i] = r[17];
+            if (c.pointSourceId) c.pointSourceId[i] = Load<std::uint16_t>(r + 18);
         }
         if constexpr (kGps) c.gpsTime[i] = Load<double>(r + layout.gpsTime);
         if constexpr (kRgb) {
@@ -95,8 +97,8 @@ template <bool kExtended>
 DecodeFn PickGps(bool gps, bool rgb, bool nir) {
     return gps ? PickRgb<kExtended, true>(rgb, nir) : PickRgb<kExtended, false>(rgb, nir);
 }
-DecodeFn PickDecoder(const LasLayout& l) {
-    const bool gps = l.gpsTime >= 0, rgb = l.rgb >= 0, nir = l.nir >= 0;
+DecodeFn PickDecoder(const LasLayout& l, const PointFields& f) {
+    const bool gps = l.gpsTime >= 0 && f.gpsTime, rgb = l.rgb >= 0 && f.colour, nir = l.nir >= 0 && f.nir;
     return l.extended ? PickGps<true>(gps, rgb, nir) : PickGps<false>(gps, rgb, nir);
 }
 
@@ -309,9 +311,13 @@ struct RecordPlan {
     CoordinateSystem crs;
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     Transform t{};
+    PointFields fields;  // the columns asked for
     DecodeFn decode = nullptr;
 
-    ExtraFloats Extra() const { return FindExtraFloats(extras, layout.size, header.recordLength); }
+    ExtraFloats Extra() const {
+        return fields.normals ? FindExtraFloats(extras, layout.size, header.recordLength) : ExtraFloats{};
+    }
+    bool Colour() const { return layout.rgb >= 0 && fields.colour; }
 };
 
 Result<RecordPlan> PlanRecords(ByteSource& source, const std::string& name, const ReadOptions& options) {
@@ -371,32 +377,65 @@ Result<RecordPlan> PlanRecords(ByteSource& source, const std::string& name, cons
             plan.origin[a] = std::round(double(Load<std::int32_t>(first->data() + 4 * a)) * header.scale[a] + header.offset[a]);
     }
     for (int a = 0; a < 3; ++a) plan.t.scale[a] = header.scale[a], plan.t.shift[a] = header.offset[a] - plan.origin[a];
-    plan.decode = PickDecoder(plan.layout);
+    plan.fields = options.fields;
+    plan.decode = PickDecoder(plan.layout, plan.fields);
     return plan;
 }
 
 // The cloud's columns for the plan's records, `rows` of each: positions, the attribute
-// columns (always in this order), rgba, normals and curvature from the extra bytes.
+// columns asked for (always in this order), rgba, normals and curvature from the extra
+// bytes. The columns are zero-filled in parallel, one column per thread at a time: at
+// ~40 bytes a point that pass over fresh memory (page faults included) would otherwise
+// be one thread's work before any decoding starts.
 void AddColumns(PointCloud& cloud, const RecordPlan& plan, std::size_t rows) {
     const LasLayout& layout = plan.layout;
+    const PointFields& f = plan.fields;
     cloud.origin = plan.origin;
-    cloud.Resize(rows);
-    auto column = [&](const char* columnName, ScalarType type) { cloud.attributes.emplace_back(columnName, type, rows); };
+    auto column = [&](bool wanted, const char* columnName, ScalarType type) {
+        if (wanted) cloud.attributes.emplace_back(columnName, type, 0);
+    };
     // Reserve attribute slots first: emplace_back may move earlier attributes.
     cloud.attributes.reserve(10);
-    column("intensity", ScalarType::UInt16);
-    column("return_number", ScalarType::UInt8);
-    column("number_of_returns", ScalarType::UInt8);
-    column("classification", ScalarType::UInt8);
-    column("user_data", ScalarType::UInt8);
-    column("point_source_id", ScalarType::UInt16);
-    column("scan_angle", ScalarType::Float32);
-    if (layout.gpsTime >= 0) column("gps_time", ScalarType::Float64);
-    if (layout.nir >= 0) column("nir", ScalarType::UInt16);
-    if (layout.rgb >= 0) cloud.rgba.resize(rows);
+    column(f.intensity, "intensity", ScalarType::UInt16);
+    column(f.returns, "return_number", ScalarType::UInt8);
+    column(f.returns, "number_of_returns", ScalarType::UInt8);
+    column(f.classification, "classification", ScalarType::UInt8);
+    column(f.userData, "user_data", ScalarType::UInt8);
+    column(f.pointSource, "point_source_id", ScalarType::UInt16);
+    column(f.scanAngle, "scan_angle", ScalarType::Float32);
+    column(layout.gpsTime >= 0 && f.gpsTime, "gps_time", ScalarType::Float64);
+    column(layout.nir >= 0 && f.nir, "nir", ScalarType::UInt16);
     const ExtraFloats extra = plan.Extra();
-    if (extra.normals[0]) cloud.nx.resize(rows), cloud.ny.resize(rows), cloud.nz.resize(rows);
-    if (extra.curvature) column("curvature", ScalarType::Float32);
+    column(extra.curvature != nullptr, "curvature", ScalarType::Float32);
+
+    std::vector<std::function<void()>> resizes = {[&] { cloud.x.resize(rows); }, [&] { cloud.y.resize(rows); },
+                                                  [&] { cloud.z.resize(rows); }};
+    if (plan.Colour()) resizes.emplace_back([&] { cloud.rgba.resize(rows); });
+    if (extra.normals[0])
+        for (auto* normal : {&cloud.nx, &cloud.ny, &cloud.nz}) resizes.emplace_back([normal, rows] { normal->resize(rows); });
+    for (Attribute& a : cloud.attributes) resizes.emplace_back([&a, rows] { a.Resize(rows); });
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::int64_t k = 0; k < std::int64_t(resizes.size()); ++k) resizes[std::size_t(k)]();
+}
+
+// What the layered LAZ decoder must decode for the plan's columns. No column comes from
+// the flags byte (classification flags, scan direction, edge of flight line), so its
+// layer is never needed.
+laz::ChunkRequest RequestFor(const RecordPlan& plan) {
+    const PointFields& f = plan.fields;
+    laz::ChunkRequest r;
+    r.flags = false;
+    r.classification = f.classification;
+    r.intensity = f.intensity;
+    r.scanAngle = f.scanAngle;
+    r.userData = f.userData;
+    r.pointSource = f.pointSource;
+    r.gpsTime = f.gpsTime;
+    r.rgb = f.colour;
+    r.nir = f.nir;
+    const ExtraFloats extra = plan.Extra();
+    r.extraBytes = extra.normals[0] != nullptr || extra.curvature != nullptr;
+    return r;
 }
 
 // Where the records of a cloud made by AddColumns go; bind again after it is resized.
@@ -406,25 +445,30 @@ struct BoundColumns {
     float* curvature = nullptr;
 };
 
+// The values of the attribute column `columnName`, or null when the cloud lacks it.
+template <class T>
+T* ColumnData(PointCloud& cloud, const char* columnName) {
+    Attribute* a = cloud.FindAttribute(columnName);
+    return a ? a->As<T>().data() : nullptr;
+}
+
 BoundColumns Bind(PointCloud& cloud, const RecordPlan& plan) {
-    const LasLayout& layout = plan.layout;
     const ExtraFloats extra = plan.Extra();
     BoundColumns b;
     Columns& c = b.c;
     c.x = cloud.x.data(), c.y = cloud.y.data(), c.z = cloud.z.data();
-    c.intensity = cloud.attributes[0].As<std::uint16_t>().data();
-    c.returnNumber = cloud.attributes[1].As<std::uint8_t>().data();
-    c.numberOfReturns = cloud.attributes[2].As<std::uint8_t>().data();
-    c.classification = cloud.attributes[3].As<std::uint8_t>().data();
-    c.userData = cloud.attributes[4].As<std::uint8_t>().data();
-    c.pointSourceId = cloud.attributes[5].As<std::uint16_t>().data();
-    c.scanAngle = cloud.attributes[6].As<float>().data();
-    std::size_t next = 7;
-    if (layout.gpsTime >= 0) c.gpsTime = cloud.attributes[next++].As<double>().data();
-    if (layout.nir >= 0) c.nir = cloud.attributes[next++].As<std::uint16_t>().data();
-    if (layout.rgb >= 0) c.rgba = cloud.rgba.data();
+    c.intensity = ColumnData<std::uint16_t>(cloud, "intensity");
+    c.returnNumber = ColumnData<std::uint8_t>(cloud, "return_number");
+    c.numberOfReturns = ColumnData<std::uint8_t>(cloud, "number_of_returns");
+    c.classification = ColumnData<std::uint8_t>(cloud, "classification");
+    c.userData = ColumnData<std::uint8_t>(cloud, "user_data");
+    c.pointSourceId = ColumnData<std::uint16_t>(cloud, "point_source_id");
+    c.scanAngle = ColumnData<float>(cloud, "scan_angle");
+    c.gpsTime = ColumnData<double>(cloud, "gps_time");
+    c.nir = ColumnData<std::uint16_t>(cloud, "nir");
+    if (plan.Colour()) c.rgba = cloud.rgba.data();
     if (extra.normals[0]) b.normals[0] = cloud.nx.data(), b.normals[1] = cloud.ny.data(), b.normals[2] = cloud.nz.data();
-    if (extra.curvature) b.curvature = cloud.attributes[next].As<float>().data();
+    if (extra.curvature) b.curvature = ColumnData<float>(cloud, "curvature");
     return b;
 }
 
@@ -468,27 +512,42 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
     WarnWaveform(header, name, options);
     if (compressed) {
         const laz::LazPointData data = LazLayout(header, *plan.laszip, source.Size());
-        // Colour depth as for LAS: 16-bit once any value exceeds 255. The first chunk,
-        // decoded alone, settles it; should a later chunk still show 16-bit values, the
-        // points are decoded again with the 16-bit shift (rare: LAS semantics make every
-        // earlier colour black then, as for LAS).
-        std::atomic<bool> lateSixteenBit{false};
+        const laz::ChunkRequest request = RequestFor(plan);
+        // Colour depth as for LAS: 16-bit once any value exceeds 255. Each chunk, decoded
+        // in any order, converts its colours by what it shows itself: shifted when it
+        // holds a value above 255, else as 8-bit (and remembered). If any chunk was
+        // 16-bit, the 8-bit ones are then made black, which is exactly what the 16-bit
+        // shift makes of values below 256: the same colours as reading the file in order.
+        std::atomic<bool> sixteenBit{false};
+        std::mutex eightBitMutex;
+        std::vector<std::pair<std::uint64_t, std::size_t>> eightBitChunks;  // first row, count
         auto grow = [&](std::uint64_t through) {
             if (through <= cloud.Size()) return;
             cloud.Resize(std::size_t(std::min<std::uint64_t>(n, std::max<std::uint64_t>(through, 2 * std::uint64_t(cloud.Size())))));
             bound = Bind(cloud, plan);
         };
         auto sink = [&](std::uint64_t first, const std::uint8_t* records, std::size_t count) {
-            if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
-                if (first == 0) rgbShift = 8;
-                else lateSixteenBit = true;
+            int shift = 0;
+            if (bound.c.rgba) {
+                if (UsesSixteenBitColour(records, stride, count, layout.rgb)) {
+                    shift = 8;
+                    sixteenBit = true;
+                } else {
+                    const std::lock_guard<std::mutex> lock(eightBitMutex);
+                    eightBitChunks.emplace_back(first, count);
+                }
             }
-            DecodeInto(plan, extra, rgbShift, bound, records, std::size_t(first), count);
+            DecodeInto(plan, extra, shift, bound, records, std::size_t(first), count);
         };
-        LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, grow, sink, options.warn, options.progress));
-        if (lateSixteenBit) {
+        LUCENT_TRY(laz::DecodeLazPoints(source, data, request, name, grow, sink, options.warn, options.progress));
+        if (sixteenBit) {
             rgbShift = 8;
-            LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, grow, sink, {}, options.progress));
+            const auto chunks = std::int64_t(eightBitChunks.size());
+#pragma omp parallel for schedule(dynamic, 1)
+            for (std::int64_t k = 0; k < chunks; ++k) {
+                const auto [first, count] = eightBitChunks[std::size_t(k)];
+                std::fill_n(bound.c.rgba + first, count, PackRgb(0, 0, 0));
+            }
         }
     } else {
         // Blocks of ~8 MiB read in turn, each decoded by all threads. Colour starts as
@@ -501,7 +560,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
             auto bytes = source.View(header.pointDataOffset + std::uint64_t(block) * stride, count * stride, name);
             if (!bytes) return Fail(bytes.error());
             const std::uint8_t* records = bytes->data();
-            if (layout.rgb >= 0 && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
+            if (bound.c.rgba && rgbShift == 0 && UsesSixteenBitColour(records, stride, count, layout.rgb)) {
                 rgbShift = 8;
                 std::fill(bound.c.rgba, bound.c.rgba + block, PackRgb(0, 0, 0));
             }
@@ -514,7 +573,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
             ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
         }
     }
-    if (layout.rgb >= 0 && rgbShift == 0 && n > 0 && options.warn)
+    if (plan.Colour() && rgbShift == 0 && n > 0 && options.warn)
         options.warn(name + ": colour values are all below 256; read as 8-bit");
     return cloud;
 }
@@ -577,7 +636,7 @@ Result<void> StreamBlocks(ByteSource& source, const std::string& name, const Rea
     // The colour depth of the whole file first, as the whole read settles it: 16-bit once
     // any value exceeds 255. The scan stops at the first such value.
     int rgbShift = 0;
-    if (layout.rgb >= 0) {
+    if (plan.Colour()) {
         bool sixteen = false;
         auto scan = [&](const std::uint8_t* records, std::size_t count) -> Result<void> {
             if (UsesSixteenBitColour(records, stride, count, layout.rgb)) {
@@ -595,7 +654,7 @@ Result<void> StreamBlocks(ByteSource& source, const std::string& name, const Rea
     const ExtraFloats extra = plan.Extra();
     PointCloud block;
     block.crs = plan.crs;
-    AddColumns(block, plan, 1);  // every column present (Resize keeps empty ones empty)
+    AddColumns(block, plan, 1);  // the columns asked for (Resize keeps empty ones empty)
     std::uint64_t first = 0;
     auto consume = [&](const std::uint8_t* records, std::size_t count) -> Result<void> {
         block.Resize(count);

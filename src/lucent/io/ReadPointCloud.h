@@ -11,6 +11,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 #include "lucent/core/Result.h"
+#include "lucent/io/PointFields.h"
 
 namespace lucent::io {
 
@@ -19,6 +20,8 @@ struct ReadOptions {
     ProgressFn progress;                         // may be empty
     // Text readers: a malformed line stops the read (else it is skipped and counted).
     bool strict = false;
+    // The columns the caller will use (all by default); readers may give more.
+    PointFields fields;
 };
 
 struct WriteOptions {

@@ -83,6 +83,17 @@ Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io:
     return scene;
 }
 
+io::PointFields FieldsToRender(const RenderRequest& request, bool viewer) {
+    io::PointFields f = io::PointFields::None();
+    f.normals = true;
+    const ColourMode mode = request.colour.value_or(ColourMode::Rgb);
+    f.colour = !request.colour || mode == ColourMode::Rgb;
+    f.intensity = !request.colour || mode == ColourMode::Intensity;
+    f.classification = mode == ColourMode::Class || viewer;
+    if (request.opacityBy && !f.Add(request.opacityBy->attribute)) return {};  // not a LAS column: read everything
+    return f;
+}
+
 bool ApplyForcedColour(io::SpbrFile& file) {
     if (!file.settings.forcedColour) return false;
     const auto& c = *file.settings.forcedColour;

@@ -42,6 +42,13 @@ struct Scene {
 Result<Scene> LoadScene(std::span<const std::filesystem::path> inputs, const io::ReadOptions& options = {},
                         std::optional<ColourMode> colour = std::nullopt);
 
+// The columns a render of `request` uses besides the positions, for ReadOptions::fields:
+// colour and intensity under the default colour rules (which look at both), else the
+// one the colour mode names; the --opacity-by attribute; normals and curvature where a
+// file stores them. `viewer`: also the classification, whose classes the viewer lists
+// for per-class opacity. A layered LAZ read then skips every other layer.
+io::PointFields FieldsToRender(const RenderRequest& request, bool viewer = false);
+
 // Colours an SPBR file's points with its #/ColorRGB, if it has one (what LoadScene does
 // to such an input); returns whether it did.
 bool ApplyForcedColour(io::SpbrFile& file);

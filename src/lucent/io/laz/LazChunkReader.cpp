@@ -67,11 +67,9 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
     for (std::size_t k = 0; k < chunks; ++k) firstOf[k + 1] = firstOf[k] + table->counts[k];
     std::vector<std::optional<std::string>> errors(chunks);
     for (std::size_t begin = 0; begin < chunks;) {
-        // A batch: consecutive chunks up to ~32 MiB of compressed bytes (at least one).
-        // The first batch is the first chunk alone, so that the caller can settle what
-        // the first records show (LAS colour depth) before chunks run concurrently.
+        // A batch: consecutive chunks up to ~8 MiB of compressed bytes (at least one).
         std::size_t end = begin + 1;
-        while (begin > 0 && end < chunks && table->starts[end + 1] - table->starts[begin] <= kBatchBytes) ++end;
+        while (end < chunks && table->starts[end + 1] - table->starts[begin] <= kBatchBytes) ++end;
         const std::uint64_t from = table->starts[begin];
         if (beforeBatch) beforeBatch(firstOf[end]);
         auto bytes = source.View(from, std::size_t(table->starts[end] - from), name);

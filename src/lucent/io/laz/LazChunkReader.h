@@ -31,7 +31,7 @@ struct LazPointData {
 
 // Called with `count` records of `recordLength` bytes, back to back, for the points
 // [firstPoint, firstPoint + count). Concurrent calls come from different threads for
-// different chunks, except for chunk 0, which is decoded alone before any other.
+// different chunks, in no particular order.
 // `beforeBatch(pointsSoFar + batchPoints)` runs on the calling thread before each batch,
 // so the caller can grow its storage.
 using ChunkSink = std::function<void(std::uint64_t firstPoint, const std::uint8_t* records, std::size_t count)>;
