@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # LAZ decode speed, Lucent beside npm laz-perf 0.0.7 (Node, WASM) on the same files, both
 # decoding the whole file into raw point records in memory, start-up timed apart; then
-# Lucent's scaling over 1 and 2 threads, its decode with layers skipped, and its encode
-# speed. Medians of RUNS (default 3). Not part of CI.
+# Lucent's scaling over 1 and 2 threads, its read into columns (what render pays; for
+# format 7 also with render's columns only, the other layers skipped), and its encode
+# speed. Medians of RUNS (default 3); the load average is printed before and after, and
+# "cpu" beside each wall time (the process's CPU seconds), since on a shared machine the
+# wall times of 2 threads depend on what else runs. BASELINE=path/to/an/older/
+# lucent_laz_vs_lazperf_bench prints its figures beside (before/after in one run).
+# Not part of CI.
 #
 # Files (made once under build/bench-data, ~1 GB with their LAS sources):
 #   autzen10m.laz  format 3, >= 10M points: the 110,000-point Autzen scan
@@ -20,7 +25,7 @@ mkdir -p "$data"
 [ -x build/bench/io/lucent_laz_vs_lazperf_bench ] || cmake --build build --target lucent_laz_vs_lazperf_bench lucent > /dev/null
 lucent=build/apps/lucent/lucent
 lazperf=build/tests/lazperf/install
-[ -f "$lazperf/node_modules/laz-perf/package.json" ] || bash tests/lazperf/install.sh "$lazperf" > /dev/null
+bash tests/lazperf/install.sh "$lazperf" > /dev/null  # copies decode.js; installs laz-perf once
 
 autzen=../shared/data/pdal_autzen/autzen_trim.las
 if [ ! -f "$data/autzen10m.laz" ]; then
@@ -76,31 +81,41 @@ EOF
   rm -f "$data/building.ply" "$data/building.las"
 fi
 
-echo "machine: $(nproc) cores; runs: $runs (medians); $(date -u +%FT%TZ)"
+echo "machine: $(nproc) cores; runs: $runs (medians); $(date -u +%FT%TZ); load average $(cut -d' ' -f1-3 /proc/loadavg)"
 median() { tr ',' '\n' | sort -g | awk '{v[NR]=$1} END {print (NR % 2) ? v[(NR+1)/2] : (v[NR/2] + v[NR/2+1]) / 2}'; }
+lucent_bench=build/bench/io/lucent_laz_vs_lazperf_bench
 for file in autzen10m building7; do
   laz="$data/$file.laz"
-  echo "== $file.laz ($(du -m "$laz" | cut -f1) MB)"
+  echo "== $file.laz ($(du -mL "$laz" | cut -f1) MB)"
   json=$(node "$lazperf/decode.js" "$laz" --bench "$runs")
   n=$(echo "$json" | sed 's/.*"points":\([0-9]*\).*/\1/')
   lp=$(echo "$json" | sed 's/.*"decode_s":\[\([^]]*\)\].*/\1/' | median)
+  lpcpu=$(echo "$json" | sed 's/.*"cpu_s":\[\([^]]*\)\].*/\1/' | median)
   lpstart=$(echo "$json" | sed 's/.*"startup_s":\([0-9.]*\).*/\1/')
   lpopen=$(echo "$json" | sed 's/.*"open_s":\([0-9.]*\).*/\1/')
-  printf "laz-perf decode (1 thread, WASM in node %s): start-up %.3f s + open %.3f s, decode median %.3f s = %.2f M points/s\n" \
-    "$(node --version)" "$lpstart" "$lpopen" "$lp" "$(echo "$n $lp" | awk '{print $1 / $2 / 1e6}')"
-  for t in 1 2; do
-    line=$(build/bench/io/lucent_laz_vs_lazperf_bench "$laz" --threads "$t" --runs "$runs")
-    echo "$line"
-    s=$(echo "$line" | sed 's/.*median of [0-9]* \([0-9.]*\) s.*/\1/')
-    echo "  ratio Lucent ($t thread$([ "$t" = 2 ] && echo s)) / laz-perf: $(echo "$lp $s" | awk '{printf "%.2f", $1 / $2}')"
-    [ "$t" = 1 ] && one=$s
-    [ "$t" = 2 ] && echo "  Lucent scaling 1 -> 2 threads: $(echo "$one $s" | awk '{printf "%.2f", $1 / $2}')"
+  printf "laz-perf decode (1 thread, WASM in node %s): start-up %.3f s + open %.3f s, decode median %.3f s = %.2f M points/s, cpu %.3f s\n" \
+    "$(node --version)" "$lpstart" "$lpopen" "$lp" "$(echo "$n $lp" | awk '{print $1 / $2 / 1e6}')" "$lpcpu"
+  for bin in ${BASELINE:+"$BASELINE"} "$lucent_bench"; do
+    label=$([ "$bin" = "$lucent_bench" ] && echo "lucent" || echo "baseline")
+    for t in 1 2; do
+      line=$("$bin" "$laz" --threads "$t" --runs "$runs" --cloud)
+      echo "$line" | sed "s/^lucent/$label/"
+      s=$(echo "$line" | head -1 | sed 's/.*median of [0-9]* \([0-9.]*\) s.*/\1/')
+      c=$(echo "$line" | head -1 | sed 's/.*cpu \([0-9.]*\) s.*/\1/')
+      cloud=$(echo "$line" | tail -1 | sed 's/.*median of [0-9]* \([0-9.]*\) s.*/\1/')
+      echo "  ratio $label ($t thread$([ "$t" = 2 ] && echo s)) / laz-perf: wall $(echo "$lp $s" | awk '{printf "%.2f", $1 / $2}'), per CPU second $(echo "$lpcpu $c" | awk '{printf "%.2f", $1 / $2}')"
+      if [ "$t" = 1 ]; then one=$s; onecloud=$cloud; fi
+      if [ "$t" = 2 ]; then
+        echo "  $label scaling 1 -> 2 threads: decode $(echo "$one $s" | awk '{printf "%.2f", $1 / $2}'), read into columns $(echo "$onecloud $cloud" | awk '{printf "%.2f", $1 / $2}')"
+      fi
+    done
+    if [ "$file" = building7 ]; then
+      line=$("$bin" "$laz" --threads 1 --runs "$runs" --skip-layers --cloud)
+      echo "$line" | sed "s/^lucent/$label/"
+      s=$(echo "$line" | head -1 | sed 's/.*median of [0-9]* \([0-9.]*\) s.*/\1/')
+      echo "  ratio $label (1 thread, render's layers only) / laz-perf: $(echo "$lp $s" | awk '{printf "%.2f", $1 / $2}')"
+    fi
+    for t in 1 2; do "$bin" "$laz" --threads "$t" --runs "$runs" --encode | tail -1 | sed "s/^lucent/$label/"; done
   done
-  if [ "$file" = building7 ]; then
-    line=$(build/bench/io/lucent_laz_vs_lazperf_bench "$laz" --threads 1 --runs "$runs" --skip-layers)
-    echo "$line"
-    s=$(echo "$line" | sed 's/.*median of [0-9]* \([0-9.]*\) s.*/\1/')
-    echo "  ratio Lucent (1 thread, layers skipped) / laz-perf: $(echo "$lp $s" | awk '{printf "%.2f", $1 / $2}')"
-  fi
-  build/bench/io/lucent_laz_vs_lazperf_bench "$laz" --threads 1 --runs "$runs" --encode | tail -1
 done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg); $(date -u +%FT%TZ)"

@@ -18,8 +18,9 @@
 #               frame while moving (1 or 5 subsets + resolve), CPU renderer and GL renderer
 #               (llvmpipe without a GPU); items/s = points/s (LUCENT_BENCH_POINTS, LUCENT_BENCH_SIZE)
 #   laz         LAZ decode beside npm laz-perf (Node) on a >= 10M-point format-3 file and a
-#               format-7 copy of the generated building, scaling 1 -> 2 threads, layers
-#               skipped, encode speed (bench/laz_vs_lazperf.sh; RUNS, POINTS)
+#               format-7 copy of the generated building, scaling 1 -> 2 threads, read into
+#               columns, render's layers only, encode speed (bench/laz_vs_lazperf.sh; RUNS,
+#               POINTS, BASELINE = an older lucent_laz_vs_lazperf_bench to compare)
 #   python      Python (lucent.render) vs `lucent render` on a real scan, and a prepared
 #               cloud's re-render with another light (bench/python/render_vs_cli.py)
 #   mpi         strong scaling of mpirun -np 1, 2 lucent render beside the plain binary at

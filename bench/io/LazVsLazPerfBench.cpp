@@ -4,12 +4,13 @@
 // already in memory: the start-up (reading the file, header, VLRs) is timed apart.
 //
 //   lucent_laz_vs_lazperf_bench FILE.laz [--runs N] [--threads T] [--skip-layers] [--encode] [--cloud]
-// --skip-layers: decode only x, y, z, classification and colour (layered chunks skip
-// the rest, as a renderer needs). --encode: also re-encode the decoded records into
-// chunks of 50,000 (in parallel) and time that. --cloud: also read the file into
-// Lucent's columns (DecodeLas, what `lucent render` pays), with --skip-layers the
-// renderer's columns only. Prints one line per figure; "cpu" is the CPU time of the
-// process (all threads) per run, a check on wall times taken on a shared machine.
+// --skip-layers: decode only what `lucent render` reads by default (x, y, z, colour,
+// intensity, extra-bytes normals); layered chunks skip the other layers.
+// --encode: also re-encode the decoded records into chunks of 50,000 (in parallel) and
+// time that. --cloud: also read the file into Lucent's columns (DecodeLas, what `lucent
+// render` pays), with --skip-layers the renderer's columns only. Prints one line per
+// figure; "cpu" is the CPU time of the process (all threads) per run, a check on wall
+// times taken on a shared machine.
 #include <omp.h>
 #include <time.h>
 
@@ -77,10 +78,12 @@ int main(int argc, char** argv) {
     data.dataEnd = laz->table.dataEnd;
     data.pointCount = n;
     data.recordLength = stride;
+    // --skip-layers: what `lucent render` reads under its default colour rules
+    // (pipelines::FieldsToRender): positions, colour, intensity, normals from extra bytes.
     laz::ChunkRequest request;
     if (skipLayers)
-        request.intensity = request.flags = request.scanAngle = request.userData = request.pointSource = request.gpsTime =
-            request.nir = request.extraBytes = false;
+        request.classification = request.flags = request.scanAngle = request.userData = request.pointSource =
+            request.gpsTime = request.nir = false;
 
     std::vector<std::uint8_t> records(std::size_t(n) * stride);
     std::vector<double> seconds, cpu;
@@ -109,7 +112,10 @@ int main(int argc, char** argv) {
                 decode, double(n) / decode / 1e6, Median(cpu), checksum);
     if (cloud) {
         ReadOptions options;
-        if (skipLayers) options.fields = PointFields::None(), options.fields.colour = options.fields.classification = true;
+        if (skipLayers) {
+            options.fields = PointFields::None();
+            options.fields.colour = options.fields.intensity = options.fields.normals = true;
+        }
         seconds.clear(), cpu.clear();
         for (int r = 0; r < runs; ++r) {
             const auto t0 = Clock::now();
@@ -143,10 +149,11 @@ int main(int argc, char** argv) {
         encoders.push_back(std::move(*e));
     }
     std::vector<std::vector<std::uint8_t>> out(chunks);
-    seconds.clear();
+    seconds.clear(), cpu.clear();
     std::size_t bytes = 0;
     for (int r = 0; r < runs; ++r) {
         const auto t0 = Clock::now();
+        const double c0 = CpuSeconds();
 #pragma omp parallel for schedule(dynamic, 1)
         for (std::int64_t k = 0; k < std::int64_t(chunks); ++k) {
             const std::size_t first = std::size_t(k) * chunkPoints, count = std::min<std::size_t>(chunkPoints, std::size_t(n) - first);
@@ -154,11 +161,13 @@ int main(int argc, char** argv) {
             encoders[std::size_t(omp_get_thread_num())]->Encode(records.data() + first * stride, count, out[std::size_t(k)]);
         }
         seconds.push_back(Since(t0));
+        cpu.push_back(CpuSeconds() - c0);
         bytes = 0;
         for (const auto& o : out) bytes += o.size();
     }
     const double enc = Median(seconds);
-    std::printf("lucent encode: %llu points, threads %d, median of %d %.3f s = %.2f M points/s, %zu bytes (%.1f%% of the records)\n",
-                (unsigned long long)n, threads, runs, enc, double(n) / enc / 1e6, bytes, 100.0 * double(bytes) / double(records.size()));
+    std::printf("lucent encode: %llu points, threads %d, median of %d %.3f s = %.2f M points/s, cpu %.3f s, %zu bytes (%.1f%% of the records)\n",
+                (unsigned long long)n, threads, runs, enc, double(n) / enc / 1e6, Median(cpu), bytes,
+                100.0 * double(bytes) / double(records.size()));
     return 0;
 }
