@@ -11,6 +11,7 @@
 #include "lucent/io/laz/ArithmeticDecoder.h"
 #include "lucent/io/laz/ArithmeticEncoder.h"
 #include "lucent/io/laz/IntegerCompressor.h"
+#include "lucent/io/laz/Point10V2.h"
 
 namespace lucent::io::laz {
 namespace {
@@ -202,6 +203,53 @@ TEST(LazCoder, GarbageAndTruncatedStreamsAreFlaggedNotFatal) {
         failed += dec.Failed();
     }
     EXPECT_GT(failed, 0);
+}
+
+// The streaming median as LASzip writes it (branches), against Lucent's branch-free
+// one: the same median after every value, over values with many ties and extremes.
+TEST(LazCoder, StreamingMedianMatchesTheBranchingInsertion) {
+    struct Reference {
+        std::int32_t a[5] = {0, 0, 0, 0, 0};
+        bool high = true;
+        void Add(std::int32_t v) {
+            if (high) {
+                if (v < a[2]) {
+                    a[4] = a[3], a[3] = a[2];
+                    if (v < a[0]) a[2] = a[1], a[1] = a[0], a[0] = v;
+                    else if (v < a[1]) a[2] = a[1], a[1] = v;
+                    else a[2] = v;
+                } else {
+                    if (v < a[3]) a[4] = a[3], a[3] = v;
+                    else a[4] = v;
+                    high = false;
+                }
+            } else {
+                if (a[2] < v) {
+                    a[0] = a[1], a[1] = a[2];
+                    if (a[4] < v) a[2] = a[3], a[3] = a[4], a[4] = v;
+                    else if (a[3] < v) a[2] = a[3], a[3] = v;
+                    else a[2] = v;
+                } else {
+                    if (a[1] < v) a[0] = a[1], a[1] = v;
+                    else a[0] = v;
+                    high = true;
+                }
+            }
+        }
+    };
+    std::mt19937 rng(5);
+    for (const std::int32_t range : {3, 100, 1 << 30}) {
+        Reference reference;
+        laz::StreamingMedian5 median;
+        median.Init();
+        for (int i = 0; i < 200000; ++i) {
+            std::int32_t v = std::int32_t(rng() % std::uint32_t(2 * range + 1)) - range;
+            if (i % 997 == 0) v = i % 2 ? std::numeric_limits<std::int32_t>::max() : std::numeric_limits<std::int32_t>::min();
+            reference.Add(v);
+            median.Add(v);
+            ASSERT_EQ(median.Get(), reference.a[2]) << "value " << i << " of range " << range;
+        }
+    }
 }
 
 }  // namespace
