@@ -90,4 +90,10 @@ Result<std::uint64_t> MemoryBudget(const std::string& text, int sharers) {
     return *given;
 }
 
+std::filesystem::path TemporaryFolder(const std::filesystem::path& temp, const std::filesystem::path& output) {
+    if (!temp.empty()) return temp;
+    const std::filesystem::path folder = output.parent_path();
+    return folder.empty() ? std::filesystem::path(".") : folder;
+}
+
 }  // namespace lucent::cli

@@ -1,6 +1,7 @@
 #pragma once
 // What every subcommand shares: error printing, the progress bar, option parsing helpers.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -27,6 +28,9 @@ ProgressFn TerminalProgress(bool quiet);
 // The memory a job may use: `--memory SIZE` when given (text not empty), else the
 // machine's available memory shared by `sharers` processes (MPI ranks on one node).
 Result<std::uint64_t> MemoryBudget(const std::string& text, int sharers = 1);
+// Where an out-of-core job puts its temporary files: `--temp DIR` when given, else the
+// output's folder.
+std::filesystem::path TemporaryFolder(const std::filesystem::path& temp, const std::filesystem::path& output);
 
 // The help text of --strict, which every command that reads inputs takes.
 inline constexpr const char* kStrictHelp = "Text inputs: stop at the first malformed line (default: skip and count them)";

@@ -28,6 +28,7 @@ struct RenderArgs {
     std::filesystem::path output;
     bool quiet = false, worldFile = false, outOfCore = false;
     std::string memory;  // --memory SIZE; empty: what the machine has available
+    std::filesystem::path temp;  // --temp DIR; empty: beside the output
     RenderOptionArgs options;
 };
 
@@ -58,6 +59,7 @@ int Run(const RenderArgs& a) {
     if (!budgetOrError) return ReportError(budgetOrError.error());
     const std::uint64_t budget = *budgetOrError;
     auto plan = pipelines::PlanRenderMemory(a.inputs, *request, budget, a.outOfCore);
+    if (plan) plan->tempFolder = TemporaryFolder(a.temp, a.output);
     Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
     if (planned && ranks.mpi && request->tileSize)
         planned = Fail("--tile-size: a print in tiles runs as one process (not under mpirun yet)");
@@ -154,6 +156,10 @@ void AddRenderCommand(CLI::App& app, Action& action) {
                     "Memory the render may use (e.g. 8G, 512M; default: what the machine has available, the smaller "
                     "of MemAvailable and the cgroup's limit). A render that would need more runs out of core: the "
                     "file is read in passes and the subsets drawn in groups, with the same image");
+    cmd->add_option("--temp", args->temp,
+                    "Folder for an out-of-core render's temporary file (the drawn points, 28 bytes each; default: "
+                    "beside the output). It has no name and goes away when the render ends, however it ends")
+        ->check(CLI::ExistingDirectory);
     cmd->add_flag("--out-of-core", args->outOfCore,
                   "Render out of core whatever the memory estimate (the image is the same; for large files and tests)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar or summary");

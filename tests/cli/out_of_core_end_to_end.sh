@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Out of core as a user meets it: a render with a tiny --memory (many density tiles and
-# subset groups) gives the in-core image byte for byte (PFM and PNG, text included), for
+# subset groups, read from a temporary file of the drawn points, or from memory where
+# they fit) gives the in-core image byte for byte (PFM and PNG, text included), for
 # PLY, LAS and LAZ, at the default opacity, at natural density and with a given point
 # size; normals out of core write the in-core file byte for byte; a job that cannot fit
 # fails before any work with one line; refusals name what is not supported.
@@ -21,8 +22,21 @@ for input in building.ply building.las building.laz; do
   grep -q "out of core" log.txt || fail "$input: no out-of-core note: $(cat log.txt)"
   grep -Eq "density in [2-9][0-9]* tiles" log.txt || fail "$input: expected several density tiles: $(cat log.txt)"
   grep -Eq "[2-9][0-9]* groups of subsets" log.txt || fail "$input: expected several subset groups: $(cat log.txt)"
+  grep -q "kept in a temporary file" log.txt || fail "$input: expected the drawn points in a temporary file: $(cat log.txt)"
   cmp -s in.pfm out.pfm || fail "$input: the out-of-core image differs from the in-core one"
 done
+# The temporary file has no name: nothing is left beside the output, or in --temp DIR.
+ls | grep -q spill && fail "a temporary file was left: $(ls)"
+mkdir -p scratch
+"$lucent" render building.ply -o out.pfm $view --out-of-core --memory 40M --temp scratch 2> log.txt
+grep -q "kept in a temporary file in scratch" log.txt || fail "--temp: not used: $(cat log.txt)"
+[ -z "$(ls -A scratch)" ] || fail "--temp: a file was left: $(ls -A scratch)"
+"$lucent" render building.ply -o in.pfm $view -q
+cmp -s in.pfm out.pfm || fail "--temp: the out-of-core image differs"
+# Points that fit in memory once drawn are kept there: one group, no file.
+"$lucent" render building.ply -o out.pfm $view --out-of-core --memory 50M 2> log.txt
+grep -q "kept in memory" log.txt || fail "expected the drawn points in memory: $(cat log.txt)"
+cmp -s in.pfm out.pfm || fail "drawn points in memory: the out-of-core image differs"
 
 # The PNG, its text (the equivalent command) included, is the same file.
 "$lucent" render building.ply -o in.png $view -q

@@ -24,6 +24,7 @@ add_library(lucent_io STATIC
   PngFile.cpp
   ReadPointCloud.cpp
   SpbrReader.cpp
+  TemporaryFile.cpp
   TextReaders.cpp
   laz/ArithmeticModel.cpp
   laz/Byte14V3.cpp

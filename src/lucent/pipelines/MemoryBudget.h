@@ -54,6 +54,9 @@ struct MemoryPlan {
     std::uint64_t inCoreBytes = 0;     // the in-core job's estimated peak
     std::uint64_t outOfCoreBytes = 0;  // the least the out-of-core job needs
     bool outOfCore = false;
+    // Where an out-of-core job may put its temporary files (beside the output, or
+    // --temp DIR); empty: it writes none and reads its input again instead.
+    std::filesystem::path tempFolder;
 };
 std::string Describe(const MemoryPlan& plan);
 

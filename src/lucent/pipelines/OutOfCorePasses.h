@@ -71,6 +71,8 @@ public:
         return {};
     }
     const std::filesystem::path& Input() const { return input_; }
+    // Takes a sample of the anonymous memory between passes too (a group's buffer).
+    void SampleMemory() { peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes()); }
     std::uint64_t PeakAnonymous() const { return peakAnonymous_; }
     int Count() const { return passes_; }
     // Points of the last pass left out for non-finite coordinates.

@@ -13,10 +13,14 @@
 #include "lucent/analysis/UpDirection.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
+#include "lucent/io/FilePaths.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
+#include "lucent/pipelines/SplatSpill.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
+#include "lucent/render_cpu/TiledRasterizer.h"
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/spbr/SubsetSums.h"
@@ -30,6 +34,16 @@ namespace {
 constexpr double kTilePointBytes = 64;
 constexpr double kGroupPointBytes = 100;
 constexpr int kAreaNeighbours = 64;  // EstimateAreaPerPoint's default
+// A group read from the spill holds its splats (28 bytes a point) and, per thread, the
+// Morton sort's scratch for its largest bucket (spbr::SortBucketsByMorton).
+constexpr double kSortScratchPointBytes = 52;
+// The renderer bins each batch of draws into tiles: 32 bytes a record, about one
+// record per draw (a few more where squares cross tile edges).
+constexpr double kBinnedDrawBytes = 36;
+constexpr std::size_t kLeastBatchDraws = std::size_t(1) << 16;
+// The spill's write buffers, and the room it leaves on the disk.
+constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
+constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -60,7 +74,8 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
                                             : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
-    plan.outOfCoreBytes = 6 * plan.points + 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
+    plan.outOfCoreBytes = 6 * plan.points + 3 * 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes +
+                          std::uint64_t(double(kLeastBatchDraws) * kBinnedDrawBytes);
     return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
                             OutOfScope(inputs, r));
 }
@@ -188,6 +203,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                             tileArea[grid->OriginalIndex(s)] = e.area;
                     }
                 }
+                in.SampleMemory();
                 if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
                     // A sparse cell's 16 nearest reach past the slab: load a wider halo.
                     halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
@@ -280,65 +296,135 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         for (std::size_t g = 0; g < count.size(); ++g) running += diff[g], count[g] = std::uint64_t(running + everyGroup);
         return count;
     };
-    // The area is gone by now: the groups have its 4 bytes per point too.
-    const std::uint64_t groupReserved = 2 * c.points + 16 * pixels + kOutOfCoreFixedBytes;
+    // The area is gone by now: the groups have its 4 bytes per point too. While a group
+    // is drawn, the renderer holds its own sums and hands a copy to the total's.
+    const std::uint64_t groupReserved = 2 * c.points + 3 * 16 * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
-    const std::uint64_t maxGroupPoints = std::max<std::uint64_t>(1, std::uint64_t(double(groupWorking) / kGroupPointBytes));
-    int groups = 1;
+    // The renderer draws in batches whose binned records take a quarter of the working
+    // memory at most; a group holds its buffer and the records of its largest batch.
+    const std::size_t batchDraws = std::size_t(std::clamp(double(groupWorking) / 4 / kBinnedDrawBytes, double(kLeastBatchDraws),
+                                                          double(render_cpu::TiledRasterizer::kDefaultBatchDraws)));
+    const auto groupFits = [&](double bufferBytes, double draws) {
+        return bufferBytes + std::min(draws, double(batchDraws)) * kBinnedDrawBytes <= double(groupWorking);
+    };
+    // The fewest groups (a power of two, up to L_R) whose every group fits.
+    const auto fewestGroups = [&](auto&& fits) -> Result<int> {
+        for (int groups = 1;; groups = std::min(2 * groups, r.repeat)) {
+            if (fits(groups)) return groups;
+            if (groups >= r.repeat)
+                return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
+                                        FormatBytes(plan.budget)));
+        }
+    };
+    const auto subsetsOf = [&](int g, int groups) { return std::pair{r.repeat * g / groups, r.repeat * (g + 1) / groups}; };
     std::vector<std::uint64_t> groupPoints;
-    for (;; groups = std::min(2 * groups, r.repeat)) {
+    auto gatherGroups = fewestGroups([&](int groups) {
         groupPoints = pointsPerGroup(groups);
-        if (*std::max_element(groupPoints.begin(), groupPoints.end()) <= maxGroupPoints) break;
-        if (groups >= r.repeat)
-            return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
-                                    FormatBytes(plan.budget)));
+        const double most = double(*std::max_element(groupPoints.begin(), groupPoints.end()));
+        return groupFits(most * kGroupPointBytes, most * std::ceil(double(r.repeat) / groups));
+    });
+    int groups = gatherGroups ? *gatherGroups : r.repeat;
+
+    // Several groups: the drawn points go once to a temporary file of splats, which
+    // each group reads (SplatSpill), where the disk has room; else every group reads
+    // the input again.
+    std::optional<SplatSpill> spill;
+    if (groups > 1 && !plan.tempFolder.empty()) {
+        spill.emplace(multiplicity, r.repeat, r.seed, threads);
+        const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
+        auto spillGroups = fewestGroups([&](int n) {
+            for (int g = 0; g < n; ++g) {
+                const auto [b, e] = subsetsOf(g, n);
+                const double bytes = double(spill->PointsIn(b, e)) * sizeof(spbr::Splat) +
+                                     double(spill->LargestBucketIn(b, e)) * kSortScratchPointBytes * sortThreads;
+                if (!groupFits(bytes, double(spill->DrawsIn(b, e)))) return false;
+            }
+            return true;
+        });
+        const std::filesystem::path spillPath = plan.tempFolder / "spill";
+        Result<void> room;
+        if (!spillGroups) {
+            if (!gatherGroups) return Fail(spillGroups.error());
+            spill.reset();
+        } else if (*spillGroups == 1) {
+            spill->OpenInMemory();  // they fit: no file
+        } else if (room = io::CheckFreeSpace(spillPath, spill->Bytes() + kSpillDiskMargin); !room) {
+            job.Note(fmt::format("out of core: no room for the temporary file ({}); each group reads the input again",
+                                 room.error()));
+            spill.reset();
+        } else {
+            auto file = io::TemporaryFile::Create(plan.tempFolder);
+            if (!file) return Fail(file.error());
+            LUCENT_TRY(spill->Open(std::move(*file), std::min<std::uint64_t>(kSpillBufferBytes, groupWorking / 2)));
+        }
+        if (spill) {
+            const auto spillStart = std::chrono::steady_clock::now();
+            LUCENT_TRY(in.Run("out of core: keeping the drawn points", [&](const PointCloud& block, std::uint64_t firstId) {
+                return spill->Add(block, firstId, multiplicity, meta.colour == ColourMode::Rgb, threads);
+            }));
+            LUCENT_TRY(spill->Finish());
+            groups = *spillGroups;
+            job.Note(fmt::format("out of core: {} drawn points ({}) kept {} in {:.1f} s", spill->Points(),
+                                 FormatBytes(spill->Bytes()),
+                                 groups == 1 ? "in memory" : "in a temporary file in " + plan.tempFolder.string(),
+                                 SecondsSince(spillStart)));
+        }
     }
-    groups = std::min(groups, r.repeat);
+
+    if (!spill && !gatherGroups) return Fail(gatherGroups.error());
 
     spbr::SubsetSums total(r.width, r.height, r.repeat);
     const double secondsBefore = SecondsSince(start);
     double secondsGather = 0, secondsBuild = 0, secondsRender = 0;
     for (int g = 0; g < groups; ++g) {
-        const int b = r.repeat * g / groups, e = r.repeat * (g + 1) / groups;
-        PointCloud points;
-        points.origin = c.origin;
-        std::vector<std::uint64_t> ids;
-        std::vector<std::uint16_t> m;
-        const bool normals = c.hasNormals;
-        const bool colour = meta.colour == ColourMode::Rgb;
-        // Sized exactly: growing would copy, and hold twice the group for a moment.
-        const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
-        points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
-        if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
-        ids.reserve(expected), m.reserve(expected);
+        const auto [b, e] = subsetsOf(g, groups);
         const auto gatherStart = std::chrono::steady_clock::now();
-        LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
-                        [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
-                            for (std::size_t i = 0; i < block.Size(); ++i) {
-                                const std::uint64_t id = firstId + i;
-                                if (!drawnIn(id, b, e)) continue;
-                                points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
-                                points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
-                                if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
-                                ids.push_back(id);
-                                m.push_back(multiplicity[std::size_t(id)]);
-                            }
-                            return {};
-                        }));
-        spbr::SplatBufferPart part;
-        part.ids = ids;
-        part.mortonBounds = c.bounds;
-        part.subsetBegin = b, part.subsetEnd = e;
-        const auto buildStart = std::chrono::steady_clock::now();
-        secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
-        spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
-        const auto renderStart = std::chrono::steady_clock::now();
-        secondsBuild += std::chrono::duration<double>(renderStart - buildStart).count();
+        spbr::SplatBuffer buffer;
+        if (spill) {
+            auto loaded = spill->Load(b, e, c.bounds, c.origin, c.hasNormals, threads);
+            if (!loaded) return Fail(loaded.error());
+            buffer = std::move(*loaded);
+            secondsBuild += SecondsSince(gatherStart);
+        } else {
+            PointCloud points;
+            points.origin = c.origin;
+            std::vector<std::uint64_t> ids;
+            std::vector<std::uint16_t> m;
+            const bool normals = c.hasNormals;
+            const bool colour = meta.colour == ColourMode::Rgb;
+            // Sized exactly: growing would copy, and hold twice the group for a moment.
+            const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
+            points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
+            if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
+            ids.reserve(expected), m.reserve(expected);
+            LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
+                            [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
+                                for (std::size_t i = 0; i < block.Size(); ++i) {
+                                    const std::uint64_t id = firstId + i;
+                                    if (!drawnIn(id, b, e)) continue;
+                                    points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
+                                    points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
+                                    if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
+                                    ids.push_back(id);
+                                    m.push_back(multiplicity[std::size_t(id)]);
+                                }
+                                return {};
+                            }));
+            spbr::SplatBufferPart part;
+            part.ids = ids;
+            part.mortonBounds = c.bounds;
+            part.subsetBegin = b, part.subsetEnd = e;
+            const auto buildStart = std::chrono::steady_clock::now();
+            secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
+            buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
+            secondsBuild += SecondsSince(buildStart);
+        }
         if (IsCancelled(job.cancel)) return Fail("cancelled");
-        points = PointCloud(), std::vector<std::uint64_t>().swap(ids), std::vector<std::uint16_t>().swap(m);
-        render_cpu::StochasticRenderer renderer(buffer);
+        const auto renderStart = std::chrono::steady_clock::now();
+        render_cpu::StochasticRenderer renderer(buffer, batchDraws);
         renderer.Begin(frame);
         renderer.RenderSubsets(b, e - b, job.progress, job.cancel);
+        in.SampleMemory();
         secondsRender += SecondsSince(renderStart);
         if (IsCancelled(job.cancel)) return Fail("cancelled");
         LUCENT_TRY(total.Add(renderer.Sums()));

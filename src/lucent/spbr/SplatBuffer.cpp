@@ -23,25 +23,6 @@ std::int16_t ToSnorm16(float v) {
 // A bucket this small is always sorted on its own (its scratch is at most 1.5 MiB per thread).
 constexpr std::size_t kSmallBucket = std::size_t(1) << 16;
 
-// The Morton code of a position, 16 bits per axis in a box (the same for all parts of a cloud).
-class MortonOfPosition {
-public:
-    static constexpr int kAxisBits = 16;
-    static constexpr int kBits = 3 * kAxisBits;
-    explicit MortonOfPosition(const Bounds& bounds)
-        : lo_(bounds.Empty() ? Eigen::Vector3f::Zero() : bounds.min),
-          scale_(kCells / (bounds.Empty() ? 1.f : std::max(bounds.Extent().maxCoeff(), 1e-30f))) {}
-    std::uint64_t operator()(float x, float y, float z) const {
-        const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale_, 0.f, kCells)); };
-        return MortonCode3(q(x, lo_.x()), q(y, lo_.y()), q(z, lo_.z()));
-    }
-
-private:
-    static constexpr float kCells = float((std::uint32_t(1) << kAxisBits) - 1);
-    Eigen::Vector3f lo_;
-    float scale_;
-};
-
 }  // namespace
 
 std::size_t SplatBuffer::DrawCount() const {
@@ -52,6 +33,52 @@ std::size_t SplatBuffer::DrawCount() const {
 
 std::uint32_t FirstSubsetOf(std::uint64_t seed, std::uint64_t globalId, int repeat) {
     return UniformBelow(HashIndex(seed, globalId, 1), std::uint32_t(repeat));
+}
+
+Splat MakeSplat(float x, float y, float z, std::uint32_t rgba, const float* normal, std::uint64_t globalId) {
+    Splat s;
+    s.x = x, s.y = y, s.z = z;
+    s.rgba = rgba;
+    if (normal) {
+        s.n[0] = ToSnorm16(normal[0]), s.n[1] = ToSnorm16(normal[1]), s.n[2] = ToSnorm16(normal[2]);
+    } else {
+        s.n[0] = s.n[1] = s.n[2] = 0;
+    }
+    s.unused = 0;
+    s.drawKey = PointDrawKey(globalId);
+    return s;
+}
+
+void SortBucketsByMorton(Splat* splats, std::span<const std::size_t> bucketStart, const MortonOfPosition& morton,
+                         int threads) {
+    std::size_t largestBucket = 0;
+    for (std::size_t b = 0; b + 1 < bucketStart.size(); ++b)
+        largestBucket = std::max(largestBucket, bucketStart[b + 1] - bucketStart[b]);
+    std::vector<LargeVector<std::uint64_t>> keys(static_cast<std::size_t>(threads));
+    std::vector<LargeVector<std::uint32_t>> order(static_cast<std::size_t>(threads));
+    std::vector<LargeVector<Splat>> sorted(static_cast<std::size_t>(threads));
+    for (int t = 0; t < threads; ++t) {
+        keys[std::size_t(t)].resize(2 * largestBucket), order[std::size_t(t)].resize(2 * largestBucket);
+        sorted[std::size_t(t)].resize(largestBucket);
+    }
+    const std::size_t buckets = bucketStart.empty() ? 0 : bucketStart.size() - 1;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::size_t b = 0; b < buckets; ++b) {
+        const std::size_t first = bucketStart[b], count = bucketStart[b + 1] - first;
+        if (count < 2) continue;
+        const std::size_t t = std::size_t(omp_get_thread_num());
+        std::uint64_t* key = keys[t].data();
+        std::uint32_t* index = order[t].data();
+        Splat* bucket = splats + first;
+        for (std::size_t k = 0; k < count; ++k) key[k] = morton(bucket[k].x, bucket[k].y, bucket[k].z), index[k] = std::uint32_t(k);
+        if (RadixSortPairsSerial(key, index, key + largestBucket, index + largestBucket, count, MortonOfPosition::kBits))
+            index += largestBucket;
+        // Gathered into scratch and copied back: independent reads, where following
+        // the permutation's cycles in place waited on each read in turn.
+        Splat* out = sorted[t].data();
+        for (std::size_t k = 0; k < count; ++k) out[k] = bucket[index[k]];
+        std::copy_n(out, count, bucket);
+    }
 }
 
 SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint16_t> multiplicity, int repeat,
@@ -151,17 +178,9 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
     const std::span<const std::uint32_t> rgba = part.rgba.empty() ? std::span<const std::uint32_t>(cloud.rgba) : part.rgba;
     LUCENT_CHECK(rgba.empty() || rgba.size() == n);
     auto splatOf = [&](std::size_t i) {
-        Splat s;
-        s.x = cloud.x[i], s.y = cloud.y[i], s.z = cloud.z[i];
-        s.rgba = colour ? rgba[i] : PackRgb(255, 255, 255);
-        if (normals) {
-            s.n[0] = ToSnorm16(cloud.nx[i]), s.n[1] = ToSnorm16(cloud.ny[i]), s.n[2] = ToSnorm16(cloud.nz[i]);
-        } else {
-            s.n[0] = s.n[1] = s.n[2] = 0;
-        }
-        s.unused = 0;
-        s.drawKey = PointDrawKey(idOf(i));
-        return s;
+        const float normal[3] = {normals ? cloud.nx[i] : 0.f, normals ? cloud.ny[i] : 0.f, normals ? cloud.nz[i] : 0.f};
+        return MakeSplat(cloud.x[i], cloud.y[i], cloud.z[i], colour ? rgba[i] : PackRgb(255, 255, 255),
+                         normals ? normal : nullptr, idOf(i));
     };
     std::size_t largestBucket = 0;
     for (std::size_t b = 0; b < bucketCount; ++b) largestBucket = std::max(largestBucket, bucketStart[b + 1] - bucketStart[b]);
@@ -196,30 +215,7 @@ SplatBuffer BuildSplatBuffer(const PointCloud& cloud, std::span<const std::uint1
         if (cancelled()) return SplatBuffer{};
         ReportProgress(progress, "ordering points", 0.6);
         // Each bucket sorted by Morton code, stably (its points are in input order).
-        std::vector<LargeVector<std::uint64_t>> keys(static_cast<std::size_t>(threads));
-        std::vector<LargeVector<std::uint32_t>> order(static_cast<std::size_t>(threads));
-        std::vector<LargeVector<Splat>> sorted(static_cast<std::size_t>(threads));
-        for (int t = 0; t < threads; ++t) {
-            keys[std::size_t(t)].resize(2 * largestBucket), order[std::size_t(t)].resize(2 * largestBucket);
-            sorted[std::size_t(t)].resize(largestBucket);
-        }
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-        for (std::size_t b = 0; b < bucketCount; ++b) {
-            const std::size_t first = bucketStart[b], count = bucketStart[b + 1] - first;
-            if (count < 2) continue;
-            const std::size_t t = std::size_t(omp_get_thread_num());
-            std::uint64_t* key = keys[t].data();
-            std::uint32_t* index = order[t].data();
-            Splat* splats = buffer.splats.data() + first;
-            for (std::size_t k = 0; k < count; ++k) key[k] = morton(splats[k].x, splats[k].y, splats[k].z), index[k] = std::uint32_t(k);
-            if (RadixSortPairsSerial(key, index, key + largestBucket, index + largestBucket, count, MortonOfPosition::kBits))
-                index += largestBucket;
-            // Gathered into scratch and copied back: independent reads, where following
-            // the permutation's cycles in place waited on each read in turn.
-            Splat* out = sorted[t].data();
-            for (std::size_t k = 0; k < count; ++k) out[k] = splats[index[k]];
-            std::copy_n(out, count, splats);
-        }
+        SortBucketsByMorton(buffer.splats.data(), bucketStart, morton, threads);
     } else {
         // One bucket holds much of the buffer (few subsets): one parallel sort of every
         // stored point by (bucket, Morton code), then a scatter in input order.

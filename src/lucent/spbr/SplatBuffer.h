@@ -17,6 +17,7 @@
 // whole cloud's buffer does: at equal depth the splat first in the order above wins.
 //
 // Memory: 28 bytes per stored point, plus (L_R + 1) offsets per distinct multiplicity.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -26,6 +27,7 @@
 
 #include "lucent/core/Cancel.h"
 #include "lucent/core/LargeVector.h"
+#include "lucent/core/Morton.h"
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Progress.h"
 
@@ -88,6 +90,36 @@ struct SplatBufferPart {
     // Not empty: the colour of each point in place of cloud.rgba (edges in their own colour).
     std::span<const std::uint32_t> rgba;
 };
+
+// The Morton code a buffer orders each bucket by: 16 bits per axis in a box, the same
+// for all parts of a cloud (SplatBufferPart::mortonBounds).
+class MortonOfPosition {
+public:
+    static constexpr int kAxisBits = 16;
+    static constexpr int kBits = 3 * kAxisBits;
+    explicit MortonOfPosition(const Bounds& bounds)
+        : lo_(bounds.Empty() ? Eigen::Vector3f::Zero() : bounds.min),
+          scale_(kCells / (bounds.Empty() ? 1.f : std::max(bounds.Extent().maxCoeff(), 1e-30f))) {}
+    std::uint64_t operator()(float x, float y, float z) const {
+        const auto q = [&](float v, float l) { return std::uint64_t(std::clamp((v - l) * scale_, 0.f, kCells)); };
+        return MortonCode3(q(x, lo_.x()), q(y, lo_.y()), q(z, lo_.z()));
+    }
+
+private:
+    static constexpr float kCells = float((std::uint32_t(1) << kAxisBits) - 1);
+    Eigen::Vector3f lo_;
+    float scale_;
+};
+
+// The splat of one point as a buffer stores it (`normal`: 3 floats, or null for none).
+// Built from the same point and id, it is the same splat in every part of a cloud.
+Splat MakeSplat(float x, float y, float z, std::uint32_t rgba, const float* normal, std::uint64_t globalId);
+
+// Sorts each bucket [bucketStart[b], bucketStart[b + 1]) of `splats` stably by Morton
+// code: the order within a bucket every buffer has, given its points in input order.
+// Scratch: 52 bytes per point of the largest bucket, per thread.
+void SortBucketsByMorton(Splat* splats, std::span<const std::size_t> bucketStart, const MortonOfPosition& morton,
+                         int threads);
 
 // Builds the buffer. `multiplicity` is empty (every point drawn once) or one value per
 // point in [0, repeat]. The subset of each point depends only on (seed, global id), so
