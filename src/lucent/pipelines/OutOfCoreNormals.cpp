@@ -53,9 +53,12 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     const std::uint64_t inputBytes = std::filesystem::file_size(input, sizeError);
     LUCENT_TRY(io::CheckFreeSpace(output, (sizeError ? 0 : inputBytes) + PerPointBytes(options) * plan.points));
     InputPasses in(input, job);
-    auto summary = Summarise(in);
-    if (!summary) return Fail(summary.error());
-    const CloudSummary& c = *summary;
+    // The count and samples in one pass; the histogram comes with the radius sample's
+    // pass, or with the samples when the radius is given.
+    auto passed = SummariseAndSample(in, plan.points, false, options.radius != 0);
+    if (!passed) return Fail(passed.error());
+    const CloudSummary& c = passed->first;
+    Samples* samples = &passed->second;
     OutOfCoreNormalsSummary result;
     result.droppedPoints = std::size_t(in.Dropped());
     result.normals.points = std::size_t(c.points);
@@ -63,8 +66,6 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
 
     // The radius and the grid's cell size as EstimateNormals chooses them.
     double radius = options.radius, cellSize = options.radius;
-    auto samples = DrawSamples(in, c, false);
-    if (!samples) return Fail(samples.error());
     if (radius == 0) {
         const double guess = index::GuessNeighbourDistanceFromSubsample(samples->guessSubsample, std::size_t(c.points),
                                                                         index::kDefaultRadiusNeighbour, threads);

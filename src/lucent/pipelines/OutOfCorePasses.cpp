@@ -33,20 +33,109 @@ private:
     std::size_t next_ = 0;
 };
 
+// Pass 1's visit: the summary, block by block.
+class Summariser {
+public:
+    void Visit(const PointCloud& b) {
+        if (first_) s_.origin = b.origin, s_.crs = b.crs, s_.hasNormals = b.HasNormals(), s_.hasColour = b.HasColour(), first_ = false;
+        const Bounds bb = ComputeBounds(b);
+        if (!bb.Empty()) s_.bounds.Extend(bb.min), s_.bounds.Extend(bb.max);
+        s_.colour.Merge(MeasureColour(b));
+        s_.points += b.Size();
+    }
+    const CloudSummary& Summary() const { return s_; }
+
+private:
+    CloudSummary s_;
+    bool first_ = true;
+};
+
+// Pass 2's visit: the samples by global id of a cloud of n finite points (the histogram
+// too when the bounds are known).
+class Sampler {
+public:
+    Sampler(std::uint64_t n, const Eigen::Vector3d& origin, bool wantSurface, const Bounds* bounds)
+        : n_(n), framingIds_(n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n)),
+          radiusIds_(index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed)), framing_(framingIds_),
+          radius_(radiusIds_), wantSurface_(wantSurface), bounds_(bounds) {
+        s_.radiusIds = radiusIds_;
+        s_.surface.origin = origin;
+        if (bounds_) s_.histogram.assign(kHistogramBins, 0), axis_ = LongestAxis(*bounds_);
+    }
+    void Visit(const PointCloud& b, std::uint64_t firstId) {
+        framing_.Visit(b, firstId);
+        radius_.Visit(b, firstId);
+        const PointCloud sub = index::NeighbourDistanceSubsample(b, std::size_t(n_), firstId);
+        s_.guessSubsample.x.insert(s_.guessSubsample.x.end(), sub.x.begin(), sub.x.end());
+        s_.guessSubsample.y.insert(s_.guessSubsample.y.end(), sub.y.begin(), sub.y.end());
+        s_.guessSubsample.z.insert(s_.guessSubsample.z.end(), sub.z.begin(), sub.z.end());
+        if (wantSurface_ && b.HasNormals()) {
+            const analysis::SurfaceSample part = analysis::CollectSurfaceSample(b, firstId, n_);
+            s_.surface.position.insert(s_.surface.position.end(), part.position.begin(), part.position.end());
+            s_.surface.normal.insert(s_.surface.normal.end(), part.normal.begin(), part.normal.end());
+        }
+        if (bounds_) AddToHistogram(b, *bounds_, axis_, s_.histogram);
+    }
+    Samples Finish() {
+        for (const Eigen::Vector3f& p : framing_.Positions())
+            for (int a = 0; a < 3; ++a) s_.framing[std::size_t(a)].push_back(p[a]);
+        s_.radiusQueries = radius_.Positions();
+        if (wantSurface_) analysis::WeighSurfaceSample(s_.surface);
+        return std::move(s_);
+    }
+
+private:
+    std::uint64_t n_;
+    std::vector<std::uint64_t> framingIds_, radiusIds_;
+    IdGather framing_, radius_;
+    bool wantSurface_;
+    const Bounds* bounds_;
+    int axis_ = 0;
+    Samples s_;
+};
+
 }  // namespace
 
+void AddToHistogram(const PointCloud& b, const Bounds& bounds, int axis, std::vector<std::uint64_t>& histogram) {
+    const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
+    for (const float v : along) ++histogram[HistogramBin(v, bounds, axis)];
+}
+
 Result<CloudSummary> Summarise(InputPasses& in) {
-    CloudSummary s;
-    bool first = true;
+    Summariser s;
     LUCENT_TRY(in.Run("out of core: counting", [&](const PointCloud& b, std::uint64_t) -> Result<void> {
-        if (first) s.origin = b.origin, s.crs = b.crs, s.hasNormals = b.HasNormals(), s.hasColour = b.HasColour(), first = false;
-        const Bounds bb = ComputeBounds(b);
-        if (!bb.Empty()) s.bounds.Extend(bb.min), s.bounds.Extend(bb.max);
-        s.colour.Merge(MeasureColour(b));
-        s.points += b.Size();
+        s.Visit(b);
         return {};
     }));
-    return s;
+    return s.Summary();
+}
+
+Result<std::pair<CloudSummary, Samples>> SummariseAndSample(InputPasses& in, std::uint64_t expectedPoints, bool wantSurface,
+                                                            bool wantHistogram) {
+    if (wantHistogram) {  // it needs the bounds first
+        auto c = Summarise(in);
+        if (!c) return Fail(c.error());
+        auto samples = DrawSamples(in, *c, wantSurface);
+        if (!samples) return Fail(samples.error());
+        return std::pair{*c, std::move(*samples)};
+    }
+    Summariser summariser;
+    std::optional<Sampler> sampler;
+    LUCENT_TRY(in.Run("out of core: counting and sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+        summariser.Visit(b);
+        if (!sampler) sampler.emplace(expectedPoints, b.origin, wantSurface, nullptr);
+        sampler->Visit(b, firstId);
+        return {};
+    }));
+    const CloudSummary& c = summariser.Summary();
+    if (c.points != expectedPoints || !sampler) {
+        // Not the header's count (points left out as not finite): the samples again, by the
+        // ids of the finite points.
+        auto samples = DrawSamples(in, c, wantSurface);
+        if (!samples) return Fail(samples.error());
+        return std::pair{c, std::move(*samples)};
+    }
+    return std::pair{c, sampler->Finish()};
 }
 
 int LongestAxis(const Bounds& b) {
@@ -110,39 +199,15 @@ Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, st
 }
 
 Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface) {
-    Samples s;
-    const std::uint64_t n = c.points;
-    const std::vector<std::uint64_t> framingIds = n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n);
-    const std::vector<std::uint64_t> radiusIds = index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed);
-    IdGather framing(framingIds), radius(radiusIds);
-    s.radiusIds = radiusIds;
-    s.histogram.assign(kHistogramBins, 0);
-    const int axis = LongestAxis(c.bounds);
-    s.surface.origin = c.origin;
+    Sampler sampler(c.points, c.origin, wantSurface, &c.bounds);
     LUCENT_TRY(in.Run("out of core: sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-        framing.Visit(b, firstId);
-        radius.Visit(b, firstId);
-        const PointCloud sub = index::NeighbourDistanceSubsample(b, std::size_t(n), firstId);
-        s.guessSubsample.x.insert(s.guessSubsample.x.end(), sub.x.begin(), sub.x.end());
-        s.guessSubsample.y.insert(s.guessSubsample.y.end(), sub.y.begin(), sub.y.end());
-        s.guessSubsample.z.insert(s.guessSubsample.z.end(), sub.z.begin(), sub.z.end());
-        if (wantSurface && b.HasNormals()) {
-            const analysis::SurfaceSample part = analysis::CollectSurfaceSample(b, firstId, n);
-            s.surface.position.insert(s.surface.position.end(), part.position.begin(), part.position.end());
-            s.surface.normal.insert(s.surface.normal.end(), part.normal.begin(), part.normal.end());
-        }
-        const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
-        for (const float v : along) ++s.histogram[HistogramBin(v, c.bounds, axis)];
+        sampler.Visit(b, firstId);
         return {};
     }));
-    for (const Eigen::Vector3f& p : framing.Positions())
-        for (int a = 0; a < 3; ++a) s.framing[std::size_t(a)].push_back(p[a]);
-    s.radiusQueries = radius.Positions();
-    if (wantSurface) analysis::WeighSurfaceSample(s.surface);
-    return s;
+    return sampler.Finish();
 }
 
-Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads) {
+Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, Samples& s, int threads) {
     if (c.points <= index::kDefaultRadiusSamples)
         return Fail(fmt::format("out of core: {} points are too few to need it (give more --memory)", c.points));
     const double guess = index::GuessNeighbourDistanceFromSubsample(s.guessSubsample, std::size_t(c.points),
@@ -157,7 +222,11 @@ Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, co
     PointCloud near;
     near.origin = c.origin;
     std::vector<std::uint64_t> nearIds;
+    const bool histogram = s.histogram.empty();
+    if (histogram) s.histogram.assign(kHistogramBins, 0);
+    const int axis = LongestAxis(c.bounds);
     LUCENT_TRY(in.Run("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+        if (histogram) AddToHistogram(b, c.bounds, axis, s.histogram);
         for (std::size_t i = 0; i < b.Size(); ++i)
             if (filter.Keeps(b.x[i], b.y[i], b.z[i])) {
                 near.x.push_back(b.x[i]), near.y.push_back(b.y[i]), near.z.push_back(b.z[i]);
@@ -183,17 +252,16 @@ Result<OrientationsOfFile> AnalyseOrientationsOutOfCore(const std::filesystem::p
                                                         const std::optional<Eigen::Vector3d>& givenUp,
                                                         const JobControl& job) {
     InputPasses in(input, job);
-    auto summary = Summarise(in);
-    if (!summary) return Fail(summary.error());
-    if (!summary->hasNormals) return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
+    auto passed = SummariseAndSample(in, EstimatePointCount({&input, 1}), true, false);
+    if (!passed) return Fail(passed.error());
+    const auto& [summary, samples] = *passed;
+    if (!summary.hasNormals) return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     OrientationsOfFile result;
     result.droppedPoints = in.Dropped();
-    auto samples = DrawSamples(in, *summary, true);
-    if (!samples) return Fail(samples.error());
     analysis::OrientationOptions options;  // as OrientationsOf: the convention of a file that is no depth image
     options.givenUp = givenUp;
-    result.orientations = analysis::AnalyseOrientations(samples->surface, options);
-    result.points = summary->points;
+    result.orientations = analysis::AnalyseOrientations(samples.surface, options);
+    result.points = summary.points;
     result.passes = in.Count();
     result.peakAnonymousBytes = in.PeakAnonymous();
     return result;

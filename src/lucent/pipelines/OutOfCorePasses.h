@@ -149,10 +149,18 @@ Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, st
 
 // Pass 2 (wantSurface: the surface sample too, for up and orientations).
 Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface);
+// Passes 1 and 2 in one, drawing the samples for the count the header gives: where the
+// finite points are fewer (or wantHistogram), pass 2 runs again on its own. Without
+// wantHistogram the samples' histogram is empty (DefaultRadiusOutOfCore fills it).
+Result<std::pair<CloudSummary, Samples>> SummariseAndSample(InputPasses& in, std::uint64_t expectedPoints, bool wantSurface,
+                                                            bool wantHistogram);
+// Adds a block's points to a histogram of kHistogramBins along `axis` of `bounds`.
+void AddToHistogram(const PointCloud& b, const Bounds& bounds, int axis, std::vector<std::uint64_t>& histogram);
 
 // Pass 3: the 20-neighbour radius of the radius sample, as index::DefaultRadius finds it
-// (and EstimateNormals' default radius, the same median), from the points near the sample.
-Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads);
+// (and EstimateNormals' default radius, the same median), from the points near the sample;
+// and the histogram, in the same pass, when the samples have none.
+Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, Samples& s, int threads);
 
 // `lucent planes` on a file larger than memory: the surface sample drawn in passes, the
 // orientations the in-core analysis finds (the file must have normals). points: finite.

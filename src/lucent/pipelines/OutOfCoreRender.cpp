@@ -38,9 +38,8 @@ constexpr int kAreaNeighbours = 64;  // EstimateAreaPerPoint's default
 // Morton sort's scratch for its largest bucket (spbr::SortBucketsByMorton).
 constexpr double kSortScratchPointBytes = 52;
 // The renderer bins each batch of draws into tiles: 32 bytes a record, about one
-// record per draw (a few more where squares cross tile edges).
+// record per splat of the batch (a few more where squares cross tile edges).
 constexpr double kBinnedDrawBytes = 36;
-constexpr std::size_t kLeastBatchDraws = std::size_t(1) << 16;
 // The spill's write buffers, and the room it leaves on the disk.
 constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
 constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
@@ -74,8 +73,7 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
                                             : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
-    plan.outOfCoreBytes = 6 * plan.points + 3 * 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes +
-                          std::uint64_t(double(kLeastBatchDraws) * kBinnedDrawBytes);
+    plan.outOfCoreBytes = 6 * plan.points + 3 * 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
     return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
                             OutOfScope(inputs, r));
 }
@@ -88,21 +86,21 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
     InputPasses in(input, job);
-    auto summary = Summarise(in);
-    if (!summary) return Fail(summary.error());
-    const CloudSummary& c = *summary;
-    if (c.points == 0) return Fail(input.string() + ": no points to render");
-
     // Normals, up and orientations as PrepareCloud has them.
     const bool lightNeedsOrientations =
         analysis::SceneLightNeedsOrientations(request.light.sceneName) || request.viewFrom.has_value();
-    if ((request.shading || request.upRule == UpRule::Auto || lightNeedsOrientations) && !c.hasNormals)
-        return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     const std::optional<Eigen::Vector3d> givenUp =
         request.up ? std::optional<Eigen::Vector3d>(request.up->normalized()) : std::nullopt;
+    // The count, bounds and samples in one pass; the density's histogram comes with the
+    // radius sample's pass.
+    auto passed = SummariseAndSample(in, plan.points, !givenUp || lightNeedsOrientations, false);
+    if (!passed) return Fail(passed.error());
+    const CloudSummary& c = passed->first;
+    Samples* samples = &passed->second;
+    if (c.points == 0) return Fail(input.string() + ": no points to render");
+    if ((request.shading || request.upRule == UpRule::Auto || lightNeedsOrientations) && !c.hasNormals)
+        return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     const bool wantSurface = (!givenUp || lightNeedsOrientations) && c.hasNormals;
-    auto samples = DrawSamples(in, c, wantSurface);
-    if (!samples) return Fail(samples.error());
 
     PreparedCloud meta;  // no points: up, orientations and colour for the shared steps
     meta.cloud.origin = c.origin;
@@ -300,12 +298,11 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     // is drawn, the renderer holds its own sums and hands a copy to the total's.
     const std::uint64_t groupReserved = 2 * c.points + 3 * 16 * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
-    // The renderer draws in batches whose binned records take a quarter of the working
-    // memory at most; a group holds its buffer and the records of its largest batch.
-    const std::size_t batchDraws = std::size_t(std::clamp(double(groupWorking) / 4 / kBinnedDrawBytes, double(kLeastBatchDraws),
-                                                          double(render_cpu::TiledRasterizer::kDefaultBatchDraws)));
-    const auto groupFits = [&](double bufferBytes, double draws) {
-        return bufferBytes + std::min(draws, double(batchDraws)) * kBinnedDrawBytes <= double(groupWorking);
+    // A group holds its buffer and the renderer's binned records of one batch of draws,
+    // at most one record per stored point of the group (a few more across tile edges).
+    const auto groupFits = [&](double bufferBytes, double points) {
+        const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
+        return bufferBytes + batch * kBinnedDrawBytes <= double(groupWorking);
     };
     // The fewest groups (a power of two, up to L_R) whose every group fits.
     const auto fewestGroups = [&](auto&& fits) -> Result<int> {
@@ -321,7 +318,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     auto gatherGroups = fewestGroups([&](int groups) {
         groupPoints = pointsPerGroup(groups);
         const double most = double(*std::max_element(groupPoints.begin(), groupPoints.end()));
-        return groupFits(most * kGroupPointBytes, most * std::ceil(double(r.repeat) / groups));
+        return groupFits(most * kGroupPointBytes, most);
     });
     int groups = gatherGroups ? *gatherGroups : r.repeat;
 
@@ -337,7 +334,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 const auto [b, e] = subsetsOf(g, n);
                 const double bytes = double(spill->PointsIn(b, e)) * sizeof(spbr::Splat) +
                                      double(spill->LargestBucketIn(b, e)) * kSortScratchPointBytes * sortThreads;
-                if (!groupFits(bytes, double(spill->DrawsIn(b, e)))) return false;
+                if (!groupFits(bytes, double(spill->PointsIn(b, e)))) return false;
             }
             return true;
         });
@@ -421,7 +418,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         }
         if (IsCancelled(job.cancel)) return Fail("cancelled");
         const auto renderStart = std::chrono::steady_clock::now();
-        render_cpu::StochasticRenderer renderer(buffer, batchDraws);
+        render_cpu::StochasticRenderer renderer(buffer);
         renderer.Begin(frame);
         renderer.RenderSubsets(b, e - b, job.progress, job.cancel);
         in.SampleMemory();

@@ -55,19 +55,6 @@ std::uint64_t SplatSpill::LargestBucketIn(int b, int e) const {
     return largest;
 }
 
-std::uint64_t SplatSpill::DrawsIn(int b, int e) const {
-    std::uint64_t draws = 0;
-    for (int m = 1; m <= repeat_; ++m)
-        for (int f = 0; f < repeat_; ++f) {
-            const std::uint64_t points = start_[Bucket(m, f) + 1] - start_[Bucket(m, f)];
-            if (points == 0) continue;
-            int subsets = 0;  // of f .. f + m - 1 (mod L_R) in [b, e)
-            for (int j = 0; j < m; ++j) subsets += (f + j) % repeat_ >= b && (f + j) % repeat_ < e;
-            draws += points * std::uint64_t(subsets);
-        }
-    return draws;
-}
-
 Result<void> SplatSpill::Open(io::TemporaryFile file, std::uint64_t bufferBytes) {
     file_ = std::move(file);
     const std::size_t buckets = start_.size() - 1;

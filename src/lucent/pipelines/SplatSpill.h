@@ -37,8 +37,6 @@ public:
     // The points of the group of subsets [b, e), and of its largest bucket.
     std::uint64_t PointsIn(int b, int e) const;
     std::uint64_t LargestBucketIn(int b, int e) const;
-    // The draws of the group's subsets (each point once per subset of [b, e) it is in).
-    std::uint64_t DrawsIn(int b, int e) const;
 
     // Writing, in one pass over the input: Open, Add every block of finite points in id
     // order, Finish. `bufferBytes` bounds the write buffers. colour: the points' own

@@ -46,8 +46,7 @@ void ResolveOverPhoto(const TiledSums& sums, int subsetsDone, const ImageRGB& ph
 
 }  // namespace
 
-StochasticRenderer::StochasticRenderer(const SplatBuffer& buffer, std::size_t batchDraws)
-    : buffer_(buffer), rasterizer_(batchDraws) {}
+StochasticRenderer::StochasticRenderer(const SplatBuffer& buffer) : buffer_(buffer) {}
 StochasticRenderer::~StochasticRenderer() = default;
 
 void StochasticRenderer::Begin(const FrameSettings& settings) {

@@ -32,10 +32,8 @@ using RenderStats = RasterStats;
 
 class StochasticRenderer final : public spbr::ProgressiveRenderer {
 public:
-    // The buffer must outlive the renderer; it is only read. `batchDraws` bounds the
-    // binned records (TiledRasterizer: 32 bytes a draw); the image does not depend on it.
-    explicit StochasticRenderer(const spbr::SplatBuffer& buffer,
-                                std::size_t batchDraws = TiledRasterizer::kDefaultBatchDraws);
+    // The buffer must outlive the renderer; it is only read.
+    explicit StochasticRenderer(const spbr::SplatBuffer& buffer);
     ~StochasticRenderer() override;
 
     // Starts a new image (clears the accumulation).
