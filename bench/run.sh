@@ -12,6 +12,13 @@
 #               core), 1920x1080 L_R=100, default opacity: time, peak RSS, the out-of-core
 #               run's peak anonymous memory, its ratio to in core, the images cmp'd
 #               (OOC_POINTS, default 100000000; OOC_MEMORY, default 2G; OOC_RUNS, default 3)
+#   out-of-core-1b  the 1B pipeline of issue 12 on one disk, deleting as it goes: generate
+#               the building without normals (streamed, ~16 GB), lucent normals out of core
+#               (~28 GB out), delete the input, render it out of core 1920x1080 L_R=100 (its
+#               temporary file of drawn points, 28 B each, beside the output), delete it;
+#               wall time, peak RSS and the out-of-core peak anonymous memory of every stage,
+#               under nice -n 10. Checks the free disk first (OOC1B_POINTS, default 1e9;
+#               OOC1B_MEMORY, default 20G; OOC1B_DIR, default $TMPDIR/lucent-bench-1b)
 #   analysis    the orientation pass (sample, clusters, up, planes) next to the normal pass,
 #               on the scanned-building-like cloud (LUCENT_BENCH_POINTS, default 1M,10M)
 #   viewer      the viewer's two back ends at 1280x720, L_R=100: a converged frame and a
@@ -124,6 +131,35 @@ if [[ $what == out-of-core ]]; then
     cmp -s "$tmp/in.pfm" "$tmp/out.pfm" && echo "    images identical" || echo "    IMAGES DIFFER"
     awk -v a="$(cat "$tmp/secs-out-of-core")" -v b="$(cat "$tmp/secs-in-core")" 'BEGIN { printf "    out of core / in core: %.2f\n", a / b }'
   done
+fi
+
+if [[ $what == out-of-core-1b ]]; then
+  n=${OOC1B_POINTS:-1000000000} budget=${OOC1B_MEMORY:-20G}
+  dir=${OOC1B_DIR:-${TMPDIR:-/tmp}/lucent-bench-1b}; mkdir -p "$dir"
+  bare=$dir/building-$n.ply normals=$dir/building-$n-normals.ply
+  trap 'rm -f "$bare" "$normals" "$dir/out.png"' EXIT
+  # On disk at once: the bare input (16 B/pt) and the normals file (28 B/pt); then the
+  # normals file and the render's temporary file (28 B per drawn point, at most one per point).
+  need=$(( n * 56 + (1 << 30) )) free=$(df --output=avail -B1 "$dir" | tail -1)
+  echo "== $n points, --memory $budget, in $dir: needs about $((need >> 30)) GiB of disk, $((free >> 30)) GiB free; load $(cut -d' ' -f1-3 /proc/loadavg)"
+  (( free >= need )) || { echo "skipped: not enough free disk"; exit 0; }
+  stage() {  # label, command...: wall, peak RSS and the out-of-core notes of one stage
+    local label=$1; shift
+    nice -n 10 /usr/bin/time -v -o "$dir/time" "$@" > "$dir/out" 2> "$dir/log" || { tail -5 "$dir/log"; return 1; }
+    awk -v l="$label" -v n="$n" '/Elapsed \(wall clock\)/ { w = $NF } /Maximum resident/ { kb = $NF }
+      END { split(w, t, ":"); s = (length(t) == 3) ? t[1]*3600 + t[2]*60 + t[3] : t[1]*60 + t[2];
+            printf "%-28s %9.1f s  peak RSS %8.0f MiB  %5.1f B/point\n", l, s, kb/1024, kb*1024/n }' "$dir/time"
+    cat "$dir/out" "$dir/log" | tr '\r' '\n' | grep -E "out of core|memory:" | grep -v "%" | sed 's/^/    /' || true
+  }
+  stage "generate (no normals)" $lucent generate building --points "$n" -o "$bare" --quiet
+  echo "    $(du -h "$bare" | cut -f1) on disk; load $(cut -d' ' -f1-3 /proc/loadavg)"
+  stage "normals --memory $budget" $lucent normals "$bare" -o "$normals" --memory "$budget"
+  rm -f "$bare"
+  echo "    $(du -h "$normals" | cut -f1) on disk; input deleted; load $(cut -d' ' -f1-3 /proc/loadavg)"
+  stage "render --memory $budget" $lucent render "$normals" -o "$dir/out.png" --size 1920x1080 --repeat 100 \
+    --memory "$budget" --temp "$dir"
+  rm -f "$normals"
+  echo "    normals file deleted; load $(cut -d' ' -f1-3 /proc/loadavg)"
 fi
 
 if [[ $what == render-e2e || $what == all ]]; then

@@ -41,6 +41,7 @@ struct NormalsArgs {
     bool quiet = false;
     bool strict = false;
     std::string memory;  // --memory SIZE; empty: what the machine has available
+    std::filesystem::path temp;  // --temp DIR; empty: beside the output
     bool outOfCore = false;
 };
 
@@ -133,6 +134,7 @@ int RunNormals(const NormalsArgs& args) {
     if (!budgetOrError) return ReportError(budgetOrError.error());
     const std::uint64_t budget = *budgetOrError;
     auto plan = pipelines::PlanNormalsMemory(inputs, output, options, budget, args.outOfCore);
+    if (plan) plan->tempFolder = TemporaryFolder(args.temp, output);
     Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     if (plan->outOfCore) return RunOutOfCore(args, options, *plan, progress, start);
@@ -201,6 +203,10 @@ void AddNormalsCommand(CLI::App& app, Action& action) {
     cmd->add_option("--memory", args->memory,
                     "Memory the estimate may use (e.g. 8G; default: what the machine has available). Above it the "
                     "normals are estimated out of core, slab by slab, with the same output file");
+    cmd->add_option("--temp", args->temp,
+                    "Folder for out-of-core temporary files (the positions, 12 bytes a point; default: beside the "
+                    "output). They have no name and go away when the job ends, however it ends")
+        ->check(CLI::ExistingDirectory);
     cmd->add_flag("--out-of-core", args->outOfCore, "Estimate out of core whatever the memory estimate (same output)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->callback([args, &action] { action = [args] { return RunNormals(*args); }; });

@@ -157,8 +157,9 @@ void AddRenderCommand(CLI::App& app, Action& action) {
                     "of MemAvailable and the cgroup's limit). A render that would need more runs out of core: the "
                     "file is read in passes and the subsets drawn in groups, with the same image");
     cmd->add_option("--temp", args->temp,
-                    "Folder for an out-of-core render's temporary file (the drawn points, 28 bytes each; default: "
-                    "beside the output). It has no name and goes away when the render ends, however it ends")
+                    "Folder for an out-of-core render's temporary files (the positions, 12 bytes a point, then the "
+                    "drawn points, 28 bytes each; default: beside the output). They have no name and go away when "
+                    "the render ends, however it ends")
         ->check(CLI::ExistingDirectory);
     cmd->add_flag("--out-of-core", args->outOfCore,
                   "Render out of core whatever the memory estimate (the image is the same; for large files and tests)");

@@ -53,6 +53,7 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     const std::uint64_t inputBytes = std::filesystem::file_size(input, sizeError);
     LUCENT_TRY(io::CheckFreeSpace(output, (sizeError ? 0 : inputBytes) + PerPointBytes(options) * plan.points));
     InputPasses in(input, job);
+    LUCENT_TRY(KeepPositionsWhereRoom(in, plan, job));  // for the slabs' passes
     // The count and samples in one pass; the histogram comes with the radius sample's
     // pass, or with the samples when the radius is given.
     auto passed = SummariseAndSample(in, plan.points, false, options.radius != 0);

@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include "lucent/index/KthDistanceNearQueries.h"
+#include "lucent/io/FilePaths.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -96,6 +97,65 @@ private:
 
 }  // namespace
 
+Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_clock::time_point started) {
+    ++passes_;
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (std::getenv("LUCENT_DEBUG_PASSES")) fprintf(stderr, "DEBUG %s %.2f\n", stage.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    lastDropped_ = dropped_, dropped_ = 0;
+    ReportProgress(job_.progress, stage, 1.0);
+    return {};
+}
+
+Result<void> InputPasses::KeepPositions(const std::filesystem::path& folder) {
+    LUCENT_TRY(positions_.Open(folder));
+    keepPositions_ = true, positionsKept_ = false;
+    return {};
+}
+
+void InputPasses::DropPositions() {
+    positions_.Close();
+    keepPositions_ = positionsKept_ = false;
+}
+
+Result<void> InputPasses::PositionsFile::Open(const std::filesystem::path& folder) {
+    auto file = io::TemporaryFile::Create(folder);
+    if (!file) return Fail(file.error());
+    file_ = std::move(*file);
+    points_ = 0;
+    return {};
+}
+
+Result<void> InputPasses::PositionsFile::Append(const PointCloud& finite) {
+    if (points_ == 0) origin_ = finite.origin;
+    buffer_.resize(3 * finite.Size());
+    for (std::size_t i = 0; i < finite.Size(); ++i)
+        buffer_[3 * i] = finite.x[i], buffer_[3 * i + 1] = finite.y[i], buffer_[3 * i + 2] = finite.z[i];
+    LUCENT_TRY(file_.WriteAt(points_ * 12, std::as_bytes(std::span(buffer_))));
+    points_ += finite.Size();
+    return {};
+}
+
+Result<void> InputPasses::PositionsFile::Read(std::uint64_t first, PointCloud& block) const {
+    constexpr std::uint64_t kPoints = std::uint64_t(1) << 20;
+    const std::size_t n = std::size_t(std::min(kPoints, points_ - first));
+    buffer_.resize(3 * n);
+    LUCENT_TRY(file_.ReadAt(first * 12, std::as_writable_bytes(std::span(buffer_))));
+    block.origin = origin_;
+    block.x.resize(n), block.y.resize(n), block.z.resize(n);
+    for (std::size_t i = 0; i < n; ++i) block.x[i] = buffer_[3 * i], block.y[i] = buffer_[3 * i + 1], block.z[i] = buffer_[3 * i + 2];
+    return {};
+}
+
+Result<void> KeepPositionsWhereRoom(InputPasses& in, const MemoryPlan& plan, const JobControl& job) {
+    if (plan.tempFolder.empty()) return {};
+    constexpr std::uint64_t kMargin = std::uint64_t(256) << 20;
+    if (auto room = io::CheckFreeSpace(plan.tempFolder / "positions", 12 * plan.points + kMargin); !room) {
+        job.Note(fmt::format("out of core: no room to keep the positions ({}); every pass parses the input", room.error()));
+        return {};
+    }
+    return in.KeepPositions(plan.tempFolder);
+}
+
 void AddToHistogram(const PointCloud& b, const Bounds& bounds, int axis, std::vector<std::uint64_t>& histogram) {
     const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
     for (const float v : along) ++histogram[HistogramBin(v, bounds, axis)];
@@ -184,7 +244,7 @@ Result<std::vector<std::pair<std::int64_t, std::int64_t>>> SlabGrid::Plan(const 
 
 Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, std::int64_t h1, const std::string& stage) {
     Slab slab;
-    LUCENT_TRY(in.Run(stage, [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+    LUCENT_TRY(in.RunPositions(stage, [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
         if (slab.points.Empty()) slab.points.origin = b.origin;
         const std::vector<float>& along = grid.Axis() == 0 ? b.x : grid.Axis() == 1 ? b.y : b.z;
         for (std::size_t i = 0; i < b.Size(); ++i) {
@@ -225,7 +285,7 @@ Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, Sa
     const bool histogram = s.histogram.empty();
     if (histogram) s.histogram.assign(kHistogramBins, 0);
     const int axis = LongestAxis(c.bounds);
-    LUCENT_TRY(in.Run("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+    LUCENT_TRY(in.RunPositions("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
         if (histogram) AddToHistogram(b, c.bounds, axis, s.histogram);
         for (std::size_t i = 0; i < b.Size(); ++i)
             if (filter.Keeps(b.x[i], b.y[i], b.z[i])) {

@@ -5,6 +5,7 @@
 // OutOfCoreNormals; not a stable API.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "lucent/core/Result.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/RenderPipeline.h"
 
@@ -52,39 +54,89 @@ public:
     // One pass: visit(block, firstId) for each block of finite points.
     template <class F>
     Result<void> Run(const std::string& stage, F&& visit) {
+        const auto started = std::chrono::steady_clock::now();
         io::ReadOptions options;
         options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
         std::uint64_t nextId = 0;
         PointCloud scratch;
+        const bool keep = keepPositions_;
+        auto keepThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
+            if (keep) LUCENT_TRY(positions_.Append(finite));
+            return visit(finite, firstId);
+        };
         auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
             if (IsCancelled(job_.cancel)) return Fail("cancelled");
             const std::uint64_t before = nextId;
-            auto visited = VisitFinite(block, nextId, scratch, visit);
+            auto visited = VisitFinite(block, nextId, scratch, keepThenVisit);
             dropped_ += block.Size() - (nextId - before);
             peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
             return visited;
         });
         if (!streamed) return streamed;
-        ++passes_;
-        lastDropped_ = dropped_, dropped_ = 0;
-        ReportProgress(job_.progress, stage, 1.0);
-        return {};
+        if (keep) keepPositions_ = false, positionsKept_ = true;
+        return Passed(stage, started);
     }
+    // A pass that needs the positions only (x, y, z, origin): from the copy KeepPositions
+    // made, where there is one, else from the input.
+    template <class F>
+    Result<void> RunPositions(const std::string& stage, F&& visit) {
+        if (!positionsKept_) return Run(stage, std::forward<F>(visit));
+        const auto started = std::chrono::steady_clock::now();
+        PointCloud block;
+        for (std::uint64_t first = 0; first < positions_.Points();) {
+            if (IsCancelled(job_.cancel)) return Fail("cancelled");
+            LUCENT_TRY(positions_.Read(first, block));
+            LUCENT_TRY(visit(block, first));
+            first += block.Size();
+            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
+            ReportProgress(job_.progress, stage, double(first) / double(positions_.Points()));
+        }
+        return Passed(stage, started);
+    }
+    // The next Run also writes the finite points' positions (12 bytes each) to a nameless
+    // temporary file in `folder`, for the RunPositions after it: reading them back costs
+    // a fraction of parsing the input again. DropPositions gives the disk space back.
+    Result<void> KeepPositions(const std::filesystem::path& folder);
+    void DropPositions();
     const std::filesystem::path& Input() const { return input_; }
     // Takes a sample of the anonymous memory between passes too (a group's buffer).
     void SampleMemory() { peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes()); }
     std::uint64_t PeakAnonymous() const { return peakAnonymous_; }
     int Count() const { return passes_; }
+    double Seconds() const { return seconds_; }  // in the passes, visits included
     // Points of the last pass left out for non-finite coordinates.
     std::uint64_t Dropped() const { return lastDropped_; }
 
 private:
+    Result<void> Passed(const std::string& stage, std::chrono::steady_clock::time_point started);
+    // The positions, interleaved, in a temporary file.
+    class PositionsFile {
+    public:
+        Result<void> Open(const std::filesystem::path& folder);
+        Result<void> Append(const PointCloud& finite);
+        Result<void> Read(std::uint64_t first, PointCloud& block) const;  // the next ~1M, with the origin
+        std::uint64_t Points() const { return points_; }
+        void Close() { file_ = io::TemporaryFile(), points_ = 0; }
+
+    private:
+        io::TemporaryFile file_;
+        std::uint64_t points_ = 0;
+        Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+        mutable std::vector<float> buffer_;
+    };
     const std::filesystem::path& input_;
     const JobControl& job_;
+    PositionsFile positions_;
+    bool keepPositions_ = false, positionsKept_ = false;
     std::uint64_t peakAnonymous_ = 0;
     int passes_ = 0;
+    double seconds_ = 0;
     std::uint64_t dropped_ = 0, lastDropped_ = 0;
 };
+
+// KeepPositions in the plan's temporary folder where it has room for them (a note says
+// so where not); nothing without a folder.
+Result<void> KeepPositionsWhereRoom(InputPasses& in, const MemoryPlan& plan, const JobControl& job);
 
 // Pass 1: what the whole cloud says of itself.
 struct CloudSummary {

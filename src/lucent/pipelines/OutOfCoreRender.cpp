@@ -91,6 +91,10 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         analysis::SceneLightNeedsOrientations(request.light.sceneName) || request.viewFrom.has_value();
     const std::optional<Eigen::Vector3d> givenUp =
         request.up ? std::optional<Eigen::Vector3d>(request.up->normalized()) : std::nullopt;
+    // The density's passes read the positions only: kept in a temporary file by the
+    // first pass where the disk has room for them.
+    const bool density = request.inputOpacity.size() == 1 || request.opacity.has_value();
+    if (density) LUCENT_TRY(KeepPositionsWhereRoom(in, plan, job));
     // The count, bounds and samples in one pass; the density's histogram comes with the
     // radius sample's pass.
     auto passed = SummariseAndSample(in, plan.points, !givenUp || lightNeedsOrientations, false);
@@ -215,6 +219,8 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         }
         job.Note(fmt::format("out of core: density in {} tiles ({} passes), radius {:.4g}", tiles, tilePasses, radius));
     }
+
+    in.DropPositions();
 
     // Point size and s as PrepareRender chooses them.
     report.pointSizePx = r.pointSizePx.value_or(1.0);
@@ -432,9 +438,9 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     job.Note(fmt::format("out of core: {:.1f} s before the groups, then per group reading {:.1f} s, splat buffers "
                          "{:.1f} s, drawing {:.1f} s in all",
                          secondsBefore, secondsGather, secondsBuild, secondsRender));
-    job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file; peak anonymous memory {} "
+    job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file ({:.1f} s); peak anonymous memory {} "
                          "(resident {}, file pages included)",
-                         groups, groups == 1 ? "" : "s", in.Count(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
+                         groups, groups == 1 ? "" : "s", in.Count(), in.Seconds(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
     result.image = spbr::Resolve(total, r.background, threads);
     report.renderer = "cpu";
     report.secondsPrepare = SecondsSince(start);
