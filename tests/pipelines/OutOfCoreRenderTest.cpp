@@ -1,0 +1,164 @@
+// The out-of-core render's group paths: the spill of drawn points (SplatSpill) gives each
+// group the splat buffer spbr::BuildSplatBuffer builds for it, splat for splat, from a
+// file or from memory; and the render gives the in-core image bit for bit whether its
+// groups read the spill or parse the input again (no temporary folder).
+#include "lucent/pipelines/SplatSpill.h"
+
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "lucent/core/Random.h"
+#include "lucent/io/PlyWriter.h"
+#include "lucent/io/ReadPointCloud.h"
+#include "lucent/pipelines/OutOfCoreRender.h"
+#include "lucent/scene/SceneGenerator.h"
+
+namespace lucent::pipelines {
+namespace {
+
+constexpr int kRepeat = 16;
+constexpr std::uint64_t kSeed = 3;
+
+PointCloud Building(std::size_t points) {
+    scene::SceneOptions o;
+    o.points = points;
+    o.normals = true;
+    auto cloud = scene::GenerateScene(o);
+    EXPECT_TRUE(cloud.has_value());
+    return cloud ? std::move(*cloud) : PointCloud{};
+}
+
+// Every multiplicity from 0 (not drawn) to L_R (every subset), and a few above it.
+std::vector<std::uint16_t> Multiplicities(std::size_t n) {
+    std::vector<std::uint16_t> m(n);
+    for (std::size_t i = 0; i < n; ++i) m[i] = std::uint16_t(HashIndex(11, i) % (kRepeat + 3));
+    return m;
+}
+
+Result<void> Write(SplatSpill& spill, const PointCloud& cloud, std::span<const std::uint16_t> m, std::size_t blockPoints) {
+    for (std::size_t first = 0; first < cloud.Size(); first += blockPoints) {
+        const std::size_t n = std::min(blockPoints, cloud.Size() - first);
+        PointCloud block;
+        block.origin = cloud.origin;
+        block.x.assign(cloud.x.begin() + first, cloud.x.begin() + first + n);
+        block.y.assign(cloud.y.begin() + first, cloud.y.begin() + first + n);
+        block.z.assign(cloud.z.begin() + first, cloud.z.begin() + first + n);
+        block.rgba.assign(cloud.rgba.begin() + first, cloud.rgba.begin() + first + n);
+        block.nx.assign(cloud.nx.begin() + first, cloud.nx.begin() + first + n);
+        block.ny.assign(cloud.ny.begin() + first, cloud.ny.begin() + first + n);
+        block.nz.assign(cloud.nz.begin() + first, cloud.nz.begin() + first + n);
+        LUCENT_TRY(spill.Add(block, first, m, true, 2));
+    }
+    return spill.Finish();
+}
+
+void ExpectSameBuffer(const spbr::SplatBuffer& a, const spbr::SplatBuffer& b, const std::string& what) {
+    ASSERT_EQ(a.splats.size(), b.splats.size()) << what;
+    EXPECT_EQ(0, std::memcmp(a.splats.data(), b.splats.data(), a.splats.size() * sizeof(spbr::Splat))) << what;
+    EXPECT_EQ(a.subsetBegin, b.subsetBegin) << what;
+    EXPECT_EQ(a.subsetEnd, b.subsetEnd) << what;
+    EXPECT_EQ(a.hasNormals, b.hasNormals) << what;
+    ASSERT_EQ(a.groups.size(), b.groups.size()) << what;
+    for (std::size_t g = 0; g < a.groups.size(); ++g) {
+        EXPECT_EQ(a.groups[g].multiplicity, b.groups[g].multiplicity) << what;
+        EXPECT_EQ(a.groups[g].bucketStart, b.groups[g].bucketStart) << what << ", group " << g;
+    }
+}
+
+TEST(SplatSpill, EachGroupLoadsTheBufferBuildSplatBufferBuildsForIt) {
+    const PointCloud cloud = Building(60000);
+    const std::vector<std::uint16_t> m = Multiplicities(cloud.Size());
+    const Bounds box = ComputeBounds(cloud);
+    SplatSpill spill(m, kRepeat, kSeed, 2);
+    std::size_t drawn = 0;
+    for (const std::uint16_t v : m) drawn += v > 0;
+    EXPECT_EQ(spill.Points(), drawn);
+    auto file = io::TemporaryFile::Create(::testing::TempDir());
+    ASSERT_TRUE(file.has_value()) << file.error();
+    // Tiny write buffers (64 splats a bucket): many flushes, in odd-sized blocks.
+    ASSERT_TRUE(spill.Open(std::move(*file), 1).has_value());
+    auto written = Write(spill, cloud, m, 7001);
+    ASSERT_TRUE(written.has_value()) << written.error();
+    for (const auto& [b, e] : std::vector<std::pair<int, int>>{{0, 5}, {5, 11}, {11, 16}, {15, 16}, {0, 16}}) {
+        auto loaded = spill.Load(b, e, box, cloud.origin, true, 2);
+        ASSERT_TRUE(loaded.has_value()) << loaded.error();
+        spbr::SplatBufferPart part;
+        part.mortonBounds = box;
+        part.subsetBegin = b, part.subsetEnd = e;
+        const spbr::SplatBuffer built = spbr::BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, part);
+        EXPECT_EQ(loaded->splats.size(), spill.PointsIn(b, e));
+        ExpectSameBuffer(*loaded, built, "subsets " + std::to_string(b) + "-" + std::to_string(e));
+    }
+}
+
+TEST(SplatSpill, InMemoryItMovesTheWholeBufferOut) {
+    const PointCloud cloud = Building(20000);
+    const std::vector<std::uint16_t> m = Multiplicities(cloud.Size());
+    SplatSpill spill(m, kRepeat, kSeed, 2);
+    spill.OpenInMemory();
+    ASSERT_TRUE(Write(spill, cloud, m, 3000).has_value());
+    spbr::SplatBufferPart part;
+    part.mortonBounds = ComputeBounds(cloud);
+    auto loaded = spill.Load(0, kRepeat, *part.mortonBounds, cloud.origin, true, 2);
+    ASSERT_TRUE(loaded.has_value()) << loaded.error();
+    ExpectSameBuffer(*loaded, spbr::BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, part), "in memory");
+}
+
+TEST(SplatSpill, AnInputThatChangedBetweenPassesIsAnError) {
+    const PointCloud cloud = Building(5000);
+    std::vector<std::uint16_t> m(cloud.Size(), 1);
+    SplatSpill spill(m, kRepeat, kSeed, 1);
+    auto file = io::TemporaryFile::Create(::testing::TempDir());
+    ASSERT_TRUE(file.has_value());
+    ASSERT_TRUE(spill.Open(std::move(*file), 1 << 20).has_value());
+    PointCloud half = cloud;  // the first half only: Finish finds buckets short
+    half.Resize(cloud.Size() / 2);
+    ASSERT_TRUE(spill.Add(half, 0, m, true, 1).has_value());
+    auto finished = spill.Finish();
+    ASSERT_FALSE(finished.has_value());
+    EXPECT_NE(finished.error().find("fewer points"), std::string::npos) << finished.error();
+    // More points than the multiplicities know of.
+    SplatSpill other(m, kRepeat, kSeed, 1);
+    other.OpenInMemory();
+    auto added = other.Add(cloud, 1, m, true, 1);
+    ASSERT_FALSE(added.has_value());
+    EXPECT_NE(added.error().find("more points"), std::string::npos) << added.error();
+}
+
+bool SameBits(const ImageRGB& a, const ImageRGB& b) {
+    return a.width == b.width && a.height == b.height && std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * 4) == 0;
+}
+
+TEST(OutOfCoreRender, GroupsFromTheSpillOrFromTheInputGiveTheInCoreImage) {
+    const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_groups.ply";
+    ASSERT_TRUE(io::WritePly(Building(200000), path).has_value());
+    RenderRequest r;
+    r.width = 160, r.height = 120, r.repeat = kRepeat, r.threads = 2;
+    auto cloud = io::ReadPointCloud(path);
+    ASSERT_TRUE(cloud.has_value());
+    auto inCore = RenderCloud(std::move(*cloud), r);
+    ASSERT_TRUE(inCore.has_value()) << inCore.error();
+    const std::filesystem::path input[1] = {path};
+    for (const bool spill : {true, false}) {
+        auto plan = PlanRenderMemory(input, r, std::uint64_t(38) << 20, true);
+        ASSERT_TRUE(plan.has_value()) << plan.error();
+        if (spill) plan->tempFolder = ::testing::TempDir();
+        std::string notes;
+        JobControl job;
+        job.note = [&](std::string_view note) { notes += std::string(note) + "\n"; };
+        auto outOfCore = RenderOutOfCore(path, r, *plan, job);
+        ASSERT_TRUE(outOfCore.has_value()) << outOfCore.error();
+        EXPECT_TRUE(SameBits(inCore->image, outOfCore->image)) << (spill ? "spill" : "input") << "\n" << notes;
+        EXPECT_EQ(inCore->report.draws, outOfCore->report.draws);
+        EXPECT_EQ(notes.find("kept in a temporary file") != std::string::npos, spill) << notes;
+        EXPECT_EQ(notes.find("1 group of") == std::string::npos, true) << "expected several groups:\n" << notes;
+    }
+    std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace lucent::pipelines
