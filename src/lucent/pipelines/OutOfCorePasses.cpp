@@ -215,17 +215,20 @@ SlabGrid::SlabGrid(const Bounds& bounds, int axis, double cellSize)
     : axis_(axis), lo_(double(bounds.min[axis])), cellSize_(cellSize), inv_(1.0 / cellSize),
       cells_(std::int64_t(std::floor((double(bounds.max[axis]) - double(bounds.min[axis])) * (1.0 / cellSize))) + 1) {}
 
+std::uint64_t SlabGrid::PointsIn(const std::vector<std::uint64_t>& histogram, const Bounds& bounds, std::int64_t c0,
+                                 std::int64_t c1) const {
+    c0 = std::max<std::int64_t>(c0, 0), c1 = std::min(c1, cells_);
+    if (c1 <= c0) return 0;
+    std::uint64_t sum = 0;
+    const std::size_t last = HistogramBin(float(Edge(c1)), bounds, axis_);
+    for (std::size_t b = HistogramBin(float(Edge(c0)), bounds, axis_); b <= last; ++b) sum += histogram[b];
+    return sum;
+}
+
 Result<std::vector<std::pair<std::int64_t, std::int64_t>>> SlabGrid::Plan(const std::vector<std::uint64_t>& histogram,
                                                                           const Bounds& bounds, std::int64_t halo,
                                                                           std::uint64_t maxPoints) const {
-    const auto pointsIn = [&](std::int64_t c0, std::int64_t c1) {  // cells [c0, c1)
-        c0 = std::max<std::int64_t>(c0, 0), c1 = std::min(c1, cells_);
-        if (c1 <= c0) return std::uint64_t(0);
-        std::uint64_t sum = 0;
-        const std::size_t last = HistogramBin(float(Edge(c1)), bounds, axis_);
-        for (std::size_t b = HistogramBin(float(Edge(c0)), bounds, axis_); b <= last; ++b) sum += histogram[b];
-        return sum;
-    };
+    const auto pointsIn = [&](std::int64_t c0, std::int64_t c1) { return PointsIn(histogram, bounds, c0, c1); };
     std::vector<std::pair<std::int64_t, std::int64_t>> slabs;
     for (std::int64_t c0 = 0; c0 < cells_;) {
         std::int64_t c1 = c0 + 1;

@@ -178,6 +178,9 @@ public:
     int Axis() const { return axis_; }
     // Where cell k starts along the axis.
     double Edge(std::int64_t k) const { return lo_ + double(k) * cellSize_; }
+    // At most how many points cells [c0, c1) hold, by the histogram (clamped to the grid).
+    std::uint64_t PointsIn(const std::vector<std::uint64_t>& histogram, const Bounds& bounds, std::int64_t c0,
+                           std::int64_t c1) const;
     // Consecutive slabs [c0, c1) covering every cell, each as wide as its points with the
     // halo stay within maxPoints by the histogram's count (an upper bound); fails when one
     // cell with its halo holds more.

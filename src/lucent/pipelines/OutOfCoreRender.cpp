@@ -168,9 +168,13 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
             return Fail(fmt::format("out of core: density: {} (--memory {}); give more memory", slabs.error(),
                                     FormatBytes(plan.budget)));
         const std::optional<double> groupTarget[1] = {target};
+        // The halo a tile needed is where the next one starts (the same scan, the same
+        // sparse cells), where it fits: each too narrow a halo costs a pass.
+        std::int64_t neededHalo = 1;
         for (const auto& [c0, c1] : *slabs) {
             ++tiles;
-            std::int64_t halo = 1;
+            std::int64_t halo = neededHalo;
+            if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
             for (bool settled = false; !settled;) {
                 ++tilePasses;
                 const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
@@ -214,6 +218,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 for (std::size_t i = 0; i < tile.Size(); ++i)
                     if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
                 tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
+                neededHalo = std::max(neededHalo, halo);
                 settled = true;
             }
         }
