@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -157,6 +158,30 @@ TEST(OutOfCoreRender, GroupsFromTheSpillOrFromTheInputGiveTheInCoreImage) {
         EXPECT_EQ(notes.find("kept in a temporary file") != std::string::npos, spill) << notes;
         EXPECT_EQ(notes.find("1 group of") == std::string::npos, true) << "expected several groups:\n" << notes;
     }
+    std::filesystem::remove(path);
+}
+
+TEST(OutOfCoreRender, PointsLeftOutAsNotFiniteGiveTheInCoreImageToo) {
+    // The header's count is then not the finite points': the samples are drawn again.
+    PointCloud cloud = Building(120000);
+    for (std::size_t i = 0; i < cloud.Size(); i += 997) cloud.y[i] = std::numeric_limits<float>::quiet_NaN();
+    const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_not_finite.ply";
+    ASSERT_TRUE(io::WritePly(cloud, path).has_value());
+    RenderRequest r;
+    r.width = 160, r.height = 120, r.repeat = kRepeat, r.threads = 2;
+    auto read = io::ReadPointCloud(path);
+    ASSERT_TRUE(read.has_value());
+    auto inCore = RenderCloud(std::move(*read), r);
+    ASSERT_TRUE(inCore.has_value()) << inCore.error();
+    const std::filesystem::path input[1] = {path};
+    auto plan = PlanRenderMemory(input, r, std::uint64_t(36) << 20, true);
+    ASSERT_TRUE(plan.has_value()) << plan.error();
+    plan->tempFolder = ::testing::TempDir();
+    auto outOfCore = RenderOutOfCore(path, r, *plan);
+    ASSERT_TRUE(outOfCore.has_value()) << outOfCore.error();
+    EXPECT_EQ(outOfCore->report.points, inCore->report.points);
+    EXPECT_LT(outOfCore->report.points, cloud.Size());
+    EXPECT_TRUE(SameBits(inCore->image, outOfCore->image));
     std::filesystem::remove(path);
 }
 
