@@ -3,18 +3,25 @@
 // bit for bit.
 //
 // The input is read in passes (io::StreamPointCloud), each keeping only what it needs:
-//   1. count the finite points (their global ids), bounds, colour ranges;
-//   2. the samples the in-core render draws by global id (framing, default radius,
-//      surface orientations) and a histogram along the longest axis;
-//   3. the points near the radius sample (index::NearQueriesFilter);
-//   4. the density estimate tile by tile: slabs of cells of the in-core grid (its origin
-//      and cell size) with a one-cell halo, grown where a sparse cell's 16 nearest reach
-//      further, each cell's estimate taken from its lowest id as in one piece;
-//   5. the subsets in groups: each group keeps the points drawn in its subsets, builds
-//      their splat buffer part and renders it; the integer sums add exactly
+//   1. count the finite points (their global ids), bounds, colour ranges, and the samples
+//      the in-core render draws by global id (framing, default radius, surface
+//      orientations), drawn for the header's count (again on their own where points were
+//      left out as not finite); the positions are kept in a temporary file (12 B/point);
+//   2. the points near the radius sample (index::NearQueriesFilter) and a histogram along
+//      the longest axis, from the kept positions;
+//   3. the density estimate tile by tile, from the kept positions: slabs of cells of the
+//      in-core grid (its origin and cell size) with a one-cell halo, grown where a sparse
+//      cell's 16 nearest reach further, each cell's estimate taken from its lowest id as
+//      in one piece;
+//   4. with several groups of subsets, the drawn points' splats to a temporary file
+//      (SplatSpill, 28 B per drawn point), or to memory where they fit one group;
+//   5. the subsets in groups: each group reads its buckets of splats (or, without a
+//      temporary folder, the input again), renders them; the integer sums add exactly
 //      (spbr::SubsetSums).
-// Memory: 6 bytes per point (area, then multiplicity, by global id) plus 16 per pixel,
-// plus the working set of one tile or group, which is sized to the budget.
+// Memory: 6 bytes per point (area, then multiplicity, by global id) plus 48 per pixel
+// (the total, the renderer's sums and their copy), plus the working set of one tile or
+// group (its splats, their sort and the renderer's binned batch), sized to the budget.
+// Temporary files have no name (io::TemporaryFile): nothing is left on any exit.
 //
 // Scope today: one input file (binary PLY, LAS or LAZ) with normals, or rendered
 // without shading; colour by rgb or uniform grey. Clips, edges, per-class opacity and
