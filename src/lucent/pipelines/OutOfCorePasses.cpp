@@ -100,7 +100,6 @@ private:
 Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_clock::time_point started) {
     ++passes_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (std::getenv("LUCENT_DEBUG_PASSES")) fprintf(stderr, "DEBUG %s %.2f\n", stage.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     lastDropped_ = dropped_, dropped_ = 0;
     ReportProgress(job_.progress, stage, 1.0);
     return {};
