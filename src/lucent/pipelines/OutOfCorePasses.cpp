@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include "lucent/index/KthDistanceNearQueries.h"
+#include "lucent/io/FilePaths.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -33,20 +34,167 @@ private:
     std::size_t next_ = 0;
 };
 
+// Pass 1's visit: the summary, block by block.
+class Summariser {
+public:
+    void Visit(const PointCloud& b) {
+        if (first_) s_.origin = b.origin, s_.crs = b.crs, s_.hasNormals = b.HasNormals(), s_.hasColour = b.HasColour(), first_ = false;
+        const Bounds bb = ComputeBounds(b);
+        if (!bb.Empty()) s_.bounds.Extend(bb.min), s_.bounds.Extend(bb.max);
+        s_.colour.Merge(MeasureColour(b));
+        s_.points += b.Size();
+    }
+    const CloudSummary& Summary() const { return s_; }
+
+private:
+    CloudSummary s_;
+    bool first_ = true;
+};
+
+// Pass 2's visit: the samples by global id of a cloud of n finite points (the histogram
+// too when the bounds are known).
+class Sampler {
+public:
+    Sampler(std::uint64_t n, const Eigen::Vector3d& origin, bool wantSurface, const Bounds* bounds)
+        : n_(n), framingIds_(n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n)),
+          radiusIds_(index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed)), framing_(framingIds_),
+          radius_(radiusIds_), wantSurface_(wantSurface), bounds_(bounds) {
+        s_.radiusIds = radiusIds_;
+        s_.surface.origin = origin;
+        if (bounds_) s_.histogram.assign(kHistogramBins, 0), axis_ = LongestAxis(*bounds_);
+    }
+    void Visit(const PointCloud& b, std::uint64_t firstId) {
+        framing_.Visit(b, firstId);
+        radius_.Visit(b, firstId);
+        const PointCloud sub = index::NeighbourDistanceSubsample(b, std::size_t(n_), firstId);
+        s_.guessSubsample.x.insert(s_.guessSubsample.x.end(), sub.x.begin(), sub.x.end());
+        s_.guessSubsample.y.insert(s_.guessSubsample.y.end(), sub.y.begin(), sub.y.end());
+        s_.guessSubsample.z.insert(s_.guessSubsample.z.end(), sub.z.begin(), sub.z.end());
+        if (wantSurface_ && b.HasNormals()) {
+            const analysis::SurfaceSample part = analysis::CollectSurfaceSample(b, firstId, n_);
+            s_.surface.position.insert(s_.surface.position.end(), part.position.begin(), part.position.end());
+            s_.surface.normal.insert(s_.surface.normal.end(), part.normal.begin(), part.normal.end());
+        }
+        if (bounds_) AddToHistogram(b, *bounds_, axis_, s_.histogram);
+    }
+    Samples Finish() {
+        for (const Eigen::Vector3f& p : framing_.Positions())
+            for (int a = 0; a < 3; ++a) s_.framing[std::size_t(a)].push_back(p[a]);
+        s_.radiusQueries = radius_.Positions();
+        if (wantSurface_) analysis::WeighSurfaceSample(s_.surface);
+        return std::move(s_);
+    }
+
+private:
+    std::uint64_t n_;
+    std::vector<std::uint64_t> framingIds_, radiusIds_;
+    IdGather framing_, radius_;
+    bool wantSurface_;
+    const Bounds* bounds_;
+    int axis_ = 0;
+    Samples s_;
+};
+
 }  // namespace
 
+Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_clock::time_point started) {
+    ++passes_;
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    lastDropped_ = dropped_, dropped_ = 0;
+    ReportProgress(job_.progress, stage, 1.0);
+    return {};
+}
+
+Result<void> InputPasses::KeepPositions(const std::filesystem::path& folder) {
+    LUCENT_TRY(positions_.Open(folder));
+    keepPositions_ = true, positionsKept_ = false;
+    return {};
+}
+
+void InputPasses::DropPositions() {
+    positions_.Close();
+    keepPositions_ = positionsKept_ = false;
+}
+
+Result<void> InputPasses::PositionsFile::Open(const std::filesystem::path& folder) {
+    auto file = io::TemporaryFile::Create(folder);
+    if (!file) return Fail(file.error());
+    file_ = std::move(*file);
+    points_ = 0;
+    return {};
+}
+
+Result<void> InputPasses::PositionsFile::Append(const PointCloud& finite) {
+    if (points_ == 0) origin_ = finite.origin;
+    buffer_.resize(3 * finite.Size());
+    for (std::size_t i = 0; i < finite.Size(); ++i)
+        buffer_[3 * i] = finite.x[i], buffer_[3 * i + 1] = finite.y[i], buffer_[3 * i + 2] = finite.z[i];
+    LUCENT_TRY(file_.WriteAt(points_ * 12, std::as_bytes(std::span(buffer_))));
+    points_ += finite.Size();
+    return {};
+}
+
+Result<void> InputPasses::PositionsFile::Read(std::uint64_t first, PointCloud& block) const {
+    constexpr std::uint64_t kPoints = std::uint64_t(1) << 20;
+    const std::size_t n = std::size_t(std::min(kPoints, points_ - first));
+    buffer_.resize(3 * n);
+    LUCENT_TRY(file_.ReadAt(first * 12, std::as_writable_bytes(std::span(buffer_))));
+    block.origin = origin_;
+    block.x.resize(n), block.y.resize(n), block.z.resize(n);
+    for (std::size_t i = 0; i < n; ++i) block.x[i] = buffer_[3 * i], block.y[i] = buffer_[3 * i + 1], block.z[i] = buffer_[3 * i + 2];
+    return {};
+}
+
+Result<void> KeepPositionsWhereRoom(InputPasses& in, const MemoryPlan& plan, const JobControl& job) {
+    if (plan.tempFolder.empty()) return {};
+    constexpr std::uint64_t kMargin = std::uint64_t(256) << 20;
+    if (auto room = io::CheckFreeSpace(plan.tempFolder / "positions", 12 * plan.points + kMargin); !room) {
+        job.Note(fmt::format("out of core: no room to keep the positions ({}); every pass parses the input", room.error()));
+        return {};
+    }
+    return in.KeepPositions(plan.tempFolder);
+}
+
+void AddToHistogram(const PointCloud& b, const Bounds& bounds, int axis, std::vector<std::uint64_t>& histogram) {
+    const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
+    for (const float v : along) ++histogram[HistogramBin(v, bounds, axis)];
+}
+
 Result<CloudSummary> Summarise(InputPasses& in) {
-    CloudSummary s;
-    bool first = true;
+    Summariser s;
     LUCENT_TRY(in.Run("out of core: counting", [&](const PointCloud& b, std::uint64_t) -> Result<void> {
-        if (first) s.origin = b.origin, s.crs = b.crs, s.hasNormals = b.HasNormals(), s.hasColour = b.HasColour(), first = false;
-        const Bounds bb = ComputeBounds(b);
-        if (!bb.Empty()) s.bounds.Extend(bb.min), s.bounds.Extend(bb.max);
-        s.colour.Merge(MeasureColour(b));
-        s.points += b.Size();
+        s.Visit(b);
         return {};
     }));
-    return s;
+    return s.Summary();
+}
+
+Result<std::pair<CloudSummary, Samples>> SummariseAndSample(InputPasses& in, std::uint64_t expectedPoints, bool wantSurface,
+                                                            bool wantHistogram) {
+    if (wantHistogram) {  // it needs the bounds first
+        auto c = Summarise(in);
+        if (!c) return Fail(c.error());
+        auto samples = DrawSamples(in, *c, wantSurface);
+        if (!samples) return Fail(samples.error());
+        return std::pair{*c, std::move(*samples)};
+    }
+    Summariser summariser;
+    std::optional<Sampler> sampler;
+    LUCENT_TRY(in.Run("out of core: counting and sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+        summariser.Visit(b);
+        if (!sampler) sampler.emplace(expectedPoints, b.origin, wantSurface, nullptr);
+        sampler->Visit(b, firstId);
+        return {};
+    }));
+    const CloudSummary& c = summariser.Summary();
+    if (c.points != expectedPoints || !sampler) {
+        // Not the header's count (points left out as not finite): the samples again, by the
+        // ids of the finite points.
+        auto samples = DrawSamples(in, c, wantSurface);
+        if (!samples) return Fail(samples.error());
+        return std::pair{c, std::move(*samples)};
+    }
+    return std::pair{c, sampler->Finish()};
 }
 
 int LongestAxis(const Bounds& b) {
@@ -66,17 +214,20 @@ SlabGrid::SlabGrid(const Bounds& bounds, int axis, double cellSize)
     : axis_(axis), lo_(double(bounds.min[axis])), cellSize_(cellSize), inv_(1.0 / cellSize),
       cells_(std::int64_t(std::floor((double(bounds.max[axis]) - double(bounds.min[axis])) * (1.0 / cellSize))) + 1) {}
 
+std::uint64_t SlabGrid::PointsIn(const std::vector<std::uint64_t>& histogram, const Bounds& bounds, std::int64_t c0,
+                                 std::int64_t c1) const {
+    c0 = std::max<std::int64_t>(c0, 0), c1 = std::min(c1, cells_);
+    if (c1 <= c0) return 0;
+    std::uint64_t sum = 0;
+    const std::size_t last = HistogramBin(float(Edge(c1)), bounds, axis_);
+    for (std::size_t b = HistogramBin(float(Edge(c0)), bounds, axis_); b <= last; ++b) sum += histogram[b];
+    return sum;
+}
+
 Result<std::vector<std::pair<std::int64_t, std::int64_t>>> SlabGrid::Plan(const std::vector<std::uint64_t>& histogram,
                                                                           const Bounds& bounds, std::int64_t halo,
                                                                           std::uint64_t maxPoints) const {
-    const auto pointsIn = [&](std::int64_t c0, std::int64_t c1) {  // cells [c0, c1)
-        c0 = std::max<std::int64_t>(c0, 0), c1 = std::min(c1, cells_);
-        if (c1 <= c0) return std::uint64_t(0);
-        std::uint64_t sum = 0;
-        const std::size_t last = HistogramBin(float(Edge(c1)), bounds, axis_);
-        for (std::size_t b = HistogramBin(float(Edge(c0)), bounds, axis_); b <= last; ++b) sum += histogram[b];
-        return sum;
-    };
+    const auto pointsIn = [&](std::int64_t c0, std::int64_t c1) { return PointsIn(histogram, bounds, c0, c1); };
     std::vector<std::pair<std::int64_t, std::int64_t>> slabs;
     for (std::int64_t c0 = 0; c0 < cells_;) {
         std::int64_t c1 = c0 + 1;
@@ -95,7 +246,7 @@ Result<std::vector<std::pair<std::int64_t, std::int64_t>>> SlabGrid::Plan(const 
 
 Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, std::int64_t h1, const std::string& stage) {
     Slab slab;
-    LUCENT_TRY(in.Run(stage, [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+    LUCENT_TRY(in.RunPositions(stage, [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
         if (slab.points.Empty()) slab.points.origin = b.origin;
         const std::vector<float>& along = grid.Axis() == 0 ? b.x : grid.Axis() == 1 ? b.y : b.z;
         for (std::size_t i = 0; i < b.Size(); ++i) {
@@ -110,39 +261,15 @@ Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, st
 }
 
 Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface) {
-    Samples s;
-    const std::uint64_t n = c.points;
-    const std::vector<std::uint64_t> framingIds = n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n);
-    const std::vector<std::uint64_t> radiusIds = index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed);
-    IdGather framing(framingIds), radius(radiusIds);
-    s.radiusIds = radiusIds;
-    s.histogram.assign(kHistogramBins, 0);
-    const int axis = LongestAxis(c.bounds);
-    s.surface.origin = c.origin;
+    Sampler sampler(c.points, c.origin, wantSurface, &c.bounds);
     LUCENT_TRY(in.Run("out of core: sampling", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-        framing.Visit(b, firstId);
-        radius.Visit(b, firstId);
-        const PointCloud sub = index::NeighbourDistanceSubsample(b, std::size_t(n), firstId);
-        s.guessSubsample.x.insert(s.guessSubsample.x.end(), sub.x.begin(), sub.x.end());
-        s.guessSubsample.y.insert(s.guessSubsample.y.end(), sub.y.begin(), sub.y.end());
-        s.guessSubsample.z.insert(s.guessSubsample.z.end(), sub.z.begin(), sub.z.end());
-        if (wantSurface && b.HasNormals()) {
-            const analysis::SurfaceSample part = analysis::CollectSurfaceSample(b, firstId, n);
-            s.surface.position.insert(s.surface.position.end(), part.position.begin(), part.position.end());
-            s.surface.normal.insert(s.surface.normal.end(), part.normal.begin(), part.normal.end());
-        }
-        const std::vector<float>& along = axis == 0 ? b.x : axis == 1 ? b.y : b.z;
-        for (const float v : along) ++s.histogram[HistogramBin(v, c.bounds, axis)];
+        sampler.Visit(b, firstId);
         return {};
     }));
-    for (const Eigen::Vector3f& p : framing.Positions())
-        for (int a = 0; a < 3; ++a) s.framing[std::size_t(a)].push_back(p[a]);
-    s.radiusQueries = radius.Positions();
-    if (wantSurface) analysis::WeighSurfaceSample(s.surface);
-    return s;
+    return sampler.Finish();
 }
 
-Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, const Samples& s, int threads) {
+Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, Samples& s, int threads) {
     if (c.points <= index::kDefaultRadiusSamples)
         return Fail(fmt::format("out of core: {} points are too few to need it (give more --memory)", c.points));
     const double guess = index::GuessNeighbourDistanceFromSubsample(s.guessSubsample, std::size_t(c.points),
@@ -157,7 +284,11 @@ Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, co
     PointCloud near;
     near.origin = c.origin;
     std::vector<std::uint64_t> nearIds;
-    LUCENT_TRY(in.Run("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+    const bool histogram = s.histogram.empty();
+    if (histogram) s.histogram.assign(kHistogramBins, 0);
+    const int axis = LongestAxis(c.bounds);
+    LUCENT_TRY(in.RunPositions("out of core: radius sample", [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+        if (histogram) AddToHistogram(b, c.bounds, axis, s.histogram);
         for (std::size_t i = 0; i < b.Size(); ++i)
             if (filter.Keeps(b.x[i], b.y[i], b.z[i])) {
                 near.x.push_back(b.x[i]), near.y.push_back(b.y[i]), near.z.push_back(b.z[i]);
@@ -183,17 +314,16 @@ Result<OrientationsOfFile> AnalyseOrientationsOutOfCore(const std::filesystem::p
                                                         const std::optional<Eigen::Vector3d>& givenUp,
                                                         const JobControl& job) {
     InputPasses in(input, job);
-    auto summary = Summarise(in);
-    if (!summary) return Fail(summary.error());
-    if (!summary->hasNormals) return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
+    auto passed = SummariseAndSample(in, EstimatePointCount({&input, 1}), true, false);
+    if (!passed) return Fail(passed.error());
+    const auto& [summary, samples] = *passed;
+    if (!summary.hasNormals) return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     OrientationsOfFile result;
     result.droppedPoints = in.Dropped();
-    auto samples = DrawSamples(in, *summary, true);
-    if (!samples) return Fail(samples.error());
     analysis::OrientationOptions options;  // as OrientationsOf: the convention of a file that is no depth image
     options.givenUp = givenUp;
-    result.orientations = analysis::AnalyseOrientations(samples->surface, options);
-    result.points = summary->points;
+    result.orientations = analysis::AnalyseOrientations(samples.surface, options);
+    result.points = summary.points;
     result.passes = in.Count();
     result.peakAnonymousBytes = in.PeakAnonymous();
     return result;

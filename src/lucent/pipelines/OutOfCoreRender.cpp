@@ -13,10 +13,14 @@
 #include "lucent/analysis/UpDirection.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
+#include "lucent/io/FilePaths.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
+#include "lucent/pipelines/SplatSpill.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
+#include "lucent/render_cpu/TiledRasterizer.h"
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/spbr/SubsetSums.h"
@@ -30,6 +34,15 @@ namespace {
 constexpr double kTilePointBytes = 64;
 constexpr double kGroupPointBytes = 100;
 constexpr int kAreaNeighbours = 64;  // EstimateAreaPerPoint's default
+// A group read from the spill holds its splats (28 bytes a point) and, per thread, the
+// Morton sort's scratch for its largest bucket (spbr::SortBucketsByMorton).
+constexpr double kSortScratchPointBytes = 52;
+// The renderer bins each batch of draws into tiles: 32 bytes a record, about one
+// record per splat of the batch (a few more where squares cross tile edges).
+constexpr double kBinnedDrawBytes = 36;
+// The spill's write buffers, and the room it leaves on the disk.
+constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
+constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -60,7 +73,7 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
                                             : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
-    plan.outOfCoreBytes = 6 * plan.points + 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
+    plan.outOfCoreBytes = 6 * plan.points + 3 * 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
     return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
                             OutOfScope(inputs, r));
 }
@@ -73,21 +86,25 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
     InputPasses in(input, job);
-    auto summary = Summarise(in);
-    if (!summary) return Fail(summary.error());
-    const CloudSummary& c = *summary;
-    if (c.points == 0) return Fail(input.string() + ": no points to render");
-
     // Normals, up and orientations as PrepareCloud has them.
     const bool lightNeedsOrientations =
         analysis::SceneLightNeedsOrientations(request.light.sceneName) || request.viewFrom.has_value();
-    if ((request.shading || request.upRule == UpRule::Auto || lightNeedsOrientations) && !c.hasNormals)
-        return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     const std::optional<Eigen::Vector3d> givenUp =
         request.up ? std::optional<Eigen::Vector3d>(request.up->normalized()) : std::nullopt;
+    // The density's passes read the positions only: kept in a temporary file by the
+    // first pass where the disk has room for them.
+    const bool density = request.inputOpacity.size() == 1 || request.opacity.has_value();
+    if (density) LUCENT_TRY(KeepPositionsWhereRoom(in, plan, job));
+    // The count, bounds and samples in one pass; the density's histogram comes with the
+    // radius sample's pass.
+    auto passed = SummariseAndSample(in, plan.points, !givenUp || lightNeedsOrientations, false);
+    if (!passed) return Fail(passed.error());
+    const CloudSummary& c = passed->first;
+    Samples* samples = &passed->second;
+    if (c.points == 0) return Fail(input.string() + ": no points to render");
+    if ((request.shading || request.upRule == UpRule::Auto || lightNeedsOrientations) && !c.hasNormals)
+        return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     const bool wantSurface = (!givenUp || lightNeedsOrientations) && c.hasNormals;
-    auto samples = DrawSamples(in, c, wantSurface);
-    if (!samples) return Fail(samples.error());
 
     PreparedCloud meta;  // no points: up, orientations and colour for the shared steps
     meta.cloud.origin = c.origin;
@@ -151,9 +168,13 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
             return Fail(fmt::format("out of core: density: {} (--memory {}); give more memory", slabs.error(),
                                     FormatBytes(plan.budget)));
         const std::optional<double> groupTarget[1] = {target};
+        // The halo a tile needed is where the next one starts (the same scan, the same
+        // sparse cells), where it fits: each too narrow a halo costs a pass.
+        std::int64_t neededHalo = 1;
         for (const auto& [c0, c1] : *slabs) {
             ++tiles;
-            std::int64_t halo = 1;
+            std::int64_t halo = neededHalo;
+            if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
             for (bool settled = false; !settled;) {
                 ++tilePasses;
                 const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
@@ -188,6 +209,7 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                             tileArea[grid->OriginalIndex(s)] = e.area;
                     }
                 }
+                in.SampleMemory();
                 if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
                     // A sparse cell's 16 nearest reach past the slab: load a wider halo.
                     halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
@@ -196,11 +218,14 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                 for (std::size_t i = 0; i < tile.Size(); ++i)
                     if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
                 tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
+                neededHalo = std::max(neededHalo, halo);
                 settled = true;
             }
         }
         job.Note(fmt::format("out of core: density in {} tiles ({} passes), radius {:.4g}", tiles, tilePasses, radius));
     }
+
+    in.DropPositions();
 
     // Point size and s as PrepareRender chooses them.
     report.pointSizePx = r.pointSizePx.value_or(1.0);
@@ -280,65 +305,134 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         for (std::size_t g = 0; g < count.size(); ++g) running += diff[g], count[g] = std::uint64_t(running + everyGroup);
         return count;
     };
-    // The area is gone by now: the groups have its 4 bytes per point too.
-    const std::uint64_t groupReserved = 2 * c.points + 16 * pixels + kOutOfCoreFixedBytes;
+    // The area is gone by now: the groups have its 4 bytes per point too. While a group
+    // is drawn, the renderer holds its own sums and hands a copy to the total's.
+    const std::uint64_t groupReserved = 2 * c.points + 3 * 16 * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
-    const std::uint64_t maxGroupPoints = std::max<std::uint64_t>(1, std::uint64_t(double(groupWorking) / kGroupPointBytes));
-    int groups = 1;
+    // A group holds its buffer and the renderer's binned records of one batch of draws,
+    // at most one record per stored point of the group (a few more across tile edges).
+    const auto groupFits = [&](double bufferBytes, double points) {
+        const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
+        return bufferBytes + batch * kBinnedDrawBytes <= double(groupWorking);
+    };
+    // The fewest groups (a power of two, up to L_R) whose every group fits.
+    const auto fewestGroups = [&](auto&& fits) -> Result<int> {
+        for (int groups = 1;; groups = std::min(2 * groups, r.repeat)) {
+            if (fits(groups)) return groups;
+            if (groups >= r.repeat)
+                return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
+                                        FormatBytes(plan.budget)));
+        }
+    };
+    const auto subsetsOf = [&](int g, int groups) { return std::pair{r.repeat * g / groups, r.repeat * (g + 1) / groups}; };
     std::vector<std::uint64_t> groupPoints;
-    for (;; groups = std::min(2 * groups, r.repeat)) {
+    auto gatherGroups = fewestGroups([&](int groups) {
         groupPoints = pointsPerGroup(groups);
-        if (*std::max_element(groupPoints.begin(), groupPoints.end()) <= maxGroupPoints) break;
-        if (groups >= r.repeat)
-            return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
-                                    FormatBytes(plan.budget)));
+        const double most = double(*std::max_element(groupPoints.begin(), groupPoints.end()));
+        return groupFits(most * kGroupPointBytes, most);
+    });
+    int groups = gatherGroups ? *gatherGroups : r.repeat;
+
+    // Several groups: the drawn points go once to a temporary file of splats, which
+    // each group reads (SplatSpill), where the disk has room; else every group reads
+    // the input again.
+    std::optional<SplatSpill> spill;
+    if (groups > 1 && !plan.tempFolder.empty()) {
+        spill.emplace(multiplicity, r.repeat, r.seed, threads);
+        const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
+        auto spillGroups = fewestGroups([&](int n) {
+            for (int g = 0; g < n; ++g) {
+                const auto [b, e] = subsetsOf(g, n);
+                const double bytes = double(spill->PointsIn(b, e)) * sizeof(spbr::Splat) +
+                                     double(spill->LargestBucketIn(b, e)) * kSortScratchPointBytes * sortThreads;
+                if (!groupFits(bytes, double(spill->PointsIn(b, e)))) return false;
+            }
+            return true;
+        });
+        const std::filesystem::path spillPath = plan.tempFolder / "spill";
+        Result<void> room;
+        if (!spillGroups) {
+            if (!gatherGroups) return Fail(spillGroups.error());
+            spill.reset();
+        } else if (*spillGroups == 1) {
+            spill->OpenInMemory();  // they fit: no file
+        } else if (room = io::CheckFreeSpace(spillPath, spill->Bytes() + kSpillDiskMargin); !room) {
+            job.Note(fmt::format("out of core: no room for the temporary file ({}); each group reads the input again",
+                                 room.error()));
+            spill.reset();
+        } else {
+            auto file = io::TemporaryFile::Create(plan.tempFolder);
+            if (!file) return Fail(file.error());
+            LUCENT_TRY(spill->Open(std::move(*file), std::min<std::uint64_t>(kSpillBufferBytes, groupWorking / 2)));
+        }
+        if (spill) {
+            const auto spillStart = std::chrono::steady_clock::now();
+            LUCENT_TRY(in.Run("out of core: keeping the drawn points", [&](const PointCloud& block, std::uint64_t firstId) {
+                return spill->Add(block, firstId, multiplicity, meta.colour == ColourMode::Rgb, threads);
+            }));
+            LUCENT_TRY(spill->Finish());
+            groups = *spillGroups;
+            job.Note(fmt::format("out of core: {} drawn points ({}) kept {} in {:.1f} s", spill->Points(),
+                                 FormatBytes(spill->Bytes()),
+                                 groups == 1 ? "in memory" : "in a temporary file in " + plan.tempFolder.string(),
+                                 SecondsSince(spillStart)));
+        }
     }
-    groups = std::min(groups, r.repeat);
+
+    if (!spill && !gatherGroups) return Fail(gatherGroups.error());
 
     spbr::SubsetSums total(r.width, r.height, r.repeat);
     const double secondsBefore = SecondsSince(start);
     double secondsGather = 0, secondsBuild = 0, secondsRender = 0;
     for (int g = 0; g < groups; ++g) {
-        const int b = r.repeat * g / groups, e = r.repeat * (g + 1) / groups;
-        PointCloud points;
-        points.origin = c.origin;
-        std::vector<std::uint64_t> ids;
-        std::vector<std::uint16_t> m;
-        const bool normals = c.hasNormals;
-        const bool colour = meta.colour == ColourMode::Rgb;
-        // Sized exactly: growing would copy, and hold twice the group for a moment.
-        const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
-        points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
-        if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
-        ids.reserve(expected), m.reserve(expected);
+        const auto [b, e] = subsetsOf(g, groups);
         const auto gatherStart = std::chrono::steady_clock::now();
-        LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
-                        [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
-                            for (std::size_t i = 0; i < block.Size(); ++i) {
-                                const std::uint64_t id = firstId + i;
-                                if (!drawnIn(id, b, e)) continue;
-                                points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
-                                points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
-                                if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
-                                ids.push_back(id);
-                                m.push_back(multiplicity[std::size_t(id)]);
-                            }
-                            return {};
-                        }));
-        spbr::SplatBufferPart part;
-        part.ids = ids;
-        part.mortonBounds = c.bounds;
-        part.subsetBegin = b, part.subsetEnd = e;
-        const auto buildStart = std::chrono::steady_clock::now();
-        secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
-        spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
-        const auto renderStart = std::chrono::steady_clock::now();
-        secondsBuild += std::chrono::duration<double>(renderStart - buildStart).count();
+        spbr::SplatBuffer buffer;
+        if (spill) {
+            auto loaded = spill->Load(b, e, c.bounds, c.origin, c.hasNormals, threads);
+            if (!loaded) return Fail(loaded.error());
+            buffer = std::move(*loaded);
+            secondsBuild += SecondsSince(gatherStart);
+        } else {
+            PointCloud points;
+            points.origin = c.origin;
+            std::vector<std::uint64_t> ids;
+            std::vector<std::uint16_t> m;
+            const bool normals = c.hasNormals;
+            const bool colour = meta.colour == ColourMode::Rgb;
+            // Sized exactly: growing would copy, and hold twice the group for a moment.
+            const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
+            points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
+            if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
+            ids.reserve(expected), m.reserve(expected);
+            LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
+                            [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
+                                for (std::size_t i = 0; i < block.Size(); ++i) {
+                                    const std::uint64_t id = firstId + i;
+                                    if (!drawnIn(id, b, e)) continue;
+                                    points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
+                                    points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
+                                    if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
+                                    ids.push_back(id);
+                                    m.push_back(multiplicity[std::size_t(id)]);
+                                }
+                                return {};
+                            }));
+            spbr::SplatBufferPart part;
+            part.ids = ids;
+            part.mortonBounds = c.bounds;
+            part.subsetBegin = b, part.subsetEnd = e;
+            const auto buildStart = std::chrono::steady_clock::now();
+            secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
+            buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
+            secondsBuild += SecondsSince(buildStart);
+        }
         if (IsCancelled(job.cancel)) return Fail("cancelled");
-        points = PointCloud(), std::vector<std::uint64_t>().swap(ids), std::vector<std::uint16_t>().swap(m);
+        const auto renderStart = std::chrono::steady_clock::now();
         render_cpu::StochasticRenderer renderer(buffer);
         renderer.Begin(frame);
         renderer.RenderSubsets(b, e - b, job.progress, job.cancel);
+        in.SampleMemory();
         secondsRender += SecondsSince(renderStart);
         if (IsCancelled(job.cancel)) return Fail("cancelled");
         LUCENT_TRY(total.Add(renderer.Sums()));
@@ -349,9 +443,9 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     job.Note(fmt::format("out of core: {:.1f} s before the groups, then per group reading {:.1f} s, splat buffers "
                          "{:.1f} s, drawing {:.1f} s in all",
                          secondsBefore, secondsGather, secondsBuild, secondsRender));
-    job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file; peak anonymous memory {} "
+    job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file ({:.1f} s); peak anonymous memory {} "
                          "(resident {}, file pages included)",
-                         groups, groups == 1 ? "" : "s", in.Count(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
+                         groups, groups == 1 ? "" : "s", in.Count(), in.Seconds(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
     result.image = spbr::Resolve(total, r.background, threads);
     report.renderer = "cpu";
     report.secondsPrepare = SecondsSince(start);
