@@ -81,8 +81,7 @@ std::optional<double> MedianKthDistanceNearQueries(const PointCloud& cloud, std:
         near.z.insert(near.z.end(), part.z.begin(), part.z.end());
         part = PointCloud();
     }
-    if (IsCancelled(cancel)) return std::nullopt;
-    auto grid = NeighbourGrid::Build(near, cell, threads, {}, cancel);
+    auto grid = NeighbourGrid::Build(near, cell, threads, {}, cancel);  // fails at once when cancelled
     if (!grid || IsCancelled(cancel)) return std::nullopt;
 
     // Per query its distance, exact where the k-th neighbour lies within its block's reach

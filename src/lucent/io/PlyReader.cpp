@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -465,6 +466,23 @@ void ChooseOrigin(const std::byte* record, bool swap, const VertexLayout& layout
 // Records per block: a block's bytes stay in cache while each column loop runs over it.
 std::size_t BlockRecords(std::size_t stride) { return std::max<std::size_t>(1, (std::size_t(256) << 10) / std::max<std::size_t>(stride, 1)); }
 
+// Decodes n fixed-size records (`stride` bytes apart) into rows [0, n) of `cloud`, in
+// cache-sized blocks on every thread, each block into its own rows. rowsDone, if given,
+// is called on the first thread after each of its blocks with the rows up to that
+// block's end (a progress bar's pace, not a count of the rows finished).
+void DecodeBlocksInParallel(const std::byte* records, std::size_t stride, std::size_t n, bool swap,
+                            const VertexLayout& layout, CommonLayout common, PointCloud& cloud,
+                            const std::function<void(std::size_t)>& rowsDone = {}) {
+    const std::size_t block = BlockRecords(stride);
+    const std::int64_t blocks = std::int64_t((n + block - 1) / block);
+#pragma omp parallel for schedule(dynamic, 4)
+    for (std::int64_t b = 0; b < blocks; ++b) {
+        const std::size_t first = std::size_t(b) * block, count = std::min(block, n - first);
+        DecodeBlock(records + first * stride, stride, count, swap, layout, common, cloud, first);
+        if (rowsDone && omp_get_thread_num() == 0) rowsDone(first + count);
+    }
+}
+
 // Walks one binary record with list properties; returns its end, or null if it runs
 // past `end`. If `compact` is given, copies the scalar properties there.
 const std::byte* WalkRecord(const Element& e, const std::byte* p, const std::byte* end, bool swap,
@@ -525,15 +543,8 @@ Result<void> ReadBinaryVertices(const Element& vertex, const std::byte* p, const
         ResizeColumns(cloud, layout, n);
         if (n > 0) ChooseOrigin(p, swap, layout, cloud);
         const CommonLayout common = DetectCommonLayout(layout, swap);
-        // Blocks decode on every thread (each writes its own rows); the progress bar
-        // follows the first thread's blocks.
-        const std::size_t blocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(dynamic, 4)
-        for (std::size_t b = 0; b < blocks; ++b) {
-            const std::size_t first = b * block, count = std::min(block, n - first);
-            DecodeBlock(p + first * stride, stride, count, swap, layout, common, cloud, first);
-            if (omp_get_thread_num() == 0) progress(p + (first + count) * stride);
-        }
+        DecodeBlocksInParallel(p, stride, n, swap, layout, common, cloud,
+                               [&](std::size_t rows) { progress(p + rows * stride); });
         progress(p + n * stride);
         return {};
     }
@@ -823,14 +834,7 @@ Result<void> StreamPly(const std::filesystem::path& path, const ReadOptions& opt
         ResizeColumns(block, *layout, count);
         if (layout->hasColour) std::fill(block.rgba.begin(), block.rgba.end(), 0xFF000000u);  // channels are OR-ed in
         const std::byte* records = p + first * stride;
-        // Cache-sized pieces decoded by all threads, each into its own rows.
-        const std::size_t decodeBlock = BlockRecords(stride);
-        const std::int64_t pieces = std::int64_t((count + decodeBlock - 1) / decodeBlock);
-#pragma omp parallel for schedule(static)
-        for (std::int64_t k = 0; k < pieces; ++k) {
-            const std::size_t at = std::size_t(k) * decodeBlock;
-            DecodeBlock(records + at * stride, stride, std::min(decodeBlock, count - at), swap, *layout, common, block, at);
-        }
+        DecodeBlocksInParallel(records, stride, count, swap, *layout, common, block);
         LUCENT_TRY(visit(block, first));
         mapped->Release(std::size_t(records - bytes.data()), count * stride);
         ReportProgress(options.progress, stage, double(first + count) / double(n));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include <fmt/core.h>
 #include <omp.h>
@@ -65,14 +66,16 @@ void WriteCellValuesToPoints(const index::NeighbourGrid& grid, std::span<const f
     constexpr int kBlockBits = 16;
     const std::size_t cells = grid.CellCount(), blocks = (area.size() >> kBlockBits) + 1;
     const std::span<const std::uint32_t> original = grid.SortedToOriginal();
-    // Thread t bins cells [cells t / T, cells (t + 1) / T): counts first, then places.
+    // Thread t bins the cells [c0, c1) of cellsOf(t): counts first, then places.
+    const auto cellsOf = [&](int t) {
+        return std::pair{cells * std::size_t(t) / std::size_t(threads), cells * std::size_t(t + 1) / std::size_t(threads)};
+    };
     std::vector<std::vector<std::size_t>> at(std::size_t(threads), std::vector<std::size_t>(blocks, 0));
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
         auto& count = at[std::size_t(t)];
-        const std::size_t first = grid.CellBegin(cells * std::size_t(t) / std::size_t(threads));
-        const std::size_t last = grid.CellBegin(cells * std::size_t(t + 1) / std::size_t(threads));
-        for (std::size_t s = first; s < last; ++s) ++count[original[s] >> kBlockBits];
+        const auto [c0, c1] = cellsOf(t);
+        for (std::size_t s = grid.CellBegin(c0); s < grid.CellBegin(c1); ++s) ++count[original[s] >> kBlockBits];
     }
     std::vector<std::size_t> blockStart(blocks + 1, 0);
     for (std::size_t b = 0, next = 0; b < blocks; ++b) {
@@ -88,7 +91,7 @@ void WriteCellValuesToPoints(const index::NeighbourGrid& grid, std::span<const f
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
         auto& place = at[std::size_t(t)];
-        const std::size_t c0 = cells * std::size_t(t) / std::size_t(threads), c1 = cells * std::size_t(t + 1) / std::size_t(threads);
+        const auto [c0, c1] = cellsOf(t);
         for (std::size_t c = c0; c < c1; ++c) {
             const std::uint64_t value = std::bit_cast<std::uint32_t>(cellArea[c]);
             for (std::uint32_t s = grid.CellBegin(c); s < grid.CellBegin(c + 1); ++s)
