@@ -4,7 +4,7 @@ lucent_add_test(io
           PlyWriterTest.cpp ReadPointCloudTest.cpp RealDataTest.cpp
           E57ReaderTest.cpp LasReaderTest.cpp LyingHeadersTest.cpp PcdReaderTest.cpp SpbrReaderTest.cpp TextReadersTest.cpp
           LazCoderTest.cpp LazHostileTest.cpp LazRoundTripTest.cpp LazSamplesTest.cpp LayeredChunkTest.cpp
-          LazFiles14Test.cpp LazFieldsTest.cpp StreamPointCloudTest.cpp PhotoFileTest.cpp
+          LazFiles14Test.cpp LazFieldsTest.cpp StreamPointCloudTest.cpp PhotoFileTest.cpp PositionalIoTest.cpp
   LIBS lucent::io liblzf::liblzf OpenMP::OpenMP_CXX JPEG::JPEG)
 
 # The CLI over the readers: convert round trips and info, on a real scan when present.

@@ -8,6 +8,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "lucent/io/PositionalIo.h"
+
 namespace lucent::io {
 namespace {
 
@@ -111,18 +113,10 @@ Result<void> AtomicFile::Write(std::span<const std::byte> bytes) {
 Result<void> AtomicFile::WriteAt(std::uint64_t offset, std::span<const std::byte> bytes) {
     if (fd_ < 0) return Fail(target_.string() + ": write after a failed or finished write");
     LUCENT_TRY(Flush());
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t written = ::pwrite(fd_, bytes.data() + done, bytes.size() - done, off_t(offset + done));
-        if (written < 0) {
-            if (errno == EINTR) continue;
-            const int error = errno;
-            Abandon();
-            return Fail(Describe(target_, "cannot write", error));
-        }
-        done += std::size_t(written);
-    }
-    return {};
+    const PositionalIo io = WriteFullyAt(fd_, bytes.data(), bytes.size(), offset);
+    if (io.Complete(bytes.size())) return {};
+    Abandon();
+    return Fail(Describe(target_, "cannot write", io.error ? io.error : EIO));  // EIO: a write that made no progress
 }
 
 Result<void> AtomicFile::Commit() {

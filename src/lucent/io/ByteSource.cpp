@@ -8,6 +8,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "lucent/io/PositionalIo.h"
+
 namespace lucent::io {
 
 ByteSource ByteSource::Memory(std::span<const std::uint8_t> bytes) {
@@ -53,15 +55,10 @@ Result<std::span<const std::uint8_t>> ByteSource::View(std::uint64_t offset, std
                     std::to_string(size_) + " bytes)");
     if (fd_ < 0) return memory_.subspan(std::size_t(offset), n);
     if (buffer_.size() < n) buffer_.resize(n);
-    std::size_t done = 0;
-    while (done < n) {
-        const ssize_t got = ::pread(fd_, buffer_.data() + done, n - done, off_t(offset + done));
-        if (got < 0 && errno == EINTR) continue;
-        if (got <= 0)
-            return Fail(name + ": read failed at offset " + std::to_string(offset + done) + " (" +
-                        (got < 0 ? std::strerror(errno) : "file shrank while reading") + ")");
-        done += std::size_t(got);
-    }
+    const PositionalIo io = ReadFullyAt(fd_, reinterpret_cast<std::byte*>(buffer_.data()), n, offset);
+    if (!io.Complete(n))
+        return Fail(name + ": read failed at offset " + std::to_string(offset + io.done) + " (" +
+                    (io.error ? std::strerror(io.error) : "file shrank while reading") + ")");
     return std::span<const std::uint8_t>(buffer_.data(), n);
 }
 

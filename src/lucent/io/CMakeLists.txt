@@ -22,6 +22,7 @@ add_library(lucent_io STATIC
   PlyWriter.cpp
   PhotoFile.cpp
   PngFile.cpp
+  PositionalIo.cpp
   ReadPointCloud.cpp
   SpbrReader.cpp
   TemporaryFile.cpp

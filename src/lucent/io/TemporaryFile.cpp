@@ -1,5 +1,7 @@
 #include "lucent/io/TemporaryFile.h"
 
+#include "lucent/io/PositionalIo.h"
+
 #include <cerrno>
 #include <cstring>
 #include <utility>
@@ -45,23 +47,17 @@ TemporaryFile& TemporaryFile::operator=(TemporaryFile&& other) noexcept {
 }
 
 Result<void> TemporaryFile::WriteAt(std::uint64_t offset, std::span<const std::byte> bytes) {
-    while (!bytes.empty()) {
-        const ssize_t n = ::pwrite(fd_, bytes.data(), bytes.size(), off_t(offset));
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return Fail(fmt::format("{}: cannot write a temporary file ({})", folder_.string(), n < 0 ? Reason() : "no progress"));
-        bytes = bytes.subspan(std::size_t(n)), offset += std::uint64_t(n);
-    }
-    return {};
+    const PositionalIo io = WriteFullyAt(fd_, bytes.data(), bytes.size(), offset);
+    if (io.Complete(bytes.size())) return {};
+    return Fail(fmt::format("{}: cannot write a temporary file ({})", folder_.string(),
+                            io.error ? std::strerror(io.error) : "no progress"));
 }
 
 Result<void> TemporaryFile::ReadAt(std::uint64_t offset, std::span<std::byte> bytes) const {
-    while (!bytes.empty()) {
-        const ssize_t n = ::pread(fd_, bytes.data(), bytes.size(), off_t(offset));
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return Fail(fmt::format("{}: cannot read back a temporary file ({})", folder_.string(), n < 0 ? Reason() : "it is shorter than written"));
-        bytes = bytes.subspan(std::size_t(n)), offset += std::uint64_t(n);
-    }
-    return {};
+    const PositionalIo io = ReadFullyAt(fd_, bytes.data(), bytes.size(), offset);
+    if (io.Complete(bytes.size())) return {};
+    return Fail(fmt::format("{}: cannot read back a temporary file ({})", folder_.string(),
+                            io.error ? std::strerror(io.error) : "it is shorter than written"));
 }
 
 }  // namespace lucent::io
