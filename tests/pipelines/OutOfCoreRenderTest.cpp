@@ -130,6 +130,19 @@ TEST(SplatSpill, AnInputThatChangedBetweenPassesIsAnError) {
     EXPECT_NE(added.error().find("more points"), std::string::npos) << added.error();
 }
 
+// The small render both tests compare with, and the in-core render of `path` (as
+// `lucent render` reads it: from the file, not the cloud written).
+RenderRequest SmallRequest() {
+    RenderRequest r;
+    r.width = 160, r.height = 120, r.repeat = kRepeat, r.threads = 2;
+    return r;
+}
+Result<RenderResult> InCoreRenderOf(const std::filesystem::path& path, const RenderRequest& r) {
+    auto cloud = io::ReadPointCloud(path);
+    if (!cloud) return Fail(cloud.error());
+    return RenderCloud(std::move(*cloud), r);
+}
+
 bool SameBits(const ImageRGB& a, const ImageRGB& b) {
     return a.width == b.width && a.height == b.height && std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * 4) == 0;
 }
@@ -137,11 +150,8 @@ bool SameBits(const ImageRGB& a, const ImageRGB& b) {
 TEST(OutOfCoreRender, GroupsFromTheSpillOrFromTheInputGiveTheInCoreImage) {
     const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_groups.ply";
     ASSERT_TRUE(io::WritePly(Building(200000), path).has_value());
-    RenderRequest r;
-    r.width = 160, r.height = 120, r.repeat = kRepeat, r.threads = 2;
-    auto cloud = io::ReadPointCloud(path);
-    ASSERT_TRUE(cloud.has_value());
-    auto inCore = RenderCloud(std::move(*cloud), r);
+    const RenderRequest r = SmallRequest();
+    auto inCore = InCoreRenderOf(path, r);
     ASSERT_TRUE(inCore.has_value()) << inCore.error();
     const std::filesystem::path input[1] = {path};
     for (const bool spill : {true, false}) {
@@ -167,11 +177,8 @@ TEST(OutOfCoreRender, PointsLeftOutAsNotFiniteGiveTheInCoreImageToo) {
     for (std::size_t i = 0; i < cloud.Size(); i += 997) cloud.y[i] = std::numeric_limits<float>::quiet_NaN();
     const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_not_finite.ply";
     ASSERT_TRUE(io::WritePly(cloud, path).has_value());
-    RenderRequest r;
-    r.width = 160, r.height = 120, r.repeat = kRepeat, r.threads = 2;
-    auto read = io::ReadPointCloud(path);
-    ASSERT_TRUE(read.has_value());
-    auto inCore = RenderCloud(std::move(*read), r);
+    const RenderRequest r = SmallRequest();
+    auto inCore = InCoreRenderOf(path, r);
     ASSERT_TRUE(inCore.has_value()) << inCore.error();
     const std::filesystem::path input[1] = {path};
     auto plan = PlanRenderMemory(input, r, std::uint64_t(36) << 20, true);
