@@ -135,7 +135,7 @@ int RunNormals(const NormalsArgs& args) {
     const std::uint64_t budget = *budgetOrError;
     auto plan = pipelines::PlanNormalsMemory(inputs, output, options, budget, args.outOfCore);
     if (plan) plan->tempFolder = TemporaryFolder(args.temp, output);
-    Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
+    Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan), "normals on ranks out of core are not built yet") : Fail(plan.error());
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     if (plan->outOfCore) return RunOutOfCore(args, options, *plan, progress, start);
 

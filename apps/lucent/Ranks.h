@@ -55,13 +55,13 @@ Result<void> Agree(const Result<T>& local) {
 // A rank with nothing to compare passes takesPart = false.
 Result<void> AgreeOnFingerprint(std::uint64_t fingerprint, bool takesPart, const char* what);
 
-// Under mpirun every rank holds the whole cloud: a job whose memory plan (`plan`, as the
-// pipeline describes it) needs out of core is refused there; ranks out of core are not
-// built yet. Not collective.
-inline Result<void> PlanFitsRanks(bool outOfCore, const std::string& plan) {
+// Under mpirun a job that holds the whole cloud on every rank (`why`: the reason it is
+// not streamed) and whose memory plan (`plan`, as the pipeline describes it) needs out of
+// core is refused. Not collective.
+inline Result<void> PlanFitsRanks(bool outOfCore, const std::string& plan, const std::string& why) {
     if (!ThisProcess().mpi || !outOfCore) return {};
-    return Fail(plan + "; under mpirun every rank holds the whole cloud (ranks out of core are not built yet): run "
-                       "it as one process, or give each rank more memory");
+    return Fail(plan + "; under mpirun this job holds the whole cloud on every rank (" + why +
+                "): run it as one process, or give each rank more memory");
 }
 
 // Collective: adds every rank's `values` into rank 0's (exact: integers, any order);

@@ -40,8 +40,9 @@ Result<void> CheckOutputs(const RenderArgs& a) {
     return {};
 }
 
-// Under mpirun (Ranks.h) every rank reads and prepares the whole cloud and renders its
-// share of the subsets; rank 0 alone prints and writes. Each step that may fail on one
+// Under mpirun (Ranks.h) every rank renders its share of the subsets: from the input
+// streamed as out of core (RenderStreamedOnRanks) where that render takes the job, else
+// from the whole cloud read and prepared on every rank; rank 0 alone prints and writes. Each step that may fail on one
 // rank only (files, memory) is agreed on, so all ranks stop together with one message.
 int Run(const RenderArgs& a) {
     if (auto ok = Agree(CheckOutputs(a)); !ok) return ReportError(ok.error());
@@ -60,10 +61,21 @@ int Run(const RenderArgs& a) {
     const std::uint64_t budget = *budgetOrError;
     auto plan = pipelines::PlanRenderMemory(a.inputs, *request, budget, a.outOfCore);
     if (plan) plan->tempFolder = TemporaryFolder(a.temp, a.output);
-    Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan)) : Fail(plan.error());
+    // Under mpirun, a job the streamed render takes runs on ranks that never hold the
+    // cloud; any other keeps the whole cloud on every rank (and must fit in core).
+    const Result<std::string> notStreamed =
+        ranks.mpi ? pipelines::StreamedShareScope(a.inputs, *request) : std::string("one process");
+    const bool streamedOnRanks = ranks.mpi && !request->tileSize && notStreamed && notStreamed->empty();
+    Result<void> planned = !plan          ? Fail(plan.error())
+                           : !notStreamed ? Fail(notStreamed.error())
+                                          : PlanFitsRanks(plan->outOfCore && !streamedOnRanks, pipelines::Describe(*plan),
+                                                          "ranks stream a job that takes " + *notStreamed);
     if (planned && ranks.mpi && request->tileSize)
         planned = Fail("--tile-size: a print in tiles runs as one process (not under mpirun yet)");
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
+    // Every rank on the same path, or their collective calls would not pair up.
+    if (auto ok = AgreeOnFingerprint(streamedOnRanks, true, "the ranks read different clouds"); !ok)
+        return ReportError(ok.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
     pipelines::JobControl job;
     job.warn = [](std::string_view w) { Warn(FlagError(w)); };
@@ -88,12 +100,18 @@ int Run(const RenderArgs& a) {
                               report.resolved.dpi.value_or(0));
     };
     std::optional<pipelines::Scene> scene;
-    if (!plan->outOfCore) {
+    if (!plan->outOfCore && !streamedOnRanks) {
         auto loaded = LoadSceneFor(a.inputs, a.options, *request, a.quiet);
         if (auto ok = Agree(loaded); !ok) return ReportError(ok.error());
         scene = std::move(*loaded);
     }
-    if (plan->outOfCore) {
+    if (streamedOnRanks) {
+        if (plan->outOfCore) job.Note(pipelines::Describe(*plan));
+        auto result = RenderStreamedOnRanks(a.inputs.front(), *request, *plan, job);
+        if (!result) return ReportError(FlagError(result.error()));
+        if (auto written = Agree(ranks.Root() ? writeImage(*result) : Result<void>()); !written)
+            return ReportError(written.error());
+    } else if (plan->outOfCore) {
         job.Note(pipelines::Describe(*plan));
         auto result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
         if (!result) return ReportError(FlagError(result.error()));

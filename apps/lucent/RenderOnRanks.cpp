@@ -9,6 +9,7 @@
 #include "Ranks.h"
 #include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
+#include "lucent/pipelines/OutOfCoreRender.h"
 #include "lucent/pipelines/SubsetShares.h"
 
 namespace lucent::cli {
@@ -40,38 +41,26 @@ std::uint64_t FingerprintOf(const PointCloud& c) {
     return h;
 }
 
-}  // namespace
-
-Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines::RenderRequest& request,
-                                              const pipelines::JobControl& job, std::vector<std::size_t> inputEnds) {
+// Collective: the shares' sums added on rank 0, which resolves them (the others get an
+// empty image). The report's draws are the sum over ranks.
+Result<pipelines::RenderResult> AddSharesOnRoot(pipelines::ShareResult share, const pipelines::RenderRequest& request,
+                                                const pipelines::JobControl& job, bool takesPart) {
     const Ranks& ranks = ThisProcess();
-    const pipelines::SubsetShare mine = pipelines::EvenShare(request.repeat, ranks.rank, ranks.count);
-    const pipelines::SubsetShare last = pipelines::EvenShare(request.repeat, ranks.count - 1, ranks.count);
-    job.Note(fmt::format("{} rank{}, {} thread{} each: every rank prepares the whole cloud, then renders its {}{} of "
-                         "the {} subsets",
-                         ranks.count, ranks.count == 1 ? "" : "s", request.threads, request.threads == 1 ? "" : "s",
-                         mine.end - mine.begin, last.end - last.begin == mine.end - mine.begin
-                             ? "" : fmt::format(" (or {})", last.end - last.begin),
-                         request.repeat));
-    // Every rank must read the same cloud and prepare the same scene, or the sum means nothing.
-    LUCENT_TRY(AgreeOnFingerprint(FingerprintOf(cloud), true, "the ranks read different clouds"));
-    auto share = pipelines::RenderShare(std::move(cloud), request, mine, job, std::move(inputEnds));
-    LUCENT_TRY(Agree(share));
-    LUCENT_TRY(AgreeOnFingerprint(FingerprintOf(share->report), mine.begin < mine.end, "the ranks prepared different scenes"));
+    LUCENT_TRY(AgreeOnFingerprint(FingerprintOf(share.report), takesPart, "the ranks prepared different scenes"));
     const auto start = std::chrono::steady_clock::now();
-    spbr::SubsetSums& sums = share->sums;
+    spbr::SubsetSums& sums = share.sums;
     SumToRoot(sums.values);
     // Each subset drawn by exactly one rank: the shares are disjoint and cover [0, L_R).
     std::vector<std::uint32_t> drawnBy(sums.drawn.begin(), sums.drawn.end());
     SumToRoot(drawnBy);
-    const std::uint64_t draws = SumToRoot(std::uint64_t(share->report.draws));
+    const std::uint64_t draws = SumToRoot(std::uint64_t(share.report.draws));
     const double sumSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::uint64_t stored = SumToRoot(std::uint64_t(share->report.storedSplats));
+    const std::uint64_t stored = SumToRoot(std::uint64_t(share.report.storedSplats));
     job.Note(fmt::format("sums added on rank 0 in {:.2f} s ({:.1f} MB from each rank); the ranks' buffers hold {} "
                          "points, {:.2f} per input point",
                          sumSeconds, double(sums.values.size() * sizeof(std::uint32_t)) / 1e6, stored,
-                         share->report.points ? double(stored) / double(share->report.points) : 0.0));
-    pipelines::RenderResult result{ImageRGB(), share->report};
+                         share.report.points ? double(stored) / double(share.report.points) : 0.0));
+    pipelines::RenderResult result{ImageRGB(), share.report};
     if (!ranks.Root()) return result;
     for (std::size_t j = 0; j < drawnBy.size(); ++j) {
         LUCENT_CHECK(drawnBy[j] == 1);
@@ -81,6 +70,42 @@ Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines:
     result.image = pipelines::ImageOfShares(sums, request, result.report);
     result.report.secondsRender += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
+}
+
+std::string ShareNote(const pipelines::RenderRequest& request, const char* how) {
+    const Ranks& ranks = ThisProcess();
+    const pipelines::SubsetShare mine = pipelines::EvenShare(request.repeat, ranks.rank, ranks.count);
+    const pipelines::SubsetShare last = pipelines::EvenShare(request.repeat, ranks.count - 1, ranks.count);
+    return fmt::format("{} rank{}, {} thread{} each: {}, then renders its {}{} of the {} subsets", ranks.count,
+                       ranks.count == 1 ? "" : "s", request.threads, request.threads == 1 ? "" : "s", how,
+                       mine.end - mine.begin,
+                       last.end - last.begin == mine.end - mine.begin ? "" : fmt::format(" (or {})", last.end - last.begin),
+                       request.repeat);
+}
+
+}  // namespace
+
+Result<pipelines::RenderResult> RenderOnRanks(PointCloud cloud, const pipelines::RenderRequest& request,
+                                              const pipelines::JobControl& job, std::vector<std::size_t> inputEnds) {
+    const Ranks& ranks = ThisProcess();
+    const pipelines::SubsetShare mine = pipelines::EvenShare(request.repeat, ranks.rank, ranks.count);
+    job.Note(ShareNote(request, "every rank prepares the whole cloud"));
+    // Every rank must read the same cloud and prepare the same scene, or the sum means nothing.
+    LUCENT_TRY(AgreeOnFingerprint(FingerprintOf(cloud), true, "the ranks read different clouds"));
+    auto share = pipelines::RenderShare(std::move(cloud), request, mine, job, std::move(inputEnds));
+    LUCENT_TRY(Agree(share));
+    return AddSharesOnRoot(std::move(*share), request, job, mine.begin < mine.end);
+}
+
+Result<pipelines::RenderResult> RenderStreamedOnRanks(const std::filesystem::path& input,
+                                                      const pipelines::RenderRequest& request,
+                                                      const pipelines::MemoryPlan& plan, const pipelines::JobControl& job) {
+    const Ranks& ranks = ThisProcess();
+    const pipelines::SubsetShare mine = pipelines::EvenShare(request.repeat, ranks.rank, ranks.count);
+    job.Note(ShareNote(request, "every rank streams the input and keeps only the points drawn in its subsets"));
+    auto share = pipelines::RenderOutOfCoreShare(input, request, plan, mine, job);
+    LUCENT_TRY(Agree(share));
+    return AddSharesOnRoot(std::move(*share), request, job, mine.begin < mine.end);
 }
 
 }  // namespace lucent::cli

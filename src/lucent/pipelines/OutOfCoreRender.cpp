@@ -14,6 +14,7 @@
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/FilePaths.h"
+#include "lucent/io/MappedFile.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
@@ -63,6 +64,21 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
 
 }  // namespace
 
+Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
+    if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return std::move(scope);
+    if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
+    // The first block tells the columns (every block has the same ones).
+    bool normals = false, intensity = false;
+    auto peeked = io::StreamPointCloud(inputs[0], {}, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+        normals = block.HasNormals(), intensity = block.FindAttribute("intensity") != nullptr;
+        return Fail("peeked");
+    });
+    if (peeked) return std::string("points in the file");
+    if (!normals) return std::string("normals in the file");
+    if (intensity && !request.colour) return std::string("--color rgb or uniform (the file has an intensity column)");
+    return std::string();
+}
+
 Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> inputs, const RenderRequest& r,
                                     std::uint64_t budget, bool force) {
     MemoryPlan plan;
@@ -80,9 +96,25 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
 
 Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job) {
+    auto share = RenderOutOfCoreShare(input, request, plan, {0, request.repeat}, job);
+    if (!share) return Fail(share.error());
+    RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads), share->report};
+    DrawOverlays(result.image, result.report.resolved, result.report);
+    return result;
+}
+
+Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job) {
     LUCENT_TRY(Validate(request));
     if (const std::string scope = OutOfScope({&input, 1}, request); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
+    if (share.end <= 0) share = {0, request.repeat};
+    const bool wholeRender = share.begin == 0 && share.end == request.repeat;
+    ShareResult result;
+    if (share.begin >= share.end) {  // more parts than subsets: nothing to draw
+        result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
+        return result;
+    }
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
     InputPasses in(input, job);
@@ -135,7 +167,6 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         return Fail(fmt::format("out of core: colours by rgb or uniform grey today; {} would colour by {} (--color uniform)",
                                 input.string(), Name(meta.colour)));
 
-    RenderResult result;
     RenderReport& report = result.report;
     report = StartReport(request, meta.up, c.crs, job);
     const Bounds framing = c.points < kFramingSampleMinimum ? c.bounds : FramingBoundsOfSample(samples->framing);
@@ -269,7 +300,24 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     // The points of each of `groups` groups in one pass over the multiplicities: a
     // point's subsets f .. f + m - 1 (mod L_R) meet a run of groups, added to a
     // difference array (a run that wraps onto itself meets every group, once).
+    const auto subsetsOf = [&](int g, int groups) {
+        const int width = share.end - share.begin;
+        return std::pair{share.begin + width * g / groups, share.begin + width * (g + 1) / groups};
+    };
+    // A share of the subsets (a rank's): each point tested against each group.
+    const auto pointsPerGroupOfShare = [&](int groups) {
+        std::vector<std::uint64_t> count(static_cast<std::size_t>(groups), 0);
+        for (int g = 0; g < groups; ++g) {
+            const auto [b, e] = subsetsOf(g, groups);
+            std::uint64_t points = 0;
+#pragma omp parallel for schedule(static) reduction(+ : points)
+            for (std::uint64_t id = 0; id < c.points; ++id) points += drawnIn(id, b, e);
+            count[std::size_t(g)] = points;
+        }
+        return count;
+    };
     const auto pointsPerGroup = [&](int groups) {
+        if (!wholeRender) return pointsPerGroupOfShare(groups);
         std::vector<int> groupOf(std::size_t(r.repeat));
         for (int g = 0; g < groups; ++g)
             for (int j = r.repeat * g / groups; j < r.repeat * (g + 1) / groups; ++j) groupOf[std::size_t(j)] = g;
@@ -315,30 +363,30 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
         return bufferBytes + batch * kBinnedDrawBytes <= double(groupWorking);
     };
-    // The fewest groups (a power of two, up to L_R) whose every group fits.
+    // The fewest groups (a power of two, up to the share's subsets) whose every group fits.
+    const int shareSubsets = share.end - share.begin;
     const auto fewestGroups = [&](auto&& fits) -> Result<int> {
-        for (int groups = 1;; groups = std::min(2 * groups, r.repeat)) {
+        for (int groups = 1;; groups = std::min(2 * groups, shareSubsets)) {
             if (fits(groups)) return groups;
-            if (groups >= r.repeat)
+            if (groups >= shareSubsets)
                 return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
                                         FormatBytes(plan.budget)));
         }
     };
-    const auto subsetsOf = [&](int g, int groups) { return std::pair{r.repeat * g / groups, r.repeat * (g + 1) / groups}; };
     std::vector<std::uint64_t> groupPoints;
     auto gatherGroups = fewestGroups([&](int groups) {
         groupPoints = pointsPerGroup(groups);
         const double most = double(*std::max_element(groupPoints.begin(), groupPoints.end()));
         return groupFits(most * kGroupPointBytes, most);
     });
-    int groups = gatherGroups ? *gatherGroups : r.repeat;
+    int groups = gatherGroups ? *gatherGroups : shareSubsets;
 
     // Several groups: the drawn points go once to a temporary file of splats, which
     // each group reads (SplatSpill), where the disk has room; else every group reads
     // the input again.
     std::optional<SplatSpill> spill;
-    if (groups > 1 && !plan.tempFolder.empty()) {
-        spill.emplace(multiplicity, r.repeat, r.seed, threads);
+    if ((groups > 1 || !wholeRender) && !plan.tempFolder.empty()) {
+        spill.emplace(multiplicity, r.repeat, r.seed, threads, share);
         const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
         auto spillGroups = fewestGroups([&](int n) {
             for (int g = 0; g < n; ++g) {
@@ -446,10 +494,9 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file ({:.1f} s); peak anonymous memory {} "
                          "(resident {}, file pages included)",
                          groups, groups == 1 ? "" : "s", in.Count(), in.Seconds(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
-    result.image = spbr::Resolve(total, r.background, threads);
+    result.sums = std::move(total);
     report.renderer = "cpu";
     report.secondsPrepare = SecondsSince(start);
-    DrawOverlays(result.image, r, report);
     return result;
 }
 

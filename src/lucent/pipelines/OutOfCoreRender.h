@@ -34,6 +34,7 @@
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/RenderPipeline.h"
+#include "lucent/pipelines/SubsetShares.h"
 
 namespace lucent::pipelines {
 
@@ -46,5 +47,19 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
 
 Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job = {});
+
+// Why RenderOutOfCoreShare does not take this job (e.g. "normals in the file"), or empty
+// when it does: the out-of-core scope, and a file with normals and no colour rule it
+// cannot draw. Reads the file's first block only; fails where the file cannot be opened.
+Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request);
+
+// The same passes for a share of the subsets (an MPI rank's, pipelines/SubsetShares.h):
+// the integer sums of the share's subsets only, and the report (storedSplats, draws and
+// bufferBytes the share's). Only the points drawn in the share are kept (in groups
+// within the share where they do not fit the plan's budget at once); the shares' sums
+// added up resolve to RenderOutOfCore's image, which is the in-core image. An empty
+// share (begin == end) reads nothing: zero sums and an empty report.
+Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job = {});
 
 }  // namespace lucent::pipelines

@@ -22,6 +22,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Result.h"
 #include "lucent/io/TemporaryFile.h"
+#include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/spbr/SplatBuffer.h"
 
 namespace lucent::pipelines {
@@ -29,8 +30,10 @@ namespace lucent::pipelines {
 class SplatSpill {
 public:
     // The layout: the points of each bucket, from the multiplicities by global id
-    // (values above `repeat` count as `repeat`, as the buffer clamps them).
-    SplatSpill(std::span<const std::uint16_t> multiplicity, int repeat, std::uint64_t seed, int threads);
+    // (values above `repeat` count as `repeat`, as the buffer clamps them). Only the
+    // buckets drawn in `share` (every subset by default) hold points: a rank keeps its own.
+    SplatSpill(std::span<const std::uint16_t> multiplicity, int repeat, std::uint64_t seed, int threads,
+               SubsetShare share = {});
 
     std::uint64_t Points() const { return start_.back(); }  // drawn at least once
     std::uint64_t Bytes() const { return Points() * sizeof(spbr::Splat); }
@@ -60,6 +63,7 @@ private:
 
     int repeat_;
     std::uint64_t seed_;
+    SubsetShare share_;
     std::vector<std::uint64_t> start_;  // L_R^2 + 1 offsets in points, by bucket
     io::TemporaryFile file_;
     bool inMemory_ = false;
