@@ -43,6 +43,18 @@ for input in normals bare; do
   cmp $input.png $input-2.png || fail "$input: the PNG of P = 2 differs from one process"
 done
 [ "$(grep -c 'warning: the cloud has no normals' bare-3.log)" -eq 1 ] || fail "the normals warning is not said once: $(cat bare-3.log)"
+# With normals in the file the ranks stream it and hold only their draws; without, each
+# holds the whole cloud.
+grep -q "every rank streams the input and keeps only the points drawn in its subsets" normals-2.log ||
+  fail "normals.ply was not streamed on ranks: $(cat normals-2.log)"
+grep -q "every rank prepares the whole cloud" bare-2.log || fail "bare.ply did not take the whole-cloud path: $(cat bare-2.log)"
+# Ranks whose share does not fit their --memory (per rank) draw it in groups, from a
+# temporary file of their own draws or from memory; the same bytes.
+for p in 2 3; do
+  on $p render normals.ply -o groups-$p.pfm "${view[@]}" --memory 40M 2> groups-$p.log || fail "groups, P = $p: exit $?"
+  cmp normals.pfm groups-$p.pfm || fail "groups: the PFM of P = $p differs from one process"
+  grep -Eq "out of core: [2-9][0-9]* groups of subsets" groups-$p.log || fail "P = $p drew its share in one group: $(cat groups-$p.log)"
+done
 grep -aq "rank" normals-2.png && fail "the PNG text mentions ranks"
 
 # Normals: contiguous ranges per rank, gathered by rank 0; the same file.
@@ -87,9 +99,11 @@ grep -q '^lucent: the ranks read different clouds or chose different radii' radi
 status=0; on 2 normals bad.ply -o bad-n.ply 2> badn.log || status=$?
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "normals of a bad input exited $status"
 grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message: $(cat badn.log)"
-# A render that must run out of core: not on ranks yet, said before any work.
-status=0; on 2 render normals.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
-[ $status -ne 0 ] && grep -q "under mpirun every rank holds the whole cloud" oc.log || fail "out of core on ranks: $(cat oc.log)"
+# A render that must run out of core without normals in the file (every rank would hold
+# the whole cloud): refused before any work.
+status=0; on 2 render bare.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
+[ $status -ne 0 ] && grep -q "under mpirun this job holds the whole cloud on every rank (ranks stream a job that takes normals in the file)" oc.log ||
+  fail "out of core on ranks: $(cat oc.log)"
 # Not split yet: a print in tiles and a photo background, each refused with its flag.
 status=0; on 2 render normals.ply -o tiles.png "${view[@]}" --tile-size 128 -q 2> tiles.log || status=$?
 [ $status -ne 0 ] && grep -q "^lucent: --tile-size: a print in tiles runs as one process" tiles.log || fail "tiles on ranks: $(cat tiles.log)"
