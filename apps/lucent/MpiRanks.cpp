@@ -14,6 +14,7 @@
 #include <fmt/core.h>
 
 #include "Ranks.h"
+#include "lucent/core/Check.h"
 
 namespace lucent::cli {
 namespace {
@@ -111,6 +112,54 @@ std::uint64_t SumToRoot(std::uint64_t value) {
     std::uint64_t sum = 0;
     MPI_Reduce(&value, &sum, 1, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
     return world.Root() ? sum : value;
+}
+
+namespace {
+
+// pipelines::RankGroup over MPI_COMM_WORLD. The samples it gathers are small (at most a
+// few MB a rank); the positions it broadcasts go in pieces of kChunk bytes at most.
+class WorldGroup final : public pipelines::RankGroup {
+public:
+    int Rank() const override { return world.rank; }
+    int Count() const override { return world.count; }
+    Result<void> Agree(const Result<void>& local) const override { return cli::Agree(local); }
+    void SumAll(std::span<std::uint64_t> values) const override {
+        if (!world.mpi) return;
+        for (std::size_t at = 0; at < values.size(); at += kChunk)
+            MPI_Allreduce(MPI_IN_PLACE, values.data() + at, int(std::min(kChunk, values.size() - at)), MPI_UINT64_T,
+                          MPI_SUM, MPI_COMM_WORLD);
+    }
+    void MinAll(std::span<double> values) const override {
+        if (!world.mpi) return;
+        for (std::size_t at = 0; at < values.size(); at += kChunk)
+            MPI_Allreduce(MPI_IN_PLACE, values.data() + at, int(std::min(kChunk, values.size() - at)), MPI_DOUBLE,
+                          MPI_MIN, MPI_COMM_WORLD);
+    }
+    std::vector<std::byte> GatherAll(std::span<const std::byte> mine) const override {
+        if (!world.mpi) return {mine.begin(), mine.end()};
+        LUCENT_CHECK(mine.size() < kChunk);
+        int size = int(mine.size());
+        std::vector<int> sizes(std::size_t(world.count)), starts(std::size_t(world.count), 0);
+        MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
+        std::size_t total = 0;
+        for (std::size_t r = 0; r < sizes.size(); ++r) starts[r] = int(total), total += std::size_t(sizes[r]);
+        LUCENT_CHECK(total < std::size_t(INT32_MAX));
+        std::vector<std::byte> all(total);
+        MPI_Allgatherv(mine.data(), size, MPI_BYTE, all.data(), sizes.data(), starts.data(), MPI_BYTE, MPI_COMM_WORLD);
+        return all;
+    }
+    void Broadcast(std::span<std::byte> bytes, int root) const override {
+        if (!world.mpi) return;
+        for (std::size_t at = 0; at < bytes.size(); at += kChunk)
+            MPI_Bcast(bytes.data() + at, int(std::min(kChunk, bytes.size() - at)), MPI_BYTE, root, MPI_COMM_WORLD);
+    }
+};
+
+}  // namespace
+
+const pipelines::RankGroup& WorldRanks() {
+    static const WorldGroup group;
+    return group;
 }
 
 void GatherToRoot(std::span<float> column, std::span<const std::size_t> begins) {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/RankGroup.h"
 
 namespace lucent::cli {
 
@@ -35,6 +36,8 @@ public:
 
 // This process's place; {0, 1} outside mpirun.
 const Ranks& ThisProcess();
+// The same ranks for the pipelines' collective steps (pipelines/RankGroup.h).
+const pipelines::RankGroup& WorldRanks();
 
 // Threads for this rank when --threads is 0: the cores its affinity mask allows (mpirun
 // binds ranks to cores by default), at most the node's cores / ranks on the node.

@@ -12,6 +12,11 @@ const Ranks& ThisProcess() {
     return single;
 }
 
+const pipelines::RankGroup& WorldRanks() {
+    static const pipelines::OneRank one;
+    return one;
+}
+
 int ThreadsPerRank() { return 0; }  // all cores, as without ranks
 
 Result<void> Agree(const Result<void>& local) { return local; }

@@ -590,12 +590,13 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
         const std::uint64_t available = (source.Size() - header.pointDataOffset) / stride;
         if (n > available) return Fail(name + ": header promises " + Num(n) + " points, file ends after " + Num(available));
         const std::size_t blockRecords = BlockRecords(stride);
-        for (std::uint64_t block = 0; block < n; block += blockRecords) {
-            const std::size_t count = std::size_t(std::min<std::uint64_t>(n - block, blockRecords));
+        const std::uint64_t rangeEnd = std::min(n, options.endRecord);
+        for (std::uint64_t block = std::min(options.firstRecord, rangeEnd); block < rangeEnd; block += blockRecords) {
+            const std::size_t count = std::size_t(std::min<std::uint64_t>(rangeEnd - block, blockRecords));
             auto bytes = source.View(header.pointDataOffset + block * stride, count * stride, name);
             if (!bytes) return Fail(bytes.error());
             LUCENT_TRY(consume(bytes->data(), count));
-            ReportProgress(options.progress, "reading " + name, double(block + count) / double(n));
+            ReportProgress(options.progress, "reading " + name, double(block + count) / double(rangeEnd));
         }
         return {};
     }
@@ -655,8 +656,20 @@ Result<void> StreamBlocks(ByteSource& source, const std::string& name, const Rea
     PointCloud block;
     block.crs = plan.crs;
     AddColumns(block, plan, 1);  // the columns asked for (Resize keeps empty ones empty)
-    std::uint64_t first = 0;
-    auto consume = [&](const std::uint8_t* records, std::size_t count) -> Result<void> {
+    // StreamRecords starts an uncompressed file at the range; LAZ hands on every record,
+    // and only those in the range are decoded and visited.
+    std::uint64_t first = plan.header.compressed ? 0 : std::min(options.firstRecord, plan.header.pointCount);
+    auto consume = [&](const std::uint8_t* all, std::size_t allCount) -> Result<void> {
+        const std::uint64_t from = std::max(first, options.firstRecord);
+        const std::uint64_t to = std::min(first + allCount, options.endRecord);
+        if (from >= to) {
+            first += allCount;
+            return {};
+        }
+        const std::uint8_t* records = all + (from - first) * stride;
+        const std::size_t count = std::size_t(to - from);
+        const std::uint64_t passed = first + allCount;
+        first = from;
         block.Resize(count);
         const BoundColumns bound = Bind(block, plan);
         constexpr std::size_t kSlice = std::size_t(1) << 14;
@@ -667,7 +680,7 @@ Result<void> StreamBlocks(ByteSource& source, const std::string& name, const Rea
             DecodeInto(plan, extra, rgbShift, bound, records + begin * stride, begin, end - begin);
         }
         LUCENT_TRY(visit(block, first));
-        first += count;
+        first = passed;
         return {};
     };
     if (!plan.header.compressed) WarnWaveform(plan.header, name, options);  // StreamRecords says it for LAZ

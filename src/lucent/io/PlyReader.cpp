@@ -829,15 +829,17 @@ Result<void> StreamPly(const std::filesystem::path& path, const ReadOptions& opt
     const std::string stage = "reading " + path.filename().string();
     // Blocks of about 8 MiB of records: large enough for the passes' loops, small in memory.
     const std::size_t blockPoints = BlockRecords(stride) * 32;
-    for (std::uint64_t first = 0; first < n; first += blockPoints) {
-        const std::size_t count = std::size_t(std::min<std::uint64_t>(blockPoints, n - first));
+    const std::uint64_t rangeEnd = std::min(n, options.endRecord);
+    for (std::uint64_t first = std::min(options.firstRecord, rangeEnd); first < rangeEnd; first += blockPoints) {
+        const std::size_t count = std::size_t(std::min<std::uint64_t>(blockPoints, rangeEnd - first));
         ResizeColumns(block, *layout, count);
         if (layout->hasColour) std::fill(block.rgba.begin(), block.rgba.end(), 0xFF000000u);  // channels are OR-ed in
         const std::byte* records = p + first * stride;
         DecodeBlocksInParallel(records, stride, count, swap, *layout, common, block);
         LUCENT_TRY(visit(block, first));
         mapped->Release(std::size_t(records - bytes.data()), count * stride);
-        ReportProgress(options.progress, stage, double(first + count) / double(n));
+        ReportProgress(options.progress, stage,
+                       double(first + count - options.firstRecord) / double(rangeEnd - options.firstRecord));
     }
     return {};
 }

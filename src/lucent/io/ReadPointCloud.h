@@ -22,6 +22,10 @@ struct ReadOptions {
     bool strict = false;
     // The columns the caller will use (all by default); readers may give more.
     PointFields fields;
+    // StreamPointCloud: only the records [firstRecord, endRecord) of the file (an MPI
+    // rank's share), with the origin, CRS and colour depth of the whole file. Binary PLY
+    // and LAS skip to them; LAZ decodes its chunks before them and visits the range only.
+    std::uint64_t firstRecord = 0, endRecord = ~std::uint64_t(0);
 };
 
 struct WriteOptions {

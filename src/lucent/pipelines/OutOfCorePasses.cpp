@@ -20,19 +20,48 @@ public:
         position_.resize(ids.size());
     }
     void Visit(const PointCloud& block, std::uint64_t firstId) {
+        // A pass over one rank's records starts past the ids before them.
+        if (!started_) {
+            while (next_ < order_.size() && ids_[order_[next_]] < firstId) ++next_;
+            first_ = next_, started_ = true;
+        }
         while (next_ < order_.size() && ids_[order_[next_]] < firstId + block.Size()) {
             position_[order_[next_]] = block.Local(std::size_t(ids_[order_[next_]] - firstId));
             ++next_;
         }
     }
     const std::vector<Eigen::Vector3f>& Positions() const { return position_; }
+    // Collective: every rank's found positions in every rank's list.
+    void Combine(const RankGroup& ranks) {
+        struct Found {
+            std::uint64_t at;
+            float p[3];
+        };
+        std::vector<Found> mine;
+        for (std::size_t k = first_; k < next_; ++k)
+            mine.push_back({order_[k], {position_[order_[k]].x(), position_[order_[k]].y(), position_[order_[k]].z()}});
+        for (const Found& f : GatherAllOf<Found>(ranks, mine)) position_[std::size_t(f.at)] = {f.p[0], f.p[1], f.p[2]};
+    }
 
 private:
     std::vector<std::size_t> order_;
     std::vector<std::uint64_t> ids_;
     std::vector<Eigen::Vector3f> position_;
-    std::size_t next_ = 0;
+    std::size_t next_ = 0, first_ = 0;
+    bool started_ = false;
 };
+
+// Collective: every rank's floats, in rank order.
+void ConcatenateOnRanks(const RankGroup& ranks, std::vector<float>& values) { values = GatherAllOf<float>(ranks, values); }
+
+void ConcatenateOnRanks(const RankGroup& ranks, std::vector<Eigen::Vector3f>& points) {
+    std::vector<float> flat;
+    flat.reserve(3 * points.size());
+    for (const Eigen::Vector3f& p : points) flat.insert(flat.end(), {p.x(), p.y(), p.z()});
+    ConcatenateOnRanks(ranks, flat);
+    points.resize(flat.size() / 3);
+    for (std::size_t i = 0; i < points.size(); ++i) points[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
+}
 
 // Pass 1's visit: the summary, block by block.
 class Summariser {
@@ -45,6 +74,26 @@ public:
         s_.points += b.Size();
     }
     const CloudSummary& Summary() const { return s_; }
+    // Collective: the summary of every rank's points, in rank order (the origin, CRS and
+    // columns are the file's, alike on every rank that saw a block).
+    void Combine(const RankGroup& ranks) {
+        struct Part {
+            std::uint64_t points;
+            float min[3], max[3];
+            ColourStats colour;
+        };
+        Part mine{s_.points, {}, {}, s_.colour};
+        for (int a = 0; a < 3; ++a) mine.min[a] = s_.bounds.min[a], mine.max[a] = s_.bounds.max[a];
+        CloudSummary all = s_;
+        all.points = 0, all.bounds = Bounds(), all.colour = ColourStats();
+        for (const Part& p : GatherAllOf<Part>(ranks, std::span(&mine, 1))) {
+            all.points += p.points;
+            const Bounds b{{p.min[0], p.min[1], p.min[2]}, {p.max[0], p.max[1], p.max[2]}};
+            if (!b.Empty()) all.bounds.Extend(b.min), all.bounds.Extend(b.max);
+            all.colour.Merge(p.colour);
+        }
+        s_ = std::move(all);
+    }
 
 private:
     CloudSummary s_;
@@ -76,6 +125,14 @@ public:
             s_.surface.normal.insert(s_.surface.normal.end(), part.normal.begin(), part.normal.end());
         }
         if (bounds_) AddToHistogram(b, *bounds_, axis_, s_.histogram);
+    }
+    // Collective: every rank's samples of its own points, as one pass over all would draw them.
+    void Combine(const RankGroup& ranks) {
+        framing_.Combine(ranks), radius_.Combine(ranks);
+        ConcatenateOnRanks(ranks, s_.guessSubsample.x), ConcatenateOnRanks(ranks, s_.guessSubsample.y);
+        ConcatenateOnRanks(ranks, s_.guessSubsample.z);
+        if (wantSurface_) ConcatenateOnRanks(ranks, s_.surface.position), ConcatenateOnRanks(ranks, s_.surface.normal);
+        if (bounds_) ranks.SumAll(s_.histogram);
     }
     Samples Finish() {
         for (const Eigen::Vector3f& p : framing_.Positions())
@@ -131,6 +188,49 @@ Result<void> InputPasses::PositionsFile::Append(const PointCloud& finite) {
         buffer_[3 * i] = finite.x[i], buffer_[3 * i + 1] = finite.y[i], buffer_[3 * i + 2] = finite.z[i];
     LUCENT_TRY(file_.WriteAt(points_ * 12, std::as_bytes(std::span(buffer_))));
     points_ += finite.Size();
+    return {};
+}
+
+Result<void> InputPasses::PositionsFile::AppendInterleaved(std::span<const float> xyz, const Eigen::Vector3d& origin) {
+    if (points_ == 0) origin_ = origin;
+    LUCENT_TRY(file_.WriteAt(points_ * 12, std::as_bytes(xyz)));
+    points_ += xyz.size() / 3;
+    return {};
+}
+
+Result<void> InputPasses::PositionsFile::ReadInterleaved(std::uint64_t first, std::span<float> xyz) const {
+    return file_.ReadAt(first * 12, std::as_writable_bytes(xyz));
+}
+
+Result<void> InputPasses::GatherPositions(const RankGroup& ranks, const std::filesystem::path& folder) {
+    std::uint64_t kept[2] = {positionsKept_ ? 1u : 0u, 1};
+    ranks.SumAll(kept);
+    if (kept[0] != kept[1]) {  // some rank had no room: the passes parse the input
+        DropPositions();
+        return {};
+    }
+    const std::uint64_t mine = positions_.Points();
+    const std::vector<std::uint64_t> counts = GatherAllOf<std::uint64_t>(ranks, std::span(&mine, 1));
+    PositionsFile whole;
+    Result<void> opened = whole.Open(folder);
+    LUCENT_TRY(ranks.Agree(opened));
+    constexpr std::uint64_t kPiece = std::uint64_t(1) << 20;  // points per broadcast: 12 MiB
+    std::vector<float> piece;
+    Result<void> status;
+    for (int r = 0; r < ranks.Count(); ++r) {
+        for (std::uint64_t first = 0; first < counts[std::size_t(r)]; first += kPiece) {
+            const std::uint64_t n = std::min(kPiece, counts[std::size_t(r)] - first);
+            piece.resize(std::size_t(3 * n));
+            if (r == ranks.Rank() && status) status = positions_.ReadInterleaved(first, piece);
+            ranks.Broadcast(std::as_writable_bytes(std::span(piece)), r);
+            // The origin is the file's, alike on every rank.
+            if (status) status = whole.AppendInterleaved(piece, positions_.Origin());
+        }
+        ReportProgress(job_.progress, "out of core: sharing the positions", double(r + 1) / double(ranks.Count()));
+    }
+    LUCENT_TRY(ranks.Agree(status));
+    positions_ = std::move(whole);
+    positionsKept_ = true;
     return {};
 }
 
@@ -195,6 +295,52 @@ Result<std::pair<CloudSummary, Samples>> SummariseAndSample(InputPasses& in, std
         return std::pair{c, std::move(*samples)};
     }
     return std::pair{c, sampler->Finish()};
+}
+
+Result<std::pair<CloudSummary, Samples>> SummariseAndSampleOnRanks(InputPasses& in, std::uint64_t records, bool wantSurface,
+                                                                   const RankGroup& ranks,
+                                                                   const std::filesystem::path& positionsFolder) {
+    const std::uint64_t P = std::uint64_t(ranks.Count()), rank = std::uint64_t(ranks.Rank());
+    const std::uint64_t first = records * rank / P, end = records * (rank + 1) / P;
+    // The ids the records would have if every point were finite (checked below).
+    in.ReadRecords(first, end, first);
+    Summariser summariser;
+    std::optional<Sampler> sampler;
+    Result<void> read = in.Run("out of core: counting and sampling this rank's records",
+                               [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+                                   summariser.Visit(b);
+                                   if (!sampler) sampler.emplace(records, b.origin, wantSurface, nullptr);
+                                   sampler->Visit(b, firstId);
+                                   return {};
+                               });
+    if (read && !sampler) read = Fail(in.Input().string() + ": a rank's share of the records had no points");
+    LUCENT_TRY(ranks.Agree(read));
+    const std::uint64_t finite = summariser.Summary().points;
+    const std::vector<std::uint64_t> finiteOf = GatherAllOf<std::uint64_t>(ranks, std::span(&finite, 1));
+    summariser.Combine(ranks);
+    const CloudSummary& c = summariser.Summary();
+    LUCENT_TRY(in.GatherPositions(ranks, positionsFolder));
+    std::optional<Samples> samples;
+    if (c.points == records) {
+        sampler->Combine(ranks);
+        samples = sampler->Finish();
+    } else {
+        // Points left out as not finite: the ids are the finite points' (a prefix sum of
+        // the ranks' counts), and the samples are drawn again by them.
+        std::uint64_t firstId = 0;
+        for (std::uint64_t r = 0; r < rank; ++r) firstId += finiteOf[std::size_t(r)];
+        in.ReadRecords(first, end, firstId);
+        Sampler again(c.points, c.origin, wantSurface, &c.bounds);
+        Result<void> sampled = in.Run("out of core: sampling this rank's records", [&](const PointCloud& b, std::uint64_t id) -> Result<void> {
+            again.Visit(b, id);
+            return {};
+        });
+        LUCENT_TRY(ranks.Agree(sampled));
+        again.Combine(ranks);
+        samples = again.Finish();
+    }
+    in.ReadWhole();
+    return std::pair{c, std::move(*samples)};
 }
 
 int LongestAxis(const Bounds& b) {

@@ -23,6 +23,7 @@
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/RankGroup.h"
 #include "lucent/pipelines/RenderPipeline.h"
 
 namespace lucent::pipelines {
@@ -57,7 +58,8 @@ public:
         const auto started = std::chrono::steady_clock::now();
         io::ReadOptions options;
         options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
-        std::uint64_t nextId = 0;
+        options.firstRecord = firstRecord_, options.endRecord = endRecord_;
+        std::uint64_t nextId = firstId_;
         PointCloud scratch;
         const bool keep = keepPositions_;
         auto keepThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
@@ -99,6 +101,18 @@ public:
     Result<void> KeepPositions(const std::filesystem::path& folder);
     void DropPositions();
     const std::filesystem::path& Input() const { return input_; }
+    // The next Runs read only the records [first, end) of the file (an MPI rank's share),
+    // whose finite points have the global ids from firstId on; ReadWhole: every record again.
+    void ReadRecords(std::uint64_t first, std::uint64_t end, std::uint64_t firstId) {
+        firstRecord_ = first, endRecord_ = end, firstId_ = firstId;
+    }
+    void ReadWhole() { ReadRecords(0, ~std::uint64_t(0), 0); }
+    bool PositionsKept() const { return positionsKept_; }
+    // Collective, after a Run of each rank's records that kept the positions: every rank's
+    // kept positions become the whole cloud's, in id order (rank by rank, each broadcast
+    // in bounded pieces), for the RunPositions after it. Where not every rank kept them,
+    // none does (the passes parse the input).
+    Result<void> GatherPositions(const RankGroup& ranks, const std::filesystem::path& folder);
     // Takes a sample of the anonymous memory between passes too (a group's buffer).
     void SampleMemory() { peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes()); }
     std::uint64_t PeakAnonymous() const { return peakAnonymous_; }
@@ -114,8 +128,11 @@ private:
     public:
         Result<void> Open(const std::filesystem::path& folder);
         Result<void> Append(const PointCloud& finite);
+        Result<void> AppendInterleaved(std::span<const float> xyz, const Eigen::Vector3d& origin);
+        Result<void> ReadInterleaved(std::uint64_t first, std::span<float> xyz) const;
         Result<void> Read(std::uint64_t first, PointCloud& block) const;  // the next ~1M, with the origin
         std::uint64_t Points() const { return points_; }
+        const Eigen::Vector3d& Origin() const { return origin_; }
         void Close() { file_ = io::TemporaryFile(), points_ = 0; }
 
     private:
@@ -128,6 +145,7 @@ private:
     const JobControl& job_;
     PositionsFile positions_;
     bool keepPositions_ = false, positionsKept_ = false;
+    std::uint64_t firstRecord_ = 0, endRecord_ = ~std::uint64_t(0), firstId_ = 0;
     std::uint64_t peakAnonymous_ = 0;
     int passes_ = 0;
     double seconds_ = 0;
@@ -209,6 +227,16 @@ Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSur
 // wantHistogram the samples' histogram is empty (DefaultRadiusOutOfCore fills it).
 Result<std::pair<CloudSummary, Samples>> SummariseAndSample(InputPasses& in, std::uint64_t expectedPoints, bool wantSurface,
                                                             bool wantHistogram);
+// Passes 1 and 2 split across ranks by records (each rank reads `records` / P of them):
+// every rank gets the whole cloud's summary and samples, the same as SummariseAndSample's
+// in one process, from the same points by global id. The finite points are counted and
+// their ids given by a prefix sum over the ranks; where some were not finite, each rank
+// draws the samples again by those ids. Positions kept by this pass are gathered
+// (InputPasses::GatherPositions). Leaves `in` reading every record again.
+Result<std::pair<CloudSummary, Samples>> SummariseAndSampleOnRanks(InputPasses& in, std::uint64_t records, bool wantSurface,
+                                                                   const RankGroup& ranks,
+                                                                   const std::filesystem::path& positionsFolder);
+
 // Adds a block's points to a histogram of kHistogramBins along `axis` of `bounds`.
 void AddToHistogram(const PointCloud& b, const Bounds& bounds, int axis, std::vector<std::uint64_t>& histogram);
 

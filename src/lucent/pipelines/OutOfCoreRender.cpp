@@ -44,6 +44,8 @@ constexpr double kBinnedDrawBytes = 36;
 // The spill's write buffers, and the room it leaves on the disk.
 constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
 constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
+// Below this many records a rank, every rank reads the whole file (the split gains nothing).
+constexpr std::uint64_t kRecordsPerRankToSplit = 4096;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -68,14 +70,18 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return std::move(scope);
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
     // The first block tells the columns (every block has the same ones).
-    bool normals = false, intensity = false;
+    // Colour by rgb is the default once the block's rgb varies; else an intensity column
+    // might make it colour by intensity, which the streamed render does not draw.
+    bool normals = false, intensity = false, rgbVaries = false;
     auto peeked = io::StreamPointCloud(inputs[0], {}, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
         normals = block.HasNormals(), intensity = block.FindAttribute("intensity") != nullptr;
+        rgbVaries = MeasureColour(block).RgbVaries();
         return Fail("peeked");
     });
     if (peeked) return std::string("points in the file");
     if (!normals) return std::string("normals in the file");
-    if (intensity && !request.colour) return std::string("--color rgb or uniform (the file has an intensity column)");
+    if (intensity && !rgbVaries && !request.colour)
+        return std::string("--color rgb or uniform (the file has an intensity column)");
     return std::string();
 }
 
@@ -104,17 +110,21 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
 }
 
 Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
-                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job) {
+                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job,
+                                         const RankGroup* ranks) {
     LUCENT_TRY(Validate(request));
     if (const std::string scope = OutOfScope({&input, 1}, request); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     if (share.end <= 0) share = {0, request.repeat};
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
+    // Ranks read their own records for the count and samples (a small file: all of it).
+    const bool split = ranks && ranks->Count() > 1 && plan.points >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
     ShareResult result;
-    if (share.begin >= share.end) {  // more parts than subsets: nothing to draw
+    const auto nothingToDraw = [&] {  // more parts than subsets
         result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
         return result;
-    }
+    };
+    if (share.begin >= share.end && !split) return nothingToDraw();
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
     InputPasses in(input, job);
@@ -126,11 +136,20 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // The density's passes read the positions only: kept in a temporary file by the
     // first pass where the disk has room for them.
     const bool density = request.inputOpacity.size() == 1 || request.opacity.has_value();
-    if (density) LUCENT_TRY(KeepPositionsWhereRoom(in, plan, job));
+    const Result<void> kept = density ? KeepPositionsWhereRoom(in, plan, job) : Result<void>();
+    LUCENT_TRY(split ? ranks->Agree(kept) : kept);
     // The count, bounds and samples in one pass; the density's histogram comes with the
     // radius sample's pass.
-    auto passed = SummariseAndSample(in, plan.points, !givenUp || lightNeedsOrientations, false);
+    const bool surfaceSample = !givenUp || lightNeedsOrientations;
+    auto passed = split ? SummariseAndSampleOnRanks(in, plan.points, surfaceSample, *ranks, plan.tempFolder)
+                        : SummariseAndSample(in, plan.points, surfaceSample, false);
     if (!passed) return Fail(passed.error());
+    if (split)
+        job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", ranks->Count(),
+                             plan.points / std::uint64_t(ranks->Count()), plan.points,
+                             in.PositionsKept() ? ", then the positions were shared" : ""));
+    if (share.begin >= share.end) return nothingToDraw();
+    // From here on every rank works alone (the same steps on the same numbers).
     const CloudSummary& c = passed->first;
     Samples* samples = &passed->second;
     if (c.points == 0) return Fail(input.string() + ": no points to render");

@@ -33,6 +33,7 @@
 
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/RankGroup.h"
 #include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/pipelines/SubsetShares.h"
 
@@ -59,7 +60,11 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
 // within the share where they do not fit the plan's budget at once); the shares' sums
 // added up resolve to RenderOutOfCore's image, which is the in-core image. An empty
 // share (begin == end) reads nothing: zero sums and an empty report.
+// With `ranks` (collective; each rank passes its share), the count, bounds, colour
+// ranges and samples come from each rank reading 1/P of the records, combined
+// (SummariseAndSampleOnRanks), and the positions kept for the density are shared.
 Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
-                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job = {});
+                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job = {},
+                                         const RankGroup* ranks = nullptr);
 
 }  // namespace lucent::pipelines
