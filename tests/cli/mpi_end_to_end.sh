@@ -48,6 +48,25 @@ done
 grep -q "every rank streams the input and keeps only the points drawn in its subsets" normals-2.log ||
   fail "normals.ply was not streamed on ranks: $(cat normals-2.log)"
 grep -q "every rank prepares the whole cloud" bare-2.log || fail "bare.ply did not take the whole-cloud path: $(cat bare-2.log)"
+# Ranks read their own records for the count and samples: binary PLY, LAS and LAZ, and a
+# PLY with non-finite points (ids by the finite counts, samples drawn again).
+"$lucent" convert normals.ply -o normals.las -q
+"$lucent" convert normals.ply -o normals.laz -q
+cp normals.ply nan.ply
+body=$(( $(grep -abo 'end_header' nan.ply | head -1 | cut -d: -f1) + 11 ))
+for i in 5 70000 70001 150000 199999; do  # x of these records: NaN (28-byte records)
+  printf '\x00\x00\xc0\x7f' | dd of=nan.ply bs=1 seek=$((body + 28 * i)) conv=notrunc status=none
+done
+for input in normals.las normals.laz nan.ply; do
+  "$lucent" render $input -o one.pfm "${view[@]}" -q
+  for p in 2 3; do
+    on $p render $input -o split-$p.pfm "${view[@]}" 2> split-$p.log || fail "$input, P = $p: exit $?"
+    cmp one.pfm split-$p.pfm || fail "$input: the PFM of P = $p differs from one process"
+    grep -q "out of core on $p ranks: each counted and sampled about" split-$p.log ||
+      fail "$input, P = $p: the records were not split: $(cat split-$p.log)"
+  done
+done
+grep -q "^lucent: 199995 points" split-3.log || fail "nan.ply: not 199995 finite points: $(cat split-3.log)"
 # Ranks whose share does not fit their --memory (per rank) draw it in groups, from a
 # temporary file of their own draws or from memory; the same bytes.
 for p in 2 3; do

@@ -48,6 +48,43 @@ PointCloud Concatenate(const fs::path& path, std::size_t& blocks) {
     return all;
 }
 
+// The records [first, end) of a file (an MPI rank's share) are the whole read's points
+// [first, end), numbered as in the file, with its origin and colour depth; ranges that
+// tile the file give every point once.
+TEST(StreamPointCloud, ARecordRangeIsThatPartOfTheWholeRead) {
+    const fs::path dir = test::TestDir();
+    const PointCloud cloud = ScanLikeCloud(600000);
+    for (const char* name : {"range.ply", "range.las", "range.laz"}) {
+        SCOPED_TRACE(name);
+        const fs::path path = dir / name;
+        ASSERT_TRUE(WritePointCloud(cloud, path, {}));
+        auto whole = ReadPointCloud(path, {});
+        ASSERT_TRUE(whole) << whole.error();
+        const std::uint64_t n = whole->Size();
+        // Three uneven parts, one of them empty, and a range past the end.
+        const std::uint64_t cuts[][2] = {{0, 123457}, {123457, 123457}, {123457, 500001}, {500001, n}, {n - 5, n + 100}};
+        for (const auto& [first, end] : cuts) {
+            ReadOptions options;
+            options.firstRecord = first, options.endRecord = end;
+            std::uint64_t next = first;
+            Result<void> streamed = StreamPointCloud(path, options, [&](const PointCloud& block, std::uint64_t at) -> Result<void> {
+                EXPECT_EQ(at, next);
+                EXPECT_EQ(block.origin, whole->origin);
+                for (std::size_t i = 0; i < block.Size(); ++i) {
+                    const std::size_t w = std::size_t(at + i);
+                    if (block.x[i] != whole->x[w] || block.z[i] != whole->z[w] || block.rgba[i] != whole->rgba[w] ||
+                        block.ny[i] != whole->ny[w])
+                        return Fail("point " + std::to_string(w) + " differs");
+                }
+                next += block.Size();
+                return {};
+            });
+            ASSERT_TRUE(streamed) << streamed.error();
+            EXPECT_EQ(next, std::min(end, n)) << first << ".." << end;
+        }
+    }
+}
+
 TEST(StreamPointCloud, BlocksConcatenatedAreTheWholeRead) {
     const fs::path dir = test::TestDir();
     const PointCloud cloud = ScanLikeCloud(600000);
