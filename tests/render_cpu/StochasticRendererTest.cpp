@@ -1,6 +1,8 @@
 #include "lucent/render_cpu/StochasticRenderer.h"
 
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -200,6 +202,35 @@ TEST(StochasticRenderer, ProgressiveSubsetsAddUpToTheFullImage) {
     for (int j = 0; j < 12; j += 5) steps.RenderSubsets(j, 5);
     EXPECT_EQ(steps.SubsetsDone(), 12);
     EXPECT_EQ(steps.Resolve().rgb, whole.rgb);
+}
+
+// The rasterizer is a matter of speed only: forced either way, the renderer gives the
+// same image, for points drawn in one subset each (natural density, where the automatic
+// choice is the layer rasterizer) and in several, in one call or in steps.
+TEST(StochasticRenderer, BothRasterizersGiveTheSameImage) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, 40000, -5, 5, -5, 5, 0.f, PackRgb(200, 100, 50), 1, true);
+    AddHorizontalRect(cloud, 40000, -3, 3, -3, 3, 2.f, PackRgb(50, 100, 200), 2, true);
+    FrameSettings f;
+    f.camera = Perspective({4, -9, 7}, {0, 0, 1}, 130, 90);
+    f.crossSection = DefaultCrossSection(f.camera, 1.7);
+    f.shading.lightWorld = Eigen::Vector3f(0.3f, -0.5f, 0.8f).normalized();
+    f.threads = 2;
+    std::vector<std::uint16_t> several(cloud.Size());
+    for (std::size_t i = 0; i < several.size(); ++i) several[i] = std::uint16_t(i % 5);
+    for (const bool natural : {true, false}) {
+        const SplatBuffer buffer = BuildSplatBuffer(cloud, natural ? std::span<const std::uint16_t>{} : several, 16, 5);
+        StochasticRenderer automatic(buffer), tiled(buffer), layers(buffer);
+        tiled.UseRasterizer(RasterizerChoice::Tiled);
+        layers.UseRasterizer(RasterizerChoice::Layers);
+        const ImageRGB reference = tiled.Render(f);
+        EXPECT_EQ(layers.Render(f).rgb, reference.rgb) << natural;
+        EXPECT_EQ(automatic.Render(f).rgb, reference.rgb) << natural;
+        EXPECT_EQ(layers.Stats().pixelWrites, tiled.Stats().pixelWrites) << natural;
+        layers.Begin(f);
+        for (int j = 0; j < 16; j += 3) layers.RenderSubsets(j, 3);
+        EXPECT_EQ(layers.Resolve().rgb, reference.rgb) << natural;
+    }
 }
 
 // A cancelled call counts none of its subsets: SubsetsDone and the drawn set stay as the

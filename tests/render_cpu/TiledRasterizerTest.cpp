@@ -1,17 +1,21 @@
-// The tiled rasterizer against the definition of SPBR drawing: each layer drawn point by
-// point into one image-sized depth buffer, in buffer order. The per-pixel integer sums
-// must agree exactly, for splats crossing tile edges, capped splats near the eye, points
-// behind the eye or off screen, image sizes that are not multiples of the tile, several
-// batches, and any thread count.
+// Both CPU rasterizers (tiled, and layer by layer) against the definition of SPBR drawing:
+// each layer drawn point by point into one image-sized depth buffer, in buffer order. The
+// per-pixel integer sums must agree exactly, for splats crossing tile edges, capped splats
+// near the eye, points behind the eye or off screen, image sizes that are not multiples of
+// the tile, several batches, any thread count, and (between the two) the sums of K a
+// per-pixel background needs.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include "lucent/core/Random.h"
+#include "lucent/render_cpu/LayerRasterizer.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
 
@@ -174,6 +178,17 @@ Sums Tiled(const Case& k, int threads, std::size_t batchDraws = TiledRasterizer:
     return TiledSumsRowMajor(sums);
 }
 
+Sums Layered(const Case& k, int threads) {
+    const SplatConstants c = MakeSplatConstants(k.buffer, k.frame);
+    TiledSums sums;
+    sums.Reset(c.width, c.height);
+    LayerRasterizer rasterizer;
+    RasterStats stats;
+    rasterizer.Draw(k.buffer, c, k.layers, threads, sums, stats);
+    EXPECT_EQ(stats.draws, k.buffer.DrawCount());
+    return TiledSumsRowMajor(sums);
+}
+
 std::size_t Covered(const Sums& s) {
     std::size_t n = 0;
     for (std::size_t px = 0; px * 4 < s.size(); ++px) n += s[px * 4 + 3] > 0;
@@ -185,6 +200,7 @@ TEST(TiledRasterizer, PerspectiveSumsEqualTheDefinition) {
     const Sums reference = ReferenceSums(k.buffer, MakeSplatConstants(k.buffer, k.frame), k.layers);
     ASSERT_GT(Covered(reference), reference.size() / 4 / 2);  // the view is mostly covered
     EXPECT_EQ(Tiled(k, 2), reference);
+    EXPECT_EQ(Layered(k, 2), reference);
 }
 
 TEST(TiledRasterizer, OrthographicSumsEqualTheDefinition) {
@@ -192,6 +208,7 @@ TEST(TiledRasterizer, OrthographicSumsEqualTheDefinition) {
     const Sums reference = ReferenceSums(k.buffer, MakeSplatConstants(k.buffer, k.frame), k.layers);
     ASSERT_GT(Covered(reference), reference.size() / 4 / 2);
     EXPECT_EQ(Tiled(k, 3), reference);
+    EXPECT_EQ(Layered(k, 3), reference);
 }
 
 // The widest image the CLI allows, with the cloud spread over its whole width and past
@@ -219,6 +236,7 @@ TEST(TiledRasterizer, WidestImageSumsEqualTheDefinition) {
     for (int y = 0; y < 24; ++y) rightEdge += reference[(std::size_t(y) * 32768 + 32767) * 4 + 3] > 0;
     ASSERT_GT(rightEdge, 0u);
     EXPECT_EQ(Tiled(k, 2), reference);
+    EXPECT_EQ(Layered(k, 2), reference);
 }
 
 TEST(TiledRasterizer, ManyBatchesAndAnyThreadCountGiveTheSameSums) {
@@ -227,6 +245,55 @@ TEST(TiledRasterizer, ManyBatchesAndAnyThreadCountGiveTheSameSums) {
     EXPECT_EQ(Tiled(k, 3), one);
     EXPECT_EQ(Tiled(k, 2, 5000), one);  // ~19 batches of layers
     EXPECT_EQ(Tiled(k, 2, 1), one);     // one layer per batch
+    EXPECT_EQ(Layered(k, 1), one);
+    EXPECT_EQ(Layered(k, 3), one);
+    EXPECT_EQ(Layered(k, 64), one);     // more threads than layers
+}
+
+// The layer rasterizer keeps its frames between calls: a second call (other layers, then
+// a smaller image) must start from clear frames, and with a per-pixel background both
+// rasterizers sum the same K.
+TEST(LayerRasterizer, FramesKeptBetweenCallsStartClearAndWeightsMatchTheTiledOnes) {
+    Case k = MakeCase(false, 150, 97, 2.0);
+    auto photo = std::make_shared<ImageRGB>(150, 97);
+    k.frame.backgroundImage = photo;
+    const SplatConstants c = MakeSplatConstants(k.buffer, k.frame);
+    ASSERT_TRUE(c.perPixelBackground);
+    const auto draw = [&](auto& rasterizer, std::span<const Layer> layers, TiledSums& sums) {
+        RasterStats stats;
+        rasterizer.Draw(k.buffer, c, layers, 2, sums, stats);
+        return stats.pixelWrites;
+    };
+    TiledSums tiled, layered;
+    tiled.Reset(c.width, c.height, true), layered.Reset(c.width, c.height, true);
+    TiledRasterizer tiler;
+    LayerRasterizer layerer;
+    const std::span<const Layer> all(k.layers);
+    // Layers in two calls into the same sums, as progressive rendering does.
+    const std::size_t tiledWrites = draw(tiler, all, tiled);
+    const std::size_t layeredWrites = draw(layerer, all.first(4), layered) + draw(layerer, all.subspan(4), layered);
+    EXPECT_EQ(layeredWrites, tiledWrites);
+    std::size_t weighted = 0;
+    for (int t = 0; t < tiled.TileCount(); ++t) {
+        ASSERT_EQ(tiled.TileOrNull(t) == nullptr, layered.TileOrNull(t) == nullptr) << t;
+        if (!tiled.TileOrNull(t)) continue;
+        for (int v = 0; v < TiledSums::kTilePixels; ++v) {
+            ASSERT_EQ(tiled.WeightsOrNull(t)[v], layered.WeightsOrNull(t)[v]) << t << " " << v;
+            weighted += tiled.WeightsOrNull(t)[v] > 0;
+        }
+    }
+    EXPECT_GT(weighted, 150u * 97u / 2);
+    EXPECT_EQ(TiledSumsRowMajor(layered), TiledSumsRowMajor(tiled));
+    // Then a smaller image without a photo: the same as a new rasterizer's.
+    Case small = MakeCase(true, 70, 50, 3.0);
+    const Sums fresh = Layered(small, 2);
+    const SplatConstants cs = MakeSplatConstants(small.buffer, small.frame);
+    TiledSums again;
+    again.Reset(cs.width, cs.height);
+    RasterStats stats;
+    layerer.Draw(small.buffer, cs, small.layers, 2, again, stats);
+    EXPECT_EQ(TiledSumsRowMajor(again), fresh);
+    EXPECT_GT(layerer.MemoryBytes(), std::size_t(70 * 50 * 36));
 }
 
 // OpenMP may give fewer threads than asked (here: a nested region, which gets one); the
@@ -234,7 +301,7 @@ TEST(TiledRasterizer, ManyBatchesAndAnyThreadCountGiveTheSameSums) {
 TEST(TiledRasterizer, FewerThreadsThanAskedStillDrawEverything) {
     const Case k = MakeCase(false, 150, 97, 2.0);
     const Sums full = Tiled(k, 1);
-    Sums nested;
+    Sums nested, nestedLayers;
     int team = 0;
 #pragma omp parallel num_threads(2)
     {
@@ -242,9 +309,11 @@ TEST(TiledRasterizer, FewerThreadsThanAskedStillDrawEverything) {
         {
             team = omp_get_num_threads();
             nested = Tiled(k, 3);
+            nestedLayers = Layered(k, 3);
         }
     }
     EXPECT_EQ(nested, full) << "outer team " << team;
+    EXPECT_EQ(nestedLayers, full);
     // The buffer too: built inside a parallel region, it must equal the one built outside.
     PointCloud cloud = RandomCloud(5000, 2);
     const SplatBuffer outside = BuildSplatBuffer(cloud, {}, 7, 3);

@@ -72,9 +72,18 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
         layer.subset = j;
         buffer_.ForEachRangeOfSubset(j, [&](std::size_t b, std::size_t e) { layer.ranges.push_back({b, e}); });
     }
-    rasterizer_.Draw(buffer_, spbr::MakeSplatConstants(buffer_, settings_), layers, threads_, sums_, stats_, [&](double fraction) {
-                         if (progress) progress("rendering subsets", fraction);
-                     }, cancel);
+    const auto layerDone = [&](double fraction) {
+        if (progress) progress("rendering subsets", fraction);
+    };
+    const spbr::SplatConstants constants = spbr::MakeSplatConstants(buffer_, settings_);
+    bool byLayers = choice_ == RasterizerChoice::Layers;
+    if (choice_ == RasterizerChoice::Automatic) {
+        // Layer by layer only with a layer for every thread (a layer is one thread's work).
+        const double drawsPerPoint = double(buffer_.DrawCount()) / double(std::max<std::size_t>(buffer_.splats.size(), 1));
+        byLayers = drawsPerPoint <= kLayersUpToDrawsPerPoint && last - first >= threads_;
+    }
+    if (byLayers) layerRasterizer_.Draw(buffer_, constants, layers, threads_, sums_, stats_, layerDone, cancel);
+    else rasterizer_.Draw(buffer_, constants, layers, threads_, sums_, stats_, layerDone, cancel);
     // Seen or not by Draw, a cancelled token means the subsets may be incomplete.
     if (IsCancelled(cancel)) return;
     for (int j = first; j < last; ++j) drawn_[std::size_t(j)] = true;

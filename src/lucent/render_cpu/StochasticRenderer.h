@@ -7,11 +7,14 @@
 // colour per subset), so the same seed gives the same image bit for bit whatever the
 // thread count and the order in which subsets finish.
 //
-// Cost: the subsets are drawn by a TiledRasterizer (points binned into 64x64-pixel tiles
-// whose depth buffers stay in cache, see TiledRasterizer.h), so a full image costs about
-// one projection and one z-buffered pass over the points, plus one accumulation per pixel
-// each subset shows. Memory: 24 bytes per point of the subsets drawn in one call (at most
-// 16M draws per batch), plus 16 bytes per pixel of sums.
+// Cost: where points are drawn in many subsets (the default opacity), the subsets are
+// drawn by a TiledRasterizer (points binned into 64x64-pixel tiles whose depth buffers
+// stay in cache, each point projected and shaded once per batch of subsets; memory 32
+// bytes per draw of a batch, at most 16M draws); where draws are about as many as points
+// (natural density), by a LayerRasterizer (each subset drawn straight into a frame-sized
+// buffer; memory 36 bytes per pixel per thread). Both give the same sums bit for bit.
+// Either way a full image costs about one projection and one z-buffered pass over the
+// draws, plus one accumulation per pixel each subset shows, plus 16 bytes per pixel of sums.
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +26,7 @@
 #include "lucent/spbr/ProgressiveRenderer.h"
 #include "lucent/spbr/SplatBuffer.h"
 #include "lucent/spbr/SubsetSums.h"
+#include "lucent/render_cpu/LayerRasterizer.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
 #include "lucent/shading/Shading.h"
 
@@ -30,8 +34,19 @@ namespace lucent::render_cpu {
 
 using RenderStats = RasterStats;
 
+// Which rasterizer draws the subsets (the images are the same; only the time differs).
+enum class RasterizerChoice {
+    Automatic,  // layers where a point is drawn in at most kLayersUpToDrawsPerPoint subsets on average
+    Tiled,
+    Layers,
+};
+
 class StochasticRenderer final : public spbr::ProgressiveRenderer {
 public:
+    // Mean draws per stored point up to which LayerRasterizer is the faster (measured by
+    // bench/render_cpu/CeilingBench at 10M and 100M points, 1920x1080).
+    static constexpr double kLayersUpToDrawsPerPoint = 2.0;
+
     // The buffer must outlive the renderer; it is only read.
     explicit StochasticRenderer(const spbr::SplatBuffer& buffer);
     ~StochasticRenderer() override;
@@ -57,6 +72,8 @@ public:
     // sums of other renderers over other subsets (spbr/SubsetSums.h).
     spbr::SubsetSums Sums() const;
     const RenderStats& Stats() const { return stats_; }
+    // For tests and benchmarks: force one rasterizer.
+    void UseRasterizer(RasterizerChoice choice) { choice_ = choice; }
 
     // Begin + every subset the buffer holds + Resolve. Cancelled (see RenderSubsets): the
     // image is unspecified and SubsetsDone() is 0.
@@ -68,6 +85,8 @@ private:
     spbr::FrameSettings settings_;
     int threads_ = 1;
     TiledRasterizer rasterizer_;
+    LayerRasterizer layerRasterizer_;
+    RasterizerChoice choice_ = RasterizerChoice::Automatic;
     TiledSums sums_;  // R, G, B and coverage summed over the subsets drawn
     int subsetsDone_ = 0;
     std::vector<bool> drawn_;  // per subset

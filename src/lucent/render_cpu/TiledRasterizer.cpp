@@ -10,6 +10,7 @@
 
 #include "lucent/core/Check.h"
 #include "lucent/core/Random.h"
+#include "lucent/render_cpu/SplatBlock.h"
 
 namespace lucent::render_cpu {
 
@@ -18,187 +19,11 @@ using spbr::Splat;
 using spbr::SplatBuffer;
 using spbr::SplatConstants;
 
+using namespace detail;
+
 namespace {
 
 constexpr int kTile = TiledSums::kTile;
-constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
-
-// The float's bits, flipped so that unsigned order is float order, negative depths
-// included (an orthographic view draws points behind the eye); -0 counts as +0.
-inline std::uint32_t OrderedBits(float v) {
-    const std::uint32_t bits = std::bit_cast<std::uint32_t>(v + 0.f);
-    return bits & 0x80000000u ? ~bits : bits | 0x80000000u;
-}
-
-// x.y with Eigen's association for 3-vectors, so these loops agree bit for bit with
-// Eigen-based code (picking, the GPU packer's checks).
-inline float Dot3(float ax, float ay, float az, float bx, float by, float bz) { return ax * bx + (ay * by + az * bz); }
-
-// Up to kSize consecutive splats projected and shaded together: the loops below run
-// over plain arrays with no branches so the compiler vectorises them (4 or 8 splats per
-// instruction); the results are the same, bit for bit, as one splat at a time.
-struct SplatBlock {
-    static constexpr int kSize = 16;
-    int count = 0;
-    float depth[kSize];
-    int x0[kSize], x1[kSize], y0[kSize], y1[kSize];  // pixels any square may cover; empty if not shown
-    // The square: side floor(a) (or the cap), or one more with probability pHigh, so that
-    // E[side^2] = a^2; it starts at (squareX, squareY), each minus shift with the larger side.
-    int side[kSize], squareX[kSize], squareY[kSize], shiftX[kSize], shiftY[kSize];
-    float pHigh[kSize];
-    std::uint64_t colour[kSize];                     // Eqs. 2, 6, 7, 16 bits per channel
-    std::uint32_t weight[kSize] = {};                // K in 16 bits, with a per-pixel background (else 0)
-
-    // Projects splats [first, first + n) and clips the squares they may cover (side
-    // floor(a) or ceil(a)) to the image; a splat behind the near plane, or too far outside
-    // the image for any square to reach it, covers nothing.
-    // kSquares: also what the tile pass needs (side, pHigh, square corner, shifts).
-    template <bool kPerspective, bool kSquares>
-    [[gnu::always_inline]] inline void Project(const Splat* splats, int n, const SplatConstants& c);
-    // Shades the splats of the last Project; kWeights: also keeps K (a per-pixel background).
-    template <bool kWeights>
-    [[gnu::always_inline]] inline void Shade(const Splat* splats, const SplatConstants& c);
-
-private:
-    float dx[kSize], dy[kSize], dz[kSize];  // eye to point
-};
-
-template <bool kPerspective, bool kSquares>
-void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
-    const auto& pr = c.proj;
-    count = n;
-    for (int i = 0; i < kSize; ++i) {
-        const Splat& p = splats[i < n ? i : 0];
-        dx[i] = p.x - pr.eye.x(), dy[i] = p.y - pr.eye.y(), dz[i] = p.z - pr.eye.z();
-    }
-    const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
-    // Positions are the whole image's pixels; the window (a tile of a print) is cut out
-    // in integers after the floors, so a tile sees the very squares the whole image does.
-    const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
-    const float xMin = float(windowX) - reach, xMax = float(windowX + width) + reach;
-    const float yMin = float(windowY) - reach, yMax = float(windowY + height) + reach;
-    for (int i = 0; i < kSize; ++i) {
-        const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
-        const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
-        const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
-        float x, y, a;
-        // Bitwise & rather than && throughout: no branches, so the loop vectorises.
-        bool shown = i < n;
-        if constexpr (kPerspective) {
-            shown = shown & (d > c.nearDepth);
-            const float inv = 1.f / d;  // inf or negative where not shown: masked below
-            x = pr.cx + pr.focalPx * r * inv;
-            y = pr.cy - pr.focalPx * u * inv;
-            a = c.sideScale * inv;
-        } else {
-            x = pr.cx + pr.pxPerWorld * r;
-            y = pr.cy - pr.pxPerWorld * u;
-            a = c.sideScale;
-        }
-        shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
-        x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
-        // The pixels a square of either side may cover (side at least 1 here).
-        const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
-        const bool capped = a >= maxSplat;
-        const float lo = std::max(drawn.side, 1.f);
-        const float hi = capped ? maxSplat : lo + 1.f;
-        const float xLo = spbr::SquareStart(x, lo), xHi = spbr::SquareStart(x, hi);
-        const float yLo = spbr::SquareStart(y, lo), yHi = spbr::SquareStart(y, hi);
-        const int left = std::max(int(std::min(xLo, xHi)) - windowX, 0);
-        const int top = std::max(int(std::min(yLo, yHi)) - windowY, 0);
-        const int right = std::min(int(std::max(xLo + lo, xHi + hi)) - windowX, width);
-        const int bottom = std::min(int(std::max(yLo + lo, yHi + hi)) - windowY, height);
-        depth[i] = d;
-        x0[i] = left, y0[i] = top;
-        x1[i] = shown ? right : 0, y1[i] = shown ? bottom : 0;
-        if constexpr (!kSquares) continue;
-        // What the tile pass draws (floor(a) may be 0 here: then side 0 or 1).
-        const float s = drawn.side;
-        const float sStart = spbr::SquareStart(x, s), tStart = spbr::SquareStart(y, s);
-        side[i] = int(s);
-        pHigh[i] = drawn.pHigh;
-        squareX[i] = int(sStart) - windowX, squareY[i] = int(tStart) - windowY;
-        shiftX[i] = int(sStart - spbr::SquareStart(x, s + 1.f));
-        shiftY[i] = int(tStart - spbr::SquareStart(y, s + 1.f));
-    }
-}
-
-template <bool kWeights>
-inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
-    float nx[kSize], ny[kSize], nz[kSize], org[3][kSize];
-    for (int i = 0; i < kSize; ++i) {
-        const Splat& p = splats[i < count ? i : 0];
-        nx[i] = float(p.n[0]), ny[i] = float(p.n[1]), nz[i] = float(p.n[2]);
-        org[0][i] = float(Red(p.rgba)), org[1][i] = float(Green(p.rgba)), org[2][i] = float(Blue(p.rgba));
-    }
-    const auto& pr = c.proj;
-    float k[kSize];
-    for (int i = 0; i < kSize; ++i) {
-        // Eq. 2: flip n so that n.(e - p) > 0; orthographic: n.(-d) > 0.
-        const bool ortho = pr.orthographic;
-        const float ex = ortho ? pr.forward.x() : dx[i], ey = ortho ? pr.forward.y() : dy[i];
-        const float ez = ortho ? pr.forward.z() : dz[i];
-        const float facing = Dot3(nx[i], ny[i], nz[i], ex, ey, ez);
-        const float lDotN = (facing > 0.f ? -1.f : 1.f) * Dot3(c.light.x(), c.light.y(), c.light.z(), nx[i], ny[i], nz[i]) *
-                            (1.f / 32767.f);
-        const bool noNormal = (nx[i] == 0.f) & (ny[i] == 0.f) & (nz[i] == 0.f);  // stray points stay dim
-        k[i] = c.shade ? (noNormal ? c.ka : shading::LambertK(c.kd, c.ka, lDotN)) : 1.f;
-    }
-    std::uint32_t q[3][kSize];
-    for (int ch = 0; ch < 3; ++ch)
-        for (int i = 0; i < kSize; ++i) {
-            const float v = shading::ShadeChannel(k[i], org[ch][i] * (1.f / 255.f), c.background[ch]);
-            q[ch][i] = std::uint32_t(std::min(std::max(v, 0.f), 1.f) * kColourScale + 0.5f);
-        }
-    for (int i = 0; i < kSize; ++i)
-        colour[i] = std::uint64_t(q[0][i]) | std::uint64_t(q[1][i]) << 16 | std::uint64_t(q[2][i]) << 32;
-    if constexpr (kWeights)
-        for (int i = 0; i < kSize; ++i) weight[i] = std::uint32_t(k[i] * kColourScale + 0.5f);  // K in [0, 1]
-}
-
-// The block loops compiled twice on x86-64 with GCC: for AVX2 (8 floats per instruction,
-// picked at load time where the CPU has it) and for the build's baseline. No FMA in
-// either, so both give the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define LUCENT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
-#else
-#define LUCENT_VECTOR_CLONES
-#endif
-
-LUCENT_VECTOR_CLONES void ProjectBlock(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c,
-                                       bool squares) {
-    if (c.proj.orthographic) {
-        if (squares) block.Project<false, true>(splats, n, c);
-        else block.Project<false, false>(splats, n, c);
-    } else {
-        if (squares) block.Project<true, true>(splats, n, c);
-        else block.Project<true, false>(splats, n, c);
-    }
-}
-
-LUCENT_VECTOR_CLONES void ShadeBlock(SplatBlock& block, const Splat* splats, const SplatConstants& c) {
-    if (c.perPixelBackground) block.Shade<true>(splats, c);
-    else block.Shade<false>(splats, c);
-}
-
-// Calls visit(begin, n) for consecutive runs of at most `block` splats covering the
-// `first`-th to the `last`-th splat of `spans` (ascending, disjoint), counted over all spans.
-template <class F>
-void ForEachBlockInSpans(std::span<const IndexRange> spans, std::size_t first, std::size_t last, int block, F&& visit) {
-    std::size_t skipped = 0;
-    for (const IndexRange& r : spans) {
-        const std::size_t size = r.end - r.begin;
-        if (skipped + size <= first) {
-            skipped += size;
-            continue;
-        }
-        if (skipped >= last) break;
-        const std::size_t b = r.begin + (first > skipped ? first - skipped : 0);
-        const std::size_t e = r.begin + std::min(size, last - skipped);
-        for (std::size_t i = b; i < e; i += std::size_t(block)) visit(i, int(std::min<std::size_t>(std::size_t(block), e - i)));
-        skipped += size;
-    }
-}
 
 // The per-thread state of the tile pass.
 struct alignas(64) TileScratch {

@@ -1,0 +1,173 @@
+#include "lucent/render_cpu/LayerRasterizer.h"
+
+#include <algorithm>
+#include <limits>
+#include <mutex>
+
+#include <omp.h>
+
+#include "lucent/core/Check.h"
+#include "lucent/render_cpu/SplatBlock.h"
+
+namespace lucent::render_cpu {
+
+using detail::kEmptyKey;
+using spbr::Splat;
+using spbr::SplatBuffer;
+using spbr::SplatConstants;
+
+namespace {
+
+constexpr int kTile = TiledSums::kTile;
+constexpr int kTileShift = 12;  // log2(kTilePixels)
+static_assert(TiledSums::kTilePixels == 1 << kTileShift && kTile == 64);
+
+// Pixel (x, y) in TiledSums' order: tile by tile, rows of 64 within a tile.
+inline std::uint32_t PixelIndex(int x, int y, int tilesX) {
+    return std::uint32_t((y >> 6) * tilesX + (x >> 6)) << kTileShift | std::uint32_t(y & 63) << 6 | std::uint32_t(x & 63);
+}
+
+}  // namespace
+
+std::size_t LayerRasterizer::MemoryBytes() const {
+    std::size_t bytes = 0;
+    for (const Frame& f : frames_)
+        bytes += f.pixels.capacity() * sizeof(Pixel) + (f.touched.capacity() + f.sums.capacity() + f.weights.capacity()) * 4;
+    return bytes;
+}
+
+void LayerRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, std::span<const Layer> layers, int threads,
+                           TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress,
+                           const CancelToken* cancel) {
+    LUCENT_CHECK(sums.Width() == c.width && sums.Height() == c.height);
+    LUCENT_CHECK(buffer.splats.size() < std::numeric_limits<std::uint32_t>::max());
+    for (const Layer& layer : layers)
+        for (const IndexRange& r : layer.ranges) stats.draws += r.end - r.begin;
+    if (layers.empty()) return;
+    const int tiles = sums.TileCount(), tilesX = sums.TilesX();
+    const std::size_t pixels = std::size_t(tiles) * TiledSums::kTilePixels;
+    const bool weights = c.perPixelBackground;
+    // Everything the regions below write is allocated here, outside them, so that no
+    // exception can be thrown inside one; a frame is filled by the thread that uses it.
+    const int team = std::max(1, std::min(threads, int(layers.size())));
+    frames_.resize(std::size_t(team));
+    for (Frame& f : frames_) {
+        if (f.pixels.size() == pixels && f.weights.size() == (weights ? pixels : 0)) continue;
+        f.pixels.resize(pixels);
+        f.touched.resize(pixels + 1);  // a layer covering every pixel still writes one past
+        f.sums.resize(pixels * 4);
+        f.weights.resize(weights ? pixels : 0);
+        f.tileUsed.assign(std::size_t(tiles), 0);
+        f.cleared = false;
+    }
+
+    std::mutex progressMutex;
+    std::size_t layersDone = 0, pixelWrites = 0;
+#pragma omp parallel num_threads(team) reduction(+ : pixelWrites)
+    {
+        Frame& frame = frames_[std::size_t(omp_get_thread_num())];
+        if (!frame.cleared) {
+            std::fill(frame.pixels.begin(), frame.pixels.end(), Pixel{kEmptyKey, 0});
+            std::fill(frame.sums.begin(), frame.sums.end(), 0u);
+            std::fill(frame.weights.begin(), frame.weights.end(), 0u);
+            frame.cleared = true;
+        }
+#pragma omp for schedule(dynamic, 1)
+        for (std::size_t l = 0; l < layers.size(); ++l) {
+            if (IsCancelled(cancel)) continue;
+            DrawLayer(buffer, c, layers[l], tilesX, frame, pixelWrites);
+            if (progress) {
+                std::lock_guard lock(progressMutex);
+                progress(double(++layersDone) / double(layers.size()));
+            }
+        }
+    }
+    stats.pixelWrites += pixelWrites;
+
+    // The frames' sums into the caller's, tile by tile; each frame's tile is zeroed as it
+    // is added, so the frames start the next call clear.
+#pragma omp parallel for schedule(dynamic, 8) num_threads(std::max(threads, 1))
+    for (int t = 0; t < tiles; ++t) {
+        for (Frame& frame : frames_) {
+            if (!frame.cleared || !frame.tileUsed[std::size_t(t)]) continue;
+            frame.tileUsed[std::size_t(t)] = 0;
+            const std::size_t at = std::size_t(t) * TiledSums::kTilePixels;
+            std::uint32_t* from = frame.sums.data() + at * 4;
+            std::uint32_t* to = sums.WritableTile(t);
+            for (int v = 0; v < TiledSums::kTilePixels * 4; ++v) to[v] += from[v], from[v] = 0;
+            if (!weights) continue;
+            std::uint32_t* fromK = frame.weights.data() + at;
+            std::uint32_t* toK = sums.WritableWeights(t);
+            for (int v = 0; v < TiledSums::kTilePixels; ++v) toK[v] += fromK[v], fromK[v] = 0;
+        }
+    }
+}
+
+void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants& c, const Layer& layer, int tilesX,
+                                Frame& frame, std::size_t& pixelWrites) const {
+    const spbr::SplatSizeDraw draw(c.seed, layer.subset);
+    Pixel* pix = frame.pixels.data();
+    std::uint32_t* touched = frame.touched.data();
+    std::size_t n = 0, writes = 0;
+    detail::SplatBlock block;
+    detail::ForEachBlockInSpans(layer.ranges, 0, std::numeric_limits<std::size_t>::max(), detail::SplatBlock::kSize,
+                                [&](std::size_t begin, int count) {
+        const Splat* splats = buffer.splats.data() + begin;
+        detail::ProjectBlock(block, splats, count, c, true);
+        detail::ShadeBlock(block, splats, c);
+        // Each draw's pixel is most likely a cache miss: ask for all of the block's at
+        // once, so that the misses overlap instead of following one another.
+        for (int i = 0; i < count; ++i) {
+            const int x = std::clamp(block.squareX[i], 0, c.width - 1), y = std::clamp(block.squareY[i], 0, c.height - 1);
+            __builtin_prefetch(pix + PixelIndex(x, y, tilesX), 1);
+        }
+        for (int i = 0; i < count; ++i) {
+            if (block.x0[i] >= block.x1[i] || block.y0[i] >= block.y1[i]) continue;  // reaches no pixel
+            const bool larger = draw(splats[i].drawKey) < block.pHigh[i];
+            const int side = block.side[i] + larger;
+            const int x0 = block.squareX[i] - (larger ? block.shiftX[i] : 0);
+            const int y0 = block.squareY[i] - (larger ? block.shiftY[i] : 0);
+            const int xa = std::max(x0, 0), xb = std::min(x0 + side, c.width);
+            const int ya = std::max(y0, 0), yb = std::min(y0 + side, c.height);
+            const std::uint64_t key = std::uint64_t(detail::OrderedBits(block.depth[i])) << 32 | (begin + std::size_t(i));
+            const std::uint64_t colour = block.colour[i] | std::uint64_t(block.weight[i]) << 48;
+            for (int y = ya; y < yb; ++y) {
+                for (int x = xa; x < xb; ++x) {
+                    const std::uint32_t px = PixelIndex(x, y, tilesX);
+                    Pixel& p = pix[px];
+                    const std::uint64_t old = p.key;
+                    const bool nearer = key < old;
+                    p.key = nearer ? key : old;  // branch-free: the test is unpredictable
+                    p.colour = nearer ? colour : p.colour;
+                    writes += nearer;
+                    touched[n] = px;
+                    n += old == kEmptyKey;
+                }
+            }
+        }
+    });
+    pixelWrites += writes;
+    // Add what the layer shows to this thread's sums and empty the pixels it covered.
+    std::uint32_t* sums = frame.sums.data();
+    std::uint32_t* weights = frame.weights.empty() ? nullptr : frame.weights.data();
+    std::uint8_t* tileUsed = frame.tileUsed.data();
+    constexpr std::size_t kAhead = 16;  // as above: overlap the misses
+    for (std::size_t t = 0; t < n; ++t) {
+        if (t + kAhead < n) {
+            __builtin_prefetch(pix + touched[t + kAhead], 1);
+            __builtin_prefetch(sums + std::size_t(touched[t + kAhead]) * 4, 1);
+        }
+        const std::uint32_t px = touched[t];
+        Pixel& p = pix[px];
+        std::uint32_t* sum = sums + std::size_t(px) * 4;
+        sum[0] += std::uint32_t(p.colour & 0xFFFF);
+        sum[1] += std::uint32_t((p.colour >> 16) & 0xFFFF);
+        sum[2] += std::uint32_t((p.colour >> 32) & 0xFFFF);
+        sum[3] += 1;
+        if (weights) weights[px] += std::uint32_t(p.colour >> 48);
+        tileUsed[px >> kTileShift] = 1;
+        p.key = kEmptyKey;
+    }
+}
+
+}  // namespace lucent::render_cpu

@@ -1,0 +1,66 @@
+#pragma once
+// The CPU renderer's second rasterizer: draws each layer straight into a frame-sized
+// depth buffer, one layer at a time per thread, with nothing binned in between.
+//
+// Why a second one: TiledRasterizer bins every draw into 32-byte records and reads them
+// back (64 bytes of memory traffic per draw), which pays where a point is drawn in many
+// layers (it is projected and shaded once per batch, not once per layer) but is most of
+// the cost where draws are about as many as points (natural density: each point in one
+// subset, and 100M points means 100M records). Here a draw is projected, shaded and
+// min-stored at once; the buffer's points are in Morton order within each subset, so
+// consecutive draws land on nearby pixels and the frame's lines stay in cache.
+//
+// The same rules as TiledRasterizer, so the same sums bit for bit: the z-test is an
+// integer min of (depth bits << 32 | buffer index), so ties go to the splat stored first,
+// which is the tile pass's "drawn first"; a layer adds each pixel it covers once.
+//
+// Threads take whole layers; each has its own frame (depth key and shaded colour, 16
+// bytes a pixel), list of touched pixels (4 bytes a pixel) and sums (16 bytes a pixel, 4
+// more with a per-pixel background), added into the caller's TiledSums at the end of the
+// call. So 36 bytes a pixel per thread, ~75 MB at 1920x1080, kept between calls.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "lucent/core/Cancel.h"
+#include "lucent/core/LargeVector.h"
+#include "lucent/render_cpu/TiledRasterizer.h"
+#include "lucent/spbr/SplatBuffer.h"
+#include "lucent/spbr/SplatRules.h"
+
+namespace lucent::render_cpu {
+
+class LayerRasterizer {
+public:
+    // Draws `layers` and adds their images to `sums` (already Reset to the image size),
+    // as TiledRasterizer::Draw does; `progress` gets the fraction of layers done, and
+    // `cancel` is polled per layer (a cancelled call leaves part of the layers in `sums`).
+    void Draw(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,
+              TiledSums& sums, RasterStats& stats, const std::function<void(double)>& progress = {},
+              const CancelToken* cancel = nullptr);
+
+    // Bytes held between calls (the threads' frames).
+    std::size_t MemoryBytes() const;
+
+private:
+    struct Pixel {
+        std::uint64_t key;     // depth bits << 32 | buffer index; kEmptyKey where nothing is drawn
+        std::uint64_t colour;  // 16 bits per channel | K << 48 (with a per-pixel background)
+    };
+    // One thread's state; pixels are in TiledSums' tile-by-tile order.
+    struct Frame {
+        LargeVector<Pixel> pixels;
+        LargeVector<std::uint32_t> touched;  // pixels the current layer covered
+        LargeVector<std::uint32_t> sums;     // R, G, B, coverage per pixel, over this call's layers
+        LargeVector<std::uint32_t> weights;  // sum of K per pixel; empty without a per-pixel background
+        std::vector<std::uint8_t> tileUsed;  // per tile: sums not all zero
+        bool cleared = false;                // pixels empty and sums zero (set by its thread)
+    };
+    void DrawLayer(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, const Layer& layer, int tilesX,
+                   Frame& frame, std::size_t& pixelWrites) const;
+
+    std::vector<Frame> frames_;
+};
+
+}  // namespace lucent::render_cpu
