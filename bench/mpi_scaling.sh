@@ -5,7 +5,10 @@
 # threads per rank = cores / ranks). Median of RUNS (3) wall times, with the prepare and
 # render times from rank 0's summary, the CPU time of all ranks together (user + system:
 # the work, less disturbed than wall time on a shared machine) and the largest peak RSS of
-# a rank; every image is compared (cmp) with the plain one. Usage: bench/mpi_scaling.sh LUCENT
+# a rank; every image is compared (cmp) with the plain one. MPI_BASELINE=OTHER_LUCENT adds
+# its mpirun rows (an earlier build, side by side in the same run). Each rank's notes
+# say which path it took (streamed: ranks never hold the cloud; or the whole cloud on
+# every rank). Usage: bench/mpi_scaling.sh LUCENT
 set -euo pipefail
 lucent=$1
 points=${MPI_POINTS:-5000000} runs=${RUNS:-3}
@@ -55,7 +58,11 @@ run "plain, 1 thread" "$tmp/plain.pfm" bash -c 'timed "$0" "$@"' "$lucent" rende
 run "plain, $cores threads" "$tmp/plain-all.pfm" bash -c 'timed "$0" "$@"' "$lucent" render "$ply" -o "$tmp/plain-all.pfm" "${view[@]}"
 for p in 1 2; do
   t=$((cores / p)); [ $t -lt 1 ] && t=1
-  run "mpirun -np $p ($t thread$([ $t -gt 1 ] && echo s) per rank)" "$tmp/mpi-$p.pfm" \
-    "${mpi[@]}" -np $p bash -c 'timed "$0" "$@"' "$lucent" render "$ply" -o "$tmp/mpi-$p.pfm" "${view[@]}"
+  for binary in "$lucent" ${MPI_BASELINE:+"$MPI_BASELINE"}; do
+    label=""; [ "$binary" = "$lucent" ] || label="baseline "
+    run "${label}mpirun -np $p ($t thread$([ $t -gt 1 ] && echo s) per rank)" "$tmp/mpi-$p.pfm" \
+      "${mpi[@]}" -np $p bash -c 'timed "$0" "$@"' "$binary" render "$ply" -o "$tmp/mpi-$p.pfm" "${view[@]}"
+    grep -o "every rank [a-z ]*" "$tmp/log" | head -1 | sed 's/^/    /'
+  done
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -129,11 +129,11 @@ public:
             MPI_Allreduce(MPI_IN_PLACE, values.data() + at, int(std::min(kChunk, values.size() - at)), MPI_UINT64_T,
                           MPI_SUM, MPI_COMM_WORLD);
     }
-    void MinAll(std::span<double> values) const override {
+    void MaxAll(std::span<float> values) const override {
         if (!world.mpi) return;
         for (std::size_t at = 0; at < values.size(); at += kChunk)
-            MPI_Allreduce(MPI_IN_PLACE, values.data() + at, int(std::min(kChunk, values.size() - at)), MPI_DOUBLE,
-                          MPI_MIN, MPI_COMM_WORLD);
+            MPI_Allreduce(MPI_IN_PLACE, values.data() + at, int(std::min(kChunk, values.size() - at)), MPI_FLOAT,
+                          MPI_MAX, MPI_COMM_WORLD);
     }
     std::vector<std::byte> GatherAll(std::span<const std::byte> mine) const override {
         if (!world.mpi) return {mine.begin(), mine.end()};

@@ -67,7 +67,7 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
 }  // namespace
 
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
-    if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return std::move(scope);
+    if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
     // The first block tells the columns (every block has the same ones).
     // Colour by rgb is the default once the block's rgb varies; else an intensity column
@@ -148,8 +148,9 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", ranks->Count(),
                              plan.points / std::uint64_t(ranks->Count()), plan.points,
                              in.PositionsKept() ? ", then the positions were shared" : ""));
-    if (share.begin >= share.end) return nothingToDraw();
-    // From here on every rank works alone (the same steps on the same numbers).
+    // The collective steps below (the radius, the density's tiles) agree on every rank's
+    // outcome first, so no rank waits for one that failed.
+    const auto agreed = [&](const Result<void>& local) { return split ? ranks->Agree(local) : local; };
     const CloudSummary& c = passed->first;
     Samples* samples = &passed->second;
     if (c.points == 0) return Fail(input.string() + ": no points to render");
@@ -206,14 +207,22 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     int tiles = 0, tilePasses = 0;
     if (target) {
         auto r20 = DefaultRadiusOutOfCore(in, c, *samples, threads);
-        if (!r20) return Fail(r20.error());
+        LUCENT_TRY(agreed(r20 ? Result<void>() : Result<void>(Fail(r20.error()))));
         const double radius = spbr::AreaRadius(*r20, double(c.bounds.Extent().maxCoeff()), kAreaNeighbours);
         area.assign(std::size_t(c.points), 0.f);
         const int axis = LongestAxis(c.bounds);
         const SlabGrid slabGrid(c.bounds, axis, radius);
         const std::int64_t cells = slabGrid.Cells();
-        const std::uint64_t maxTilePoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kTilePointBytes));
-        auto slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, maxTilePoints);
+        std::uint64_t maxTilePoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kTilePointBytes));
+        // On ranks, tiles of about a rank's share of the points (each rank estimates every
+        // P-th), where the cloud's slabs allow it.
+        Result<std::vector<std::pair<std::int64_t, std::int64_t>>> slabs = Fail("unplanned");
+        if (split) {
+            const std::uint64_t rankPoints = (c.points + std::uint64_t(ranks->Count()) - 1) / std::uint64_t(ranks->Count());
+            if (rankPoints < maxTilePoints) slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, rankPoints);
+            if (slabs) maxTilePoints = rankPoints;
+        }
+        if (!slabs) slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, maxTilePoints);
         if (!slabs)
             return Fail(fmt::format("out of core: density: {} (--memory {}); give more memory", slabs.error(),
                                     FormatBytes(plan.budget)));
@@ -221,7 +230,10 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         // The halo a tile needed is where the next one starts (the same scan, the same
         // sparse cells), where it fits: each too narrow a halo costs a pass.
         std::int64_t neededHalo = 1;
-        for (const auto& [c0, c1] : *slabs) {
+        const auto estimateTiles = [&]() -> Result<void> {
+        for (std::size_t t = 0; t < slabs->size(); ++t) {
+            if (split && int(t % std::size_t(ranks->Count())) != ranks->Rank()) continue;  // another rank's tile
+            const auto [c0, c1] = (*slabs)[t];
             ++tiles;
             std::int64_t halo = neededHalo;
             if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
@@ -272,10 +284,23 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                 settled = true;
             }
         }
-        job.Note(fmt::format("out of core: density in {} tiles ({} passes), radius {:.4g}", tiles, tilePasses, radius));
+        return {};
+        };
+        LUCENT_TRY(agreed(estimateTiles()));
+        if (split) {  // each point's area came from one rank's tile, zero elsewhere
+            ranks->MaxAll(area);
+            ranks->SumAll(tally.area);
+            std::uint64_t counts[2] = {std::uint64_t(tiles), std::uint64_t(tilePasses)};
+            ranks->SumAll(counts);
+            tiles = int(counts[0]), tilePasses = int(counts[1]);
+        }
+        job.Note(fmt::format("out of core: density in {} tiles ({} passes){}, radius {:.4g}", tiles, tilePasses,
+                             split ? fmt::format(" shared by {} ranks", ranks->Count()) : std::string(), radius));
     }
 
     in.DropPositions();
+    if (share.begin >= share.end) return nothingToDraw();
+    // From here on every rank works alone (the same steps on the same numbers).
 
     // Point size and s as PrepareRender chooses them.
     report.pointSizePx = r.pointSizePx.value_or(1.0);

@@ -24,7 +24,7 @@ public:
     virtual Result<void> Agree(const Result<void>& local) const = 0;
     // Element by element over the ranks, the result on every rank.
     virtual void SumAll(std::span<std::uint64_t> values) const = 0;
-    virtual void MinAll(std::span<double> values) const = 0;
+    virtual void MaxAll(std::span<float> values) const = 0;
     // Every rank's bytes, one after the other in rank order, on every rank.
     virtual std::vector<std::byte> GatherAll(std::span<const std::byte> mine) const = 0;
     // `root`'s bytes into every rank's `bytes` (the same size on each).
@@ -38,7 +38,7 @@ public:
     int Count() const override { return 1; }
     Result<void> Agree(const Result<void>& local) const override { return local; }
     void SumAll(std::span<std::uint64_t>) const override {}
-    void MinAll(std::span<double>) const override {}
+    void MaxAll(std::span<float>) const override {}
     std::vector<std::byte> GatherAll(std::span<const std::byte> mine) const override {
         return {mine.begin(), mine.end()};
     }
