@@ -65,7 +65,9 @@ int Run(const RenderArgs& a) {
     // cloud; any other keeps the whole cloud on every rank (and must fit in core).
     const Result<std::string> notStreamed =
         ranks.mpi ? pipelines::StreamedShareScope(a.inputs, *request) : std::string("one process");
-    const bool streamedOnRanks = ranks.mpi && !request->tileSize && notStreamed && notStreamed->empty();
+    // One rank holds the cloud as the plain program does, unless it must run out of core.
+    const bool streamedOnRanks = ranks.mpi && (ranks.count > 1 || (plan && plan->outOfCore)) && !request->tileSize &&
+                                 notStreamed && notStreamed->empty();
     Result<void> planned = !plan          ? Fail(plan.error())
                            : !notStreamed ? Fail(notStreamed.error())
                                           : PlanFitsRanks(plan->outOfCore && !streamedOnRanks, pipelines::Describe(*plan),

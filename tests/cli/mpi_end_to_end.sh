@@ -44,7 +44,7 @@ for input in normals bare; do
 done
 [ "$(grep -c 'warning: the cloud has no normals' bare-3.log)" -eq 1 ] || fail "the normals warning is not said once: $(cat bare-3.log)"
 # With normals in the file the ranks stream it and hold only their draws; without, each
-# holds the whole cloud.
+# holds the whole cloud (as one rank does, like the plain program, unless out of core).
 grep -q "every rank streams the input and keeps only the points drawn in its subsets" normals-2.log ||
   fail "normals.ply was not streamed on ranks: $(cat normals-2.log)"
 grep -q "every rank prepares the whole cloud" bare-2.log || fail "bare.ply did not take the whole-cloud path: $(cat bare-2.log)"
@@ -71,7 +71,7 @@ done
 grep -q "^lucent: 199995 points" split-3.log || fail "nan.ply: not 199995 finite points: $(cat split-3.log)"
 # Ranks whose share does not fit their --memory (per rank) draw it in groups, from a
 # temporary file of their own draws or from memory; the same bytes.
-for p in 2 3; do
+for p in 1 2 3; do
   on $p render normals.ply -o groups-$p.pfm "${view[@]}" --memory 40M 2> groups-$p.log || fail "groups, P = $p: exit $?"
   cmp normals.pfm groups-$p.pfm || fail "groups: the PFM of P = $p differs from one process"
   grep -Eq "out of core: [2-9][0-9]* groups of subsets" groups-$p.log || fail "P = $p drew its share in one group: $(cat groups-$p.log)"
