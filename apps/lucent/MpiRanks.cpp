@@ -148,6 +148,28 @@ public:
         MPI_Allgatherv(mine.data(), size, MPI_BYTE, all.data(), sizes.data(), starts.data(), MPI_BYTE, MPI_COMM_WORLD);
         return all;
     }
+    std::vector<std::vector<std::byte>> AllToAll(const std::vector<std::vector<std::byte>>& toEach) const override {
+        if (!world.mpi) return toEach;
+        const std::size_t P = std::size_t(world.count);
+        std::vector<int> sendCounts(P), sendStarts(P), receiveCounts(P), receiveStarts(P);
+        std::vector<std::byte> out;
+        for (std::size_t d = 0; d < P; ++d) {
+            LUCENT_CHECK(out.size() + toEach[d].size() < std::size_t(INT32_MAX));
+            sendStarts[d] = int(out.size()), sendCounts[d] = int(toEach[d].size());
+            out.insert(out.end(), toEach[d].begin(), toEach[d].end());
+        }
+        MPI_Alltoall(sendCounts.data(), 1, MPI_INT, receiveCounts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+        std::size_t total = 0;
+        for (std::size_t s = 0; s < P; ++s) receiveStarts[s] = int(total), total += std::size_t(receiveCounts[s]);
+        LUCENT_CHECK(total < std::size_t(INT32_MAX));
+        std::vector<std::byte> in(total);
+        MPI_Alltoallv(out.data(), sendCounts.data(), sendStarts.data(), MPI_BYTE, in.data(), receiveCounts.data(),
+                      receiveStarts.data(), MPI_BYTE, MPI_COMM_WORLD);
+        std::vector<std::vector<std::byte>> bySource(P);
+        for (std::size_t s = 0; s < P; ++s)
+            bySource[s].assign(in.begin() + receiveStarts[s], in.begin() + receiveStarts[s] + receiveCounts[s]);
+        return bySource;
+    }
     void Broadcast(std::span<std::byte> bytes, int root) const override {
         if (!world.mpi) return;
         for (std::size_t at = 0; at < bytes.size(); at += kChunk)

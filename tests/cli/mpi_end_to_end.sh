@@ -66,6 +66,8 @@ for input in normals.las normals.laz nan.ply; do
       fail "$input, P = $p: the records were not split: $(cat split-$p.log)"
     grep -Eq "density in [0-9]+ tiles \([0-9]+ passes\) shared by $p ranks" split-$p.log ||
       fail "$input, P = $p: the density's tiles were not shared: $(cat split-$p.log)"
+    grep -q "kept in memory, sent by the ranks that read them" split-$p.log ||
+      fail "$input, P = $p: the draws were not sent between ranks: $(cat split-$p.log)"
   done
 done
 grep -q "^lucent: 199995 points" split-3.log || fail "nan.ply: not 199995 finite points: $(cat split-3.log)"

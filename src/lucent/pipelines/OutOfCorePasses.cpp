@@ -320,6 +320,10 @@ Result<std::pair<CloudSummary, Samples>> SummariseAndSampleOnRanks(InputPasses& 
     summariser.Combine(ranks);
     const CloudSummary& c = summariser.Summary();
     LUCENT_TRY(in.GatherPositions(ranks, positionsFolder));
+    InputPasses::RankRecords split{first, end, 0, {0}};
+    for (std::size_t r = 0; r < finiteOf.size(); ++r) split.idStarts.push_back(split.idStarts.back() + finiteOf[r]);
+    split.firstId = split.idStarts[std::size_t(rank)];
+    in.SetSplit(split);
     std::optional<Samples> samples;
     if (c.points == records) {
         sampler->Combine(ranks);
@@ -327,9 +331,7 @@ Result<std::pair<CloudSummary, Samples>> SummariseAndSampleOnRanks(InputPasses& 
     } else {
         // Points left out as not finite: the ids are the finite points' (a prefix sum of
         // the ranks' counts), and the samples are drawn again by them.
-        std::uint64_t firstId = 0;
-        for (std::uint64_t r = 0; r < rank; ++r) firstId += finiteOf[std::size_t(r)];
-        in.ReadRecords(first, end, firstId);
+        in.ReadRecords(first, end, split.firstId);
         Sampler again(c.points, c.origin, wantSurface, &c.bounds);
         Result<void> sampled = in.Run("out of core: sampling this rank's records", [&](const PointCloud& b, std::uint64_t id) -> Result<void> {
             again.Visit(b, id);

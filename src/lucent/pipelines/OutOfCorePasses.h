@@ -107,6 +107,14 @@ public:
         firstRecord_ = first, endRecord_ = end, firstId_ = firstId;
     }
     void ReadWhole() { ReadRecords(0, ~std::uint64_t(0), 0); }
+    // The ranks' split, once SummariseAndSampleOnRanks made it: this rank's records, its
+    // first id, and every rank's first id (P + 1 entries, the last the finite count).
+    struct RankRecords {
+        std::uint64_t first = 0, end = 0, firstId = 0;
+        std::vector<std::uint64_t> idStarts;
+    };
+    const RankRecords& Split() const { return split_; }
+    void SetSplit(RankRecords split) { split_ = std::move(split); }
     bool PositionsKept() const { return positionsKept_; }
     // Collective, after a Run of each rank's records that kept the positions: every rank's
     // kept positions become the whole cloud's, in id order (rank by rank, each broadcast
@@ -146,6 +154,7 @@ private:
     PositionsFile positions_;
     bool keepPositions_ = false, positionsKept_ = false;
     std::uint64_t firstRecord_ = 0, endRecord_ = ~std::uint64_t(0), firstId_ = 0;
+    RankRecords split_;
     std::uint64_t peakAnonymous_ = 0;
     int passes_ = 0;
     double seconds_ = 0;

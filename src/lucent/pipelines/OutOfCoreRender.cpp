@@ -1,6 +1,8 @@
 #include "lucent/pipelines/OutOfCoreRender.h"
 
 #include <algorithm>
+#include <bit>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -11,6 +13,7 @@
 #include "lucent/analysis/SceneLights.h"
 #include "lucent/analysis/SurfaceSample.h"
 #include "lucent/analysis/UpDirection.h"
+#include "lucent/core/Random.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/FilePaths.h"
@@ -18,6 +21,7 @@
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/DrawExchange.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/SplatSpill.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
@@ -218,6 +222,9 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         // P-th), where the cloud's slabs allow it.
         Result<std::vector<std::pair<std::int64_t, std::int64_t>>> slabs = Fail("unplanned");
         if (split) {
+            // Every rank plans the same slabs: the smallest budget's (budgets differ by node).
+            const std::vector<std::uint64_t> each = GatherAllOf<std::uint64_t>(*ranks, std::span(&maxTilePoints, 1));
+            maxTilePoints = *std::min_element(each.begin(), each.end());
             const std::uint64_t rankPoints = (c.points + std::uint64_t(ranks->Count()) - 1) / std::uint64_t(ranks->Count());
             if (rankPoints < maxTilePoints) slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, rankPoints);
             if (slabs) maxTilePoints = rankPoints;
@@ -231,60 +238,60 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         // sparse cells), where it fits: each too narrow a halo costs a pass.
         std::int64_t neededHalo = 1;
         const auto estimateTiles = [&]() -> Result<void> {
-        for (std::size_t t = 0; t < slabs->size(); ++t) {
-            if (split && int(t % std::size_t(ranks->Count())) != ranks->Rank()) continue;  // another rank's tile
-            const auto [c0, c1] = (*slabs)[t];
-            ++tiles;
-            std::int64_t halo = neededHalo;
-            if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
-            for (bool settled = false; !settled;) {
-                ++tilePasses;
-                const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
-                auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles));
-                if (!slab) return Fail(slab.error());
-                const PointCloud& tile = slab->points;
-                const std::vector<std::uint64_t>& ids = slab->ids;
-                if (tile.Size() == 0) break;
-                auto grid = index::NeighbourGrid::Build(tile, radius, threads, {}, job.cancel, &c.bounds);
-                if (!grid) return Fail("out of core: density grid: " + grid.error());
-                // The loaded slab's edges; none where it reaches the cloud's end.
-                const double lowEdge = h0 > 0 ? slabGrid.Edge(h0) : -std::numeric_limits<double>::infinity();
-                const double highEdge = h1 < cells ? slabGrid.Edge(h1) : std::numeric_limits<double>::infinity();
-                std::vector<float> tileArea(tile.Size(), 0.f);
-                const std::vector<float>& tileAxis = axis == 0 ? tile.x : axis == 1 ? tile.y : tile.z;
-                double shortfall = 0;  // how far the widest unsettled neighbourhood reached past the slab
+            for (std::size_t t = 0; t < slabs->size(); ++t) {
+                if (split && int(t % std::size_t(ranks->Count())) != ranks->Rank()) continue;  // another rank's tile
+                const auto [c0, c1] = (*slabs)[t];
+                ++tiles;
+                std::int64_t halo = neededHalo;
+                if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
+                for (bool settled = false; !settled;) {
+                    ++tilePasses;
+                    const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
+                    auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles));
+                    if (!slab) return Fail(slab.error());
+                    const PointCloud& tile = slab->points;
+                    const std::vector<std::uint64_t>& ids = slab->ids;
+                    if (tile.Size() == 0) break;
+                    auto grid = index::NeighbourGrid::Build(tile, radius, threads, {}, job.cancel, &c.bounds);
+                    if (!grid) return Fail("out of core: density grid: " + grid.error());
+                    // The loaded slab's edges; none where it reaches the cloud's end.
+                    const double lowEdge = h0 > 0 ? slabGrid.Edge(h0) : -std::numeric_limits<double>::infinity();
+                    const double highEdge = h1 < cells ? slabGrid.Edge(h1) : std::numeric_limits<double>::infinity();
+                    std::vector<float> tileArea(tile.Size(), 0.f);
+                    const std::vector<float>& tileAxis = axis == 0 ? tile.x : axis == 1 ? tile.y : tile.z;
+                    double shortfall = 0;  // how far the widest unsettled neighbourhood reached past the slab
 #pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads()) reduction(max : shortfall)
-                {
-                    std::vector<index::Neighbour> found;
+                    {
+                        std::vector<index::Neighbour> found;
 #pragma omp for schedule(dynamic, 1024)
-                    for (std::size_t cell = 0; cell < grid->CellCount(); ++cell) {
-                        const index::CellCoord coord = grid->Coord(cell);
-                        const std::int64_t k = axis == 0 ? coord.x : axis == 1 ? coord.y : coord.z;
-                        if (k < c0 || k >= c1) continue;  // a halo cell: its own tile estimates it
-                        const spbr::CellAreaEstimate e = spbr::EstimateCellArea(*grid, tile, cell, radius, found);
-                        if (e.nearest > 0) {
-                            const float p = tileAxis[grid->OriginalIndex(grid->CellBegin(cell))];
-                            const double room = std::min(double(p) - lowEdge, highEdge - double(p)) * (1 - 1e-6);
-                            if (!(e.nearest < room)) shortfall = std::max(shortfall, std::isfinite(e.nearest) ? e.nearest - room : 1e300);
+                        for (std::size_t cell = 0; cell < grid->CellCount(); ++cell) {
+                            const index::CellCoord coord = grid->Coord(cell);
+                            const std::int64_t k = axis == 0 ? coord.x : axis == 1 ? coord.y : coord.z;
+                            if (k < c0 || k >= c1) continue;  // a halo cell: its own tile estimates it
+                            const spbr::CellAreaEstimate e = spbr::EstimateCellArea(*grid, tile, cell, radius, found);
+                            if (e.nearest > 0) {
+                                const float p = tileAxis[grid->OriginalIndex(grid->CellBegin(cell))];
+                                const double room = std::min(double(p) - lowEdge, highEdge - double(p)) * (1 - 1e-6);
+                                if (!(e.nearest < room)) shortfall = std::max(shortfall, std::isfinite(e.nearest) ? e.nearest - room : 1e300);
+                            }
+                            for (std::uint32_t s = grid->CellBegin(cell); s < grid->CellBegin(cell + 1); ++s)
+                                tileArea[grid->OriginalIndex(s)] = e.area;
                         }
-                        for (std::uint32_t s = grid->CellBegin(cell); s < grid->CellBegin(cell + 1); ++s)
-                            tileArea[grid->OriginalIndex(s)] = e.area;
                     }
+                    in.SampleMemory();
+                    if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
+                        // A sparse cell's 16 nearest reach past the slab: load a wider halo.
+                        halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
+                        continue;
+                    }
+                    for (std::size_t i = 0; i < tile.Size(); ++i)
+                        if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
+                    tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
+                    neededHalo = std::max(neededHalo, halo);
+                    settled = true;
                 }
-                in.SampleMemory();
-                if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
-                    // A sparse cell's 16 nearest reach past the slab: load a wider halo.
-                    halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
-                    continue;
-                }
-                for (std::size_t i = 0; i < tile.Size(); ++i)
-                    if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
-                tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
-                neededHalo = std::max(neededHalo, halo);
-                settled = true;
             }
-        }
-        return {};
+            return {};
         };
         LUCENT_TRY(agreed(estimateTiles()));
         if (split) {  // each point's area came from one rank's tile, zero elsewhere
@@ -299,8 +306,6 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     }
 
     in.DropPositions();
-    if (share.begin >= share.end) return nothingToDraw();
-    // From here on every rank works alone (the same steps on the same numbers).
 
     // Point size and s as PrepareRender chooses them.
     report.pointSizePx = r.pointSizePx.value_or(1.0);
@@ -328,6 +333,19 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     } else {
         multiplicity.assign(std::size_t(c.points), 1);
     }
+    if (split) {
+        // The ranks send each other draws by these multiplicities: they must have prepared
+        // alike (the same options and file), or the exchange would mean nothing.
+        std::uint64_t h = Mix64(c.points ^ Mix64(std::uint64_t(r.repeat) ^ Mix64(r.seed)));
+        for (const double v : {report.meanMultiplicity, frame.crossSection, report.pointSizePx, report.camera.eye.x(),
+                               report.camera.eye.y(), report.camera.eye.z(), report.camera.lookAt.x()})
+            h = Mix64(h ^ std::bit_cast<std::uint64_t>(v));
+        const std::vector<std::uint64_t> each = GatherAllOf<std::uint64_t>(*ranks, std::span(&h, 1));
+        if (std::adjacent_find(each.begin(), each.end(), std::not_equal_to<>()) != each.end())
+            return Fail("the ranks prepared different scenes (do the inputs or options differ between ranks?)");
+    }
+    if (share.begin >= share.end) return nothingToDraw();
+    // From here on every rank works alone but for the draws' exchange (DrawExchange).
 
     // Groups of subsets whose points fit: the widest power-of-two split that does.
     const auto drawnIn = [&](std::uint64_t id, int b, int e) {
@@ -429,45 +447,61 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // each group reads (SplatSpill), where the disk has room; else every group reads
     // the input again.
     std::optional<SplatSpill> spill;
+    // On ranks whose every share fits in memory, each reads only its own records and sends
+    // the draws to the ranks that draw them (DrawExchange); the decision is collective.
+    const bool exchangeable = split && ranks->Count() <= r.repeat && !plan.tempFolder.empty();
     if ((groups > 1 || !wholeRender) && !plan.tempFolder.empty()) {
-        spill.emplace(multiplicity, r.repeat, r.seed, threads, share);
-        const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
-        auto spillGroups = fewestGroups([&](int n) {
-            for (int g = 0; g < n; ++g) {
-                const auto [b, e] = subsetsOf(g, n);
-                const double bytes = double(spill->PointsIn(b, e)) * sizeof(spbr::Splat) +
-                                     double(spill->LargestBucketIn(b, e)) * kSortScratchPointBytes * sortThreads;
-                if (!groupFits(bytes, double(spill->PointsIn(b, e)))) return false;
+        const auto setUpSpill = [&]() -> Result<void> {
+            spill.emplace(multiplicity, r.repeat, r.seed, threads, share);
+            const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
+            auto spillGroups = fewestGroups([&](int n) {
+                for (int g = 0; g < n; ++g) {
+                    const auto [b, e] = subsetsOf(g, n);
+                    const double bytes = double(spill->PointsIn(b, e)) * sizeof(spbr::Splat) +
+                                         double(spill->LargestBucketIn(b, e)) * kSortScratchPointBytes * sortThreads;
+                    if (!groupFits(bytes, double(spill->PointsIn(b, e)))) return false;
+                }
+                return true;
+            });
+            const std::filesystem::path spillPath = plan.tempFolder / "spill";
+            Result<void> room;
+            if (!spillGroups) {
+                spill.reset();
+                if (!gatherGroups) return Fail(spillGroups.error());
+            } else if (*spillGroups == 1) {
+                spill->OpenInMemory();  // they fit: no file
+            } else if (room = io::CheckFreeSpace(spillPath, spill->Bytes() + kSpillDiskMargin); !room) {
+                job.Note(fmt::format("out of core: no room for the temporary file ({}); each group reads the input again",
+                                     room.error()));
+                spill.reset();
+            } else {
+                auto file = io::TemporaryFile::Create(plan.tempFolder);
+                if (!file) return Fail(file.error());
+                LUCENT_TRY(spill->Open(std::move(*file), std::min<std::uint64_t>(kSpillBufferBytes, groupWorking / 2)));
             }
-            return true;
-        });
-        const std::filesystem::path spillPath = plan.tempFolder / "spill";
-        Result<void> room;
-        if (!spillGroups) {
-            if (!gatherGroups) return Fail(spillGroups.error());
-            spill.reset();
-        } else if (*spillGroups == 1) {
-            spill->OpenInMemory();  // they fit: no file
-        } else if (room = io::CheckFreeSpace(spillPath, spill->Bytes() + kSpillDiskMargin); !room) {
-            job.Note(fmt::format("out of core: no room for the temporary file ({}); each group reads the input again",
-                                 room.error()));
-            spill.reset();
-        } else {
-            auto file = io::TemporaryFile::Create(plan.tempFolder);
-            if (!file) return Fail(file.error());
-            LUCENT_TRY(spill->Open(std::move(*file), std::min<std::uint64_t>(kSpillBufferBytes, groupWorking / 2)));
-        }
+            if (spill) groups = *spillGroups;
+            return {};
+        };
+        const Result<void> set = setUpSpill();
+        LUCENT_TRY(exchangeable ? agreed(set) : set);
+        std::uint64_t inMemory[2] = {spill && spill->InMemory() ? 1u : 0u, 1};
+        if (exchangeable) ranks->SumAll(inMemory);
+        const bool exchange = exchangeable && inMemory[0] == inMemory[1];
         if (spill) {
             const auto spillStart = std::chrono::steady_clock::now();
-            LUCENT_TRY(in.Run("out of core: keeping the drawn points", [&](const PointCloud& block, std::uint64_t firstId) {
-                return spill->Add(block, firstId, multiplicity, meta.colour == ColourMode::Rgb, threads);
-            }));
-            LUCENT_TRY(spill->Finish());
-            groups = *spillGroups;
-            job.Note(fmt::format("out of core: {} drawn points ({}) kept {} in {:.1f} s", spill->Points(),
+            if (exchange) {
+                LUCENT_TRY(ExchangeDraws(in, *spill, multiplicity, r.repeat, r.seed, meta.colour == ColourMode::Rgb, *ranks,
+                                         threads));
+            } else {
+                LUCENT_TRY(in.Run("out of core: keeping the drawn points", [&](const PointCloud& block, std::uint64_t firstId) {
+                    return spill->Add(block, firstId, multiplicity, meta.colour == ColourMode::Rgb, threads);
+                }));
+                LUCENT_TRY(spill->Finish());
+            }
+            job.Note(fmt::format("out of core: {} drawn points ({}) kept {}{} in {:.1f} s", spill->Points(),
                                  FormatBytes(spill->Bytes()),
                                  groups == 1 ? "in memory" : "in a temporary file in " + plan.tempFolder.string(),
-                                 SecondsSince(spillStart)));
+                                 exchange ? ", sent by the ranks that read them" : "", SecondsSince(spillStart)));
         }
     }
 

@@ -29,6 +29,9 @@ public:
     virtual std::vector<std::byte> GatherAll(std::span<const std::byte> mine) const = 0;
     // `root`'s bytes into every rank's `bytes` (the same size on each).
     virtual void Broadcast(std::span<std::byte> bytes, int root) const = 0;
+    // toEach[d] goes to rank d; returns what each rank sent this one, by source rank.
+    // Each message must stay below 2 GiB.
+    virtual std::vector<std::vector<std::byte>> AllToAll(const std::vector<std::vector<std::byte>>& toEach) const = 0;
 };
 
 // This process alone: rank 0 of 1, every call a no-op or a copy.
@@ -43,6 +46,9 @@ public:
         return {mine.begin(), mine.end()};
     }
     void Broadcast(std::span<std::byte>, int) const override {}
+    std::vector<std::vector<std::byte>> AllToAll(const std::vector<std::vector<std::byte>>& toEach) const override {
+        return toEach;
+    }
 };
 
 // GatherAll of plain values: every rank's `mine`, in rank order.

@@ -37,9 +37,56 @@ SplatSpill::SplatSpill(std::span<const std::uint16_t> multiplicity, int repeat, 
     for (std::size_t k = 0; k < buckets; ++k) start_[k + 1] = start_[k] + count[k];
 }
 
-bool SplatSpill::Drawn(int m, int f, int b, int e) const {
-    // As spbr::BuildSplatBuffer keeps a point for a part: f .. f + m - 1 (mod L_R) meets [b, e).
-    return (f >= b && f < e) || (b - f + repeat_) % repeat_ < m;
+bool SplatSpill::Drawn(int m, int f, int b, int e) const { return DrawnIn(m, f, repeat_, b, e); }
+
+void SplatSpill::PlaceBySource(std::span<const std::uint16_t> multiplicity, std::span<const std::uint64_t> idStarts,
+                               int threads) {
+    const std::size_t buckets = start_.size() - 1;
+    sources_ = int(idStarts.size()) - 1;
+    const std::size_t S = std::size_t(sources_);
+    std::vector<std::uint64_t> count(buckets * S, 0);  // bucket-major: k * S + s
+    for (std::size_t s = 0; s < S; ++s) {
+        const std::uint64_t begin = idStarts[s], end = std::min<std::uint64_t>(idStarts[s + 1], multiplicity.size());
+#pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
+        {
+            std::vector<std::uint64_t> mine(buckets, 0);
+#pragma omp for schedule(static) nowait
+            for (std::uint64_t id = begin; id < end; ++id) {
+                const int m = std::min<int>(multiplicity[std::size_t(id)], repeat_);
+                if (m == 0) continue;
+                const int f = int(spbr::FirstSubsetOf(seed_, id, repeat_));
+                if (Drawn(m, f, share_.begin, share_.end)) ++mine[Bucket(m, f)];
+            }
+#pragma omp critical
+            for (std::size_t k = 0; k < buckets; ++k) count[k * S + s] += mine[k];
+        }
+    }
+    sourceStart_.assign(buckets * S, 0);
+    for (std::size_t k = 0; k < buckets; ++k) {
+        std::uint64_t at = start_[k];
+        for (std::size_t s = 0; s < S; ++s) sourceStart_[k * S + s] = at, at += count[k * S + s];
+    }
+    sourceNext_ = sourceStart_;
+}
+
+Result<void> SplatSpill::AddFrom(int source, std::span<const std::uint64_t> ids, std::span<const spbr::Splat> splats,
+                                 std::span<const std::uint16_t> multiplicity) {
+    const std::size_t S = std::size_t(sources_);
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        const std::uint64_t id = ids[i];
+        if (id >= multiplicity.size()) return Fail("out of core: a rank sent a point the others do not have");
+        const int m = std::min<int>(multiplicity[std::size_t(id)], repeat_);
+        const int f = m > 0 ? int(spbr::FirstSubsetOf(seed_, id, repeat_)) : 0;
+        if (m == 0 || !Drawn(m, f, share_.begin, share_.end)) return Fail("out of core: a rank sent a point this rank does not draw");
+        const std::size_t k = Bucket(m, f);
+        std::uint64_t& next = sourceNext_[k * S + std::size_t(source)];
+        const std::uint64_t limit = source + 1 < sources_ ? sourceStart_[k * S + std::size_t(source) + 1] : start_[k + 1];
+        if (next >= limit || written_[k] >= start_[k + 1] - start_[k])
+            return Fail("out of core: the input gave more points on this pass than before (was it changed while being read?)");
+        memory_[std::size_t(next++)] = splats[i];
+        ++written_[k];
+    }
+    return {};
 }
 
 std::uint64_t SplatSpill::PointsIn(int b, int e) const {

@@ -27,6 +27,10 @@
 
 namespace lucent::pipelines {
 
+// Whether a point of multiplicity m (1..repeat) and first subset f is drawn in the
+// subsets [b, e): f .. f + m - 1 (mod repeat) meets them, as spbr::BuildSplatBuffer keeps it.
+inline bool DrawnIn(int m, int f, int repeat, int b, int e) { return (f >= b && f < e) || (b - f + repeat) % repeat < m; }
+
 class SplatSpill {
 public:
     // The layout: the points of each bucket, from the multiplicities by global id
@@ -51,6 +55,14 @@ public:
                      bool colour, int threads);
     Result<void> Finish();
 
+    // In memory, from several sources (MPI ranks) at once: source s sends the points with
+    // ids [idStarts[s], idStarts[s + 1]), in id order; AddFrom places each where one
+    // pass in id order would have (after OpenInMemory, instead of Add).
+    void PlaceBySource(std::span<const std::uint16_t> multiplicity, std::span<const std::uint64_t> idStarts, int threads);
+    Result<void> AddFrom(int source, std::span<const std::uint64_t> ids, std::span<const spbr::Splat> splats,
+                         std::span<const std::uint16_t> multiplicity);
+    bool InMemory() const { return inMemory_; }
+
     // The splat buffer of the group [b, e) (spbr::SplatBufferPart with mortonBounds). In
     // memory, the splats move into the buffer: one Load of every subset.
     Result<spbr::SplatBuffer> Load(int b, int e, const Bounds& mortonBounds, const Eigen::Vector3d& origin,
@@ -69,6 +81,10 @@ private:
     bool inMemory_ = false;
     LargeVector<spbr::Splat> memory_;  // in memory: every bucket, in file order
     std::vector<std::uint64_t> written_;             // points written per bucket
+    int sources_ = 0;
+    // By source, at k * sources_ + s: where bucket k's points from source s start, and
+    // where the next one goes.
+    std::vector<std::uint64_t> sourceStart_, sourceNext_;
     std::vector<std::vector<spbr::Splat>> pending_;  // per bucket, flushed when full
     std::size_t pendingCapacity_ = 0;
     std::vector<std::uint32_t> blockBucket_;         // per point of the block being added
