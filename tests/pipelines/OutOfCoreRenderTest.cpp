@@ -109,6 +109,61 @@ TEST(SplatSpill, InMemoryItMovesTheWholeBufferOut) {
     ExpectSameBuffer(*loaded, spbr::BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, part), "in memory");
 }
 
+// A rank's share of the subsets, its draws arriving from three sources (ranks) at once,
+// interleaved block by block as the MPI exchange delivers them: the buffer BuildSplatBuffer
+// builds for that share, splat for splat. A point the share does not draw is an error.
+TEST(SplatSpill, DrawsFromSeveralSourcesLandWhereOnePassPutsThem) {
+    const PointCloud cloud = Building(30000);
+    const std::vector<std::uint16_t> m = Multiplicities(cloud.Size());
+    const Bounds box = ComputeBounds(cloud);
+    const SubsetShare share{5, 11};
+    SplatSpill spill(m, kRepeat, kSeed, 2, share);
+    spill.OpenInMemory();
+    const std::vector<std::uint64_t> idStarts{0, 9000, 9001, cloud.Size()};  // uneven, one of a single point
+    spill.PlaceBySource(m, idStarts, 2);
+    // Each source's draws in id order, in blocks of 700; the sources take turns.
+    std::vector<std::vector<std::uint64_t>> ids(3);
+    std::vector<std::vector<spbr::Splat>> splats(3);
+    for (std::size_t s = 0; s < 3; ++s)
+        for (std::uint64_t id = idStarts[s]; id < idStarts[s + 1]; ++id) {
+            const int mi = std::min<int>(m[id], kRepeat);
+            if (mi == 0 || !DrawnIn(mi, int(spbr::FirstSubsetOf(kSeed, id, kRepeat)), kRepeat, share.begin, share.end)) continue;
+            const float n[3] = {cloud.nx[id], cloud.ny[id], cloud.nz[id]};
+            ids[s].push_back(id);
+            splats[s].push_back(spbr::MakeSplat(cloud.x[id], cloud.y[id], cloud.z[id], cloud.rgba[id], n, id));
+        }
+    for (std::size_t at = 0;; at += 700) {
+        bool any = false;
+        for (int s = 2; s >= 0; --s) {
+            const std::size_t n = ids[std::size_t(s)].size();
+            if (at >= n) continue;
+            any = true;
+            const std::size_t count = std::min<std::size_t>(700, n - at);
+            auto added = spill.AddFrom(s, std::span(ids[std::size_t(s)]).subspan(at, count),
+                                       std::span(splats[std::size_t(s)]).subspan(at, count), m);
+            ASSERT_TRUE(added.has_value()) << added.error();
+        }
+        if (!any) break;
+    }
+    ASSERT_TRUE(spill.Finish().has_value());
+    auto loaded = spill.Load(share.begin, share.end, box, cloud.origin, true, 2);
+    ASSERT_TRUE(loaded.has_value()) << loaded.error();
+    spbr::SplatBufferPart part;
+    part.mortonBounds = box;
+    part.subsetBegin = share.begin, part.subsetEnd = share.end;
+    ExpectSameBuffer(*loaded, spbr::BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, part), "three sources");
+
+    SplatSpill other(m, kRepeat, kSeed, 1, share);
+    other.OpenInMemory();
+    other.PlaceBySource(m, idStarts, 1);
+    std::uint64_t notDrawn = 0;
+    while (m[notDrawn] != 0) ++notDrawn;
+    const spbr::Splat any{};
+    auto refused = other.AddFrom(0, std::span(&notDrawn, 1), std::span(&any, 1), m);
+    ASSERT_FALSE(refused.has_value());
+    EXPECT_NE(refused.error().find("does not draw"), std::string::npos) << refused.error();
+}
+
 TEST(SplatSpill, AnInputThatChangedBetweenPassesIsAnError) {
     const PointCloud cloud = Building(5000);
     std::vector<std::uint16_t> m(cloud.Size(), 1);
