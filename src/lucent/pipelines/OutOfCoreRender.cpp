@@ -20,6 +20,7 @@
 #include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/SplatSpill.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
+#include "lucent/render_cpu/LayerRasterizer.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
 #include "lucent/spbr/OpacityControl.h"
 #include "lucent/spbr/SplatBuffer.h"
@@ -309,11 +310,14 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     // is drawn, the renderer holds its own sums and hands a copy to the total's.
     const std::uint64_t groupReserved = 2 * c.points + 3 * 16 * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
-    // A group holds its buffer and the renderer's binned records of one batch of draws,
-    // at most one record per stored point of the group (a few more across tile edges).
+    // A group holds its buffer and what the renderer draws it with: the binned records of
+    // one batch of draws, at most one record per stored point of the group (a few more
+    // across tile edges), or at natural density the layer rasterizer's frame per thread.
+    const int drawThreads = threads > 0 ? threads : omp_get_max_threads();
+    const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), false));
     const auto groupFits = [&](double bufferBytes, double points) {
         const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
-        return bufferBytes + batch * kBinnedDrawBytes <= double(groupWorking);
+        return bufferBytes + std::max(batch * kBinnedDrawBytes, layerFrames) <= double(groupWorking);
     };
     // The fewest groups (a power of two, up to L_R) whose every group fits.
     const auto fewestGroups = [&](auto&& fits) -> Result<int> {

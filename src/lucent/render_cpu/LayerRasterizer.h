@@ -42,6 +42,10 @@ public:
 
     // Bytes held between calls (the threads' frames).
     std::size_t MemoryBytes() const;
+    // Bytes of one thread's frame for an image of `pixels` pixels (what MemoryBytes grows by).
+    static std::size_t FrameBytes(std::size_t pixels, bool perPixelBackground) {
+        return pixels * (sizeof(Pixel) + 4 + 16 + (perPixelBackground ? 4 : 0));
+    }
 
 private:
     struct Pixel {
