@@ -78,9 +78,15 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
     const spbr::SplatConstants constants = spbr::MakeSplatConstants(buffer_, settings_);
     bool byLayers = choice_ == RasterizerChoice::Layers;
     if (choice_ == RasterizerChoice::Automatic) {
-        // Layer by layer only with a layer for every thread (a layer is one thread's work).
-        const double drawsPerPoint = double(buffer_.DrawCount()) / double(std::max<std::size_t>(buffer_.splats.size(), 1));
-        byLayers = drawsPerPoint <= kLayersUpToDrawsPerPoint && last - first >= threads_;
+        // Layer by layer only with a layer for every thread (a layer is one thread's work),
+        // and where the threads' frames take at most twice the memory of the largest batch
+        // of binned records (so not for images of many megapixels on many threads).
+        const std::size_t draws = buffer_.DrawCount();
+        const double drawsPerPoint = double(draws) / double(std::max<std::size_t>(buffer_.splats.size(), 1));
+        const std::size_t pixels = std::size_t(settings_.Width()) * std::size_t(settings_.Height());
+        const double frames = double(threads_) * double(LayerRasterizer::FrameBytes(pixels, constants.perPixelBackground));
+        const double records = 32.0 * double(std::min(draws, TiledRasterizer::kDefaultBatchDraws));
+        byLayers = drawsPerPoint <= kLayersUpToDrawsPerPoint && last - first >= threads_ && frames <= 2 * records;
     }
     if (byLayers) layerRasterizer_.Draw(buffer_, constants, layers, threads_, sums_, stats_, layerDone, cancel);
     else rasterizer_.Draw(buffer_, constants, layers, threads_, sums_, stats_, layerDone, cancel);

@@ -37,14 +37,17 @@ using RenderStats = RasterStats;
 // Which rasterizer draws the subsets (the images are the same; only the time differs).
 enum class RasterizerChoice {
     Automatic,  // layers where a point is drawn in at most kLayersUpToDrawsPerPoint subsets on average
+                // and the frames are not much larger than the tiled records (see RenderSubsets)
     Tiled,
     Layers,
 };
 
 class StochasticRenderer final : public spbr::ProgressiveRenderer {
 public:
-    // Mean draws per stored point up to which LayerRasterizer is the faster (measured by
-    // bench/render_cpu/CeilingBench at 10M and 100M points, 1920x1080).
+    // Mean draws per stored point up to which LayerRasterizer is used: by CPU time it took
+    // 0.74x the tiled pass at 1.0 (100M points, natural density), 1.0x at 1.37 (100M, opacity
+    // 0.25; and a third of the memory) and 2.3x at 12.4 (10M, opacity 0.25), 1920x1080, 2
+    // threads (bench/render_cpu/CeilingBench.cpp).
     static constexpr double kLayersUpToDrawsPerPoint = 2.0;
 
     // The buffer must outlive the renderer; it is only read.
