@@ -109,12 +109,20 @@ TEST(SplatSpill, InMemoryItMovesTheWholeBufferOut) {
     ExpectSameBuffer(*loaded, spbr::BuildSplatBuffer(cloud, m, kRepeat, kSeed, {}, part), "in memory");
 }
 
-// A rank's share of the subsets, its draws arriving from three sources (ranks) at once,
-// interleaved block by block as the MPI exchange delivers them: the buffer BuildSplatBuffer
-// builds for that share, splat for splat. A point the share does not draw is an error.
+// A rank's share of the subsets, its draws arriving from three sources (ranks) in blocks,
+// out of id order as the MPI exchange may deliver them: the buffer BuildSplatBuffer
+// builds for that share, splat for splat. Every point has a twin at the same place in
+// another colour (Morton ties, which only the id order breaks), most of them from another
+// source. A point the share does not draw is an error.
 TEST(SplatSpill, DrawsFromSeveralSourcesLandWhereOnePassPutsThem) {
-    const PointCloud cloud = Building(30000);
-    const std::vector<std::uint16_t> m = Multiplicities(cloud.Size());
+    PointCloud cloud = Building(15000);
+    {
+        PointCloud twins = cloud;
+        for (std::uint32_t& c : twins.rgba) c ^= 0x00FFFFFFu;
+        cloud.Append(twins);
+    }
+    std::vector<std::uint16_t> m = Multiplicities(cloud.Size());
+    for (std::size_t i = 0; i < 15000; ++i) m[15000 + i] = m[i];  // a twin in the same bucket whenever f agrees
     const Bounds box = ComputeBounds(cloud);
     const SubsetShare share{5, 11};
     SplatSpill spill(m, kRepeat, kSeed, 2, share);
@@ -132,18 +140,20 @@ TEST(SplatSpill, DrawsFromSeveralSourcesLandWhereOnePassPutsThem) {
             ids[s].push_back(id);
             splats[s].push_back(spbr::MakeSplat(cloud.x[id], cloud.y[id], cloud.z[id], cloud.rgba[id], n, id));
         }
-    for (std::size_t at = 0;; at += 700) {
-        bool any = false;
-        for (int s = 2; s >= 0; --s) {
-            const std::size_t n = ids[std::size_t(s)].size();
-            if (at >= n) continue;
-            any = true;
-            const std::size_t count = std::min<std::size_t>(700, n - at);
-            auto added = spill.AddFrom(s, std::span(ids[std::size_t(s)]).subspan(at, count),
-                                       std::span(splats[std::size_t(s)]).subspan(at, count), m);
-            ASSERT_TRUE(added.has_value()) << added.error();
-        }
-        if (!any) break;
+    // The last source's blocks first, then the first source's and the middle one's in turn:
+    // twins from a later source arrive before their earlier-id twins.
+    const auto deliver = [&](int s, std::size_t at) {
+        const std::size_t n = ids[std::size_t(s)].size();
+        if (at >= n) return false;
+        const std::size_t count = std::min<std::size_t>(700, n - at);
+        auto added = spill.AddFrom(s, std::span(ids[std::size_t(s)]).subspan(at, count),
+                                   std::span(splats[std::size_t(s)]).subspan(at, count), m);
+        EXPECT_TRUE(added.has_value()) << added.error();
+        return true;
+    };
+    for (std::size_t at = 0; deliver(2, at); at += 700) {
+    }
+    for (std::size_t at = 0; deliver(0, at) | deliver(1, at); at += 700) {
     }
     ASSERT_TRUE(spill.Finish().has_value());
     auto loaded = spill.Load(share.begin, share.end, box, cloud.origin, true, 2);
