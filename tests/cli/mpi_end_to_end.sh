@@ -76,7 +76,7 @@ grep -q "^lucent: 199995 points" split-3.log || fail "nan.ply: not 199995 finite
 for p in 1 2 3; do
   on $p render normals.ply -o groups-$p.pfm "${view[@]}" --memory 40M 2> groups-$p.log || fail "groups, P = $p: exit $?"
   cmp normals.pfm groups-$p.pfm || fail "groups: the PFM of P = $p differs from one process"
-  grep -Eq "out of core: [2-9][0-9]* groups of subsets" groups-$p.log || fail "P = $p drew its share in one group: $(cat groups-$p.log)"
+  grep -Eq "out of core: ([2-9]|[1-9][0-9]+) groups of subsets" groups-$p.log || fail "P = $p drew its share in one group: $(cat groups-$p.log)"
 done
 grep -aq "rank" normals-2.png && fail "the PNG text mentions ranks"
 
