@@ -13,6 +13,7 @@
 #include <string>
 
 #include "lucent/core/Result.h"
+#include "lucent/pipelines/RankGroup.h"
 
 namespace lucent::cli {
 
@@ -35,6 +36,8 @@ public:
 
 // This process's place; {0, 1} outside mpirun.
 const Ranks& ThisProcess();
+// The same ranks for the pipelines' collective steps (pipelines/RankGroup.h).
+const pipelines::RankGroup& WorldRanks();
 
 // Threads for this rank when --threads is 0: the cores its affinity mask allows (mpirun
 // binds ranks to cores by default), at most the node's cores / ranks on the node.
@@ -55,13 +58,13 @@ Result<void> Agree(const Result<T>& local) {
 // A rank with nothing to compare passes takesPart = false.
 Result<void> AgreeOnFingerprint(std::uint64_t fingerprint, bool takesPart, const char* what);
 
-// Under mpirun every rank holds the whole cloud: a job whose memory plan (`plan`, as the
-// pipeline describes it) needs out of core is refused there; ranks out of core are not
-// built yet. Not collective.
-inline Result<void> PlanFitsRanks(bool outOfCore, const std::string& plan) {
+// Under mpirun a job that holds the whole cloud on every rank (`why`: the reason it is
+// not streamed) and whose memory plan (`plan`, as the pipeline describes it) needs out of
+// core is refused. Not collective.
+inline Result<void> PlanFitsRanks(bool outOfCore, const std::string& plan, const std::string& why) {
     if (!ThisProcess().mpi || !outOfCore) return {};
-    return Fail(plan + "; under mpirun every rank holds the whole cloud (ranks out of core are not built yet): run "
-                       "it as one process, or give each rank more memory");
+    return Fail(plan + "; under mpirun this job holds the whole cloud on every rank (" + why +
+                "): run it as one process, or give each rank more memory");
 }
 
 // Collective: adds every rank's `values` into rank 0's (exact: integers, any order);

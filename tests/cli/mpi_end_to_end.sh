@@ -43,6 +43,41 @@ for input in normals bare; do
   cmp $input.png $input-2.png || fail "$input: the PNG of P = 2 differs from one process"
 done
 [ "$(grep -c 'warning: the cloud has no normals' bare-3.log)" -eq 1 ] || fail "the normals warning is not said once: $(cat bare-3.log)"
+# With normals in the file the ranks stream it and hold only their draws; without, each
+# holds the whole cloud (as one rank does, like the plain program, unless out of core).
+grep -q "every rank streams the input and keeps only the points drawn in its subsets" normals-2.log ||
+  fail "normals.ply was not streamed on ranks: $(cat normals-2.log)"
+grep -q "every rank prepares the whole cloud" bare-2.log || fail "bare.ply did not take the whole-cloud path: $(cat bare-2.log)"
+# Ranks read their own records for the count and samples: binary PLY, LAS and LAZ, and a
+# PLY with non-finite points (ids by the finite counts, samples drawn again).
+"$lucent" convert normals.ply -o normals.las -q
+"$lucent" convert normals.ply -o normals.laz -q
+cp normals.ply nan.ply
+body=$(( $(grep -abo 'end_header' nan.ply | head -1 | cut -d: -f1) + 11 ))
+for i in 5 70000 70001 150000 199999; do  # x of these records: NaN (28-byte records)
+  printf '\x00\x00\xc0\x7f' | dd of=nan.ply bs=1 seek=$((body + 28 * i)) conv=notrunc status=none
+done
+for input in normals.las normals.laz nan.ply; do
+  "$lucent" render $input -o one.pfm "${view[@]}" -q
+  for p in 2 3; do
+    on $p render $input -o split-$p.pfm "${view[@]}" 2> split-$p.log || fail "$input, P = $p: exit $?"
+    cmp one.pfm split-$p.pfm || fail "$input: the PFM of P = $p differs from one process"
+    grep -q "out of core on $p ranks: each counted and sampled about" split-$p.log ||
+      fail "$input, P = $p: the records were not split: $(cat split-$p.log)"
+    grep -Eq "density in [0-9]+ tiles \([0-9]+ passes\) shared by $p ranks" split-$p.log ||
+      fail "$input, P = $p: the density's tiles were not shared: $(cat split-$p.log)"
+    grep -q "kept in memory, sent by the ranks that read them" split-$p.log ||
+      fail "$input, P = $p: the draws were not sent between ranks: $(cat split-$p.log)"
+  done
+done
+grep -q "^lucent: 199995 points" split-3.log || fail "nan.ply: not 199995 finite points: $(cat split-3.log)"
+# Ranks whose share does not fit their --memory (per rank) draw it in groups, from a
+# temporary file of their own draws or from memory; the same bytes.
+for p in 1 2 3; do
+  on $p render normals.ply -o groups-$p.pfm "${view[@]}" --memory 40M 2> groups-$p.log || fail "groups, P = $p: exit $?"
+  cmp normals.pfm groups-$p.pfm || fail "groups: the PFM of P = $p differs from one process"
+  grep -Eq "out of core: ([2-9]|[1-9][0-9]+) groups of subsets" groups-$p.log || fail "P = $p drew its share in one group: $(cat groups-$p.log)"
+done
 grep -aq "rank" normals-2.png && fail "the PNG text mentions ranks"
 
 # Normals: contiguous ranges per rank, gathered by rank 0; the same file.
@@ -87,9 +122,11 @@ grep -q '^lucent: the ranks read different clouds or chose different radii' radi
 status=0; on 2 normals bad.ply -o bad-n.ply 2> badn.log || status=$?
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "normals of a bad input exited $status"
 grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message: $(cat badn.log)"
-# A render that must run out of core: not on ranks yet, said before any work.
-status=0; on 2 render normals.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
-[ $status -ne 0 ] && grep -q "under mpirun every rank holds the whole cloud" oc.log || fail "out of core on ranks: $(cat oc.log)"
+# A render that must run out of core without normals in the file (every rank would hold
+# the whole cloud): refused before any work.
+status=0; on 2 render bare.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
+[ $status -ne 0 ] && grep -q "under mpirun this job holds the whole cloud on every rank (ranks stream a job that takes normals in the file)" oc.log ||
+  fail "out of core on ranks: $(cat oc.log)"
 # Not split yet: a print in tiles and a photo background, each refused with its flag.
 status=0; on 2 render normals.ply -o tiles.png "${view[@]}" --tile-size 128 -q 2> tiles.log || status=$?
 [ $status -ne 0 ] && grep -q "^lucent: --tile-size: a print in tiles runs as one process" tiles.log || fail "tiles on ranks: $(cat tiles.log)"

@@ -1,6 +1,8 @@
 #include "lucent/pipelines/OutOfCoreRender.h"
 
 #include <algorithm>
+#include <bit>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -11,12 +13,15 @@
 #include "lucent/analysis/SceneLights.h"
 #include "lucent/analysis/SurfaceSample.h"
 #include "lucent/analysis/UpDirection.h"
+#include "lucent/core/Random.h"
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/FilePaths.h"
+#include "lucent/io/MappedFile.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/DrawExchange.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/SplatSpill.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
@@ -44,6 +49,8 @@ constexpr double kBinnedDrawBytes = 36;
 // The spill's write buffers, and the room it leaves on the disk.
 constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
 constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
+// Below this many records a rank, every rank reads the whole file (the split gains nothing).
+constexpr std::uint64_t kRecordsPerRankToSplit = 4096;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -64,6 +71,25 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
 
 }  // namespace
 
+Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
+    if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
+    if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
+    // The first block tells the columns (every block has the same ones).
+    // Colour by rgb is the default once the block's rgb varies; else an intensity column
+    // might make it colour by intensity, which the streamed render does not draw.
+    bool normals = false, intensity = false, rgbVaries = false;
+    auto peeked = io::StreamPointCloud(inputs[0], {}, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+        normals = block.HasNormals(), intensity = block.FindAttribute("intensity") != nullptr;
+        rgbVaries = MeasureColour(block).RgbVaries();
+        return Fail("peeked");
+    });
+    if (peeked) return std::string("points in the file");
+    if (!normals) return std::string("normals in the file");
+    if (intensity && !rgbVaries && !request.colour)
+        return std::string("--color rgb or uniform (the file has an intensity column)");
+    return std::string();
+}
+
 Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> inputs, const RenderRequest& r,
                                     std::uint64_t budget, bool force) {
     MemoryPlan plan;
@@ -81,9 +107,29 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
 
 Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job) {
+    auto share = RenderOutOfCoreShare(input, request, plan, {0, request.repeat}, job);
+    if (!share) return Fail(share.error());
+    RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads), share->report};
+    DrawOverlays(result.image, result.report.resolved, result.report);
+    return result;
+}
+
+Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job,
+                                         const RankGroup* ranks) {
     LUCENT_TRY(Validate(request));
     if (const std::string scope = OutOfScope({&input, 1}, request); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
+    if (share.end <= 0) share = {0, request.repeat};
+    const bool wholeRender = share.begin == 0 && share.end == request.repeat;
+    // Ranks read their own records for the count and samples (a small file: all of it).
+    const bool split = ranks && ranks->Count() > 1 && plan.points >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
+    ShareResult result;
+    const auto nothingToDraw = [&] {  // more parts than subsets
+        result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
+        return result;
+    };
+    if (share.begin >= share.end && !split) return nothingToDraw();
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
     InputPasses in(input, job);
@@ -95,11 +141,21 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     // The density's passes read the positions only: kept in a temporary file by the
     // first pass where the disk has room for them.
     const bool density = request.inputOpacity.size() == 1 || request.opacity.has_value();
-    if (density) LUCENT_TRY(KeepPositionsWhereRoom(in, plan, job));
+    const Result<void> kept = density ? KeepPositionsWhereRoom(in, plan, job) : Result<void>();
+    LUCENT_TRY(split ? ranks->Agree(kept) : kept);
     // The count, bounds and samples in one pass; the density's histogram comes with the
     // radius sample's pass.
-    auto passed = SummariseAndSample(in, plan.points, !givenUp || lightNeedsOrientations, false);
+    const bool surfaceSample = !givenUp || lightNeedsOrientations;
+    auto passed = split ? SummariseAndSampleOnRanks(in, plan.points, surfaceSample, *ranks, plan.tempFolder)
+                        : SummariseAndSample(in, plan.points, surfaceSample, false);
     if (!passed) return Fail(passed.error());
+    if (split)
+        job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", ranks->Count(),
+                             plan.points / std::uint64_t(ranks->Count()), plan.points,
+                             in.PositionsKept() ? ", then the positions were shared" : ""));
+    // The collective steps below (the radius, the density's tiles) agree on every rank's
+    // outcome first, so no rank waits for one that failed.
+    const auto agreed = [&](const Result<void>& local) { return split ? ranks->Agree(local) : local; };
     const CloudSummary& c = passed->first;
     Samples* samples = &passed->second;
     if (c.points == 0) return Fail(input.string() + ": no points to render");
@@ -136,7 +192,6 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         return Fail(fmt::format("out of core: colours by rgb or uniform grey today; {} would colour by {} (--color uniform)",
                                 input.string(), Name(meta.colour)));
 
-    RenderResult result;
     RenderReport& report = result.report;
     report = StartReport(request, meta.up, c.crs, job);
     const Bounds framing = c.points < kFramingSampleMinimum ? c.bounds : FramingBoundsOfSample(samples->framing);
@@ -157,14 +212,25 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     int tiles = 0, tilePasses = 0;
     if (target) {
         auto r20 = DefaultRadiusOutOfCore(in, c, *samples, threads);
-        if (!r20) return Fail(r20.error());
+        LUCENT_TRY(agreed(r20 ? Result<void>() : Result<void>(Fail(r20.error()))));
         const double radius = spbr::AreaRadius(*r20, double(c.bounds.Extent().maxCoeff()), kAreaNeighbours);
         area.assign(std::size_t(c.points), 0.f);
         const int axis = LongestAxis(c.bounds);
         const SlabGrid slabGrid(c.bounds, axis, radius);
         const std::int64_t cells = slabGrid.Cells();
-        const std::uint64_t maxTilePoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kTilePointBytes));
-        auto slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, maxTilePoints);
+        std::uint64_t maxTilePoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kTilePointBytes));
+        // On ranks, tiles of about a rank's share of the points (each rank estimates every
+        // P-th), where the cloud's slabs allow it.
+        Result<std::vector<std::pair<std::int64_t, std::int64_t>>> slabs = Fail("unplanned");
+        if (split) {
+            // Every rank plans the same slabs: the smallest budget's (budgets differ by node).
+            const std::vector<std::uint64_t> each = GatherAllOf<std::uint64_t>(*ranks, std::span(&maxTilePoints, 1));
+            maxTilePoints = *std::min_element(each.begin(), each.end());
+            const std::uint64_t rankPoints = (c.points + std::uint64_t(ranks->Count()) - 1) / std::uint64_t(ranks->Count());
+            if (rankPoints < maxTilePoints) slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, rankPoints);
+            if (slabs) maxTilePoints = rankPoints;
+        }
+        if (!slabs) slabs = slabGrid.Plan(samples->histogram, c.bounds, 1, maxTilePoints);
         if (!slabs)
             return Fail(fmt::format("out of core: density: {} (--memory {}); give more memory", slabs.error(),
                                     FormatBytes(plan.budget)));
@@ -172,58 +238,72 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         // The halo a tile needed is where the next one starts (the same scan, the same
         // sparse cells), where it fits: each too narrow a halo costs a pass.
         std::int64_t neededHalo = 1;
-        for (const auto& [c0, c1] : *slabs) {
-            ++tiles;
-            std::int64_t halo = neededHalo;
-            if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
-            for (bool settled = false; !settled;) {
-                ++tilePasses;
-                const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
-                auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles));
-                if (!slab) return Fail(slab.error());
-                const PointCloud& tile = slab->points;
-                const std::vector<std::uint64_t>& ids = slab->ids;
-                if (tile.Size() == 0) break;
-                auto grid = index::NeighbourGrid::Build(tile, radius, threads, {}, job.cancel, &c.bounds);
-                if (!grid) return Fail("out of core: density grid: " + grid.error());
-                // The loaded slab's edges; none where it reaches the cloud's end.
-                const double lowEdge = h0 > 0 ? slabGrid.Edge(h0) : -std::numeric_limits<double>::infinity();
-                const double highEdge = h1 < cells ? slabGrid.Edge(h1) : std::numeric_limits<double>::infinity();
-                std::vector<float> tileArea(tile.Size(), 0.f);
-                const std::vector<float>& tileAxis = axis == 0 ? tile.x : axis == 1 ? tile.y : tile.z;
-                double shortfall = 0;  // how far the widest unsettled neighbourhood reached past the slab
+        const auto estimateTiles = [&]() -> Result<void> {
+            for (std::size_t t = 0; t < slabs->size(); ++t) {
+                if (split && int(t % std::size_t(ranks->Count())) != ranks->Rank()) continue;  // another rank's tile
+                const auto [c0, c1] = (*slabs)[t];
+                ++tiles;
+                std::int64_t halo = neededHalo;
+                if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
+                for (bool settled = false; !settled;) {
+                    ++tilePasses;
+                    const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
+                    auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles));
+                    if (!slab) return Fail(slab.error());
+                    const PointCloud& tile = slab->points;
+                    const std::vector<std::uint64_t>& ids = slab->ids;
+                    if (tile.Size() == 0) break;
+                    auto grid = index::NeighbourGrid::Build(tile, radius, threads, {}, job.cancel, &c.bounds);
+                    if (!grid) return Fail("out of core: density grid: " + grid.error());
+                    // The loaded slab's edges; none where it reaches the cloud's end.
+                    const double lowEdge = h0 > 0 ? slabGrid.Edge(h0) : -std::numeric_limits<double>::infinity();
+                    const double highEdge = h1 < cells ? slabGrid.Edge(h1) : std::numeric_limits<double>::infinity();
+                    std::vector<float> tileArea(tile.Size(), 0.f);
+                    const std::vector<float>& tileAxis = axis == 0 ? tile.x : axis == 1 ? tile.y : tile.z;
+                    double shortfall = 0;  // how far the widest unsettled neighbourhood reached past the slab
 #pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads()) reduction(max : shortfall)
-                {
-                    std::vector<index::Neighbour> found;
+                    {
+                        std::vector<index::Neighbour> found;
 #pragma omp for schedule(dynamic, 1024)
-                    for (std::size_t cell = 0; cell < grid->CellCount(); ++cell) {
-                        const index::CellCoord coord = grid->Coord(cell);
-                        const std::int64_t k = axis == 0 ? coord.x : axis == 1 ? coord.y : coord.z;
-                        if (k < c0 || k >= c1) continue;  // a halo cell: its own tile estimates it
-                        const spbr::CellAreaEstimate e = spbr::EstimateCellArea(*grid, tile, cell, radius, found);
-                        if (e.nearest > 0) {
-                            const float p = tileAxis[grid->OriginalIndex(grid->CellBegin(cell))];
-                            const double room = std::min(double(p) - lowEdge, highEdge - double(p)) * (1 - 1e-6);
-                            if (!(e.nearest < room)) shortfall = std::max(shortfall, std::isfinite(e.nearest) ? e.nearest - room : 1e300);
+                        for (std::size_t cell = 0; cell < grid->CellCount(); ++cell) {
+                            const index::CellCoord coord = grid->Coord(cell);
+                            const std::int64_t k = axis == 0 ? coord.x : axis == 1 ? coord.y : coord.z;
+                            if (k < c0 || k >= c1) continue;  // a halo cell: its own tile estimates it
+                            const spbr::CellAreaEstimate e = spbr::EstimateCellArea(*grid, tile, cell, radius, found);
+                            if (e.nearest > 0) {
+                                const float p = tileAxis[grid->OriginalIndex(grid->CellBegin(cell))];
+                                const double room = std::min(double(p) - lowEdge, highEdge - double(p)) * (1 - 1e-6);
+                                if (!(e.nearest < room)) shortfall = std::max(shortfall, std::isfinite(e.nearest) ? e.nearest - room : 1e300);
+                            }
+                            for (std::uint32_t s = grid->CellBegin(cell); s < grid->CellBegin(cell + 1); ++s)
+                                tileArea[grid->OriginalIndex(s)] = e.area;
                         }
-                        for (std::uint32_t s = grid->CellBegin(cell); s < grid->CellBegin(cell + 1); ++s)
-                            tileArea[grid->OriginalIndex(s)] = e.area;
                     }
+                    in.SampleMemory();
+                    if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
+                        // A sparse cell's 16 nearest reach past the slab: load a wider halo.
+                        halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
+                        continue;
+                    }
+                    for (std::size_t i = 0; i < tile.Size(); ++i)
+                        if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
+                    tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
+                    neededHalo = std::max(neededHalo, halo);
+                    settled = true;
                 }
-                in.SampleMemory();
-                if (shortfall > 0 && (h0 > 0 || h1 < cells)) {
-                    // A sparse cell's 16 nearest reach past the slab: load a wider halo.
-                    halo = shortfall < 1e299 ? halo + std::int64_t(std::ceil(shortfall / radius)) + 1 : cells;
-                    continue;
-                }
-                for (std::size_t i = 0; i < tile.Size(); ++i)
-                    if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
-                tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
-                neededHalo = std::max(neededHalo, halo);
-                settled = true;
             }
+            return {};
+        };
+        LUCENT_TRY(agreed(estimateTiles()));
+        if (split) {  // each point's area came from one rank's tile, zero elsewhere
+            ranks->MaxAll(area);
+            ranks->SumAll(tally.area);
+            std::uint64_t counts[2] = {std::uint64_t(tiles), std::uint64_t(tilePasses)};
+            ranks->SumAll(counts);
+            tiles = int(counts[0]), tilePasses = int(counts[1]);
         }
-        job.Note(fmt::format("out of core: density in {} tiles ({} passes), radius {:.4g}", tiles, tilePasses, radius));
+        job.Note(fmt::format("out of core: density in {} tiles ({} passes){}, radius {:.4g}", tiles, tilePasses,
+                             split ? fmt::format(" shared by {} ranks", ranks->Count()) : std::string(), radius));
     }
 
     in.DropPositions();
@@ -254,6 +334,19 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     } else {
         multiplicity.assign(std::size_t(c.points), 1);
     }
+    if (split) {
+        // The ranks send each other draws by these multiplicities: they must have prepared
+        // alike (the same options and file), or the exchange would mean nothing.
+        std::uint64_t h = Mix64(c.points ^ Mix64(std::uint64_t(r.repeat) ^ Mix64(r.seed)));
+        for (const double v : {report.meanMultiplicity, frame.crossSection, report.pointSizePx, report.camera.eye.x(),
+                               report.camera.eye.y(), report.camera.eye.z(), report.camera.lookAt.x()})
+            h = Mix64(h ^ std::bit_cast<std::uint64_t>(v));
+        const std::vector<std::uint64_t> each = GatherAllOf<std::uint64_t>(*ranks, std::span(&h, 1));
+        if (std::adjacent_find(each.begin(), each.end(), std::not_equal_to<>()) != each.end())
+            return Fail("the ranks prepared different scenes (do the inputs or options differ between ranks?)");
+    }
+    if (share.begin >= share.end) return nothingToDraw();
+    // From here on every rank works alone but for the draws' exchange (DrawExchange).
 
     // Groups of subsets whose points fit: the widest power-of-two split that does.
     const auto drawnIn = [&](std::uint64_t id, int b, int e) {
@@ -270,7 +363,24 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     // The points of each of `groups` groups in one pass over the multiplicities: a
     // point's subsets f .. f + m - 1 (mod L_R) meet a run of groups, added to a
     // difference array (a run that wraps onto itself meets every group, once).
+    const auto subsetsOf = [&](int g, int groups) {
+        const int width = share.end - share.begin;
+        return std::pair{share.begin + width * g / groups, share.begin + width * (g + 1) / groups};
+    };
+    // A share of the subsets (a rank's): each point tested against each group.
+    const auto pointsPerGroupOfShare = [&](int groups) {
+        std::vector<std::uint64_t> count(static_cast<std::size_t>(groups), 0);
+        for (int g = 0; g < groups; ++g) {
+            const auto [b, e] = subsetsOf(g, groups);
+            std::uint64_t points = 0;
+#pragma omp parallel for schedule(static) reduction(+ : points)
+            for (std::uint64_t id = 0; id < c.points; ++id) points += drawnIn(id, b, e);
+            count[std::size_t(g)] = points;
+        }
+        return count;
+    };
     const auto pointsPerGroup = [&](int groups) {
+        if (!wholeRender) return pointsPerGroupOfShare(groups);
         std::vector<int> groupOf(std::size_t(r.repeat));
         for (int g = 0; g < groups; ++g)
             for (int j = r.repeat * g / groups; j < r.repeat * (g + 1) / groups; ++j) groupOf[std::size_t(j)] = g;
@@ -319,67 +429,83 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
         return bufferBytes + std::max(batch * kBinnedDrawBytes, layerFrames) <= double(groupWorking);
     };
-    // The fewest groups (a power of two, up to L_R) whose every group fits.
+    // The fewest groups (a power of two, up to the share's subsets) whose every group fits.
+    const int shareSubsets = share.end - share.begin;
     const auto fewestGroups = [&](auto&& fits) -> Result<int> {
-        for (int groups = 1;; groups = std::min(2 * groups, r.repeat)) {
+        for (int groups = 1;; groups = std::min(2 * groups, shareSubsets)) {
             if (fits(groups)) return groups;
-            if (groups >= r.repeat)
+            if (groups >= shareSubsets)
                 return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
                                         FormatBytes(plan.budget)));
         }
     };
-    const auto subsetsOf = [&](int g, int groups) { return std::pair{r.repeat * g / groups, r.repeat * (g + 1) / groups}; };
     std::vector<std::uint64_t> groupPoints;
     auto gatherGroups = fewestGroups([&](int groups) {
         groupPoints = pointsPerGroup(groups);
         const double most = double(*std::max_element(groupPoints.begin(), groupPoints.end()));
         return groupFits(most * kGroupPointBytes, most);
     });
-    int groups = gatherGroups ? *gatherGroups : r.repeat;
+    int groups = gatherGroups ? *gatherGroups : shareSubsets;
 
     // Several groups: the drawn points go once to a temporary file of splats, which
     // each group reads (SplatSpill), where the disk has room; else every group reads
     // the input again.
     std::optional<SplatSpill> spill;
-    if (groups > 1 && !plan.tempFolder.empty()) {
-        spill.emplace(multiplicity, r.repeat, r.seed, threads);
-        const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
-        auto spillGroups = fewestGroups([&](int n) {
-            for (int g = 0; g < n; ++g) {
-                const auto [b, e] = subsetsOf(g, n);
-                const double bytes = double(spill->PointsIn(b, e)) * sizeof(spbr::Splat) +
-                                     double(spill->LargestBucketIn(b, e)) * kSortScratchPointBytes * sortThreads;
-                if (!groupFits(bytes, double(spill->PointsIn(b, e)))) return false;
+    // On ranks whose every share fits in memory, each reads only its own records and sends
+    // the draws to the ranks that draw them (DrawExchange); the decision is collective.
+    const bool exchangeable = split && ranks->Count() <= r.repeat && !plan.tempFolder.empty();
+    if ((groups > 1 || !wholeRender) && !plan.tempFolder.empty()) {
+        const auto setUpSpill = [&]() -> Result<void> {
+            spill.emplace(multiplicity, r.repeat, r.seed, threads, share);
+            const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
+            auto spillGroups = fewestGroups([&](int n) {
+                for (int g = 0; g < n; ++g) {
+                    const auto [b, e] = subsetsOf(g, n);
+                    const double bytes = double(spill->PointsIn(b, e)) * sizeof(spbr::Splat) +
+                                         double(spill->LargestBucketIn(b, e)) * kSortScratchPointBytes * sortThreads;
+                    if (!groupFits(bytes, double(spill->PointsIn(b, e)))) return false;
+                }
+                return true;
+            });
+            const std::filesystem::path spillPath = plan.tempFolder / "spill";
+            Result<void> room;
+            if (!spillGroups) {
+                spill.reset();
+                if (!gatherGroups) return Fail(spillGroups.error());
+            } else if (*spillGroups == 1) {
+                spill->OpenInMemory();  // they fit: no file
+            } else if (room = io::CheckFreeSpace(spillPath, spill->Bytes() + kSpillDiskMargin); !room) {
+                job.Note(fmt::format("out of core: no room for the temporary file ({}); each group reads the input again",
+                                     room.error()));
+                spill.reset();
+            } else {
+                auto file = io::TemporaryFile::Create(plan.tempFolder);
+                if (!file) return Fail(file.error());
+                LUCENT_TRY(spill->Open(std::move(*file), std::min<std::uint64_t>(kSpillBufferBytes, groupWorking / 2)));
             }
-            return true;
-        });
-        const std::filesystem::path spillPath = plan.tempFolder / "spill";
-        Result<void> room;
-        if (!spillGroups) {
-            if (!gatherGroups) return Fail(spillGroups.error());
-            spill.reset();
-        } else if (*spillGroups == 1) {
-            spill->OpenInMemory();  // they fit: no file
-        } else if (room = io::CheckFreeSpace(spillPath, spill->Bytes() + kSpillDiskMargin); !room) {
-            job.Note(fmt::format("out of core: no room for the temporary file ({}); each group reads the input again",
-                                 room.error()));
-            spill.reset();
-        } else {
-            auto file = io::TemporaryFile::Create(plan.tempFolder);
-            if (!file) return Fail(file.error());
-            LUCENT_TRY(spill->Open(std::move(*file), std::min<std::uint64_t>(kSpillBufferBytes, groupWorking / 2)));
-        }
+            if (spill) groups = *spillGroups;
+            return {};
+        };
+        const Result<void> set = setUpSpill();
+        LUCENT_TRY(exchangeable ? agreed(set) : set);
+        std::uint64_t inMemory[2] = {spill && spill->InMemory() ? 1u : 0u, 1};
+        if (exchangeable) ranks->SumAll(inMemory);
+        const bool exchange = exchangeable && inMemory[0] == inMemory[1];
         if (spill) {
             const auto spillStart = std::chrono::steady_clock::now();
-            LUCENT_TRY(in.Run("out of core: keeping the drawn points", [&](const PointCloud& block, std::uint64_t firstId) {
-                return spill->Add(block, firstId, multiplicity, meta.colour == ColourMode::Rgb, threads);
-            }));
-            LUCENT_TRY(spill->Finish());
-            groups = *spillGroups;
-            job.Note(fmt::format("out of core: {} drawn points ({}) kept {} in {:.1f} s", spill->Points(),
+            if (exchange) {
+                LUCENT_TRY(ExchangeDraws(in, *spill, multiplicity, r.repeat, r.seed, meta.colour == ColourMode::Rgb, *ranks,
+                                         threads));
+            } else {
+                LUCENT_TRY(in.Run("out of core: keeping the drawn points", [&](const PointCloud& block, std::uint64_t firstId) {
+                    return spill->Add(block, firstId, multiplicity, meta.colour == ColourMode::Rgb, threads);
+                }));
+                LUCENT_TRY(spill->Finish());
+            }
+            job.Note(fmt::format("out of core: {} drawn points ({}) kept {}{} in {:.1f} s", spill->Points(),
                                  FormatBytes(spill->Bytes()),
                                  groups == 1 ? "in memory" : "in a temporary file in " + plan.tempFolder.string(),
-                                 SecondsSince(spillStart)));
+                                 exchange ? ", sent by the ranks that read them" : "", SecondsSince(spillStart)));
         }
     }
 
@@ -450,10 +576,9 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file ({:.1f} s); peak anonymous memory {} "
                          "(resident {}, file pages included)",
                          groups, groups == 1 ? "" : "s", in.Count(), in.Seconds(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
-    result.image = spbr::Resolve(total, r.background, threads);
+    result.sums = std::move(total);
     report.renderer = "cpu";
     report.secondsPrepare = SecondsSince(start);
-    DrawOverlays(result.image, r, report);
     return result;
 }
 
