@@ -63,18 +63,35 @@ public:
             if (dv >= (2u << kSymbolLengthShift)) failed_ = true;
             t = m.tableSize_;
         }
-        // The symbol lies in [table[t], table[t + 1]]: mostly one candidate, else a
-        // short bisection.
+        // The symbol lies in [table[t], table[t + 1]]. Mostly one or two candidates
+        // (a slot is half a symbol wide on average): then one step, without a branch,
+        // since which of two it is is as random as the symbol. Wider slots, where rare
+        // symbols crowd together, are bisected.
         std::uint32_t symbol = table[t];
-        std::uint32_t n = table[t + 1] + 1;
-        while (n > symbol + 1) {
-            const std::uint32_t k = (symbol + n) >> 1;
-            if (dist[k] > dv) n = k; else symbol = k;
+        const std::uint32_t last = table[t + 1];
+        std::uint32_t start, end;
+        if (last > symbol + 1) [[unlikely]] {
+            std::uint32_t n = last + 1;
+            while (n > symbol + 1) {
+                const std::uint32_t k = (symbol + n) >> 1;
+                if (dist[k] > dv) n = k; else symbol = k;
+            }
+            start = dist[symbol];
+            end = dist[symbol + 1];
+        } else {
+            // dist has two entries past the last symbol, so all three loads are in
+            // bounds; the step is taken only when there are two candidates.
+            const std::uint32_t d0 = dist[symbol], d1 = dist[symbol + 1], d2 = dist[symbol + 2];
+            const std::uint32_t second = std::uint32_t(symbol < last) & std::uint32_t(d1 <= dv);
+            const std::uint32_t mask = 0u - second;  // masks, so the compiler keeps no branch
+            symbol += second;
+            start = d0 ^ ((d0 ^ d1) & mask);
+            end = d1 ^ ((d1 ^ d2) & mask);
         }
-        // The last symbol's interval ends at the full length (dist has an entry past the
-        // last symbol, so both ends can be read and one picked).
-        const std::uint32_t x = dist[symbol] * length_;
-        const std::uint32_t end = dist[symbol + 1] * length_;
+        // The last symbol's interval ends at the full length (dist's entry past the last
+        // symbol lets both ends be read and one picked).
+        const std::uint32_t x = start * length_;
+        end *= length_;
         const std::uint32_t y = symbol == m.lastSymbol_ ? full : end;
         value_ -= x;
         length_ = y - x;

@@ -1,5 +1,7 @@
 #include "lucent/io/laz/ArithmeticModel.h"
 
+#include <algorithm>
+
 #include "lucent/core/Check.h"
 
 namespace lucent::io::laz {
@@ -7,9 +9,10 @@ namespace lucent::io::laz {
 SymbolModel::SymbolModel(std::uint32_t symbols) : symbols_(symbols) {
     LUCENT_CHECK(symbols >= 2 && symbols <= (1u << 11));
     lastSymbol_ = symbols - 1;
-    // One entry past the last symbol, so that the decoder can read a symbol's end
-    // without testing whether it is the last (it then takes the full length instead).
-    distribution_.assign(symbols + 1, kSymbolMaxCount);
+    // Two entries past the last symbol, so that the decoder can read a symbol's end, and
+    // the end of the symbol after it, without testing whether it is the last (it then
+    // takes the full length instead).
+    distribution_.assign(symbols + 2, kSymbolMaxCount);
     counts_.resize(symbols);
     // Two table slots per symbol (the smallest power of two >= 2 x symbols, at least 8):
     // the slot then mostly names the symbol, sparing the bisection's mispredicted
@@ -39,15 +42,23 @@ void SymbolModel::Update() {
         for (auto& c : counts_) totalCount_ += (c = (c + 1) >> 1);
     }
     const std::uint32_t scale = 0x80000000u / totalCount_;
-    std::uint32_t sum = 0, slot = 0;
+    // decoderTable_[t] for t >= 1 is one less than the number of symbols whose interval
+    // starts in a slot below t. Counted by a histogram of start slots (shifted up one)
+    // and a running sum, rather than by filling each symbol's slots in turn, whose loop
+    // runs a random number of times per symbol and so mispredicts.
+    std::uint32_t* table = decoderTable_.data();
+    std::fill(decoderTable_.begin(), decoderTable_.end(), 0u);
+    std::uint32_t sum = 0;
     for (std::uint32_t k = 0; k < symbols_; ++k) {
         distribution_[k] = (scale * sum) >> (31 - kSymbolLengthShift);
         sum += counts_[k];
-        const std::uint32_t w = distribution_[k] >> tableShift_;
-        while (slot < w) decoderTable_[++slot] = k - 1;
+        ++table[(distribution_[k] >> tableShift_) + 1];
     }
-    decoderTable_[0] = 0;
-    while (slot <= tableSize_) decoderTable_[++slot] = symbols_ - 1;
+    std::uint32_t below = 0;
+    for (std::uint32_t t = 1; t <= tableSize_ + 1; ++t) {
+        below += table[t];
+        table[t] = below - 1;
+    }
     updateCycle_ = (5 * updateCycle_) >> 2;
     const std::uint32_t maxCycle = (symbols_ + 6) << 3;
     if (updateCycle_ > maxCycle) updateCycle_ = maxCycle;

@@ -38,8 +38,8 @@ public:
     }
 
     // The cumulative distribution: distribution_[s] is the start of symbol s's interval,
-    // a 15-bit fraction; the interval of the last symbol ends at 1 (the extra entry
-    // distribution_[symbols] = 2^15).
+    // a 15-bit fraction; the interval of the last symbol ends at 1 (the two extra
+    // entries distribution_[symbols] and [symbols + 1] are 2^15).
     std::vector<std::uint32_t> distribution_;
     // decoderTable_[t]: the first symbol whose interval may contain a value whose top
     // bits are t (tableShift_ bits dropped); tableSize_ + 2 entries.

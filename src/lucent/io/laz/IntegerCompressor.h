@@ -36,10 +36,13 @@ public:
     }
 
     std::int32_t Decompress(ArithmeticDecoder& dec, std::int32_t predicted, unsigned context) {
-        std::int32_t real = std::int32_t(std::uint32_t(predicted) + std::uint32_t(ReadCorrector(dec, magnitude_[context])));
-        if (real < 0) real = std::int32_t(std::uint32_t(real) + corrRange_);
-        else if (std::uint32_t(real) >= corrRange_) real = std::int32_t(std::uint32_t(real) - corrRange_);
-        return real;
+        // Folded back into [0, corrRange_) by masks: the sign of a coordinate's change is
+        // random, and a branch on it mispredicts half the time. (corrRange_ is 0 for 32
+        // bits: both masks then add and take nothing.)
+        const std::uint32_t real = std::uint32_t(predicted) + std::uint32_t(ReadCorrector(dec, magnitude_[context]));
+        const std::uint32_t negative = 0u - (real >> 31);
+        const std::uint32_t over = ~negative & (0u - std::uint32_t(real >= corrRange_));
+        return std::int32_t(real + (negative & corrRange_) - (over & corrRange_));
     }
 
     // The magnitude class k of the last corrector coded; the point items use it as a
@@ -86,7 +89,9 @@ private:
             u = dec.DecodeSymbol(corrector_[k]) << low;
             u |= dec.ReadBits(low);
         }
-        return u >= (1u << (k - 1)) ? std::int32_t(u + 1) : std::int32_t(u - ((1u << k) - 1));
+        // u + 1 for the upper half, u - (2^k - 1) for the lower, by a mask (the sign is random).
+        const std::uint32_t lower = 0u - std::uint32_t(u < (1u << (k - 1)));
+        return std::int32_t(u + 1 - (lower & (1u << k)));
     }
 
     unsigned bits_, bitsHigh_, corrBits_ = 0;
