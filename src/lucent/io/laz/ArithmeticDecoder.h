@@ -50,8 +50,8 @@ public:
     }
 
     std::uint32_t DecodeSymbol(SymbolModel& m) {
-        const std::uint32_t* dist = m.distribution_.data();
-        const std::uint32_t* table = m.decoderTable_.data();
+        const std::uint16_t* dist = m.distribution_.data();
+        const std::uint16_t* table = m.decoderTable_.data();
         const std::uint32_t full = length_;
         length_ >>= kSymbolLengthShift;
         const std::uint32_t dv = value_ / length_;

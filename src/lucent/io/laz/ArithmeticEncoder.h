@@ -32,7 +32,7 @@ public:
     }
 
     void EncodeSymbol(SymbolModel& m, std::uint32_t symbol) {
-        const std::uint32_t* dist = m.distribution_.data();
+        const std::uint16_t* dist = m.distribution_.data();
         if (symbol == m.lastSymbol_) {
             const std::uint32_t x = dist[symbol] * (length_ >> kSymbolLengthShift);
             Advance(x);

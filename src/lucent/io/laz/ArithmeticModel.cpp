@@ -39,25 +39,26 @@ void SymbolModel::Update() {
     // Halve the counts (rounding up, so none reaches zero) when the total would pass 2^15.
     if ((totalCount_ += updateCycle_) > kSymbolMaxCount) {
         totalCount_ = 0;
-        for (auto& c : counts_) totalCount_ += (c = (c + 1) >> 1);
+        for (auto& c : counts_) totalCount_ += (c = std::uint16_t((c + 1) >> 1));
     }
     const std::uint32_t scale = 0x80000000u / totalCount_;
     // decoderTable_[t] for t >= 1 is one less than the number of symbols whose interval
     // starts in a slot below t. Counted by a histogram of start slots (shifted up one)
     // and a running sum, rather than by filling each symbol's slots in turn, whose loop
     // runs a random number of times per symbol and so mispredicts.
-    std::uint32_t* table = decoderTable_.data();
-    std::fill(decoderTable_.begin(), decoderTable_.end(), 0u);
+    std::uint16_t* table = decoderTable_.data();
+    std::fill(decoderTable_.begin(), decoderTable_.end(), std::uint16_t(0));
     std::uint32_t sum = 0;
     for (std::uint32_t k = 0; k < symbols_; ++k) {
-        distribution_[k] = (scale * sum) >> (31 - kSymbolLengthShift);
+        const std::uint32_t start = (scale * sum) >> (31 - kSymbolLengthShift);
+        distribution_[k] = std::uint16_t(start);
         sum += counts_[k];
-        ++table[(distribution_[k] >> tableShift_) + 1];
+        ++table[(start >> tableShift_) + 1];
     }
     std::uint32_t below = 0;
     for (std::uint32_t t = 1; t <= tableSize_ + 1; ++t) {
         below += table[t];
-        table[t] = below - 1;
+        table[t] = std::uint16_t(below - 1);
     }
     updateCycle_ = (5 * updateCycle_) >> 2;
     const std::uint32_t maxCycle = (symbols_ + 6) << 3;

@@ -6,8 +6,11 @@
 // and later ones cost little. Every constant here is part of the file format: a LAZ
 // stream decodes only if both sides recompute identical distributions at identical times.
 //
-// A SymbolModel of n symbols takes (2n + table) * 4 bytes, the table 2n slots (at least
-// 8; a 256-symbol model ~4 KB).
+// A SymbolModel of n symbols takes (2n + table) * 2 bytes, the table 2n slots (at least
+// 8; a 256-symbol model ~2 KB). 16-bit entries, since the models of one item's fields
+// (a few hundred KB at 32 bits) are read on every symbol and should stay in cache:
+// distributions are 15-bit fractions (at most 2^15), symbols below 2048, and a count
+// stays below 2^15 plus one update cycle (< 2^15 + 8 x 2054), inside 16 bits.
 // Not thread safe; one model belongs to one chunk's coder at a time.
 #include <cstdint>
 #include <vector>
@@ -40,10 +43,10 @@ public:
     // The cumulative distribution: distribution_[s] is the start of symbol s's interval,
     // a 15-bit fraction; the interval of the last symbol ends at 1 (the two extra
     // entries distribution_[symbols] and [symbols + 1] are 2^15).
-    std::vector<std::uint32_t> distribution_;
+    std::vector<std::uint16_t> distribution_;
     // decoderTable_[t]: the first symbol whose interval may contain a value whose top
     // bits are t (tableShift_ bits dropped); tableSize_ + 2 entries.
-    std::vector<std::uint32_t> decoderTable_;
+    std::vector<std::uint16_t> decoderTable_;
     std::uint32_t tableShift_ = 0, tableSize_ = 0;
     std::uint32_t lastSymbol_ = 0;
 
@@ -51,7 +54,7 @@ private:
     void Update();
 
     std::uint32_t symbols_;
-    std::vector<std::uint32_t> counts_;
+    std::vector<std::uint16_t> counts_;
     std::uint32_t totalCount_ = 0, updateCycle_ = 0, untilUpdate_ = 0;
 };
 

@@ -149,17 +149,15 @@ inline void Point14V3::DecodePoint(std::uint8_t* record) {
         Point14Record& p = c->last;
         const bool gpsChanged = changed & 16;
         const unsigned lastN = p.numberOfReturns, lastR = p.returnNumber;
-        unsigned n = lastN, r = lastR;
+        unsigned n = lastN;
         if (changed & 4) n = xy.DecodeSymbol(c->numberOfReturns[lastN]);
-        switch (changed & 3) {
-            case 1: r = (lastR + 1) & 15; break;
-            case 2: r = (lastR + 15) & 15; break;
-            case 3:
-                r = gpsChanged ? xy.DecodeSymbol(c->returnNumber[lastR])
-                               : (lastR + xy.DecodeSymbol(c->returnNumberGpsSame) + 2) & 15;
-                break;
-            default: break;
-        }
+        // The return number: the same, one up, one down (by a table, since which is as
+        // random as the returns), or coded.
+        static constexpr std::uint8_t kReturnStep[4] = {0, 1, 15, 0};
+        unsigned r = (lastR + kReturnStep[changed & 3]) & 15;
+        if ((changed & 3) == 3)
+            r = gpsChanged ? xy.DecodeSymbol(c->returnNumber[lastR])
+                           : (lastR + xy.DecodeSymbol(c->returnNumberGpsSame) + 2) & 15;
         p.numberOfReturns = std::uint8_t(n);
         p.returnNumber = std::uint8_t(r);
         const unsigned m = (unsigned(kReturnMap[n][r]) << 1) | unsigned(gpsChanged);
