@@ -313,7 +313,9 @@ Result<double> DefaultRadiusOutOfCore(InputPasses& in, const CloudSummary& c, Sa
 Result<OrientationsOfFile> AnalyseOrientationsOutOfCore(const std::filesystem::path& input,
                                                         const std::optional<Eigen::Vector3d>& givenUp,
                                                         const JobControl& job) {
-    InputPasses in(input, job);
+    io::PointFields fields = io::PointFields::None();  // positions and normals only
+    fields.normals = true;
+    InputPasses in(input, job, fields);
     auto passed = SummariseAndSample(in, EstimatePointCount({&input, 1}), true, false);
     if (!passed) return Fail(passed.error());
     const auto& [summary, samples] = *passed;

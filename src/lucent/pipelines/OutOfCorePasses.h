@@ -20,6 +20,7 @@
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Result.h"
 #include "lucent/index/NormalEstimation.h"
+#include "lucent/io/PointFields.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
@@ -50,12 +51,16 @@ Result<void> VisitFinite(const PointCloud& block, std::uint64_t& nextId, PointCl
 // it) and their number.
 class InputPasses {
 public:
-    InputPasses(const std::filesystem::path& input, const JobControl& job) : input_(input), job_(job) {}
+    // `fields`: the columns the passes use besides positions (the reader skips the rest;
+    // layered LAZ does not decode their layers).
+    InputPasses(const std::filesystem::path& input, const JobControl& job, const io::PointFields& fields = {})
+        : input_(input), job_(job), fields_(fields) {}
     // One pass: visit(block, firstId) for each block of finite points.
     template <class F>
     Result<void> Run(const std::string& stage, F&& visit) {
         const auto started = std::chrono::steady_clock::now();
         io::ReadOptions options;
+        options.fields = fields_;
         options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
         std::uint64_t nextId = 0;
         PointCloud scratch;
@@ -126,6 +131,7 @@ private:
     };
     const std::filesystem::path& input_;
     const JobControl& job_;
+    io::PointFields fields_;
     PositionsFile positions_;
     bool keepPositions_ = false, positionsKept_ = false;
     std::uint64_t peakAnonymous_ = 0;

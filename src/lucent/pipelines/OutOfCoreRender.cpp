@@ -18,6 +18,7 @@
 #include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
+#include "lucent/pipelines/Scene.h"
 #include "lucent/pipelines/SplatSpill.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
@@ -85,7 +86,8 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
         return Fail("out of core: takes " + scope + " today");
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
-    InputPasses in(input, job);
+    // Only the columns the render uses, as the in-core render reads them (LoadSceneFor).
+    InputPasses in(input, job, FieldsToRender(request));
     // Normals, up and orientations as PrepareCloud has them.
     const bool lightNeedsOrientations =
         analysis::SceneLightNeedsOrientations(request.light.sceneName) || request.viewFrom.has_value();
