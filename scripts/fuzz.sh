@@ -25,8 +25,14 @@ for r in "${readers[@]}"; do
   case "$r" in
     xyz) pattern='*.xyz' ;; photo) pattern='*.png' ;; *) pattern="*.$r" ;;
   esac
+  # LAZ inputs at most 64 KB, on one OpenMP thread: a decoder builds ~0.5 MB of models
+  # per thread and every point is decoded under ASan, so a 600 KB seed (110k points)
+  # took ~1 s a run, its mutants as long, and a second thread only spun beside the first:
+  # 34 runs in CI's 10 s. Small files reach the same code.
+  max_kb=1024 threads=()
+  [ "$r" = laz ] && max_kb=64 threads=(OMP_NUM_THREADS=1)
   if [ -d "$data" ]; then
-    find "$data" -name "$pattern" -size -1024k -exec cp -n {} "$corpus/" \; 2>/dev/null || true
+    find "$data" -name "$pattern" -size -"${max_kb}"k -exec cp -n {} "$corpus/" \; 2>/dev/null || true
   fi
   case "$r" in
     ply) cp fuzz/corpus/*.ply "$corpus/" ;;
@@ -45,8 +51,8 @@ for r in "${readers[@]}"; do
   dict=()
   [ -f "fuzz/$r.dict" ] && dict=(-dict="fuzz/$r.dict")
   echo "== fuzz_$r: ${seconds}s, $(ls "$corpus" | wc -l) seeds"
-  if ! ASAN_OPTIONS=allocator_may_return_null=0:detect_leaks=1 build-fuzz/fuzz/fuzz_$r "$corpus" "${dict[@]}" -max_total_time="$seconds" \
-      -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 -max_len=1048576 -print_final_stats=1 \
+  if ! env "${threads[@]}" ASAN_OPTIONS=allocator_may_return_null=0:detect_leaks=1 build-fuzz/fuzz/fuzz_$r "$corpus" "${dict[@]}" -max_total_time="$seconds" \
+      -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 -max_len=$((max_kb * 1024)) -print_final_stats=1 \
       -artifact_prefix=build-fuzz/crashes/"$r"- 2>build-fuzz/fuzz_$r.log; then
     echo "fuzz_$r FAILED: see build-fuzz/fuzz_$r.log and build-fuzz/crashes/"; tail -30 build-fuzz/fuzz_$r.log; status=1
   else
