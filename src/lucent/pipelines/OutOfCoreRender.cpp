@@ -23,6 +23,7 @@
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/DrawExchange.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
+#include "lucent/pipelines/Scene.h"
 #include "lucent/pipelines/SplatSpill.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_cpu/LayerRasterizer.h"
@@ -132,7 +133,8 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     if (share.begin >= share.end && !split) return nothingToDraw();
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
-    InputPasses in(input, job);
+    // Only the columns the render uses, as the in-core render reads them (LoadSceneFor).
+    InputPasses in(input, job, FieldsToRender(request));
     // Normals, up and orientations as PrepareCloud has them.
     const bool lightNeedsOrientations =
         analysis::SceneLightNeedsOrientations(request.light.sceneName) || request.viewFrom.has_value();
