@@ -33,13 +33,6 @@ public:
     // Bytes [offset, offset + n), or an error naming the range when it lies past the end
     // or the read fails. `name` prefixes the message.
     Result<std::span<const std::uint8_t>> View(std::uint64_t offset, std::size_t n, const std::string& name);
-    // Makes the read buffer hold views of up to n bytes, so that views of varying sizes
-    // do not grow it step by step. glibc raises its mmap threshold to the size of each
-    // mapped block it frees, after which blocks up to that size come from the heap and
-    // are kept: a LAZ read's growing batches cost 16 MB of peak at 100M points that way.
-    void Reserve(std::size_t n) {
-        if (fd_ >= 0 && buffer_.size() < n) buffer_.resize(n);
-    }
 
 private:
     ByteSource() = default;

@@ -78,31 +78,15 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
     const std::uint64_t perThread = largest * data.recordLength + kModelBytes;
     const std::uint64_t threadBytes = std::uint64_t(threads) * perThread;
     const std::uint64_t batchBytes = kReadBytes > threadBytes ? kReadBytes - threadBytes : 0;
-    // Batches: consecutive chunks up to batchBytes of compressed bytes, but at least one
-    // per thread, so that every thread has work (with more threads than the 8 MiB covers,
-    // 3 or more here, the read then takes more than a LAS read). The read buffer is sized
-    // once for the largest.
-    std::vector<std::size_t> batchEnds;
-    std::uint64_t largestBatch = 0;
+    std::vector<std::optional<std::string>> errors(chunks);
     for (std::size_t begin = 0; begin < chunks;) {
+        // A batch: consecutive chunks up to batchBytes of compressed bytes, but at least
+        // one per thread, so that every thread has work (with more threads than the 8 MiB
+        // covers, 3 or more here, the read then takes more than a LAS read).
         std::size_t end = begin + 1;
         while (end < chunks && (end - begin < std::size_t(threads) ||
                                 table->starts[end + 1] - table->starts[begin] <= batchBytes))
             ++end;
-        batchEnds.push_back(end);
-        largestBatch = std::max(largestBatch, table->starts[end] - table->starts[begin]);
-        begin = end;
-    }
-    source.Reserve(std::size_t(largestBatch));
-    // Each thread's records buffer at its full size up front, for the same reason
-    // (ByteSource::Reserve): grown chunk by chunk it frees mapped blocks. At most the
-    // 8 MiB: a chunk's count is checked only by decoding it, and a lying one grows its
-    // buffer only as far as its bytes decode.
-    const std::uint64_t chunkRecords = std::min(largest * data.recordLength, kReadBytes);
-    for (auto& buffer : buffers) buffer.reserve(std::size_t(chunkRecords));
-    std::vector<std::optional<std::string>> errors(chunks);
-    std::size_t begin = 0;
-    for (const std::size_t end : batchEnds) {
         const std::uint64_t from = table->starts[begin];
         if (beforeBatch) beforeBatch(firstOf[end]);
         auto bytes = source.View(from, std::size_t(table->starts[end] - from), name);
