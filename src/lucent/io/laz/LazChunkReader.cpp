@@ -14,13 +14,7 @@ namespace {
 
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
-// A LAS read buffers 8 MiB of records (BlockRecords). A LAZ read holds, besides a batch
-// of compressed chunks, one chunk of decoded records and one decoder's models per thread
-// (under 1 MiB: ~0.5 MiB for POINT14's models of one scanner channel). The batch gets
-// what those leave of the 8 MiB (at least one chunk), so a LAZ read peaks no higher than
-// the same LAS.
-constexpr std::uint64_t kReadBytes = std::uint64_t(8) << 20;
-constexpr std::uint64_t kModelBytes = std::uint64_t(1) << 20;
+constexpr std::uint64_t kBatchBytes = std::uint64_t(8) << 20;
 
 std::string ChunkWhere(const std::string& name, std::size_t k, std::size_t chunks, std::uint64_t start) {
     return name + ": chunk " + Num(k) + " of " + Num(chunks) + " (from byte " + Num(start) + ")";
@@ -70,23 +64,12 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
     }
 
     std::vector<std::uint64_t> firstOf(chunks + 1, 0);
-    std::uint64_t largest = 0;
-    for (std::size_t k = 0; k < chunks; ++k) {
-        firstOf[k + 1] = firstOf[k] + table->counts[k];
-        largest = std::max(largest, table->counts[k]);
-    }
-    const std::uint64_t perThread = largest * data.recordLength + kModelBytes;
-    const std::uint64_t threadBytes = std::uint64_t(threads) * perThread;
-    const std::uint64_t batchBytes = kReadBytes > threadBytes ? kReadBytes - threadBytes : 0;
+    for (std::size_t k = 0; k < chunks; ++k) firstOf[k + 1] = firstOf[k] + table->counts[k];
     std::vector<std::optional<std::string>> errors(chunks);
     for (std::size_t begin = 0; begin < chunks;) {
-        // A batch: consecutive chunks up to batchBytes of compressed bytes, but at least
-        // one per thread, so that every thread has work (with more threads than the 8 MiB
-        // covers, 3 or more here, the read then takes more than a LAS read).
+        // A batch: consecutive chunks up to ~8 MiB of compressed bytes (at least one).
         std::size_t end = begin + 1;
-        while (end < chunks && (end - begin < std::size_t(threads) ||
-                                table->starts[end + 1] - table->starts[begin] <= batchBytes))
-            ++end;
+        while (end < chunks && table->starts[end + 1] - table->starts[begin] <= kBatchBytes) ++end;
         const std::uint64_t from = table->starts[begin];
         if (beforeBatch) beforeBatch(firstOf[end]);
         auto bytes = source.View(from, std::size_t(table->starts[end] - from), name);

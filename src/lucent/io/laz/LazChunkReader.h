@@ -4,10 +4,8 @@
 // independent, so a chunk's rows in the output are fixed by the table (its first point
 // is the sum of earlier counts) and the result is the same for any thread count.
 //
-// Memory: the compressed bytes of one batch of chunks, one chunk of decoded records per
-// thread (50,000 x 34 B = 1.7 MB for format 3) and one decoder's models per thread, in
-// all about the 8 MiB a LAS read buffers (the batch gets what the threads leave, but
-// holds at least one chunk per thread).
+// Memory: the compressed bytes of one batch of chunks (~8 MiB at most, or one chunk)
+// and one chunk of decoded records per thread (50,000 x 34 B = 1.7 MB for format 3).
 // No copy of the decoded file is ever made.
 #include <cstdint>
 #include <functional>
