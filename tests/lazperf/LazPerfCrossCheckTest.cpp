@@ -70,7 +70,9 @@ TEST_P(LazPerfReadsLucentLaz, SynthesisedRecordsComeBackExactly) {
     // Two chunks of 50,000, the second short.
     const std::size_t count = kLazChunkPoints + 12345;
     const std::vector<std::uint8_t> records = test::SurveyRecords(format, extra, count, unsigned(format * 10 + extra), channels);
-    const fs::path laz = WorkDir() / ("survey" + std::to_string(format) + "_" + std::to_string(extra) + ".laz");
+    // One file per case: ctest runs the cases at once, in separate processes.
+    const fs::path laz = WorkDir() / ("survey" + std::to_string(format) + "_" + std::to_string(extra) +
+                                      (channels ? "_channels" : "") + ".laz");
     LasFileParts parts;
     parts.header = test::SurveyHeader(format, extra, count);
     auto writer = LasFileWriter::Create(laz, std::move(parts), true, {});
