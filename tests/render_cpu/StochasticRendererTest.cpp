@@ -37,6 +37,14 @@ ImageRGB Render(const PointCloud& cloud, FrameSettings f, int repeat, std::uint6
     return renderer.Render(f);
 }
 
+// Two coloured floors, one above the other, `perFloor` points each, normals of random sign.
+PointCloud TwoFloors(std::size_t perFloor) {
+    PointCloud cloud;
+    AddHorizontalRect(cloud, perFloor, -5, 5, -5, 5, 0.f, PackRgb(200, 100, 50), 1, true);
+    AddHorizontalRect(cloud, perFloor, -3, 3, -3, 3, 2.f, PackRgb(50, 100, 200), 2, true);
+    return cloud;
+}
+
 // Eq. 2 with a view-space light: the same plane seen from above and from below shades
 // the same, although half its normals point each way.
 TEST(StochasticRenderer, PlaneShadesTheSameFromEitherSideUnderAViewLight) {
@@ -111,9 +119,7 @@ TEST(StochasticRenderer, Fig8RoofVanishesWhenSeenFromBelow) {
 }
 
 TEST(StochasticRenderer, SameSeedSameImageForAnyThreadCount) {
-    PointCloud cloud;
-    AddHorizontalRect(cloud, 50000, -5, 5, -5, 5, 0.f, PackRgb(200, 100, 50), 1, true);
-    AddHorizontalRect(cloud, 50000, -3, 3, -3, 3, 2.f, PackRgb(50, 100, 200), 2, true);
+    const PointCloud cloud = TwoFloors(50000);
     FrameSettings f;
     f.camera = Perspective({4, -9, 7}, {0, 0, 1}, 120, 90);
     f.crossSection = DefaultCrossSection(f.camera, 1.7);  // fractional sizes: random k
@@ -208,9 +214,7 @@ TEST(StochasticRenderer, ProgressiveSubsetsAddUpToTheFullImage) {
 // same image, for points drawn in one subset each (natural density, where the automatic
 // choice is the layer rasterizer) and in several, in one call or in steps.
 TEST(StochasticRenderer, BothRasterizersGiveTheSameImage) {
-    PointCloud cloud;
-    AddHorizontalRect(cloud, 40000, -5, 5, -5, 5, 0.f, PackRgb(200, 100, 50), 1, true);
-    AddHorizontalRect(cloud, 40000, -3, 3, -3, 3, 2.f, PackRgb(50, 100, 200), 2, true);
+    const PointCloud cloud = TwoFloors(40000);
     FrameSettings f;
     f.camera = Perspective({4, -9, 7}, {0, 0, 1}, 130, 90);
     f.crossSection = DefaultCrossSection(f.camera, 1.7);

@@ -85,7 +85,7 @@ void StochasticRenderer::RenderSubsets(int first, int count, const ProgressFn& p
         const double drawsPerPoint = double(draws) / double(std::max<std::size_t>(buffer_.splats.size(), 1));
         const std::size_t pixels = std::size_t(settings_.Width()) * std::size_t(settings_.Height());
         const double frames = double(threads_) * double(LayerRasterizer::FrameBytes(pixels, constants.perPixelBackground));
-        const double records = 32.0 * double(std::min(draws, TiledRasterizer::kDefaultBatchDraws));
+        const double records = double(TiledRasterizer::kRecordBytes * std::min(draws, TiledRasterizer::kDefaultBatchDraws));
         byLayers = drawsPerPoint <= kLayersUpToDrawsPerPoint && last - first >= threads_ && frames <= 2 * records;
     }
     if (byLayers) layerRasterizer_.Draw(buffer_, constants, layers, threads_, sums_, stats_, layerDone, cancel);

@@ -99,8 +99,9 @@ struct RasterStats {
 class TiledRasterizer {
 public:
     // Layers are drawn in batches of about this many point draws, which bounds the binned
-    // records (32 bytes each) whatever the cloud size.
+    // records (kRecordBytes each) whatever the cloud size.
     static constexpr std::size_t kDefaultBatchDraws = std::size_t(16) << 20;
+    static constexpr std::size_t kRecordBytes = 32;  // per binned draw
     explicit TiledRasterizer(std::size_t batchDraws = kDefaultBatchDraws) : batchDraws_(batchDraws) {}
 
     // Draws `layers` and adds their images to `sums` (already Reset to the image size).
@@ -130,7 +131,7 @@ private:
         std::uint32_t drawKey;     // the splat's, for its size draws
         std::uint32_t weight;      // K in 16-bit units with a per-pixel background, else 0
     };
-    static_assert(sizeof(Record) == 32);
+    static_assert(sizeof(Record) == kRecordBytes);
     void DrawBatch(const spbr::SplatBuffer& buffer, const spbr::SplatConstants& c, std::span<const Layer> layers, int threads,
                    TiledSums& sums, RasterStats& stats, const std::function<void(double)>& tileDone,
                    const CancelToken* cancel);
