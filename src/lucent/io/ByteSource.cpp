@@ -50,16 +50,21 @@ ByteSource::~ByteSource() {
 }
 
 Result<std::span<const std::uint8_t>> ByteSource::View(std::uint64_t offset, std::size_t n, const std::string& name) {
+    return ViewInto(offset, n, buffer_, name);
+}
+
+Result<std::span<const std::uint8_t>> ByteSource::ViewInto(std::uint64_t offset, std::size_t n, std::vector<std::uint8_t>& scratch,
+                                                           const std::string& name) const {
     if (offset > size_ || n > size_ - offset)
         return Fail(name + ": " + std::to_string(n) + " bytes at offset " + std::to_string(offset) + " lie past the end (" +
                     std::to_string(size_) + " bytes)");
     if (fd_ < 0) return memory_.subspan(std::size_t(offset), n);
-    if (buffer_.size() < n) buffer_.resize(n);
-    const PositionalIo io = ReadFullyAt(fd_, reinterpret_cast<std::byte*>(buffer_.data()), n, offset);
+    if (scratch.size() < n) scratch.resize(n);
+    const PositionalIo io = ReadFullyAt(fd_, reinterpret_cast<std::byte*>(scratch.data()), n, offset);
     if (!io.Complete(n))
         return Fail(name + ": read failed at offset " + std::to_string(offset + io.done) + " (" +
                     (io.error ? std::strerror(io.error) : "file shrank while reading") + ")");
-    return std::span<const std::uint8_t>(buffer_.data(), n);
+    return std::span<const std::uint8_t>(scratch.data(), n);
 }
 
 }  // namespace lucent::io

@@ -4,7 +4,8 @@
 // block by block from here: on virtual machines where every page fault traps (as on
 // ours), pread into one reused buffer is ~5x faster than touching a fresh mapping.
 //
-// Not thread safe; a View stays valid until the next View call.
+// View is not thread safe (a view stays valid until the next View call); ViewInto is, as
+// each caller brings its own buffer.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -33,6 +34,10 @@ public:
     // Bytes [offset, offset + n), or an error naming the range when it lies past the end
     // or the read fails. `name` prefixes the message.
     Result<std::span<const std::uint8_t>> View(std::uint64_t offset, std::size_t n, const std::string& name);
+    // The same bytes, read into `scratch` (grown only when too small) when they come from a
+    // file; a memory source returns them in place. Safe to call from several threads.
+    Result<std::span<const std::uint8_t>> ViewInto(std::uint64_t offset, std::size_t n, std::vector<std::uint8_t>& scratch,
+                                                   const std::string& name) const;
 
 private:
     ByteSource() = default;

@@ -14,7 +14,15 @@ namespace {
 
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
-constexpr std::uint64_t kBatchBytes = std::uint64_t(8) << 20;
+// A batch is the chunks decoded between two calls of the batch hook: consecutive chunks
+// up to ~32 MiB of decoded records (at least one chunk), which bounds the buffer a caller
+// that collects whole batches needs.
+constexpr std::uint64_t kBatchRecordBytes = std::uint64_t(32) << 20;
+// Each thread's buffers are reserved once, up front, for the largest chunk (capped here;
+// a larger one grows them): buffers that grow step by step free mapped blocks, which makes
+// glibc raise its mmap threshold and keep later blocks on the heap, so the read's peak
+// memory would depend on the order of chunk sizes.
+constexpr std::uint64_t kReserveCap = std::uint64_t(8) << 20;
 
 std::string ChunkWhere(const std::string& name, std::size_t k, std::size_t chunks, std::uint64_t start) {
     return name + ": chunk " + Num(k) + " of " + Num(chunks) + " (from byte " + Num(start) + ")";
@@ -64,24 +72,36 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
     }
 
     std::vector<std::uint64_t> firstOf(chunks + 1, 0);
-    for (std::size_t k = 0; k < chunks; ++k) firstOf[k + 1] = firstOf[k] + table->counts[k];
+    std::uint64_t largestCount = 0, largestBytes = 0;
+    for (std::size_t k = 0; k < chunks; ++k) {
+        firstOf[k + 1] = firstOf[k] + table->counts[k];
+        largestCount = std::max(largestCount, table->counts[k]);
+        largestBytes = std::max(largestBytes, table->starts[k + 1] - table->starts[k]);
+    }
+    // Each thread reads its chunk's bytes itself (pread), so reading overlaps decoding and
+    // no batch of compressed bytes is held.
+    std::vector<std::vector<std::uint8_t>> compressed(buffers.size());
+    for (int t = 0; t < threads; ++t) {
+        compressed[std::size_t(t)].reserve(std::size_t(std::min(largestBytes, kReserveCap)));
+        buffers[std::size_t(t)].reserve(std::size_t(std::min(largestCount * data.recordLength, kReserveCap)));
+    }
     std::vector<std::optional<std::string>> errors(chunks);
     for (std::size_t begin = 0; begin < chunks;) {
-        // A batch: consecutive chunks up to ~8 MiB of compressed bytes (at least one).
         std::size_t end = begin + 1;
-        while (end < chunks && table->starts[end + 1] - table->starts[begin] <= kBatchBytes) ++end;
-        const std::uint64_t from = table->starts[begin];
+        while (end < chunks && (firstOf[end + 1] - firstOf[begin]) * data.recordLength <= kBatchRecordBytes) ++end;
         if (beforeBatch) beforeBatch(firstOf[end]);
-        auto bytes = source.View(from, std::size_t(table->starts[end] - from), name);
-        if (!bytes) return Fail(bytes.error());
-        const std::span<const std::uint8_t> batch = *bytes;
 #pragma omp parallel for schedule(dynamic, 1)
         for (std::int64_t kk = std::int64_t(begin); kk < std::int64_t(end); ++kk) {
             const auto k = std::size_t(kk);
             const int t = omp_get_thread_num();
-            const auto chunk = batch.subspan(std::size_t(table->starts[k] - from), std::size_t(table->starts[k + 1] - table->starts[k]));
+            const std::uint64_t start = table->starts[k], size = table->starts[k + 1] - start;
+            auto bytes = source.ViewInto(start, std::size_t(size), compressed[std::size_t(t)], name);
+            if (!bytes) {
+                errors[k] = bytes.error();
+                continue;
+            }
             auto& buffer = buffers[std::size_t(t)];
-            auto used = decoders[std::size_t(t)]->Decode(chunk, std::size_t(table->counts[k]), buffer);
+            auto used = decoders[std::size_t(t)]->Decode(*bytes, std::size_t(table->counts[k]), buffer);
             if (!used) {
                 errors[k] = used.error();
                 continue;
@@ -89,9 +109,9 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
             // Writers end each chunk where its decoder stops (LASzip checks the same): a
             // mismatch means a wrong point count (the header's, for fixed-size chunks) or
             // a corrupt chunk.
-            if (*used != chunk.size()) {
+            if (*used != size) {
                 errors[k] = "decoding its " + Num(table->counts[k]) + " points took " + Num(*used) +
-                            " bytes, the chunk table gives it " + Num(chunk.size()) + " (wrong point count or corrupt chunk)";
+                            " bytes, the chunk table gives it " + Num(size) + " (wrong point count or corrupt chunk)";
                 continue;
             }
             sink(firstOf[k], buffer.data(), std::size_t(table->counts[k]));

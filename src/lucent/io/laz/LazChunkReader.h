@@ -4,9 +4,10 @@
 // independent, so a chunk's rows in the output are fixed by the table (its first point
 // is the sum of earlier counts) and the result is the same for any thread count.
 //
-// Memory: the compressed bytes of one batch of chunks (~8 MiB at most, or one chunk)
-// and one chunk of decoded records per thread (50,000 x 34 B = 1.7 MB for format 3).
-// No copy of the decoded file is ever made.
+// Memory: per thread, one chunk's compressed bytes (read by that thread with pread) and
+// its decoded records (50,000 x 34 B = 1.7 MB for format 3), about 2.3 MB for format 3;
+// under the 8 MiB block a LAS read holds on two threads. No copy of the decoded file is
+// ever made.
 #include <cstdint>
 #include <functional>
 #include <string>
