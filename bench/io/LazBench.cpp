@@ -94,7 +94,7 @@ void BM_LazDecodeRecords(benchmark::State& state) {
     if (!layout) return state.SkipWithError(layout.error().c_str());
     for (auto _ : state) {
         ByteSource source = ByteSource::Memory(in.laz);
-        auto ok = laz::DecodeLazPoints(source, *layout, {}, "bench.laz", {},
+        auto ok = laz::DecodeLazPoints(source, *layout, {}, {}, "bench.laz", {},
                                        [](std::uint64_t, const std::uint8_t* r, std::size_t) { benchmark::DoNotOptimize(r); }, {}, {});
         if (!ok) return state.SkipWithError(ok.error().c_str());
     }

@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
         const auto t0 = Clock::now();
         const double c0 = CpuSeconds();
         auto ok = laz::DecodeLazPoints(
-            source, data, request, argv[1], [](std::uint64_t) {},
+            source, data, request, {}, argv[1], [](std::uint64_t, std::uint64_t) {},
             [&](std::uint64_t first, const std::uint8_t* rec, std::size_t count) {
                 std::memcpy(records.data() + first * stride, rec, count * stride);
             },

@@ -2,12 +2,14 @@
 // for column (positions, origin, colour, normals, attributes), for PLY, LAS and LAZ.
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "TestFiles.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/laz/LazChunkReader.h"
 
 namespace lucent::io {
 namespace {
@@ -83,6 +85,45 @@ TEST(StreamPointCloud, ARecordRangeIsThatPartOfTheWholeRead) {
             EXPECT_EQ(next, std::min(end, n)) << first << ".." << end;
         }
     }
+}
+
+// A rank's share of a LAZ file decodes only the chunks that hold its points: the sink
+// sees exactly those chunks, and a chunk before the range may even be corrupt.
+TEST(StreamPointCloud, ALazRecordRangeDecodesOnlyItsChunks) {
+    const fs::path path = test::TestDir() / "chunks.laz";
+    ASSERT_TRUE(WritePointCloud(ScanLikeCloud(600000), path, {}));  // 12 chunks of 50,000
+    const std::string file = test::ReadBytes(path);
+    std::vector<std::uint8_t> bytes(file.begin(), file.end());
+    auto layout = DecodeLazLayout(bytes, "chunks.laz");
+    ASSERT_TRUE(layout) << layout.error();
+    const auto decode = [&](laz::PointRange range, std::vector<std::uint64_t>& firsts, std::vector<std::uint64_t>& batches) {
+        ByteSource source = ByteSource::Memory(bytes);
+        std::mutex seen;
+        firsts.clear(), batches.clear();
+        return laz::DecodeLazPoints(
+            source, *layout, {}, range, "chunks.laz", [&](std::uint64_t first, std::uint64_t) { batches.push_back(first); },
+            [&](std::uint64_t first, const std::uint8_t*, std::size_t) {
+                const std::lock_guard lock(seen);
+                firsts.push_back(first);
+            },
+            {}, {});
+    };
+    std::vector<std::uint64_t> firsts, batches;
+    ASSERT_TRUE(decode({123457, 250000}, firsts, batches));
+    std::sort(firsts.begin(), firsts.end());
+    EXPECT_EQ(firsts, (std::vector<std::uint64_t>{100000, 150000, 200000}));
+    EXPECT_EQ(batches.front(), 100000u);
+    ASSERT_TRUE(decode({599999, 700000}, firsts, batches));
+    EXPECT_EQ(firsts, (std::vector<std::uint64_t>{550000}));
+    ASSERT_TRUE(decode({700000, 800000}, firsts, batches));  // past the end: nothing
+    EXPECT_TRUE(firsts.empty());
+
+    // Corrupt the first chunk's arithmetic-coded bytes: the whole read fails on it, the
+    // range after it does not touch it.
+    const std::size_t firstChunkAt = std::size_t(layout->pointDataOffset) + 8;
+    for (std::size_t i = 100; i < 400; ++i) bytes[firstChunkAt + i] ^= 0x5A;
+    EXPECT_FALSE(decode({}, firsts, batches));
+    EXPECT_TRUE(decode({300000, 400000}, firsts, batches));
 }
 
 TEST(StreamPointCloud, BlocksConcatenatedAreTheWholeRead) {

@@ -521,7 +521,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
         std::atomic<bool> sixteenBit{false};
         std::mutex eightBitMutex;
         std::vector<std::pair<std::uint64_t, std::size_t>> eightBitChunks;  // first row, count
-        auto grow = [&](std::uint64_t through) {
+        auto grow = [&](std::uint64_t, std::uint64_t through) {
             if (through <= cloud.Size()) return;
             cloud.Resize(std::size_t(std::min<std::uint64_t>(n, std::max<std::uint64_t>(through, 2 * std::uint64_t(cloud.Size())))));
             bound = Bind(cloud, plan);
@@ -539,7 +539,7 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
             }
             DecodeInto(plan, extra, shift, bound, records, std::size_t(first), count);
         };
-        LUCENT_TRY(laz::DecodeLazPoints(source, data, request, name, grow, sink, options.warn, options.progress));
+        LUCENT_TRY(laz::DecodeLazPoints(source, data, request, {}, name, grow, sink, options.warn, options.progress));
         if (sixteenBit) {
             rgbShift = 8;
             const auto chunks = std::int64_t(eightBitChunks.size());
@@ -602,25 +602,28 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
     }
     if (header.pointFormat >= 9 && options.warn)
         options.warn(name + ": point format " + Num(header.pointFormat) + ": waveform packets skipped (their descriptors are zero in the records)");
-    // Chunks decode concurrently into their place in one batch's buffer, which is handed
-    // on whole, in order, before the next batch starts.
+    // Chunks decode concurrently into their place in one batch's buffer, whose records in
+    // the range are handed on, in order, before the next batch starts. Chunks wholly
+    // outside the range are skipped where the chunk table allows.
     const laz::LazPointData data = LazLayout(header, *laszip, source.Size());
+    const laz::PointRange range{options.firstRecord, options.endRecord};
     std::vector<std::uint8_t> batch;
     std::uint64_t batchFirst = 0, batchEnd = 0;
     Result<void> status;
     auto flush = [&] {
-        if (status && batchEnd > batchFirst) status = consume(batch.data(), std::size_t(batchEnd - batchFirst));
+        const std::uint64_t from = std::max(batchFirst, range.first), to = std::min(batchEnd, range.end);
+        if (status && to > from) status = consume(batch.data() + (from - batchFirst) * stride, std::size_t(to - from));
     };
-    auto next = [&](std::uint64_t through) {
+    auto next = [&](std::uint64_t first, std::uint64_t end) {
         flush();
-        batchFirst = batchEnd;
-        batchEnd = through;
-        batch.resize(std::size_t(through - batchFirst) * stride);
+        batchFirst = first;
+        batchEnd = end;
+        batch.resize(std::size_t(end - first) * stride);
     };
     auto sink = [&](std::uint64_t first, const std::uint8_t* records, std::size_t count) {
         std::memcpy(batch.data() + (first - batchFirst) * stride, records, count * stride);
     };
-    LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, name, next, sink, options.warn, options.progress));
+    LUCENT_TRY(laz::DecodeLazPoints(source, data, {}, range, name, next, sink, options.warn, options.progress));
     flush();
     return status;
 }
@@ -656,9 +659,8 @@ Result<void> StreamBlocks(ByteSource& source, const std::string& name, const Rea
     PointCloud block;
     block.crs = plan.crs;
     AddColumns(block, plan, 1);  // the columns asked for (Resize keeps empty ones empty)
-    // StreamRecords starts an uncompressed file at the range; LAZ hands on every record,
-    // and only those in the range are decoded and visited.
-    std::uint64_t first = plan.header.compressed ? 0 : std::min(options.firstRecord, plan.header.pointCount);
+    // StreamRecords hands on the records of the range only, from its first.
+    std::uint64_t first = std::min(options.firstRecord, plan.header.pointCount);
     auto consume = [&](const std::uint8_t* all, std::size_t allCount) -> Result<void> {
         const std::uint64_t from = std::max(first, options.firstRecord);
         const std::uint64_t to = std::min(first + allCount, options.endRecord);

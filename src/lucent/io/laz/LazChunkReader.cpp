@@ -15,9 +15,9 @@ namespace {
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
 // A batch is the chunks decoded between two calls of the batch hook: consecutive chunks
-// up to ~32 MiB of decoded records (at least one chunk), which bounds the buffer a caller
+// up to ~16 MiB of decoded records (at least one chunk), which bounds the buffer a caller
 // that collects whole batches needs.
-constexpr std::uint64_t kBatchRecordBytes = std::uint64_t(32) << 20;
+constexpr std::uint64_t kBatchRecordBytes = std::uint64_t(16) << 20;
 // Each thread's buffers are reserved once, up front, for the largest chunk (capped here;
 // a larger one grows them): buffers that grow step by step free mapped blocks, which makes
 // glibc raise its mmap threshold and keep later blocks on the heap, so the read's peak
@@ -31,7 +31,7 @@ std::string ChunkWhere(const std::string& name, std::size_t k, std::size_t chunk
 }  // namespace
 
 Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const ChunkRequest& request,
-                             const std::string& name, const BatchHook& beforeBatch, const ChunkSink& sink,
+                             const PointRange& range, const std::string& name, const BatchHook& beforeBatch, const ChunkSink& sink,
                              const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
     auto table = ReadChunkTable(source, data.pointDataOffset, data.dataEnd, data.vlr, data.pointCount, name, warn);
     if (!table) return Fail(table.error());
@@ -56,7 +56,7 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
         std::uint64_t at = table->starts[0];
         for (std::size_t k = 0; k < chunks; ++k) {
             const std::uint64_t count = table->counts[k];
-            if (beforeBatch) beforeBatch(firstPoint + count);
+            if (beforeBatch) beforeBatch(firstPoint, firstPoint + count);
             const std::uint64_t window = std::min<std::uint64_t>(data.dataEnd - std::min(at, data.dataEnd),
                                                                  count * data.recordLength * 2 + (64u << 10));
             auto bytes = source.View(at, std::size_t(window), name);
@@ -85,11 +85,16 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
         compressed[std::size_t(t)].reserve(std::size_t(std::min(largestBytes, kReserveCap)));
         buffers[std::size_t(t)].reserve(std::size_t(std::min(largestCount * data.recordLength, kReserveCap)));
     }
+    // The chunks [firstChunk, endChunk) hold the wanted points.
+    const auto firstChunk = std::size_t(std::upper_bound(firstOf.begin(), firstOf.end(), range.first) - firstOf.begin()) - 1;
+    const auto endChunk = std::clamp(std::size_t(std::lower_bound(firstOf.begin(), firstOf.end(), range.end) - firstOf.begin()),
+                                     std::min(firstChunk, chunks), chunks);
+    const std::uint64_t wanted = std::max<std::uint64_t>(1, firstOf[endChunk] - firstOf[firstChunk]);
     std::vector<std::optional<std::string>> errors(chunks);
-    for (std::size_t begin = 0; begin < chunks;) {
+    for (std::size_t begin = firstChunk; begin < endChunk;) {
         std::size_t end = begin + 1;
-        while (end < chunks && (firstOf[end + 1] - firstOf[begin]) * data.recordLength <= kBatchRecordBytes) ++end;
-        if (beforeBatch) beforeBatch(firstOf[end]);
+        while (end < endChunk && (firstOf[end + 1] - firstOf[begin]) * data.recordLength <= kBatchRecordBytes) ++end;
+        if (beforeBatch) beforeBatch(firstOf[begin], firstOf[end]);
 #pragma omp parallel for schedule(dynamic, 1)
         for (std::int64_t kk = std::int64_t(begin); kk < std::int64_t(end); ++kk) {
             const auto k = std::size_t(kk);
@@ -118,7 +123,7 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
         }
         for (std::size_t k = begin; k < end; ++k)
             if (errors[k]) return Fail(ChunkWhere(name, k, chunks, table->starts[k]) + ": " + *errors[k]);
-        ReportProgress(progress, reading, double(firstOf[end]) / double(std::max<std::uint64_t>(1, data.pointCount)));
+        ReportProgress(progress, reading, double(firstOf[end] - firstOf[firstChunk]) / double(wanted));
         begin = end;
     }
     return {};

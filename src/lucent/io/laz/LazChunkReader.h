@@ -30,18 +30,25 @@ struct LazPointData {
     std::size_t recordLength = 0;
 };
 
+// The points [first, end) of the file that are wanted (an MPI rank's share). Chunks that
+// hold none of them are neither read nor decoded, where a chunk table says where each
+// starts; without one, every chunk is decoded and handed on.
+struct PointRange {
+    std::uint64_t first = 0, end = ~std::uint64_t(0);
+};
+
 // Called with `count` records of `recordLength` bytes, back to back, for the points
 // [firstPoint, firstPoint + count). Concurrent calls come from different threads for
 // different chunks, in no particular order.
-// `beforeBatch(pointsSoFar + batchPoints)` runs on the calling thread before each batch,
-// so the caller can grow its storage.
+// `beforeBatch(first, end)` runs on the calling thread before each batch of whole chunks,
+// which hold the points [first, end), so the caller can grow its storage.
 using ChunkSink = std::function<void(std::uint64_t firstPoint, const std::uint8_t* records, std::size_t count)>;
-using BatchHook = std::function<void(std::uint64_t pointsThroughBatch)>;
+using BatchHook = std::function<void(std::uint64_t firstPoint, std::uint64_t endPoint)>;
 
 // Reads the chunk table and decodes every chunk. Errors name the file and the chunk:
 // "site.laz: chunk 3 of 20 (from byte 5120400): truncated after 4096 of 50000 points".
 Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const ChunkRequest& request,
-                             const std::string& name, const BatchHook& beforeBatch, const ChunkSink& sink,
+                             const PointRange& range, const std::string& name, const BatchHook& beforeBatch, const ChunkSink& sink,
                              const std::function<void(std::string_view)>& warn, const ProgressFn& progress);
 
 }  // namespace lucent::io::laz
