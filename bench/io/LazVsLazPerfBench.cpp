@@ -91,12 +91,14 @@ int main(int argc, char** argv) {
         ByteSource source = ByteSource::Memory(laz->bytes);
         const auto t0 = Clock::now();
         const double c0 = CpuSeconds();
+        // Batches as large as the read into columns takes (the records go straight to
+        // their place, so none is kept per batch).
         auto ok = laz::DecodeLazPoints(
             source, data, request, {}, argv[1], [](std::uint64_t, std::uint64_t) {},
             [&](std::uint64_t first, const std::uint8_t* rec, std::size_t count) {
                 std::memcpy(records.data() + first * stride, rec, count * stride);
             },
-            {}, {});
+            {}, {}, std::uint64_t(256) << 20);
         seconds.push_back(Since(t0));
         cpu.push_back(CpuSeconds() - c0);
         if (!ok) {

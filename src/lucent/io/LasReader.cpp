@@ -539,7 +539,9 @@ Result<PointCloud> Decode(ByteSource& source, const std::string& name, const Rea
             }
             DecodeInto(plan, extra, shift, bound, records, std::size_t(first), count);
         };
-        LUCENT_TRY(laz::DecodeLazPoints(source, data, request, {}, name, grow, sink, options.warn, options.progress));
+        // Large batches: the threads meet only at their ends, and nothing is kept per batch.
+        constexpr std::uint64_t kBatchRecordBytes = std::uint64_t(256) << 20;
+        LUCENT_TRY(laz::DecodeLazPoints(source, data, request, {}, name, grow, sink, options.warn, options.progress, kBatchRecordBytes));
         if (sixteenBit) {
             rgbShift = 8;
             const auto chunks = std::int64_t(eightBitChunks.size());

@@ -14,10 +14,6 @@ namespace {
 
 std::string Num(std::uint64_t v) { return std::to_string(v); }
 
-// A batch is the chunks decoded between two calls of the batch hook: consecutive chunks
-// up to ~16 MiB of decoded records (at least one chunk), which bounds the buffer a caller
-// that collects whole batches needs.
-constexpr std::uint64_t kBatchRecordBytes = std::uint64_t(16) << 20;
 // Each thread's buffers are reserved once, up front, for the largest chunk (capped here;
 // a larger one grows them): buffers that grow step by step free mapped blocks, which makes
 // glibc raise its mmap threshold and keep later blocks on the heap, so the read's peak
@@ -32,7 +28,8 @@ std::string ChunkWhere(const std::string& name, std::size_t k, std::size_t chunk
 
 Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const ChunkRequest& request,
                              const PointRange& range, const std::string& name, const BatchHook& beforeBatch, const ChunkSink& sink,
-                             const std::function<void(std::string_view)>& warn, const ProgressFn& progress) {
+                             const std::function<void(std::string_view)>& warn, const ProgressFn& progress,
+                             std::uint64_t batchRecordBytes) {
     auto table = ReadChunkTable(source, data.pointDataOffset, data.dataEnd, data.vlr, data.pointCount, name, warn);
     if (!table) return Fail(table.error());
     const std::size_t chunks = table->Chunks();
@@ -93,7 +90,7 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
     std::vector<std::optional<std::string>> errors(chunks);
     for (std::size_t begin = firstChunk; begin < endChunk;) {
         std::size_t end = begin + 1;
-        while (end < endChunk && (firstOf[end + 1] - firstOf[begin]) * data.recordLength <= kBatchRecordBytes) ++end;
+        while (end < endChunk && (firstOf[end + 1] - firstOf[begin]) * data.recordLength <= batchRecordBytes) ++end;
         if (beforeBatch) beforeBatch(firstOf[begin], firstOf[end]);
 #pragma omp parallel for schedule(dynamic, 1)
         for (std::int64_t kk = std::int64_t(begin); kk < std::int64_t(end); ++kk) {

@@ -47,8 +47,13 @@ using BatchHook = std::function<void(std::uint64_t firstPoint, std::uint64_t end
 
 // Reads the chunk table and decodes every chunk. Errors name the file and the chunk:
 // "site.laz: chunk 3 of 20 (from byte 5120400): truncated after 4096 of 50000 points".
+// A batch holds whole chunks up to `batchRecordBytes` of decoded records (at least one
+// chunk); the threads wait for each other at its end, so a caller that keeps no batch
+// buffer (the hook only grows storage) asks for large ones.
+constexpr std::uint64_t kDefaultBatchRecordBytes = std::uint64_t(16) << 20;
 Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const ChunkRequest& request,
                              const PointRange& range, const std::string& name, const BatchHook& beforeBatch, const ChunkSink& sink,
-                             const std::function<void(std::string_view)>& warn, const ProgressFn& progress);
+                             const std::function<void(std::string_view)>& warn, const ProgressFn& progress,
+                             std::uint64_t batchRecordBytes = kDefaultBatchRecordBytes);
 
 }  // namespace lucent::io::laz
