@@ -2,12 +2,15 @@
 // for column (positions, origin, colour, normals, attributes), for PLY, LAS and LAZ.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "TestFiles.h"
+#include "lucent/io/LasFormat.h"
+#include "lucent/io/LasReader.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/laz/LazChunkReader.h"
 
@@ -124,6 +127,62 @@ TEST(StreamPointCloud, ALazRecordRangeDecodesOnlyItsChunks) {
     for (std::size_t i = 100; i < 400; ++i) bytes[firstChunkAt + i] ^= 0x5A;
     EXPECT_FALSE(decode({}, firsts, batches));
     EXPECT_TRUE(decode({300000, 400000}, firsts, batches));
+}
+
+// The colour depth is the whole file's: a range whose colours all fit in 8 bits still
+// reads them as 16-bit when a value elsewhere does not. LasColourIsSixteenBit answers for
+// a range (ranks OR their answers), and a stream told the depth does not scan for it.
+TEST(StreamPointCloud, TheColourDepthIsScannedOnceAndCanBeGiven) {
+    const fs::path dir = test::TestDir();
+    PointCloud cloud = ScanLikeCloud(600000);
+    for (std::size_t i = 0; i < 400000; ++i) cloud.rgba[i] = PackRgb(0, 0, 0);  // 0 in 16 bits too
+    for (const char* name : {"depth.las", "depth.laz"}) {
+        SCOPED_TRACE(name);
+        const fs::path path = dir / name;
+        ASSERT_TRUE(WritePointCloud(cloud, path, {}));
+        const auto depthOf = [&](std::uint64_t first, std::uint64_t end) {
+            ReadOptions options;
+            options.firstRecord = first, options.endRecord = end;
+            auto sixteen = LasColourIsSixteenBit(path, options);
+            EXPECT_TRUE(sixteen) << sixteen.error();
+            return sixteen && *sixteen;
+        };
+        EXPECT_FALSE(depthOf(0, 300000));
+        EXPECT_TRUE(depthOf(0, 600000));
+        EXPECT_TRUE(depthOf(450000, 600000));
+        EXPECT_FALSE(depthOf(100000, 400000));
+
+        const auto colours = [&](std::optional<bool> sixteen) {
+            ReadOptions options;
+            options.firstRecord = 390000, options.endRecord = 410000;
+            options.sixteenBitColour = sixteen;
+            std::vector<std::uint32_t> rgba;
+            auto streamed = StreamPointCloud(path, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+                rgba.insert(rgba.end(), block.rgba.begin(), block.rgba.end());
+                return {};
+            });
+            EXPECT_TRUE(streamed) << streamed.error();
+            return rgba;
+        };
+        const std::vector<std::uint32_t> scanned = colours(std::nullopt);
+        ASSERT_EQ(scanned.size(), 20000u);
+        EXPECT_EQ(scanned.back(), cloud.rgba[409999]);
+        EXPECT_EQ(colours(true), scanned);
+        if (fs::path(name).extension() != ".las") continue;
+        // Told 8-bit, a stream reads the file so: a red of 0x1234 is then not 0x12.
+        {
+            auto header = ReadLasHeader(path);
+            ASSERT_TRUE(header) << header.error();
+            const int redAt = LasLayout::For(header->pointFormat).rgb;
+            ASSERT_GE(redAt, 0);
+            std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+            f.seekp(std::streamoff(header->pointDataOffset + 405000ull * header->recordLength + std::uint64_t(redAt)));
+            const char red[2] = {0x34, 0x12};
+            f.write(red, 2);
+        }
+        EXPECT_EQ(Red(colours(true)[15000]), 0x12);
+        EXPECT_NE(Red(colours(false)[15000]), 0x12);
+    }
 }
 
 TEST(StreamPointCloud, BlocksConcatenatedAreTheWholeRead) {

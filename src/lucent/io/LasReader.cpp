@@ -630,6 +630,25 @@ Result<void> StreamRecords(ByteSource& source, const std::string& name, const Re
     return status;
 }
 
+// Whether a colour value of the records in `range`'s record range exceeds 255; stops at
+// the first that does.
+Result<bool> ScanColourDepth(ByteSource& source, const std::string& name, const RecordPlan& plan, const ReadOptions& range) {
+    if (plan.layout.rgb < 0) return false;
+    bool sixteen = false;
+    auto scan = [&](const std::uint8_t* records, std::size_t count) -> Result<void> {
+        if (UsesSixteenBitColour(records, plan.header.recordLength, count, plan.layout.rgb)) {
+            sixteen = true;
+            return Fail("found");  // stops the scan
+        }
+        return {};
+    };
+    ReadOptions quiet;
+    quiet.firstRecord = range.firstRecord, quiet.endRecord = range.endRecord;
+    const auto scanned = StreamRecords(source, name, scan, quiet);
+    if (!scanned && !sixteen) return Fail(scanned.error());
+    return sixteen;
+}
+
 // The points in blocks, each decoded into a cloud of its own (the whole read's columns,
 // origin and CRS), in file order.
 Result<void> StreamBlocks(ByteSource& source, const std::string& name, const ReadOptions& options,
@@ -644,15 +663,14 @@ Result<void> StreamBlocks(ByteSource& source, const std::string& name, const Rea
     int rgbShift = 0;
     if (plan.Colour()) {
         bool sixteen = false;
-        auto scan = [&](const std::uint8_t* records, std::size_t count) -> Result<void> {
-            if (UsesSixteenBitColour(records, stride, count, layout.rgb)) {
-                sixteen = true;
-                return Fail("found");  // stops the scan
-            }
-            return {};
-        };
-        const auto scanned = StreamRecords(source, name, scan, {});
-        if (!scanned && !sixteen) return scanned;
+        if (options.sixteenBitColour) {
+            sixteen = *options.sixteenBitColour;
+        } else {
+            ReadOptions whole;
+            auto scanned = ScanColourDepth(source, name, plan, whole);
+            if (!scanned) return Fail(scanned.error());
+            sixteen = *scanned;
+        }
         rgbShift = sixteen ? 8 : 0;
         if (!sixteen && plan.header.pointCount > 0 && options.warn)
             options.warn(name + ": colour values are all below 256; read as 8-bit");
@@ -770,6 +788,16 @@ Result<void> StreamLas(const std::filesystem::path& path, const ReadOptions& opt
     auto source = ByteSource::File(path);
     if (!source) return Fail(source.error());
     return StreamBlocks(*source, path.string(), options, visit);
+}
+
+Result<bool> LasColourIsSixteenBit(const std::filesystem::path& path, const ReadOptions& options) {
+    auto source = ByteSource::File(path);
+    if (!source) return Fail(source.error());
+    ReadOptions plain;  // every column, so the plan keeps the colour
+    plain.warn = options.warn;
+    auto planned = PlanRecords(*source, path.string(), plain);
+    if (!planned) return Fail(planned.error());
+    return ScanColourDepth(*source, path.string(), *planned, options);
 }
 
 Result<PointCloud> ReadLas(const std::filesystem::path& path, const ReadOptions& options) {

@@ -62,6 +62,10 @@ Result<LasHeader> ReadLasHeader(const std::filesystem::path& path);
 // depth is settled for the whole file first (a scan that stops at the first value above
 // 255), so blocks carry the colours ReadLas gives.
 Result<void> StreamLas(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit);
+// Whether any colour value among the records [options.firstRecord, options.endRecord)
+// exceeds 255 (the scan stops at the first that does); false for a file without colour.
+// The file's depth is the OR over ranges that cover it, e.g. over MPI ranks' shares.
+Result<bool> LasColourIsSixteenBit(const std::filesystem::path& path, const ReadOptions& options);
 
 // The point records of a LAS or LAZ file as stored (LAZ decompressed), in file order, in
 // blocks of a few MiB: `consume(records, count)` gets `count` records of the header's

@@ -4,6 +4,7 @@
 // Stable API: ReadPointCloud(s), WritePointCloud and their options.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -24,8 +25,12 @@ struct ReadOptions {
     PointFields fields;
     // StreamPointCloud: only the records [firstRecord, endRecord) of the file (an MPI
     // rank's share), with the origin, CRS and colour depth of the whole file. Binary PLY
-    // and LAS skip to them; LAZ decodes its chunks before them and visits the range only.
+    // and LAS skip to them; LAZ decodes only the chunks that hold them.
     std::uint64_t firstRecord = 0, endRecord = ~std::uint64_t(0);
+    // StreamPointCloud of LAS/LAZ: the file's colour depth (16-bit: some value above 255),
+    // where an earlier pass settled it (LasColourIsSixteenBit); unset, each stream scans
+    // the file for it first, which for an 8-bit file is a whole extra read.
+    std::optional<bool> sixteenBitColour;
 };
 
 struct WriteOptions {
