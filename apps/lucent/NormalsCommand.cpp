@@ -85,7 +85,10 @@ int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, c
                pipelines::FormatBytes(done->peakAnonymousBytes));
     fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
                s.zeroNormals, done->droppedPoints);
-    fmt::print("time: total {:.2f} s\n", SecondsSince(start));
+    fmt::print("time: count, samples and radius {:.2f} s, slabs loaded {:.2f} s, estimated {:.2f} s, write {:.2f} s, "
+               "total {:.2f} s\n",
+               done->samplingSeconds, done->loadingSeconds, done->estimatingSeconds, done->writingSeconds,
+               SecondsSince(start));
     return 0;
 }
 

@@ -1,6 +1,7 @@
 #include "lucent/pipelines/OutOfCoreNormals.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -48,6 +49,9 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     if (const std::string scope = OutOfScope({&input, 1}, output, options); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     const int threads = options.threads;
+    using Clock = std::chrono::steady_clock;
+    const auto secondsSince = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+    auto stageStart = Clock::now();
     // The output: the input's records, about, plus 12 or 16 bytes a point.
     std::error_code sizeError;
     const std::uint64_t inputBytes = std::filesystem::file_size(input, sizeError);
@@ -80,6 +84,7 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     if (!(radius > 0)) return Fail(input.string() + ": out of core: no radius to estimate normals with");
     result.normals.radius = radius;
     result.normals.cellSize = cellSize;
+    result.samplingSeconds = secondsSince(stageStart);
 
     const std::uint64_t reserved = PerPointBytes(options) * c.points + kOutOfCoreFixedBytes;
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
@@ -96,9 +101,13 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     std::vector<float> curvature(options.curvature ? std::size_t(c.points) : 0);
     for (const auto& [c0, c1] : *slabs) {
         ++result.slabs;
-        auto slab = LoadSlab(in, slabGrid, c0 - halo, c1 + halo, fmt::format("out of core: normals, slab {}", result.slabs));
+        stageStart = Clock::now();
+        auto slab = LoadSlab(in, slabGrid, c0 - halo, c1 + halo, fmt::format("out of core: normals, slab {}", result.slabs),
+                             slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo));
         if (!slab) return Fail(slab.error());
+        result.loadingSeconds += secondsSince(stageStart);
         if (slab->points.Empty()) continue;
+        stageStart = Clock::now();
         index::NormalOptions o = options;
         o.radius = radius, o.cellSize = cellSize, o.gridFrame = &c.bounds;
         auto estimated = index::EstimateNormals(slab->points, o, {});
@@ -114,7 +123,9 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
             if (curv) curvature[id] = curv[i];
             result.normals.zeroNormals += p.nx[i] == 0.f && p.ny[i] == 0.f && p.nz[i] == 0.f;
         }
+        result.estimatingSeconds += secondsSince(stageStart);
     }
+    stageStart = Clock::now();
 
     // The input once more, written with its normals, in its order.
     std::optional<io::PlyStreamWriter> writer;
@@ -140,6 +151,7 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
                           return writer->Append(out);
                       }));
     LUCENT_TRY(writer->Commit());
+    result.writingSeconds = secondsSince(stageStart);
     result.passes = in.Count();
     result.peakAnonymousBytes = in.PeakAnonymous();
     return result;

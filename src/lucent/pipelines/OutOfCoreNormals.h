@@ -34,6 +34,9 @@ struct OutOfCoreNormalsSummary {
     std::size_t droppedPoints = 0;  // with non-finite coordinates
     int slabs = 0, passes = 0;
     std::uint64_t peakAnonymousBytes = 0;
+    // Wall seconds of the stages: the count, samples and default radius; the slabs'
+    // loading and their estimates; the pass that writes the output.
+    double samplingSeconds = 0, loadingSeconds = 0, estimatingSeconds = 0, writingSeconds = 0;
 };
 
 Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::path& input,

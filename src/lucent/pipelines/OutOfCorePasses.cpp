@@ -1,6 +1,7 @@
 #include "lucent/pipelines/OutOfCorePasses.h"
 
 #include <algorithm>
+#include <bit>
 #include <numeric>
 
 #include <fmt/core.h>
@@ -362,6 +363,36 @@ SlabGrid::SlabGrid(const Bounds& bounds, int axis, double cellSize)
     : axis_(axis), lo_(double(bounds.min[axis])), cellSize_(cellSize), inv_(1.0 / cellSize),
       cells_(std::int64_t(std::floor((double(bounds.max[axis]) - double(bounds.min[axis])) * (1.0 / cellSize))) + 1) {}
 
+namespace {
+// Floats as unsigned keys in the same order (negative ones reversed below the positive).
+std::uint32_t OrderedKey(float f) {
+    const auto u = std::bit_cast<std::uint32_t>(f);
+    return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+float FromOrderedKey(std::uint32_t k) { return std::bit_cast<float>((k & 0x80000000u) ? (k & 0x7fffffffu) : ~k); }
+}  // namespace
+
+std::pair<float, float> SlabGrid::CoordinatesOf(std::int64_t c0, std::int64_t c1) const {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    // CellOf with its clamp taken before the cast, so no float overflows the integer.
+    const auto cellOf = [&](float v) {
+        return std::int64_t(std::floor(std::clamp((double(v) - lo_) * inv_, 0.0, double(cells_ - 1))));
+    };
+    // The least finite float whose cell is at least c (all of them where c <= 0; none,
+    // +inf, where c >= cells).
+    const auto firstAtLeast = [&](std::int64_t c) {
+        if (c <= 0) return -kInf;
+        if (c >= cells_) return kInf;
+        std::uint32_t below = OrderedKey(-std::numeric_limits<float>::max()), atLeast = OrderedKey(std::numeric_limits<float>::max());
+        while (atLeast - below > 1) {  // cellOf(below) < c <= cellOf(atLeast)
+            const std::uint32_t mid = below + (atLeast - below) / 2;
+            (cellOf(FromOrderedKey(mid)) >= c ? atLeast : below) = mid;
+        }
+        return FromOrderedKey(atLeast);
+    };
+    return {firstAtLeast(c0), firstAtLeast(c1)};
+}
+
 std::uint64_t SlabGrid::PointsIn(const std::vector<std::uint64_t>& histogram, const Bounds& bounds, std::int64_t c0,
                                  std::int64_t c1) const {
     c0 = std::max<std::int64_t>(c0, 0), c1 = std::min(c1, cells_);
@@ -392,17 +423,48 @@ Result<std::vector<std::pair<std::int64_t, std::int64_t>>> SlabGrid::Plan(const 
     return slabs;
 }
 
-Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, std::int64_t h1, const std::string& stage) {
+Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, std::int64_t h1, const std::string& stage,
+                      std::uint64_t expected) {
     Slab slab;
-    LUCENT_TRY(in.RunPositions(stage, [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
-        if (slab.points.Empty()) slab.points.origin = b.origin;
-        const std::vector<float>& along = grid.Axis() == 0 ? b.x : grid.Axis() == 1 ? b.y : b.z;
-        for (std::size_t i = 0; i < b.Size(); ++i) {
-            const std::int64_t k = grid.CellOf(along[i]);
-            if (k < h0 || k >= h1) continue;
-            slab.points.x.push_back(b.x[i]), slab.points.y.push_back(b.y[i]), slab.points.z.push_back(b.z[i]);
-            slab.ids.push_back(firstId + i);
+    PointCloud& p = slab.points;
+    p.x.reserve(std::size_t(expected)), p.y.reserve(std::size_t(expected)), p.z.reserve(std::size_t(expected));
+    slab.ids.reserve(std::size_t(expected));
+    const auto [low, high] = grid.CoordinatesOf(h0, h1);
+    // A block's points in the slab, compacted without a branch (each written, kept where
+    // in) into scratch columns small enough to stay in cache, then appended: position i
+    // of the block is at x[i * step].
+    constexpr std::size_t kChunk = 4096;
+    std::array<float, kChunk> sx, sy, sz;
+    std::array<std::uint64_t, kChunk> sid;
+    const auto takeBlock = [&](const float* x, const float* y, const float* z, std::size_t step, std::size_t n,
+                               std::uint64_t firstId) {
+        const float* along = grid.Axis() == 0 ? x : grid.Axis() == 1 ? y : z;
+        for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
+            const std::size_t c1 = std::min(n, c0 + kChunk);
+            std::size_t kept = 0;
+            for (std::size_t i = c0; i < c1; ++i) {
+                sx[kept] = x[i * step], sy[kept] = y[i * step], sz[kept] = z[i * step], sid[kept] = firstId + i;
+                const float v = along[i * step];
+                kept += (v >= low) & (v < high);
+            }
+            p.x.insert(p.x.end(), sx.begin(), sx.begin() + std::ptrdiff_t(kept));
+            p.y.insert(p.y.end(), sy.begin(), sy.begin() + std::ptrdiff_t(kept));
+            p.z.insert(p.z.end(), sz.begin(), sz.begin() + std::ptrdiff_t(kept));
+            slab.ids.insert(slab.ids.end(), sid.begin(), sid.begin() + std::ptrdiff_t(kept));
         }
+    };
+    if (in.PositionsKept()) {  // straight from the file's interleaved positions
+        LUCENT_TRY(in.RunInterleaved(stage, [&](std::span<const float> xyz, std::uint64_t firstId,
+                                                const Eigen::Vector3d& origin) -> Result<void> {
+            if (p.Empty()) p.origin = origin;
+            takeBlock(xyz.data(), xyz.data() + 1, xyz.data() + 2, 3, xyz.size() / 3, firstId);
+            return {};
+        }));
+        return slab;
+    }
+    LUCENT_TRY(in.Run(stage, [&](const PointCloud& b, std::uint64_t firstId) -> Result<void> {
+        if (p.Empty()) p.origin = b.origin;
+        takeBlock(b.x.data(), b.y.data(), b.z.data(), 1, b.Size(), firstId);
         return {};
     }));
     return slab;

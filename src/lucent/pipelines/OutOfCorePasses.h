@@ -100,6 +100,25 @@ public:
         }
         return Passed(stage, started);
     }
+    // A pass over the kept positions as the file holds them, without the copy into
+    // columns: visit(xyz, firstId, origin), xyz interleaved (x, y, z offsets from origin).
+    // Only after a Run that kept them (PositionsKept()).
+    template <class F>
+    Result<void> RunInterleaved(const std::string& stage, F&& visit) {
+        const auto started = std::chrono::steady_clock::now();
+        constexpr std::uint64_t kPoints = std::uint64_t(1) << 20;
+        std::vector<float> xyz;
+        for (std::uint64_t first = 0; first < positions_.Points();) {
+            if (IsCancelled(job_.cancel)) return Fail("cancelled");
+            xyz.resize(std::size_t(3 * std::min(kPoints, positions_.Points() - first)));
+            LUCENT_TRY(positions_.ReadInterleaved(first, xyz));
+            LUCENT_TRY(visit(std::span<const float>(xyz), first, positions_.Origin()));
+            first += xyz.size() / 3;
+            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
+            ReportProgress(job_.progress, stage, double(first) / double(positions_.Points()));
+        }
+        return Passed(stage, started);
+    }
     // The next Run also writes the finite points' positions (12 bytes each) to a nameless
     // temporary file in `folder`, for the RunPositions after it: reading them back costs
     // a fraction of parsing the input again. DropPositions gives the disk space back.
@@ -211,6 +230,10 @@ public:
     int Axis() const { return axis_; }
     // Where cell k starts along the axis.
     double Edge(std::int64_t k) const { return lo_ + double(k) * cellSize_; }
+    // The coordinates along the axis whose cells lie in [c0, c1): every finite v with
+    // first <= v < second (CellOf is monotone, so they are an interval; found by bisecting
+    // the floats), for a test without the division and floor.
+    std::pair<float, float> CoordinatesOf(std::int64_t c0, std::int64_t c1) const;
     // At most how many points cells [c0, c1) hold, by the histogram (clamped to the grid).
     std::uint64_t PointsIn(const std::vector<std::uint64_t>& histogram, const Bounds& bounds, std::int64_t c0,
                            std::int64_t c1) const;
@@ -233,7 +256,9 @@ struct Slab {
     PointCloud points;  // positions only
     std::vector<std::uint64_t> ids;
 };
-Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, std::int64_t h1, const std::string& stage);
+// `expected`: about how many it holds (the histogram's bound), reserved up front.
+Result<Slab> LoadSlab(InputPasses& in, const SlabGrid& grid, std::int64_t h0, std::int64_t h1, const std::string& stage,
+                      std::uint64_t expected = 0);
 
 // Pass 2 (wantSurface: the surface sample too, for up and orientations).
 Result<Samples> DrawSamples(InputPasses& in, const CloudSummary& c, bool wantSurface);
