@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 #include <numeric>
 
 #include <fmt/core.h>
@@ -158,6 +159,7 @@ private:
 Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_clock::time_point started) {
     ++passes_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (std::getenv("LUCENT_DEBUG_PASSES")) fmt::print(stderr, "\npass {}: {:.2f} s\n", stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     lastDropped_ = dropped_, dropped_ = 0;
     ReportProgress(job_.progress, stage, 1.0);
     return {};
@@ -374,10 +376,6 @@ float FromOrderedKey(std::uint32_t k) { return std::bit_cast<float>((k & 0x80000
 
 std::pair<float, float> SlabGrid::CoordinatesOf(std::int64_t c0, std::int64_t c1) const {
     constexpr float kInf = std::numeric_limits<float>::infinity();
-    // CellOf with its clamp taken before the cast, so no float overflows the integer.
-    const auto cellOf = [&](float v) {
-        return std::int64_t(std::floor(std::clamp((double(v) - lo_) * inv_, 0.0, double(cells_ - 1))));
-    };
     // The least finite float whose cell is at least c (all of them where c <= 0; none,
     // +inf, where c >= cells).
     const auto firstAtLeast = [&](std::int64_t c) {
@@ -386,7 +384,7 @@ std::pair<float, float> SlabGrid::CoordinatesOf(std::int64_t c0, std::int64_t c1
         std::uint32_t below = OrderedKey(-std::numeric_limits<float>::max()), atLeast = OrderedKey(std::numeric_limits<float>::max());
         while (atLeast - below > 1) {  // cellOf(below) < c <= cellOf(atLeast)
             const std::uint32_t mid = below + (atLeast - below) / 2;
-            (cellOf(FromOrderedKey(mid)) >= c ? atLeast : below) = mid;
+            (CellOf(FromOrderedKey(mid)) >= c ? atLeast : below) = mid;
         }
         return FromOrderedKey(atLeast);
     };

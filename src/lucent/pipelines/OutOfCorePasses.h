@@ -224,8 +224,8 @@ class SlabGrid {
 public:
     SlabGrid(const Bounds& bounds, int axis, double cellSize);
     std::int64_t Cells() const { return cells_; }
-    std::int64_t CellOf(float v) const {
-        return std::clamp<std::int64_t>(std::int64_t(std::floor((double(v) - lo_) * inv_)), 0, cells_ - 1);
+    std::int64_t CellOf(float v) const {  // clamped before the cast, so no coordinate overflows it
+        return std::int64_t(std::floor(std::clamp((double(v) - lo_) * inv_, 0.0, double(cells_ - 1))));
     }
     int Axis() const { return axis_; }
     // Where cell k starts along the axis.

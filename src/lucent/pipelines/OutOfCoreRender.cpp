@@ -250,7 +250,8 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                 for (bool settled = false; !settled;) {
                     ++tilePasses;
                     const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
-                    auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles));
+                    auto slab = LoadSlab(in, slabGrid, h0, h1, fmt::format("out of core: density, tile {}", tiles),
+                                         slabGrid.PointsIn(samples->histogram, c.bounds, h0, h1));
                     if (!slab) return Fail(slab.error());
                     const PointCloud& tile = slab->points;
                     const std::vector<std::uint64_t>& ids = slab->ids;
