@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdlib>
 #include <numeric>
 
 #include <fmt/core.h>
@@ -159,7 +158,6 @@ private:
 Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_clock::time_point started) {
     ++passes_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (std::getenv("LUCENT_DEBUG_PASSES")) fmt::print(stderr, "\npass {}: {:.2f} s\n", stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     lastDropped_ = dropped_, dropped_ = 0;
     ReportProgress(job_.progress, stage, 1.0);
     return {};
