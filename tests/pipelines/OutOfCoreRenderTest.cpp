@@ -4,6 +4,7 @@
 // groups read the spill or parse the input again (no temporary folder).
 #include "lucent/pipelines/SplatSpill.h"
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -254,6 +255,47 @@ TEST(OutOfCoreRender, PointsLeftOutAsNotFiniteGiveTheInCoreImageToo) {
     EXPECT_EQ(outOfCore->report.points, inCore->report.points);
     EXPECT_LT(outOfCore->report.points, cloud.Size());
     EXPECT_TRUE(SameBits(inCore->image, outOfCore->image));
+    std::filesystem::remove(path);
+}
+
+TEST(OutOfCoreRender, TilesAfterOneThatNeededAWiderHaloStartWithIt) {
+    // A building with a sparse scatter of points through its whole length: the sparse
+    // cells' 16 nearest reach past a one-cell halo in every tile. Once the first tile has
+    // grown its halo, the tiles left are planned again with it: one pass more than the
+    // tiles, where each tile used to need two. The image stays the in-core one.
+    PointCloud cloud = Building(150000);
+    const Bounds b = ComputeBounds(cloud);
+    const std::size_t sparse = 3000, dense = cloud.Size();
+    cloud.Resize(dense + sparse);
+    for (std::size_t i = 0; i < sparse; ++i) {
+        const auto at = [&](int axis, int salt) {
+            const double u = double(HashIndex(std::uint64_t(salt), i) % 1000000) / 1e6;
+            return float(b.min[axis] + u * (b.max[axis] - b.min[axis]));
+        };
+        cloud.x[dense + i] = at(0, 21), cloud.y[dense + i] = at(1, 22), cloud.z[dense + i] = at(2, 23);
+        cloud.nx[dense + i] = 0, cloud.ny[dense + i] = 0, cloud.nz[dense + i] = 1;
+    }
+    const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_sparse_halo.ply";
+    ASSERT_TRUE(io::WritePly(cloud, path).has_value());
+    const RenderRequest r = SmallRequest();
+    auto inCore = InCoreRenderOf(path, r);
+    ASSERT_TRUE(inCore.has_value()) << inCore.error();
+    const std::filesystem::path input[1] = {path};
+    auto plan = PlanRenderMemory(input, r, std::uint64_t(38) << 20, true);
+    ASSERT_TRUE(plan.has_value()) << plan.error();
+    plan->tempFolder = ::testing::TempDir();
+    std::string notes;
+    JobControl job;
+    job.note = [&](std::string_view note) { notes += std::string(note) + "\n"; };
+    auto outOfCore = RenderOutOfCore(path, r, *plan, job);
+    ASSERT_TRUE(outOfCore.has_value()) << outOfCore.error();
+    EXPECT_TRUE(SameBits(inCore->image, outOfCore->image)) << notes;
+    int tiles = 0, passes = 0;
+    const std::size_t at = notes.find("density in ");
+    ASSERT_NE(at, std::string::npos) << notes;
+    ASSERT_EQ(std::sscanf(notes.c_str() + at, "density in %d tiles (%d passes)", &tiles, &passes), 2) << notes;
+    EXPECT_GE(tiles, 3) << notes;
+    EXPECT_EQ(passes, tiles + 1) << notes;
     std::filesystem::remove(path);
 }
 

@@ -401,10 +401,10 @@ std::uint64_t SlabGrid::PointsIn(const std::vector<std::uint64_t>& histogram, co
 
 Result<std::vector<std::pair<std::int64_t, std::int64_t>>> SlabGrid::Plan(const std::vector<std::uint64_t>& histogram,
                                                                           const Bounds& bounds, std::int64_t halo,
-                                                                          std::uint64_t maxPoints) const {
+                                                                          std::uint64_t maxPoints, std::int64_t first) const {
     const auto pointsIn = [&](std::int64_t c0, std::int64_t c1) { return PointsIn(histogram, bounds, c0, c1); };
     std::vector<std::pair<std::int64_t, std::int64_t>> slabs;
-    for (std::int64_t c0 = 0; c0 < cells_;) {
+    for (std::int64_t c0 = std::max<std::int64_t>(first, 0); c0 < cells_;) {
         std::int64_t c1 = c0 + 1;
         if (pointsIn(c0 - halo, c1 + halo) > maxPoints) return Fail("one slab of the grid holds more points than memory allows");
         for (std::int64_t step = 1; c1 < cells_;) {  // widen by doubling steps while it fits

@@ -239,10 +239,10 @@ public:
                            std::int64_t c1) const;
     // Consecutive slabs [c0, c1) covering every cell, each as wide as its points with the
     // halo stay within maxPoints by the histogram's count (an upper bound); fails when one
-    // cell with its halo holds more.
+    // cell with its halo holds more. From cell `first` on (the slabs before it done).
     Result<std::vector<std::pair<std::int64_t, std::int64_t>>> Plan(const std::vector<std::uint64_t>& histogram,
                                                                     const Bounds& bounds, std::int64_t halo,
-                                                                    std::uint64_t maxPoints) const;
+                                                                    std::uint64_t maxPoints, std::int64_t first = 0) const;
 
 private:
     int axis_;

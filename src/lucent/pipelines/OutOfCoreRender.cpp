@@ -239,14 +239,15 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         const std::optional<double> groupTarget[1] = {target};
         // The halo a tile needed is where the next one starts (the same scan, the same
         // sparse cells), where it fits: each too narrow a halo costs a pass.
-        std::int64_t neededHalo = 1;
+        std::int64_t neededHalo = 1, plannedHalo = 1;  // the tiles left are planned for plannedHalo
         const auto estimateTiles = [&]() -> Result<void> {
             for (std::size_t t = 0; t < slabs->size(); ++t) {
                 if (split && int(t % std::size_t(ranks->Count())) != ranks->Rank()) continue;  // another rank's tile
                 const auto [c0, c1] = (*slabs)[t];
                 ++tiles;
                 std::int64_t halo = neededHalo;
-                if (halo > 1 && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints) halo = 1;
+                if (halo > plannedHalo && slabGrid.PointsIn(samples->histogram, c.bounds, c0 - halo, c1 + halo) > maxTilePoints)
+                    halo = plannedHalo;
                 for (bool settled = false; !settled;) {
                     ++tilePasses;
                     const std::int64_t h0 = c0 - halo, h1 = c1 + halo;  // loaded cells [h0, h1)
@@ -291,8 +292,19 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                     for (std::size_t i = 0; i < tile.Size(); ++i)
                         if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
                     tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
-                    neededHalo = std::max(neededHalo, halo);
                     settled = true;
+                    if (halo <= plannedHalo) continue;
+                    neededHalo = std::max(neededHalo, halo);
+                    // The tiles left were planned as wide as fit with a narrower halo, so
+                    // each would need its second pass too: plan them again with this one
+                    // (in one process; ranks keep the plan they share). Where even that
+                    // does not fit, they start narrow and grow as before.
+                    if (split) continue;
+                    if (auto rest = slabGrid.Plan(samples->histogram, c.bounds, neededHalo, maxTilePoints, c1)) {
+                        slabs->resize(t + 1);
+                        slabs->insert(slabs->end(), rest->begin(), rest->end());
+                        plannedHalo = neededHalo;
+                    }
                 }
             }
             return {};
