@@ -152,7 +152,7 @@ if [[ $what == out-of-core-1b ]]; then
     awk -v l="$label" -v n="$n" '/Elapsed \(wall clock\)/ { w = $NF } /Maximum resident/ { kb = $NF }
       END { split(w, t, ":"); s = (length(t) == 3) ? t[1]*3600 + t[2]*60 + t[3] : t[1]*60 + t[2];
             printf "%-28s %9.1f s  peak RSS %8.0f MiB  %5.1f B/point\n", l, s, kb/1024, kb*1024/n }' "$dir/time"
-    cat "$dir/out" "$dir/log" | tr '\r' '\n' | grep -E "out of core|memory:" | grep -v "%" | sed 's/^/    /' || true
+    cat "$dir/out" "$dir/log" | tr '\r' '\n' | grep -E "out of core|memory:|time:" | grep -v "%" | sed 's/^/    /' || true
   }
   stage "generate (no normals)" $lucent generate building --points "$n" -o "$bare" --quiet
   echo "    $(du -h "$bare" | cut -f1) on disk; load $(cut -d' ' -f1-3 /proc/loadavg)"
