@@ -4,6 +4,7 @@
 // groups read the spill or parse the input again (no temporary folder).
 #include "lucent/pipelines/SplatSpill.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -250,10 +251,17 @@ TEST(OutOfCoreRender, PointsLeftOutAsNotFiniteGiveTheInCoreImageToo) {
     auto plan = PlanRenderMemory(input, r, std::uint64_t(36) << 20, true);
     ASSERT_TRUE(plan.has_value()) << plan.error();
     plan->tempFolder = ::testing::TempDir();
-    auto outOfCore = RenderOutOfCore(path, r, *plan);
+    std::vector<std::string> warnings;
+    JobControl job;
+    job.warn = [&](std::string_view w) { warnings.emplace_back(w); };
+    auto outOfCore = RenderOutOfCore(path, r, *plan, job);
     ASSERT_TRUE(outOfCore.has_value()) << outOfCore.error();
     EXPECT_EQ(outOfCore->report.points, inCore->report.points);
     EXPECT_LT(outOfCore->report.points, cloud.Size());
+    // Said as the in-core render says it.
+    const std::string said = "dropped " + std::to_string(cloud.Size() - outOfCore->report.points) +
+                             " points with NaN or infinite coordinates";
+    EXPECT_NE(std::find(warnings.begin(), warnings.end(), said), warnings.end()) << said;
     EXPECT_TRUE(SameBits(inCore->image, outOfCore->image));
     std::filesystem::remove(path);
 }

@@ -8,6 +8,7 @@
 
 #include "lucent/index/KthDistanceNearQueries.h"
 #include "lucent/io/FilePaths.h"
+#include "lucent/io/LasReader.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -160,6 +161,16 @@ Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_c
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     lastDropped_ = dropped_, dropped_ = 0;
     ReportProgress(job_.progress, stage, 1.0);
+    return {};
+}
+
+Result<void> InputPasses::SettleColourDepth() {
+    if (sixteenBitColour_ || !fields_.colour) return {};
+    const std::string extension = io::LowerExtension(input_);
+    if (extension != ".las" && extension != ".laz") return {};
+    auto sixteen = io::LasColourIsSixteenBit(input_, {});
+    if (!sixteen) return Fail(sixteen.error());
+    sixteenBitColour_ = *sixteen;
     return {};
 }
 

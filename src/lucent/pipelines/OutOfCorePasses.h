@@ -60,10 +60,12 @@ public:
     template <class F>
     Result<void> Run(const std::string& stage, F&& visit) {
         const auto started = std::chrono::steady_clock::now();
+        LUCENT_TRY(SettleColourDepth());
         io::ReadOptions options;
         options.fields = fields_;
         options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
         options.firstRecord = firstRecord_, options.endRecord = endRecord_;
+        options.sixteenBitColour = sixteenBitColour_;
         std::uint64_t nextId = firstId_;
         PointCloud scratch;
         const bool keep = keepPositions_;
@@ -173,9 +175,14 @@ private:
         Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
         mutable std::vector<float> buffer_;
     };
+    // LAS/LAZ with colour: the whole file's colour depth, scanned once before the first
+    // pass rather than by every pass's stream (for an 8-bit file, a whole read each).
+    Result<void> SettleColourDepth();
+
     const std::filesystem::path& input_;
     const JobControl& job_;
     io::PointFields fields_;
+    std::optional<bool> sixteenBitColour_;
     PositionsFile positions_;
     bool keepPositions_ = false, positionsKept_ = false;
     std::uint64_t firstRecord_ = 0, endRecord_ = ~std::uint64_t(0), firstId_ = 0;

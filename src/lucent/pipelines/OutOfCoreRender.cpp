@@ -151,6 +151,9 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     auto passed = split ? SummariseAndSampleOnRanks(in, plan.points, surfaceSample, *ranks, plan.tempFolder)
                         : SummariseAndSample(in, plan.points, surfaceSample, false);
     if (!passed) return Fail(passed.error());
+    // As the in-core render says it (each rank's passes see only its records).
+    if (!split && in.Dropped())
+        job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", in.Dropped()));
     if (split)
         job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", ranks->Count(),
                              plan.points / std::uint64_t(ranks->Count()), plan.points,
