@@ -109,19 +109,15 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
     Pixel* pix = frame.pixels.data();
     std::uint32_t* touched = frame.touched.data();
     std::size_t n = 0, writes = 0;
-    detail::SplatBlock block;
-    detail::ForEachBlockInSpans(layer.ranges, 0, std::numeric_limits<std::size_t>::max(), detail::SplatBlock::kSize,
-                                [&](std::size_t begin, int count) {
+    // Software pipelined by one block: a block is projected, shaded and its pixels asked
+    // for, then the block before it is drawn, so each pixel's cache miss has a block's
+    // work to overlap with instead of none.
+    detail::SplatBlock blocks[2];
+    std::size_t begins[2] = {};
+    int ready = -1;  // the block projected but not yet drawn
+    const auto drawBlock = [&](const detail::SplatBlock& block, std::size_t begin) {
         const Splat* splats = buffer.splats.data() + begin;
-        detail::ProjectBlock(block, splats, count, c, true);
-        detail::ShadeBlock(block, splats, c);
-        // Each draw's pixel is most likely a cache miss: ask for all of the block's at
-        // once, so that the misses overlap instead of following one another.
-        for (int i = 0; i < count; ++i) {
-            const int x = std::clamp(block.squareX[i], 0, c.width - 1), y = std::clamp(block.squareY[i], 0, c.height - 1);
-            __builtin_prefetch(pix + PixelIndex(x, y, tilesX), 1);
-        }
-        for (int i = 0; i < count; ++i) {
+        for (int i = 0; i < block.count; ++i) {
             if (block.x0[i] >= block.x1[i] || block.y0[i] >= block.y1[i]) continue;  // reaches no pixel
             const bool larger = draw(splats[i].drawKey) < block.pHigh[i];
             const int side = block.side[i] + larger;
@@ -145,7 +141,23 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
                 }
             }
         }
+    };
+    detail::ForEachBlockInSpans(layer.ranges, 0, std::numeric_limits<std::size_t>::max(), detail::SplatBlock::kSize,
+                                [&](std::size_t begin, int count) {
+        const int next = ready == 0 ? 1 : 0;
+        detail::SplatBlock& block = blocks[next];
+        const Splat* splats = buffer.splats.data() + begin;
+        detail::ProjectBlock(block, splats, count, c, true);
+        detail::ShadeBlock(block, splats, c);
+        for (int i = 0; i < count; ++i) {
+            const int x = std::clamp(block.squareX[i], 0, c.width - 1), y = std::clamp(block.squareY[i], 0, c.height - 1);
+            __builtin_prefetch(pix + PixelIndex(x, y, tilesX), 1);
+        }
+        begins[next] = begin;
+        if (ready >= 0) drawBlock(blocks[ready], begins[ready]);
+        ready = next;
     });
+    if (ready >= 0) drawBlock(blocks[ready], begins[ready]);
     pixelWrites += writes;
     // Add what the layer shows to this thread's sums and empty the pixels it covered.
     std::uint32_t* sums = frame.sums.data();
