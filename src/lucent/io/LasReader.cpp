@@ -656,10 +656,9 @@ Result<void> StreamBlocks(ByteSource& source, const std::string& name, const Rea
     auto planned = PlanRecords(source, name, options);
     if (!planned) return Fail(planned.error());
     const RecordPlan& plan = *planned;
-    const LasLayout& layout = plan.layout;
     const std::size_t stride = plan.header.recordLength;
-    // The colour depth of the whole file first, as the whole read settles it: 16-bit once
-    // any value exceeds 255. The scan stops at the first such value.
+    // The colour depth of the whole file first (unless the caller knows it), as the whole
+    // read settles it: 16-bit once any value exceeds 255. The scan stops at the first such value.
     int rgbShift = 0;
     if (plan.Colour()) {
         bool sixteen = false;
