@@ -31,6 +31,8 @@ public:
     ~ByteSource();
 
     std::uint64_t Size() const { return size_; }
+    // Read from a file (else the bytes are in memory and views cost nothing).
+    bool FromFile() const { return fd_ >= 0; }
     // Bytes [offset, offset + n), or an error naming the range when it lies past the end
     // or the read fails. `name` prefixes the message.
     Result<std::span<const std::uint8_t>> View(std::uint64_t offset, std::size_t n, const std::string& name);

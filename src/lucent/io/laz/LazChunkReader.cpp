@@ -77,8 +77,10 @@ Result<void> DecodeLazPoints(ByteSource& source, const LazPointData& data, const
     }
     // Each thread reads its chunk's bytes itself (pread), so reading overlaps decoding and
     // no batch of compressed bytes is held.
+    // From memory (tests, fuzzers) nothing is read and the record buffers grow as chunks
+    // show their points, as the decoders do.
     std::vector<std::vector<std::uint8_t>> compressed(buffers.size());
-    for (int t = 0; t < threads; ++t) {
+    for (int t = 0; t < threads && source.FromFile(); ++t) {
         compressed[std::size_t(t)].reserve(std::size_t(std::min(largestBytes, kReserveCap)));
         buffers[std::size_t(t)].reserve(std::size_t(std::min(largestCount * data.recordLength, kReserveCap)));
     }
