@@ -153,6 +153,34 @@ TEST(NormalEstimation, RecoversBuildingNormals) {
     }
 }
 
+// The pass keeps results in the grid's order a round of cells at a time and then stores
+// them in the cloud's order: a sphere in random order over several rounds still gets
+// each point its own normal (radial), in the whole pass and in a range.
+TEST(NormalEstimation, StoresEachPointsNormalWhenTheResultsComeInRounds) {
+    test::SceneBuilder scene(13);
+    scene.Sphere({0, 0, 0}, 1, int(kNormalRoundPoints + kNormalRoundPoints / 4));
+    const PointCloud& truth = scene.Cloud();
+    NormalSummary summary;
+    const PointCloud out = Estimate(truth, {.curvature = true}, &summary);
+    const AngleStats s = Compare(truth, out);
+    EXPECT_EQ(s.count, truth.Size());
+    EXPECT_LT(s.mean, 0.5);
+    EXPECT_LT(s.max, 5.0);
+    EXPECT_EQ(summary.zeroNormals, 0u);
+    const std::size_t begin = truth.Size() / 2, end = begin + 1000;
+    const PointCloud part = Estimate(truth, {.curvature = true, .pointsBegin = begin, .pointsEnd = end});
+    const auto& curvature = out.FindAttribute("curvature")->As<float>();
+    const auto& partCurvature = part.FindAttribute("curvature")->As<float>();
+    for (std::size_t i = begin; i < end; ++i) {
+        ASSERT_EQ(part.nx[i], out.nx[i]);
+        ASSERT_EQ(part.ny[i], out.ny[i]);
+        ASSERT_EQ(part.nz[i], out.nz[i]);
+        ASSERT_EQ(partCurvature[i], curvature[i]);
+    }
+    EXPECT_EQ(part.nx[begin - 1], 0.f);
+    EXPECT_EQ(part.nx[end], 0.f);
+}
+
 TEST(NormalEstimation, MatchesBruteForcePcaInEveryMode) {
     test::SceneBuilder scene(16, 0.01f);
     scene.Sphere({0, 0, 0}, 1, 6000);

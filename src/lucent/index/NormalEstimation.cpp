@@ -236,6 +236,24 @@ Moments RankedMoments(const Candidates& c, float x0, float y0, float z0, std::si
     return m;
 }
 
+// Cell boundaries (from 0 to the cell count) of rounds of whole cells holding at most
+// `points` sorted points each, or one cell where a single cell holds more.
+std::vector<std::size_t> PlanRounds(const NeighbourGrid& grid, std::size_t points) {
+    std::vector<std::size_t> starts = {0};
+    const std::size_t cells = grid.CellCount();
+    while (starts.back() < cells) {
+        const std::size_t begin = starts.back(), limit = grid.CellBegin(begin) + points;
+        std::size_t lo = begin + 1, hi = cells;  // the last end within the limit, by bisection
+        while (lo < hi) {
+            const std::size_t mid = lo + (hi - lo + 1) / 2;
+            if (grid.CellBegin(mid) <= limit) lo = mid;
+            else hi = mid - 1;
+        }
+        starts.push_back(lo);
+    }
+    return starts;
+}
+
 // One pass over the grid's cells. The candidates of a cell (points of the cells within
 // `block` cells of it) are gathered once into contiguous float arrays, relative to the
 // cell's corner, and shared by all its points. options.cancel is polled once per chunk of
@@ -255,7 +273,7 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
     const std::string_view stage = "estimating normals";
     std::size_t zeroNormals = 0;
     std::uint64_t neighbours = 0;
-    constexpr std::size_t kChunkCells = 64;  // the schedule's chunk: a chunk starts at a multiple
+    constexpr std::size_t kChunkCells = 64;  // the schedule's chunk, from the round's first cell
     bool skipped = false;
     const std::size_t rangeBegin = options.pointsBegin;
     const std::size_t rangeEnd = options.pointsEnd > 0 ? std::min(options.pointsEnd, cloud.Size()) : cloud.Size();
@@ -268,89 +286,115 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
         return false;
     };
 
-#pragma omp parallel num_threads(threads) reduction(+ : zeroNormals, neighbours) reduction(|| : skipped)
-    {
-        Scratch scratch;
-        const bool reporter = omp_get_thread_num() == 0;
-        std::size_t cellsSinceReport = 0;
-#pragma omp for schedule(dynamic, kChunkCells)
-        for (std::size_t cell = 0; cell < cellCount; ++cell) {
-            if (!skipped && cell % kChunkCells == 0) skipped = IsCancelled(options.cancel);
-            if (skipped || (!wholeCloud && !cellInRange(cell))) continue;
-            const CellCoord coord = grid.Coord(cell);
-            GatherBlock(grid, cell, block, scratch, scratch.block);
-            const Candidates& c = scratch.block;
-            const std::uint32_t firstSorted = grid.CellBegin(cell);
-            const auto finish = [&](std::size_t own, const Moments& m) {
-                const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - c.ownBegin));
-                neighbours += std::uint64_t(m.n);
-                const PointNormal result = NormalFromMoments(m);
-                zeroNormals += result.zero;
-                cloud.nx[original] = result.normal.x();
-                cloud.ny[original] = result.normal.y();
-                cloud.nz[original] = result.normal.z();
-                if (curvature) curvature[original] = result.curvature;
-            };
+    // The results land in grid order first, a round of cells at a time, and then reach
+    // the cloud's order in a pass of their own: stored in the cloud's order straight from
+    // the kernel, each store into a cloud in random order missed the TLB, and that cost
+    // about a third of the pass (a generated building, whose points are in random order).
+    struct GridOrderResult {
+        float nx, ny, nz, curvature;
+    };
+    const std::vector<std::size_t> roundStarts = PlanRounds(grid, kNormalRoundPoints);
+    std::size_t mostPoints = 0;
+    for (std::size_t r = 0; r + 1 < roundStarts.size(); ++r)
+        mostPoints = std::max<std::size_t>(mostPoints, grid.CellBegin(roundStarts[r + 1]) - grid.CellBegin(roundStarts[r]));
+    LargeVector<GridOrderResult> results(mostPoints);
 
-            scratch.pending.clear();
-            for (std::size_t own = c.ownBegin; own < c.ownEnd; ++own) {
-                if (!wholeCloud && !inRange(grid.OriginalIndex(firstSorted + (own - c.ownBegin)))) continue;
-                const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
-                if (!knnMode) {
-                    Moments m = BallMoments(c.px.data(), c.py.data(), c.pz.data(), c.count, x0, y0, z0, radiusSquared);
-                    if (cap > 0 && m.n > float(cap)) {  // capped: the nearest of the ball
-                        const std::size_t inBall = RankNearest(c, x0, y0, z0, radiusSquared, cap, scratch.ranked);
-                        m = RankedMoments(c, x0, y0, z0, std::min(cap, inBall), scratch.ranked);
-                    }
-                    finish(own, m);
-                    continue;
-                }
-                // knn: the K nearest are settled once K candidates lie within the
-                // distance the block is known to be complete.
-                // Ranking first only the candidates within about the expected K-th
-                // distance (cells are 1.25 x the guessed one) keeps the selection short;
-                // the full block is ranked only where that holds fewer than K.
-                const float local[3] = {x0, y0, z0};
-                const float covered = CoveredDistance(grid, coord, local, 1);
-                const float tight = std::min(covered, tightReach);
-                if (RankNearest(c, x0, y0, z0, tight * tight, cap, scratch.ranked) >= cap ||
-                    (tight < covered && RankNearest(c, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap))
-                    finish(own, RankedMoments(c, x0, y0, z0, cap, scratch.ranked));
-                else
-                    scratch.pending.push_back(std::uint32_t(own));
-            }
-            // knn in sparse places: widen the block for the points still unsettled, once
-            // per cell, then fall back to an exact query.
-            for (int reach = 2; reach <= maxReach && !scratch.pending.empty(); ++reach) {
-                if (std::pow(2.0 * reach + 1, 3) > 8.0 * double(cellCount)) break;
-                GatherBlock(grid, cell, reach, scratch, scratch.wide);
-                const Candidates& w = scratch.wide;
-                std::size_t stillPending = 0;
-                for (const std::uint32_t own : scratch.pending) {
+    for (std::size_t round = 0; round + 1 < roundStarts.size() && !skipped; ++round) {
+        const std::size_t roundBegin = roundStarts[round], roundEnd = roundStarts[round + 1];
+        const std::uint32_t roundFirstSorted = grid.CellBegin(roundBegin);
+#pragma omp parallel num_threads(threads) reduction(+ : zeroNormals, neighbours) reduction(|| : skipped)
+        {
+            Scratch scratch;
+            const bool reporter = omp_get_thread_num() == 0;
+            std::size_t cellsSinceReport = 0;
+#pragma omp for schedule(dynamic, kChunkCells)
+            for (std::size_t cell = roundBegin; cell < roundEnd; ++cell) {
+                if (!skipped && (cell - roundBegin) % kChunkCells == 0) skipped = IsCancelled(options.cancel);
+                if (skipped || (!wholeCloud && !cellInRange(cell))) continue;
+                const CellCoord coord = grid.Coord(cell);
+                GatherBlock(grid, cell, block, scratch, scratch.block);
+                const Candidates& c = scratch.block;
+                const std::uint32_t firstSorted = grid.CellBegin(cell);
+                const auto finish = [&](std::size_t own, const Moments& m) {
+                    const std::size_t sorted = firstSorted + (own - c.ownBegin);
+                    neighbours += std::uint64_t(m.n);
+                    const PointNormal result = NormalFromMoments(m);
+                    zeroNormals += result.zero;
+                    results[sorted - roundFirstSorted] = {result.normal.x(), result.normal.y(), result.normal.z(),
+                                                          result.curvature};
+                };
+
+                scratch.pending.clear();
+                for (std::size_t own = c.ownBegin; own < c.ownEnd; ++own) {
+                    if (!wholeCloud && !inRange(grid.OriginalIndex(firstSorted + (own - c.ownBegin)))) continue;
                     const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
+                    if (!knnMode) {
+                        Moments m = BallMoments(c.px.data(), c.py.data(), c.pz.data(), c.count, x0, y0, z0, radiusSquared);
+                        if (cap > 0 && m.n > float(cap)) {  // capped: the nearest of the ball
+                            const std::size_t inBall = RankNearest(c, x0, y0, z0, radiusSquared, cap, scratch.ranked);
+                            m = RankedMoments(c, x0, y0, z0, std::min(cap, inBall), scratch.ranked);
+                        }
+                        finish(own, m);
+                        continue;
+                    }
+                    // knn: the K nearest are settled once K candidates lie within the
+                    // distance the block is known to be complete.
+                    // Ranking first only the candidates within about the expected K-th
+                    // distance (cells are 1.25 x the guessed one) keeps the selection short;
+                    // the full block is ranked only where that holds fewer than K.
                     const float local[3] = {x0, y0, z0};
-                    const float covered = CoveredDistance(grid, coord, local, reach);
-                    if (RankNearest(w, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap)
-                        finish(own, RankedMoments(w, x0, y0, z0, cap, scratch.ranked));
+                    const float covered = CoveredDistance(grid, coord, local, 1);
+                    const float tight = std::min(covered, tightReach);
+                    if (RankNearest(c, x0, y0, z0, tight * tight, cap, scratch.ranked) >= cap ||
+                        (tight < covered && RankNearest(c, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap))
+                        finish(own, RankedMoments(c, x0, y0, z0, cap, scratch.ranked));
                     else
-                        scratch.pending[stillPending++] = own;
+                        scratch.pending.push_back(std::uint32_t(own));
                 }
-                scratch.pending.resize(stillPending);
+                // knn in sparse places: widen the block for the points still unsettled, once
+                // per cell, then fall back to an exact query.
+                for (int reach = 2; reach <= maxReach && !scratch.pending.empty(); ++reach) {
+                    if (std::pow(2.0 * reach + 1, 3) > 8.0 * double(cellCount)) break;
+                    GatherBlock(grid, cell, reach, scratch, scratch.wide);
+                    const Candidates& w = scratch.wide;
+                    std::size_t stillPending = 0;
+                    for (const std::uint32_t own : scratch.pending) {
+                        const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
+                        const float local[3] = {x0, y0, z0};
+                        const float covered = CoveredDistance(grid, coord, local, reach);
+                        if (RankNearest(w, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap)
+                            finish(own, RankedMoments(w, x0, y0, z0, cap, scratch.ranked));
+                        else
+                            scratch.pending[stillPending++] = own;
+                    }
+                    scratch.pending.resize(stillPending);
+                }
+                for (const std::uint32_t own : scratch.pending) {  // an exact query on the cloud's positions
+                    const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - c.ownBegin));
+                    const Eigen::Vector3f p = cloud.Local(original);
+                    grid.KnnQuery(p, options.knn, scratch.exact);
+                    Moments m;
+                    for (const Neighbour& nb : scratch.exact)
+                        m.Add(cloud.x[nb.index] - p.x(), cloud.y[nb.index] - p.y(), cloud.z[nb.index] - p.z());
+                    finish(own, m);
+                }
+                // One shared counter update per 256 cells keeps its cache line from bouncing.
+                if ((++cellsSinceReport & 255) == 0) {
+                    const std::size_t done = cellsDone.fetch_add(256, std::memory_order_relaxed) + 256;
+                    if (reporter && progress) ReportProgress(progress, stage, double(done) / double(cellCount));
+                }
             }
-            for (const std::uint32_t own : scratch.pending) {  // an exact query on the cloud's positions
-                const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - c.ownBegin));
-                const Eigen::Vector3f p = cloud.Local(original);
-                grid.KnnQuery(p, options.knn, scratch.exact);
-                Moments m;
-                for (const Neighbour& nb : scratch.exact)
-                    m.Add(cloud.x[nb.index] - p.x(), cloud.y[nb.index] - p.y(), cloud.z[nb.index] - p.z());
-                finish(own, m);
-            }
-            // One shared counter update per 256 cells keeps its cache line from bouncing.
-            if ((++cellsSinceReport & 255) == 0) {
-                const std::size_t done = cellsDone.fetch_add(256, std::memory_order_relaxed) + 256;
-                if (reporter && progress) ReportProgress(progress, stage, double(done) / double(cellCount));
-            }
+        }
+        if (skipped) break;
+        // Every point of the range in the round's cells got a result.
+        const std::uint32_t roundEndSorted = grid.CellBegin(roundEnd);
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (std::size_t sorted = roundFirstSorted; sorted < roundEndSorted; ++sorted) {
+            const std::uint32_t original = grid.OriginalIndex(sorted);
+            if (!wholeCloud && !inRange(original)) continue;
+            const GridOrderResult& r = results[sorted - roundFirstSorted];
+            cloud.nx[original] = r.nx, cloud.ny[original] = r.ny, cloud.nz[original] = r.nz;
+            if (curvature) curvature[original] = r.curvature;
         }
     }
     if (skipped) return {zeroNormals, neighbours, true};

@@ -14,8 +14,9 @@
 //
 // Memory: the cloud's normal columns (12 bytes/point), the curvature column when asked
 // (4), and the NeighbourGrid (about 12 bytes/point on scans; 24 more during its sort,
-// before the normal columns are allocated). With an x, y, z cloud (12) the peak is
-// about 36 bytes/point either way: 36.6 measured (peak RSS) at 10^8 points.
+// before the normal columns are allocated), and 16 MiB of results in the grid's order.
+// With an x, y, z cloud (12) the peak is about 36 bytes/point either way: 36.6 measured
+// (peak RSS) at 10^8 points.
 // Stable API: EstimateNormals, NormalOptions, NormalSummary, DropNonFinitePoints.
 #include <cstddef>
 #include <cstdint>
@@ -35,6 +36,10 @@ inline constexpr std::uint64_t kDefaultNormalSeed = 0x5eed'0001;
 // points, of the distance to the kDefaultRadiusNeighbour-th nearest other point.
 inline constexpr int kDefaultRadiusNeighbour = 20;
 inline constexpr std::size_t kDefaultRadiusSamples = 10000;
+
+// The normal pass keeps its results in the grid's order for rounds of cells holding up
+// to this many points (16 bytes each), then stores them in the cloud's order.
+inline constexpr std::size_t kNormalRoundPoints = std::size_t(1) << 20;
 
 struct NormalOptions {
     double radius = 0;            // ball radius in the cloud's units; 0 with knn == 0: DefaultRadius
