@@ -132,6 +132,12 @@ Result<void> LasFileWriter::EncodePending() {
     return {};
 }
 
+Result<void> LasFileWriter::RewriteHeader(std::size_t offset, std::span<const std::uint8_t> bytes) {
+    LUCENT_CHECK(offset + bytes.size() <= parts_.header.size());
+    std::copy(bytes.begin(), bytes.end(), parts_.header.begin() + std::ptrdiff_t(offset));
+    return out_->WriteAt(offset, std::as_bytes(bytes));
+}
+
 Result<void> LasFileWriter::Finish() {
     std::vector<std::uint8_t>& h = parts_.header;
     if (compress_) {

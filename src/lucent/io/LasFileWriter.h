@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "lucent/io/AtomicFile.h"
@@ -50,6 +51,9 @@ public:
 
     // `count` records of the header's record length, back to back.
     Result<void> Append(const std::uint8_t* records, std::size_t count);
+    // Replaces header bytes already written (a field known only once every record was
+    // appended: the per-return counts); not the fields this writer owns.
+    Result<void> RewriteHeader(std::size_t offset, std::span<const std::uint8_t> bytes);
     // Writes what is pending, the chunk table and EVLRs, and commits the file.
     Result<void> Finish();
 

@@ -9,9 +9,11 @@
 #include <memory>
 #include <vector>
 
+#include <fmt/core.h>
+
 #include "lucent/io/LasExtraBytes.h"
-#include "lucent/io/LasFormat.h"
 #include "lucent/io/LasFileWriter.h"
+#include "lucent/io/LasFormat.h"
 
 namespace lucent::io {
 namespace {
@@ -49,12 +51,20 @@ struct Source {
     double Get(std::size_t i, double fallback = 0) const { return attribute ? attribute->Get(i) : fallback; }
 };
 
-Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options,
-                           bool compress) {
-    const std::string name = path.string();
-    LUCENT_TRY(cloud.Validate());
-    const std::size_t n = cloud.Size();
-    const Bounds bounds = ComputeBounds(cloud);
+}  // namespace
+
+LasStreamWriter::LasStreamWriter(LasStreamWriter&&) noexcept = default;
+LasStreamWriter& LasStreamWriter::operator=(LasStreamWriter&&) noexcept = default;
+LasStreamWriter::~LasStreamWriter() = default;
+
+Result<LasStreamWriter> LasStreamWriter::Create(const PointCloud& cloud, std::uint64_t n, const Bounds& bounds,
+                                                const std::filesystem::path& path, bool compress,
+                                                const WriteOptions& options) {
+    LasStreamWriter w;
+    w.name_ = path.string();
+    w.options_ = options;
+    w.count_ = n;
+    const std::string& name = w.name_;
 
     // The smallest format that keeps what the cloud has: near infrared needs 1.4's
     // format 8 (which also carries RGB: black where the cloud has no colour). Formats 9
@@ -69,18 +79,19 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
     const std::size_t headerSize = v14 ? 375 : 227;
     // Normals (and curvature) go in float32 extra bytes, described by an extra-bytes VLR.
     std::vector<std::string> extraNames;
-    const Attribute* curvature = cloud.FindAttribute("curvature");
-    if (cloud.HasNormals()) extraNames = {"nx", "ny", "nz"};
-    if (curvature) extraNames.push_back("curvature");
+    w.normals_ = cloud.HasNormals(), w.curvature_ = cloud.FindAttribute("curvature") != nullptr;
+    if (w.normals_) extraNames = {"nx", "ny", "nz"};
+    if (w.curvature_) extraNames.push_back("curvature");
     const std::size_t recordLength = layout.size + 4 * extraNames.size();
+    w.format_ = format, w.v14_ = v14, w.rgb_ = rgb, w.recordLength_ = recordLength;
 
     // 0.1 mm steps around the origin, coarser by tens while the extent overflows int32.
-    std::array<double, 3> scale{}, offset{};
+    std::array<double, 3> offset{};
     for (int a = 0; a < 3; ++a) {
         offset[a] = cloud.origin[a];
         const double reach = bounds.Empty() ? 0.0 : std::max(std::abs(double(bounds.min[a])), std::abs(double(bounds.max[a])));
-        scale[a] = 1e-4;
-        while (reach / scale[a] > 2.0e9) scale[a] *= 10;
+        w.scale_[a] = 1e-4;
+        while (reach / w.scale_[a] > 2.0e9) w.scale_[a] *= 10;
     }
 
     const std::vector<Vlr> vlrs = CrsRecords(cloud.crs);
@@ -99,7 +110,7 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
     Put<std::uint16_t>(h + 105, std::uint16_t(recordLength));
     if (n <= std::numeric_limits<std::uint32_t>::max() && format < 6) Put<std::uint32_t>(h + 107, std::uint32_t(n));
     for (int a = 0; a < 3; ++a) {
-        Put<double>(h + 131 + 8 * a, scale[a]);
+        Put<double>(h + 131 + 8 * a, w.scale_[a]);
         Put<double>(h + 155 + 8 * a, offset[a]);
         Put<double>(h + 179 + 16 * a, bounds.Empty() ? 0.0 : offset[a] + double(bounds.max[a]));
         Put<double>(h + 187 + 16 * a, bounds.Empty() ? 0.0 : offset[a] + double(bounds.min[a]));
@@ -110,36 +121,34 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
     if (!extraNames.empty())
         parts.vlrs.push_back(MakeVlr("LASF_Spec", kExtraBytesRecordId, "normals", FloatExtraBytes(extraNames)));
 
+    parts.header = std::move(header);
+    auto out = LasFileWriter::Create(path, std::move(parts), compress, options);
+    if (!out) return Fail(out.error());
+    w.out_ = std::make_unique<LasFileWriter>(std::move(*out));
+    return w;
+}
+
+Result<void> LasStreamWriter::Append(const PointCloud& cloud) {
+    const std::size_t n = cloud.Size();
+    if (appended_ + n > count_)
+        return Fail(fmt::format("{}: {} points written where the header says {}", name_, appended_ + n, count_));
+    const LasLayout layout = LasLayout::For(format_);
+    const std::size_t recordLength = recordLength_;
+    const auto& scale = scale_;
     const Source intensity{cloud.FindAttribute("intensity")}, returnNumber{cloud.FindAttribute("return_number")},
         numberOfReturns{cloud.FindAttribute("number_of_returns")}, classification{cloud.FindAttribute("classification")},
         userData{cloud.FindAttribute("user_data")}, pointSourceId{cloud.FindAttribute("point_source_id")},
         scanAngle{cloud.FindAttribute("scan_angle")}, gpsTime{cloud.FindAttribute("gps_time")},
-        nearInfrared{cloud.FindAttribute("nir")};
-
-    // Per-return counts (legacy: 5 slots, 1.4: 15) go in the header, before the points.
-    std::array<std::uint64_t, 15> byReturn{};
-    for (std::size_t i = 0; i < n; ++i) {
-        const int ret = int(std::clamp(returnNumber.Get(i, 1), 0.0, 15.0));
-        if (ret >= 1) ++byReturn[std::size_t(std::min(ret, layout.extended ? 15 : 5) - 1)];
-    }
-    if (v14) {
-        for (int k = 0; k < 15; ++k) Put<std::uint64_t>(h + 255 + 8 * k, byReturn[std::size_t(k)]);
-    } else {
-        for (int k = 0; k < 5; ++k)
-            Put<std::uint32_t>(h + 111 + 4 * k, std::uint32_t(std::min<std::uint64_t>(byReturn[std::size_t(k)], 0xFFFFFFFFu)));
-    }
-
-    parts.header = std::move(header);
-    auto out = LasFileWriter::Create(path, std::move(parts), compress, options);
-    if (!out) return Fail(out.error());
+        nearInfrared{cloud.FindAttribute("nir")}, curvature{curvature_ ? cloud.FindAttribute("curvature") : nullptr};
+    const bool rgb = rgb_ && cloud.HasColour(), normals = normals_ && cloud.HasNormals();
 
     constexpr std::size_t kChunk = 1 << 16;
-    std::vector<std::uint8_t> buffer(kChunk * recordLength);
+    buffer_.resize(kChunk * recordLength);
     for (std::size_t begin = 0; begin < n; begin += kChunk) {
         const std::size_t end = std::min(n, begin + kChunk);
-        std::fill(buffer.begin(), buffer.end(), 0);
+        std::fill(buffer_.begin(), buffer_.end(), 0);
         for (std::size_t i = begin; i < end; ++i) {
-            std::uint8_t* r = buffer.data() + (i - begin) * recordLength;
+            std::uint8_t* r = buffer_.data() + (i - begin) * recordLength;
             const float local[3] = {cloud.x[i], cloud.y[i], cloud.z[i]};
             for (int a = 0; a < 3; ++a)
                 Put<std::int32_t>(r + 4 * a, std::int32_t(std::llround(double(local[a]) / scale[a])));
@@ -147,6 +156,7 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
             const int ret = int(std::clamp(returnNumber.Get(i, 1), 0.0, 15.0));
             const int rets = int(std::clamp(numberOfReturns.Get(i, 1), 0.0, 15.0));
             const int cls = int(std::clamp(classification.Get(i), 0.0, 255.0));
+            if (ret >= 1) ++byReturn_[std::size_t(std::min(ret, layout.extended ? 15 : 5) - 1)];
             if (layout.extended) {
                 r[14] = std::uint8_t(ret | (rets << 4));
                 r[16] = std::uint8_t(cls);
@@ -169,18 +179,47 @@ Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path&
                 Put<std::uint16_t>(r + layout.rgb + 2, std::uint16_t(Green(c) * 257));
                 Put<std::uint16_t>(r + layout.rgb + 4, std::uint16_t(Blue(c) * 257));
             }
-            if (cloud.HasNormals()) {
+            if (normals) {
                 Put<float>(r + layout.size, cloud.nx[i]);
                 Put<float>(r + layout.size + 4, cloud.ny[i]);
                 Put<float>(r + layout.size + 8, cloud.nz[i]);
             }
-            if (curvature) Put<float>(r + recordLength - 4, float(curvature->Get(i)));
+            if (curvature_) Put<float>(r + recordLength - 4, float(curvature.Get(i)));
         }
-        LUCENT_TRY(out->Append(buffer.data(), end - begin));
-        ReportProgress(options.progress, "writing " + name, double(end) / double(n));
+        LUCENT_TRY(out_->Append(buffer_.data(), end - begin));
+        ReportProgress(options_.progress, "writing " + name_, double(appended_ + end) / double(count_));
     }
+    appended_ += n;
+    return {};
+}
 
-    return out->Finish();
+Result<void> LasStreamWriter::Finish() {
+    if (appended_ != count_)
+        return Fail(fmt::format("{}: {} points written where the header says {}", name_, appended_, count_));
+    // Per-return counts: legacy 5 slots of 32 bits at 111, 1.4 also 15 of 64 bits at 255.
+    std::vector<std::uint8_t> field;
+    if (v14_) {
+        field.resize(15 * 8);
+        for (std::size_t k = 0; k < 15; ++k) Put<std::uint64_t>(field.data() + 8 * k, byReturn_[k]);
+        LUCENT_TRY(out_->RewriteHeader(255, field));
+    } else {
+        field.resize(5 * 4);
+        for (std::size_t k = 0; k < 5; ++k)
+            Put<std::uint32_t>(field.data() + 4 * k, std::uint32_t(std::min<std::uint64_t>(byReturn_[k], 0xFFFFFFFFu)));
+        LUCENT_TRY(out_->RewriteHeader(111, field));
+    }
+    return out_->Finish();
+}
+
+namespace {
+
+Result<void> WriteLasOrLaz(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options,
+                           bool compress) {
+    LUCENT_TRY(cloud.Validate());
+    auto writer = LasStreamWriter::Create(cloud, cloud.Size(), ComputeBounds(cloud), path, compress, options);
+    if (!writer) return Fail(writer.error());
+    LUCENT_TRY(writer->Append(cloud));
+    return writer->Finish();
 }
 
 }  // namespace
