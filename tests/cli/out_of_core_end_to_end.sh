@@ -68,14 +68,20 @@ grep -q "no clip" err.txt || fail "unclear refusal: $(cat err.txt)"
 if "$lucent" render building.ply -o none.png $view --memory 1X 2> err.txt; then fail "1X is not a size"; fi
 grep -q "is not a size" err.txt || fail "unclear size error: $(cat err.txt)"
 # Normals out of core: the output file of the in-core estimate, byte for byte, for the
-# default radius, a given radius with curvature and a LAS input; from a cloud with none.
+# default radius, a given radius with curvature and LAS and LAZ inputs; from a cloud with
+# none (bare) and over normals already there (building.laz).
 "$lucent" generate building -o bare.ply --points 300000 --quiet
 "$lucent" convert bare.ply -o bare.las -q
-for args in "bare.ply" "bare.ply --radius 0.08 --curvature" "bare.las"; do
-  "$lucent" normals $args -o in_normals.ply -q > /dev/null
-  "$lucent" normals $args -o out_normals.ply --out-of-core --memory 42M > summary.txt
+# Written as PLY, and as LAS and LAZ (a streamed LAS writer, the header's bounds and
+# per-return counts those of the whole cloud).
+for args in "bare.ply" "bare.ply --radius 0.08 --curvature" "bare.las" "bare.las .las" "bare.ply --curvature .laz" \
+            "building.laz .laz"; do
+  set -- $args
+  ext=.ply; [[ ${!#} == .la? ]] && ext=${!#} && set -- "${@:1:$#-1}"
+  "$lucent" normals "$@" -o in_normals$ext -q > /dev/null
+  "$lucent" normals "$@" -o out_normals$ext --out-of-core --memory 42M > summary.txt
   grep -Eq "out of core: [2-9][0-9]* slabs" summary.txt || fail "normals $args: expected several slabs: $(cat summary.txt)"
-  cmp -s in_normals.ply out_normals.ply || fail "normals $args: the out-of-core output differs from the in-core one"
+  cmp -s in_normals$ext out_normals$ext || fail "normals $args: the out-of-core output differs from the in-core one"
 done
 if "$lucent" normals bare.ply -o knn.ply --knn 12 --out-of-core --memory 42M 2> err.txt; then fail "--knn out of core should be refused"; fi
 grep -q "not --knn" err.txt || fail "unclear refusal: $(cat err.txt)"

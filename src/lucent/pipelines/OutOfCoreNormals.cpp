@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "lucent/io/FilePaths.h"
+#include "lucent/io/LasWriter.h"
 #include "lucent/io/PlyWriter.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
@@ -24,7 +25,8 @@ std::uint64_t PerPointBytes(const index::NormalOptions& o) { return o.curvature 
 std::string OutOfScope(std::span<const std::filesystem::path> inputs, const std::filesystem::path& output,
                        const index::NormalOptions& o) {
     if (std::string input = OneStreamableInput(inputs); !input.empty()) return input;
-    if (io::LowerExtension(output) != ".ply") return "a .ply output";
+    if (const std::string e = io::LowerExtension(output); e != ".ply" && e != ".las" && e != ".laz")
+        return "a .ply, .las or .laz output";
     if (o.knn > 0) return "ball neighbourhoods (--radius or the default; not --knn)";
     return {};
 }
@@ -127,8 +129,11 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     }
     stageStart = Clock::now();
 
-    // The input once more, written with its normals, in its order.
-    std::optional<io::PlyStreamWriter> writer;
+    // The input once more, written with its normals, in its order. A LAS header needs the
+    // whole cloud's bounds first: those of the count pass.
+    const std::string extension = io::LowerExtension(output);
+    std::optional<io::PlyStreamWriter> ply;
+    std::optional<io::LasStreamWriter> las;
     PointCloud out;
     LUCENT_TRY(in.Run("out of core: writing " + output.filename().string(),
                       [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
@@ -143,14 +148,22 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
                               std::copy_n(curvature.begin() + std::ptrdiff_t(firstId), n,
                                           out.attributes.back().As<float>().begin());
                           }
-                          if (!writer) {
-                              auto created = io::PlyStreamWriter::Create(out, c.points, output);
-                              if (!created) return Fail(created.error());
-                              writer.emplace(std::move(*created));
+                          if (extension == ".ply") {
+                              if (!ply) {
+                                  auto created = io::PlyStreamWriter::Create(out, c.points, output);
+                                  if (!created) return Fail(created.error());
+                                  ply.emplace(std::move(*created));
+                              }
+                              return ply->Append(out);
                           }
-                          return writer->Append(out);
+                          if (!las) {
+                              auto created = io::LasStreamWriter::Create(out, c.points, c.bounds, output, extension == ".laz");
+                              if (!created) return Fail(created.error());
+                              las.emplace(std::move(*created));
+                          }
+                          return las->Append(out);
                       }));
-    LUCENT_TRY(writer->Commit());
+    LUCENT_TRY(ply ? ply->Commit() : las->Finish());
     result.writingSeconds = secondsSince(stageStart);
     result.passes = in.Count();
     result.peakAnonymousBytes = in.PeakAnonymous();

@@ -11,7 +11,7 @@
 // Memory: 12 bytes per point of normals (16 with curvature) plus one slab's working set.
 //
 // Scope today: one binary PLY, LAS or LAZ input, ball neighbourhoods (a radius or the
-// default one; not --knn), a .ply output.
+// default one; not --knn), a .ply, .las or .laz output (LAS written with LasStreamWriter).
 #include <cstdint>
 #include <filesystem>
 #include <span>
