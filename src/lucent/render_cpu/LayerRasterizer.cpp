@@ -116,15 +116,9 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
     std::size_t begins[2] = {};
     int ready = -1;  // the block projected but not yet drawn
     const auto drawBlock = [&](const detail::SplatBlock& block, std::size_t begin) {
-        const Splat* splats = buffer.splats.data() + begin;
         for (int i = 0; i < block.count; ++i) {
-            if (block.x0[i] >= block.x1[i] || block.y0[i] >= block.y1[i]) continue;  // reaches no pixel
-            const bool larger = draw(splats[i].drawKey) < block.pHigh[i];
-            const int side = block.side[i] + larger;
-            const int x0 = block.squareX[i] - (larger ? block.shiftX[i] : 0);
-            const int y0 = block.squareY[i] - (larger ? block.shiftY[i] : 0);
-            const int xa = std::max(x0, 0), xb = std::min(x0 + side, c.width);
-            const int ya = std::max(y0, 0), yb = std::min(y0 + side, c.height);
+            const int xa = block.x0[i], xb = block.x1[i], ya = block.y0[i], yb = block.y1[i];
+            if (xa >= xb || ya >= yb) continue;  // reaches no pixel in this subset
             const std::uint64_t key = std::uint64_t(detail::OrderedBits(block.depth[i])) << 32 | (begin + std::size_t(i));
             const std::uint64_t colour = block.colour[i] | std::uint64_t(block.weight[i]) << 48;
             for (int y = ya; y < yb; ++y) {
@@ -147,10 +141,10 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
         const int next = ready == 0 ? 1 : 0;
         detail::SplatBlock& block = blocks[next];
         const Splat* splats = buffer.splats.data() + begin;
-        detail::ProjectBlock(block, splats, count, c, true);
+        detail::ProjectBlockForSubset(block, splats, count, c, draw);
         detail::ShadeBlock(block, splats, c);
         for (int i = 0; i < count; ++i) {
-            const int x = std::clamp(block.squareX[i], 0, c.width - 1), y = std::clamp(block.squareY[i], 0, c.height - 1);
+            const int x = std::min(block.x0[i], c.width - 1), y = std::min(block.y0[i], c.height - 1);
             __builtin_prefetch(pix + PixelIndex(x, y, tilesX), 1);
         }
         begins[next] = begin;

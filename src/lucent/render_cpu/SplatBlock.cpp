@@ -70,6 +70,51 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
     }
 }
 
+template <bool kPerspective>
+void SplatBlock::ProjectForSubset(const Splat* splats, int n, const SplatConstants& c, const spbr::SplatSizeDraw& draw) {
+    const auto& pr = c.proj;
+    count = n;
+    std::uint32_t drawKey[kSize];
+    for (int i = 0; i < kSize; ++i) {
+        const Splat& p = splats[i < n ? i : 0];
+        dx[i] = p.x - pr.eye.x(), dy[i] = p.y - pr.eye.y(), dz[i] = p.z - pr.eye.z();
+        drawKey[i] = p.drawKey;
+    }
+    // As in Project: the same tests and the same floats, so the same squares.
+    const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
+    const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
+    const float xMin = float(windowX) - reach, xMax = float(windowX + width) + reach;
+    const float yMin = float(windowY) - reach, yMax = float(windowY + height) + reach;
+    for (int i = 0; i < kSize; ++i) {
+        const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
+        const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
+        const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
+        float x, y, a;
+        bool shown = i < n;
+        if constexpr (kPerspective) {
+            shown = shown & (d > c.nearDepth);
+            const float inv = 1.f / d;
+            x = pr.cx + pr.focalPx * r * inv;
+            y = pr.cy - pr.focalPx * u * inv;
+            a = c.sideScale * inv;
+        } else {
+            x = pr.cx + pr.pxPerWorld * r;
+            y = pr.cy - pr.pxPerWorld * u;
+            a = c.sideScale;
+        }
+        shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
+        x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
+        // The side this subset draws: floor(a), or one more with probability pHigh.
+        const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
+        const float s = drawn.side + (draw(drawKey[i]) < drawn.pHigh ? 1.f : 0.f);
+        const int left = int(spbr::SquareStart(x, s)) - windowX, top = int(spbr::SquareStart(y, s)) - windowY;
+        const int drawnSide = shown ? int(s) : 0;
+        depth[i] = d;
+        x0[i] = std::max(left, 0), x1[i] = std::min(left + drawnSide, width);
+        y0[i] = std::max(top, 0), y1[i] = std::min(top + drawnSide, height);
+    }
+}
+
 template <bool kWeights>
 inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
     float nx[kSize], ny[kSize], nz[kSize], org[3][kSize];
@@ -121,6 +166,12 @@ LUCENT_VECTOR_CLONES void ProjectBlock(SplatBlock& block, const Splat* splats, i
         if (squares) block.Project<true, true>(splats, n, c);
         else block.Project<true, false>(splats, n, c);
     }
+}
+
+LUCENT_VECTOR_CLONES void ProjectBlockForSubset(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c,
+                                                const spbr::SplatSizeDraw& draw) {
+    if (c.proj.orthographic) block.ProjectForSubset<false>(splats, n, c, draw);
+    else block.ProjectForSubset<true>(splats, n, c, draw);
 }
 
 LUCENT_VECTOR_CLONES void ShadeBlock(SplatBlock& block, const Splat* splats, const SplatConstants& c) {

@@ -47,6 +47,12 @@ struct SplatBlock {
     // kSquares: also what the tile pass needs (side, pHigh, square corner, shifts).
     template <bool kPerspective, bool kSquares>
     [[gnu::always_inline]] inline void Project(const spbr::Splat* splats, int n, const spbr::SplatConstants& c);
+    // Projects splats [first, first + n) as Project does and clips the square each draws
+    // in one subset (its side drawn by `draw`) to the image: x0..y1 hold that square,
+    // empty where the splat is not shown or its side is 0 (what LayerRasterizer draws).
+    template <bool kPerspective>
+    [[gnu::always_inline]] inline void ProjectForSubset(const spbr::Splat* splats, int n, const spbr::SplatConstants& c,
+                                                        const spbr::SplatSizeDraw& draw);
     // Shades the splats of the last Project; kWeights: also keeps K (a per-pixel background).
     template <bool kWeights>
     [[gnu::always_inline]] inline void Shade(const spbr::Splat* splats, const spbr::SplatConstants& c);
@@ -57,6 +63,8 @@ private:
 
 // Project / Shade, compiled for AVX2 and the baseline on x86-64 (same bits: no FMA).
 void ProjectBlock(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c, bool squares);
+void ProjectBlockForSubset(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c,
+                           const spbr::SplatSizeDraw& draw);
 void ShadeBlock(SplatBlock& block, const spbr::Splat* splats, const spbr::SplatConstants& c);
 
 // Calls visit(begin, n) for consecutive runs of at most `block` splats covering the

@@ -56,7 +56,8 @@ public:
     SplatSizeDraw(std::uint64_t seed, int subset)
         : key_(Mix32(std::uint32_t(seed ^ (seed >> 32)) ^ ((std::uint32_t(subset) + 2u) * 0x9E3779B9u))) {}
     float operator()(std::uint32_t pointKey) const {
-        return float(Mix32(key_ + pointKey * 0x85EBCA6Bu) >> 8) * (1.f / 16777216.f);
+        // Through int32 (the same value: 24 bits) so that loops of draws vectorise.
+        return float(std::int32_t(Mix32(key_ + pointKey * 0x85EBCA6Bu) >> 8)) * (1.f / 16777216.f);
     }
     std::uint32_t SubsetKey() const { return key_; }  // the GL renderer's uniform
 
