@@ -32,7 +32,7 @@ inline std::uint32_t PixelIndex(int x, int y, int tilesX) {
 std::size_t LayerRasterizer::MemoryBytes() const {
     std::size_t bytes = 0;
     for (const Frame& f : frames_)
-        bytes += f.pixels.capacity() * sizeof(Pixel) + (f.touched.capacity() + f.sums.capacity() + f.weights.capacity()) * 4;
+        bytes += f.keys.capacity() * sizeof(std::uint64_t) + (f.touched.capacity() + f.sums.capacity() + f.weights.capacity()) * 4;
     return bytes;
 }
 
@@ -52,8 +52,8 @@ void LayerRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
     const int team = std::max(1, std::min(threads, int(layers.size())));
     frames_.resize(std::size_t(team));
     for (Frame& f : frames_) {
-        if (f.pixels.size() == pixels && f.weights.size() == (weights ? pixels : 0)) continue;
-        f.pixels.resize(pixels);
+        if (f.keys.size() == pixels && f.weights.size() == (weights ? pixels : 0)) continue;
+        f.keys.resize(pixels);
         f.touched.resize(pixels + 1);  // a layer covering every pixel still writes one past
         f.sums.resize(pixels * 4);
         f.weights.resize(weights ? pixels : 0);
@@ -67,7 +67,7 @@ void LayerRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
     {
         Frame& frame = frames_[std::size_t(omp_get_thread_num())];
         if (!frame.cleared) {
-            std::fill(frame.pixels.begin(), frame.pixels.end(), Pixel{kEmptyKey, 0});
+            std::fill(frame.keys.begin(), frame.keys.end(), kEmptyKey);
             std::fill(frame.sums.begin(), frame.sums.end(), 0u);
             std::fill(frame.weights.begin(), frame.weights.end(), 0u);
             frame.cleared = true;
@@ -106,12 +106,12 @@ void LayerRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
 void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants& c, const Layer& layer, int tilesX,
                                 Frame& frame, std::size_t& pixelWrites) const {
     const spbr::SplatSizeDraw draw(c.seed, layer.subset);
-    Pixel* pix = frame.pixels.data();
+    std::uint64_t* keys = frame.keys.data();
     std::uint32_t* touched = frame.touched.data();
     std::size_t n = 0, writes = 0;
-    // Software pipelined by one block: a block is projected, shaded and its pixels asked
-    // for, then the block before it is drawn, so each pixel's cache miss has a block's
-    // work to overlap with instead of none.
+    // Software pipelined by one block: a block is projected and its pixels asked for,
+    // then the block before it is drawn, so each pixel's cache miss has a block's work to
+    // overlap with instead of none.
     detail::SplatBlock blocks[2];
     std::size_t begins[2] = {};
     int ready = -1;  // the block projected but not yet drawn
@@ -120,16 +120,12 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
             const int xa = block.x0[i], xb = block.x1[i], ya = block.y0[i], yb = block.y1[i];
             if (xa >= xb || ya >= yb) continue;  // reaches no pixel in this subset
             const std::uint64_t key = std::uint64_t(detail::OrderedBits(block.depth[i])) << 32 | (begin + std::size_t(i));
-            const std::uint64_t colour = block.colour[i] | std::uint64_t(block.weight[i]) << 48;
             for (int y = ya; y < yb; ++y) {
                 for (int x = xa; x < xb; ++x) {
                     const std::uint32_t px = PixelIndex(x, y, tilesX);
-                    Pixel& p = pix[px];
-                    const std::uint64_t old = p.key;
-                    const bool nearer = key < old;
-                    p.key = nearer ? key : old;  // branch-free: the test is unpredictable
-                    p.colour = nearer ? colour : p.colour;
-                    writes += nearer;
+                    const std::uint64_t old = keys[px];
+                    keys[px] = std::min(key, old);  // branch-free: the test is unpredictable
+                    writes += key < old;
                     touched[n] = px;
                     n += old == kEmptyKey;
                 }
@@ -140,12 +136,10 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
                                 [&](std::size_t begin, int count) {
         const int next = ready == 0 ? 1 : 0;
         detail::SplatBlock& block = blocks[next];
-        const Splat* splats = buffer.splats.data() + begin;
-        detail::ProjectBlockForSubset(block, splats, count, c, draw);
-        detail::ShadeBlock(block, splats, c);
+        detail::ProjectBlockForSubset(block, buffer.splats.data() + begin, count, c, draw);
         for (int i = 0; i < count; ++i) {
             const int x = std::min(block.x0[i], c.width - 1), y = std::min(block.y0[i], c.height - 1);
-            __builtin_prefetch(pix + PixelIndex(x, y, tilesX), 1);
+            __builtin_prefetch(keys + PixelIndex(x, y, tilesX), 1);
         }
         begins[next] = begin;
         if (ready >= 0) drawBlock(blocks[ready], begins[ready]);
@@ -153,26 +147,43 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
     });
     if (ready >= 0) drawBlock(blocks[ready], begins[ready]);
     pixelWrites += writes;
-    // Add what the layer shows to this thread's sums and empty the pixels it covered.
+    AddLayer(buffer, c, n, frame);
+}
+
+// Adds what the layer shows to the thread's sums and empties the pixels it covered: the
+// splats shown are gathered 16 at a time and shaded together.
+void LayerRasterizer::AddLayer(const SplatBuffer& buffer, const SplatConstants& c, std::size_t n, Frame& frame) const {
+    constexpr int kBlock = detail::SplatBlock::kSize;
+    std::uint64_t* keys = frame.keys.data();
+    const std::uint32_t* touched = frame.touched.data();
     std::uint32_t* sums = frame.sums.data();
     std::uint32_t* weights = frame.weights.empty() ? nullptr : frame.weights.data();
     std::uint8_t* tileUsed = frame.tileUsed.data();
-    constexpr std::size_t kAhead = 16;  // as above: overlap the misses
-    for (std::size_t t = 0; t < n; ++t) {
-        if (t + kAhead < n) {
-            __builtin_prefetch(pix + touched[t + kAhead], 1);
-            __builtin_prefetch(sums + std::size_t(touched[t + kAhead]) * 4, 1);
+    detail::SplatBlock block;
+    Splat shown[kBlock];
+    for (std::size_t t = 0; t < n; t += kBlock) {
+        const int count = int(std::min<std::size_t>(kBlock, n - t));
+        // Ask for the next blocks' pixels and sums (a miss each): keys two blocks ahead,
+        // whose splats are then asked for one block ahead.
+        for (std::size_t a = t + 2 * kBlock; a < std::min(n, t + 3 * kBlock); ++a) __builtin_prefetch(keys + touched[a], 1);
+        for (std::size_t a = t + kBlock; a < std::min(n, t + 2 * kBlock); ++a) {
+            __builtin_prefetch(sums + std::size_t(touched[a]) * 4, 1);
+            __builtin_prefetch(buffer.splats.data() + std::uint32_t(keys[touched[a]]));
         }
-        const std::uint32_t px = touched[t];
-        Pixel& p = pix[px];
-        std::uint32_t* sum = sums + std::size_t(px) * 4;
-        sum[0] += std::uint32_t(p.colour & 0xFFFF);
-        sum[1] += std::uint32_t((p.colour >> 16) & 0xFFFF);
-        sum[2] += std::uint32_t((p.colour >> 32) & 0xFFFF);
-        sum[3] += 1;
-        if (weights) weights[px] += std::uint32_t(p.colour >> 48);
-        tileUsed[px >> kTileShift] = 1;
-        p.key = kEmptyKey;
+        for (int i = 0; i < count; ++i) shown[i] = buffer.splats[std::uint32_t(keys[touched[t + std::size_t(i)]])];
+        detail::LocateAndShadeBlock(block, shown, count, c);
+        for (int i = 0; i < count; ++i) {
+            const std::uint32_t px = touched[t + std::size_t(i)];
+            const std::uint64_t colour = block.colour[i];
+            std::uint32_t* sum = sums + std::size_t(px) * 4;
+            sum[0] += std::uint32_t(colour & 0xFFFF);
+            sum[1] += std::uint32_t((colour >> 16) & 0xFFFF);
+            sum[2] += std::uint32_t((colour >> 32) & 0xFFFF);
+            sum[3] += 1;
+            if (weights) weights[px] += block.weight[i];
+            tileUsed[px >> kTileShift] = 1;
+            keys[px] = kEmptyKey;
+        }
     }
 }
 

@@ -10,14 +10,19 @@ using spbr::kColourScale;
 using spbr::Splat;
 using spbr::SplatConstants;
 
-template <bool kPerspective, bool kSquares>
-void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
-    const auto& pr = c.proj;
+void SplatBlock::Locate(const Splat* splats, int n, const SplatConstants& c) {
+    const auto& eye = c.proj.eye;
     count = n;
     for (int i = 0; i < kSize; ++i) {
         const Splat& p = splats[i < n ? i : 0];
-        dx[i] = p.x - pr.eye.x(), dy[i] = p.y - pr.eye.y(), dz[i] = p.z - pr.eye.z();
+        dx[i] = p.x - eye.x(), dy[i] = p.y - eye.y(), dz[i] = p.z - eye.z();
     }
+}
+
+template <bool kPerspective, bool kSquares>
+void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
+    const auto& pr = c.proj;
+    Locate(splats, n, c);
     const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
     // Positions are the whole image's pixels; the window (a tile of a print) is cut out
     // in integers after the floors, so a tile sees the very squares the whole image does.
@@ -73,13 +78,9 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
 template <bool kPerspective>
 void SplatBlock::ProjectForSubset(const Splat* splats, int n, const SplatConstants& c, const spbr::SplatSizeDraw& draw) {
     const auto& pr = c.proj;
-    count = n;
+    Locate(splats, n, c);
     std::uint32_t drawKey[kSize];
-    for (int i = 0; i < kSize; ++i) {
-        const Splat& p = splats[i < n ? i : 0];
-        dx[i] = p.x - pr.eye.x(), dy[i] = p.y - pr.eye.y(), dz[i] = p.z - pr.eye.z();
-        drawKey[i] = p.drawKey;
-    }
+    for (int i = 0; i < kSize; ++i) drawKey[i] = splats[i < n ? i : 0].drawKey;
     // As in Project: the same tests and the same floats, so the same squares.
     const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
     const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
@@ -175,6 +176,12 @@ LUCENT_VECTOR_CLONES void ProjectBlockForSubset(SplatBlock& block, const Splat* 
 }
 
 LUCENT_VECTOR_CLONES void ShadeBlock(SplatBlock& block, const Splat* splats, const SplatConstants& c) {
+    if (c.perPixelBackground) block.Shade<true>(splats, c);
+    else block.Shade<false>(splats, c);
+}
+
+LUCENT_VECTOR_CLONES void LocateAndShadeBlock(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c) {
+    block.Locate(splats, n, c);
     if (c.perPixelBackground) block.Shade<true>(splats, c);
     else block.Shade<false>(splats, c);
 }

@@ -53,7 +53,10 @@ struct SplatBlock {
     template <bool kPerspective>
     [[gnu::always_inline]] inline void ProjectForSubset(const spbr::Splat* splats, int n, const spbr::SplatConstants& c,
                                                         const spbr::SplatSizeDraw& draw);
-    // Shades the splats of the last Project; kWeights: also keeps K (a per-pixel background).
+    // Where splats [0, n) lie from the eye, as Project starts with: what Shade needs, for
+    // splats shaded without being projected (LayerRasterizer shades only those it shows).
+    [[gnu::always_inline]] inline void Locate(const spbr::Splat* splats, int n, const spbr::SplatConstants& c);
+    // Shades the splats of the last Project or Locate; kWeights: also keeps K (a per-pixel background).
     template <bool kWeights>
     [[gnu::always_inline]] inline void Shade(const spbr::Splat* splats, const spbr::SplatConstants& c);
 
@@ -66,6 +69,8 @@ void ProjectBlock(SplatBlock& block, const spbr::Splat* splats, int n, const spb
 void ProjectBlockForSubset(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c,
                            const spbr::SplatSizeDraw& draw);
 void ShadeBlock(SplatBlock& block, const spbr::Splat* splats, const spbr::SplatConstants& c);
+// Locate, then Shade: the colours of splats [0, n) whatever their place in the buffer.
+void LocateAndShadeBlock(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c);
 
 // Calls visit(begin, n) for consecutive runs of at most `block` splats covering the
 // `first`-th to the `last`-th splat of `spans` (ascending, disjoint), counted over all spans.
