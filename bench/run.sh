@@ -4,7 +4,8 @@
 #               same points, shading and splats (sizes: LUCENT_BENCH_POINTS, default 1M,10M);
 #               then the real L_R=100 pass beside its ceiling (bare projection, 1-pixel
 #               packed min-store) on the same draws of the generated building, natural
-#               density and opacity 0.25, with the ratio per draw (LUCENT_BENCH_SIZE)
+#               density and opacity 0.25, with the ratio per draw (LUCENT_BENCH_SIZE); and
+#               on the files of RENDER_FILES at natural density, 1920x1080 and 1280x720
 #   render-e2e  lucent generate building -> lucent render 1920x1080 L_R=100, time and
 #               peak RSS per stage via /usr/bin/time, then the preparation stage by stage
 #               (sizes: E2E_POINTS, default 10000000); then each preparation step in memory
@@ -56,6 +57,12 @@ if [[ $what == render || $what == all ]]; then
         if (o in t) printf "ratio SPBR/opaque %s: %.2f\n", k, t[k]/t[o] } }'
   echo "== the real L_R = 100 pass beside its ceiling on the same draws, ${LUCENT_BENCH_SIZE:-1920x1080}"
   build/bench/render_cpu/lucent_render_ceiling_bench
+  # RENDER_FILES: clouds to run it on too (e.g. the 100M building: lucent generate building
+  # --points 100000000 --normals), natural density at 1920x1080 and at the CPU viewer's 1280x720.
+  for f in ${RENDER_FILES:-}; do
+    LUCENT_BENCH_DENSITY=natural LUCENT_BENCH_REPS=3 build/bench/render_cpu/lucent_render_ceiling_bench "$f"
+    LUCENT_BENCH_DENSITY=natural LUCENT_BENCH_REPS=3 LUCENT_BENCH_SIZE=1280x720 build/bench/render_cpu/lucent_render_ceiling_bench "$f"
+  done
 fi
 
 if [[ $what == python || $what == all ]] && [ -d build/python/lucent ]; then

@@ -27,6 +27,26 @@ inline std::uint32_t PixelIndex(int x, int y, int tilesX) {
     return std::uint32_t((y >> 6) * tilesX + (x >> 6)) << kTileShift | std::uint32_t(y & 63) << 6 | std::uint32_t(x & 63);
 }
 
+// A projected block ready for the z-test. A square of one pixel (most of them at natural
+// density) draws `key` at `pixel`; an empty one draws kEmptyKey at the frame's spare pixel
+// (one past its last), which changes nothing: so neither takes a branch. A square of more
+// pixels (`several`) is drawn pixel by pixel.
+struct BlockDraws {
+    std::uint64_t key[detail::SplatBlock::kSize];
+    std::uint32_t pixel[detail::SplatBlock::kSize];
+    bool several[detail::SplatBlock::kSize];
+
+    void Set(const detail::SplatBlock& block, std::size_t begin, int tilesX, std::uint32_t spare) {
+        for (int i = 0; i < detail::SplatBlock::kSize; ++i) {
+            const int w = block.x1[i] - block.x0[i], h = block.y1[i] - block.y0[i];
+            const bool empty = (w <= 0) | (h <= 0);
+            several[i] = (!empty) & ((w > 1) | (h > 1));
+            key[i] = empty ? kEmptyKey : std::uint64_t(detail::OrderedBits(block.depth[i])) << 32 | (begin + std::size_t(i));
+            pixel[i] = empty ? spare : PixelIndex(block.x0[i], block.y0[i], tilesX);
+        }
+    }
+};
+
 }  // namespace
 
 std::size_t LayerRasterizer::MemoryBytes() const {
@@ -52,8 +72,8 @@ void LayerRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
     const int team = std::max(1, std::min(threads, int(layers.size())));
     frames_.resize(std::size_t(team));
     for (Frame& f : frames_) {
-        if (f.keys.size() == pixels && f.weights.size() == (weights ? pixels : 0)) continue;
-        f.keys.resize(pixels);
+        if (f.keys.size() == pixels + 1 && f.weights.size() == (weights ? pixels : 0)) continue;
+        f.keys.resize(pixels + 1);  // the last: a spare that empty squares draw to
         f.touched.resize(pixels + 1);  // a layer covering every pixel still writes one past
         f.sums.resize(pixels * 4);
         f.weights.resize(weights ? pixels : 0);
@@ -105,47 +125,44 @@ void LayerRasterizer::Draw(const SplatBuffer& buffer, const SplatConstants& c, s
 
 void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants& c, const Layer& layer, int tilesX,
                                 Frame& frame, std::size_t& pixelWrites) const {
-    const spbr::SplatSizeDraw draw(c.seed, layer.subset);
+    const spbr::SplatSizeDraw sizeDraw(c.seed, layer.subset);
     std::uint64_t* keys = frame.keys.data();
     std::uint32_t* touched = frame.touched.data();
     std::size_t n = 0, writes = 0;
+    const std::uint32_t spare = std::uint32_t(frame.keys.size() - 1);
     // Software pipelined by one block: a block is projected and its pixels asked for,
     // then the block before it is drawn, so each pixel's cache miss has a block's work to
     // overlap with instead of none.
     detail::SplatBlock blocks[2];
-    std::size_t begins[2] = {};
+    BlockDraws draws[2];
     int ready = -1;  // the block projected but not yet drawn
-    const auto drawBlock = [&](const detail::SplatBlock& block, std::size_t begin) {
+    const auto zTest = [&](std::uint32_t px, std::uint64_t key) {
+        const std::uint64_t old = keys[px];
+        keys[px] = std::min(key, old);  // branch-free: the test is unpredictable
+        writes += key < old;
+        touched[n] = px;
+        n += (old == kEmptyKey) & (key != kEmptyKey);  // newly covered
+    };
+    const auto drawBlock = [&](const detail::SplatBlock& block, const BlockDraws& draw) {
         for (int i = 0; i < block.count; ++i) {
-            const int xa = block.x0[i], xb = block.x1[i], ya = block.y0[i], yb = block.y1[i];
-            if (xa >= xb || ya >= yb) continue;  // reaches no pixel in this subset
-            const std::uint64_t key = std::uint64_t(detail::OrderedBits(block.depth[i])) << 32 | (begin + std::size_t(i));
-            for (int y = ya; y < yb; ++y) {
-                for (int x = xa; x < xb; ++x) {
-                    const std::uint32_t px = PixelIndex(x, y, tilesX);
-                    const std::uint64_t old = keys[px];
-                    keys[px] = std::min(key, old);  // branch-free: the test is unpredictable
-                    writes += key < old;
-                    touched[n] = px;
-                    n += old == kEmptyKey;
-                }
+            if (!draw.several[i]) {
+                zTest(draw.pixel[i], draw.key[i]);
+                continue;
             }
+            for (int y = block.y0[i]; y < block.y1[i]; ++y)
+                for (int x = block.x0[i]; x < block.x1[i]; ++x) zTest(PixelIndex(x, y, tilesX), draw.key[i]);
         }
     };
     detail::ForEachBlockInSpans(layer.ranges, 0, std::numeric_limits<std::size_t>::max(), detail::SplatBlock::kSize,
                                 [&](std::size_t begin, int count) {
         const int next = ready == 0 ? 1 : 0;
-        detail::SplatBlock& block = blocks[next];
-        detail::ProjectBlockForSubset(block, buffer.splats.data() + begin, count, c, draw);
-        for (int i = 0; i < count; ++i) {
-            const int x = std::min(block.x0[i], c.width - 1), y = std::min(block.y0[i], c.height - 1);
-            __builtin_prefetch(keys + PixelIndex(x, y, tilesX), 1);
-        }
-        begins[next] = begin;
-        if (ready >= 0) drawBlock(blocks[ready], begins[ready]);
+        detail::ProjectBlockForSubset(blocks[next], buffer.splats.data() + begin, count, c, sizeDraw);
+        draws[next].Set(blocks[next], begin, tilesX, spare);
+        for (int i = 0; i < count; ++i) __builtin_prefetch(keys + draws[next].pixel[i], 1);
+        if (ready >= 0) drawBlock(blocks[ready], draws[ready]);
         ready = next;
     });
-    if (ready >= 0) drawBlock(blocks[ready], begins[ready]);
+    if (ready >= 0) drawBlock(blocks[ready], draws[ready]);
     pixelWrites += writes;
     AddLayer(buffer, c, n, frame);
 }
@@ -163,13 +180,14 @@ void LayerRasterizer::AddLayer(const SplatBuffer& buffer, const SplatConstants& 
     Splat shown[kBlock];
     for (std::size_t t = 0; t < n; t += kBlock) {
         const int count = int(std::min<std::size_t>(kBlock, n - t));
-        // Ask for the next blocks' pixels and sums (a miss each): keys two blocks ahead,
-        // whose splats are then asked for one block ahead.
-        for (std::size_t a = t + 2 * kBlock; a < std::min(n, t + 3 * kBlock); ++a) __builtin_prefetch(keys + touched[a], 1);
-        for (std::size_t a = t + kBlock; a < std::min(n, t + 2 * kBlock); ++a) {
+        // Ask for the pixels' keys and sums (a miss each) four blocks ahead, and for the
+        // splats they show one block ahead.
+        for (std::size_t a = t + 4 * kBlock; a < std::min(n, t + 5 * kBlock); ++a) {
+            __builtin_prefetch(keys + touched[a], 1);
             __builtin_prefetch(sums + std::size_t(touched[a]) * 4, 1);
-            __builtin_prefetch(buffer.splats.data() + std::uint32_t(keys[touched[a]]));
         }
+        for (std::size_t a = t + kBlock; a < std::min(n, t + 2 * kBlock); ++a)
+            __builtin_prefetch(buffer.splats.data() + std::uint32_t(keys[touched[a]]));
         for (int i = 0; i < count; ++i) shown[i] = buffer.splats[std::uint32_t(keys[touched[t + std::size_t(i)]])];
         detail::LocateAndShadeBlock(block, shown, count, c);
         for (int i = 0; i < count; ++i) {
