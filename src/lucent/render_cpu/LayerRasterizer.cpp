@@ -35,17 +35,18 @@ struct BlockDraws {
     std::uint64_t key[detail::SplatBlock::kSize];
     std::uint32_t pixel[detail::SplatBlock::kSize];
     bool several[detail::SplatBlock::kSize];
-
-    void Set(const detail::SplatBlock& block, std::size_t begin, int tilesX, std::uint32_t spare) {
-        for (int i = 0; i < detail::SplatBlock::kSize; ++i) {
-            const int w = block.x1[i] - block.x0[i], h = block.y1[i] - block.y0[i];
-            const bool empty = (w <= 0) | (h <= 0);
-            several[i] = (!empty) & ((w > 1) | (h > 1));
-            key[i] = empty ? kEmptyKey : std::uint64_t(detail::OrderedBits(block.depth[i])) << 32 | (begin + std::size_t(i));
-            pixel[i] = empty ? spare : PixelIndex(block.x0[i], block.y0[i], tilesX);
-        }
-    }
 };
+
+LUCENT_VECTOR_CLONES void SetDraws(BlockDraws& draws, const detail::SplatBlock& block, std::size_t begin, int tilesX,
+                                   std::uint32_t spare) {
+    for (int i = 0; i < detail::SplatBlock::kSize; ++i) {
+        const int w = block.x1[i] - block.x0[i], h = block.y1[i] - block.y0[i];
+        const bool empty = (w <= 0) | (h <= 0);
+        draws.several[i] = (!empty) & ((w > 1) | (h > 1));
+        draws.key[i] = empty ? kEmptyKey : std::uint64_t(detail::OrderedBits(block.depth[i])) << 32 | (begin + std::size_t(i));
+        draws.pixel[i] = empty ? spare : PixelIndex(block.x0[i], block.y0[i], tilesX);
+    }
+}
 
 }  // namespace
 
@@ -157,7 +158,7 @@ void LayerRasterizer::DrawLayer(const SplatBuffer& buffer, const SplatConstants&
                                 [&](std::size_t begin, int count) {
         const int next = ready == 0 ? 1 : 0;
         detail::ProjectBlockForSubset(blocks[next], buffer.splats.data() + begin, count, c, sizeDraw);
-        draws[next].Set(blocks[next], begin, tilesX, spare);
+        SetDraws(draws[next], blocks[next], begin, tilesX, spare);
         for (int i = 0; i < count; ++i) __builtin_prefetch(keys + draws[next].pixel[i], 1);
         if (ready >= 0) drawBlock(blocks[ready], draws[ready]);
         ready = next;

@@ -149,15 +149,6 @@ inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
         for (int i = 0; i < kSize; ++i) weight[i] = std::uint32_t(k[i] * kColourScale + 0.5f);  // K in [0, 1]
 }
 
-// The block loops compiled twice on x86-64 with GCC: for AVX2 (8 floats per instruction,
-// picked at load time where the CPU has it) and for the build's baseline. No FMA in
-// either, so both give the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define LUCENT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
-#else
-#define LUCENT_VECTOR_CLONES
-#endif
-
 LUCENT_VECTOR_CLONES void ProjectBlock(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c,
                                        bool squares) {
     if (c.proj.orthographic) {

@@ -64,6 +64,15 @@ private:
     float dx[kSize], dy[kSize], dz[kSize];  // eye to point
 };
 
+// The block loops compiled twice on x86-64 with GCC: for AVX2 (8 floats per instruction,
+// picked at load time where the CPU has it) and for the build's baseline. No FMA in
+// either, so both give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define LUCENT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
+#else
+#define LUCENT_VECTOR_CLONES
+#endif
+
 // Project / Shade, compiled for AVX2 and the baseline on x86-64 (same bits: no FMA).
 void ProjectBlock(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c, bool squares);
 void ProjectBlockForSubset(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c,
