@@ -19,36 +19,42 @@ void SplatBlock::Locate(const Splat* splats, int n, const SplatConstants& c) {
     }
 }
 
-template <bool kPerspective, bool kSquares>
-void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
+template <bool kPerspective>
+SplatBlock::Placed SplatBlock::Place(int i, int n, const SplatConstants& c) const {
     const auto& pr = c.proj;
-    Locate(splats, n, c);
-    const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
     // Positions are the whole image's pixels; the window (a tile of a print) is cut out
     // in integers after the floors, so a tile sees the very squares the whole image does.
+    const float reach = float(c.maxSplat);
+    const float xMin = float(c.windowX) - reach, xMax = float(c.windowX + c.width) + reach;
+    const float yMin = float(c.windowY) - reach, yMax = float(c.windowY + c.height) + reach;
+    const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
+    const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
+    const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
+    float x, y, a;
+    // Bitwise & rather than && throughout: no branches, so the loops vectorise.
+    bool shown = i < n;
+    if constexpr (kPerspective) {
+        shown = shown & (d > c.nearDepth);
+        const float inv = 1.f / d;  // inf or negative where not shown: masked below
+        x = pr.cx + pr.focalPx * r * inv;
+        y = pr.cy - pr.focalPx * u * inv;
+        a = c.sideScale * inv;
+    } else {
+        x = pr.cx + pr.pxPerWorld * r;
+        y = pr.cy - pr.pxPerWorld * u;
+        a = c.sideScale;
+    }
+    shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
+    return {d, shown ? x : 0.f, shown ? y : 0.f, shown ? a : 1.f, shown};
+}
+
+template <bool kPerspective, bool kSquares>
+void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
+    Locate(splats, n, c);
+    const float maxSplat = float(c.maxSplat);
     const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
-    const float xMin = float(windowX) - reach, xMax = float(windowX + width) + reach;
-    const float yMin = float(windowY) - reach, yMax = float(windowY + height) + reach;
     for (int i = 0; i < kSize; ++i) {
-        const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
-        const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
-        const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
-        float x, y, a;
-        // Bitwise & rather than && throughout: no branches, so the loop vectorises.
-        bool shown = i < n;
-        if constexpr (kPerspective) {
-            shown = shown & (d > c.nearDepth);
-            const float inv = 1.f / d;  // inf or negative where not shown: masked below
-            x = pr.cx + pr.focalPx * r * inv;
-            y = pr.cy - pr.focalPx * u * inv;
-            a = c.sideScale * inv;
-        } else {
-            x = pr.cx + pr.pxPerWorld * r;
-            y = pr.cy - pr.pxPerWorld * u;
-            a = c.sideScale;
-        }
-        shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
-        x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
+        const auto [d, x, y, a, shown] = Place<kPerspective>(i, n, c);
         // The pixels a square of either side may cover (side at least 1 here).
         const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
         const bool capped = a >= maxSplat;
@@ -77,34 +83,13 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
 
 template <bool kPerspective>
 void SplatBlock::ProjectForSubset(const Splat* splats, int n, const SplatConstants& c, const spbr::SplatSizeDraw& draw) {
-    const auto& pr = c.proj;
     Locate(splats, n, c);
     std::uint32_t drawKey[kSize];
     for (int i = 0; i < kSize; ++i) drawKey[i] = splats[i < n ? i : 0].drawKey;
-    // As in Project: the same tests and the same floats, so the same squares.
-    const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
+    const float maxSplat = float(c.maxSplat);
     const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
-    const float xMin = float(windowX) - reach, xMax = float(windowX + width) + reach;
-    const float yMin = float(windowY) - reach, yMax = float(windowY + height) + reach;
     for (int i = 0; i < kSize; ++i) {
-        const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
-        const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
-        const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
-        float x, y, a;
-        bool shown = i < n;
-        if constexpr (kPerspective) {
-            shown = shown & (d > c.nearDepth);
-            const float inv = 1.f / d;
-            x = pr.cx + pr.focalPx * r * inv;
-            y = pr.cy - pr.focalPx * u * inv;
-            a = c.sideScale * inv;
-        } else {
-            x = pr.cx + pr.pxPerWorld * r;
-            y = pr.cy - pr.pxPerWorld * u;
-            a = c.sideScale;
-        }
-        shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
-        x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
+        const auto [d, x, y, a, shown] = Place<kPerspective>(i, n, c);
         // The side this subset draws: floor(a), or one more with probability pHigh.
         const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
         const float s = drawn.side + (draw(drawKey[i]) < drawn.pHigh ? 1.f : 0.f);

@@ -61,6 +61,15 @@ struct SplatBlock {
     [[gnu::always_inline]] inline void Shade(const spbr::Splat* splats, const spbr::SplatConstants& c);
 
 private:
+    // Splat i of the last Locate on screen: its depth, pixel position and side a (0, 0
+    // and 1 where not shown: behind the near plane or too far outside for any square).
+    struct Placed {
+        float depth, x, y, a;
+        bool shown;
+    };
+    template <bool kPerspective>
+    [[gnu::always_inline]] inline Placed Place(int i, int n, const spbr::SplatConstants& c) const;
+
     float dx[kSize], dy[kSize], dz[kSize];  // eye to point
 };
 
