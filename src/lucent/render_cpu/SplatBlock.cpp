@@ -10,40 +10,51 @@ using spbr::kColourScale;
 using spbr::Splat;
 using spbr::SplatConstants;
 
-template <bool kPerspective, bool kSquares>
-void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
-    const auto& pr = c.proj;
+void SplatBlock::Locate(const Splat* splats, int n, const SplatConstants& c) {
+    const auto& eye = c.proj.eye;
     count = n;
     for (int i = 0; i < kSize; ++i) {
         const Splat& p = splats[i < n ? i : 0];
-        dx[i] = p.x - pr.eye.x(), dy[i] = p.y - pr.eye.y(), dz[i] = p.z - pr.eye.z();
+        dx[i] = p.x - eye.x(), dy[i] = p.y - eye.y(), dz[i] = p.z - eye.z();
     }
-    const float reach = float(c.maxSplat), maxSplat = float(c.maxSplat);
+}
+
+template <bool kPerspective>
+SplatBlock::Placed SplatBlock::Place(int i, int n, const SplatConstants& c) const {
+    const auto& pr = c.proj;
     // Positions are the whole image's pixels; the window (a tile of a print) is cut out
     // in integers after the floors, so a tile sees the very squares the whole image does.
+    const float reach = float(c.maxSplat);
+    const float xMin = float(c.windowX) - reach, xMax = float(c.windowX + c.width) + reach;
+    const float yMin = float(c.windowY) - reach, yMax = float(c.windowY + c.height) + reach;
+    const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
+    const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
+    const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
+    float x, y, a;
+    // Bitwise & rather than && throughout: no branches, so the loops vectorise.
+    bool shown = i < n;
+    if constexpr (kPerspective) {
+        shown = shown & (d > c.nearDepth);
+        const float inv = 1.f / d;  // inf or negative where not shown: masked below
+        x = pr.cx + pr.focalPx * r * inv;
+        y = pr.cy - pr.focalPx * u * inv;
+        a = c.sideScale * inv;
+    } else {
+        x = pr.cx + pr.pxPerWorld * r;
+        y = pr.cy - pr.pxPerWorld * u;
+        a = c.sideScale;
+    }
+    shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
+    return {d, shown ? x : 0.f, shown ? y : 0.f, shown ? a : 1.f, shown};
+}
+
+template <bool kPerspective, bool kSquares>
+void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
+    Locate(splats, n, c);
+    const float maxSplat = float(c.maxSplat);
     const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
-    const float xMin = float(windowX) - reach, xMax = float(windowX + width) + reach;
-    const float yMin = float(windowY) - reach, yMax = float(windowY + height) + reach;
     for (int i = 0; i < kSize; ++i) {
-        const float d = Dot3(dx[i], dy[i], dz[i], pr.forward.x(), pr.forward.y(), pr.forward.z());
-        const float r = Dot3(dx[i], dy[i], dz[i], pr.right.x(), pr.right.y(), pr.right.z());
-        const float u = Dot3(dx[i], dy[i], dz[i], pr.up.x(), pr.up.y(), pr.up.z());
-        float x, y, a;
-        // Bitwise & rather than && throughout: no branches, so the loop vectorises.
-        bool shown = i < n;
-        if constexpr (kPerspective) {
-            shown = shown & (d > c.nearDepth);
-            const float inv = 1.f / d;  // inf or negative where not shown: masked below
-            x = pr.cx + pr.focalPx * r * inv;
-            y = pr.cy - pr.focalPx * u * inv;
-            a = c.sideScale * inv;
-        } else {
-            x = pr.cx + pr.pxPerWorld * r;
-            y = pr.cy - pr.pxPerWorld * u;
-            a = c.sideScale;
-        }
-        shown = shown & (x > xMin) & (y > yMin) & (x < xMax) & (y < yMax);
-        x = shown ? x : 0.f, y = shown ? y : 0.f, a = shown ? a : 1.f;
+        const auto [d, x, y, a, shown] = Place<kPerspective>(i, n, c);
         // The pixels a square of either side may cover (side at least 1 here).
         const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
         const bool capped = a >= maxSplat;
@@ -67,6 +78,26 @@ void SplatBlock::Project(const Splat* splats, int n, const SplatConstants& c) {
         squareX[i] = int(sStart) - windowX, squareY[i] = int(tStart) - windowY;
         shiftX[i] = int(sStart - spbr::SquareStart(x, s + 1.f));
         shiftY[i] = int(tStart - spbr::SquareStart(y, s + 1.f));
+    }
+}
+
+template <bool kPerspective>
+void SplatBlock::ProjectForSubset(const Splat* splats, int n, const SplatConstants& c, const spbr::SplatSizeDraw& draw) {
+    Locate(splats, n, c);
+    std::uint32_t drawKey[kSize];
+    for (int i = 0; i < kSize; ++i) drawKey[i] = splats[i < n ? i : 0].drawKey;
+    const float maxSplat = float(c.maxSplat);
+    const int windowX = c.windowX, windowY = c.windowY, width = c.width, height = c.height;
+    for (int i = 0; i < kSize; ++i) {
+        const auto [d, x, y, a, shown] = Place<kPerspective>(i, n, c);
+        // The side this subset draws: floor(a), or one more with probability pHigh.
+        const spbr::SplatSide drawn = spbr::SplatSideFor(a, maxSplat);
+        const float s = drawn.side + (draw(drawKey[i]) < drawn.pHigh ? 1.f : 0.f);
+        const int left = int(spbr::SquareStart(x, s)) - windowX, top = int(spbr::SquareStart(y, s)) - windowY;
+        const int drawnSide = shown ? int(s) : 0;
+        depth[i] = d;
+        x0[i] = std::max(left, 0), x1[i] = std::min(left + drawnSide, width);
+        y0[i] = std::max(top, 0), y1[i] = std::min(top + drawnSide, height);
     }
 }
 
@@ -103,15 +134,6 @@ inline void SplatBlock::Shade(const Splat* splats, const SplatConstants& c) {
         for (int i = 0; i < kSize; ++i) weight[i] = std::uint32_t(k[i] * kColourScale + 0.5f);  // K in [0, 1]
 }
 
-// The block loops compiled twice on x86-64 with GCC: for AVX2 (8 floats per instruction,
-// picked at load time where the CPU has it) and for the build's baseline. No FMA in
-// either, so both give the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define LUCENT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
-#else
-#define LUCENT_VECTOR_CLONES
-#endif
-
 LUCENT_VECTOR_CLONES void ProjectBlock(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c,
                                        bool squares) {
     if (c.proj.orthographic) {
@@ -123,7 +145,19 @@ LUCENT_VECTOR_CLONES void ProjectBlock(SplatBlock& block, const Splat* splats, i
     }
 }
 
+LUCENT_VECTOR_CLONES void ProjectBlockForSubset(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c,
+                                                const spbr::SplatSizeDraw& draw) {
+    if (c.proj.orthographic) block.ProjectForSubset<false>(splats, n, c, draw);
+    else block.ProjectForSubset<true>(splats, n, c, draw);
+}
+
 LUCENT_VECTOR_CLONES void ShadeBlock(SplatBlock& block, const Splat* splats, const SplatConstants& c) {
+    if (c.perPixelBackground) block.Shade<true>(splats, c);
+    else block.Shade<false>(splats, c);
+}
+
+LUCENT_VECTOR_CLONES void LocateAndShadeBlock(SplatBlock& block, const Splat* splats, int n, const SplatConstants& c) {
+    block.Locate(splats, n, c);
     if (c.perPixelBackground) block.Shade<true>(splats, c);
     else block.Shade<false>(splats, c);
 }

@@ -47,17 +47,48 @@ struct SplatBlock {
     // kSquares: also what the tile pass needs (side, pHigh, square corner, shifts).
     template <bool kPerspective, bool kSquares>
     [[gnu::always_inline]] inline void Project(const spbr::Splat* splats, int n, const spbr::SplatConstants& c);
-    // Shades the splats of the last Project; kWeights: also keeps K (a per-pixel background).
+    // Projects splats [first, first + n) as Project does and clips the square each draws
+    // in one subset (its side drawn by `draw`) to the image: x0..y1 hold that square,
+    // empty where the splat is not shown or its side is 0 (what LayerRasterizer draws).
+    template <bool kPerspective>
+    [[gnu::always_inline]] inline void ProjectForSubset(const spbr::Splat* splats, int n, const spbr::SplatConstants& c,
+                                                        const spbr::SplatSizeDraw& draw);
+    // Where splats [0, n) lie from the eye, as Project starts with: what Shade needs, for
+    // splats shaded without being projected (LayerRasterizer shades only those it shows).
+    [[gnu::always_inline]] inline void Locate(const spbr::Splat* splats, int n, const spbr::SplatConstants& c);
+    // Shades the splats of the last Project or Locate; kWeights: also keeps K (a per-pixel background).
     template <bool kWeights>
     [[gnu::always_inline]] inline void Shade(const spbr::Splat* splats, const spbr::SplatConstants& c);
 
 private:
+    // Splat i of the last Locate on screen: its depth, pixel position and side a (0, 0
+    // and 1 where not shown: behind the near plane or too far outside for any square).
+    struct Placed {
+        float depth, x, y, a;
+        bool shown;
+    };
+    template <bool kPerspective>
+    [[gnu::always_inline]] inline Placed Place(int i, int n, const spbr::SplatConstants& c) const;
+
     float dx[kSize], dy[kSize], dz[kSize];  // eye to point
 };
 
+// The block loops compiled twice on x86-64 with GCC: for AVX2 (8 floats per instruction,
+// picked at load time where the CPU has it) and for the build's baseline. No FMA in
+// either, so both give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define LUCENT_VECTOR_CLONES [[gnu::target_clones("avx2", "default")]]
+#else
+#define LUCENT_VECTOR_CLONES
+#endif
+
 // Project / Shade, compiled for AVX2 and the baseline on x86-64 (same bits: no FMA).
 void ProjectBlock(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c, bool squares);
+void ProjectBlockForSubset(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c,
+                           const spbr::SplatSizeDraw& draw);
 void ShadeBlock(SplatBlock& block, const spbr::Splat* splats, const spbr::SplatConstants& c);
+// Locate, then Shade: the colours of splats [0, n) whatever their place in the buffer.
+void LocateAndShadeBlock(SplatBlock& block, const spbr::Splat* splats, int n, const spbr::SplatConstants& c);
 
 // Calls visit(begin, n) for consecutive runs of at most `block` splats covering the
 // `first`-th to the `last`-th splat of `spans` (ascending, disjoint), counted over all spans.
