@@ -50,6 +50,16 @@ for extra in "--natural-density" "--point-size 2 --opacity 0.4" "--no-shading --
   cmp -s in.pfm out.pfm || fail "with $extra the out-of-core image differs"
 done
 
+# Colour by class: each block coloured as it is read. The building's `part` column renamed
+# classification (its walls, floors and roof then have classes 1-6).
+hdr=$(grep -abo end_header building.ply | head -1 | cut -d: -f1); hdr=$((hdr + 11))
+{ head -c $hdr building.ply | sed 's/^property uchar part$/property uchar classification/'; tail -c +$((hdr + 1)) building.ply; } > classes.ply
+"$lucent" render classes.ply -o in.pfm $view --color class -q
+"$lucent" render classes.ply -o out.pfm $view --color class --out-of-core --memory 40M -q
+cmp -s in.pfm out.pfm || fail "with --color class the out-of-core image differs"
+"$lucent" render classes.ply -o grey.pfm $view --color uniform -q
+cmp -s in.pfm grey.pfm && fail "--color class drew the uniform grey"
+
 # The memory estimate picks out of core by itself when the budget is below it.
 "$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt
 grep -q "memory: 300000 points, in core about" log.txt || fail "no memory note: $(cat log.txt)"

@@ -67,11 +67,14 @@ public:
         options.firstRecord = firstRecord_, options.endRecord = endRecord_;
         options.sixteenBitColour = sixteenBitColour_;
         std::uint64_t nextId = firstId_;
-        PointCloud scratch;
+        PointCloud scratch, coloured;
         const bool keep = keepPositions_;
         auto keepThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
             if (keep) LUCENT_TRY(positions_.Append(finite));
-            return visit(finite, firstId);
+            if (!colourByClass_) return visit(finite, firstId);
+            coloured = finite;
+            if (auto done = Colourize(coloured, ColourMode::Class); !done) return Fail(input_.string() + ": " + done.error());
+            return visit(coloured, firstId);
         };
         auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
             if (IsCancelled(job_.cancel)) return Fail("cancelled");
@@ -127,6 +130,9 @@ public:
     Result<void> KeepPositions(const std::filesystem::path& folder);
     void DropPositions();
     const std::filesystem::path& Input() const { return input_; }
+    // The next Runs' blocks come with rgba coloured by classification (--color class: a
+    // point's colour is its own class's, so each block can be coloured alone).
+    void ColourByClass(bool on) { colourByClass_ = on; }
     // The next Runs read only the records [first, end) of the file (an MPI rank's share),
     // whose finite points have the global ids from firstId on; ReadWhole: every record again.
     void ReadRecords(std::uint64_t first, std::uint64_t end, std::uint64_t firstId) {
@@ -184,7 +190,7 @@ private:
     io::PointFields fields_;
     std::optional<bool> sixteenBitColour_;
     PositionsFile positions_;
-    bool keepPositions_ = false, positionsKept_ = false;
+    bool keepPositions_ = false, positionsKept_ = false, colourByClass_ = false;
     std::uint64_t firstRecord_ = 0, endRecord_ = ~std::uint64_t(0), firstId_ = 0;
     RankRecords split_;
     std::uint64_t peakAnonymous_ = 0;

@@ -66,7 +66,8 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
     if (r.backend != Backend::Cpu) return "the CPU back end";
     if (!r.bgImage.empty()) return "a uniform background (no --bg-image)";
     if (r.tileSize) return "an image of one tile (no print tiles)";
-    if (r.colour && *r.colour != ColourMode::Rgb && *r.colour != ColourMode::Uniform) return "--color rgb or uniform";
+    if (r.colour && *r.colour != ColourMode::Rgb && *r.colour != ColourMode::Uniform && *r.colour != ColourMode::Class)
+        return "--color rgb, class or uniform";
     return {};
 }
 
@@ -87,7 +88,7 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
     if (peeked) return std::string("points in the file");
     if (!normals) return std::string("normals in the file");
     if (intensity && !rgbVaries && !request.colour)
-        return std::string("--color rgb or uniform (the file has an intensity column)");
+        return std::string("--color rgb, class or uniform (the file has an intensity column)");
     return std::string();
 }
 
@@ -193,9 +194,12 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     }
     meta.colour = request.colour.value_or(DefaultColourMode(stats));
     if (meta.colour == ColourMode::Rgb && !stats.hasRgb) return Fail(input.string() + ": no colour to render by (--color)");
-    if (meta.colour != ColourMode::Rgb && meta.colour != ColourMode::Uniform)
-        return Fail(fmt::format("out of core: colours by rgb or uniform grey today; {} would colour by {} (--color uniform)",
+    if (meta.colour != ColourMode::Rgb && meta.colour != ColourMode::Uniform && meta.colour != ColourMode::Class)
+        return Fail(fmt::format("out of core: colours by rgb, class or uniform grey today; {} would colour by {} (--color uniform)",
                                 input.string(), Name(meta.colour)));
+    // Class colours are each point's own: the passes colour every block as they read it.
+    in.ColourByClass(meta.colour == ColourMode::Class);
+    const bool ownColours = meta.colour != ColourMode::Uniform;  // the blocks' rgba, else grey
 
     RenderReport& report = result.report;
     report = StartReport(request, meta.up, c.crs, job);
@@ -512,11 +516,11 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         if (spill) {
             const auto spillStart = std::chrono::steady_clock::now();
             if (exchange) {
-                LUCENT_TRY(ExchangeDraws(in, *spill, multiplicity, r.repeat, r.seed, meta.colour == ColourMode::Rgb, *ranks,
+                LUCENT_TRY(ExchangeDraws(in, *spill, multiplicity, r.repeat, r.seed, ownColours, *ranks,
                                          threads));
             } else {
                 LUCENT_TRY(in.Run("out of core: keeping the drawn points", [&](const PointCloud& block, std::uint64_t firstId) {
-                    return spill->Add(block, firstId, multiplicity, meta.colour == ColourMode::Rgb, threads);
+                    return spill->Add(block, firstId, multiplicity, ownColours, threads);
                 }));
                 LUCENT_TRY(spill->Finish());
             }
@@ -547,7 +551,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
             std::vector<std::uint64_t> ids;
             std::vector<std::uint16_t> m;
             const bool normals = c.hasNormals;
-            const bool colour = meta.colour == ColourMode::Rgb;
+            const bool colour = ownColours;
             // Sized exactly: growing would copy, and hold twice the group for a moment.
             const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
             points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);

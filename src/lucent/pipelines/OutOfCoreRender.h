@@ -24,7 +24,7 @@
 // Temporary files have no name (io::TemporaryFile): nothing is left on any exit.
 //
 // Scope today: one input file (binary PLY, LAS or LAZ) with normals, or rendered
-// without shading; colour by rgb or uniform grey. Clips, edges, per-class opacity and
+// without shading; colour by rgb, class or uniform grey. Clips, edges, per-class opacity and
 // several inputs are refused with a message saying so.
 #include <cstdint>
 #include <filesystem>
