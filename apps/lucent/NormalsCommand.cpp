@@ -22,6 +22,7 @@
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/OutOfCoreNormals.h"
+#include "lucent/pipelines/OutOfCorePasses.h"
 
 namespace lucent::cli {
 namespace {
@@ -71,24 +72,36 @@ std::string Neighbourhood(const index::NormalSummary& s, int maxNeighbours) {
     return neighbourhood;
 }
 
+// " on P ranks (T threads each)" under mpirun, else nothing.
+std::string OnRanks(int threads) {
+    const Ranks& ranks = ThisProcess();
+    if (!ranks.mpi) return {};
+    return fmt::format(" on {} rank{} ({} thread{} each)", ranks.count, ranks.count == 1 ? "" : "s", threads,
+                       threads == 1 ? "" : "s");
+}
+
+// One process out of core, or (onRanks) the ranks splitting the file between them.
 int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, const pipelines::MemoryPlan& plan,
-                 const ProgressFn& progress, std::chrono::steady_clock::time_point start) {
+                 const ProgressFn& progress, std::chrono::steady_clock::time_point start, bool onRanks) {
     pipelines::JobControl job;
     job.progress = progress;
     job.warn = Warn;
-    if (!args.quiet) Note(pipelines::Describe(plan));
-    auto done = pipelines::EstimateNormalsOutOfCore(args.inputs.front(), args.output, options, plan, job);
-    if (!done) return ReportError(done.error());
+    if (!args.quiet) job.note = Note, Note(pipelines::Describe(plan));
+    auto done = pipelines::EstimateNormalsOutOfCore(args.inputs.front(), args.output, options, plan, job,
+                                                    onRanks ? &WorldRanks() : nullptr);
+    if (!done) return ReportError(done.error());  // every rank fails alike
+    if (!ThisProcess().Root()) return 0;
     const index::NormalSummary& s = done->normals;
-    fmt::print("{}: {} points, {} (out of core: {} slabs, {} passes over the input, peak anonymous memory {})\n",
+    fmt::print("{}: {} points, {} (out of core: {} slabs, {} passes over the input{}, peak anonymous memory {}{})\n",
                args.output, s.points, Neighbourhood(s, args.maxNeighbours), done->slabs, done->passes,
-               pipelines::FormatBytes(done->peakAnonymousBytes));
+               onRanks ? " by each rank" : "", pipelines::FormatBytes(done->peakAnonymousBytes),
+               onRanks ? " on the largest rank" : "");
     fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
                s.zeroNormals, done->droppedPoints);
     fmt::print("time: count, samples and radius {:.2f} s, slabs loaded {:.2f} s, estimated {:.2f} s, write {:.2f} s, "
-               "total {:.2f} s\n",
+               "total {:.2f} s{}\n",
                done->samplingSeconds, done->loadingSeconds, done->estimatingSeconds, done->writingSeconds,
-               SecondsSince(start));
+               SecondsSince(start), OnRanks(options.threads));
     return 0;
 }
 
@@ -138,9 +151,22 @@ int RunNormals(const NormalsArgs& args) {
     const std::uint64_t budget = *budgetOrError;
     auto plan = pipelines::PlanNormalsMemory(inputs, output, options, budget, args.outOfCore);
     if (plan) plan->tempFolder = TemporaryFolder(args.temp, output);
-    Result<void> planned = plan ? PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan), "normals on ranks out of core are not built yet") : Fail(plan.error());
+    // Two or more ranks split one streamable file between them (each holds only its
+    // slabs); other jobs hold the whole cloud on every rank.
+    const bool streamed = plan && ranks.count > 1 && pipelines::NormalsOutOfCoreScope(inputs, output, options).empty() &&
+                          pipelines::SplitsAcrossRanks(plan->points, &WorldRanks());
+    Result<void> planned = !plan ? Result<void>(Fail(plan.error()))
+                           : streamed || ranks.count == 1
+                               ? Result<void>()
+                               : PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan),
+                                               fmt::format("ranks split one PLY, LAS or LAZ file of at least {} points a "
+                                                           "rank, written as .ply, with a ball neighbourhood",
+                                                           pipelines::kRecordsPerRankToSplit));
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
-    if (plan->outOfCore) return RunOutOfCore(args, options, *plan, progress, start);
+    // Every rank on the same path (a rank whose file differs might choose another).
+    if (auto same = AgreeOnFingerprint(streamed ? 1 : 2, true, "the ranks read different clouds or chose different radii"); !same)
+        return ReportError(same.error());
+    if (plan->outOfCore || streamed) return RunOutOfCore(args, options, *plan, progress, start, streamed);
 
     io::ReadOptions readOptions;
     readOptions.warn = Warn;
@@ -180,10 +206,7 @@ int RunNormals(const NormalsArgs& args) {
     fmt::print("zero normals: {} (fewer than 3 neighbours or all coincident); dropped {} points with NaN/Inf coordinates\n",
                s.zeroNormals, dropped);
     fmt::print("time: read {:.2f} s, normals {:.2f} s, write {:.2f} s, total {:.2f} s{}\n", readSeconds, normalsSeconds,
-               writeSeconds, SecondsSince(start),
-               ranks.mpi ? fmt::format(" on {} rank{} ({} thread{} each)", ranks.count, ranks.count == 1 ? "" : "s",
-                                       options.threads, options.threads == 1 ? "" : "s")
-                         : std::string());
+               writeSeconds, SecondsSince(start), OnRanks(options.threads));
     return 0;
 }
 

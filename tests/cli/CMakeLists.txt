@@ -84,3 +84,8 @@ add_test(NAME lucent_mpi.EndToEnd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_end_to_end.sh $<TARGET_FILE:lucent> ${CMAKE_CURRENT_BINARY_DIR}/mpi
                  ${LUCENT_WITH_MPI})
 set_tests_properties(lucent_mpi.EndToEnd PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# mpirun -np 1, 2, 3 normals where the ranks split the file, against the plain binary.
+add_test(NAME lucent_mpi.NormalsEndToEnd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_normals_end_to_end.sh $<TARGET_FILE:lucent>
+                 ${CMAKE_CURRENT_BINARY_DIR}/mpi_normals ${LUCENT_WITH_MPI})
+set_tests_properties(lucent_mpi.NormalsEndToEnd PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

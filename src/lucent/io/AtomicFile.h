@@ -38,12 +38,14 @@ public:
     // temporary is gone and the target untouched.
     Result<void> Commit();
 
+    // Writes out what is buffered (another process may then write the temporary too).
+    Result<void> Flush();
+
     const std::filesystem::path& Target() const { return target_; }
     const std::filesystem::path& TemporaryPath() const { return temporary_; }
 
 private:
     AtomicFile(std::filesystem::path target, std::filesystem::path temporary, int fd);
-    Result<void> Flush();
     Result<void> WriteAll(std::span<const std::byte> bytes);
     void Abandon();  // closes and removes the temporary
 

@@ -3,12 +3,17 @@
 #include <algorithm>
 #include <bit>
 #include <charconv>
+#include <cerrno>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "lucent/io/AtomicFile.h"
 #include "lucent/io/PlyFormat.h"
+#include "lucent/io/PositionalIo.h"
 
 namespace lucent::io {
 namespace {
@@ -201,12 +206,36 @@ Result<void> WritePly(const PointCloud& cloud, const std::filesystem::path& path
     return {};
 }
 
-PlyStreamWriter::PlyStreamWriter(AtomicFile file, const PointCloud& layout, std::uint64_t count, std::string name)
-    : file_(std::move(file)), positionsDouble_(!layout.origin.isZero()), colour_(layout.HasColour()),
-      normals_(layout.HasNormals()), origin_(layout.origin), count_(count), name_(std::move(name)) {
-    for (const Attribute& a : layout.attributes) attributes_.emplace_back(a.name, a.Type());
-    stride_ = BinaryStride(layout, positionsDouble_);
+PlyBinaryLayout::PlyBinaryLayout(const PointCloud& layout)
+    : positionsDouble(!layout.origin.isZero()), colour(layout.HasColour()), normals(layout.HasNormals()),
+      origin(layout.origin) {
+    for (const Attribute& a : layout.attributes) attributes.emplace_back(a.name, a.Type());
+    stride = BinaryStride(layout, positionsDouble);
 }
+
+bool PlyBinaryLayout::Fits(const PointCloud& block) const {
+    bool same = block.HasColour() == colour && block.HasNormals() == normals && block.origin == origin &&
+                block.attributes.size() == attributes.size();
+    for (std::size_t a = 0; same && a < attributes.size(); ++a)
+        same = block.attributes[a].name == attributes[a].first && block.attributes[a].Type() == attributes[a].second;
+    return same;
+}
+
+namespace {
+
+// The checks every written block passes: the file's columns, within its count, valid.
+Result<void> CheckBlock(const PlyBinaryLayout& layout, const PointCloud& block, std::uint64_t first, std::uint64_t count,
+                        const std::string& name) {
+    if (!layout.Fits(block)) return Fail(name + ": a block's columns differ from the file's");
+    if (first > count || block.Size() > count - first) return Fail(name + ": more points than the header promises");
+    if (auto valid = block.Validate(); !valid) return Fail(name + ": cannot write: " + valid.error());
+    return {};
+}
+
+}  // namespace
+
+PlyStreamWriter::PlyStreamWriter(AtomicFile file, const PointCloud& layout, std::uint64_t count, std::string name)
+    : file_(std::move(file)), layout_(layout), count_(count), name_(std::move(name)) {}
 
 Result<PlyStreamWriter> PlyStreamWriter::Create(const PointCloud& layout, std::uint64_t count,
                                                 const std::filesystem::path& path) {
@@ -214,23 +243,18 @@ Result<PlyStreamWriter> PlyStreamWriter::Create(const PointCloud& layout, std::u
     auto file = AtomicFile::Create(path);
     if (!file) return Fail(file.error());
     PlyStreamWriter writer(std::move(*file), layout, count, path.string());
-    LUCENT_TRY(writer.file_.Write(MakeHeader(layout, true, writer.positionsDouble_, count)));
+    LUCENT_TRY(writer.file_.Write(MakeHeader(layout, true, writer.layout_.positionsDouble, count)));
     return writer;
 }
 
 Result<void> PlyStreamWriter::Append(const PointCloud& block) {
-    bool same = block.HasColour() == colour_ && block.HasNormals() == normals_ && block.origin == origin_ &&
-                block.attributes.size() == attributes_.size();
-    for (std::size_t a = 0; same && a < attributes_.size(); ++a)
-        same = block.attributes[a].name == attributes_[a].first && block.attributes[a].Type() == attributes_[a].second;
-    if (!same) return Fail(name_ + ": a block's columns differ from the file's");
-    if (block.Size() > count_ - written_) return Fail(name_ + ": more points than the header promises");
-    if (auto valid = block.Validate(); !valid) return Fail(name_ + ": cannot write: " + valid.error());
-    buffer_.resize(kBlockPoints * stride_);
+    LUCENT_TRY(CheckBlock(layout_, block, written_, count_, name_));
+    const std::size_t stride = layout_.stride;
+    buffer_.resize(kBlockPoints * stride);
     for (std::size_t first = 0; first < block.Size(); first += kBlockPoints) {
         const std::size_t n = std::min(kBlockPoints, block.Size() - first);
-        FillBinaryBlock(block, positionsDouble_, stride_, first, n, buffer_.data());
-        LUCENT_TRY(file_.Write(std::span(buffer_.data(), n * stride_)));
+        FillBinaryBlock(block, layout_.positionsDouble, stride, first, n, buffer_.data());
+        LUCENT_TRY(file_.Write(std::span(buffer_.data(), n * stride)));
     }
     written_ += block.Size();
     return {};
@@ -240,6 +264,53 @@ Result<void> PlyStreamWriter::Commit() {
     if (written_ != count_)
         return Fail(name_ + ": " + std::to_string(written_) + " points written, the header promises " + std::to_string(count_));
     return file_.Commit();
+}
+
+Result<std::filesystem::path> PlyStreamWriter::OpenForParts() {
+    LUCENT_TRY(file_.Flush());
+    return file_.TemporaryPath();
+}
+
+Result<void> PlyStreamWriter::CommitParts(std::uint64_t written) {
+    written_ = written;
+    return Commit();
+}
+
+PlyPartWriter::PlyPartWriter(int fd, const PointCloud& layout, std::uint64_t count, std::string name)
+    : fd_(fd), layout_(layout), headerBytes_(MakeHeader(layout, true, layout_.positionsDouble, count).size()),
+      count_(count), name_(std::move(name)) {}
+
+Result<PlyPartWriter> PlyPartWriter::Open(const std::filesystem::path& temporary, const PointCloud& layout,
+                                          std::uint64_t count, std::string name) {
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CLOEXEC);  // the owner's file: never created here
+    if (fd < 0) return Fail(name + ": cannot open its temporary file " + temporary.string() + " (" + std::strerror(errno) + ")");
+    return PlyPartWriter(fd, layout, count, std::move(name));
+}
+
+PlyPartWriter::PlyPartWriter(PlyPartWriter&& other) noexcept
+    : fd_(other.fd_), layout_(other.layout_), headerBytes_(other.headerBytes_), count_(other.count_),
+      written_(other.written_), name_(std::move(other.name_)), buffer_(std::move(other.buffer_)) {
+    other.fd_ = -1;
+}
+
+PlyPartWriter::~PlyPartWriter() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+Result<void> PlyPartWriter::WriteAt(std::uint64_t firstPoint, const PointCloud& block) {
+    LUCENT_TRY(CheckBlock(layout_, block, firstPoint, count_, name_));
+    const std::size_t stride = layout_.stride;
+    buffer_.resize(kBlockPoints * stride);
+    for (std::size_t first = 0; first < block.Size(); first += kBlockPoints) {
+        const std::size_t n = std::min(kBlockPoints, block.Size() - first);
+        FillBinaryBlock(block, layout_.positionsDouble, stride, first, n, buffer_.data());
+        const std::uint64_t at = headerBytes_ + (firstPoint + first) * stride;
+        const PositionalIo io = WriteFullyAt(fd_, buffer_.data(), n * stride, at);
+        if (!io.Complete(n * stride))
+            return Fail(name_ + ": cannot write (" + std::strerror(io.error ? io.error : EIO) + ")");
+    }
+    written_ += block.Size();
+    return {};
 }
 
 }  // namespace lucent::io

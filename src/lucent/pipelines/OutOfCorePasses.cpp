@@ -164,13 +164,30 @@ Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_c
     return {};
 }
 
+namespace {
+bool IsLasOrLaz(const std::filesystem::path& input) {
+    const std::string extension = io::LowerExtension(input);
+    return extension == ".las" || extension == ".laz";
+}
+}  // namespace
+
 Result<void> InputPasses::SettleColourDepth() {
-    if (sixteenBitColour_ || !fields_.colour) return {};
-    const std::string extension = io::LowerExtension(input_);
-    if (extension != ".las" && extension != ".laz") return {};
+    if (sixteenBitColour_ || !fields_.colour || !IsLasOrLaz(input_)) return {};
     auto sixteen = io::LasColourIsSixteenBit(input_, {});
     if (!sixteen) return Fail(sixteen.error());
     sixteenBitColour_ = *sixteen;
+    return {};
+}
+
+Result<void> InputPasses::SettleColourDepthOnRanks(const RankGroup& ranks) {
+    if (sixteenBitColour_ || !fields_.colour || !IsLasOrLaz(input_)) return {};  // alike on every rank
+    io::ReadOptions mine;
+    mine.firstRecord = firstRecord_, mine.endRecord = endRecord_;
+    auto sixteen = io::LasColourIsSixteenBit(input_, mine);
+    LUCENT_TRY(ranks.Agree(sixteen ? Result<void>() : Result<void>(Fail(sixteen.error()))));
+    std::uint64_t any = *sixteen ? 1 : 0;
+    ranks.SumAll(std::span(&any, 1));
+    sixteenBitColour_ = any > 0;
     return {};
 }
 
@@ -316,6 +333,7 @@ Result<std::pair<CloudSummary, Samples>> SummariseAndSampleOnRanks(InputPasses& 
     const std::uint64_t first = records * rank / P, end = records * (rank + 1) / P;
     // The ids the records would have if every point were finite (checked below).
     in.ReadRecords(first, end, first);
+    LUCENT_TRY(in.SettleColourDepthOnRanks(ranks));
     Summariser summariser;
     std::optional<Sampler> sampler;
     Result<void> read = in.Run("out of core: counting and sampling this rank's records",

@@ -133,6 +133,9 @@ public:
         firstRecord_ = first, endRecord_ = end, firstId_ = firstId;
     }
     void ReadWhole() { ReadRecords(0, ~std::uint64_t(0), 0); }
+    // Collective, before the first Run of each rank's records: a LAS/LAZ file's colour
+    // depth, each rank scanning only its records and the answers OR-ed (the whole file's).
+    Result<void> SettleColourDepthOnRanks(const RankGroup& ranks);
     // The ranks' split, once SummariseAndSampleOnRanks made it: this rank's records, its
     // first id, and every rank's first id (P + 1 entries, the last the finite count).
     struct RankRecords {
@@ -192,6 +195,14 @@ private:
     double seconds_ = 0;
     std::uint64_t dropped_ = 0, lastDropped_ = 0;
 };
+
+// Below this many records a rank, every rank reads the whole file (the split gains nothing).
+inline constexpr std::uint64_t kRecordsPerRankToSplit = 4096;
+// Whether a file of `records` is split across `ranks` by records (more than one rank,
+// enough records each).
+inline bool SplitsAcrossRanks(std::uint64_t records, const RankGroup* ranks) {
+    return ranks && ranks->Count() > 1 && records >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
+}
 
 // KeepPositions in the plan's temporary folder where it has room for them (a note says
 // so where not); nothing without a folder.

@@ -50,8 +50,6 @@ constexpr double kBinnedDrawBytes = 36;
 // The spill's write buffers, and the room it leaves on the disk.
 constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
 constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
-// Below this many records a rank, every rank reads the whole file (the split gains nothing).
-constexpr std::uint64_t kRecordsPerRankToSplit = 4096;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -124,7 +122,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     if (share.end <= 0) share = {0, request.repeat};
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
     // Ranks read their own records for the count and samples (a small file: all of it).
-    const bool split = ranks && ranks->Count() > 1 && plan.points >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
+    const bool split = SplitsAcrossRanks(plan.points, ranks);
     ShareResult result;
     const auto nothingToDraw = [&] {  // more parts than subsets
         result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
@@ -151,9 +149,10 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     auto passed = split ? SummariseAndSampleOnRanks(in, plan.points, surfaceSample, *ranks, plan.tempFolder)
                         : SummariseAndSample(in, plan.points, surfaceSample, false);
     if (!passed) return Fail(passed.error());
-    // As the in-core render says it (each rank's passes see only its records).
-    if (!split && in.Dropped())
-        job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", in.Dropped()));
+    // As the in-core render says it (on ranks: the sum of what each rank's records dropped).
+    std::uint64_t dropped = in.Dropped();
+    if (split) ranks->SumAll(std::span(&dropped, 1));
+    if (dropped) job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
     if (split)
         job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", ranks->Count(),
                              plan.points / std::uint64_t(ranks->Count()), plan.points,
