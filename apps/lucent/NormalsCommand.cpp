@@ -86,7 +86,11 @@ int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, c
     pipelines::JobControl job;
     job.progress = progress;
     job.warn = Warn;
-    if (!args.quiet) job.note = Note, Note(pipelines::Describe(plan));
+    if (!args.quiet) {
+        job.note = Note;
+        Note(pipelines::Describe(plan) +
+             (onRanks ? "; the ranks split the file, each holding its slabs and its records' normals" : ""));
+    }
     auto done = pipelines::EstimateNormalsOutOfCore(args.inputs.front(), args.output, options, plan, job,
                                                     onRanks ? &WorldRanks() : nullptr);
     if (!done) return ReportError(done.error());  // every rank fails alike

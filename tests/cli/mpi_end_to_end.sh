@@ -71,6 +71,11 @@ for input in normals.las normals.laz nan.ply; do
   done
 done
 grep -q "^lucent: 199995 points" split-3.log || fail "nan.ply: not 199995 finite points: $(cat split-3.log)"
+# The dropped points said once, as one process says it (the sum over the ranks' records).
+for p in 2 3; do
+  [ "$(grep -c '^lucent: warning: dropped 5 points with NaN or infinite coordinates$' split-$p.log)" -eq 1 ] ||
+    fail "nan.ply, P = $p: the dropped points are not said once: $(cat split-$p.log)"
+done
 # Ranks whose share does not fit their --memory (per rank) draw it in groups, from a
 # temporary file of their own draws or from memory; the same bytes.
 for p in 1 2 3; do
