@@ -198,5 +198,51 @@ TEST(PlyWriter, RoundTripsAnEmptyCloud) {
     EXPECT_EQ(back->Size(), 0u);
 }
 
+// As MPI ranks write one file: the header by the stream writer, each part by a writer of
+// its own at its records' offset, in any order; the bytes WritePly gives the whole.
+TEST(PlyPartWriter, PartsWrittenInAnyOrderGiveTheWholeFile) {
+    const auto dir = test::TestDir();
+    const Eigen::Vector3d origin(500000.0, 4000000.0, 12.5);  // double positions
+    const std::vector<PointCloud> parts = {EveryColumn(1000, origin), EveryColumn(1, origin), EveryColumn(2500, origin)};
+    PointCloud whole = parts[0];
+    whole.Append(parts[1]), whole.Append(parts[2]);
+    ASSERT_TRUE(WritePly(whole, dir / "whole.ply"));
+
+    auto writer = PlyStreamWriter::Create(parts[0], whole.Size(), dir / "parts.ply");
+    ASSERT_TRUE(writer) << writer.error();
+    auto temporary = writer->OpenForParts();
+    ASSERT_TRUE(temporary) << temporary.error();
+    std::uint64_t written = 0;
+    for (const std::size_t k : {2u, 0u, 1u}) {
+        auto part = PlyPartWriter::Open(*temporary, parts[0], whole.Size(), "parts.ply");
+        ASSERT_TRUE(part) << part.error();
+        const std::uint64_t first = k == 0 ? 0 : k == 1 ? 1000 : 1001;
+        ASSERT_TRUE(part->WriteAt(first, parts[k]));
+        written += part->Written();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "parts.ply"));  // not before the commit
+    ASSERT_TRUE(writer->CommitParts(written));
+    EXPECT_EQ(test::ReadBytes(dir / "parts.ply"), test::ReadBytes(dir / "whole.ply"));
+}
+
+TEST(PlyPartWriter, RefusesRecordsPastTheCountAndAShortCommitLeavesNoFile) {
+    const auto dir = test::TestDir();
+    const PointCloud cloud = EveryColumn(100);
+    auto writer = PlyStreamWriter::Create(cloud, 150, dir / "short.ply");
+    ASSERT_TRUE(writer) << writer.error();
+    auto temporary = writer->OpenForParts();
+    ASSERT_TRUE(temporary) << temporary.error();
+    auto part = PlyPartWriter::Open(*temporary, cloud, 150, "short.ply");
+    ASSERT_TRUE(part) << part.error();
+    EXPECT_FALSE(part->WriteAt(51, cloud));  // records 51..150 of 150
+    ASSERT_TRUE(part->WriteAt(0, cloud));
+    const auto committed = writer->CommitParts(part->Written());
+    ASSERT_FALSE(committed);
+    EXPECT_NE(committed.error().find("100 points written, the header promises 150"), std::string::npos) << committed.error();
+    writer = Fail("destroyed uncommitted");  // as a failed job's writer goes
+    EXPECT_TRUE(test::FilesIn(dir).empty());
+    EXPECT_FALSE(PlyPartWriter::Open(*temporary, cloud, 150, "short.ply"));  // its file is gone
+}
+
 }  // namespace
 }  // namespace lucent::io
