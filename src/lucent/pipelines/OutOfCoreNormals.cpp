@@ -25,15 +25,20 @@ constexpr double kSlabPointBytes = 72;
 
 std::uint64_t PerPointBytes(const index::NormalOptions& o) { return o.curvature ? 16 : 12; }
 
-// On ranks a slab point's normal also travels to the rank that writes it: built, sent
-// and received (AllToAll copies it), 24 bytes each time.
+// On ranks a slab's normals travel to the ranks whose records hold their points: kept
+// as 24-byte messages once the slab is estimated (with the slab's columns, within the
+// 72 bytes a point above), then sent in rounds of at most kExchangePoints a rank, each
+// copied about four times in flight (the messages, AllToAll's send, receive and
+// by-source buffers): a fixed allowance.
 struct SentNormal {
     std::uint64_t id;
     float n[3], curvature;
 };
-constexpr double kSentPointBytes = 3 * sizeof(SentNormal);
-// A round's messages stay below AllToAll's 2 GiB.
-constexpr std::uint64_t kMaxSentPoints = (std::uint64_t(1) << 31) / sizeof(SentNormal) - 1;
+constexpr std::uint64_t kExchangePoints = std::uint64_t(1) << 16;
+constexpr std::uint64_t kExchangeBytes = 4 * kExchangePoints * sizeof(SentNormal);
+// Slabs a rank, where its memory allows more: a fraction of its points in memory at
+// once, for a pass over the shared positions each.
+constexpr std::uint64_t kSlabsPerRank = 4;
 
 template <class T>
 Result<void> Outcome(const Result<T>& r) {
@@ -70,21 +75,22 @@ Result<PointCloud> OutputLayout(const std::filesystem::path& input, bool curvatu
     return layout;
 }
 
-// The slabs on P ranks: as few as P where one a rank fits every rank's memory (the
-// smallest cap that gives at most P), else slabs of the smallest rank's budget.
+// The slabs on P ranks: about kSlabsPerRank a rank where that fits every rank's memory
+// (the smallest cap that gives at most that many), else slabs of the smallest rank's
+// budget.
 Result<std::vector<std::pair<std::int64_t, std::int64_t>>> PlanSlabsOnRanks(const SlabGrid& grid, const Samples& s,
                                                                             const CloudSummary& c, std::int64_t halo,
                                                                             std::uint64_t maxSlabPoints, int P) {
-    const std::uint64_t rankPoints = (c.points + std::uint64_t(P) - 1) / std::uint64_t(P);
-    for (int k = 0; k <= 16; ++k) {  // caps rankPoints x (1 + k / 8): room for the halos
-        const std::uint64_t cap = rankPoints + rankPoints * std::uint64_t(k) / 8;
+    const std::uint64_t slabs = kSlabsPerRank * std::uint64_t(P);
+    const std::uint64_t even = (c.points + slabs - 1) / slabs;
+    for (int k = 0; k <= 16; ++k) {  // caps even x (1 + k / 8): room for the halos
+        const std::uint64_t cap = even + even * std::uint64_t(k) / 8;
         if (cap > maxSlabPoints) break;
-        auto slabs = grid.Plan(s.histogram, c.bounds, halo, cap);
-        if (slabs && slabs->size() <= std::size_t(P)) return slabs;
+        auto planned = grid.Plan(s.histogram, c.bounds, halo, cap);
+        if (planned && planned->size() <= slabs) return planned;
     }
     return grid.Plan(s.histogram, c.bounds, halo, maxSlabPoints);
 }
-
 
 }  // namespace
 
@@ -188,12 +194,10 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     // This rank's records' points: their ids [firstId, firstId + owned).
     const std::uint64_t firstId = split ? in.Split().idStarts[std::size_t(rank)] : 0;
     const std::uint64_t owned = split ? in.Split().idStarts[std::size_t(rank) + 1] - firstId : c.points;
-    const std::uint64_t reserved = PerPointBytes(options) * owned + kOutOfCoreFixedBytes;
+    const std::uint64_t reserved = PerPointBytes(options) * owned + kOutOfCoreFixedBytes + (split ? kExchangeBytes : 0);
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
-    std::uint64_t maxSlabPoints =
-        std::max<std::uint64_t>(1, std::uint64_t(double(working) / (kSlabPointBytes + (split ? kSentPointBytes : 0))));
+    std::uint64_t maxSlabPoints = std::max<std::uint64_t>(1, std::uint64_t(double(working) / kSlabPointBytes));
     if (split) {  // every rank plans the same slabs: the smallest budget's
-        maxSlabPoints = std::min(maxSlabPoints, kMaxSentPoints);
         const std::vector<std::uint64_t> caps = GatherAllOf<std::uint64_t>(group, std::span(&maxSlabPoints, 1));
         maxSlabPoints = *std::min_element(caps.begin(), caps.end());
     }
@@ -218,7 +222,7 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     const std::vector<std::uint64_t>& idStarts = in.Split().idStarts;
     std::uint64_t zeroNormals = 0;
     // Slab t is rank t mod P's; in round k each rank estimates its k-th slab, then the
-    // normals go to their records' ranks.
+    // normals go to their records' ranks (one process: straight into place).
     const std::size_t rounds = (slabs->size() + std::size_t(P) - 1) / std::size_t(P);
     for (std::size_t round = 0; round < rounds; ++round) {
         std::vector<std::vector<SentNormal>> toRank(static_cast<std::size_t>(P));
@@ -258,20 +262,30 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
         };
         LUCENT_TRY(group.Agree(estimateMine()));
         if (!split) continue;
-        std::vector<std::vector<std::byte>> bytes(static_cast<std::size_t>(P));
-        for (std::size_t d = 0; d < bytes.size(); ++d) {
-            const auto b = std::as_bytes(std::span(toRank[d]));
-            bytes[d].assign(b.begin(), b.end());
-            toRank[d] = {};
-        }
-        for (const std::vector<std::byte>& from : group.AllToAll(bytes)) {
-            for (std::size_t at = 0; at + sizeof(SentNormal) <= from.size(); at += sizeof(SentNormal)) {
-                SentNormal n;
-                std::memcpy(&n, from.data() + at, sizeof n);
-                store(n.id, n.n, n.curvature);
+        // The messages in rounds of at most kExchangePoints a rank (as many as the
+        // fullest rank needs), each destination's list cut into that many pieces.
+        std::uint64_t most = 0;
+        for (const std::vector<SentNormal>& to : toRank) most = std::max<std::uint64_t>(most, to.size());
+        const std::vector<std::uint64_t> mostOf = GatherAllOf<std::uint64_t>(group, std::span(&most, 1));
+        const std::uint64_t pieces = std::max<std::uint64_t>(
+            1, (*std::max_element(mostOf.begin(), mostOf.end()) + kExchangePoints - 1) / kExchangePoints);
+        for (std::uint64_t piece = 0; piece < pieces; ++piece) {
+            std::vector<std::vector<std::byte>> bytes(static_cast<std::size_t>(P));
+            for (std::size_t d = 0; d < bytes.size(); ++d) {
+                const std::size_t n = toRank[d].size();
+                const std::size_t b = std::size_t(n * piece / pieces), e = std::size_t(n * (piece + 1) / pieces);
+                const auto part = std::as_bytes(std::span(toRank[d]).subspan(b, e - b));
+                bytes[d].assign(part.begin(), part.end());
             }
+            for (const std::vector<std::byte>& from : group.AllToAll(bytes)) {
+                for (std::size_t at = 0; at + sizeof(SentNormal) <= from.size(); at += sizeof(SentNormal)) {
+                    SentNormal n;
+                    std::memcpy(&n, from.data() + at, sizeof n);
+                    store(n.id, n.n, n.curvature);
+                }
+            }
+            in.SampleMemory();
         }
-        in.SampleMemory();
     }
     group.SumAll(std::span(&zeroNormals, 1));
     result.normals.zeroNormals = std::size_t(zeroNormals);

@@ -16,12 +16,12 @@
 // On MPI ranks (`ranks`, SplitsAcrossRanks of the file): each rank counts and samples
 // its own records (global ids by a prefix sum; the same samples and radius as one
 // process), the positions are shared as a temporary file on each rank, the slabs (about
-// one a rank where its memory allows, else the budget's) are dealt out, each rank loads
+// four a rank where its memory allows, else the budget's) are dealt out, each rank loads
 // only its slabs' points with their halos and estimates them, sends each normal to the
 // rank whose records hold its point, and every rank writes its records' part of the
 // output at their offsets in rank 0's temporary file, which rank 0 commits.
 // Memory a rank: 12 bytes (16 with curvature) per point of its records, plus one slab's
-// working set and its normals in flight.
+// working set (72 bytes a slab point) and 6 MiB for the normals in flight.
 #include <cstdint>
 #include <filesystem>
 #include <span>
