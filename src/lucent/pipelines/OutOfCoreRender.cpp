@@ -17,6 +17,7 @@
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/FilePaths.h"
+#include "lucent/io/LasReader.h"
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
@@ -70,6 +71,9 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
 
 }  // namespace
 
+// The records StreamedShareScope peeks at (a LAZ chunk's worth).
+constexpr std::uint64_t kPeekRecords = 50000;
+
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
@@ -77,7 +81,18 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
     // Colour by rgb is the default once the block's rgb varies; else an intensity column
     // might make it colour by intensity, which the streamed render does not draw.
     bool normals = false, intensity = false, rgbVaries = false;
-    auto peeked = io::StreamPointCloud(inputs[0], {}, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+    // A LAS/LAZ block's colour depth from its own records, not a scan of the whole file
+    // by every rank: where the file's differs (16-bit values only past the block) the
+    // judgement of the rgb may differ, which only picks the whole-cloud path (the same image).
+    io::ReadOptions peek;
+    if (const std::string e = io::LowerExtension(inputs[0]); e == ".las" || e == ".laz") {
+        io::ReadOptions head;
+        head.endRecord = kPeekRecords;
+        auto sixteen = io::LasColourIsSixteenBit(inputs[0], head);
+        if (!sixteen) return Fail(sixteen.error());
+        peek.sixteenBitColour = *sixteen, peek.endRecord = kPeekRecords;
+    }
+    auto peeked = io::StreamPointCloud(inputs[0], peek, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
         normals = block.HasNormals(), intensity = block.FindAttribute("intensity") != nullptr;
         rgbVaries = MeasureColour(block).RgbVaries();
         return Fail("peeked");
