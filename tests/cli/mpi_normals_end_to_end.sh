@@ -28,6 +28,22 @@ on() { local p=$1; shift; timeout 120 "${mpi[@]}" -np "$p" "$lucent" "$@"; }
 # 60k points: above 4096 records a rank for P = 3 and above the default radius's sample.
 "$lucent" generate building -o bare.ply --points 60000 --seed 7 --quiet
 "$lucent" convert bare.ply -o bare.las -q
+# A LAS whose colours are 8-bit values but for one record in the last rank's records
+# (P = 2, 3): the file is 16-bit, which only that rank's scan of its records sees.
+/usr/bin/python3 - bare.las colour.las <<'PY' || fail "colour.las"
+import struct, sys
+data = bytearray(open(sys.argv[1], "rb").read())
+start, = struct.unpack_from("<I", data, 96)
+form, length = data[104] & 0x3F, struct.unpack_from("<H", data, 105)[0]
+count, = struct.unpack_from("<I", data, 107)
+rgb = {2: 20, 3: 28, 5: 28, 7: 30, 8: 30, 10: 30}[form]
+for i in range(count):
+    at = start + i * length + rgb
+    values = struct.unpack_from("<3H", data, at)
+    struct.pack_into("<3H", data, at, *[v >> 8 for v in values])
+struct.pack_into("<3H", data, start + (count * 9 // 10) * length + rgb, 65535, 0, 0)
+open(sys.argv[2], "wb").write(data)
+PY
 cp bare.ply nan.ply
 body=$(( $(grep -abo 'end_header' nan.ply | head -1 | cut -d: -f1) + 11 ))
 stride=$(( ($(stat -c %s nan.ply) - body) / 60000 ))
@@ -56,6 +72,7 @@ check() {
 check default bare.ply
 check radius bare.ply --radius 0.6 --curvature
 check fromlas bare.las --curvature
+check colour colour.las
 check finite nan.ply
 grep -q "dropped 5 points" finite-3.txt || fail "nan.ply: not 5 points dropped: $(cat finite-3.txt)"
 # Each rank's slabs out of core within its --memory (per rank: 16 bytes a point of its
