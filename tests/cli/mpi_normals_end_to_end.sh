@@ -9,21 +9,8 @@
 set -euo pipefail
 lucent=$1 dir=$2 built=$3
 fail() { echo "FAIL: $*" >&2; exit 1; }
-if [ "$built" != ON ]; then
-  [ "${CI:-}" = true ] && fail "lucent was built without MPI (scripts/install-deps.sh installs openmpi-bin libopenmpi-dev)"
-  echo "skipped: lucent was built without MPI (LUCENT_MPI)"
-  exit 77
-fi
-command -v mpirun > /dev/null || fail "mpirun is not on PATH (openmpi-bin)"
-rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"
-
-# Containers: root, no CMA between processes, no network but loopback.
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
-export OMPI_MCA_btl=self,vader OMPI_MCA_oob_tcp_if_include=lo
-mpi=(mpirun --oversubscribe)
-[ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
-# A rank that waits for one that is gone would hang: every run is bounded.
-on() { local p=$1; shift; timeout 120 "${mpi[@]}" -np "$p" "$lucent" "$@"; }
+# shellcheck source=mpi_env.sh
+source "$(dirname "$0")/mpi_env.sh"
 
 # 60k points: above 4096 records a rank for P = 3 and above the default radius's sample.
 "$lucent" generate building -o bare.ply --points 60000 --seed 7 --quiet

@@ -232,6 +232,19 @@ Result<void> CheckBlock(const PlyBinaryLayout& layout, const PointCloud& block, 
     return {};
 }
 
+// The block's binary records kBlockPoints at a time in `buffer`, each piece handed to
+// put(first point of the piece, its bytes).
+template <class Put>
+Result<void> EncodeInPieces(const PointCloud& block, const PlyBinaryLayout& layout, std::vector<std::byte>& buffer, Put&& put) {
+    buffer.resize(kBlockPoints * layout.stride);
+    for (std::size_t first = 0; first < block.Size(); first += kBlockPoints) {
+        const std::size_t n = std::min(kBlockPoints, block.Size() - first);
+        FillBinaryBlock(block, layout.positionsDouble, layout.stride, first, n, buffer.data());
+        LUCENT_TRY(put(first, std::span<const std::byte>(buffer.data(), n * layout.stride)));
+    }
+    return {};
+}
+
 }  // namespace
 
 PlyStreamWriter::PlyStreamWriter(AtomicFile file, const PointCloud& layout, std::uint64_t count, std::string name)
@@ -249,13 +262,9 @@ Result<PlyStreamWriter> PlyStreamWriter::Create(const PointCloud& layout, std::u
 
 Result<void> PlyStreamWriter::Append(const PointCloud& block) {
     LUCENT_TRY(CheckBlock(layout_, block, written_, count_, name_));
-    const std::size_t stride = layout_.stride;
-    buffer_.resize(kBlockPoints * stride);
-    for (std::size_t first = 0; first < block.Size(); first += kBlockPoints) {
-        const std::size_t n = std::min(kBlockPoints, block.Size() - first);
-        FillBinaryBlock(block, layout_.positionsDouble, stride, first, n, buffer_.data());
-        LUCENT_TRY(file_.Write(std::span(buffer_.data(), n * stride)));
-    }
+    LUCENT_TRY(EncodeInPieces(block, layout_, buffer_, [&](std::size_t, std::span<const std::byte> bytes) {
+        return file_.Write(bytes);
+    }));
     written_ += block.Size();
     return {};
 }
@@ -299,16 +308,11 @@ PlyPartWriter::~PlyPartWriter() {
 
 Result<void> PlyPartWriter::WriteAt(std::uint64_t firstPoint, const PointCloud& block) {
     LUCENT_TRY(CheckBlock(layout_, block, firstPoint, count_, name_));
-    const std::size_t stride = layout_.stride;
-    buffer_.resize(kBlockPoints * stride);
-    for (std::size_t first = 0; first < block.Size(); first += kBlockPoints) {
-        const std::size_t n = std::min(kBlockPoints, block.Size() - first);
-        FillBinaryBlock(block, layout_.positionsDouble, stride, first, n, buffer_.data());
-        const std::uint64_t at = headerBytes_ + (firstPoint + first) * stride;
-        const PositionalIo io = WriteFullyAt(fd_, buffer_.data(), n * stride, at);
-        if (!io.Complete(n * stride))
-            return Fail(name_ + ": cannot write (" + std::strerror(io.error ? io.error : EIO) + ")");
-    }
+    LUCENT_TRY(EncodeInPieces(block, layout_, buffer_, [&](std::size_t first, std::span<const std::byte> bytes) -> Result<void> {
+        const PositionalIo io = WriteFullyAt(fd_, bytes.data(), bytes.size(), headerBytes_ + (firstPoint + first) * layout_.stride);
+        if (io.Complete(bytes.size())) return {};
+        return Fail(name_ + ": cannot write (" + std::strerror(io.error ? io.error : EIO) + ")");
+    }));
     written_ += block.Size();
     return {};
 }
