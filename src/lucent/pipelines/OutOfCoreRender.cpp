@@ -17,6 +17,7 @@
 #include "lucent/index/NeighbourGrid.h"
 #include "lucent/index/NormalEstimation.h"
 #include "lucent/io/FilePaths.h"
+#include "lucent/io/LasReader.h"
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
@@ -50,8 +51,6 @@ constexpr double kBinnedDrawBytes = 36;
 // The spill's write buffers, and the room it leaves on the disk.
 constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
 constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
-// Below this many records a rank, every rank reads the whole file (the split gains nothing).
-constexpr std::uint64_t kRecordsPerRankToSplit = 4096;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -73,6 +72,9 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
 
 }  // namespace
 
+// The records StreamedShareScope peeks at (a LAZ chunk's worth).
+constexpr std::uint64_t kPeekRecords = 50000;
+
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
@@ -80,7 +82,18 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
     // Colour by rgb is the default once the block's rgb varies; else an intensity column
     // might make it colour by intensity, which the streamed render does not draw.
     bool normals = false, intensity = false, rgbVaries = false;
-    auto peeked = io::StreamPointCloud(inputs[0], {}, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+    // A LAS/LAZ block's colour depth from its own records, not a scan of the whole file
+    // by every rank: where the file's differs (16-bit values only past the block) the
+    // judgement of the rgb may differ, which only picks the whole-cloud path (the same image).
+    io::ReadOptions peek;
+    if (const std::string e = io::LowerExtension(inputs[0]); e == ".las" || e == ".laz") {
+        io::ReadOptions head;
+        head.endRecord = kPeekRecords;
+        auto sixteen = io::LasColourIsSixteenBit(inputs[0], head);
+        if (!sixteen) return Fail(sixteen.error());
+        peek.sixteenBitColour = *sixteen, peek.endRecord = kPeekRecords;
+    }
+    auto peeked = io::StreamPointCloud(inputs[0], peek, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
         normals = block.HasNormals(), intensity = block.FindAttribute("intensity") != nullptr;
         rgbVaries = MeasureColour(block).RgbVaries();
         return Fail("peeked");
@@ -125,7 +138,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     if (share.end <= 0) share = {0, request.repeat};
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
     // Ranks read their own records for the count and samples (a small file: all of it).
-    const bool split = ranks && ranks->Count() > 1 && plan.points >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
+    const bool split = SplitsAcrossRanks(plan.points, ranks);
     ShareResult result;
     const auto nothingToDraw = [&] {  // more parts than subsets
         result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
@@ -152,9 +165,10 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     auto passed = split ? SummariseAndSampleOnRanks(in, plan.points, surfaceSample, *ranks, plan.tempFolder)
                         : SummariseAndSample(in, plan.points, surfaceSample, false);
     if (!passed) return Fail(passed.error());
-    // As the in-core render says it (each rank's passes see only its records).
-    if (!split && in.Dropped())
-        job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", in.Dropped()));
+    // As the in-core render says it (on ranks: the sum of what each rank's records dropped).
+    std::uint64_t dropped = in.Dropped();
+    if (split) ranks->SumAll(std::span(&dropped, 1));
+    if (dropped) job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
     if (split)
         job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", ranks->Count(),
                              plan.points / std::uint64_t(ranks->Count()), plan.points,
