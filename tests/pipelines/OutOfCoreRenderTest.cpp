@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "lucent/core/Random.h"
@@ -22,6 +24,13 @@
 
 namespace lucent::pipelines {
 namespace {
+
+// A file in the test temporary folder named for this process too, so that two test runs
+// at once (two worktrees' ctest) do not write over each other's input.
+std::filesystem::path ProcessTempPath(const std::string& name) {
+    return std::filesystem::path(::testing::TempDir()) / (std::to_string(::getpid()) + "_" + name);
+}
+
 
 constexpr int kRepeat = 16;
 constexpr std::uint64_t kSeed = 3;
@@ -215,7 +224,7 @@ bool SameBits(const ImageRGB& a, const ImageRGB& b) {
 }
 
 TEST(OutOfCoreRender, GroupsFromTheSpillOrFromTheInputGiveTheInCoreImage) {
-    const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_groups.ply";
+    const auto path = ProcessTempPath("ooc_groups.ply");
     ASSERT_TRUE(io::WritePly(Building(200000), path).has_value());
     const RenderRequest r = SmallRequest();
     auto inCore = InCoreRenderOf(path, r);
@@ -242,7 +251,7 @@ TEST(OutOfCoreRender, PointsLeftOutAsNotFiniteGiveTheInCoreImageToo) {
     // The header's count is then not the finite points': the samples are drawn again.
     PointCloud cloud = Building(120000);
     for (std::size_t i = 0; i < cloud.Size(); i += 997) cloud.y[i] = std::numeric_limits<float>::quiet_NaN();
-    const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_not_finite.ply";
+    const auto path = ProcessTempPath("ooc_not_finite.ply");
     ASSERT_TRUE(io::WritePly(cloud, path).has_value());
     const RenderRequest r = SmallRequest();
     auto inCore = InCoreRenderOf(path, r);
@@ -283,7 +292,7 @@ TEST(OutOfCoreRender, TilesAfterOneThatNeededAWiderHaloStartWithIt) {
         cloud.x[dense + i] = at(0, 21), cloud.y[dense + i] = at(1, 22), cloud.z[dense + i] = at(2, 23);
         cloud.nx[dense + i] = 0, cloud.ny[dense + i] = 0, cloud.nz[dense + i] = 1;
     }
-    const auto path = std::filesystem::path(::testing::TempDir()) / "ooc_sparse_halo.ply";
+    const auto path = ProcessTempPath("ooc_sparse_halo.ply");
     ASSERT_TRUE(io::WritePly(cloud, path).has_value());
     const RenderRequest r = SmallRequest();
     auto inCore = InCoreRenderOf(path, r);
