@@ -12,12 +12,7 @@
 set -euo pipefail
 lucent=$1
 points=${MPI_POINTS:-5000000} runs=${RUNS:-3}
-command -v mpirun > /dev/null || { echo "skipped: mpirun not installed (openmpi-bin)"; exit 0; }
-"$lucent" --version | grep -q "MPI: yes" || { echo "skipped: lucent built without MPI (LUCENT_MPI)"; exit 0; }
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
-export OMPI_MCA_btl=self,vader
-mpi=(mpirun --oversubscribe --bind-to none)
-[ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
+source "$(dirname "$0")/mpi_common.sh"
 tmp=${TMPDIR:-/tmp}/lucent-bench-mpi; mkdir -p "$tmp"
 ply=$tmp/building-$points.ply
 [ -f "$ply" ] || "$lucent" generate building --points "$points" --normals -o "$ply" --quiet
