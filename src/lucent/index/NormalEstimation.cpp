@@ -254,20 +254,147 @@ std::vector<std::size_t> PlanRounds(const NeighbourGrid& grid, std::size_t point
     return starts;
 }
 
+// One cell's result for each of its points, in grid order.
+struct GridOrderResult {
+    float nx, ny, nz, curvature;
+};
+
+struct CellCounts {
+    std::size_t zeroNormals = 0;
+    std::uint64_t neighbours = 0;
+};
+
+// What every cell of a pass shares: the neighbourhood rule and the points wanted.
+struct CellPass {
+    const NeighbourGrid& grid;
+    const PointCloud& cloud;
+    bool knnMode;
+    int knn;
+    int block;  // the reach of the gathered block, in cells
+    float radiusSquared;
+    std::size_t cap;  // the most neighbours (ball) or K (knn)
+    // knn: 1.1 x the guessed K-th neighbour distance (the cell is 1.25 x it).
+    float tightReach;
+    std::size_t rangeBegin, rangeEnd;  // the points wanted, in the cloud's order
+    bool wholeCloud;
+
+    static constexpr int kMaxReach = 4;  // knn: blocks widen up to this reach before an exact query
+
+    bool Wanted(std::uint32_t sorted) const {
+        if (wholeCloud) return true;
+        const std::uint32_t original = grid.OriginalIndex(sorted);
+        return original >= rangeBegin && original < rangeEnd;
+    }
+    // A range: cells without a point of it are skipped before their block is gathered.
+    bool CellWanted(std::size_t cell) const {
+        for (std::uint32_t s = grid.CellBegin(cell); s < grid.CellBegin(cell + 1); ++s)
+            if (Wanted(s)) return true;
+        return false;
+    }
+};
+
+void Store(const Moments& m, GridOrderResult& out, CellCounts& counts) {
+    counts.neighbours += std::uint64_t(m.n);
+    const PointNormal result = NormalFromMoments(m);
+    counts.zeroNormals += result.zero;
+    out = {result.normal.x(), result.normal.y(), result.normal.z(), result.curvature};
+}
+
+// Ball neighbourhoods: every point of the block within the radius, or the `cap` nearest
+// of them where the ball holds more.
+void EstimateBallCell(const CellPass& pass, std::size_t cell, Scratch& scratch, GridOrderResult* out,
+                      CellCounts& counts) {
+    GatherBlock(pass.grid, cell, pass.block, scratch, scratch.block);
+    const Candidates& c = scratch.block;
+    const std::uint32_t firstSorted = pass.grid.CellBegin(cell);
+    for (std::size_t own = c.ownBegin; own < c.ownEnd; ++own) {
+        if (!pass.Wanted(std::uint32_t(firstSorted + (own - c.ownBegin)))) continue;
+        const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
+        Moments m = BallMoments(c.px.data(), c.py.data(), c.pz.data(), c.count, x0, y0, z0, pass.radiusSquared);
+        if (pass.cap > 0 && m.n > float(pass.cap)) {
+            const std::size_t inBall = RankNearest(c, x0, y0, z0, pass.radiusSquared, pass.cap, scratch.ranked);
+            m = RankedMoments(c, x0, y0, z0, std::min(pass.cap, inBall), scratch.ranked);
+        }
+        Store(m, out[own - c.ownBegin], counts);
+    }
+}
+
+// K nearest: settled once K candidates lie within the distance the block is known to be
+// complete; in sparse places the block widens, once per cell, before an exact query.
+void EstimateKnnCell(const CellPass& pass, std::size_t cell, Scratch& scratch, GridOrderResult* out,
+                     CellCounts& counts) {
+    const NeighbourGrid& grid = pass.grid;
+    const std::size_t k = pass.cap;
+    GatherBlock(grid, cell, 1, scratch, scratch.block);
+    const Candidates& c = scratch.block;
+    const CellCoord coord = grid.Coord(cell);
+    const std::uint32_t firstSorted = grid.CellBegin(cell);
+    scratch.pending.clear();
+    for (std::size_t own = c.ownBegin; own < c.ownEnd; ++own) {
+        if (!pass.Wanted(std::uint32_t(firstSorted + (own - c.ownBegin)))) continue;
+        const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
+        const float local[3] = {x0, y0, z0};
+        const float covered = CoveredDistance(grid, coord, local, 1);
+        // Ranking first only the candidates within about the expected K-th distance keeps
+        // the selection short; the full block is ranked only where that holds fewer than K.
+        const float tight = std::min(covered, pass.tightReach);
+        if (RankNearest(c, x0, y0, z0, tight * tight, k, scratch.ranked) >= k ||
+            (tight < covered && RankNearest(c, x0, y0, z0, covered * covered, k, scratch.ranked) >= k))
+            Store(RankedMoments(c, x0, y0, z0, k, scratch.ranked), out[own - c.ownBegin], counts);
+        else
+            scratch.pending.push_back(std::uint32_t(own));
+    }
+    for (int reach = 2; reach <= CellPass::kMaxReach && !scratch.pending.empty(); ++reach) {
+        if (std::pow(2.0 * reach + 1, 3) > 8.0 * double(grid.CellCount())) break;
+        GatherBlock(grid, cell, reach, scratch, scratch.wide);
+        const Candidates& w = scratch.wide;
+        std::size_t stillPending = 0;
+        for (const std::uint32_t own : scratch.pending) {
+            const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
+            const float local[3] = {x0, y0, z0};
+            const float covered = CoveredDistance(grid, coord, local, reach);
+            if (RankNearest(w, x0, y0, z0, covered * covered, k, scratch.ranked) >= k)
+                Store(RankedMoments(w, x0, y0, z0, k, scratch.ranked), out[own - c.ownBegin], counts);
+            else
+                scratch.pending[stillPending++] = own;
+        }
+        scratch.pending.resize(stillPending);
+    }
+    for (const std::uint32_t own : scratch.pending) {  // an exact query on the cloud's positions
+        const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - c.ownBegin));
+        const Eigen::Vector3f p = pass.cloud.Local(original);
+        grid.KnnQuery(p, pass.knn, scratch.exact);
+        Moments m;
+        for (const Neighbour& nb : scratch.exact)
+            m.Add(pass.cloud.x[nb.index] - p.x(), pass.cloud.y[nb.index] - p.y(), pass.cloud.z[nb.index] - p.z());
+        Store(m, out[own - c.ownBegin], counts);
+    }
+}
+
 // One pass over the grid's cells. The candidates of a cell (points of the cells within
 // `block` cells of it) are gathered once into contiguous float arrays, relative to the
 // cell's corner, and shared by all its points. options.cancel is polled once per chunk of
 // kChunkCells cells; once it is seen, each thread skips the rest of its cells.
+//
+// The results land in grid order first, a round of cells at a time, and then reach the
+// cloud's order in a pass of their own: stored in the cloud's order straight from the
+// kernel, each store into a cloud in random order missed the TLB, and that cost about a
+// third of the pass (a generated building, whose points are in random order).
 PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOptions& options, double radius,
                    float* curvature, int threads, const ProgressFn& progress) {
     const bool knnMode = options.knn > 0;
-    const int block = knnMode ? 1 : std::max(1, int(std::ceil(radius / grid.CellSize() - 1e-9)));
-    const float radiusF = float(radius), radiusSquared = radiusF * radiusF;
-    const std::size_t cap = knnMode ? std::size_t(options.knn) : std::size_t(options.maxNeighbours);
-    // knn: blocks widen up to this reach before an exact query takes over.
-    const int maxReach = 4;
-    // knn: 1.1 x the guessed K-th neighbour distance (the cell is 1.25 x it).
-    const float tightReach = float(grid.CellSize() / 1.25 * 1.1);
+    const std::size_t rangeEnd = options.pointsEnd > 0 ? std::min(options.pointsEnd, cloud.Size()) : cloud.Size();
+    const CellPass pass{grid,
+                        cloud,
+                        knnMode,
+                        options.knn,
+                        knnMode ? 1 : std::max(1, int(std::ceil(radius / grid.CellSize() - 1e-9))),
+                        float(radius) * float(radius),
+                        knnMode ? std::size_t(options.knn) : std::size_t(options.maxNeighbours),
+                        float(grid.CellSize() / 1.25 * 1.1),
+                        options.pointsBegin,
+                        rangeEnd,
+                        options.pointsBegin == 0 && rangeEnd == cloud.Size()};
     const std::size_t cellCount = grid.CellCount();
     std::atomic<std::size_t> cellsDone{0};
     const std::string_view stage = "estimating normals";
@@ -275,24 +402,7 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
     std::uint64_t neighbours = 0;
     constexpr std::size_t kChunkCells = 64;  // the schedule's chunk, from the round's first cell
     bool skipped = false;
-    const std::size_t rangeBegin = options.pointsBegin;
-    const std::size_t rangeEnd = options.pointsEnd > 0 ? std::min(options.pointsEnd, cloud.Size()) : cloud.Size();
-    const bool wholeCloud = rangeBegin == 0 && rangeEnd == cloud.Size();
-    const auto inRange = [&](std::uint32_t original) { return original >= rangeBegin && original < rangeEnd; };
-    // A range: cells without a point of it are skipped before their block is gathered.
-    const auto cellInRange = [&](std::size_t cell) {
-        for (std::uint32_t s = grid.CellBegin(cell); s < grid.CellBegin(cell + 1); ++s)
-            if (inRange(grid.OriginalIndex(s))) return true;
-        return false;
-    };
 
-    // The results land in grid order first, a round of cells at a time, and then reach
-    // the cloud's order in a pass of their own: stored in the cloud's order straight from
-    // the kernel, each store into a cloud in random order missed the TLB, and that cost
-    // about a third of the pass (a generated building, whose points are in random order).
-    struct GridOrderResult {
-        float nx, ny, nz, curvature;
-    };
     const std::vector<std::size_t> roundStarts = PlanRounds(grid, kNormalRoundPoints);
     std::size_t mostPoints = 0;
     for (std::size_t r = 0; r + 1 < roundStarts.size(); ++r)
@@ -305,93 +415,31 @@ PassTotals RunPass(const NeighbourGrid& grid, PointCloud& cloud, const NormalOpt
 #pragma omp parallel num_threads(threads) reduction(+ : zeroNormals, neighbours) reduction(|| : skipped)
         {
             Scratch scratch;
+            CellCounts counts;
             const bool reporter = omp_get_thread_num() == 0;
             std::size_t cellsSinceReport = 0;
 #pragma omp for schedule(dynamic, kChunkCells)
             for (std::size_t cell = roundBegin; cell < roundEnd; ++cell) {
                 if (!skipped && (cell - roundBegin) % kChunkCells == 0) skipped = IsCancelled(options.cancel);
-                if (skipped || (!wholeCloud && !cellInRange(cell))) continue;
-                const CellCoord coord = grid.Coord(cell);
-                GatherBlock(grid, cell, block, scratch, scratch.block);
-                const Candidates& c = scratch.block;
-                const std::uint32_t firstSorted = grid.CellBegin(cell);
-                const auto finish = [&](std::size_t own, const Moments& m) {
-                    const std::size_t sorted = firstSorted + (own - c.ownBegin);
-                    neighbours += std::uint64_t(m.n);
-                    const PointNormal result = NormalFromMoments(m);
-                    zeroNormals += result.zero;
-                    results[sorted - roundFirstSorted] = {result.normal.x(), result.normal.y(), result.normal.z(),
-                                                          result.curvature};
-                };
-
-                scratch.pending.clear();
-                for (std::size_t own = c.ownBegin; own < c.ownEnd; ++own) {
-                    if (!wholeCloud && !inRange(grid.OriginalIndex(firstSorted + (own - c.ownBegin)))) continue;
-                    const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
-                    if (!knnMode) {
-                        Moments m = BallMoments(c.px.data(), c.py.data(), c.pz.data(), c.count, x0, y0, z0, radiusSquared);
-                        if (cap > 0 && m.n > float(cap)) {  // capped: the nearest of the ball
-                            const std::size_t inBall = RankNearest(c, x0, y0, z0, radiusSquared, cap, scratch.ranked);
-                            m = RankedMoments(c, x0, y0, z0, std::min(cap, inBall), scratch.ranked);
-                        }
-                        finish(own, m);
-                        continue;
-                    }
-                    // knn: the K nearest are settled once K candidates lie within the
-                    // distance the block is known to be complete.
-                    // Ranking first only the candidates within about the expected K-th
-                    // distance (cells are 1.25 x the guessed one) keeps the selection short;
-                    // the full block is ranked only where that holds fewer than K.
-                    const float local[3] = {x0, y0, z0};
-                    const float covered = CoveredDistance(grid, coord, local, 1);
-                    const float tight = std::min(covered, tightReach);
-                    if (RankNearest(c, x0, y0, z0, tight * tight, cap, scratch.ranked) >= cap ||
-                        (tight < covered && RankNearest(c, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap))
-                        finish(own, RankedMoments(c, x0, y0, z0, cap, scratch.ranked));
-                    else
-                        scratch.pending.push_back(std::uint32_t(own));
-                }
-                // knn in sparse places: widen the block for the points still unsettled, once
-                // per cell, then fall back to an exact query.
-                for (int reach = 2; reach <= maxReach && !scratch.pending.empty(); ++reach) {
-                    if (std::pow(2.0 * reach + 1, 3) > 8.0 * double(cellCount)) break;
-                    GatherBlock(grid, cell, reach, scratch, scratch.wide);
-                    const Candidates& w = scratch.wide;
-                    std::size_t stillPending = 0;
-                    for (const std::uint32_t own : scratch.pending) {
-                        const float x0 = c.px[own], y0 = c.py[own], z0 = c.pz[own];
-                        const float local[3] = {x0, y0, z0};
-                        const float covered = CoveredDistance(grid, coord, local, reach);
-                        if (RankNearest(w, x0, y0, z0, covered * covered, cap, scratch.ranked) >= cap)
-                            finish(own, RankedMoments(w, x0, y0, z0, cap, scratch.ranked));
-                        else
-                            scratch.pending[stillPending++] = own;
-                    }
-                    scratch.pending.resize(stillPending);
-                }
-                for (const std::uint32_t own : scratch.pending) {  // an exact query on the cloud's positions
-                    const std::uint32_t original = grid.OriginalIndex(firstSorted + (own - c.ownBegin));
-                    const Eigen::Vector3f p = cloud.Local(original);
-                    grid.KnnQuery(p, options.knn, scratch.exact);
-                    Moments m;
-                    for (const Neighbour& nb : scratch.exact)
-                        m.Add(cloud.x[nb.index] - p.x(), cloud.y[nb.index] - p.y(), cloud.z[nb.index] - p.z());
-                    finish(own, m);
-                }
+                if (skipped || (!pass.wholeCloud && !pass.CellWanted(cell))) continue;
+                GridOrderResult* out = results.data() + (grid.CellBegin(cell) - roundFirstSorted);
+                if (knnMode) EstimateKnnCell(pass, cell, scratch, out, counts);
+                else EstimateBallCell(pass, cell, scratch, out, counts);
                 // One shared counter update per 256 cells keeps its cache line from bouncing.
                 if ((++cellsSinceReport & 255) == 0) {
                     const std::size_t done = cellsDone.fetch_add(256, std::memory_order_relaxed) + 256;
                     if (reporter && progress) ReportProgress(progress, stage, double(done) / double(cellCount));
                 }
             }
+            zeroNormals += counts.zeroNormals, neighbours += counts.neighbours;
         }
         if (skipped) break;
-        // Every point of the range in the round's cells got a result.
+        // Every wanted point in the round's cells got a result.
         const std::uint32_t roundEndSorted = grid.CellBegin(roundEnd);
 #pragma omp parallel for num_threads(threads) schedule(static)
         for (std::size_t sorted = roundFirstSorted; sorted < roundEndSorted; ++sorted) {
+            if (!pass.Wanted(std::uint32_t(sorted))) continue;
             const std::uint32_t original = grid.OriginalIndex(sorted);
-            if (!wholeCloud && !inRange(original)) continue;
             const GridOrderResult& r = results[sorted - roundFirstSorted];
             cloud.nx[original] = r.nx, cloud.ny[original] = r.ny, cloud.nz[original] = r.nz;
             if (curvature) curvature[original] = r.curvature;
