@@ -79,6 +79,19 @@ void BM_AreaPerPoint(benchmark::State& state) {
     state.counters["fallbacks"] = double(fallbacks);
 }
 
+// The count stage alone: every cell's estimate on a grid built once (process CPU time:
+// both threads count).
+void BM_DensityCount(benchmark::State& state) {
+    const Prepared& p = PreparedOf(std::size_t(state.range(0)));
+    auto grid = index::NeighbourGrid::Build(p.cloud, p.areaRadius);
+    LargeVector<float> cellArea(grid->CellCount());
+    for (auto _ : state) {
+        spbr::EstimateCellAreas(*grid, p.cloud, p.areaRadius, cellArea);
+        benchmark::DoNotOptimize(cellArea.data());
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(grid->CellCount()));
+}
+
 void BM_SplatBuffer(benchmark::State& state) {
     const Prepared& p = PreparedOf(std::size_t(state.range(0)));
     std::size_t draws = 0;
@@ -95,8 +108,9 @@ void Register() {
         for (auto* b : {benchmark::RegisterBenchmark("DefaultRadius", BM_DefaultRadius),
                         benchmark::RegisterBenchmark("DensityGrid", BM_DensityGrid),
                         benchmark::RegisterBenchmark("AreaPerPoint", BM_AreaPerPoint),
+                        benchmark::RegisterBenchmark("DensityCount", BM_DensityCount),
                         benchmark::RegisterBenchmark("SplatBuffer", BM_SplatBuffer)})
-            b->Arg(n)->Unit(benchmark::kMillisecond)->UseRealTime();
+            b->Arg(n)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
     }
 }
 

@@ -54,6 +54,32 @@ CellAreaEstimate EstimateCellArea(const index::NeighbourGrid& grid, const PointC
     return e;
 }
 
+bool EstimateCellAreas(const index::NeighbourGrid& grid, const PointCloud& cloud, double radius,
+                       std::span<float> cellArea, int threads, const ProgressFn& progress, const CancelToken* cancel) {
+    const int threadCount = threads > 0 ? threads : omp_get_max_threads();
+    const std::size_t cells = grid.CellCount();
+    LUCENT_CHECK(cellArea.size() == cells);
+    std::atomic<std::size_t> done{0};
+    constexpr std::size_t kChunkCells = 1024;  // the schedule's chunk: a chunk starts at a multiple
+    bool skipped = false;
+#pragma omp parallel num_threads(threadCount) reduction(|| : skipped)
+    {
+        std::vector<index::Neighbour> found;
+#pragma omp for schedule(dynamic, kChunkCells)
+        for (std::size_t c = 0; c < cells; ++c) {
+            if (!skipped && c % kChunkCells == 0) skipped = IsCancelled(cancel);
+            if (skipped) continue;
+            cellArea[c] = EstimateCellArea(grid, cloud, c, radius, found).area;
+            if ((c & 0xFFF) == 0) {
+                done += 0x1000;
+                if (progress && omp_get_thread_num() == 0)
+                    progress("estimating point density", 0.2 + 0.7 * double(done.load()) / double(cells));
+            }
+        }
+    }
+    return !skipped;
+}
+
 namespace {
 
 // area[i] = cellArea[cell of point i] for every indexed point. Writing in the grid's
@@ -120,26 +146,8 @@ LargeVector<float> EstimateAreaPerPoint(const PointCloud& cloud, int neighbours,
     if (!grid) return area;  // nothing indexable: callers then draw every point once
     if (IsCancelled(cancel)) return area;
     ReportProgress(progress, "estimating point density", 0.2);
-    const std::size_t cells = grid->CellCount();
-    std::atomic<std::size_t> done{0};
-    constexpr std::size_t kChunkCells = 1024;  // the schedule's chunk: a chunk starts at a multiple
-    bool skipped = false;
-    LargeVector<float> cellArea(cells);
-#pragma omp parallel num_threads(threadCount) reduction(|| : skipped)
-    {
-        std::vector<index::Neighbour> found;
-#pragma omp for schedule(dynamic, kChunkCells)
-        for (std::size_t c = 0; c < cells; ++c) {
-            if (!skipped && c % kChunkCells == 0) skipped = IsCancelled(cancel);
-            if (skipped) continue;
-            cellArea[c] = EstimateCellArea(*grid, cloud, c, radius, found).area;
-            if ((c & 0xFFF) == 0) {
-                done += 0x1000;
-                if (progress && omp_get_thread_num() == 0)
-                    progress("estimating point density", 0.2 + 0.7 * double(done.load()) / double(cells));
-            }
-        }
-    }
+    LargeVector<float> cellArea(grid->CellCount());
+    const bool skipped = !EstimateCellAreas(*grid, cloud, radius, cellArea, threadCount, progress, cancel);
     if (skipped) return area;
     WriteCellValuesToPoints(*grid, cellArea, area, threadCount);
     ReportProgress(progress, "estimating point density", 1.0);

@@ -64,6 +64,11 @@ struct CellAreaEstimate {
 };
 CellAreaEstimate EstimateCellArea(const index::NeighbourGrid& grid, const PointCloud& cloud, std::size_t cell,
                                   double radius, std::vector<index::Neighbour>& found);
+// The area of every cell of the grid (EstimateCellArea's), into cellArea (one per cell).
+// Returns false when `cancel` was seen (the values are then incomplete).
+bool EstimateCellAreas(const index::NeighbourGrid& grid, const PointCloud& cloud, double radius,
+                       std::span<float> cellArea, int threads = 0, const ProgressFn& progress = {},
+                       const CancelToken* cancel = nullptr);
 
 struct OpacityOptions {
     double opacity = 0.5;       // target alpha in (0, 1) of a surface seen face-on
