@@ -158,7 +158,7 @@ int RunNormals(const NormalsArgs& args) {
     // Two or more ranks split one streamable file between them (each holds only its
     // slabs); other jobs hold the whole cloud on every rank.
     const bool streamed = plan && ranks.count > 1 && pipelines::NormalsOutOfCoreScope(inputs, output, options).empty() &&
-                          io::LowerExtension(output) == ".ply" && pipelines::SplitsAcrossRanks(plan->points, &WorldRanks());
+                          io::LowerExtension(output) == ".ply" && pipelines::SplitsAcrossRanks(inputs[0], plan->points, &WorldRanks());
     Result<void> planned = !plan ? Result<void>(Fail(plan.error()))
                            : streamed || ranks.count == 1
                                ? Result<void>()

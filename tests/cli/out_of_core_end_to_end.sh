@@ -2,7 +2,7 @@
 # Out of core as a user meets it: a render with a tiny --memory (many density tiles and
 # subset groups, read from a temporary file of the drawn points, or from memory where
 # they fit) gives the in-core image byte for byte (PFM and PNG, text included), for
-# PLY, LAS and LAZ, at the default opacity, at natural density and with a given point
+# PLY, LAS, LAZ, CSV and PTS, at the default opacity, at natural density and with a given point
 # size; normals out of core write the in-core file byte for byte; a job that cannot fit
 # fails before any work with one line; refusals name what is not supported.
 # Usage: SCRIPT LUCENT DIR
@@ -59,6 +59,26 @@ hdr=$(grep -abo end_header building.ply | head -1 | cut -d: -f1); hdr=$((hdr + 1
 cmp -s in.pfm out.pfm || fail "with --color class the out-of-core image differs"
 "$lucent" render classes.ply -o grey.pfm $view --color uniform -q
 cmp -s in.pfm grey.pfm && fail "--color class drew the uniform grey"
+
+# Text scans are read in blocks too, after a first pass that settles their columns and
+# colour depth: a CSV with a header line (x y z, colour, normals, an attribute) and a PTS
+# whose colour starts in its second count block, rendered and given normals out of core.
+"$lucent" convert building.ply -o ascii.ply --ascii -q
+{ echo "x,y,z,r,g,b,nx,ny,nz,part"; sed '1,/^end_header/d' ascii.ply | tr ' ' ','; } > building.csv
+rows=$(($(wc -l < building.csv) - 1)) half=$((rows / 2))
+sed '1,/^end_header/d' ascii.ply | awk -v half=$half -v rows=$rows '
+  NR == 1 { print half } NR <= half { print $1, $2, $3 }
+  NR == half + 1 { print rows - half } NR > half { print $1, $2, $3, $10, $4, $5, $6 }' > building.pts
+"$lucent" render building.csv -o in.pfm $view -q
+"$lucent" render building.csv -o out.pfm $view --out-of-core --memory 40M 2> log.txt
+grep -q "out of core" log.txt || fail "csv: no out-of-core note: $(cat log.txt)"
+cmp -s in.pfm out.pfm || fail "csv: the out-of-core image differs from the in-core one"
+"$lucent" render building.pts -o in.pfm $view --no-shading --up 0,0,1 -q
+"$lucent" render building.pts -o out.pfm $view --no-shading --up 0,0,1 --out-of-core --memory 40M -q
+cmp -s in.pfm out.pfm || fail "pts: the out-of-core image differs from the in-core one"
+"$lucent" normals building.pts -o in_normals.ply -q
+"$lucent" normals building.pts -o out_normals.ply --out-of-core --memory 40M -q
+cmp -s in_normals.ply out_normals.ply || fail "pts: the out-of-core normals differ from the in-core ones"
 
 # The memory estimate picks out of core by itself when the budget is below it.
 "$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt

@@ -1,5 +1,6 @@
 // io::StreamPointCloud: the blocks of a pass, concatenated, are the whole read, column
-// for column (positions, origin, colour, normals, attributes), for PLY, LAS and LAZ.
+// for column (positions, origin, colour, normals, attributes), for PLY, LAS, LAZ and
+// the text formats.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -224,9 +225,118 @@ TEST(StreamPointCloud, RefusesFormatsItCannotReadInBlocks) {
     auto asciiStream = StreamPointCloud(dir / "ascii.ply", {}, [](const PointCloud&, std::uint64_t) -> Result<void> { return {}; });
     ASSERT_FALSE(asciiStream);
     EXPECT_NE(asciiStream.error().find("binary PLY"), std::string::npos) << asciiStream.error();
-    auto xyz = StreamPointCloud(dir / "points.xyz", {}, [](const PointCloud&, std::uint64_t) -> Result<void> { return {}; });
-    ASSERT_FALSE(xyz);
-    EXPECT_NE(xyz.error().find("only from PLY, LAS and LAZ"), std::string::npos) << xyz.error();
+    std::ofstream(dir / "points.pcd") << "# .PCD v0.7\n";
+    auto pcd = StreamPointCloud(dir / "points.pcd", {}, [](const PointCloud&, std::uint64_t) -> Result<void> { return {}; });
+    ASSERT_FALSE(pcd);
+    EXPECT_NE(pcd.error().find("only from PLY, LAS, LAZ, PTS, XYZ"), std::string::npos) << pcd.error();
+}
+
+// Text scans as the whole read gives them, with what makes a text file hard to read in
+// blocks: PTS count blocks whose fields change (colour and intensity only from the second
+// block on, so earlier rows get the grey the whole read fills in later), 16-bit colour
+// first seen near the end (every colour is then value / 256), malformed lines and
+// comments; XYZ with a header line naming an attribute column.
+void WriteTextScan(const fs::path& path, bool pts, std::size_t rows) {
+    std::ofstream out(path);
+    std::mt19937 rng(11);
+    const auto coordinate = [&](double base) { return base + double(rng() % 100000) * 1e-3; };
+    if (pts) {
+        out << rows / 3 << "\n";
+        for (std::size_t i = 0; i < rows / 3; ++i)
+            out << std::fixed << coordinate(512000) << " " << coordinate(4100000) << " " << coordinate(80) << "\n";
+        out << "this line is not a point\n" << rows - rows / 3 << "\n";
+        for (std::size_t i = rows / 3; i < rows; ++i) {
+            const unsigned top = i == rows - 7 ? 60000 : 256;  // one 16-bit value, late
+            out << coordinate(512000) << " " << coordinate(4100000) << " " << coordinate(80) << " " << int(rng() % 2000) - 1000
+                << " " << rng() % top << " " << rng() % 256 << " " << rng() % 256 << "\n";
+        }
+    } else {
+        out << "X,Y,Z,Red,Green,Blue,\"M3C2 distance\"\n// a comment\n";
+        for (std::size_t i = 0; i < rows; ++i) {
+            out << std::fixed << coordinate(512000) << "," << coordinate(4100000) << "," << coordinate(80) << "," << rng() % 256
+                << "," << rng() % 256 << "," << rng() % 256 << "," << double(rng() % 1000) * 1e-3 << "\n";
+            if (i == rows / 2) out << "1,2\n";  // malformed: skipped and counted
+        }
+    }
+}
+
+TEST(StreamPointCloud, TextBlocksAreTheWholeRead) {
+    const fs::path dir = test::TestDir();
+    for (const bool pts : {true, false}) {
+        const fs::path path = dir / (pts ? "scan.pts" : "scan.csv");
+        SCOPED_TRACE(path.filename().string());
+        WriteTextScan(path, pts, 700001);
+        std::vector<std::string> wholeWarnings, streamWarnings;
+        ReadOptions whole;
+        whole.warn = [&](std::string_view w) { wholeWarnings.emplace_back(w); };
+        auto read = ReadPointCloud(path, whole);
+        ASSERT_TRUE(read) << read.error();
+        ASSERT_EQ(read->Size(), 700001u);
+        ReadOptions options;
+        options.warn = [&](std::string_view w) { streamWarnings.emplace_back(w); };
+        for (int pass = 0; pass < 2; ++pass) {  // the second pass reuses the first's schema, and warns no more
+            PointCloud all;
+            std::size_t blocks = 0;
+            auto streamed = StreamPointCloud(path, options, [&](const PointCloud& block, std::uint64_t first) -> Result<void> {
+                EXPECT_EQ(first, all.Size());
+                EXPECT_EQ(block.rgba.size(), block.Size());
+                if (blocks++ == 0) all = block;
+                else all.Append(block);
+                return {};
+            });
+            ASSERT_TRUE(streamed) << streamed.error();
+            EXPECT_GT(blocks, 1u);
+            EXPECT_EQ(all.origin, read->origin);
+            EXPECT_EQ(all.x, read->x);
+            EXPECT_EQ(all.y, read->y);
+            EXPECT_EQ(all.z, read->z);
+            EXPECT_EQ(all.rgba, read->rgba);
+            EXPECT_EQ(all.nx, read->nx);
+            ASSERT_EQ(all.attributes.size(), read->attributes.size());
+            for (std::size_t a = 0; a < read->attributes.size(); ++a) {
+                EXPECT_EQ(all.attributes[a].name, read->attributes[a].name);
+                EXPECT_TRUE(all.attributes[a].values == read->attributes[a].values) << read->attributes[a].name;
+            }
+        }
+        EXPECT_EQ(streamWarnings, wholeWarnings);
+        EXPECT_FALSE(wholeWarnings.empty());  // the malformed line (and for PTS the 16-bit colour)
+        if (pts) {  // grey before the colour block, and every colour read as 16-bit
+            EXPECT_EQ(read->rgba[0], PackRgb(128, 128, 128));
+            EXPECT_LE(Red(read->rgba[700001 - 1]), 1);
+        }
+
+        // A record range: the whole read's rows [first, end).
+        ReadOptions range;
+        range.firstRecord = 262143, range.endRecord = 600000;
+        std::uint64_t next = range.firstRecord;
+        auto ranged = StreamPointCloud(path, range, [&](const PointCloud& block, std::uint64_t at) -> Result<void> {
+            EXPECT_EQ(at, next);
+            for (std::size_t i = 0; i < block.Size(); ++i)
+                if (block.x[i] != read->x[at + i] || block.rgba[i] != read->rgba[at + i]) return Fail("row differs");
+            next += block.Size();
+            return {};
+        });
+        ASSERT_TRUE(ranged) << ranged.error();
+        EXPECT_EQ(next, 600000u);
+    }
+}
+
+// A text file the first pass finds unreadable fails before any block is handed on.
+TEST(StreamPointCloud, AnUnreadableTextFileFailsBeforeAnyBlock) {
+    const fs::path path = test::TestDir() / "garbage.xyz";
+    {
+        std::ofstream out(path);
+        out << "1 2 3\n";
+        for (int i = 0; i < 5000; ++i) out << "not a point at all\n";
+    }
+    bool visited = false;
+    auto streamed = StreamPointCloud(path, {}, [&](const PointCloud&, std::uint64_t) -> Result<void> {
+        visited = true;
+        return {};
+    });
+    ASSERT_FALSE(streamed);
+    EXPECT_FALSE(visited);
+    EXPECT_NE(streamed.error().find("garbage.xyz"), std::string::npos) << streamed.error();
 }
 
 }  // namespace

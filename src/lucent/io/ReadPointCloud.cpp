@@ -78,12 +78,14 @@ Result<void> StreamPointCloud(const std::filesystem::path& path, const ReadOptio
     const std::string ext = LowerExtension(path);
     if (ext == ".ply") return StreamPly(path, options, visit);
     if (ext == ".las" || ext == ".laz") return StreamLas(path, options, visit);
-    return Fail(path.string() + ": read in blocks only from PLY, LAS and LAZ files (lucent convert it to .las first)");
+    if (ext == ".pts" || ext == ".xyz" || ext == ".txt" || ext == ".csv") return StreamText(path, options, visit);
+    return Fail(path.string() + ": read in blocks only from PLY, LAS, LAZ, PTS, XYZ, TXT and CSV files (lucent convert it to .las first)");
 }
 
 bool CanStreamPointCloud(const std::filesystem::path& path) {
     const std::string ext = LowerExtension(path);
-    return ext == ".ply" || ext == ".las" || ext == ".laz";
+    return ext == ".ply" || ext == ".las" || ext == ".laz" || ext == ".pts" || ext == ".xyz" || ext == ".txt" ||
+           ext == ".csv";
 }
 
 Result<void> WritePointCloud(const PointCloud& cloud, const std::filesystem::path& path, const WriteOptions& options) {

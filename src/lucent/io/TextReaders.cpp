@@ -1,11 +1,17 @@
 #include "lucent/io/TextReaders.h"
 
+#include <functional>
+#include <mutex>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <functional>
+#include <mutex>
 
 #include "lucent/io/ByteReader.h"
+#include "lucent/io/FilePaths.h"
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/TextScanner.h"
 
@@ -52,11 +58,47 @@ bool IsComment(std::string_view line) {
     return line.empty() || line[0] == '#' || line.substr(0, 2) == "//";
 }
 
+// The columns a whole text file gives (those its in-core read ends with), so that a read
+// in blocks can give every block all of them from its first row.
+struct TextSchema {
+    bool colour = false, normals = false, sixteenBitColour = false;
+    std::vector<std::string> attributes;  // in the order the read creates them
+};
+
 // Fills the cloud one line at a time. Columns that the layout names are created up
 // front, so every row fills each of them.
+//
+// Three modes: Store (the whole file in one cloud), Discover (parse and check every row,
+// store none: the first pass of a read in blocks, which settles the TextSchema: colour
+// depth, columns) and Stream (the cloud holds the current block, with the schema's
+// columns from the start; rows the in-core read would fill with grey or zero later are
+// filled so at once).
 class RowSink {
 public:
+    enum class Mode { Store, Discover, Stream };
+
     RowSink(PointCloud& cloud, const std::string& name) : cloud_(cloud), name_(name) {}
+
+    void Discover() { mode_ = Mode::Discover; }
+    void Stream(const TextSchema& schema) {
+        mode_ = Mode::Stream;
+        rgbaColumn_ = schema.colour, normalColumn_ = schema.normals, sixteenBit_ = schema.sixteenBitColour;
+        for (const std::string& a : schema.attributes) AttributeSlot(a);
+        streamedAttributes_ = schema.attributes.size();
+    }
+    TextSchema Schema() const {
+        TextSchema schema{rgbaColumn_, normalColumn_, sixteenBit_, {}};
+        for (const auto& a : cloud_.attributes) schema.attributes.push_back(a.name);
+        return schema;
+    }
+    // Rows added so far (in every block).
+    std::uint64_t Rows() const { return rows_; }
+    // Stream: the cloud's rows were handed on; the next block starts empty.
+    void StartBlock() {
+        cloud_.x.clear(), cloud_.y.clear(), cloud_.z.clear(), cloud_.rgba.clear();
+        cloud_.nx.clear(), cloud_.ny.clear(), cloud_.nz.clear();
+        for (auto& a : cloud_.attributes) a.As<float>().clear();
+    }
 
     Result<void> SetColumns(const TextColumns& layout) {
         roles_.clear();
@@ -78,7 +120,14 @@ public:
         normals_ = normal[0] && normal[1] && normal[2];
         if ((rgb[0] || rgb[1] || rgb[2]) && !colour_) return Fail(name_ + ": the columns name only part of r, g, b");
         if ((normal[0] || normal[1] || normal[2]) && !normals_) return Fail(name_ + ": the columns name only part of nx, ny, nz");
-        // A later block may bring colour or normals an earlier one lacked: fill the gap.
+        if (mode_ == Mode::Stream && cloud_.attributes.size() != streamedAttributes_)
+            return Fail(name_ + ": a column the first pass did not see (did the file change?)");
+        // A later block may bring colour or normals an earlier one lacked: fill the gap
+        // (streamed, the columns were there from the first row).
+        if (mode_ == Mode::Stream) return {};
+        if (colour_ && rows_ > 0) rgbaColumn_ = true;
+        if (normals_ && rows_ > 0) normalColumn_ = true;
+        if (mode_ == Mode::Discover) return {};
         const std::size_t n = cloud_.Size();
         if (colour_ && cloud_.rgba.size() < n) cloud_.rgba.resize(n, PackRgb(128, 128, 128));
         if (normals_ && cloud_.nx.size() < n) cloud_.nx.resize(n, 0.f), cloud_.ny.resize(n, 0.f), cloud_.nz.resize(n, 0.f);
@@ -86,7 +135,9 @@ public:
     }
 
     std::size_t FieldCount() const { return roles_.size(); }
-    void Reserve(std::size_t n) { cloud_.Reserve(cloud_.Size() + n); }
+    void Reserve(std::size_t n) {
+        if (mode_ == Mode::Store) cloud_.Reserve(cloud_.Size() + n);
+    }
     void SetTransform(const std::array<double, 16>& rowVector) { transform_ = rowVector, transformed_ = true; }
     void ClearTransform() { transformed_ = false; }
     void DropZeroPoints(bool drop) { dropZero_ = drop; }
@@ -133,6 +184,19 @@ public:
             for (int a = 0; a < 3; ++a) cloud_.origin[a] = std::isfinite(p[a]) ? std::round(p[a]) : 0.0;
             originSet_ = true;
         }
+        ++rows_;
+        if (mode_ == Mode::Discover) {
+            if (colour_) {
+                rgbaColumn_ = true;
+                for (int a = 0; a < 3; ++a) {
+                    const double v = std::isfinite(rgb[a]) ? rgb[a] : 0.0;
+                    if (v > 65535.0 || v < 0.0) clamped_ = true;
+                    if (std::lround(std::clamp(v, 0.0, 65535.0)) > 255) sixteenBit_ = true;
+                }
+            }
+            if (normals_) normalColumn_ = true;
+            return {};
+        }
         cloud_.x.push_back(float(p[0] - cloud_.origin[0]));
         cloud_.y.push_back(float(p[1] - cloud_.origin[1]));
         cloud_.z.push_back(float(p[2] - cloud_.origin[2]));
@@ -143,17 +207,24 @@ public:
                 if (v > 65535.0 || v < 0.0) clamped_ = true;
                 c[a] = std::uint32_t(std::lround(std::clamp(v, 0.0, 65535.0)));
             }
-            if (!sixteenBit_ && (c[0] > 255 || c[1] > 255 || c[2] > 255)) SwitchToSixteenBitColour();
+            if (!sixteenBit_ && (c[0] > 255 || c[1] > 255 || c[2] > 255)) {
+                if (mode_ == Mode::Stream) return Fail(name_ + ":" + Num(line) + ": 16-bit colour the first pass did not see (did the file change?)");
+                SwitchToSixteenBitColour();
+            }
             const int shift = sixteenBit_ ? 8 : 0;
             cloud_.rgba.push_back(PackRgb(std::uint8_t(c[0] >> shift), std::uint8_t(c[1] >> shift), std::uint8_t(c[2] >> shift)));
-            if (!colourRows_.empty() && colourRows_.back().second == cloud_.Size() - 1) ++colourRows_.back().second;
-            else colourRows_.push_back({cloud_.Size() - 1, cloud_.Size()});
-        } else if (!cloud_.rgba.empty()) {
+            if (mode_ == Mode::Store) {
+                if (!colourRows_.empty() && colourRows_.back().second == cloud_.Size() - 1) ++colourRows_.back().second;
+                else colourRows_.push_back({cloud_.Size() - 1, cloud_.Size()});
+            }
+            rgbaColumn_ = true;
+        } else if (mode_ == Mode::Stream ? rgbaColumn_ : !cloud_.rgba.empty()) {
             cloud_.rgba.push_back(PackRgb(128, 128, 128));
         }
         if (normals_) {
             cloud_.nx.push_back(float(normal[0])), cloud_.ny.push_back(float(normal[1])), cloud_.nz.push_back(float(normal[2]));
-        } else if (!cloud_.nx.empty()) {
+            normalColumn_ = true;
+        } else if (mode_ == Mode::Stream ? normalColumn_ : !cloud_.nx.empty()) {
             cloud_.nx.push_back(0.f), cloud_.ny.push_back(0.f), cloud_.nz.push_back(0.f);
         }
         // Attributes: the ones this layout names get their value, the others 0.
@@ -198,6 +269,11 @@ private:
     std::vector<std::pair<std::size_t, std::size_t>> colourRows_;  // [begin, end) rows whose colour this sink read
     bool transformed_ = false, colour_ = false, normals_ = false, originSet_ = false, clamped_ = false, dropZero_ = false;
     bool sixteenBit_ = false;
+    Mode mode_ = Mode::Store;
+    std::uint64_t rows_ = 0;
+    std::size_t streamedAttributes_ = 0;
+    // Whether the in-core read's cloud has the column by now (Stream: the whole file's).
+    bool rgbaColumn_ = false, normalColumn_ = false;
     std::size_t zeroDropped_ = 0;
 };
 
@@ -257,6 +333,41 @@ bool IsCountLine(const std::string_view* fields, std::size_t k, std::uint64_t& c
     return k == 1 && ParseNumber(fields[0], count);
 }
 
+// Where a read in blocks hands its rows on: the rows [first, end) of the file in blocks
+// of `blockRows`, each given to `visit` with its first row's number.
+struct BlockOut {
+    const BlockVisitor& visit;
+    std::uint64_t first, end;
+    std::size_t blockRows;
+    std::function<void(std::size_t)> passed;  // after each block, with the bytes read so far
+    bool done = false;             // row `end` was reached: the read stops
+
+    // After each row the sink took.
+    Result<void> AfterRow(RowSink& sink, PointCloud& block, std::size_t offset) {
+        const std::uint64_t rows = sink.Rows();
+        if (rows <= first) {  // before the range: parsed (rows are counted in order), not kept
+            if (rows == first) sink.StartBlock();
+            return {};
+        }
+        if ((rows - first) % blockRows == 0 || rows == end) LUCENT_TRY(Hand(sink, block, offset));
+        done = rows >= end;
+        return {};
+    }
+    // After the last line.
+    Result<void> Finish(RowSink& sink, PointCloud& block, std::size_t offset) {
+        if (sink.Rows() > first && block.Size() > 0) LUCENT_TRY(Hand(sink, block, offset));
+        return {};
+    }
+
+private:
+    Result<void> Hand(RowSink& sink, PointCloud& block, std::size_t offset) {
+        LUCENT_TRY(visit(block, sink.Rows() - block.Size()));
+        sink.StartBlock();
+        if (passed) passed(offset);
+        return {};
+    }
+};
+
 void ReportRows(const ReadOptions& options, const std::string& name, const TextScanner& text, std::size_t rows) {
     if ((rows & 0xFFFF) == 0) ReportProgress(options.progress, "reading " + name, double(text.Offset()) / double(std::max<std::size_t>(1, text.Size())));
 }
@@ -297,32 +408,35 @@ TextColumns TextColumns::Guess(std::span<const std::string_view> fields) {
     return out;
 }
 
-Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+namespace {
+
+// PTS, whole (out == nullptr: the cloud is the file's) or in blocks (the sink's mode says
+// which; the cloud holds the current block).
+Result<void> DecodePtsRows(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options,
+                           PointCloud& cloud, RowSink& sink, BlockOut* out) {
     TextScanner text(bytes);
-    PointCloud cloud;
-    RowSink sink(cloud, name);
     MalformedLines bad(name, options);
     std::string_view line, fields[kMaxFields];
     std::uint64_t promised = 0;   // count line of the current block
-    std::size_t blockStart = 0;   // cloud size when the block began
+    std::uint64_t blockStart = 0; // rows when the block began
     bool inBlock = false;
     auto closeBlock = [&] {
-        const std::size_t got = cloud.Size() - blockStart;
-        if (inBlock && got != promised)
+        const std::uint64_t got = sink.Rows() - blockStart;
+        if (inBlock && got != promised && !out)
             Warn(options, name + ": a count line says " + Num(promised) + " points, the block holds " + Num(got) + "; using " + Num(got));
     };
-    while (text.NextLine(line)) {
+    while (!(out && out->done) && text.NextLine(line)) {
         if (IsComment(line)) continue;
         const std::size_t k = SplitFields(line, fields, kMaxFields);
         std::uint64_t count;
         if (IsCountLine(fields, k, count)) {
             closeBlock();
-            promised = count, blockStart = cloud.Size(), inBlock = true;
+            promised = count, blockStart = sink.Rows(), inBlock = true;
             continue;
         }
         if (k != sink.FieldCount()) {
             if (k != 3 && k != 4 && k != 6 && k != 7) {
-                LUCENT_TRY(bad.Skip(name + ":" + Num(text.LineNumber()) + ": expected 3, 4, 6 or 7 fields, got " + Num(k), cloud.Size()));
+                LUCENT_TRY(bad.Skip(name + ":" + Num(text.LineNumber()) + ": expected 3, 4, 6 or 7 fields, got " + Num(k), sink.Rows()));
                 continue;
             }
             // PTS is x y z [i [r g b]]; a 6-field line is x y z r g b.
@@ -331,17 +445,28 @@ Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::str
             if (k == 4 || k == 7) layout.columns.push_back({Role::Intensity, ""});
             if (k >= 6) for (Role r : {Role::Red, Role::Green, Role::Blue}) layout.columns.push_back({r, ""});
             if (auto ok = sink.SetColumns(layout); !ok) return Fail(ok.error());
-            if (cloud.Empty()) sink.Reserve(std::min<std::size_t>(promised, (text.Size() - text.Offset()) / 6 + 1));
+            if (!out && cloud.Empty()) sink.Reserve(std::min<std::size_t>(promised, (text.Size() - text.Offset()) / 6 + 1));
         }
         if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) {
-            LUCENT_TRY(bad.Skip(ok.error(), cloud.Size()));
+            LUCENT_TRY(bad.Skip(ok.error(), sink.Rows()));
             continue;
         }
-        ReportRows(options, name, text, cloud.Size());
+        if (out) LUCENT_TRY(out->AfterRow(sink, cloud, text.Offset()));
+        ReportRows(options, name, text, sink.Rows());
     }
+    if (out) return out->Finish(sink, cloud, text.Offset());
     closeBlock();
-    LUCENT_TRY(bad.Finish(cloud.Size()));
+    LUCENT_TRY(bad.Finish(sink.Rows()));
     WarnColour(sink, name, options);
+    return {};
+}
+
+}  // namespace
+
+Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options) {
+    PointCloud cloud;
+    RowSink sink(cloud, name);
+    LUCENT_TRY(DecodePtsRows(bytes, name, options, cloud, sink, nullptr));
     return cloud;
 }
 
@@ -421,15 +546,16 @@ Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::str
     return cloud;
 }
 
-Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options,
-                             const TextColumns* columns) {
+namespace {
+
+// XYZ/TXT/CSV, whole or in blocks, as DecodePtsRows.
+Result<void> DecodeXyzRows(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options,
+                           const TextColumns* columns, PointCloud& cloud, RowSink& sink, BlockOut* out) {
     TextScanner text(bytes);
-    PointCloud cloud;
-    RowSink sink(cloud, name);
     MalformedLines bad(name, options);
     std::string_view line, fields[kMaxFields + 1];
     bool configured = false, firstLine = true;
-    while (text.NextLine(line)) {
+    while (!(out && out->done) && text.NextLine(line)) {
         // CloudCompare names the columns in a comment: "//X,Y,Z,R,G,B".
         if (!configured && !columns && Trim(line).substr(0, 2) == "//") {
             auto named = TextColumns::Parse(Trim(line).substr(2));
@@ -444,7 +570,7 @@ Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::str
         if (IsComment(line)) continue;
         const std::size_t k = SplitFields(line, fields, kMaxFields + 1);
         if (k > kMaxFields) {
-            LUCENT_TRY(bad.Skip(name + ":" + Num(text.LineNumber()) + ": more than " + Num(kMaxFields) + " fields", cloud.Size()));
+            LUCENT_TRY(bad.Skip(name + ":" + Num(text.LineNumber()) + ": more than " + Num(kMaxFields) + " fields", sink.Rows()));
             continue;
         }
         double v;
@@ -473,13 +599,25 @@ Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::str
             sink.Reserve((text.Size() - text.Offset()) / std::max<std::size_t>(line.size(), 6) + 1);
         }
         if (auto ok = sink.Add(fields, k, text.LineNumber()); !ok) {
-            LUCENT_TRY(bad.Skip(ok.error(), cloud.Size()));
+            LUCENT_TRY(bad.Skip(ok.error(), sink.Rows()));
             continue;
         }
-        ReportRows(options, name, text, cloud.Size());
+        if (out) LUCENT_TRY(out->AfterRow(sink, cloud, text.Offset()));
+        ReportRows(options, name, text, sink.Rows());
     }
-    LUCENT_TRY(bad.Finish(cloud.Size()));
+    if (out) return out->Finish(sink, cloud, text.Offset());
+    LUCENT_TRY(bad.Finish(sink.Rows()));
     WarnColour(sink, name, options);
+    return {};
+}
+
+}  // namespace
+
+Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options,
+                             const TextColumns* columns) {
+    PointCloud cloud;
+    RowSink sink(cloud, name);
+    LUCENT_TRY(DecodeXyzRows(bytes, name, options, columns, cloud, sink, nullptr));
     return cloud;
 }
 
@@ -503,6 +641,74 @@ Result<PointCloud> ReadXyz(const std::filesystem::path& path, const ReadOptions&
 }
 Result<PointCloud> ReadXyzColumns(const std::filesystem::path& path, const ReadOptions& options, const TextColumns& columns) {
     return ReadMapped(path, [&](auto bytes, const std::string& name) { return DecodeXyz(bytes, name, options, &columns); });
+}
+
+namespace {
+
+enum class TextFormat { Pts, Xyz };
+
+struct SchemaKey {
+    std::string path;
+    std::uintmax_t size;
+    std::filesystem::file_time_type modified;
+    bool operator==(const SchemaKey&) const = default;
+};
+
+// The first pass of a read in blocks: every row parsed and checked as the whole read
+// does (so it fails, or warns, as that would), none kept. Remembered per file (path,
+// size, time) for the process: an out-of-core job reads its input several times.
+Result<TextSchema> SchemaOf(const std::filesystem::path& path, std::span<const std::uint8_t> bytes, TextFormat format,
+                            const ReadOptions& options) {
+    static std::mutex mutex;
+    static std::vector<std::pair<SchemaKey, TextSchema>> known;
+    std::error_code error;
+    SchemaKey key{std::filesystem::absolute(path, error).string(), std::filesystem::file_size(path, error),
+                  std::filesystem::last_write_time(path, error)};
+    {
+        std::lock_guard lock(mutex);
+        for (const auto& [k, schema] : known)
+            if (!error && k == key) return schema;
+    }
+    PointCloud none;
+    const std::string name = path.string();
+    RowSink sink(none, name);
+    sink.Discover();
+    ReadOptions first = options;
+    first.progress = [&](std::string_view, double f) { ReportProgress(options.progress, "checking " + path.filename().string(), f); };
+    LUCENT_TRY(format == TextFormat::Pts ? DecodePtsRows(bytes, name, first, none, sink, nullptr)
+                                         : DecodeXyzRows(bytes, name, first, nullptr, none, sink, nullptr));
+    const TextSchema schema = sink.Schema();
+    std::lock_guard lock(mutex);
+    if (!error) known.emplace_back(key, schema);
+    return schema;
+}
+
+}  // namespace
+
+Result<void> StreamText(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit) {
+    const std::string ext = LowerExtension(path);
+    const TextFormat format = ext == ".pts" ? TextFormat::Pts : TextFormat::Xyz;
+    auto file = MappedFile::Open(path);
+    if (!file) return Fail(file.error());
+    const auto bytes = AsUnsigned(file->Bytes());
+    auto schema = SchemaOf(path, bytes, format, options);
+    if (!schema) return Fail(schema.error());
+    PointCloud block;
+    const std::string name = path.string();
+    RowSink sink(block, name);
+    sink.Stream(*schema);
+    // About 8 MiB of columns a block, as the binary readers give.
+    constexpr std::size_t kBlockRows = std::size_t(1) << 18;
+    BlockOut out{visit, options.firstRecord, options.endRecord, kBlockRows, {}};
+    std::size_t released = 0;  // the mapped bytes read are dropped (MADV_DONTNEED), as by the binary readers
+    out.passed = [&](std::size_t offset) {
+        file->Release(released, offset - released);
+        released = offset;
+    };
+    ReadOptions quiet = options;
+    quiet.warn = {};  // the first pass said it
+    return format == TextFormat::Pts ? DecodePtsRows(bytes, name, quiet, block, sink, &out)
+                                     : DecodeXyzRows(bytes, name, quiet, nullptr, block, sink, &out);
 }
 
 }  // namespace lucent::io

@@ -56,6 +56,13 @@ Result<PointCloud> ReadXyz(const std::filesystem::path& path, const ReadOptions&
 Result<PointCloud> ReadXyzColumns(const std::filesystem::path& path, const ReadOptions& options,
                                   const TextColumns& columns);
 
+// PTS, XYZ, TXT or CSV in blocks (StreamPointCloud): the same points, columns, origin
+// and colour as the whole read. A first pass parses every line, keeping nothing, to
+// settle the columns and the colour depth (a value above 255 anywhere makes all colour
+// 16-bit), and fails or warns as the whole read would; it is done once per file and
+// process. Then each pass hands the rows on in blocks.
+Result<void> StreamText(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit);
+
 Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options);
 Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options);
 Result<PointCloud> DecodeXyz(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options,

@@ -122,9 +122,12 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
                                                          const RankGroup* ranks) {
     if (const std::string scope = NormalsOutOfCoreScope({&input, 1}, output, options); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
-    const bool split = SplitsAcrossRanks(plan.points, ranks);
+    const bool split = SplitsAcrossRanks(input, plan.points, ranks);
     if (split && io::LowerExtension(output) != ".ply")
         return Fail(fmt::format("{}: out of core on {} ranks writes a .ply output today", output.string(), ranks->Count()));
+    if (ranks && ranks->Count() > 1 && !RecordsCountedAhead(input))
+        return Fail(fmt::format("{}: out of core on {} ranks reads PLY, LAS or LAZ (a text file's records are not counted "
+                                "ahead; lucent convert it first)", input.string(), ranks->Count()));
     if (ranks && ranks->Count() > 1 && !split)
         return Fail(fmt::format("{}: out of core on {} ranks needs at least {} points a rank", input.string(),
                                 ranks->Count(), kRecordsPerRankToSplit));

@@ -274,6 +274,11 @@ Result<void> InputPasses::PositionsFile::Read(std::uint64_t first, PointCloud& b
     return {};
 }
 
+bool RecordsCountedAhead(const std::filesystem::path& input) {
+    const std::string ext = io::LowerExtension(input);
+    return ext == ".ply" || ext == ".las" || ext == ".laz";
+}
+
 Result<void> KeepPositionsWhereRoom(InputPasses& in, const MemoryPlan& plan, const JobControl& job) {
     if (plan.tempFolder.empty()) return {};
     constexpr std::uint64_t kMargin = std::uint64_t(256) << 20;

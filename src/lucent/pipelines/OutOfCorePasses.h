@@ -204,10 +204,14 @@ private:
 
 // Below this many records a rank, every rank reads the whole file (the split gains nothing).
 inline constexpr std::uint64_t kRecordsPerRankToSplit = 4096;
-// Whether a file of `records` is split across `ranks` by records (more than one rank,
-// enough records each).
-inline bool SplitsAcrossRanks(std::uint64_t records, const RankGroup* ranks) {
-    return ranks && ranks->Count() > 1 && records >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
+// Whether the file's header counts its records (binary PLY, LAS, LAZ), so that ranks can
+// split them before reading; a text file's count is only an estimate from its size.
+bool RecordsCountedAhead(const std::filesystem::path& input);
+// Whether `input`, of `records`, is split across `ranks` by records (more than one rank,
+// a counted file, enough records each).
+inline bool SplitsAcrossRanks(const std::filesystem::path& input, std::uint64_t records, const RankGroup* ranks) {
+    return ranks && ranks->Count() > 1 && RecordsCountedAhead(input) &&
+           records >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
 }
 
 // KeepPositions in the plan's temporary folder where it has room for them (a note says

@@ -77,6 +77,7 @@ constexpr std::uint64_t kPeekRecords = 50000;
 
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
+    if (!RecordsCountedAhead(inputs[0])) return std::string("a PLY, LAS or LAZ input (a text file's records are not counted ahead)");
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
     // The first block tells the columns (every block has the same ones).
     // Colour by rgb is the default once the block's rgb varies; else an intensity column
@@ -138,7 +139,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     if (share.end <= 0) share = {0, request.repeat};
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
     // Ranks read their own records for the count and samples (a small file: all of it).
-    const bool split = SplitsAcrossRanks(plan.points, ranks);
+    const bool split = SplitsAcrossRanks(input, plan.points, ranks);
     ShareResult result;
     const auto nothingToDraw = [&] {  // more parts than subsets
         result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
