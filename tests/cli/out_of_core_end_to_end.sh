@@ -113,6 +113,17 @@ for args in "bare.ply" "bare.ply --radius 0.08 --curvature" "bare.las" "bare.las
   grep -Eq "out of core: [2-9][0-9]* slabs" summary.txt || fail "normals $args: expected several slabs: $(cat summary.txt)"
   cmp -s in_normals$ext out_normals$ext || fail "normals $args: the out-of-core output differs from the in-core one"
 done
+# A render that needs normals the file lacks gets them out of core first, into a
+# temporary file it removes: the in-core render's image (which estimates the same
+# normals in memory), for PLY and LAS (whose temporary file keeps its origin).
+for input in bare.ply bare.las; do
+  mkdir -p render_dir && rm -f render_dir/*
+  "$lucent" render "$input" -o render_dir/in.pfm $view -q 2> /dev/null
+  "$lucent" render "$input" -o render_dir/out.pfm $view --out-of-core --memory 40M 2> log.txt
+  grep -q "estimated them out of core" log.txt || fail "$input: no note of the normals estimated first: $(cat log.txt)"
+  cmp -s render_dir/in.pfm render_dir/out.pfm || fail "$input: rendered without normals out of core, the image differs"
+  [ "$(ls -A render_dir)" = "$(printf 'in.pfm\nout.pfm')" ] || fail "$input: a temporary file was left: $(ls -A render_dir)"
+done
 if "$lucent" normals bare.ply -o knn.ply --knn 12 --out-of-core --memory 42M 2> err.txt; then fail "--knn out of core should be refused"; fi
 grep -q "not --knn" err.txt || fail "unclear refusal: $(cat err.txt)"
 [ ! -e knn.ply ] || fail "a refused job wrote its output"

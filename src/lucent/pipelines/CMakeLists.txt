@@ -1,6 +1,7 @@
 add_library(lucent_pipelines STATIC RenderPipeline.cpp RenderOptions.cpp Clipping.cpp StoreySlab.cpp OpacityGroups.cpp
             Scene.cpp SceneAnalysis.cpp Export.cpp Animation.cpp PhotoBackground.cpp TiledPrint.cpp MemoryBudget.cpp
-            OutOfCorePasses.cpp OutOfCoreRender.cpp OutOfCoreNormals.cpp SubsetShares.cpp SplatSpill.cpp DrawExchange.cpp)
+            OutOfCorePasses.cpp OutOfCoreRender.cpp OutOfCoreNormals.cpp SubsetShares.cpp SplatSpill.cpp DrawExchange.cpp
+            NormalsFirst.cpp)
 add_library(lucent::pipelines ALIAS lucent_pipelines)
 lucent_module(lucent_pipelines pipelines)
 target_link_libraries(lucent_pipelines PUBLIC lucent::spbr lucent::render_cpu lucent::io lucent::analysis lucent::figures

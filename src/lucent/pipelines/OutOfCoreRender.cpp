@@ -22,6 +22,7 @@
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/NormalsFirst.h"
 #include "lucent/pipelines/DrawExchange.h"
 #include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/Scene.h"
@@ -123,6 +124,11 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
 
 Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job) {
+    if (RenderReadsNormals(request)) {
+        auto hasNormals = FileHasNormals(input);
+        if (!hasNormals) return Fail(hasNormals.error());
+        if (!*hasNormals) return RenderWithNormalsFirst(input, request, plan, job);
+    }
     auto share = RenderOutOfCoreShare(input, request, plan, {0, request.repeat}, job);
     if (!share) return Fail(share.error());
     RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads), share->report};
@@ -180,7 +186,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const CloudSummary& c = passed->first;
     Samples* samples = &passed->second;
     if (c.points == 0) return Fail(input.string() + ": no points to render");
-    if ((request.shading || request.upRule == UpRule::Auto || lightNeedsOrientations) && !c.hasNormals)
+    if (RenderReadsNormals(request) && !c.hasNormals)
         return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     const bool wantSurface = (!givenUp || lightNeedsOrientations) && c.hasNormals;
 

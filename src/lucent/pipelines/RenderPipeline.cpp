@@ -285,6 +285,12 @@ Result<void> Validate(const RenderRequest& r) {
     return {};
 }
 
+bool RenderReadsNormals(const RenderRequest& r) {
+    // A scene-named light and a named view read the walls and floors from the normals.
+    return r.shading || r.upRule == UpRule::Auto || analysis::SceneLightNeedsOrientations(r.light.sceneName) ||
+           r.viewFrom.has_value();
+}
+
 camera::Camera PreviewCamera(const RenderRequest& r, const camera::Camera& camera) {
     constexpr int kPreviewLongSide = 1024;
     if (!r.tileSize || std::max(camera.width, camera.height) <= kPreviewLongSide) return camera;
@@ -433,9 +439,8 @@ Result<PreparedCloud> PrepareCloud(PointCloud cloud, const RenderRequest& r, con
         job.Note(fmt::format("clip: kept {} of {} points", *kept, before));
     }
 
-    // A scene-named light and a named view read the walls and floors from the normals.
     const bool lightNeedsOrientations = analysis::SceneLightNeedsOrientations(r.light.sceneName) || r.viewFrom.has_value();
-    if (r.shading || r.upRule == UpRule::Auto || lightNeedsOrientations) {
+    if (RenderReadsNormals(r)) {
         prepared.estimatedNormals = !cloud.HasNormals();
         LUCENT_TRY(EstimateMissingNormals(cloud, r.threads, job, r.edges.enabled));
     }

@@ -105,6 +105,9 @@ camera::Camera PreviewCamera(const RenderRequest& request, const camera::Camera&
 
 // Checks ranges (sizes, L_R, k_d, k_a, fov, ...); errors name the field.
 Result<void> Validate(const RenderRequest& request);
+// Whether the render reads normals (shading, the up read from the data, a scene-named
+// light or a named view): a cloud without them gets them estimated first.
+bool RenderReadsNormals(const RenderRequest& request);
 
 // inputOpacity holds one value for all inputs or one per input ("opacity: ..." if not).
 Result<void> ValidateInputCount(const RenderRequest& request, std::size_t inputs);

@@ -1,0 +1,24 @@
+#pragma once
+// Out of core, a render that reads normals a file lacks: the normals first, out of core
+// and with the defaults of `lucent normals`, into a temporary file beside the output (or
+// in --temp), which is then rendered out of core and removed. In core the render
+// estimates the same normals in memory (EstimateMissingNormals), so the image is the same.
+#include <filesystem>
+
+#include "lucent/core/Result.h"
+#include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/RenderPipeline.h"
+
+namespace lucent::pipelines {
+
+// Whether the file's points carry normals (from its first block; a text file's first
+// pass settles its columns).
+Result<bool> FileHasNormals(const std::filesystem::path& input);
+
+// RenderOutOfCore of `input` (which lacks normals) by way of a temporary file with them:
+// LAS where the input is LAS or LAZ, whose positions (origin and offsets) it keeps,
+// else PLY, whose reader chooses the origin as the text and PLY readers do.
+Result<RenderResult> RenderWithNormalsFirst(const std::filesystem::path& input, const RenderRequest& request,
+                                            const MemoryPlan& plan, const JobControl& job);
+
+}  // namespace lucent::pipelines
