@@ -50,6 +50,7 @@ Result<pipelines::RenderResult> AddSharesOnRoot(pipelines::ShareResult share, co
     const auto start = std::chrono::steady_clock::now();
     spbr::SubsetSums& sums = share.sums;
     SumToRoot(sums.values);
+    if (!sums.weights.empty()) SumToRoot(sums.weights);  // over a photo: alike on every rank
     // Each subset drawn by exactly one rank: the shares are disjoint and cover [0, L_R).
     std::vector<std::uint32_t> drawnBy(sums.drawn.begin(), sums.drawn.end());
     SumToRoot(drawnBy);
@@ -67,7 +68,7 @@ Result<pipelines::RenderResult> AddSharesOnRoot(pipelines::ShareResult share, co
         sums.drawn[j] = true;
     }
     result.report.draws = std::size_t(draws);
-    result.image = pipelines::ImageOfShares(sums, request, result.report);
+    result.image = pipelines::ImageOfShares(sums, request, result.report, share.photo.get());
     result.report.secondsRender += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
 }

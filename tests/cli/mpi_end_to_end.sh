@@ -119,12 +119,29 @@ grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message
 status=0; on 2 render bare.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
 [ $status -ne 0 ] && grep -q "under mpirun this job holds the whole cloud on every rank (ranks stream a job that takes normals in the file)" oc.log ||
   fail "out of core on ranks: $(cat oc.log)"
-# Not split yet: a print in tiles and a photo background, each refused with its flag.
+# Not split yet: a print in tiles, refused with its flag.
 status=0; on 2 render normals.ply -o tiles.png "${view[@]}" --tile-size 128 -q 2> tiles.log || status=$?
 [ $status -ne 0 ] && grep -q "^lucent: --tile-size: a print in tiles runs as one process" tiles.log || fail "tiles on ranks: $(cat tiles.log)"
-status=0; on 2 render normals.ply -o photo.png "${view[@]}" --bg-image normals.png -q 2> photo.log || status=$?
-[ $status -ne 0 ] && grep -q "^lucent: --bg-image: a render split by subset has no photo background yet" photo.log ||
-  fail "photo on ranks: $(cat photo.log)"
+# A photo behind the model: the ranks sum its weights with the colours; streamed
+# (normals.ply) and with the whole cloud on every rank (bare.ply), the same bytes.
+for input in normals bare; do
+  "$lucent" render $input.ply -o photo.pfm "${view[@]}" --bg-image normals.png -q 2> /dev/null
+  on 2 render $input.ply -o photo-2.pfm "${view[@]}" --bg-image normals.png -q 2> /dev/null
+  cmp photo.pfm photo-2.pfm || fail "$input: the photo background of P = 2 differs from one process"
+done
+# The colour ramps from the ranks' samples by id: height, and intensity (the default of a
+# copy whose `part` column is renamed intensity and whose rgb columns are renamed away).
+hdr=$(( $(grep -abo end_header normals.ply | head -1 | cut -d: -f1) + 11 ))
+{ head -c $hdr normals.ply | sed 's/^property uchar part$/property uchar intensity/; s/^property uchar \(red\|green\|blue\)$/property uchar \10/'
+  tail -c +$((hdr + 1)) normals.ply; } > intensity.ply
+for args in "normals.ply --color height" "intensity.ply"; do
+  "$lucent" render $args -o ramp.pfm "${view[@]}" -q 2> /dev/null
+  for p in 2 3; do
+    on $p render $args -o ramp-$p.pfm "${view[@]}" 2> ramp-$p.log || fail "$args, P = $p: exit $?"
+    cmp ramp.pfm ramp-$p.pfm || fail "$args: the PFM of P = $p differs from one process"
+    grep -q "each counted and sampled about" ramp-$p.log || fail "$args, P = $p: not streamed: $(cat ramp-$p.log)"
+  done
+done
 status=0; on 2 info bare.ply > /dev/null 2> info.log || status=$?
 [ $status -ne 0 ] && grep -q "only render and normals" info.log || fail "info ran on 2 ranks"
 ls .*.tmp* > /dev/null 2>&1 && fail "a temporary file was left behind"

@@ -3,8 +3,9 @@
 # subset groups, read from a temporary file of the drawn points, or from memory where
 # they fit) gives the in-core image byte for byte (PFM and PNG, text included), for
 # PLY, LAS and LAZ, at the default opacity, at natural density and with a given point
-# size; normals out of core write the in-core file byte for byte; a job that cannot fit
-# fails before any work with one line; refusals name what is not supported.
+# size, coloured by class, intensity or height, and over a photo; normals out of core
+# write the in-core file byte for byte; a job that cannot fit fails before any work with
+# one line; refusals name what is not supported.
 # Usage: SCRIPT LUCENT DIR
 set -euo pipefail
 lucent=$1 dir=$2
@@ -59,6 +60,38 @@ hdr=$(grep -abo end_header building.ply | head -1 | cut -d: -f1); hdr=$((hdr + 1
 cmp -s in.pfm out.pfm || fail "with --color class the out-of-core image differs"
 "$lucent" render classes.ply -o grey.pfm $view --color uniform -q
 cmp -s in.pfm grey.pfm && fail "--color class drew the uniform grey"
+
+# Colour ramps: the intensity and height stretched between the percentiles the in-core
+# render finds (the same sample by id, a pass before the blocks are coloured as read).
+# The `part` column renamed intensity; a copy whose rgb columns are renamed has none,
+# so intensity is its default colour.
+sed_ply() { { head -c $hdr building.ply | sed "$1"; tail -c +$((hdr + 1)) building.ply; } > "$2"; }
+sed_ply 's/^property uchar part$/property uchar intensity/' intensity.ply
+sed_ply 's/^property uchar part$/property uchar intensity/; s/^property uchar \(red\|green\|blue\)$/property uchar \10/' grey_intensity.ply
+for args in "building.ply --color height" "building.ply --color height --up 0,1,0 --no-shading" \
+            "intensity.ply --color intensity" "grey_intensity.ply" "building.las --color height"; do
+  set -- $args
+  "$lucent" render "$@" -o in.pfm $view -q 2> /dev/null
+  "$lucent" render "$@" -o out.pfm $view --out-of-core --memory 40M 2> log.txt
+  cmp -s in.pfm out.pfm || fail "$args: the out-of-core image differs from the in-core one: $(cat log.txt)"
+  cmp -s grey.pfm out.pfm && fail "$args: drew the uniform grey"
+done
+"$lucent" render grey_intensity.ply -o in.pfm $view --color intensity -q
+"$lucent" render grey_intensity.ply -o out.pfm $view --out-of-core --memory 40M -q
+cmp -s in.pfm out.pfm || fail "grey_intensity.ply: not coloured by intensity by default"
+if "$lucent" render building.ply -o none.pfm $view --color intensity --out-of-core --memory 40M 2> err.txt; then
+  fail "--color intensity without the column should fail"; fi
+grep -q "no intensity column to colour by" err.txt || fail "unclear intensity error: $(cat err.txt)"
+# A photo behind the model (cover, and dimmed and fitted inside) only changes the resolve:
+# its weights summed with the colours, group by group.
+"$lucent" render building.ply -o photo.png --size 90x200 --repeat 4 -q
+for fit in "--bg-fit cover" "--bg-fit contain --bg-dim 0.4"; do
+  "$lucent" render building.ply -o in.pfm $view --bg-image photo.png $fit -q
+  "$lucent" render building.ply -o out.pfm $view --bg-image photo.png $fit --out-of-core --memory 40M -q
+  cmp -s in.pfm out.pfm || fail "--bg-image $fit: the out-of-core image differs from the in-core one"
+done
+"$lucent" render building.ply -o plain.pfm $view -q
+cmp -s plain.pfm out.pfm && fail "--bg-image: no photo drawn"
 
 # The memory estimate picks out of core by itself when the budget is below it.
 "$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt

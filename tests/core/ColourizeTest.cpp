@@ -1,5 +1,9 @@
 #include "lucent/core/Colourize.h"
 
+#include <cmath>
+#include <set>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace lucent {
@@ -97,6 +101,51 @@ TEST(Colourize, FailsWithoutTheColumnTheModeNeeds) {
     EXPECT_FALSE(Colourize(c, ColourMode::Class));
     ASSERT_TRUE(Colourize(c, ColourMode::Uniform, PackRgb(9, 9, 9)));
     EXPECT_EQ(c.rgba, (std::vector<std::uint32_t>{PackRgb(9, 9, 9), PackRgb(9, 9, 9)}));
+}
+
+// A cloud coloured block by block in the range of the whole cloud's sample (every
+// ColourSampleStep-th point) gets the colours Colourize gives the whole at once.
+TEST(Colourize, BlocksColouredInTheWholeCloudsRangeMatchTheWhole) {
+    const std::size_t n = 250007;  // a step of 2, and blocks that do not start on it
+    PointCloud whole;
+    whole.attributes.emplace_back("intensity", ScalarType::Float32, n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const float t = float((i * 7919) % 1000) / 1000.f;
+        whole.x.push_back(t), whole.y.push_back(1.f - t), whole.z.push_back(t * t * 30.f);
+        // Outliers and a non-finite value, which the percentiles leave out.
+        whole.attributes.back().Set(i, i % 5000 == 0 ? 1e6 : i == 8 ? std::nan("") : double(t * t) * 400.0);
+    }
+    ASSERT_EQ(ColourSampleStep(n), 2u);
+    const Eigen::Vector3d up(0.2, -0.3, 0.9);
+    for (const ColourMode mode : {ColourMode::Intensity, ColourMode::Height}) {
+        PointCloud expected = whole;
+        ASSERT_TRUE(Colourize(expected, mode, PackRgb(200, 200, 200), up).has_value());
+        std::vector<double> sample;
+        const Eigen::Vector3f u = up.normalized().cast<float>();
+        for (std::size_t i = 0; i < n; i += ColourSampleStep(n))
+            sample.push_back(mode == ColourMode::Intensity ? whole.attributes[0].Get(i)
+                                                           : double(HeightAlong(u, whole.x[i], whole.y[i], whole.z[i])));
+        const ColourRange range = ColourRangeOf(sample);
+        EXPECT_LT(range.lo, range.hi);
+        std::vector<std::uint32_t> blocks;
+        for (std::size_t first = 0; first < n; first += 30001) {
+            const std::size_t m = std::min<std::size_t>(30001, n - first);
+            PointCloud block;
+            block.x.assign(whole.x.begin() + first, whole.x.begin() + first + m);
+            block.y.assign(whole.y.begin() + first, whole.y.begin() + first + m);
+            block.z.assign(whole.z.begin() + first, whole.z.begin() + first + m);
+            block.attributes.emplace_back("intensity", ScalarType::Float32, m);
+            for (std::size_t i = 0; i < m; ++i) block.attributes[0].Set(i, whole.attributes[0].Get(first + i));
+            ASSERT_TRUE(ColourizeInRange(block, mode, range, PackRgb(200, 200, 200), up).has_value());
+            blocks.insert(blocks.end(), block.rgba.begin(), block.rgba.end());
+        }
+        EXPECT_EQ(blocks, expected.rgba) << Name(mode);
+        EXPECT_GT(std::set<std::uint32_t>(blocks.begin(), blocks.end()).size(), 50u) << Name(mode);
+    }
+    // No finite value: [0, 1]; one value: a unit span from it.
+    EXPECT_EQ(ColourRangeOf({std::nan("")}).hi, 1.0);
+    EXPECT_EQ(ColourRangeOf({5.0, 5.0}).lo, 5.0);
+    EXPECT_EQ(ColourRangeOf({5.0, 5.0}).hi, 6.0);
 }
 
 TEST(Colourize, ParsesModeNames) {

@@ -11,32 +11,6 @@
 namespace lucent {
 namespace {
 
-// The 1st and 99th percentiles of values(i) over a fixed strided sample.
-template <class Value>
-std::pair<double, double> Percentiles(std::size_t n, Value value) {
-    constexpr std::size_t kSample = 100000;
-    const std::size_t step = std::max<std::size_t>(1, n / kSample);
-    std::vector<double> sample;
-    sample.reserve(n / step + 1);
-    for (std::size_t i = 0; i < n; i += step) {
-        const double v = value(i);
-        if (std::isfinite(v)) sample.push_back(v);
-    }
-    if (sample.empty()) return {0.0, 1.0};
-    auto at = [&](double q) {
-        const std::size_t k = std::size_t(q * double(sample.size() - 1));
-        std::nth_element(sample.begin(), sample.begin() + std::ptrdiff_t(k), sample.end());
-        return sample[k];
-    };
-    double lo = at(0.01), hi = at(0.99);
-    if (!(hi > lo)) {  // nearly constant: use the full range, else a unit span
-        lo = *std::min_element(sample.begin(), sample.end());
-        hi = *std::max_element(sample.begin(), sample.end());
-        if (!(hi > lo)) hi = lo + 1;
-    }
-    return {lo, hi};
-}
-
 // ASPRS standard classes 0-18 (LAS 1.4 table 17).
 constexpr std::array<std::uint32_t, 19> kClassColours = {
     PackRgb(160, 160, 160),  // 0 created, never classified
@@ -61,6 +35,28 @@ constexpr std::array<std::uint32_t, 19> kClassColours = {
 };
 
 }  // namespace
+
+std::size_t ColourSampleStep(std::size_t n) {
+    constexpr std::size_t kSample = 100000;
+    return std::max<std::size_t>(1, n / kSample);
+}
+
+ColourRange ColourRangeOf(std::vector<double> sample) {
+    std::erase_if(sample, [](double v) { return !std::isfinite(v); });
+    if (sample.empty()) return {0.0, 1.0};
+    auto at = [&](double q) {
+        const std::size_t k = std::size_t(q * double(sample.size() - 1));
+        std::nth_element(sample.begin(), sample.begin() + std::ptrdiff_t(k), sample.end());
+        return sample[k];
+    };
+    double lo = at(0.01), hi = at(0.99);
+    if (!(hi > lo)) {  // nearly constant: use the full range, else a unit span
+        lo = *std::min_element(sample.begin(), sample.end());
+        hi = *std::max_element(sample.begin(), sample.end());
+        if (!(hi > lo)) hi = lo + 1;
+    }
+    return {lo, hi};
+}
 
 Result<ColourMode> ParseColourMode(std::string_view text) {
     for (ColourMode m : {ColourMode::Rgb, ColourMode::Intensity, ColourMode::Height, ColourMode::Class, ColourMode::Uniform})
@@ -156,52 +152,88 @@ Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniform
     return Colourize(cloud, mode, 0, cloud.Size(), uniformRgba, up);
 }
 
-Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::size_t first, std::size_t count,
-                       std::uint32_t uniformRgba, const Eigen::Vector3d& up) {
-    const std::size_t n = cloud.Size();
-    const std::size_t begin = std::min(first, n), end = begin + std::min(count, n - begin), m = end - begin;
-    if (mode == ColourMode::Rgb) {
-        if (!cloud.HasColour()) return Fail("no colour in the cloud to render as rgb; try color intensity, height or uniform");
-        return {};
-    }
-    const Attribute* intensity = cloud.FindAttribute("intensity");
-    const Attribute* classes = cloud.FindAttribute("classification");
-    if (mode == ColourMode::Intensity && !intensity) return Fail("no intensity column to colour by");
-    if (mode == ColourMode::Class && !classes) return Fail("no classification column to colour by");
-    cloud.rgba.resize(n, uniformRgba);
-    const std::span<std::uint32_t> out(cloud.rgba.data() + begin, m);
+namespace {
+
+// The mode's colours for points [begin, begin + out.size()) of the cloud, the ramps in `range`.
+void ColourPoints(const PointCloud& cloud, ColourMode mode, std::size_t begin, std::span<std::uint32_t> out,
+                  const ColourRange& range, std::uint32_t uniformRgba, const Eigen::Vector3f& u) {
+    const std::size_t m = out.size();
     switch (mode) {
         case ColourMode::Rgb: break;
         case ColourMode::Uniform:
             std::fill(out.begin(), out.end(), uniformRgba);
             break;
         case ColourMode::Intensity: {
-            const auto range = Percentiles(m, [&](std::size_t i) { return intensity->Get(begin + i); });
-            const double lo = range.first, k = 255.0 / (range.second - range.first);
+            const double lo = range.lo, k = 255.0 / (range.hi - range.lo);
             std::visit([&](const auto& values) {
                 for (std::size_t i = 0; i < m; ++i) {
                     const double v = (double(values[begin + i]) - lo) * k;
                     const auto g = std::uint8_t(std::clamp(std::isfinite(v) ? v : 0.0, 0.0, 255.0));
                     out[i] = PackRgb(g, g, g);
                 }
-            }, intensity->values);
+            }, cloud.FindAttribute("intensity")->values);
             break;
         }
         case ColourMode::Height: {
-            const Eigen::Vector3f u = up.normalized().cast<float>();
-            const auto height = [&](std::size_t i) { return u.x() * cloud.x[i] + u.y() * cloud.y[i] + u.z() * cloud.z[i]; };
-            const auto [lo, hi] = Percentiles(m, [&](std::size_t i) { return double(height(begin + i)); });
-            const float base = float(lo), k = float(1.0 / (hi - lo));
-            for (std::size_t i = 0; i < m; ++i) out[i] = ViridisColour((height(begin + i) - base) * k);
+            const float base = float(range.lo), k = float(1.0 / (range.hi - range.lo));
+            for (std::size_t i = 0; i < m; ++i) {
+                const std::size_t p = begin + i;
+                out[i] = ViridisColour((HeightAlong(u, cloud.x[p], cloud.y[p], cloud.z[p]) - base) * k);
+            }
             break;
         }
-        case ColourMode::Class:
+        case ColourMode::Class: {
+            const Attribute* classes = cloud.FindAttribute("classification");
             for (std::size_t i = 0; i < m; ++i) {
                 const double c = classes->Get(begin + i);
                 out[i] = c >= 0 && c < double(kClassColours.size()) ? kClassColours[std::size_t(c)] : PackRgb(128, 128, 128);
             }
             break;
+        }
     }
+}
+
+// The column the mode colours by, where the cloud lacks it.
+Result<void> CheckColumnFor(const PointCloud& cloud, ColourMode mode) {
+    if (mode == ColourMode::Rgb && !cloud.HasColour())
+        return Fail("no colour in the cloud to render as rgb; try color intensity, height or uniform");
+    if (mode == ColourMode::Intensity && !cloud.FindAttribute("intensity")) return Fail("no intensity column to colour by");
+    if (mode == ColourMode::Class && !cloud.FindAttribute("classification"))
+        return Fail("no classification column to colour by");
+    return {};
+}
+
+}  // namespace
+
+Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::size_t first, std::size_t count,
+                       std::uint32_t uniformRgba, const Eigen::Vector3d& up) {
+    LUCENT_TRY(CheckColumnFor(cloud, mode));
+    if (mode == ColourMode::Rgb) return {};
+    const std::size_t n = cloud.Size();
+    const std::size_t begin = std::min(first, n), end = begin + std::min(count, n - begin), m = end - begin;
+    const Eigen::Vector3f u = up.normalized().cast<float>();
+    ColourRange range;
+    if (mode == ColourMode::Intensity || mode == ColourMode::Height) {
+        const Attribute* intensity = cloud.FindAttribute("intensity");
+        const std::size_t step = ColourSampleStep(m);
+        std::vector<double> sample;
+        sample.reserve(m / step + 1);
+        for (std::size_t p = begin; p < end; p += step)
+            sample.push_back(mode == ColourMode::Intensity ? intensity->Get(p)
+                                                           : double(HeightAlong(u, cloud.x[p], cloud.y[p], cloud.z[p])));
+        range = ColourRangeOf(std::move(sample));
+    }
+    cloud.rgba.resize(n, uniformRgba);
+    ColourPoints(cloud, mode, begin, std::span(cloud.rgba.data() + begin, m), range, uniformRgba, u);
+    return {};
+}
+
+Result<void> ColourizeInRange(PointCloud& cloud, ColourMode mode, const ColourRange& range, std::uint32_t uniformRgba,
+                              const Eigen::Vector3d& up) {
+    LUCENT_TRY(CheckColumnFor(cloud, mode));
+    if (mode == ColourMode::Rgb) return {};
+    cloud.rgba.resize(cloud.Size(), uniformRgba);
+    ColourPoints(cloud, mode, 0, cloud.rgba, range, uniformRgba, up.normalized().cast<float>());
     return {};
 }
 

@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "lucent/core/PointCloud.h"
 #include "lucent/core/Result.h"
@@ -71,6 +72,25 @@ Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::uint32_t uniform
 Result<void> Colourize(PointCloud& cloud, ColourMode mode, std::size_t first, std::size_t count,
                        std::uint32_t uniformRgba = PackRgb(200, 200, 200),
                        const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
+
+// The stretch of the intensity and height ramps, found from a sample of every
+// ColourSampleStep(n)-th point of n from the first (at most about 100000 of them): an
+// out-of-core pass draws the same sample by index as the points go by, and colours each
+// block in the range found (ColourizeInRange).
+struct ColourRange {
+    double lo = 0.0, hi = 1.0;
+};
+std::size_t ColourSampleStep(std::size_t n);
+// The 1st and 99th percentiles of the sample's finite values (in any order), or its whole
+// range where those coincide, or a unit span from its one value; [0, 1] when it has none.
+ColourRange ColourRangeOf(std::vector<double> sample);
+// What the height ramp measures: the height along `u` (unit, as floats).
+inline float HeightAlong(const Eigen::Vector3f& u, float x, float y, float z) { return u.x() * x + u.y() * y + u.z() * z; }
+// Colourize over the whole cloud with the intensity or height range given (the other
+// modes take none), e.g. a block of a larger cloud in that cloud's range.
+Result<void> ColourizeInRange(PointCloud& cloud, ColourMode mode, const ColourRange& range,
+                              std::uint32_t uniformRgba = PackRgb(200, 200, 200),
+                              const Eigen::Vector3d& up = Eigen::Vector3d::UnitZ());
 
 // The map height uses: t in [0, 1] (clamped) to 8-bit RGB.
 std::uint32_t ViridisColour(float t);

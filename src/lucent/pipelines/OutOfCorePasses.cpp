@@ -109,7 +109,7 @@ public:
     Sampler(std::uint64_t n, const Eigen::Vector3d& origin, bool wantSurface, const Bounds* bounds)
         : n_(n), framingIds_(n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n)),
           radiusIds_(index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed)), framing_(framingIds_),
-          radius_(radiusIds_), wantSurface_(wantSurface), bounds_(bounds) {
+          radius_(radiusIds_), wantSurface_(wantSurface), bounds_(bounds), colourStep_(ColourSampleStep(std::size_t(n))) {
         s_.radiusIds = radiusIds_;
         s_.surface.origin = origin;
         if (bounds_) s_.histogram.assign(kHistogramBins, 0), axis_ = LongestAxis(*bounds_);
@@ -127,6 +127,12 @@ public:
             s_.surface.normal.insert(s_.surface.normal.end(), part.normal.begin(), part.normal.end());
         }
         if (bounds_) AddToHistogram(b, *bounds_, axis_, s_.histogram);
+        const Attribute* intensity = b.FindAttribute("intensity");
+        for (std::uint64_t id = (firstId + colourStep_ - 1) / colourStep_ * colourStep_; id < firstId + b.Size(); id += colourStep_) {
+            const std::size_t i = std::size_t(id - firstId);
+            s_.colourPositions.push_back(b.Local(i));
+            if (intensity) s_.colourIntensity.push_back(intensity->Get(i));
+        }
     }
     // Collective: every rank's samples of its own points, as one pass over all would draw them.
     void Combine(const RankGroup& ranks) {
@@ -135,6 +141,8 @@ public:
         ConcatenateOnRanks(ranks, s_.guessSubsample.z);
         if (wantSurface_) ConcatenateOnRanks(ranks, s_.surface.position), ConcatenateOnRanks(ranks, s_.surface.normal);
         if (bounds_) ranks.SumAll(s_.histogram);
+        s_.colourIntensity = GatherAllOf<double>(ranks, s_.colourIntensity);
+        ConcatenateOnRanks(ranks, s_.colourPositions);
     }
     Samples Finish() {
         for (const Eigen::Vector3f& p : framing_.Positions())
@@ -150,11 +158,21 @@ private:
     IdGather framing_, radius_;
     bool wantSurface_;
     const Bounds* bounds_;
+    std::uint64_t colourStep_;
     int axis_ = 0;
     Samples s_;
 };
 
 }  // namespace
+
+ColourRange ColourRangeOfSamples(const Samples& s, ColourMode mode, const Eigen::Vector3d& up) {
+    if (mode == ColourMode::Intensity) return ColourRangeOf(s.colourIntensity);
+    const Eigen::Vector3f u = up.normalized().cast<float>();
+    std::vector<double> heights;
+    heights.reserve(s.colourPositions.size());
+    for (const Eigen::Vector3f& p : s.colourPositions) heights.push_back(double(HeightAlong(u, p.x(), p.y(), p.z())));
+    return ColourRangeOf(std::move(heights));
+}
 
 Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_clock::time_point started) {
     ++passes_;

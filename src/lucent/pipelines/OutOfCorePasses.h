@@ -71,9 +71,10 @@ public:
         const bool keep = keepPositions_;
         auto keepThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
             if (keep) LUCENT_TRY(positions_.Append(finite));
-            if (!colourByClass_) return visit(finite, firstId);
+            if (!colourBlocks_) return visit(finite, firstId);
             coloured = finite;
-            if (auto done = Colourize(coloured, ColourMode::Class); !done) return Fail(input_.string() + ": " + done.error());
+            if (auto done = ColourizeInRange(coloured, colourMode_, colourRange_, PackRgb(200, 200, 200), colourUp_); !done)
+                return Fail(input_.string() + ": " + done.error());
             return visit(coloured, firstId);
         };
         auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
@@ -130,9 +131,12 @@ public:
     Result<void> KeepPositions(const std::filesystem::path& folder);
     void DropPositions();
     const std::filesystem::path& Input() const { return input_; }
-    // The next Runs' blocks come with rgba coloured by classification (--color class: a
-    // point's colour is its own class's, so each block can be coloured alone).
-    void ColourByClass(bool on) { colourByClass_ = on; }
+    // The next Runs' blocks come with rgba coloured by `mode` (class, intensity or height:
+    // the ramps stretched over `range`, the whole cloud's, and height along `up`), so
+    // each block is coloured alone as the whole cloud would colour its points.
+    void ColourBlocks(ColourMode mode, const ColourRange& range, const Eigen::Vector3d& up) {
+        colourBlocks_ = true, colourMode_ = mode, colourRange_ = range, colourUp_ = up;
+    }
     // The next Runs read only the records [first, end) of the file (an MPI rank's share),
     // whose finite points have the global ids from firstId on; ReadWhole: every record again.
     void ReadRecords(std::uint64_t first, std::uint64_t end, std::uint64_t firstId) {
@@ -193,7 +197,10 @@ private:
     io::PointFields fields_;
     std::optional<bool> sixteenBitColour_;
     PositionsFile positions_;
-    bool keepPositions_ = false, positionsKept_ = false, colourByClass_ = false;
+    bool keepPositions_ = false, positionsKept_ = false, colourBlocks_ = false;
+    ColourMode colourMode_ = ColourMode::Rgb;
+    ColourRange colourRange_;
+    Eigen::Vector3d colourUp_ = Eigen::Vector3d::UnitZ();
     std::uint64_t firstRecord_ = 0, endRecord_ = ~std::uint64_t(0), firstId_ = 0;
     RankRecords split_;
     std::uint64_t peakAnonymous_ = 0;
@@ -233,7 +240,15 @@ struct Samples {
     std::vector<Eigen::Vector3f> radiusQueries; // ... and their positions, in its order
     analysis::SurfaceSample surface;            // SampleSurface of the whole
     std::vector<std::uint64_t> histogram;       // points per slice of the longest axis
+    // The colour ramps' sample (every ColourSampleStep-th id), in id order: the intensity
+    // where the file has the column, and the positions, for the height along up.
+    std::vector<double> colourIntensity;
+    std::vector<Eigen::Vector3f> colourPositions;
 };
+
+// The stretch of an intensity or height ramp over the whole cloud (the in-core
+// Colourize's), from the samples; `up` for the height.
+ColourRange ColourRangeOfSamples(const Samples& s, ColourMode mode, const Eigen::Vector3d& up);
 
 inline constexpr std::size_t kHistogramBins = 1 << 16;
 int LongestAxis(const Bounds& b);

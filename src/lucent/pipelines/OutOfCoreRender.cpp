@@ -52,6 +52,11 @@ constexpr double kBinnedDrawBytes = 36;
 constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
 constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
 
+// A pixel's sums (colour and coverage), with the photo's weight where there is one; the
+// fitted photo itself (three floats a pixel).
+std::uint64_t SumBytesPerPixel(const RenderRequest& r) { return r.bgImage.empty() ? 16 : 20; }
+std::uint64_t PhotoBytesPerPixel(const RenderRequest& r) { return r.bgImage.empty() ? 0 : 12; }
+
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -63,10 +68,7 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
     if (r.backend != Backend::Cpu) return "the CPU back end";
-    if (!r.bgImage.empty()) return "a uniform background (no --bg-image)";
     if (r.tileSize) return "an image of one tile (no print tiles)";
-    if (r.colour && *r.colour != ColourMode::Rgb && *r.colour != ColourMode::Uniform && *r.colour != ColourMode::Class)
-        return "--color rgb, class or uniform";
     return {};
 }
 
@@ -78,30 +80,19 @@ constexpr std::uint64_t kPeekRecords = 50000;
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
-    // The first block tells the columns (every block has the same ones).
-    // Colour by rgb is the default once the block's rgb varies; else an intensity column
-    // might make it colour by intensity, which the streamed render does not draw.
-    bool normals = false, intensity = false, rgbVaries = false;
-    // A LAS/LAZ block's colour depth from its own records, not a scan of the whole file
-    // by every rank: where the file's differs (16-bit values only past the block) the
-    // judgement of the rgb may differ, which only picks the whole-cloud path (the same image).
+    // The first block tells the columns (every block has the same ones): the positions
+    // and normals only, so a LAS/LAZ file's colour depth need not be settled.
     io::ReadOptions peek;
-    if (const std::string e = io::LowerExtension(inputs[0]); e == ".las" || e == ".laz") {
-        io::ReadOptions head;
-        head.endRecord = kPeekRecords;
-        auto sixteen = io::LasColourIsSixteenBit(inputs[0], head);
-        if (!sixteen) return Fail(sixteen.error());
-        peek.sixteenBitColour = *sixteen, peek.endRecord = kPeekRecords;
-    }
+    peek.fields = io::PointFields::None();
+    peek.fields.normals = true;
+    peek.endRecord = kPeekRecords;
+    bool normals = false;
     auto peeked = io::StreamPointCloud(inputs[0], peek, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
-        normals = block.HasNormals(), intensity = block.FindAttribute("intensity") != nullptr;
-        rgbVaries = MeasureColour(block).RgbVaries();
+        normals = block.HasNormals();
         return Fail("peeked");
     });
     if (peeked) return std::string("points in the file");
     if (!normals) return std::string("normals in the file");
-    if (intensity && !rgbVaries && !request.colour)
-        return std::string("--color rgb, class or uniform (the file has an intensity column)");
     return std::string();
 }
 
@@ -115,7 +106,8 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
                                             : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
-    plan.outOfCoreBytes = 6 * plan.points + 3 * 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
+    plan.outOfCoreBytes = 6 * plan.points + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels +
+                          kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
     return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
                             OutOfScope(inputs, r));
 }
@@ -124,7 +116,8 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
                                      const MemoryPlan& plan, const JobControl& job) {
     auto share = RenderOutOfCoreShare(input, request, plan, {0, request.repeat}, job);
     if (!share) return Fail(share.error());
-    RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads), share->report};
+    RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads, share->photo.get()),
+                        share->report};
     DrawOverlays(result.image, result.report.resolved, result.report);
     return result;
 }
@@ -140,8 +133,15 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // Ranks read their own records for the count and samples (a small file: all of it).
     const bool split = SplitsAcrossRanks(plan.points, ranks);
     ShareResult result;
+    // The photo first: a bad one fails before the passes. Only its fitted pixels are kept.
+    if (!request.bgImage.empty()) {
+        auto photo = PhotoBackground::Load(request.bgImage, request.bgFit, request.bgDim, request.background, request.width,
+                                           request.height);
+        if (!photo) return Fail(photo.error());
+        result.photo = std::make_shared<const ImageRGB>(photo->Region(0, 0, request.width, request.height, request.threads));
+    }
     const auto nothingToDraw = [&] {  // more parts than subsets
-        result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
+        result.sums = EmptySums(request);
         return result;
     };
     if (share.begin >= share.end && !split) return nothingToDraw();
@@ -208,11 +208,12 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     }
     meta.colour = request.colour.value_or(DefaultColourMode(stats));
     if (meta.colour == ColourMode::Rgb && !stats.hasRgb) return Fail(input.string() + ": no colour to render by (--color)");
-    if (meta.colour != ColourMode::Rgb && meta.colour != ColourMode::Uniform && meta.colour != ColourMode::Class)
-        return Fail(fmt::format("out of core: colours by rgb, class or uniform grey today; {} would colour by {} (--color uniform)",
-                                input.string(), Name(meta.colour)));
-    // Class colours are each point's own: the passes colour every block as they read it.
-    in.ColourByClass(meta.colour == ColourMode::Class);
+    if (meta.colour == ColourMode::Intensity && !stats.hasIntensity)
+        return Fail(input.string() + ": no intensity column to colour by");
+    // The passes colour every block as they read it: by its own classes, or on the ramp
+    // the in-core render stretches over the whole cloud (from the same sample by id).
+    if (meta.colour != ColourMode::Rgb && meta.colour != ColourMode::Uniform)
+        in.ColourBlocks(meta.colour, ColourRangeOfSamples(*samples, meta.colour, meta.up), meta.up);
     const bool ownColours = meta.colour != ColourMode::Uniform;  // the blocks' rgba, else grey
 
     RenderReport& report = result.report;
@@ -228,7 +229,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // The density estimate, tile by tile, when an opacity asks for it.
     const std::optional<double> target = r.inputOpacity.size() == 1 ? std::optional<double>(r.inputOpacity[0]) : r.opacity;
     const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
-    const std::uint64_t reserved = 6 * c.points + 16 * pixels + kOutOfCoreFixedBytes;
+    const std::uint64_t reserved = 6 * c.points + (16 + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
     std::vector<float> area;
     spbr::PointSizeTally tally;
@@ -353,8 +354,9 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         report.pointSizePx = choice.pointSizePx;
         job.Note(fmt::format("point size {} px (auto; --point-size to override)", report.pointSizePx));
     }
-    const spbr::FrameSettings frame = MakeFrameSettings(
+    spbr::FrameSettings frame = MakeFrameSettings(
         r, report.camera, r.crossSection.value_or(spbr::DefaultCrossSection(report.camera, report.pointSizePx)));
+    frame.backgroundImage = result.photo;
     report.crossSection = frame.crossSection;
 
     // Multiplicities by global id (the area is then let go).
@@ -454,13 +456,14 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     };
     // The area is gone by now: the groups have its 4 bytes per point too. While a group
     // is drawn, the renderer holds its own sums and hands a copy to the total's.
-    const std::uint64_t groupReserved = 2 * c.points + 3 * 16 * pixels + kOutOfCoreFixedBytes;
+    const std::uint64_t groupReserved =
+        2 * c.points + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
     // A group holds its buffer and what the renderer draws it with: the binned records of
     // one batch of draws, at most one record per stored point of the group (a few more
     // across tile edges), or at natural density the layer rasterizer's frame per thread.
     const int drawThreads = threads > 0 ? threads : omp_get_max_threads();
-    const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), false));
+    const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), result.photo != nullptr));
     const auto groupFits = [&](double bufferBytes, double points) {
         const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
         return bufferBytes + std::max(batch * kBinnedDrawBytes, layerFrames) <= double(groupWorking);
@@ -547,7 +550,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
 
     if (!spill && !gatherGroups) return Fail(gatherGroups.error());
 
-    spbr::SubsetSums total(r.width, r.height, r.repeat);
+    spbr::SubsetSums total = EmptySums(r);
     const double secondsBefore = SecondsSince(start);
     double secondsGather = 0, secondsBuild = 0, secondsRender = 0;
     for (int g = 0; g < groups; ++g) {

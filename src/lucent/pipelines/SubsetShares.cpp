@@ -13,16 +13,21 @@ SubsetShare EvenShare(int repeat, int part, int parts) {
     return {begin, begin + base + (part < extra ? 1 : 0)};
 }
 
+spbr::SubsetSums EmptySums(const RenderRequest& request) {
+    spbr::SubsetSums sums(request.width, request.height, request.repeat);
+    if (!request.bgImage.empty()) sums.weights.assign(sums.values.size() / 4, 0u);
+    return sums;
+}
+
 Result<ShareResult> RenderShare(PointCloud cloud, const RenderRequest& request, SubsetShare share,
                                 const JobControl& job, std::vector<std::size_t> inputEnds) {
     LUCENT_TRY(Validate(request));
     if (request.backend != Backend::Cpu) return Fail("backend: a render split by subset runs on the CPU back end");
-    // Not yet: a photo resolves with a per-pixel background and a print renders in tiles.
-    if (!request.bgImage.empty()) return Fail("bg_image: a render split by subset has no photo background yet");
+    // Not yet: a print renders in tiles.
     if (request.tileSize) return Fail("tile_size: a render split by subset is not printed in tiles yet");
     ShareResult result;
     if (share.end > 0 && share.begin >= share.end) {  // more parts than subsets: nothing to draw
-        result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
+        result.sums = EmptySums(request);
         return result;
     }
     auto preparedCloud = PrepareCloud(std::move(cloud), request, job, std::move(inputEnds));
@@ -31,6 +36,7 @@ Result<ShareResult> RenderShare(PointCloud cloud, const RenderRequest& request, 
     if (!prepared) return Fail(prepared.error());  // not LUCENT_TRY: it would copy
     *preparedCloud = PreparedCloud();  // the buffer holds everything the renderer reads
     result.report = prepared->report;
+    result.photo = prepared->frame.backgroundImage;
     const auto start = std::chrono::steady_clock::now();
     render_cpu::StochasticRenderer cpu(prepared->buffer);
     cpu.Begin(prepared->frame);
@@ -44,8 +50,9 @@ Result<ShareResult> RenderShare(PointCloud cloud, const RenderRequest& request, 
     return result;
 }
 
-ImageRGB ImageOfShares(const spbr::SubsetSums& total, const RenderRequest& request, const RenderReport& report) {
-    ImageRGB image = spbr::Resolve(total, report.resolved.background, request.threads);
+ImageRGB ImageOfShares(const spbr::SubsetSums& total, const RenderRequest& request, const RenderReport& report,
+                       const ImageRGB* photo) {
+    ImageRGB image = spbr::Resolve(total, report.resolved.background, request.threads, photo);
     DrawOverlays(image, request, report);
     return image;
 }

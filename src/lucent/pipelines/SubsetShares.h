@@ -10,6 +10,7 @@
 // its share of the splat buffer (28 bytes per point drawn in its range) and 16 bytes per
 // pixel of sums.
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "lucent/core/Image.h"
@@ -28,17 +29,25 @@ SubsetShare EvenShare(int repeat, int part, int parts);
 struct ShareResult {
     spbr::SubsetSums sums;  // of the share's subsets only
     RenderReport report;    // of the whole render, but storedSplats, draws, bufferBytes: the share's
+    // The photo behind the image (bg_image) fitted to it, for the resolve; null without one.
+    std::shared_ptr<const ImageRGB> photo;
 };
 
+// The zero sums of an empty share: of the request's size, with the weights of a photo
+// background where it has one (so that they add to the others').
+spbr::SubsetSums EmptySums(const RenderRequest& request);
+
 // PrepareCloud, PrepareRender of the share's points, the share's subsets on the CPU.
-// Fails as RenderCloud does, and for the GPU back end (its sums stay on the GPU), a photo
-// background (bg_image) and a print in tiles (tile_size), which are not split yet. An
-// empty share prepares nothing: zero sums and an empty report.
+// Fails as RenderCloud does, and for the GPU back end (its sums stay on the GPU) and a
+// print in tiles (tile_size), which is not split yet. An empty share prepares nothing:
+// zero sums and an empty report.
 Result<ShareResult> RenderShare(PointCloud cloud, const RenderRequest& request, SubsetShare share,
                                 const JobControl& job = {}, std::vector<std::size_t> inputEnds = {});
 
 // The image of every share's sums added up (`total`), with the overlays RenderCloud
-// draws: its image, bit for bit. `report`: any share's.
-ImageRGB ImageOfShares(const spbr::SubsetSums& total, const RenderRequest& request, const RenderReport& report);
+// draws: its image, bit for bit. `report`: any share's; `photo`: any share's (sums over a
+// photo background hold its weights).
+ImageRGB ImageOfShares(const spbr::SubsetSums& total, const RenderRequest& request, const RenderReport& report,
+                       const ImageRGB* photo = nullptr);
 
 }  // namespace lucent::pipelines
