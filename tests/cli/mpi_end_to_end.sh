@@ -129,6 +129,14 @@ for input in normals bare; do
   on 2 render $input.ply -o photo-2.pfm "${view[@]}" --bg-image normals.png -q 2> /dev/null
   cmp photo.pfm photo-2.pfm || fail "$input: the photo background of P = 2 differs from one process"
 done
+# A clip: the ranks hold the whole cloud (the streamed render clips in one process only),
+# the same bytes; out of core on ranks it is refused before any work, saying why.
+"$lucent" render normals.ply -o clip.pfm "${view[@]}" --clip-box 2,-1,-1,12,13,6 -q
+on 2 render normals.ply -o clip-2.pfm "${view[@]}" --clip-box 2,-1,-1,12,13,6 -q
+cmp clip.pfm clip-2.pfm || fail "a clip: the PFM of P = 2 differs from one process"
+status=0; on 2 render normals.ply -o clip-oc.pfm "${view[@]}" --clip-box 2,-1,-1,12,13,6 --out-of-core -q 2> clip.log || status=$?
+[ $status -ne 0 ] && grep -q "(ranks stream a job that takes no clip): run it as one process" clip.log ||
+  fail "a clip out of core on ranks: $(cat clip.log)"
 # The colour ramps from the ranks' samples by id: height, and intensity (the default of a
 # copy whose `part` column is renamed intensity and whose rgb columns are renamed away).
 hdr=$(( $(grep -abo end_header normals.ply | head -1 | cut -d: -f1) + 11 ))

@@ -3,7 +3,7 @@
 # subset groups, read from a temporary file of the drawn points, or from memory where
 # they fit) gives the in-core image byte for byte (PFM and PNG, text included), for
 # PLY, LAS and LAZ, at the default opacity, at natural density and with a given point
-# size, coloured by class, intensity or height, and over a photo; normals out of core
+# size, coloured by class, intensity or height, over a photo, clipped; normals out of core
 # write the in-core file byte for byte; a job that cannot fit fails before any work with
 # one line; refusals name what is not supported.
 # Usage: SCRIPT LUCENT DIR
@@ -93,6 +93,22 @@ done
 "$lucent" render building.ply -o plain.pfm $view -q
 cmp -s plain.pfm out.pfm && fail "--bg-image: no photo drawn"
 
+# Clips: the passes see the kept points only, numbered as the in-core render's clipped
+# cloud (its samples, percentiles and density), drawn by their ids in the whole file.
+for extra in "--clip-box 2,-1,-1,12,13,6" "--clip-slab z:0:3 --color height" "--section 1,0.2,0:9 --clip-invert" \
+             "--clip-box 2,-1,-1,12,13,6 --natural-density --bg-image photo.png"; do
+  for input in building.ply building.laz; do
+    "$lucent" render $input -o in.pfm $view $extra -q
+    "$lucent" render $input -o out.pfm $view $extra --out-of-core --memory 40M 2> log.txt
+    cmp -s in.pfm out.pfm || fail "$input $extra: the out-of-core image differs from the in-core one: $(cat log.txt)"
+    grep -Eq "^lucent: clip: kept [0-9]+ of 300000 points" log.txt || fail "$extra: no clip note: $(cat log.txt)"
+  done
+done
+cmp -s plain.pfm out.pfm && fail "the clip drew the whole building"
+if "$lucent" render building.ply -o none.pfm $view --clip-box 50,50,50,60,60,60 --out-of-core --memory 40M 2> err.txt; then
+  fail "a clip that keeps nothing should fail"; fi
+grep -q "^lucent: --clip-box: keeps none of the cloud's 300000 points" err.txt || fail "unclear clip error: $(cat err.txt)"
+
 # The memory estimate picks out of core by itself when the budget is below it.
 "$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt
 grep -q "memory: 300000 points, in core about" log.txt || fail "no memory note: $(cat log.txt)"
@@ -105,9 +121,9 @@ if "$lucent" render building.ply -o none.png $view --memory 2M 2> err.txt; then 
 grep -q "need at least" err.txt || fail "unclear error: $(cat err.txt)"
 [ ! -e none.png ] || fail "an output was written"
 # Out of scope: said so.
-if "$lucent" render building.ply -o none.png $view --out-of-core --memory 40M --clip-box 0,0,0,1,1,1 2> err.txt; then
-  fail "a clip out of core should be refused"; fi
-grep -q "no clip" err.txt || fail "unclear refusal: $(cat err.txt)"
+if "$lucent" render building.ply -o none.png $view --out-of-core --memory 40M --edges 2> err.txt; then
+  fail "edges out of core should be refused"; fi
+grep -q "no --edges" err.txt || fail "unclear refusal: $(cat err.txt)"
 if "$lucent" render building.ply -o none.png $view --memory 1X 2> err.txt; then fail "1X is not a size"; fi
 grep -q "is not a size" err.txt || fail "unclear size error: $(cat err.txt)"
 # Normals out of core: the output file of the in-core estimate, byte for byte, for the

@@ -23,6 +23,7 @@
 #include "lucent/io/PointFields.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
+#include "lucent/pipelines/Clipping.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/RankGroup.h"
 #include "lucent/pipelines/RenderPipeline.h"
@@ -66,9 +67,13 @@ public:
         options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
         options.firstRecord = firstRecord_, options.endRecord = endRecord_;
         options.sixteenBitColour = sixteenBitColour_;
-        std::uint64_t nextId = firstId_;
-        PointCloud scratch, coloured;
-        const bool keep = keepPositions_;
+        std::uint64_t nextId = firstId_;  // the finite points'
+        std::uint64_t nextKept = 0;       // the points the clip keeps
+        PointCloud scratch, coloured, clipped;
+        std::vector<char> kept;
+        std::vector<std::uint64_t> keptAt;
+        const bool keep = keepPositions_, recordIds = clip_.Active() && !globalIdsKnown_;
+        if (recordIds) globalIds_.clear();
         auto keepThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
             if (keep) LUCENT_TRY(positions_.Append(finite));
             if (!colourBlocks_) return visit(finite, firstId);
@@ -77,16 +82,35 @@ public:
                 return Fail(input_.string() + ": " + done.error());
             return visit(coloured, firstId);
         };
+        // A clip: the kept points visited as a cloud of their own, numbered in file order.
+        auto clipThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
+            if (!clip_.Active()) return keepThenVisit(finite, firstId);
+            kept = KeptMask(finite, clip_);
+            keptAt.clear();
+            const bool all = std::find(kept.begin(), kept.end(), char(0)) == kept.end();
+            if (!all) CopyKeptPoints(finite, kept, clipped, {}, keptAt);
+            const PointCloud& visited = all ? finite : clipped;
+            if (recordIds)
+                for (std::size_t i = 0; i < visited.Size(); ++i) globalIds_.push_back(firstId + (all ? i : keptAt[i]));
+            const std::uint64_t first = nextKept;
+            nextKept += visited.Size();
+            return visited.Size() ? keepThenVisit(visited, first) : Result<void>();
+        };
         auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
             if (IsCancelled(job_.cancel)) return Fail("cancelled");
             const std::uint64_t before = nextId;
-            auto visited = VisitFinite(block, nextId, scratch, keepThenVisit);
+            auto visited = VisitFinite(block, nextId, scratch, clipThenVisit);
             dropped_ += block.Size() - (nextId - before);
             peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
             return visited;
         });
         if (!streamed) return streamed;
         if (keep) keepPositions_ = false, positionsKept_ = true;
+        if (clip_.Active()) clipped_ = nextId - firstId_ - nextKept;
+        if (recordIds) {
+            globalIdsKnown_ = true;
+            if (clipped_ == 0) std::vector<std::uint64_t>().swap(globalIds_);  // ids are the indices
+        }
         return Passed(stage, started);
     }
     // A pass that needs the positions only (x, y, z, origin): from the copy KeepPositions
@@ -143,6 +167,15 @@ public:
         firstRecord_ = first, endRecord_ = end, firstId_ = firstId;
     }
     void ReadWhole() { ReadRecords(0, ~std::uint64_t(0), 0); }
+    // The next Runs visit only the points `clip` keeps (one process), numbered from 0 in
+    // file order: the indices of the in-core render's clipped cloud, which its samples,
+    // statistics and density go by. The first such Run records each kept point's finite
+    // id (GlobalIds: 8 bytes a kept point), which its subsets and draws go by.
+    void Clip(const ClipRegion& clip) { clip_ = clip, globalIdsKnown_ = false, globalIds_.clear(); }
+    // Empty where the clip removed nothing (or there is none): a point's id is its index.
+    std::span<const std::uint64_t> GlobalIds() const { return globalIds_; }
+    // The finite points the clip removed on the last pass.
+    std::uint64_t Clipped() const { return clipped_; }
     // Collective, before the first Run of each rank's records: a LAS/LAZ file's colour
     // depth, each rank scanning only its records and the answers OR-ed (the whole file's).
     Result<void> SettleColourDepthOnRanks(const RankGroup& ranks);
@@ -203,6 +236,10 @@ private:
     Eigen::Vector3d colourUp_ = Eigen::Vector3d::UnitZ();
     std::uint64_t firstRecord_ = 0, endRecord_ = ~std::uint64_t(0), firstId_ = 0;
     RankRecords split_;
+    ClipRegion clip_;
+    bool globalIdsKnown_ = false;
+    std::vector<std::uint64_t> globalIds_;
+    std::uint64_t clipped_ = 0;
     std::uint64_t peakAnonymous_ = 0;
     int passes_ = 0;
     double seconds_ = 0;

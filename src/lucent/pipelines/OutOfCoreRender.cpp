@@ -64,7 +64,6 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 // What the out-of-core render cannot do yet; empty when it can.
 std::string OutOfScope(std::span<const std::filesystem::path> inputs, const RenderRequest& r) {
     if (std::string input = OneStreamableInput(inputs); !input.empty()) return input;
-    if (r.clip.Active()) return "no clip";
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
     if (r.backend != Backend::Cpu) return "the CPU back end";
@@ -79,6 +78,7 @@ constexpr std::uint64_t kPeekRecords = 50000;
 
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
+    if (request.clip.Active()) return std::string("no clip");
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
     // The first block tells the columns (every block has the same ones): the positions
     // and normals only, so a LAS/LAZ file's colour depth need not be settled.
@@ -106,7 +106,9 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
                                             : std::uint64_t(r.width) * std::uint64_t(r.height);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
-    plan.outOfCoreBytes = 6 * plan.points + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels +
+    // A clip keeps each kept point's id (8 bytes).
+    const std::uint64_t perPoint = 6 + (r.clip.Active() ? 8 : 0);
+    plan.outOfCoreBytes = perPoint * plan.points + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels +
                           kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
     return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
                             OutOfScope(inputs, r));
@@ -149,6 +151,12 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const int threads = request.threads;
     // Only the columns the render uses, as the in-core render reads them (LoadSceneFor).
     InputPasses in(input, job, FieldsToRender(request));
+    if (request.clip.Active()) {
+        // The ranks' split numbers the finite points of each rank's records, not the kept ones.
+        if (split) return Fail("out of core: a clip runs as one process today (not on ranks)");
+        LUCENT_TRY(ValidateClip(request.clip));
+        in.Clip(request.clip);  // the passes see the kept points only, as the in-core analysis does
+    }
     // Normals, up and orientations as PrepareCloud has them.
     const bool lightNeedsOrientations =
         analysis::SceneLightNeedsOrientations(request.light.sceneName) || request.viewFrom.has_value();
@@ -178,7 +186,15 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const auto agreed = [&](const Result<void>& local) { return split ? ranks->Agree(local) : local; };
     const CloudSummary& c = passed->first;
     Samples* samples = &passed->second;
+    if (request.clip.Active()) {
+        if (c.points == 0) return Fail(NothingKeptMessage(request.clip, std::size_t(in.Clipped())));
+        job.Note(fmt::format("clip: kept {} of {} points", c.points, c.points + in.Clipped()));
+    }
     if (c.points == 0) return Fail(input.string() + ": no points to render");
+    // What a point's subsets and draws are keyed on: its finite id, where a clip numbered
+    // the kept points apart.
+    const std::span<const std::uint64_t> globalIds = in.GlobalIds();
+    const auto keyOf = [&](std::uint64_t id) { return globalIds.empty() ? id : globalIds[std::size_t(id)]; };
     if ((request.shading || request.upRule == UpRule::Auto || lightNeedsOrientations) && !c.hasNormals)
         return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     const bool wantSurface = (!givenUp || lightNeedsOrientations) && c.hasNormals;
@@ -224,12 +240,14 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const RenderRequest& r = report.resolved;
     report.points = std::size_t(c.points);
     report.colour = meta.colour;
+    report.clippedPoints = std::size_t(in.Clipped());
     report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
 
     // The density estimate, tile by tile, when an opacity asks for it.
     const std::optional<double> target = r.inputOpacity.size() == 1 ? std::optional<double>(r.inputOpacity[0]) : r.opacity;
     const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
-    const std::uint64_t reserved = 6 * c.points + (16 + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
+    const std::uint64_t idBytes = 8 * std::uint64_t(globalIds.size());
+    const std::uint64_t reserved = 6 * c.points + idBytes + (16 + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
     std::vector<float> area;
     spbr::PointSizeTally tally;
@@ -364,6 +382,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     if (target) {
         spbr::OpacityOptions o;
         o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed, o.opacity = *target;
+        o.ids = globalIds;
         auto m = spbr::MultiplicitiesForOpacity(area, o);
         if (!m) return Fail(m.error());
         report.meanMultiplicity = m->mean;
@@ -391,7 +410,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         const int m = multiplicity[std::size_t(id)];
         if (m == 0) return false;
         if (m >= r.repeat) return true;
-        const int f = int(spbr::FirstSubsetOf(r.seed, id, r.repeat));
+        const int f = int(spbr::FirstSubsetOf(r.seed, keyOf(id), r.repeat));
         // [f, f + m) mod L_R meets [b, e)
         const int end = f + m;
         const bool direct = f < e && end > b;
@@ -433,7 +452,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                 const int m = multiplicity[std::size_t(id)];
                 if (m == 0) continue;
                 if (m >= r.repeat) { ++all; continue; }
-                const int f = int(spbr::FirstSubsetOf(r.seed, id, r.repeat)), last = f + m - 1;
+                const int f = int(spbr::FirstSubsetOf(r.seed, keyOf(id), r.repeat)), last = f + m - 1;
                 const int g0 = groupOf[std::size_t(f)];
                 if (last < r.repeat) {
                     ++mine[std::size_t(g0)], --mine[std::size_t(groupOf[std::size_t(last)]) + 1];
@@ -457,7 +476,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // The area is gone by now: the groups have its 4 bytes per point too. While a group
     // is drawn, the renderer holds its own sums and hands a copy to the total's.
     const std::uint64_t groupReserved =
-        2 * c.points + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
+        2 * c.points + idBytes + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
     // A group holds its buffer and what the renderer draws it with: the binned records of
     // one batch of draws, at most one record per stored point of the group (a few more
@@ -495,7 +514,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const bool exchangeable = split && ranks->Count() <= r.repeat && !plan.tempFolder.empty();
     if ((groups > 1 || !wholeRender) && !plan.tempFolder.empty()) {
         const auto setUpSpill = [&]() -> Result<void> {
-            spill.emplace(multiplicity, r.repeat, r.seed, threads, share);
+            spill.emplace(multiplicity, r.repeat, r.seed, threads, share, globalIds);
             const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
             auto spillGroups = fewestGroups([&](int n) {
                 for (int g = 0; g < n; ++g) {
@@ -582,7 +601,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                                     points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
                                     points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
                                     if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
-                                    ids.push_back(id);
+                                    ids.push_back(keyOf(id));
                                     m.push_back(multiplicity[std::size_t(id)]);
                                 }
                                 return {};

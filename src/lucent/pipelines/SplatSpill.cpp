@@ -15,8 +15,9 @@ std::span<const std::byte> BytesOf(std::span<const spbr::Splat> splats) { return
 }  // namespace
 
 SplatSpill::SplatSpill(std::span<const std::uint16_t> multiplicity, int repeat, std::uint64_t seed, int threads,
-                       SubsetShare share)
-    : repeat_(repeat), seed_(seed), share_(share.end > 0 ? share : SubsetShare{0, repeat}), file_(io::TemporaryFile()) {
+                       SubsetShare share, std::span<const std::uint64_t> globalIds)
+    : repeat_(repeat), seed_(seed), share_(share.end > 0 ? share : SubsetShare{0, repeat}), globalIds_(globalIds),
+      file_(io::TemporaryFile()) {
     const std::size_t buckets = std::size_t(repeat) * std::size_t(repeat);
     std::vector<std::uint64_t> count(buckets, 0);
     const std::size_t n = multiplicity.size();
@@ -27,7 +28,7 @@ SplatSpill::SplatSpill(std::span<const std::uint16_t> multiplicity, int repeat, 
         for (std::size_t id = 0; id < n; ++id) {
             const int m = std::min<int>(multiplicity[id], repeat);
             if (m == 0) continue;
-            const int f = int(spbr::FirstSubsetOf(seed, id, repeat));
+            const int f = int(spbr::FirstSubsetOf(seed, Key(id), repeat));
             if (Drawn(m, f, share_.begin, share_.end)) ++mine[Bucket(m, f)];
         }
 #pragma omp critical
@@ -152,7 +153,7 @@ Result<void> SplatSpill::Add(const PointCloud& block, std::uint64_t firstId, std
             blockBucket_[i] = kNotDrawn;
             continue;
         }
-        const int f = int(spbr::FirstSubsetOf(seed_, id, repeat_));
+        const int f = int(spbr::FirstSubsetOf(seed_, Key(id), repeat_));
         if (!Drawn(m, f, share_.begin, share_.end)) {
             blockBucket_[i] = kNotDrawn;
             continue;
@@ -160,7 +161,7 @@ Result<void> SplatSpill::Add(const PointCloud& block, std::uint64_t firstId, std
         blockBucket_[i] = std::uint32_t(Bucket(m, f));
         const float normal[3] = {normals ? block.nx[i] : 0.f, normals ? block.ny[i] : 0.f, normals ? block.nz[i] : 0.f};
         blockSplat_[i] = spbr::MakeSplat(block.x[i], block.y[i], block.z[i], colour ? block.rgba[i] : PackRgb(200, 200, 200),
-                                         normals ? normal : nullptr, id);
+                                         normals ? normal : nullptr, Key(id));
     }
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint32_t k = blockBucket_[i];

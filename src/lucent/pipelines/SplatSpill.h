@@ -36,8 +36,10 @@ public:
     // The layout: the points of each bucket, from the multiplicities by global id
     // (values above `repeat` count as `repeat`, as the buffer clamps them). Only the
     // buckets drawn in `share` (every subset by default) hold points: a rank keeps its own.
+    // `globalIds`, where not empty: the id each point's subsets and splat are drawn by, in
+    // place of its index (a clipped cloud's, ascending); it must outlive the spill.
     SplatSpill(std::span<const std::uint16_t> multiplicity, int repeat, std::uint64_t seed, int threads,
-               SubsetShare share = {});
+               SubsetShare share = {}, std::span<const std::uint64_t> globalIds = {});
 
     std::uint64_t Points() const { return start_.back(); }  // drawn at least once
     std::uint64_t Bytes() const { return Points() * sizeof(spbr::Splat); }
@@ -71,11 +73,13 @@ public:
 private:
     std::size_t Bucket(int m, int f) const { return std::size_t(m - 1) * std::size_t(repeat_) + std::size_t(f); }
     bool Drawn(int m, int f, int b, int e) const;
+    std::uint64_t Key(std::uint64_t id) const { return globalIds_.empty() ? id : globalIds_[std::size_t(id)]; }
     Result<void> Flush(std::size_t bucket);
 
     int repeat_;
     std::uint64_t seed_;
     SubsetShare share_;
+    std::span<const std::uint64_t> globalIds_;
     std::vector<std::uint64_t> start_;  // L_R^2 + 1 offsets in points, by bucket
     io::TemporaryFile file_;
     bool inMemory_ = false;
