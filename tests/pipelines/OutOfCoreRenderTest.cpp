@@ -275,6 +275,43 @@ TEST(OutOfCoreRender, PointsLeftOutAsNotFiniteGiveTheInCoreImageToo) {
     std::filesystem::remove(path);
 }
 
+TEST(OutOfCoreRender, AClipAndAColourRampGiveTheInCoreImageFromTheSpillOrTheInput) {
+    // Points left out as not finite before the clip: the kept points' draws go by their
+    // finite ids, their samples and percentiles by their place among the kept.
+    PointCloud cloud = Building(150000);
+    for (std::size_t i = 0; i < cloud.Size(); i += 1013) cloud.x[i] = std::numeric_limits<float>::infinity();
+    const auto path = ProcessTempPath("ooc_clip.ply");
+    ASSERT_TRUE(io::WritePly(cloud, path).has_value());
+    RenderRequest r = SmallRequest();
+    r.colour = ColourMode::Height;
+    ClipSlab storey;
+    storey.offset = 0.5, storey.thickness = 7;
+    r.clip.slabs.push_back(storey);
+    ClipSection cut;
+    cut.normal = Eigen::Vector3d(1, 0.3, 0), cut.offset = 17;
+    r.clip.sections.push_back(cut);
+    auto inCore = InCoreRenderOf(path, r);
+    ASSERT_TRUE(inCore.has_value()) << inCore.error();
+    EXPECT_GT(inCore->report.clippedPoints, cloud.Size() / 10);
+    const std::filesystem::path input[1] = {path};
+    for (const bool spill : {true, false}) {
+        auto plan = PlanRenderMemory(input, r, std::uint64_t(37) << 20, true);
+        ASSERT_TRUE(plan.has_value()) << plan.error();
+        if (spill) plan->tempFolder = ::testing::TempDir();
+        std::string notes;
+        JobControl job;
+        job.note = [&](std::string_view note) { notes += std::string(note) + "\n"; };
+        auto outOfCore = RenderOutOfCore(path, r, *plan, job);
+        ASSERT_TRUE(outOfCore.has_value()) << outOfCore.error();
+        EXPECT_TRUE(SameBits(inCore->image, outOfCore->image)) << (spill ? "spill" : "input") << "\n" << notes;
+        EXPECT_EQ(outOfCore->report.points, inCore->report.points);
+        EXPECT_EQ(outOfCore->report.clippedPoints, inCore->report.clippedPoints);
+        EXPECT_EQ(outOfCore->report.draws, inCore->report.draws);
+        EXPECT_EQ(notes.find("1 group of") == std::string::npos, true) << "expected several groups:\n" << notes;
+    }
+    std::filesystem::remove(path);
+}
+
 TEST(OutOfCoreRender, TilesAfterOneThatNeededAWiderHaloStartWithIt) {
     // A building with a sparse scatter of points through its whole length: the sparse
     // cells' 16 nearest reach past a one-cell halo in every tile. Once the first tile has
