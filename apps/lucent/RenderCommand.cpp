@@ -113,13 +113,9 @@ int Run(const RenderArgs& a) {
         if (!result) return ReportError(FlagError(result.error()));
         if (auto written = Agree(ranks.Root() ? writeImage(*result) : Result<void>()); !written)
             return ReportError(written.error());
-    } else if (plan->outOfCore) {
-        job.Note(pipelines::Describe(*plan));
-        auto result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
-        if (!result) return ReportError(FlagError(result.error()));
-        if (auto written = writeImage(*result); !written) return ReportError(written.error());
     } else if (request->tileSize) {
-        // A print: rendered tile by tile straight into the PNG (pipelines/TiledPrint.h).
+        // A print: rendered tile by tile straight into the PNG (pipelines/TiledPrint.h),
+        // in core or out of core.
         if (!a.quiet)
             Note(fmt::format("print {}x{} in tiles of {} px (points sized on the preview, longer side 1024 px)",
                              request->width, request->height, *request->tileSize));
@@ -130,10 +126,18 @@ int Run(const RenderArgs& a) {
             worldFile = *text;
             return {};
         };
-        auto tiled = pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job,
-                                                 std::move(scene->inputEnds), checkWorldFile);
+        if (plan->outOfCore) job.Note(pipelines::Describe(*plan));
+        auto tiled = plan->outOfCore
+                         ? pipelines::RenderOutOfCoreTiledPrint(a.inputs.front(), *request, *plan, a.output, job, checkWorldFile)
+                         : pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job,
+                                                       std::move(scene->inputEnds), checkWorldFile);
         if (!tiled) return ReportError(FlagError(tiled.error()));
         report = tiled->render;
+    } else if (plan->outOfCore) {
+        job.Note(pipelines::Describe(*plan));
+        auto result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+        if (!result) return ReportError(FlagError(result.error()));
+        if (auto written = writeImage(*result); !written) return ReportError(written.error());
     } else {
         auto result = ranks.mpi ? RenderOnRanks(std::move(scene->cloud), *request, job, std::move(scene->inputEnds))
                                 : pipelines::RenderCloud(std::move(scene->cloud), *request, job, std::move(scene->inputEnds));

@@ -3,9 +3,9 @@
 # subset groups, read from a temporary file of the drawn points, or from memory where
 # they fit) gives the in-core image byte for byte (PFM and PNG, text included), for
 # PLY, LAS and LAZ, at the default opacity, at natural density and with a given point
-# size, coloured by class, intensity or height, over a photo, clipped; normals out of core
-# write the in-core file byte for byte; a job that cannot fit fails before any work with
-# one line; refusals name what is not supported.
+# size, coloured by class, intensity or height, over a photo, clipped, and printed in
+# tiles; normals out of core write the in-core file byte for byte; a job that cannot fit
+# fails before any work with one line; refusals name what is not supported.
 # Usage: SCRIPT LUCENT DIR
 set -euo pipefail
 lucent=$1 dir=$2
@@ -108,6 +108,21 @@ cmp -s plain.pfm out.pfm && fail "the clip drew the whole building"
 if "$lucent" render building.ply -o none.pfm $view --clip-box 50,50,50,60,60,60 --out-of-core --memory 40M 2> err.txt; then
   fail "a clip that keeps nothing should fail"; fi
 grep -q "^lucent: --clip-box: keeps none of the cloud's 300000 points" err.txt || fail "unclear clip error: $(cat err.txt)"
+
+# Prints in tiles: every group drawn in each tile's window (groups read again from the
+# temporary file per tile, or one group kept in memory), the in-core print's PNG byte for
+# byte; over a photo fitted per tile, clipped with a scale bar, and points sized on the
+# preview (a print wider than 1024 px).
+for args in "40M --size 300x200 --tile-size 64" "48M --size 1500x1000 --tile-size 256 --bg-image photo.png" \
+            "64M --size 1400x900 --tile-size 256 --color height --clip-box 2,-1,-1,12,13,6 --ortho --scale-bar" \
+            "64M --size 2000x1200 --tile-size 300 --opacity 0.3"; do
+  set -- $args
+  memory=$1; shift
+  "$lucent" render building.ply -o in.png --repeat 16 --threads 2 "$@" -q
+  "$lucent" render building.ply -o out.png --repeat 16 --threads 2 "$@" --out-of-core --memory $memory 2> log.txt
+  cmp -s in.png out.png || fail "print $args: the out-of-core PNG differs from the in-core one: $(cat log.txt)"
+  grep -q "print .* in tiles of" log.txt || fail "print $args: not printed in tiles: $(cat log.txt)"
+done
 
 # The memory estimate picks out of core by itself when the budget is below it.
 "$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt

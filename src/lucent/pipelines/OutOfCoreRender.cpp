@@ -26,6 +26,7 @@
 #include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/Scene.h"
 #include "lucent/pipelines/SplatSpill.h"
+#include "lucent/pipelines/TiledPrint.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_cpu/LayerRasterizer.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
@@ -56,6 +57,14 @@ constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
 // fitted photo itself (three floats a pixel).
 std::uint64_t SumBytesPerPixel(const RenderRequest& r) { return r.bgImage.empty() ? 16 : 20; }
 std::uint64_t PhotoBytesPerPixel(const RenderRequest& r) { return r.bgImage.empty() ? 0 : 12; }
+// The pixels of a frame: the image's, or a print's tile's (one at a time).
+std::uint64_t FramePixels(const RenderRequest& r) {
+    return r.tileSize ? std::uint64_t(*r.tileSize) * std::uint64_t(*r.tileSize) : std::uint64_t(r.width) * std::uint64_t(r.height);
+}
+// A print's two bands of 8-bit rows (one compressed while the next is drawn).
+std::uint64_t BandBytes(const RenderRequest& r) {
+    return r.tileSize ? 2 * 3 * std::uint64_t(r.width) * std::uint64_t(std::min(*r.tileSize, r.height)) : 0;
+}
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -67,7 +76,6 @@ std::string OutOfScope(std::span<const std::filesystem::path> inputs, const Rend
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
     if (r.backend != Backend::Cpu) return "the CPU back end";
-    if (r.tileSize) return "an image of one tile (no print tiles)";
     return {};
 }
 
@@ -79,6 +87,7 @@ constexpr std::uint64_t kPeekRecords = 50000;
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
     if (request.clip.Active()) return std::string("no clip");
+    if (request.tileSize) return std::string("an image of one tile (no print tiles)");
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
     // The first block tells the columns (every block has the same ones): the positions
     // and normals only, so a LAS/LAZ file's colour depth need not be settled.
@@ -102,14 +111,13 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
     plan.budget = budget;
     plan.points = EstimatePointCount(inputs);
     // A print in tiles holds one tile's sums at a time.
-    const std::uint64_t pixels = r.tileSize ? std::uint64_t(*r.tileSize) * std::uint64_t(*r.tileSize)
-                                            : std::uint64_t(r.width) * std::uint64_t(r.height);
+    const std::uint64_t pixels = FramePixels(r);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
     // A clip keeps each kept point's id (8 bytes).
     const std::uint64_t perPoint = 6 + (r.clip.Active() ? 8 : 0);
     plan.outOfCoreBytes = perPoint * plan.points + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels +
-                          kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
+                          BandBytes(r) + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
     return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
                             OutOfScope(inputs, r));
 }
@@ -124,10 +132,22 @@ Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const R
     return result;
 }
 
-Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+namespace {
+
+// Where RenderOutOfCoreTiledPrint writes its tiles, and its report.
+struct PrintTo {
+    const std::filesystem::path& png;
+    const std::function<Result<void>(const RenderReport&)>& beforeRendering;
+    TiledPrintReport report;
+};
+
+// RenderOutOfCoreShare, or with `print` the whole print written tile by tile (empty sums).
+Result<ShareResult> RenderOutOfCoreParts(const std::filesystem::path& input, const RenderRequest& request,
                                          const MemoryPlan& plan, SubsetShare share, const JobControl& job,
-                                         const RankGroup* ranks) {
+                                         const RankGroup* ranks, PrintTo* print) {
     LUCENT_TRY(Validate(request));
+    if (request.tileSize && !print) return Fail("tile_size: a tiled print streams to a PNG file (RenderOutOfCoreTiledPrint)");
+    if (print && ranks) return Fail("tile_size: a print in tiles runs as one process");
     if (const std::string scope = OutOfScope({&input, 1}, request); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     if (share.end <= 0) share = {0, request.repeat};
@@ -135,12 +155,15 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // Ranks read their own records for the count and samples (a small file: all of it).
     const bool split = SplitsAcrossRanks(plan.points, ranks);
     ShareResult result;
-    // The photo first: a bad one fails before the passes. Only its fitted pixels are kept.
+    // The photo first: a bad one fails before the passes. Only its fitted pixels are
+    // kept, or for a print the photo itself (each tile fits its own region).
+    std::optional<PhotoBackground> photoSource;
     if (!request.bgImage.empty()) {
         auto photo = PhotoBackground::Load(request.bgImage, request.bgFit, request.bgDim, request.background, request.width,
                                            request.height);
         if (!photo) return Fail(photo.error());
-        result.photo = std::make_shared<const ImageRGB>(photo->Region(0, 0, request.width, request.height, request.threads));
+        if (print) photoSource = std::move(*photo);
+        else result.photo = std::make_shared<const ImageRGB>(photo->Region(0, 0, request.width, request.height, request.threads));
     }
     const auto nothingToDraw = [&] {  // more parts than subsets
         result.sums = EmptySums(request);
@@ -242,10 +265,11 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     report.colour = meta.colour;
     report.clippedPoints = std::size_t(in.Clipped());
     report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
+    const camera::Camera sizing = PreviewCamera(r, report.camera);  // s and the auto point size (a print's preview)
 
     // The density estimate, tile by tile, when an opacity asks for it.
     const std::optional<double> target = r.inputOpacity.size() == 1 ? std::optional<double>(r.inputOpacity[0]) : r.opacity;
-    const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
+    const std::uint64_t pixels = FramePixels(r);
     const std::uint64_t idBytes = 8 * std::uint64_t(globalIds.size());
     const std::uint64_t reserved = 6 * c.points + idBytes + (16 + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
@@ -331,7 +355,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                     }
                     for (std::size_t i = 0; i < tile.Size(); ++i)
                         if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
-                    tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
+                    tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, sizing, threads));
                     settled = true;
                     if (halo <= plannedHalo) continue;
                     neededHalo = std::max(neededHalo, halo);
@@ -366,14 +390,14 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // Point size and s as PrepareRender chooses them.
     report.pointSizePx = r.pointSizePx.value_or(1.0);
     if (r.crossSection) {
-        report.pointSizePx = spbr::PointSizeOfCrossSection(report.camera, *r.crossSection);
+        report.pointSizePx = spbr::PointSizeOfCrossSection(sizing, *r.crossSection);
     } else if (!r.pointSizePx && target) {
         const spbr::PointSizeChoice choice = spbr::ChoosePointSize(tally, 0.01);
         report.pointSizePx = choice.pointSizePx;
         job.Note(fmt::format("point size {} px (auto; --point-size to override)", report.pointSizePx));
     }
     spbr::FrameSettings frame = MakeFrameSettings(
-        r, report.camera, r.crossSection.value_or(spbr::DefaultCrossSection(report.camera, report.pointSizePx)));
+        r, report.camera, r.crossSection.value_or(spbr::DefaultCrossSection(sizing, report.pointSizePx)));
     frame.backgroundImage = result.photo;
     report.crossSection = frame.crossSection;
 
@@ -476,13 +500,13 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // The area is gone by now: the groups have its 4 bytes per point too. While a group
     // is drawn, the renderer holds its own sums and hands a copy to the total's.
     const std::uint64_t groupReserved =
-        2 * c.points + idBytes + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
+        2 * c.points + idBytes + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels + BandBytes(r) + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
     // A group holds its buffer and what the renderer draws it with: the binned records of
     // one batch of draws, at most one record per stored point of the group (a few more
     // across tile edges), or at natural density the layer rasterizer's frame per thread.
     const int drawThreads = threads > 0 ? threads : omp_get_max_threads();
-    const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), result.photo != nullptr));
+    const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), !r.bgImage.empty()));
     const auto groupFits = [&](double bufferBytes, double points) {
         const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
         return bufferBytes + std::max(batch * kBinnedDrawBytes, layerFrames) <= double(groupWorking);
@@ -569,64 +593,103 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
 
     if (!spill && !gatherGroups) return Fail(gatherGroups.error());
 
-    spbr::SubsetSums total = EmptySums(r);
     const double secondsBefore = SecondsSince(start);
     double secondsGather = 0, secondsBuild = 0, secondsRender = 0;
-    for (int g = 0; g < groups; ++g) {
+    // Group g's splat buffer, from the spill or from the input.
+    const auto loadGroup = [&](int g) -> Result<spbr::SplatBuffer> {
         const auto [b, e] = subsetsOf(g, groups);
         const auto gatherStart = std::chrono::steady_clock::now();
-        spbr::SplatBuffer buffer;
         if (spill) {
             auto loaded = spill->Load(b, e, c.bounds, c.origin, c.hasNormals, threads);
-            if (!loaded) return Fail(loaded.error());
-            buffer = std::move(*loaded);
             secondsBuild += SecondsSince(gatherStart);
-        } else {
-            PointCloud points;
-            points.origin = c.origin;
-            std::vector<std::uint64_t> ids;
-            std::vector<std::uint16_t> m;
-            const bool normals = c.hasNormals;
-            const bool colour = ownColours;
-            // Sized exactly: growing would copy, and hold twice the group for a moment.
-            const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
-            points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
-            if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
-            ids.reserve(expected), m.reserve(expected);
-            LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
-                            [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
-                                for (std::size_t i = 0; i < block.Size(); ++i) {
-                                    const std::uint64_t id = firstId + i;
-                                    if (!drawnIn(id, b, e)) continue;
-                                    points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
-                                    points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
-                                    if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
-                                    ids.push_back(keyOf(id));
-                                    m.push_back(multiplicity[std::size_t(id)]);
-                                }
-                                return {};
-                            }));
-            spbr::SplatBufferPart part;
-            part.ids = ids;
-            part.mortonBounds = c.bounds;
-            part.subsetBegin = b, part.subsetEnd = e;
-            const auto buildStart = std::chrono::steady_clock::now();
-            secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
-            buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
-            secondsBuild += SecondsSince(buildStart);
+            return loaded;
         }
-        if (IsCancelled(job.cancel)) return Fail("cancelled");
-        const auto renderStart = std::chrono::steady_clock::now();
-        render_cpu::StochasticRenderer renderer(buffer);
-        renderer.Begin(frame);
-        renderer.RenderSubsets(b, e - b, job.progress, job.cancel);
-        in.SampleMemory();
-        secondsRender += SecondsSince(renderStart);
-        if (IsCancelled(job.cancel)) return Fail("cancelled");
-        LUCENT_TRY(total.Add(renderer.Sums()));
-        report.storedSplats += buffer.splats.size();
-        report.draws += renderer.Stats().draws;
-        report.bufferBytes = std::max(report.bufferBytes, buffer.MemoryBytes());
+        PointCloud points;
+        points.origin = c.origin;
+        std::vector<std::uint64_t> ids;
+        std::vector<std::uint16_t> m;
+        const bool normals = c.hasNormals;
+        const bool colour = ownColours;
+        // Sized exactly: growing would copy, and hold twice the group for a moment.
+        const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
+        points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
+        if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
+        ids.reserve(expected), m.reserve(expected);
+        LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
+                          [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
+                              for (std::size_t i = 0; i < block.Size(); ++i) {
+                                  const std::uint64_t id = firstId + i;
+                                  if (!drawnIn(id, b, e)) continue;
+                                  points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
+                                  points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
+                                  if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
+                                  ids.push_back(keyOf(id));
+                                  m.push_back(multiplicity[std::size_t(id)]);
+                              }
+                              return {};
+                          }));
+        spbr::SplatBufferPart part;
+        part.ids = ids;
+        part.mortonBounds = c.bounds;
+        part.subsetBegin = b, part.subsetEnd = e;
+        const auto buildStart = std::chrono::steady_clock::now();
+        secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
+        spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
+        secondsBuild += SecondsSince(buildStart);
+        return buffer;
+    };
+    // The sums of every group for one frame: the whole image, or a tile of a print. One
+    // group's buffer is kept for every frame (loading it from memory moves it); more
+    // groups are loaded again for each. The report counts the first frame's buffers.
+    std::optional<spbr::SplatBuffer> onlyGroup;
+    bool counted = false;
+    const auto renderFrame = [&](const spbr::FrameSettings& f, const ProgressFn& progress) -> Result<spbr::SubsetSums> {
+        spbr::SubsetSums total(f.Width(), f.Height(), r.repeat, f.backgroundImage != nullptr);
+        for (int g = 0; g < groups; ++g) {
+            const auto [b, e] = subsetsOf(g, groups);
+            std::optional<spbr::SplatBuffer> loaded;
+            if (groups > 1 || !onlyGroup) {
+                auto next = loadGroup(g);
+                if (!next) return Fail(next.error());
+                (groups == 1 ? onlyGroup : loaded) = std::move(*next);
+            }
+            const spbr::SplatBuffer& buffer = groups == 1 ? *onlyGroup : *loaded;
+            if (IsCancelled(job.cancel)) return Fail("cancelled");
+            const auto renderStart = std::chrono::steady_clock::now();
+            render_cpu::StochasticRenderer renderer(buffer);
+            renderer.Begin(f);
+            renderer.RenderSubsets(b, e - b, progress, job.cancel);
+            in.SampleMemory();
+            secondsRender += SecondsSince(renderStart);
+            if (IsCancelled(job.cancel)) return Fail("cancelled");
+            LUCENT_TRY(total.Add(renderer.Sums()));
+            if (counted) continue;
+            report.storedSplats += buffer.splats.size();
+            report.draws += buffer.DrawCount();
+            report.bufferBytes = std::max(report.bufferBytes, buffer.MemoryBytes());
+        }
+        counted = true;
+        return total;
+    };
+    report.renderer = "cpu";
+    if (print) {
+        print->report.render = report;
+        if (print->beforeRendering) LUCENT_TRY(print->beforeRendering(report));
+        const auto printStart = std::chrono::steady_clock::now();
+        const TileDrawer draw = [&](const spbr::FrameSettings& tileFrame, const ProgressFn& progress, ImageRGB& image) {
+            auto sums = renderFrame(tileFrame, progress);
+            if (!sums) return Result<void>(Fail(sums.error()));
+            image = spbr::Resolve(*sums, r.background, threads, tileFrame.backgroundImage.get());
+            return Result<void>();
+        };
+        LUCENT_TRY(WriteTiledPrint(r, print->png, frame, photoSource, draw, job, print->report));
+        print->report.render.storedSplats = report.storedSplats, print->report.render.draws = report.draws;
+        print->report.render.bufferBytes = report.bufferBytes;
+        print->report.render.secondsRender = SecondsSince(printStart);
+    } else {
+        auto total = renderFrame(frame, job.progress);
+        if (!total) return Fail(total.error());
+        result.sums = std::move(*total);
     }
     job.Note(fmt::format("out of core: {:.1f} s before the groups, then per group reading {:.1f} s, splat buffers "
                          "{:.1f} s, drawing {:.1f} s in all",
@@ -634,10 +697,28 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file ({:.1f} s); peak anonymous memory {} "
                          "(resident {}, file pages included)",
                          groups, groups == 1 ? "" : "s", in.Count(), in.Seconds(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
-    result.sums = std::move(total);
-    report.renderer = "cpu";
     report.secondsPrepare = SecondsSince(start);
+    if (print) print->report.render.secondsPrepare = secondsBefore;
     return result;
+}
+
+}  // namespace
+
+Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job,
+                                         const RankGroup* ranks) {
+    return RenderOutOfCoreParts(input, request, plan, share, job, ranks, nullptr);
+}
+
+Result<TiledPrintReport> RenderOutOfCoreTiledPrint(const std::filesystem::path& input, const RenderRequest& request,
+                                                   const MemoryPlan& plan, const std::filesystem::path& png,
+                                                   const JobControl& job,
+                                                   const std::function<Result<void>(const RenderReport&)>& beforeRendering) {
+    if (!request.tileSize) return Fail("tile_size: a tiled print needs a tile size");
+    PrintTo print{png, beforeRendering, {}};
+    auto parts = RenderOutOfCoreParts(input, request, plan, {0, request.repeat}, job, nullptr, &print);
+    if (!parts) return Fail(parts.error());
+    return std::move(print.report);
 }
 
 }  // namespace lucent::pipelines

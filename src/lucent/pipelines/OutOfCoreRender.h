@@ -28,6 +28,7 @@
 // several inputs are refused with a message saying so.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -36,6 +37,7 @@
 #include "lucent/pipelines/RankGroup.h"
 #include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/pipelines/SubsetShares.h"
+#include "lucent/pipelines/TiledPrint.h"
 
 namespace lucent::pipelines {
 
@@ -48,6 +50,15 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
 
 Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job = {});
+
+// A print in tiles (tile_size) of a file larger than memory, into `png` as
+// RenderTiledPrint writes it, bit for bit: the same passes, then for each tile every
+// group of subsets drawn in the tile's window (one group is loaded once and kept; more
+// are read again from the temporary file for each tile). One process only.
+Result<TiledPrintReport> RenderOutOfCoreTiledPrint(const std::filesystem::path& input, const RenderRequest& request,
+                                                   const MemoryPlan& plan, const std::filesystem::path& png,
+                                                   const JobControl& job = {},
+                                                   const std::function<Result<void>(const RenderReport&)>& beforeRendering = {});
 
 // Why RenderOutOfCoreShare does not take this job (e.g. "normals in the file"), or empty
 // when it does: the out-of-core scope, and a file with normals and no colour rule it

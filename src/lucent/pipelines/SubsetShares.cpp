@@ -14,9 +14,7 @@ SubsetShare EvenShare(int repeat, int part, int parts) {
 }
 
 spbr::SubsetSums EmptySums(const RenderRequest& request) {
-    spbr::SubsetSums sums(request.width, request.height, request.repeat);
-    if (!request.bgImage.empty()) sums.weights.assign(sums.values.size() / 4, 0u);
-    return sums;
+    return spbr::SubsetSums(request.width, request.height, request.repeat, !request.bgImage.empty());
 }
 
 Result<ShareResult> RenderShare(PointCloud cloud, const RenderRequest& request, SubsetShare share,

@@ -36,6 +36,24 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
     out.render = prepared->report;
     out.render.renderer = "cpu";
     if (beforeRendering) LUCENT_TRY(beforeRendering(out.render));
+    const auto start = std::chrono::steady_clock::now();
+    render_cpu::StochasticRenderer renderer(prepared->buffer);
+    const spbr::SplatBuffer& buffer = prepared->buffer;
+    const TileDrawer draw = [&](const spbr::FrameSettings& tileFrame, const ProgressFn& progress, ImageRGB& image) {
+        renderer.Begin(tileFrame);
+        renderer.RenderSubsets(buffer.subsetBegin, buffer.subsetEnd - buffer.subsetBegin, progress, job.cancel);
+        if (IsCancelled(job.cancel)) return Result<void>(Fail("cancelled"));
+        renderer.Resolve(image);
+        return Result<void>();
+    };
+    LUCENT_TRY(WriteTiledPrint(r, png, prepared->frame, photo, draw, job, out));
+    out.render.secondsRender = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+Result<void> WriteTiledPrint(const RenderRequest& r, const std::filesystem::path& png, const spbr::FrameSettings& whole,
+                             const std::optional<PhotoBackground>& photo, const TileDrawer& draw, const JobControl& job,
+                             TiledPrintReport& out) {
     const int tile = *r.tileSize;
     out.tilesX = (r.width + tile - 1) / tile, out.tilesY = (r.height + tile - 1) / tile;
     const std::size_t rowBytes = std::size_t(r.width) * 3;
@@ -49,9 +67,6 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
     auto writer = io::PngRowWriter::Create(png, r.width, r.height, DescribeRender(r, out.render),
                                            out.render.resolved.dpi.value_or(0));
     if (!writer) return Fail(writer.error());
-    const auto start = std::chrono::steady_clock::now();
-    render_cpu::StochasticRenderer renderer(prepared->buffer);
-    const spbr::SplatBuffer& buffer = prepared->buffer;
     ImageRGB image;
     const int tiles = out.tilesX * out.tilesY;
     std::future<Result<void>> writing;  // the band before this one
@@ -61,21 +76,17 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
         std::vector<std::uint8_t>& band = bands[ty % 2];
         for (int tx = 0; tx < out.tilesX; ++tx) {
             const int x0 = tx * tile, columns = std::min(tile, r.width - x0);
-            spbr::FrameSettings frame = prepared->frame;
+            spbr::FrameSettings frame = whole;
             frame.window = {x0, y0, columns, rows};
             if (photo) frame.backgroundImage = std::make_shared<const ImageRGB>(photo->Region(x0, y0, columns, rows, r.threads));
             const int done = ty * out.tilesX + tx;
-            renderer.Begin(frame);
-            renderer.RenderSubsets(buffer.subsetBegin, buffer.subsetEnd - buffer.subsetBegin,
-                                   [&](std::string_view, double fraction) {
-                                       ReportProgress(job.progress, "rendering tiles", (done + fraction) / tiles);
-                                   },
-                                   job.cancel);
-            if (IsCancelled(job.cancel)) {
+            const Result<void> drawn = draw(frame, [&](std::string_view, double fraction) {
+                ReportProgress(job.progress, "rendering tiles", (done + fraction) / tiles);
+            }, image);
+            if (!drawn) {
                 (void)written();
-                return Fail("cancelled");
+                return drawn;
             }
-            renderer.Resolve(image);
             DrawOverlays(image, r, out.render, frame.window);
             for (int y = 0; y < rows; ++y) {
                 const float* src = image.rgb.data() + std::size_t(y) * std::size_t(columns) * 3;
@@ -90,9 +101,7 @@ Result<TiledPrintReport> RenderTiledPrint(PointCloud cloud, const RenderRequest&
     }
     LUCENT_TRY(written());
     ReportProgress(job.progress, "rendering tiles", 1.0);
-    LUCENT_TRY(writer->Commit());
-    out.render.secondsRender = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return out;
+    return writer->Commit();
 }
 
 }  // namespace lucent::pipelines

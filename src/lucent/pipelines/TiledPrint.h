@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "lucent/core/PointCloud.h"
@@ -36,6 +37,20 @@ struct TiledPrintReport {
     int tilesX = 0, tilesY = 0;
     std::size_t bandBytes = 0, tileBytes = 0;  // the band's rows; one tile's sums, image and photo
 };
+
+// Draws one tile: the resolved pixels of `tileFrame` (the whole image's frame with its
+// window, and the photo's region of that window where there is one) into `image`.
+// `progress` takes the tile's fraction done.
+using TileDrawer = std::function<Result<void>(const spbr::FrameSettings& tileFrame, const ProgressFn& progress,
+                                              ImageRGB& image)>;
+
+// The tiles of a prepared print, band by band into `png` (written atomically): each tile's
+// frame is `frame` with its window, drawn by `draw`, then the overlays laid out for the
+// whole image. `print.render` is the prepared report (the PNG's text); the bands' and a
+// tile's bytes are filled in. RenderTiledPrint's loop, and the out-of-core print's.
+Result<void> WriteTiledPrint(const RenderRequest& request, const std::filesystem::path& png,
+                             const spbr::FrameSettings& frame, const std::optional<PhotoBackground>& photo,
+                             const TileDrawer& draw, const JobControl& job, TiledPrintReport& print);
 
 // Renders request (tile_size set, CPU back end) of the cloud into `png`, written
 // atomically. The PNG's text is DescribeRender's, its pHYs the request's dpi. Progress

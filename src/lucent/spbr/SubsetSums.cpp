@@ -10,9 +10,10 @@
 
 namespace lucent::spbr {
 
-SubsetSums::SubsetSums(int w, int h, int lr)
+SubsetSums::SubsetSums(int w, int h, int lr, bool perPixelBackground)
     : width(w), height(h), repeat(lr), drawn(std::size_t(lr), false), values(std::size_t(w) * std::size_t(h) * 4) {
     std::fill(values.begin(), values.end(), 0u);
+    if (perPixelBackground) weights.assign(std::size_t(w) * std::size_t(h), 0u);
 }
 
 int SubsetSums::SubsetsDrawn() const { return int(std::count(drawn.begin(), drawn.end(), true)); }

@@ -28,7 +28,8 @@ struct SubsetSums {
     LargeVector<std::uint32_t> weights;
 
     SubsetSums() = default;
-    SubsetSums(int w, int h, int lr);  // zero sums, no subset drawn
+    // Zero sums, no subset drawn; with the weights of a per-pixel background too.
+    SubsetSums(int w, int h, int lr, bool perPixelBackground = false);
     int SubsetsDrawn() const;
     // Adds `other` in; fails (and changes nothing) if the image sizes or L_R differ or
     // the two share a subset.
