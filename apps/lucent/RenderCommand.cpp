@@ -128,14 +128,14 @@ int Run(const RenderArgs& a) {
         };
         if (plan->outOfCore) job.Note(pipelines::Describe(*plan));
         auto tiled = plan->outOfCore
-                         ? pipelines::RenderOutOfCoreTiledPrint(a.inputs.front(), *request, *plan, a.output, job, checkWorldFile)
+                         ? pipelines::RenderOutOfCoreTiledPrint(a.inputs, *request, *plan, a.output, job, checkWorldFile)
                          : pipelines::RenderTiledPrint(std::move(scene->cloud), *request, a.output, job,
                                                        std::move(scene->inputEnds), checkWorldFile);
         if (!tiled) return ReportError(FlagError(tiled.error()));
         report = tiled->render;
     } else if (plan->outOfCore) {
         job.Note(pipelines::Describe(*plan));
-        auto result = pipelines::RenderOutOfCore(a.inputs.front(), *request, *plan, job);
+        auto result = pipelines::RenderOutOfCore(a.inputs, *request, *plan, job);
         if (!result) return ReportError(FlagError(result.error()));
         if (auto written = writeImage(*result); !written) return ReportError(written.error());
     } else {

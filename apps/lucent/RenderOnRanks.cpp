@@ -104,7 +104,7 @@ Result<pipelines::RenderResult> RenderStreamedOnRanks(const std::filesystem::pat
     const Ranks& ranks = ThisProcess();
     const pipelines::SubsetShare mine = pipelines::EvenShare(request.repeat, ranks.rank, ranks.count);
     job.Note(ShareNote(request, "every rank streams the input and keeps only the points drawn in its subsets"));
-    auto share = pipelines::RenderOutOfCoreShare(input, request, plan, mine, job, &WorldRanks());
+    auto share = pipelines::RenderOutOfCoreShare(std::span(&input, 1), request, plan, mine, job, &WorldRanks());
     LUCENT_TRY(Agree(share));
     return AddSharesOnRoot(std::move(*share), request, job, mine.begin < mine.end);
 }

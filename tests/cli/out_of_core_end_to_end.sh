@@ -3,9 +3,10 @@
 # subset groups, read from a temporary file of the drawn points, or from memory where
 # they fit) gives the in-core image byte for byte (PFM and PNG, text included), for
 # PLY, LAS and LAZ, at the default opacity, at natural density and with a given point
-# size, coloured by class, intensity or height, over a photo, clipped, and printed in
-# tiles; normals out of core write the in-core file byte for byte; a job that cannot fit
-# fails before any work with one line; refusals name what is not supported.
+# size, coloured by class, intensity or height, over a photo, clipped, printed in tiles,
+# and from several inputs; normals out of core write the in-core file byte for byte; a
+# job that cannot fit fails before any work with one line; refusals name what is not
+# supported.
 # Usage: SCRIPT LUCENT DIR
 set -euo pipefail
 lucent=$1 dir=$2
@@ -123,6 +124,23 @@ for args in "40M --size 300x200 --tile-size 64" "48M --size 1500x1000 --tile-siz
   cmp -s in.png out.png || fail "print $args: the out-of-core PNG differs from the in-core one: $(cat log.txt)"
   grep -q "print .* in tiles of" log.txt || fail "print $args: not printed in tiles: $(cat log.txt)"
 done
+
+# Several inputs, one scene: ids continue from file to file, each point placed at the
+# first input's origin (building.las has another origin than cube.las); their columns
+# must match, else refused naming the input.
+"$lucent" generate cube --points 100000 --normals -o cube.ply -q
+"$lucent" convert cube.ply -o cube.las -q
+"$lucent" generate building --points 120000 --seed 2 --normals -o other.ply -q
+for args in "building.ply other.ply" "building.las cube.las" "cube.las building.las --color height" \
+            "building.las cube.las --clip-box 1,1,-1,30,30,30"; do
+  "$lucent" render $args -o in.pfm $view -q
+  "$lucent" render $args -o out.pfm $view --out-of-core --memory 44M 2> log.txt
+  cmp -s in.pfm out.pfm || fail "$args: the out-of-core image differs from the in-core one: $(cat log.txt)"
+done
+grep -Eq "[2-9][0-9]* groups of subsets" log.txt || fail "several inputs: expected several subset groups: $(cat log.txt)"
+if "$lucent" render building.ply cube.las -o none.pfm $view --out-of-core --memory 44M 2> err.txt; then
+  fail "inputs with other columns should be refused"; fi
+grep -q "cube.las: out of core, several inputs need the same columns" err.txt || fail "unclear columns error: $(cat err.txt)"
 
 # The memory estimate picks out of core by itself when the budget is below it.
 "$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt

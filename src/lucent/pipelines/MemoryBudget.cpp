@@ -140,7 +140,12 @@ Result<MemoryPlan> DecideMemoryPlan(MemoryPlan plan, bool force, const std::stri
 
 std::string OneStreamableInput(std::span<const std::filesystem::path> inputs) {
     if (inputs.size() != 1) return "one input file (merge them with lucent convert first)";
-    if (!io::CanStreamPointCloud(inputs[0])) return "PLY, LAS or LAZ input (lucent convert it to .las first)";
+    return StreamableInputs(inputs);
+}
+
+std::string StreamableInputs(std::span<const std::filesystem::path> inputs) {
+    for (const auto& input : inputs)
+        if (!io::CanStreamPointCloud(input)) return "PLY, LAS or LAZ input (lucent convert it to .las first)";
     return {};
 }
 

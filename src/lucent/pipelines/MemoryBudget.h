@@ -70,5 +70,7 @@ Result<MemoryPlan> DecideMemoryPlan(MemoryPlan estimate, bool force, const std::
 // "" when the inputs are one file the out-of-core passes read (binary PLY, LAS, LAZ),
 // else what they need instead.
 std::string OneStreamableInput(std::span<const std::filesystem::path> inputs);
+// The same for any number of inputs, each streamable.
+std::string StreamableInputs(std::span<const std::filesystem::path> inputs);
 
 }  // namespace lucent::pipelines

@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "lucent/core/Check.h"
 #include "lucent/index/KthDistanceNearQueries.h"
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/LasReader.h"
@@ -190,22 +191,56 @@ bool IsLasOrLaz(const std::filesystem::path& input) {
 }  // namespace
 
 Result<void> InputPasses::SettleColourDepth() {
-    if (sixteenBitColour_ || !fields_.colour || !IsLasOrLaz(input_)) return {};
-    auto sixteen = io::LasColourIsSixteenBit(input_, {});
-    if (!sixteen) return Fail(sixteen.error());
-    sixteenBitColour_ = *sixteen;
+    for (std::size_t k = 0; k < inputs_.size(); ++k) {
+        if (sixteenBitColour_[k] || !fields_.colour || !IsLasOrLaz(inputs_[k])) continue;
+        auto sixteen = io::LasColourIsSixteenBit(inputs_[k], {});
+        if (!sixteen) return Fail(sixteen.error());
+        sixteenBitColour_[k] = *sixteen;
+    }
     return {};
 }
 
+namespace {
+// A block's columns, as a scene of several inputs must match them: "rgb, normals, intensity:uint16".
+std::string ColumnsOf(const PointCloud& b) {
+    std::string columns = std::string(b.HasColour() ? "rgb" : "no rgb") + (b.HasNormals() ? ", normals" : ", no normals");
+    for (const Attribute& a : b.attributes) columns += fmt::format(", {}:{}", a.name, Name(a.Type()));
+    return columns;
+}
+}  // namespace
+
+Result<const PointCloud*> InputPasses::JoinScene(std::size_t input, const PointCloud& block, bool firstOfInput,
+                                                 PointCloud& rebased) {
+    if (inputs_.size() == 1) return &block;
+    if (!inputColourKnown_) inputColour_[input].Merge(MeasureColour(block));
+    if (!sceneOrigin_) sceneOrigin_ = block.origin, sceneColumns_ = ColumnsOf(block);
+    if (firstOfInput && input > 0)
+        if (const std::string columns = ColumnsOf(block); columns != sceneColumns_)
+            return Fail(fmt::format("{}: out of core, several inputs need the same columns: it has ({}), {} has ({})",
+                                    inputs_[input].string(), columns, inputs_[0].string(), sceneColumns_));
+    if (block.origin == *sceneOrigin_) return &block;
+    // As PointCloud::Append re-bases them: in double, rounded once to float.
+    rebased = block;
+    rebased.origin = *sceneOrigin_;
+    const Eigen::Vector3d shift = block.origin - *sceneOrigin_;
+    for (std::size_t i = 0; i < block.Size(); ++i) {
+        rebased.x[i] = float(double(block.x[i]) + shift.x());
+        rebased.y[i] = float(double(block.y[i]) + shift.y());
+        rebased.z[i] = float(double(block.z[i]) + shift.z());
+    }
+    return &rebased;
+}
+
 Result<void> InputPasses::SettleColourDepthOnRanks(const RankGroup& ranks) {
-    if (sixteenBitColour_ || !fields_.colour || !IsLasOrLaz(input_)) return {};  // alike on every rank
+    LUCENT_CHECK(inputs_.size() == 1);  // ranks split one file's records
+    if (sixteenBitColour_[0] || !fields_.colour || !IsLasOrLaz(input_)) return {};  // alike on every rank
     io::ReadOptions mine;
     mine.firstRecord = firstRecord_, mine.endRecord = endRecord_;
     auto sixteen = io::LasColourIsSixteenBit(input_, mine);
     LUCENT_TRY(ranks.Agree(sixteen ? Result<void>() : Result<void>(Fail(sixteen.error()))));
     std::uint64_t any = *sixteen ? 1 : 0;
     ranks.SumAll(std::span(&any, 1));
-    sixteenBitColour_ = any > 0;
+    sixteenBitColour_[0] = any > 0;
     return {};
 }
 

@@ -56,7 +56,13 @@ public:
     // `fields`: the columns the passes use besides positions (the reader skips the rest;
     // layered LAZ does not decode their layers).
     InputPasses(const std::filesystem::path& input, const JobControl& job, const io::PointFields& fields = {})
-        : input_(input), job_(job), fields_(fields) {}
+        : InputPasses(std::span(&input, 1), job, fields) {}
+    // Several inputs, one scene (as pipelines::LoadScene appends them): read one after the
+    // other, ids continuing, every block placed at the first input's origin; each input
+    // must have the columns of the first (a pass fails naming it otherwise).
+    InputPasses(std::span<const std::filesystem::path> inputs, const JobControl& job, const io::PointFields& fields = {})
+        : inputs_(inputs.begin(), inputs.end()), input_(inputs_.front()), job_(job), fields_(fields),
+          sixteenBitColour_(inputs.size()), inputColour_(inputs.size()) {}
     // One pass: visit(block, firstId) for each block of finite points.
     template <class F>
     Result<void> Run(const std::string& stage, F&& visit) {
@@ -64,12 +70,13 @@ public:
         LUCENT_TRY(SettleColourDepth());
         io::ReadOptions options;
         options.fields = fields_;
-        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
+        std::size_t input = 0;
+        const double inputs = double(inputs_.size());
+        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, (double(input) + f) / inputs); };
         options.firstRecord = firstRecord_, options.endRecord = endRecord_;
-        options.sixteenBitColour = sixteenBitColour_;
         std::uint64_t nextId = firstId_;  // the finite points'
         std::uint64_t nextKept = 0;       // the points the clip keeps
-        PointCloud scratch, coloured, clipped;
+        PointCloud scratch, coloured, clipped, rebased;
         std::vector<char> kept;
         std::vector<std::uint64_t> keptAt;
         const bool keep = keepPositions_, recordIds = clip_.Active() && !globalIdsKnown_;
@@ -79,7 +86,7 @@ public:
             if (!colourBlocks_) return visit(finite, firstId);
             coloured = finite;
             if (auto done = ColourizeInRange(coloured, colourMode_, colourRange_, PackRgb(200, 200, 200), colourUp_); !done)
-                return Fail(input_.string() + ": " + done.error());
+                return Fail(inputs_[input].string() + ": " + done.error());
             return visit(coloured, firstId);
         };
         // A clip: the kept points visited as a cloud of their own, numbered in file order.
@@ -96,15 +103,21 @@ public:
             nextKept += visited.Size();
             return visited.Size() ? keepThenVisit(visited, first) : Result<void>();
         };
-        auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
-            if (IsCancelled(job_.cancel)) return Fail("cancelled");
-            const std::uint64_t before = nextId;
-            auto visited = VisitFinite(block, nextId, scratch, clipThenVisit);
-            dropped_ += block.Size() - (nextId - before);
-            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
-            return visited;
-        });
-        if (!streamed) return streamed;
+        for (bool first = true; input < inputs_.size(); ++input, first = true) {
+            options.sixteenBitColour = sixteenBitColour_[input];
+            auto streamed = io::StreamPointCloud(inputs_[input], options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+                if (IsCancelled(job_.cancel)) return Fail("cancelled");
+                auto joined = JoinScene(input, block, std::exchange(first, false), rebased);
+                if (!joined) return Fail(joined.error());
+                const std::uint64_t before = nextId;
+                auto visited = VisitFinite(**joined, nextId, scratch, clipThenVisit);
+                dropped_ += block.Size() - (nextId - before);
+                peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
+                return visited;
+            });
+            if (!streamed) return streamed;
+        }
+        if (inputs_.size() > 1) inputColourKnown_ = true;
         if (keep) keepPositions_ = false, positionsKept_ = true;
         if (clip_.Active()) clipped_ = nextId - firstId_ - nextKept;
         if (recordIds) {
@@ -154,7 +167,11 @@ public:
     // a fraction of parsing the input again. DropPositions gives the disk space back.
     Result<void> KeepPositions(const std::filesystem::path& folder);
     void DropPositions();
-    const std::filesystem::path& Input() const { return input_; }
+    const std::filesystem::path& Input() const { return input_; }  // the first
+    std::span<const std::filesystem::path> Inputs() const { return inputs_; }
+    // With several inputs, after a pass: each input's colour columns (all its points, as
+    // pipelines::LoadScene judges each input's default colour).
+    const std::vector<ColourStats>& InputColours() const { return inputColour_; }
     // The next Runs' blocks come with rgba coloured by `mode` (class, intensity or height:
     // the ramps stretched over `range`, the whole cloud's, and height along `up`), so
     // each block is coloured alone as the whole cloud would colour its points.
@@ -221,14 +238,23 @@ private:
         Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
         mutable std::vector<float> buffer_;
     };
-    // LAS/LAZ with colour: the whole file's colour depth, scanned once before the first
-    // pass rather than by every pass's stream (for an 8-bit file, a whole read each).
+    // LAS/LAZ with colour: each file's colour depth, scanned once before the first pass
+    // rather than by every pass's stream (for an 8-bit file, a whole read each).
     Result<void> SettleColourDepth();
+    // Block of input `input` as the scene's (the block itself, or `rebased` at the first
+    // input's origin); fails where its columns are not the first input's.
+    Result<const PointCloud*> JoinScene(std::size_t input, const PointCloud& block, bool firstOfInput, PointCloud& rebased);
 
+    std::vector<std::filesystem::path> inputs_;
     const std::filesystem::path& input_;
     const JobControl& job_;
     io::PointFields fields_;
-    std::optional<bool> sixteenBitColour_;
+    std::vector<std::optional<bool>> sixteenBitColour_;  // per input
+    std::vector<ColourStats> inputColour_;              // per input, with several
+    bool inputColourKnown_ = false;
+    // The first input's first block: the scene's origin and columns.
+    std::optional<Eigen::Vector3d> sceneOrigin_;
+    std::string sceneColumns_;
     PositionsFile positions_;
     bool keepPositions_ = false, positionsKept_ = false, colourBlocks_ = false;
     ColourMode colourMode_ = ColourMode::Rgb;

@@ -72,7 +72,7 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 // What the out-of-core render cannot do yet; empty when it can.
 std::string OutOfScope(std::span<const std::filesystem::path> inputs, const RenderRequest& r) {
-    if (std::string input = OneStreamableInput(inputs); !input.empty()) return input;
+    if (std::string input = StreamableInputs(inputs); !input.empty()) return input;
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
     if (r.backend != Backend::Cpu) return "the CPU back end";
@@ -86,6 +86,7 @@ constexpr std::uint64_t kPeekRecords = 50000;
 
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
+    if (inputs.size() > 1) return std::string("one input file");
     if (request.clip.Active()) return std::string("no clip");
     if (request.tileSize) return std::string("an image of one tile (no print tiles)");
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
@@ -122,9 +123,9 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
                             OutOfScope(inputs, r));
 }
 
-Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
+Result<RenderResult> RenderOutOfCore(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job) {
-    auto share = RenderOutOfCoreShare(input, request, plan, {0, request.repeat}, job);
+    auto share = RenderOutOfCoreShare(inputs, request, plan, {0, request.repeat}, job);
     if (!share) return Fail(share.error());
     RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads, share->photo.get()),
                         share->report};
@@ -142,13 +143,15 @@ struct PrintTo {
 };
 
 // RenderOutOfCoreShare, or with `print` the whole print written tile by tile (empty sums).
-Result<ShareResult> RenderOutOfCoreParts(const std::filesystem::path& input, const RenderRequest& request,
+Result<ShareResult> RenderOutOfCoreParts(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                          const MemoryPlan& plan, SubsetShare share, const JobControl& job,
                                          const RankGroup* ranks, PrintTo* print) {
     LUCENT_TRY(Validate(request));
     if (request.tileSize && !print) return Fail("tile_size: a tiled print streams to a PNG file (RenderOutOfCoreTiledPrint)");
     if (print && ranks) return Fail("tile_size: a print in tiles runs as one process");
-    if (const std::string scope = OutOfScope({&input, 1}, request); !scope.empty())
+    if (ranks && inputs.size() > 1) return Fail("out of core: several inputs run as one process today (not on ranks)");
+    const std::filesystem::path& input = inputs[0];  // the one errors name, as in core
+    if (const std::string scope = OutOfScope(inputs, request); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     if (share.end <= 0) share = {0, request.repeat};
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
@@ -173,7 +176,7 @@ Result<ShareResult> RenderOutOfCoreParts(const std::filesystem::path& input, con
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
     // Only the columns the render uses, as the in-core render reads them (LoadSceneFor).
-    InputPasses in(input, job, FieldsToRender(request));
+    InputPasses in(inputs, job, FieldsToRender(request));
     if (request.clip.Active()) {
         // The ranks' split numbers the finite points of each rank's records, not the kept ones.
         if (split) return Fail("out of core: a clip runs as one process today (not on ranks)");
@@ -239,6 +242,17 @@ Result<ShareResult> RenderOutOfCoreParts(const std::filesystem::path& input, con
         meta.up = analysis::UpConvention{}.up;
     }
     // Colour: the scene's rules for one input (a constant column set aside), then rgb or grey.
+    // Several inputs follow them only where every input has the same default and no
+    // constant column (LoadScene would colour each by its own mode, or set one's aside).
+    if (!request.colour && inputs.size() > 1) {
+        const std::vector<ColourStats>& each = in.InputColours();
+        for (std::size_t k = 0; k < each.size(); ++k)
+            if (DefaultColourMode(each[k]) != DefaultColourMode(each[0]) || !ConstantColumnsNote(each[k]).empty())
+                return Fail(fmt::format("out of core: several inputs take --color today where their default colours "
+                                        "differ or a column is constant ({} would colour by {}{})",
+                                        inputs[k].string(), Name(DefaultColourMode(each[k])),
+                                        ConstantColumnsNote(each[k]).empty() ? "" : ": " + ConstantColumnsNote(each[k])));
+    }
     ColourStats stats = c.colour;
     if (!request.colour && stats.hasRgb && !stats.RgbVaries()) {
         job.Warn(fmt::format("{}: {}: colouring by {} (--color to choose)", input.string(), ConstantColumnsNote(stats),
@@ -704,19 +718,19 @@ Result<ShareResult> RenderOutOfCoreParts(const std::filesystem::path& input, con
 
 }  // namespace
 
-Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+Result<ShareResult> RenderOutOfCoreShare(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                          const MemoryPlan& plan, SubsetShare share, const JobControl& job,
                                          const RankGroup* ranks) {
-    return RenderOutOfCoreParts(input, request, plan, share, job, ranks, nullptr);
+    return RenderOutOfCoreParts(inputs, request, plan, share, job, ranks, nullptr);
 }
 
-Result<TiledPrintReport> RenderOutOfCoreTiledPrint(const std::filesystem::path& input, const RenderRequest& request,
+Result<TiledPrintReport> RenderOutOfCoreTiledPrint(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                                    const MemoryPlan& plan, const std::filesystem::path& png,
                                                    const JobControl& job,
                                                    const std::function<Result<void>(const RenderReport&)>& beforeRendering) {
     if (!request.tileSize) return Fail("tile_size: a tiled print needs a tile size");
     PrintTo print{png, beforeRendering, {}};
-    auto parts = RenderOutOfCoreParts(input, request, plan, {0, request.repeat}, job, nullptr, &print);
+    auto parts = RenderOutOfCoreParts(inputs, request, plan, {0, request.repeat}, job, nullptr, &print);
     if (!parts) return Fail(parts.error());
     return std::move(print.report);
 }

@@ -48,14 +48,20 @@ namespace lucent::pipelines {
 Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                     std::uint64_t budget, bool force = false);
 
-Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
+// The inputs render as one scene (LoadScene's): ids continue from one to the next, every
+// point at the first input's origin; they must have the same columns.
+Result<RenderResult> RenderOutOfCore(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job = {});
+inline Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
+                                            const MemoryPlan& plan, const JobControl& job = {}) {
+    return RenderOutOfCore(std::span(&input, 1), request, plan, job);
+}
 
 // A print in tiles (tile_size) of a file larger than memory, into `png` as
 // RenderTiledPrint writes it, bit for bit: the same passes, then for each tile every
 // group of subsets drawn in the tile's window (one group is loaded once and kept; more
 // are read again from the temporary file for each tile). One process only.
-Result<TiledPrintReport> RenderOutOfCoreTiledPrint(const std::filesystem::path& input, const RenderRequest& request,
+Result<TiledPrintReport> RenderOutOfCoreTiledPrint(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                                    const MemoryPlan& plan, const std::filesystem::path& png,
                                                    const JobControl& job = {},
                                                    const std::function<Result<void>(const RenderReport&)>& beforeRendering = {});
@@ -74,7 +80,7 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
 // With `ranks` (collective; each rank passes its share), the count, bounds, colour
 // ranges and samples come from each rank reading 1/P of the records, combined
 // (SummariseAndSampleOnRanks), and the positions kept for the density are shared.
-Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+Result<ShareResult> RenderOutOfCoreShare(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                          const MemoryPlan& plan, SubsetShare share, const JobControl& job = {},
                                          const RankGroup* ranks = nullptr);
 
