@@ -137,6 +137,12 @@ cmp clip.pfm clip-2.pfm || fail "a clip: the PFM of P = 2 differs from one proce
 status=0; on 2 render normals.ply -o clip-oc.pfm "${view[@]}" --clip-box 2,-1,-1,12,13,6 --out-of-core -q 2> clip.log || status=$?
 [ $status -ne 0 ] && grep -q "(ranks stream a job that takes no clip): run it as one process" clip.log ||
   fail "a clip out of core on ranks: $(cat clip.log)"
+# Several inputs likewise: the whole cloud on every rank; refused out of core on ranks.
+"$lucent" render normals.ply bare.ply -o two.pfm "${view[@]}" -q 2> /dev/null
+on 2 render normals.ply bare.ply -o two-2.pfm "${view[@]}" -q 2> /dev/null
+cmp two.pfm two-2.pfm || fail "two inputs: the PFM of P = 2 differs from one process"
+status=0; on 2 render normals.ply normals.ply -o two-oc.pfm "${view[@]}" --out-of-core -q 2> two.log || status=$?
+[ $status -ne 0 ] && grep -q "(ranks stream a job that takes one input file)" two.log || fail "two inputs out of core on ranks: $(cat two.log)"
 # The colour ramps from the ranks' samples by id: height, and intensity (the default of a
 # copy whose `part` column is renamed intensity and whose rgb columns are renamed away).
 hdr=$(( $(grep -abo end_header normals.ply | head -1 | cut -d: -f1) + 11 ))

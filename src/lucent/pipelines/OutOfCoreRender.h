@@ -18,14 +18,26 @@
 //   5. the subsets in groups: each group reads its buckets of splats (or, without a
 //      temporary folder, the input again), renders them; the integer sums add exactly
 //      (spbr::SubsetSums).
-// Memory: 6 bytes per point (area, then multiplicity, by global id) plus 48 per pixel
-// (the total, the renderer's sums and their copy), plus the working set of one tile or
-// group (its splats, their sort and the renderer's binned batch), sized to the budget.
+// Memory: 6 bytes per point (area, then multiplicity, by global id; 8 more per kept
+// point with a clip) plus 48 per pixel (the total, the renderer's sums and their copy;
+// 72 over a photo, its weights and fitted pixels; a print's tile's pixels and two bands
+// of rows), plus the working set of one tile or group (its splats, their sort and the
+// renderer's binned batch), sized to the budget.
 // Temporary files have no name (io::TemporaryFile): nothing is left on any exit.
 //
-// Scope today: one input file (binary PLY, LAS or LAZ) with normals, or rendered
-// without shading; colour by rgb, class or uniform grey. Clips, edges, per-class opacity and
-// several inputs are refused with a message saying so.
+// Colour by intensity or height: the ramp's percentiles from the sample Colourize takes
+// (every ColourSampleStep-th id), drawn in pass 1, then each block coloured as it is read
+// (ColourizeInRange); by class, each block by its own classes. A clip: the passes see
+// the kept points only, numbered as the in-core clipped cloud, drawn by their finite ids
+// (8 bytes a kept point). A photo background: its weights summed with the colours, the
+// total resolved over it. A print in tiles: every group drawn into each tile's window.
+// Several inputs: read one after the other as one scene (LoadScene's), ids continuing.
+//
+// Scope today: binary PLY, LAS or LAZ inputs with normals, or rendered without shading;
+// several inputs only with the same columns, and without --color only where each input
+// would take the same default colour. Edges, per-class or per-input opacity and the GPU
+// back end are refused with a message saying so; on MPI ranks (RenderOutOfCoreShare
+// with a RankGroup) clips, prints and several inputs too.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
