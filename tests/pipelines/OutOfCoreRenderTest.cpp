@@ -223,15 +223,13 @@ bool SameBits(const ImageRGB& a, const ImageRGB& b) {
     return a.width == b.width && a.height == b.height && std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * 4) == 0;
 }
 
-TEST(OutOfCoreRender, GroupsFromTheSpillOrFromTheInputGiveTheInCoreImage) {
-    const auto path = ProcessTempPath("ooc_groups.ply");
-    ASSERT_TRUE(io::WritePly(Building(200000), path).has_value());
-    const RenderRequest r = SmallRequest();
-    auto inCore = InCoreRenderOf(path, r);
-    ASSERT_TRUE(inCore.has_value()) << inCore.error();
+// The out-of-core render of `path` within `budget`, its groups read from the spill and
+// then from the input again (no temporary folder): several groups, the in-core image.
+void ExpectInCoreImageInGroups(const std::filesystem::path& path, const RenderRequest& r, const RenderResult& inCore,
+                               std::uint64_t budget) {
     const std::filesystem::path input[1] = {path};
     for (const bool spill : {true, false}) {
-        auto plan = PlanRenderMemory(input, r, std::uint64_t(38) << 20, true);
+        auto plan = PlanRenderMemory(input, r, budget, true);
         ASSERT_TRUE(plan.has_value()) << plan.error();
         if (spill) plan->tempFolder = ::testing::TempDir();
         std::string notes;
@@ -239,11 +237,22 @@ TEST(OutOfCoreRender, GroupsFromTheSpillOrFromTheInputGiveTheInCoreImage) {
         job.note = [&](std::string_view note) { notes += std::string(note) + "\n"; };
         auto outOfCore = RenderOutOfCore(path, r, *plan, job);
         ASSERT_TRUE(outOfCore.has_value()) << outOfCore.error();
-        EXPECT_TRUE(SameBits(inCore->image, outOfCore->image)) << (spill ? "spill" : "input") << "\n" << notes;
-        EXPECT_EQ(inCore->report.draws, outOfCore->report.draws);
+        EXPECT_TRUE(SameBits(inCore.image, outOfCore->image)) << (spill ? "spill" : "input") << "\n" << notes;
+        EXPECT_EQ(outOfCore->report.points, inCore.report.points);
+        EXPECT_EQ(outOfCore->report.clippedPoints, inCore.report.clippedPoints);
+        EXPECT_EQ(outOfCore->report.draws, inCore.report.draws);
         EXPECT_EQ(notes.find("kept in a temporary file") != std::string::npos, spill) << notes;
         EXPECT_EQ(notes.find("1 group of") == std::string::npos, true) << "expected several groups:\n" << notes;
     }
+}
+
+TEST(OutOfCoreRender, GroupsFromTheSpillOrFromTheInputGiveTheInCoreImage) {
+    const auto path = ProcessTempPath("ooc_groups.ply");
+    ASSERT_TRUE(io::WritePly(Building(200000), path).has_value());
+    const RenderRequest r = SmallRequest();
+    auto inCore = InCoreRenderOf(path, r);
+    ASSERT_TRUE(inCore.has_value()) << inCore.error();
+    ExpectInCoreImageInGroups(path, r, *inCore, std::uint64_t(38) << 20);
     std::filesystem::remove(path);
 }
 
@@ -293,22 +302,7 @@ TEST(OutOfCoreRender, AClipAndAColourRampGiveTheInCoreImageFromTheSpillOrTheInpu
     auto inCore = InCoreRenderOf(path, r);
     ASSERT_TRUE(inCore.has_value()) << inCore.error();
     EXPECT_GT(inCore->report.clippedPoints, cloud.Size() / 10);
-    const std::filesystem::path input[1] = {path};
-    for (const bool spill : {true, false}) {
-        auto plan = PlanRenderMemory(input, r, std::uint64_t(37) << 20, true);
-        ASSERT_TRUE(plan.has_value()) << plan.error();
-        if (spill) plan->tempFolder = ::testing::TempDir();
-        std::string notes;
-        JobControl job;
-        job.note = [&](std::string_view note) { notes += std::string(note) + "\n"; };
-        auto outOfCore = RenderOutOfCore(path, r, *plan, job);
-        ASSERT_TRUE(outOfCore.has_value()) << outOfCore.error();
-        EXPECT_TRUE(SameBits(inCore->image, outOfCore->image)) << (spill ? "spill" : "input") << "\n" << notes;
-        EXPECT_EQ(outOfCore->report.points, inCore->report.points);
-        EXPECT_EQ(outOfCore->report.clippedPoints, inCore->report.clippedPoints);
-        EXPECT_EQ(outOfCore->report.draws, inCore->report.draws);
-        EXPECT_EQ(notes.find("1 group of") == std::string::npos, true) << "expected several groups:\n" << notes;
-    }
+    ExpectInCoreImageInGroups(path, r, *inCore, std::uint64_t(37) << 20);
     std::filesystem::remove(path);
 }
 
