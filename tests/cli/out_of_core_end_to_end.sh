@@ -2,9 +2,11 @@
 # Out of core as a user meets it: a render with a tiny --memory (many density tiles and
 # subset groups, read from a temporary file of the drawn points, or from memory where
 # they fit) gives the in-core image byte for byte (PFM and PNG, text included), for
-# PLY, LAS, LAZ, CSV and PTS, at the default opacity, at natural density and with a given point
-# size; normals out of core write the in-core file byte for byte; a job that cannot fit
-# fails before any work with one line; refusals name what is not supported.
+# PLY, LAS, LAZ, CSV and PTS, at the default opacity, at natural density and with a given
+# point size, coloured by class, intensity or height, over a photo, clipped, printed in
+# tiles, and from several inputs; normals out of core write the in-core file byte for
+# byte; a job that cannot fit fails before any work with one line; refusals name what is
+# not supported.
 # Usage: SCRIPT LUCENT DIR
 set -euo pipefail
 lucent=$1 dir=$2
@@ -80,6 +82,86 @@ cmp -s in.pfm out.pfm || fail "pts: the out-of-core image differs from the in-co
 "$lucent" normals building.pts -o out_normals.ply --out-of-core --memory 40M -q
 cmp -s in_normals.ply out_normals.ply || fail "pts: the out-of-core normals differ from the in-core ones"
 
+# Colour ramps: the intensity and height stretched between the percentiles the in-core
+# render finds (the same sample by id, a pass before the blocks are coloured as read).
+# The `part` column renamed intensity; a copy whose rgb columns are renamed has none,
+# so intensity is its default colour.
+sed_ply() { { head -c $hdr building.ply | sed "$1"; tail -c +$((hdr + 1)) building.ply; } > "$2"; }
+sed_ply 's/^property uchar part$/property uchar intensity/' intensity.ply
+sed_ply 's/^property uchar part$/property uchar intensity/; s/^property uchar \(red\|green\|blue\)$/property uchar \10/' grey_intensity.ply
+for args in "building.ply --color height" "building.ply --color height --up 0,1,0 --no-shading" \
+            "intensity.ply --color intensity" "grey_intensity.ply" "building.las --color height"; do
+  set -- $args
+  "$lucent" render "$@" -o in.pfm $view -q 2> /dev/null
+  "$lucent" render "$@" -o out.pfm $view --out-of-core --memory 40M 2> log.txt
+  cmp -s in.pfm out.pfm || fail "$args: the out-of-core image differs from the in-core one: $(cat log.txt)"
+  cmp -s grey.pfm out.pfm && fail "$args: drew the uniform grey"
+done
+"$lucent" render grey_intensity.ply -o in.pfm $view --color intensity -q
+"$lucent" render grey_intensity.ply -o out.pfm $view --out-of-core --memory 40M -q
+cmp -s in.pfm out.pfm || fail "grey_intensity.ply: not coloured by intensity by default"
+if "$lucent" render building.ply -o none.pfm $view --color intensity --out-of-core --memory 40M 2> err.txt; then
+  fail "--color intensity without the column should fail"; fi
+grep -q "no intensity column to colour by" err.txt || fail "unclear intensity error: $(cat err.txt)"
+# A photo behind the model (cover, and dimmed and fitted inside) only changes the resolve:
+# its weights summed with the colours, group by group.
+"$lucent" render building.ply -o photo.png --size 90x200 --repeat 4 -q
+for fit in "--bg-fit cover" "--bg-fit contain --bg-dim 0.4"; do
+  "$lucent" render building.ply -o in.pfm $view --bg-image photo.png $fit -q
+  "$lucent" render building.ply -o out.pfm $view --bg-image photo.png $fit --out-of-core --memory 40M -q
+  cmp -s in.pfm out.pfm || fail "--bg-image $fit: the out-of-core image differs from the in-core one"
+done
+"$lucent" render building.ply -o plain.pfm $view -q
+cmp -s plain.pfm out.pfm && fail "--bg-image: no photo drawn"
+
+# Clips: the passes see the kept points only, numbered as the in-core render's clipped
+# cloud (its samples, percentiles and density), drawn by their ids in the whole file.
+for extra in "--clip-box 2,-1,-1,12,13,6" "--clip-slab z:0:3 --color height" "--section 1,0.2,0:9 --clip-invert" \
+             "--clip-box 2,-1,-1,12,13,6 --natural-density --bg-image photo.png"; do
+  for input in building.ply building.laz; do
+    "$lucent" render $input -o in.pfm $view $extra -q
+    "$lucent" render $input -o out.pfm $view $extra --out-of-core --memory 40M 2> log.txt
+    cmp -s in.pfm out.pfm || fail "$input $extra: the out-of-core image differs from the in-core one: $(cat log.txt)"
+    grep -Eq "^lucent: clip: kept [0-9]+ of 300000 points" log.txt || fail "$extra: no clip note: $(cat log.txt)"
+  done
+done
+cmp -s plain.pfm out.pfm && fail "the clip drew the whole building"
+if "$lucent" render building.ply -o none.pfm $view --clip-box 50,50,50,60,60,60 --out-of-core --memory 40M 2> err.txt; then
+  fail "a clip that keeps nothing should fail"; fi
+grep -q "^lucent: --clip-box: keeps none of the cloud's 300000 points" err.txt || fail "unclear clip error: $(cat err.txt)"
+
+# Prints in tiles: every group drawn in each tile's window (groups read again from the
+# temporary file per tile, or one group kept in memory), the in-core print's PNG byte for
+# byte; over a photo fitted per tile, clipped with a scale bar, and points sized on the
+# preview (a print wider than 1024 px).
+for args in "40M --size 300x200 --tile-size 64" "48M --size 1500x1000 --tile-size 256 --bg-image photo.png" \
+            "64M --size 1400x900 --tile-size 256 --color height --clip-box 2,-1,-1,12,13,6 --ortho --scale-bar" \
+            "64M --size 2000x1200 --tile-size 300 --opacity 0.3"; do
+  set -- $args
+  memory=$1; shift
+  "$lucent" render building.ply -o in.png --repeat 16 --threads 2 "$@" -q
+  "$lucent" render building.ply -o out.png --repeat 16 --threads 2 "$@" --out-of-core --memory $memory 2> log.txt
+  cmp -s in.png out.png || fail "print $args: the out-of-core PNG differs from the in-core one: $(cat log.txt)"
+  grep -q "print .* in tiles of" log.txt || fail "print $args: not printed in tiles: $(cat log.txt)"
+done
+
+# Several inputs, one scene: ids continue from file to file, each point placed at the
+# first input's origin (building.las has another origin than cube.las); their columns
+# must match, else refused naming the input.
+"$lucent" generate cube --points 100000 --normals -o cube.ply -q
+"$lucent" convert cube.ply -o cube.las -q
+"$lucent" generate building --points 120000 --seed 2 --normals -o other.ply -q
+for args in "building.ply other.ply" "building.las cube.las" "cube.las building.las --color height" \
+            "building.las cube.las --clip-box 1,1,-1,30,30,30"; do
+  "$lucent" render $args -o in.pfm $view -q
+  "$lucent" render $args -o out.pfm $view --out-of-core --memory 44M 2> log.txt
+  cmp -s in.pfm out.pfm || fail "$args: the out-of-core image differs from the in-core one: $(cat log.txt)"
+done
+grep -Eq "[2-9][0-9]* groups of subsets" log.txt || fail "several inputs: expected several subset groups: $(cat log.txt)"
+if "$lucent" render building.ply cube.las -o none.pfm $view --out-of-core --memory 44M 2> err.txt; then
+  fail "inputs with other columns should be refused"; fi
+grep -q "cube.las: out of core, several inputs need the same columns" err.txt || fail "unclear columns error: $(cat err.txt)"
+
 # The memory estimate picks out of core by itself when the budget is below it.
 "$lucent" render building.ply -o auto.pfm $view --memory 45M 2> log.txt
 grep -q "memory: 300000 points, in core about" log.txt || fail "no memory note: $(cat log.txt)"
@@ -92,9 +174,9 @@ if "$lucent" render building.ply -o none.png $view --memory 2M 2> err.txt; then 
 grep -q "need at least" err.txt || fail "unclear error: $(cat err.txt)"
 [ ! -e none.png ] || fail "an output was written"
 # Out of scope: said so.
-if "$lucent" render building.ply -o none.png $view --out-of-core --memory 40M --clip-box 0,0,0,1,1,1 2> err.txt; then
-  fail "a clip out of core should be refused"; fi
-grep -q "no clip" err.txt || fail "unclear refusal: $(cat err.txt)"
+if "$lucent" render building.ply -o none.png $view --out-of-core --memory 40M --edges 2> err.txt; then
+  fail "edges out of core should be refused"; fi
+grep -q "no --edges" err.txt || fail "unclear refusal: $(cat err.txt)"
 if "$lucent" render building.ply -o none.png $view --memory 1X 2> err.txt; then fail "1X is not a size"; fi
 grep -q "is not a size" err.txt || fail "unclear size error: $(cat err.txt)"
 # Normals out of core: the output file of the in-core estimate, byte for byte, for the
@@ -124,6 +206,10 @@ for input in bare.ply bare.las; do
   cmp -s render_dir/in.pfm render_dir/out.pfm || fail "$input: rendered without normals out of core, the image differs"
   [ "$(ls -A render_dir)" = "$(printf 'in.pfm\nout.pfm')" ] || fail "$input: a temporary file was left: $(ls -A render_dir)"
 done
+# The same for a print in tiles.
+"$lucent" render bare.ply -o render_dir/in.png --size 300x200 --tile-size 64 --repeat 16 --threads 2 -q 2> /dev/null
+"$lucent" render bare.ply -o render_dir/out.png --size 300x200 --tile-size 64 --repeat 16 --threads 2 --out-of-core --memory 40M -q 2> /dev/null
+cmp -s render_dir/in.png render_dir/out.png || fail "bare.ply: printed in tiles without normals out of core, the PNG differs"
 if "$lucent" normals bare.ply -o knn.ply --knn 12 --out-of-core --memory 42M 2> err.txt; then fail "--knn out of core should be refused"; fi
 grep -q "not --knn" err.txt || fail "unclear refusal: $(cat err.txt)"
 [ ! -e knn.ply ] || fail "a refused job wrote its output"

@@ -11,7 +11,6 @@
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/pipelines/OutOfCoreNormals.h"
-#include "lucent/pipelines/OutOfCoreRender.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -40,8 +39,9 @@ Result<bool> FileHasNormals(const std::filesystem::path& input) {
     return any && normals;
 }
 
-Result<RenderResult> RenderWithNormalsFirst(const std::filesystem::path& input, const RenderRequest& request,
-                                            const MemoryPlan& plan, const JobControl& job) {
+Result<void> WithNormalsFirst(const std::filesystem::path& input, const RenderRequest& request, const MemoryPlan& plan,
+                              const JobControl& job,
+                              const std::function<Result<void>(const std::filesystem::path&)>& render) {
     // In core the clip comes first and the normals are estimated on what it keeps.
     if (request.clip.Active())
         return Fail(input.string() + ": out of core, a clip needs normals in the file (lucent normals writes them)");
@@ -64,7 +64,7 @@ Result<RenderResult> RenderWithNormalsFirst(const std::filesystem::path& input, 
                          "without a normal) into a temporary file, in {:.1f} s; save them with `lucent normals` to skip this",
                          normals->normals.radius, normals->normals.zeroNormals,
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
-    return RenderOutOfCore(withNormals.path, request, plan, job);
+    return render(withNormals.path);
 }
 
 }  // namespace lucent::pipelines

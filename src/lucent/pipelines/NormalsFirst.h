@@ -4,6 +4,7 @@
 // in --temp), which is then rendered out of core and removed. In core the render
 // estimates the same normals in memory (EstimateMissingNormals), so the image is the same.
 #include <filesystem>
+#include <functional>
 
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/MemoryBudget.h"
@@ -15,10 +16,12 @@ namespace lucent::pipelines {
 // pass settles its columns).
 Result<bool> FileHasNormals(const std::filesystem::path& input);
 
-// RenderOutOfCore of `input` (which lacks normals) by way of a temporary file with them:
-// LAS where the input is LAS or LAZ, whose positions (origin and offsets) it keeps,
-// else PLY, whose reader chooses the origin as the text and PLY readers do.
-Result<RenderResult> RenderWithNormalsFirst(const std::filesystem::path& input, const RenderRequest& request,
-                                            const MemoryPlan& plan, const JobControl& job);
+// Estimates the normals `input` lacks, out of core, into a temporary file (LAS where the
+// input is LAS or LAZ, whose positions, origin and offsets, it keeps; else PLY, whose
+// reader chooses the origin as the text and PLY readers do), calls render(that file),
+// and removes the file on every way out.
+Result<void> WithNormalsFirst(const std::filesystem::path& input, const RenderRequest& request, const MemoryPlan& plan,
+                              const JobControl& job,
+                              const std::function<Result<void>(const std::filesystem::path&)>& render);
 
 }  // namespace lucent::pipelines

@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "lucent/core/Check.h"
 #include "lucent/index/KthDistanceNearQueries.h"
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/LasReader.h"
@@ -109,7 +110,7 @@ public:
     Sampler(std::uint64_t n, const Eigen::Vector3d& origin, bool wantSurface, const Bounds* bounds)
         : n_(n), framingIds_(n < kFramingSampleMinimum ? std::vector<std::uint64_t>() : FramingSampleIds(n)),
           radiusIds_(index::DefaultRadiusSampleIds(n, index::kDefaultNormalSeed)), framing_(framingIds_),
-          radius_(radiusIds_), wantSurface_(wantSurface), bounds_(bounds) {
+          radius_(radiusIds_), wantSurface_(wantSurface), bounds_(bounds), colourStep_(ColourSampleStep(std::size_t(n))) {
         s_.radiusIds = radiusIds_;
         s_.surface.origin = origin;
         if (bounds_) s_.histogram.assign(kHistogramBins, 0), axis_ = LongestAxis(*bounds_);
@@ -127,6 +128,12 @@ public:
             s_.surface.normal.insert(s_.surface.normal.end(), part.normal.begin(), part.normal.end());
         }
         if (bounds_) AddToHistogram(b, *bounds_, axis_, s_.histogram);
+        const Attribute* intensity = b.FindAttribute("intensity");
+        for (std::uint64_t id = (firstId + colourStep_ - 1) / colourStep_ * colourStep_; id < firstId + b.Size(); id += colourStep_) {
+            const std::size_t i = std::size_t(id - firstId);
+            s_.colourPositions.push_back(b.Local(i));
+            if (intensity) s_.colourIntensity.push_back(intensity->Get(i));
+        }
     }
     // Collective: every rank's samples of its own points, as one pass over all would draw them.
     void Combine(const RankGroup& ranks) {
@@ -135,6 +142,8 @@ public:
         ConcatenateOnRanks(ranks, s_.guessSubsample.z);
         if (wantSurface_) ConcatenateOnRanks(ranks, s_.surface.position), ConcatenateOnRanks(ranks, s_.surface.normal);
         if (bounds_) ranks.SumAll(s_.histogram);
+        s_.colourIntensity = GatherAllOf<double>(ranks, s_.colourIntensity);
+        ConcatenateOnRanks(ranks, s_.colourPositions);
     }
     Samples Finish() {
         for (const Eigen::Vector3f& p : framing_.Positions())
@@ -150,11 +159,21 @@ private:
     IdGather framing_, radius_;
     bool wantSurface_;
     const Bounds* bounds_;
+    std::uint64_t colourStep_;
     int axis_ = 0;
     Samples s_;
 };
 
 }  // namespace
+
+ColourRange ColourRangeOfSamples(const Samples& s, ColourMode mode, const Eigen::Vector3d& up) {
+    if (mode == ColourMode::Intensity) return ColourRangeOf(s.colourIntensity);
+    const Eigen::Vector3f u = up.normalized().cast<float>();
+    std::vector<double> heights;
+    heights.reserve(s.colourPositions.size());
+    for (const Eigen::Vector3f& p : s.colourPositions) heights.push_back(double(HeightAlong(u, p.x(), p.y(), p.z())));
+    return ColourRangeOf(std::move(heights));
+}
 
 Result<void> InputPasses::Passed(const std::string& stage, std::chrono::steady_clock::time_point started) {
     ++passes_;
@@ -172,22 +191,56 @@ bool IsLasOrLaz(const std::filesystem::path& input) {
 }  // namespace
 
 Result<void> InputPasses::SettleColourDepth() {
-    if (sixteenBitColour_ || !fields_.colour || !IsLasOrLaz(input_)) return {};
-    auto sixteen = io::LasColourIsSixteenBit(input_, {});
-    if (!sixteen) return Fail(sixteen.error());
-    sixteenBitColour_ = *sixteen;
+    for (std::size_t k = 0; k < inputs_.size(); ++k) {
+        if (sixteenBitColour_[k] || !fields_.colour || !IsLasOrLaz(inputs_[k])) continue;
+        auto sixteen = io::LasColourIsSixteenBit(inputs_[k], {});
+        if (!sixteen) return Fail(sixteen.error());
+        sixteenBitColour_[k] = *sixteen;
+    }
     return {};
 }
 
+namespace {
+// A block's columns, as a scene of several inputs must match them: "rgb, normals, intensity:uint16".
+std::string ColumnsOf(const PointCloud& b) {
+    std::string columns = std::string(b.HasColour() ? "rgb" : "no rgb") + (b.HasNormals() ? ", normals" : ", no normals");
+    for (const Attribute& a : b.attributes) columns += fmt::format(", {}:{}", a.name, Name(a.Type()));
+    return columns;
+}
+}  // namespace
+
+Result<const PointCloud*> InputPasses::JoinScene(std::size_t input, const PointCloud& block, bool firstOfInput,
+                                                 PointCloud& rebased) {
+    if (inputs_.size() == 1) return &block;
+    if (!inputColourKnown_) inputColour_[input].Merge(MeasureColour(block));
+    if (!sceneOrigin_) sceneOrigin_ = block.origin, sceneColumns_ = ColumnsOf(block);
+    if (firstOfInput && input > 0)
+        if (const std::string columns = ColumnsOf(block); columns != sceneColumns_)
+            return Fail(fmt::format("{}: out of core, several inputs need the same columns: it has ({}), {} has ({})",
+                                    inputs_[input].string(), columns, inputs_[0].string(), sceneColumns_));
+    if (block.origin == *sceneOrigin_) return &block;
+    // As PointCloud::Append re-bases them: in double, rounded once to float.
+    rebased = block;
+    rebased.origin = *sceneOrigin_;
+    const Eigen::Vector3d shift = block.origin - *sceneOrigin_;
+    for (std::size_t i = 0; i < block.Size(); ++i) {
+        rebased.x[i] = float(double(block.x[i]) + shift.x());
+        rebased.y[i] = float(double(block.y[i]) + shift.y());
+        rebased.z[i] = float(double(block.z[i]) + shift.z());
+    }
+    return &rebased;
+}
+
 Result<void> InputPasses::SettleColourDepthOnRanks(const RankGroup& ranks) {
-    if (sixteenBitColour_ || !fields_.colour || !IsLasOrLaz(input_)) return {};  // alike on every rank
+    LUCENT_CHECK(inputs_.size() == 1);  // ranks split one file's records
+    if (sixteenBitColour_[0] || !fields_.colour || !IsLasOrLaz(input_)) return {};  // alike on every rank
     io::ReadOptions mine;
     mine.firstRecord = firstRecord_, mine.endRecord = endRecord_;
     auto sixteen = io::LasColourIsSixteenBit(input_, mine);
     LUCENT_TRY(ranks.Agree(sixteen ? Result<void>() : Result<void>(Fail(sixteen.error()))));
     std::uint64_t any = *sixteen ? 1 : 0;
     ranks.SumAll(std::span(&any, 1));
-    sixteenBitColour_ = any > 0;
+    sixteenBitColour_[0] = any > 0;
     return {};
 }
 

@@ -23,6 +23,7 @@
 #include "lucent/io/PointFields.h"
 #include "lucent/io/ReadPointCloud.h"
 #include "lucent/io/TemporaryFile.h"
+#include "lucent/pipelines/Clipping.h"
 #include "lucent/pipelines/MemoryBudget.h"
 #include "lucent/pipelines/RankGroup.h"
 #include "lucent/pipelines/RenderPipeline.h"
@@ -55,7 +56,13 @@ public:
     // `fields`: the columns the passes use besides positions (the reader skips the rest;
     // layered LAZ does not decode their layers).
     InputPasses(const std::filesystem::path& input, const JobControl& job, const io::PointFields& fields = {})
-        : input_(input), job_(job), fields_(fields) {}
+        : InputPasses(std::span(&input, 1), job, fields) {}
+    // Several inputs, one scene (as pipelines::LoadScene appends them): read one after the
+    // other, ids continuing, every block placed at the first input's origin; each input
+    // must have the columns of the first (a pass fails naming it otherwise).
+    InputPasses(std::span<const std::filesystem::path> inputs, const JobControl& job, const io::PointFields& fields = {})
+        : inputs_(inputs.begin(), inputs.end()), input_(inputs_.front()), job_(job), fields_(fields),
+          sixteenBitColour_(inputs.size()), inputColour_(inputs.size()) {}
     // One pass: visit(block, firstId) for each block of finite points.
     template <class F>
     Result<void> Run(const std::string& stage, F&& visit) {
@@ -63,29 +70,60 @@ public:
         LUCENT_TRY(SettleColourDepth());
         io::ReadOptions options;
         options.fields = fields_;
-        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, f); };
+        std::size_t input = 0;
+        const double inputs = double(inputs_.size());
+        options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, (double(input) + f) / inputs); };
         options.firstRecord = firstRecord_, options.endRecord = endRecord_;
-        options.sixteenBitColour = sixteenBitColour_;
-        std::uint64_t nextId = firstId_;
-        PointCloud scratch, coloured;
-        const bool keep = keepPositions_;
+        std::uint64_t nextId = firstId_;  // the finite points'
+        std::uint64_t nextKept = 0;       // the points the clip keeps
+        PointCloud scratch, coloured, clipped, rebased;
+        std::vector<char> kept;
+        std::vector<std::uint64_t> keptAt;
+        const bool keep = keepPositions_, recordIds = clip_.Active() && !globalIdsKnown_;
+        if (recordIds) globalIds_.clear();
         auto keepThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
             if (keep) LUCENT_TRY(positions_.Append(finite));
-            if (!colourByClass_) return visit(finite, firstId);
+            if (!colourBlocks_) return visit(finite, firstId);
             coloured = finite;
-            if (auto done = Colourize(coloured, ColourMode::Class); !done) return Fail(input_.string() + ": " + done.error());
+            if (auto done = ColourizeInRange(coloured, colourMode_, colourRange_, PackRgb(200, 200, 200), colourUp_); !done)
+                return Fail(inputs_[input].string() + ": " + done.error());
             return visit(coloured, firstId);
         };
-        auto streamed = io::StreamPointCloud(input_, options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
-            if (IsCancelled(job_.cancel)) return Fail("cancelled");
-            const std::uint64_t before = nextId;
-            auto visited = VisitFinite(block, nextId, scratch, keepThenVisit);
-            dropped_ += block.Size() - (nextId - before);
-            peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
-            return visited;
-        });
-        if (!streamed) return streamed;
+        // A clip: the kept points visited as a cloud of their own, numbered in file order.
+        auto clipThenVisit = [&](const PointCloud& finite, std::uint64_t firstId) -> Result<void> {
+            if (!clip_.Active()) return keepThenVisit(finite, firstId);
+            kept = KeptMask(finite, clip_);
+            keptAt.clear();
+            const bool all = std::find(kept.begin(), kept.end(), char(0)) == kept.end();
+            if (!all) CopyKeptPoints(finite, kept, clipped, {}, keptAt);
+            const PointCloud& visited = all ? finite : clipped;
+            if (recordIds)
+                for (std::size_t i = 0; i < visited.Size(); ++i) globalIds_.push_back(firstId + (all ? i : keptAt[i]));
+            const std::uint64_t first = nextKept;
+            nextKept += visited.Size();
+            return visited.Size() ? keepThenVisit(visited, first) : Result<void>();
+        };
+        for (bool first = true; input < inputs_.size(); ++input, first = true) {
+            options.sixteenBitColour = sixteenBitColour_[input];
+            auto streamed = io::StreamPointCloud(inputs_[input], options, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
+                if (IsCancelled(job_.cancel)) return Fail("cancelled");
+                auto joined = JoinScene(input, block, std::exchange(first, false), rebased);
+                if (!joined) return Fail(joined.error());
+                const std::uint64_t before = nextId;
+                auto visited = VisitFinite(**joined, nextId, scratch, clipThenVisit);
+                dropped_ += block.Size() - (nextId - before);
+                peakAnonymous_ = std::max(peakAnonymous_, AnonymousResidentBytes());
+                return visited;
+            });
+            if (!streamed) return streamed;
+        }
+        if (inputs_.size() > 1) inputColourKnown_ = true;
         if (keep) keepPositions_ = false, positionsKept_ = true;
+        if (clip_.Active()) clipped_ = nextId - firstId_ - nextKept;
+        if (recordIds) {
+            globalIdsKnown_ = true;
+            if (clipped_ == 0) std::vector<std::uint64_t>().swap(globalIds_);  // ids are the indices
+        }
         return Passed(stage, started);
     }
     // A pass that needs the positions only (x, y, z, origin): from the copy KeepPositions
@@ -129,16 +167,32 @@ public:
     // a fraction of parsing the input again. DropPositions gives the disk space back.
     Result<void> KeepPositions(const std::filesystem::path& folder);
     void DropPositions();
-    const std::filesystem::path& Input() const { return input_; }
-    // The next Runs' blocks come with rgba coloured by classification (--color class: a
-    // point's colour is its own class's, so each block can be coloured alone).
-    void ColourByClass(bool on) { colourByClass_ = on; }
+    const std::filesystem::path& Input() const { return input_; }  // the first
+    std::span<const std::filesystem::path> Inputs() const { return inputs_; }
+    // With several inputs, after a pass: each input's colour columns (all its points, as
+    // pipelines::LoadScene judges each input's default colour).
+    const std::vector<ColourStats>& InputColours() const { return inputColour_; }
+    // The next Runs' blocks come with rgba coloured by `mode` (class, intensity or height:
+    // the ramps stretched over `range`, the whole cloud's, and height along `up`), so
+    // each block is coloured alone as the whole cloud would colour its points.
+    void ColourBlocks(ColourMode mode, const ColourRange& range, const Eigen::Vector3d& up) {
+        colourBlocks_ = true, colourMode_ = mode, colourRange_ = range, colourUp_ = up;
+    }
     // The next Runs read only the records [first, end) of the file (an MPI rank's share),
     // whose finite points have the global ids from firstId on; ReadWhole: every record again.
     void ReadRecords(std::uint64_t first, std::uint64_t end, std::uint64_t firstId) {
         firstRecord_ = first, endRecord_ = end, firstId_ = firstId;
     }
     void ReadWhole() { ReadRecords(0, ~std::uint64_t(0), 0); }
+    // The next Runs visit only the points `clip` keeps (one process), numbered from 0 in
+    // file order: the indices of the in-core render's clipped cloud, which its samples,
+    // statistics and density go by. The first such Run records each kept point's finite
+    // id (GlobalIds: 8 bytes a kept point), which its subsets and draws go by.
+    void Clip(const ClipRegion& clip) { clip_ = clip, globalIdsKnown_ = false, globalIds_.clear(); }
+    // Empty where the clip removed nothing (or there is none): a point's id is its index.
+    std::span<const std::uint64_t> GlobalIds() const { return globalIds_; }
+    // The finite points the clip removed on the last pass.
+    std::uint64_t Clipped() const { return clipped_; }
     // Collective, before the first Run of each rank's records: a LAS/LAZ file's colour
     // depth, each rank scanning only its records and the answers OR-ed (the whole file's).
     Result<void> SettleColourDepthOnRanks(const RankGroup& ranks);
@@ -184,18 +238,34 @@ private:
         Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
         mutable std::vector<float> buffer_;
     };
-    // LAS/LAZ with colour: the whole file's colour depth, scanned once before the first
-    // pass rather than by every pass's stream (for an 8-bit file, a whole read each).
+    // LAS/LAZ with colour: each file's colour depth, scanned once before the first pass
+    // rather than by every pass's stream (for an 8-bit file, a whole read each).
     Result<void> SettleColourDepth();
+    // Block of input `input` as the scene's (the block itself, or `rebased` at the first
+    // input's origin); fails where its columns are not the first input's.
+    Result<const PointCloud*> JoinScene(std::size_t input, const PointCloud& block, bool firstOfInput, PointCloud& rebased);
 
+    std::vector<std::filesystem::path> inputs_;
     const std::filesystem::path& input_;
     const JobControl& job_;
     io::PointFields fields_;
-    std::optional<bool> sixteenBitColour_;
+    std::vector<std::optional<bool>> sixteenBitColour_;  // per input
+    std::vector<ColourStats> inputColour_;              // per input, with several
+    bool inputColourKnown_ = false;
+    // The first input's first block: the scene's origin and columns.
+    std::optional<Eigen::Vector3d> sceneOrigin_;
+    std::string sceneColumns_;
     PositionsFile positions_;
-    bool keepPositions_ = false, positionsKept_ = false, colourByClass_ = false;
+    bool keepPositions_ = false, positionsKept_ = false, colourBlocks_ = false;
+    ColourMode colourMode_ = ColourMode::Rgb;
+    ColourRange colourRange_;
+    Eigen::Vector3d colourUp_ = Eigen::Vector3d::UnitZ();
     std::uint64_t firstRecord_ = 0, endRecord_ = ~std::uint64_t(0), firstId_ = 0;
     RankRecords split_;
+    ClipRegion clip_;
+    bool globalIdsKnown_ = false;
+    std::vector<std::uint64_t> globalIds_;
+    std::uint64_t clipped_ = 0;
     std::uint64_t peakAnonymous_ = 0;
     int passes_ = 0;
     double seconds_ = 0;
@@ -237,7 +307,15 @@ struct Samples {
     std::vector<Eigen::Vector3f> radiusQueries; // ... and their positions, in its order
     analysis::SurfaceSample surface;            // SampleSurface of the whole
     std::vector<std::uint64_t> histogram;       // points per slice of the longest axis
+    // The colour ramps' sample (every ColourSampleStep-th id), in id order: the intensity
+    // where the file has the column, and the positions, for the height along up.
+    std::vector<double> colourIntensity;
+    std::vector<Eigen::Vector3f> colourPositions;
 };
+
+// The stretch of an intensity or height ramp over the whole cloud (the in-core
+// Colourize's), from the samples; `up` for the height.
+ColourRange ColourRangeOfSamples(const Samples& s, ColourMode mode, const Eigen::Vector3d& up);
 
 inline constexpr std::size_t kHistogramBins = 1 << 16;
 int LongestAxis(const Bounds& b);

@@ -27,6 +27,7 @@
 #include "lucent/pipelines/OutOfCorePasses.h"
 #include "lucent/pipelines/Scene.h"
 #include "lucent/pipelines/SplatSpill.h"
+#include "lucent/pipelines/TiledPrint.h"
 #include "lucent/render_cpu/StochasticRenderer.h"
 #include "lucent/render_cpu/LayerRasterizer.h"
 #include "lucent/render_cpu/TiledRasterizer.h"
@@ -53,21 +54,29 @@ constexpr double kBinnedDrawBytes = 36;
 constexpr std::uint64_t kSpillBufferBytes = std::uint64_t(256) << 20;
 constexpr std::uint64_t kSpillDiskMargin = std::uint64_t(256) << 20;
 
+// A pixel's sums (colour and coverage), with the photo's weight where there is one; the
+// fitted photo itself (three floats a pixel).
+std::uint64_t SumBytesPerPixel(const RenderRequest& r) { return r.bgImage.empty() ? 16 : 20; }
+std::uint64_t PhotoBytesPerPixel(const RenderRequest& r) { return r.bgImage.empty() ? 0 : 12; }
+// The pixels of a frame: the image's, or a print's tile's (one at a time).
+std::uint64_t FramePixels(const RenderRequest& r) {
+    return r.tileSize ? std::uint64_t(*r.tileSize) * std::uint64_t(*r.tileSize) : std::uint64_t(r.width) * std::uint64_t(r.height);
+}
+// A print's two bands of 8-bit rows (one compressed while the next is drawn).
+std::uint64_t BandBytes(const RenderRequest& r) {
+    return r.tileSize ? 2 * 3 * std::uint64_t(r.width) * std::uint64_t(std::min(*r.tileSize, r.height)) : 0;
+}
+
 double SecondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // What the out-of-core render cannot do yet; empty when it can.
 std::string OutOfScope(std::span<const std::filesystem::path> inputs, const RenderRequest& r) {
-    if (std::string input = OneStreamableInput(inputs); !input.empty()) return input;
-    if (r.clip.Active()) return "no clip";
+    if (std::string input = StreamableInputs(inputs); !input.empty()) return input;
     if (r.edges.enabled) return "no --edges";
     if (r.opacityBy || r.inputOpacity.size() > 1) return "one target opacity for every point (no --opacity-by)";
     if (r.backend != Backend::Cpu) return "the CPU back end";
-    if (!r.bgImage.empty()) return "a uniform background (no --bg-image)";
-    if (r.tileSize) return "an image of one tile (no print tiles)";
-    if (r.colour && *r.colour != ColourMode::Rgb && *r.colour != ColourMode::Uniform && *r.colour != ColourMode::Class)
-        return "--color rgb, class or uniform";
     return {};
 }
 
@@ -78,32 +87,24 @@ constexpr std::uint64_t kPeekRecords = 50000;
 
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
+    if (inputs.size() > 1) return std::string("one input file");
     if (!RecordsCountedAhead(inputs[0])) return std::string("a PLY, LAS or LAZ input (a text file's records are not counted ahead)");
+    if (request.clip.Active()) return std::string("no clip");
+    if (request.tileSize) return std::string("an image of one tile (no print tiles)");
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
-    // The first block tells the columns (every block has the same ones).
-    // Colour by rgb is the default once the block's rgb varies; else an intensity column
-    // might make it colour by intensity, which the streamed render does not draw.
-    bool normals = false, intensity = false, rgbVaries = false;
-    // A LAS/LAZ block's colour depth from its own records, not a scan of the whole file
-    // by every rank: where the file's differs (16-bit values only past the block) the
-    // judgement of the rgb may differ, which only picks the whole-cloud path (the same image).
+    // The first block tells the columns (every block has the same ones): the positions
+    // and normals only, so a LAS/LAZ file's colour depth need not be settled.
     io::ReadOptions peek;
-    if (const std::string e = io::LowerExtension(inputs[0]); e == ".las" || e == ".laz") {
-        io::ReadOptions head;
-        head.endRecord = kPeekRecords;
-        auto sixteen = io::LasColourIsSixteenBit(inputs[0], head);
-        if (!sixteen) return Fail(sixteen.error());
-        peek.sixteenBitColour = *sixteen, peek.endRecord = kPeekRecords;
-    }
+    peek.fields = io::PointFields::None();
+    peek.fields.normals = true;
+    peek.endRecord = kPeekRecords;
+    bool normals = false;
     auto peeked = io::StreamPointCloud(inputs[0], peek, [&](const PointCloud& block, std::uint64_t) -> Result<void> {
-        normals = block.HasNormals(), intensity = block.FindAttribute("intensity") != nullptr;
-        rgbVaries = MeasureColour(block).RgbVaries();
+        normals = block.HasNormals();
         return Fail("peeked");
     });
     if (peeked) return std::string("points in the file");
     if (!normals) return std::string("normals in the file");
-    if (intensity && !rgbVaries && !request.colour)
-        return std::string("--color rgb, class or uniform (the file has an intensity column)");
     return std::string();
 }
 
@@ -113,49 +114,93 @@ Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> input
     plan.budget = budget;
     plan.points = EstimatePointCount(inputs);
     // A print in tiles holds one tile's sums at a time.
-    const std::uint64_t pixels = r.tileSize ? std::uint64_t(*r.tileSize) * std::uint64_t(*r.tileSize)
-                                            : std::uint64_t(r.width) * std::uint64_t(r.height);
+    const std::uint64_t pixels = FramePixels(r);
     plan.inCoreBytes = InCoreRenderBytes(plan.points, pixels, false);
     // The per-point arrays, the sums, the fixed part, and room for a small tile or group.
-    plan.outOfCoreBytes = 6 * plan.points + 3 * 16 * pixels + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
+    // A clip keeps each kept point's id (8 bytes).
+    const std::uint64_t perPoint = 6 + (r.clip.Active() ? 8 : 0);
+    plan.outOfCoreBytes = perPoint * plan.points + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels +
+                          BandBytes(r) + kOutOfCoreFixedBytes + kOutOfCoreMinimumWorkingBytes;
     return DecideMemoryPlan(plan, force, fmt::format("{} points at {}x{}", plan.points, r.width, r.height),
                             OutOfScope(inputs, r));
 }
 
-Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
+Result<RenderResult> RenderOutOfCore(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job) {
-    if (RenderReadsNormals(request)) {
-        auto hasNormals = FileHasNormals(input);
+    // One input without normals gets them first, as `lucent normals` writes them (several
+    // would need the normals of the merged scene: the share below says they are missing).
+    if (inputs.size() == 1 && RenderReadsNormals(request)) {
+        auto hasNormals = FileHasNormals(inputs[0]);
         if (!hasNormals) return Fail(hasNormals.error());
-        if (!*hasNormals) return RenderWithNormalsFirst(input, request, plan, job);
+        if (!*hasNormals) {
+            std::optional<RenderResult> rendered;
+            LUCENT_TRY(WithNormalsFirst(inputs[0], request, plan, job, [&](const std::filesystem::path& withNormals) -> Result<void> {
+                auto r = RenderOutOfCore(withNormals, request, plan, job);
+                if (!r) return Fail(r.error());
+                rendered = std::move(*r);
+                return {};
+            }));
+            return std::move(*rendered);
+        }
     }
-    auto share = RenderOutOfCoreShare(input, request, plan, {0, request.repeat}, job);
+    auto share = RenderOutOfCoreShare(inputs, request, plan, {0, request.repeat}, job);
     if (!share) return Fail(share.error());
-    RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads), share->report};
+    RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads, share->photo.get()),
+                        share->report};
     DrawOverlays(result.image, result.report.resolved, result.report);
     return result;
 }
 
-Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+namespace {
+
+// Where RenderOutOfCoreTiledPrint writes its tiles, and its report.
+struct PrintTo {
+    const std::filesystem::path& png;
+    const std::function<Result<void>(const RenderReport&)>& beforeRendering;
+    TiledPrintReport report;
+};
+
+// RenderOutOfCoreShare, or with `print` the whole print written tile by tile (empty sums).
+Result<ShareResult> RenderOutOfCoreParts(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                          const MemoryPlan& plan, SubsetShare share, const JobControl& job,
-                                         const RankGroup* ranks) {
+                                         const RankGroup* ranks, PrintTo* print) {
     LUCENT_TRY(Validate(request));
-    if (const std::string scope = OutOfScope({&input, 1}, request); !scope.empty())
+    if (request.tileSize && !print) return Fail("tile_size: a tiled print streams to a PNG file (RenderOutOfCoreTiledPrint)");
+    if (print && ranks) return Fail("tile_size: a print in tiles runs as one process");
+    if (ranks && inputs.size() > 1) return Fail("out of core: several inputs run as one process today (not on ranks)");
+    const std::filesystem::path& input = inputs[0];  // the one errors name, as in core
+    if (const std::string scope = OutOfScope(inputs, request); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     if (share.end <= 0) share = {0, request.repeat};
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
     // Ranks read their own records for the count and samples (a small file: all of it).
     const bool split = SplitsAcrossRanks(input, plan.points, ranks);
     ShareResult result;
+    // The photo first: a bad one fails before the passes. Only its fitted pixels are
+    // kept, or for a print the photo itself (each tile fits its own region).
+    std::optional<PhotoBackground> photoSource;
+    if (!request.bgImage.empty()) {
+        auto photo = PhotoBackground::Load(request.bgImage, request.bgFit, request.bgDim, request.background, request.width,
+                                           request.height);
+        if (!photo) return Fail(photo.error());
+        if (print) photoSource = std::move(*photo);
+        else result.photo = std::make_shared<const ImageRGB>(photo->Region(0, 0, request.width, request.height, request.threads));
+    }
     const auto nothingToDraw = [&] {  // more parts than subsets
-        result.sums = spbr::SubsetSums(request.width, request.height, request.repeat);
+        result.sums = EmptySums(request);
         return result;
     };
     if (share.begin >= share.end && !split) return nothingToDraw();
     const auto start = std::chrono::steady_clock::now();
     const int threads = request.threads;
     // Only the columns the render uses, as the in-core render reads them (LoadSceneFor).
-    InputPasses in(input, job, FieldsToRender(request));
+    InputPasses in(inputs, job, FieldsToRender(request));
+    if (request.clip.Active()) {
+        // The ranks' split numbers the finite points of each rank's records, not the kept ones.
+        if (split) return Fail("out of core: a clip runs as one process today (not on ranks)");
+        LUCENT_TRY(ValidateClip(request.clip));
+        in.Clip(request.clip);  // the passes see the kept points only, as the in-core analysis does
+    }
     // Normals, up and orientations as PrepareCloud has them.
     const bool lightNeedsOrientations =
         analysis::SceneLightNeedsOrientations(request.light.sceneName) || request.viewFrom.has_value();
@@ -185,7 +230,15 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const auto agreed = [&](const Result<void>& local) { return split ? ranks->Agree(local) : local; };
     const CloudSummary& c = passed->first;
     Samples* samples = &passed->second;
+    if (request.clip.Active()) {
+        if (c.points == 0) return Fail(NothingKeptMessage(request.clip, std::size_t(in.Clipped())));
+        job.Note(fmt::format("clip: kept {} of {} points", c.points, c.points + in.Clipped()));
+    }
     if (c.points == 0) return Fail(input.string() + ": no points to render");
+    // What a point's subsets and draws are keyed on: its finite id, where a clip numbered
+    // the kept points apart.
+    const std::span<const std::uint64_t> globalIds = in.GlobalIds();
+    const auto keyOf = [&](std::uint64_t id) { return globalIds.empty() ? id : globalIds[std::size_t(id)]; };
     if (RenderReadsNormals(request) && !c.hasNormals)
         return Fail(input.string() + ": out of core needs normals in the file (lucent normals writes them)");
     const bool wantSurface = (!givenUp || lightNeedsOrientations) && c.hasNormals;
@@ -207,6 +260,17 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         meta.up = analysis::UpConvention{}.up;
     }
     // Colour: the scene's rules for one input (a constant column set aside), then rgb or grey.
+    // Several inputs follow them only where every input has the same default and no
+    // constant column (LoadScene would colour each by its own mode, or set one's aside).
+    if (!request.colour && inputs.size() > 1) {
+        const std::vector<ColourStats>& each = in.InputColours();
+        for (std::size_t k = 0; k < each.size(); ++k)
+            if (DefaultColourMode(each[k]) != DefaultColourMode(each[0]) || !ConstantColumnsNote(each[k]).empty())
+                return Fail(fmt::format("out of core: several inputs take --color today where their default colours "
+                                        "differ or a column is constant ({} would colour by {}{})",
+                                        inputs[k].string(), Name(DefaultColourMode(each[k])),
+                                        ConstantColumnsNote(each[k]).empty() ? "" : ": " + ConstantColumnsNote(each[k])));
+    }
     ColourStats stats = c.colour;
     if (!request.colour && stats.hasRgb && !stats.RgbVaries()) {
         job.Warn(fmt::format("{}: {}: colouring by {} (--color to choose)", input.string(), ConstantColumnsNote(stats),
@@ -215,11 +279,12 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     }
     meta.colour = request.colour.value_or(DefaultColourMode(stats));
     if (meta.colour == ColourMode::Rgb && !stats.hasRgb) return Fail(input.string() + ": no colour to render by (--color)");
-    if (meta.colour != ColourMode::Rgb && meta.colour != ColourMode::Uniform && meta.colour != ColourMode::Class)
-        return Fail(fmt::format("out of core: colours by rgb, class or uniform grey today; {} would colour by {} (--color uniform)",
-                                input.string(), Name(meta.colour)));
-    // Class colours are each point's own: the passes colour every block as they read it.
-    in.ColourByClass(meta.colour == ColourMode::Class);
+    if (meta.colour == ColourMode::Intensity && !stats.hasIntensity)
+        return Fail(input.string() + ": no intensity column to colour by");
+    // The passes colour every block as they read it: by its own classes, or on the ramp
+    // the in-core render stretches over the whole cloud (from the same sample by id).
+    if (meta.colour != ColourMode::Rgb && meta.colour != ColourMode::Uniform)
+        in.ColourBlocks(meta.colour, ColourRangeOfSamples(*samples, meta.colour, meta.up), meta.up);
     const bool ownColours = meta.colour != ColourMode::Uniform;  // the blocks' rgba, else grey
 
     RenderReport& report = result.report;
@@ -230,12 +295,15 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const RenderRequest& r = report.resolved;
     report.points = std::size_t(c.points);
     report.colour = meta.colour;
+    report.clippedPoints = std::size_t(in.Clipped());
     report.lightWorld = shading::WorldLightDirection(r.light, report.camera);
+    const camera::Camera sizing = PreviewCamera(r, report.camera);  // s and the auto point size (a print's preview)
 
     // The density estimate, tile by tile, when an opacity asks for it.
     const std::optional<double> target = r.inputOpacity.size() == 1 ? std::optional<double>(r.inputOpacity[0]) : r.opacity;
-    const std::uint64_t pixels = std::uint64_t(r.width) * std::uint64_t(r.height);
-    const std::uint64_t reserved = 6 * c.points + 16 * pixels + kOutOfCoreFixedBytes;
+    const std::uint64_t pixels = FramePixels(r);
+    const std::uint64_t idBytes = 8 * std::uint64_t(globalIds.size());
+    const std::uint64_t reserved = 6 * c.points + idBytes + (16 + PhotoBytesPerPixel(r)) * pixels + kOutOfCoreFixedBytes;
     const std::uint64_t working = plan.budget > reserved ? plan.budget - reserved : 0;
     std::vector<float> area;
     spbr::PointSizeTally tally;
@@ -319,7 +387,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                     }
                     for (std::size_t i = 0; i < tile.Size(); ++i)
                         if (tileArea[i] != 0.f) area[std::size_t(ids[i])] = tileArea[i];
-                    tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, report.camera, threads));
+                    tally.Add(spbr::TallyPointSizes(tile, tileArea, {}, groupTarget, sizing, threads));
                     settled = true;
                     if (halo <= plannedHalo) continue;
                     neededHalo = std::max(neededHalo, halo);
@@ -354,14 +422,15 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     // Point size and s as PrepareRender chooses them.
     report.pointSizePx = r.pointSizePx.value_or(1.0);
     if (r.crossSection) {
-        report.pointSizePx = spbr::PointSizeOfCrossSection(report.camera, *r.crossSection);
+        report.pointSizePx = spbr::PointSizeOfCrossSection(sizing, *r.crossSection);
     } else if (!r.pointSizePx && target) {
         const spbr::PointSizeChoice choice = spbr::ChoosePointSize(tally, 0.01);
         report.pointSizePx = choice.pointSizePx;
         job.Note(fmt::format("point size {} px (auto; --point-size to override)", report.pointSizePx));
     }
-    const spbr::FrameSettings frame = MakeFrameSettings(
-        r, report.camera, r.crossSection.value_or(spbr::DefaultCrossSection(report.camera, report.pointSizePx)));
+    spbr::FrameSettings frame = MakeFrameSettings(
+        r, report.camera, r.crossSection.value_or(spbr::DefaultCrossSection(sizing, report.pointSizePx)));
+    frame.backgroundImage = result.photo;
     report.crossSection = frame.crossSection;
 
     // Multiplicities by global id (the area is then let go).
@@ -369,6 +438,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     if (target) {
         spbr::OpacityOptions o;
         o.crossSection = frame.crossSection, o.repeat = r.repeat, o.seed = r.seed, o.opacity = *target;
+        o.ids = globalIds;
         auto m = spbr::MultiplicitiesForOpacity(area, o);
         if (!m) return Fail(m.error());
         report.meanMultiplicity = m->mean;
@@ -396,7 +466,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
         const int m = multiplicity[std::size_t(id)];
         if (m == 0) return false;
         if (m >= r.repeat) return true;
-        const int f = int(spbr::FirstSubsetOf(r.seed, id, r.repeat));
+        const int f = int(spbr::FirstSubsetOf(r.seed, keyOf(id), r.repeat));
         // [f, f + m) mod L_R meets [b, e)
         const int end = f + m;
         const bool direct = f < e && end > b;
@@ -438,7 +508,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
                 const int m = multiplicity[std::size_t(id)];
                 if (m == 0) continue;
                 if (m >= r.repeat) { ++all; continue; }
-                const int f = int(spbr::FirstSubsetOf(r.seed, id, r.repeat)), last = f + m - 1;
+                const int f = int(spbr::FirstSubsetOf(r.seed, keyOf(id), r.repeat)), last = f + m - 1;
                 const int g0 = groupOf[std::size_t(f)];
                 if (last < r.repeat) {
                     ++mine[std::size_t(g0)], --mine[std::size_t(groupOf[std::size_t(last)]) + 1];
@@ -461,13 +531,14 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     };
     // The area is gone by now: the groups have its 4 bytes per point too. While a group
     // is drawn, the renderer holds its own sums and hands a copy to the total's.
-    const std::uint64_t groupReserved = 2 * c.points + 3 * 16 * pixels + kOutOfCoreFixedBytes;
+    const std::uint64_t groupReserved =
+        2 * c.points + idBytes + (3 * SumBytesPerPixel(r) + PhotoBytesPerPixel(r)) * pixels + BandBytes(r) + kOutOfCoreFixedBytes;
     const std::uint64_t groupWorking = plan.budget > groupReserved ? plan.budget - groupReserved : 0;
     // A group holds its buffer and what the renderer draws it with: the binned records of
     // one batch of draws, at most one record per stored point of the group (a few more
     // across tile edges), or at natural density the layer rasterizer's frame per thread.
     const int drawThreads = threads > 0 ? threads : omp_get_max_threads();
-    const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), false));
+    const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), !r.bgImage.empty()));
     const auto groupFits = [&](double bufferBytes, double points) {
         const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
         return bufferBytes + std::max(batch * kBinnedDrawBytes, layerFrames) <= double(groupWorking);
@@ -499,7 +570,7 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     const bool exchangeable = split && ranks->Count() <= r.repeat && !plan.tempFolder.empty();
     if ((groups > 1 || !wholeRender) && !plan.tempFolder.empty()) {
         const auto setUpSpill = [&]() -> Result<void> {
-            spill.emplace(multiplicity, r.repeat, r.seed, threads, share);
+            spill.emplace(multiplicity, r.repeat, r.seed, threads, share, globalIds);
             const int sortThreads = threads > 0 ? threads : omp_get_max_threads();
             auto spillGroups = fewestGroups([&](int n) {
                 for (int g = 0; g < n; ++g) {
@@ -554,64 +625,103 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
 
     if (!spill && !gatherGroups) return Fail(gatherGroups.error());
 
-    spbr::SubsetSums total(r.width, r.height, r.repeat);
     const double secondsBefore = SecondsSince(start);
     double secondsGather = 0, secondsBuild = 0, secondsRender = 0;
-    for (int g = 0; g < groups; ++g) {
+    // Group g's splat buffer, from the spill or from the input.
+    const auto loadGroup = [&](int g) -> Result<spbr::SplatBuffer> {
         const auto [b, e] = subsetsOf(g, groups);
         const auto gatherStart = std::chrono::steady_clock::now();
-        spbr::SplatBuffer buffer;
         if (spill) {
             auto loaded = spill->Load(b, e, c.bounds, c.origin, c.hasNormals, threads);
-            if (!loaded) return Fail(loaded.error());
-            buffer = std::move(*loaded);
             secondsBuild += SecondsSince(gatherStart);
-        } else {
-            PointCloud points;
-            points.origin = c.origin;
-            std::vector<std::uint64_t> ids;
-            std::vector<std::uint16_t> m;
-            const bool normals = c.hasNormals;
-            const bool colour = ownColours;
-            // Sized exactly: growing would copy, and hold twice the group for a moment.
-            const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
-            points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
-            if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
-            ids.reserve(expected), m.reserve(expected);
-            LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
-                            [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
-                                for (std::size_t i = 0; i < block.Size(); ++i) {
-                                    const std::uint64_t id = firstId + i;
-                                    if (!drawnIn(id, b, e)) continue;
-                                    points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
-                                    points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
-                                    if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
-                                    ids.push_back(id);
-                                    m.push_back(multiplicity[std::size_t(id)]);
-                                }
-                                return {};
-                            }));
-            spbr::SplatBufferPart part;
-            part.ids = ids;
-            part.mortonBounds = c.bounds;
-            part.subsetBegin = b, part.subsetEnd = e;
-            const auto buildStart = std::chrono::steady_clock::now();
-            secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
-            buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
-            secondsBuild += SecondsSince(buildStart);
+            return loaded;
         }
-        if (IsCancelled(job.cancel)) return Fail("cancelled");
-        const auto renderStart = std::chrono::steady_clock::now();
-        render_cpu::StochasticRenderer renderer(buffer);
-        renderer.Begin(frame);
-        renderer.RenderSubsets(b, e - b, job.progress, job.cancel);
-        in.SampleMemory();
-        secondsRender += SecondsSince(renderStart);
-        if (IsCancelled(job.cancel)) return Fail("cancelled");
-        LUCENT_TRY(total.Add(renderer.Sums()));
-        report.storedSplats += buffer.splats.size();
-        report.draws += renderer.Stats().draws;
-        report.bufferBytes = std::max(report.bufferBytes, buffer.MemoryBytes());
+        PointCloud points;
+        points.origin = c.origin;
+        std::vector<std::uint64_t> ids;
+        std::vector<std::uint16_t> m;
+        const bool normals = c.hasNormals;
+        const bool colour = ownColours;
+        // Sized exactly: growing would copy, and hold twice the group for a moment.
+        const std::size_t expected = std::size_t(groupPoints[std::size_t(g)]);
+        points.x.reserve(expected), points.y.reserve(expected), points.z.reserve(expected), points.rgba.reserve(expected);
+        if (normals) points.nx.reserve(expected), points.ny.reserve(expected), points.nz.reserve(expected);
+        ids.reserve(expected), m.reserve(expected);
+        LUCENT_TRY(in.Run(fmt::format("out of core: subsets {}-{}", b, e - 1),
+                          [&](const PointCloud& block, std::uint64_t firstId) -> Result<void> {
+                              for (std::size_t i = 0; i < block.Size(); ++i) {
+                                  const std::uint64_t id = firstId + i;
+                                  if (!drawnIn(id, b, e)) continue;
+                                  points.x.push_back(block.x[i]), points.y.push_back(block.y[i]), points.z.push_back(block.z[i]);
+                                  points.rgba.push_back(colour ? block.rgba[i] : PackRgb(200, 200, 200));
+                                  if (normals) points.nx.push_back(block.nx[i]), points.ny.push_back(block.ny[i]), points.nz.push_back(block.nz[i]);
+                                  ids.push_back(keyOf(id));
+                                  m.push_back(multiplicity[std::size_t(id)]);
+                              }
+                              return {};
+                          }));
+        spbr::SplatBufferPart part;
+        part.ids = ids;
+        part.mortonBounds = c.bounds;
+        part.subsetBegin = b, part.subsetEnd = e;
+        const auto buildStart = std::chrono::steady_clock::now();
+        secondsGather += std::chrono::duration<double>(buildStart - gatherStart).count();
+        spbr::SplatBuffer buffer = spbr::BuildSplatBuffer(points, m, r.repeat, r.seed, {}, part, job.cancel);
+        secondsBuild += SecondsSince(buildStart);
+        return buffer;
+    };
+    // The sums of every group for one frame: the whole image, or a tile of a print. One
+    // group's buffer is kept for every frame (loading it from memory moves it); more
+    // groups are loaded again for each. The report counts the first frame's buffers.
+    std::optional<spbr::SplatBuffer> onlyGroup;
+    bool counted = false;
+    const auto renderFrame = [&](const spbr::FrameSettings& f, const ProgressFn& progress) -> Result<spbr::SubsetSums> {
+        spbr::SubsetSums total(f.Width(), f.Height(), r.repeat, f.backgroundImage != nullptr);
+        for (int g = 0; g < groups; ++g) {
+            const auto [b, e] = subsetsOf(g, groups);
+            std::optional<spbr::SplatBuffer> loaded;
+            if (groups > 1 || !onlyGroup) {
+                auto next = loadGroup(g);
+                if (!next) return Fail(next.error());
+                (groups == 1 ? onlyGroup : loaded) = std::move(*next);
+            }
+            const spbr::SplatBuffer& buffer = groups == 1 ? *onlyGroup : *loaded;
+            if (IsCancelled(job.cancel)) return Fail("cancelled");
+            const auto renderStart = std::chrono::steady_clock::now();
+            render_cpu::StochasticRenderer renderer(buffer);
+            renderer.Begin(f);
+            renderer.RenderSubsets(b, e - b, progress, job.cancel);
+            in.SampleMemory();
+            secondsRender += SecondsSince(renderStart);
+            if (IsCancelled(job.cancel)) return Fail("cancelled");
+            LUCENT_TRY(total.Add(renderer.Sums()));
+            if (counted) continue;
+            report.storedSplats += buffer.splats.size();
+            report.draws += buffer.DrawCount();
+            report.bufferBytes = std::max(report.bufferBytes, buffer.MemoryBytes());
+        }
+        counted = true;
+        return total;
+    };
+    report.renderer = "cpu";
+    if (print) {
+        print->report.render = report;
+        if (print->beforeRendering) LUCENT_TRY(print->beforeRendering(report));
+        const auto printStart = std::chrono::steady_clock::now();
+        const TileDrawer draw = [&](const spbr::FrameSettings& tileFrame, const ProgressFn& progress, ImageRGB& image) {
+            auto sums = renderFrame(tileFrame, progress);
+            if (!sums) return Result<void>(Fail(sums.error()));
+            image = spbr::Resolve(*sums, r.background, threads, tileFrame.backgroundImage.get());
+            return Result<void>();
+        };
+        LUCENT_TRY(WriteTiledPrint(r, print->png, frame, photoSource, draw, job, print->report));
+        print->report.render.storedSplats = report.storedSplats, print->report.render.draws = report.draws;
+        print->report.render.bufferBytes = report.bufferBytes;
+        print->report.render.secondsRender = SecondsSince(printStart);
+    } else {
+        auto total = renderFrame(frame, job.progress);
+        if (!total) return Fail(total.error());
+        result.sums = std::move(*total);
     }
     job.Note(fmt::format("out of core: {:.1f} s before the groups, then per group reading {:.1f} s, splat buffers "
                          "{:.1f} s, drawing {:.1f} s in all",
@@ -619,10 +729,42 @@ Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, con
     job.Note(fmt::format("out of core: {} group{} of subsets; {} passes over the file ({:.1f} s); peak anonymous memory {} "
                          "(resident {}, file pages included)",
                          groups, groups == 1 ? "" : "s", in.Count(), in.Seconds(), FormatBytes(in.PeakAnonymous()), FormatBytes(PeakResidentBytes())));
-    result.sums = std::move(total);
-    report.renderer = "cpu";
     report.secondsPrepare = SecondsSince(start);
+    if (print) print->report.render.secondsPrepare = secondsBefore;
     return result;
+}
+
+}  // namespace
+
+Result<ShareResult> RenderOutOfCoreShare(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
+                                         const MemoryPlan& plan, SubsetShare share, const JobControl& job,
+                                         const RankGroup* ranks) {
+    return RenderOutOfCoreParts(inputs, request, plan, share, job, ranks, nullptr);
+}
+
+Result<TiledPrintReport> RenderOutOfCoreTiledPrint(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
+                                                   const MemoryPlan& plan, const std::filesystem::path& png,
+                                                   const JobControl& job,
+                                                   const std::function<Result<void>(const RenderReport&)>& beforeRendering) {
+    if (!request.tileSize) return Fail("tile_size: a tiled print needs a tile size");
+    if (inputs.size() == 1 && RenderReadsNormals(request)) {  // as RenderOutOfCore does
+        auto hasNormals = FileHasNormals(inputs[0]);
+        if (!hasNormals) return Fail(hasNormals.error());
+        if (!*hasNormals) {
+            std::optional<TiledPrintReport> printed;
+            LUCENT_TRY(WithNormalsFirst(inputs[0], request, plan, job, [&](const std::filesystem::path& withNormals) -> Result<void> {
+                auto r = RenderOutOfCoreTiledPrint({&withNormals, 1}, request, plan, png, job, beforeRendering);
+                if (!r) return Fail(r.error());
+                printed = std::move(*r);
+                return {};
+            }));
+            return std::move(*printed);
+        }
+    }
+    PrintTo print{png, beforeRendering, {}};
+    auto parts = RenderOutOfCoreParts(inputs, request, plan, {0, request.repeat}, job, nullptr, &print);
+    if (!parts) return Fail(parts.error());
+    return std::move(print.report);
 }
 
 }  // namespace lucent::pipelines

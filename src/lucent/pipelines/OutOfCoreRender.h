@@ -18,16 +18,29 @@
 //   5. the subsets in groups: each group reads its buckets of splats (or, without a
 //      temporary folder, the input again), renders them; the integer sums add exactly
 //      (spbr::SubsetSums).
-// Memory: 6 bytes per point (area, then multiplicity, by global id) plus 48 per pixel
-// (the total, the renderer's sums and their copy), plus the working set of one tile or
-// group (its splats, their sort and the renderer's binned batch), sized to the budget.
+// Memory: 6 bytes per point (area, then multiplicity, by global id; 8 more per kept
+// point with a clip) plus 48 per pixel (the total, the renderer's sums and their copy;
+// 72 over a photo, its weights and fitted pixels; a print's tile's pixels and two bands
+// of rows), plus the working set of one tile or group (its splats, their sort and the
+// renderer's binned batch), sized to the budget.
 // Temporary files have no name (io::TemporaryFile): nothing is left on any exit.
 //
-// Scope today: one input file (binary PLY, LAS or LAZ) with normals, or rendered
-// without shading; colour by rgb, class or uniform grey. Clips, edges, per-class opacity and
-// several inputs are refused with a message saying so.
+// Colour by intensity or height: the ramp's percentiles from the sample Colourize takes
+// (every ColourSampleStep-th id), drawn in pass 1, then each block coloured as it is read
+// (ColourizeInRange); by class, each block by its own classes. A clip: the passes see
+// the kept points only, numbered as the in-core clipped cloud, drawn by their finite ids
+// (8 bytes a kept point). A photo background: its weights summed with the colours, the
+// total resolved over it. A print in tiles: every group drawn into each tile's window.
+// Several inputs: read one after the other as one scene (LoadScene's), ids continuing.
+//
+// Scope today: binary PLY, LAS or LAZ inputs with normals, or rendered without shading;
+// several inputs only with the same columns, and without --color only where each input
+// would take the same default colour. Edges, per-class or per-input opacity and the GPU
+// back end are refused with a message saying so; on MPI ranks (RenderOutOfCoreShare
+// with a RankGroup) clips, prints and several inputs too.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -36,6 +49,7 @@
 #include "lucent/pipelines/RankGroup.h"
 #include "lucent/pipelines/RenderPipeline.h"
 #include "lucent/pipelines/SubsetShares.h"
+#include "lucent/pipelines/TiledPrint.h"
 
 namespace lucent::pipelines {
 
@@ -46,8 +60,23 @@ namespace lucent::pipelines {
 Result<MemoryPlan> PlanRenderMemory(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                     std::uint64_t budget, bool force = false);
 
-Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
+// The inputs render as one scene (LoadScene's): ids continue from one to the next, every
+// point at the first input's origin; they must have the same columns.
+Result<RenderResult> RenderOutOfCore(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                      const MemoryPlan& plan, const JobControl& job = {});
+inline Result<RenderResult> RenderOutOfCore(const std::filesystem::path& input, const RenderRequest& request,
+                                            const MemoryPlan& plan, const JobControl& job = {}) {
+    return RenderOutOfCore(std::span(&input, 1), request, plan, job);
+}
+
+// A print in tiles (tile_size) of a file larger than memory, into `png` as
+// RenderTiledPrint writes it, bit for bit: the same passes, then for each tile every
+// group of subsets drawn in the tile's window (one group is loaded once and kept; more
+// are read again from the temporary file for each tile). One process only.
+Result<TiledPrintReport> RenderOutOfCoreTiledPrint(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
+                                                   const MemoryPlan& plan, const std::filesystem::path& png,
+                                                   const JobControl& job = {},
+                                                   const std::function<Result<void>(const RenderReport&)>& beforeRendering = {});
 
 // Why RenderOutOfCoreShare does not take this job (e.g. "normals in the file"), or empty
 // when it does: the out-of-core scope, and a file with normals and no colour rule it
@@ -63,7 +92,7 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
 // With `ranks` (collective; each rank passes its share), the count, bounds, colour
 // ranges and samples come from each rank reading 1/P of the records, combined
 // (SummariseAndSampleOnRanks), and the positions kept for the density are shared.
-Result<ShareResult> RenderOutOfCoreShare(const std::filesystem::path& input, const RenderRequest& request,
+Result<ShareResult> RenderOutOfCoreShare(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                          const MemoryPlan& plan, SubsetShare share, const JobControl& job = {},
                                          const RankGroup* ranks = nullptr);
 
