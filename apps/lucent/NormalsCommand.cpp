@@ -81,6 +81,13 @@ std::string OnRanks(int threads) {
 }
 
 // One process out of core, or (onRanks) the ranks splitting the file between them.
+// Whether ranks split the input's records (a text file's counted by its first pass, which
+// the passes reuse; one that cannot be read fails in them).
+bool SplitsOnRanks(std::span<const std::filesystem::path> inputs) {
+    const auto records = pipelines::CountRecords(inputs);
+    return records && pipelines::SplitsAcrossRanks(*records, &WorldRanks());
+}
+
 int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, const pipelines::MemoryPlan& plan,
                  const ProgressFn& progress, std::chrono::steady_clock::time_point start, bool onRanks) {
     pipelines::JobControl job;
@@ -158,12 +165,12 @@ int RunNormals(const NormalsArgs& args) {
     // Two or more ranks split one streamable file between them (each holds only its
     // slabs); other jobs hold the whole cloud on every rank.
     const bool streamed = plan && ranks.count > 1 && pipelines::NormalsOutOfCoreScope(inputs, output, options).empty() &&
-                          io::LowerExtension(output) == ".ply" && pipelines::SplitsAcrossRanks(inputs[0], plan->points, &WorldRanks());
+                          io::LowerExtension(output) == ".ply" && SplitsOnRanks(inputs);
     Result<void> planned = !plan ? Result<void>(Fail(plan.error()))
                            : streamed || ranks.count == 1
                                ? Result<void>()
                                : PlanFitsRanks(plan->outOfCore, pipelines::Describe(*plan),
-                                               fmt::format("ranks split one PLY, LAS or LAZ file of at least {} points a "
+                                               fmt::format("ranks split one PLY, LAS, LAZ or text file of at least {} points a "
                                                            "rank, written as .ply, with a ball neighbourhood",
                                                            pipelines::kRecordsPerRankToSplit));
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());

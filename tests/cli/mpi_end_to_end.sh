@@ -44,7 +44,10 @@ body=$(( $(grep -abo 'end_header' nan.ply | head -1 | cut -d: -f1) + 11 ))
 for i in 5 70000 70001 150000 199999; do  # x of these records: NaN (28-byte records)
   printf '\x00\x00\xc0\x7f' | dd of=nan.ply bs=1 seek=$((body + 28 * i)) conv=notrunc status=none
 done
-for input in normals.las normals.laz nan.ply; do
+# A CSV too: every rank's first pass counts its rows, then each reads its own.
+"$lucent" convert normals.ply -o ascii.ply --ascii -q
+{ echo "x,y,z,r,g,b,nx,ny,nz,part"; sed '1,/^end_header/d' ascii.ply | tr ' ' ','; } > normals.csv
+for input in normals.csv normals.las normals.laz nan.ply; do
   "$lucent" render $input -o one.pfm "${view[@]}" -q
   for p in 2 3; do
     on $p render $input -o split-$p.pfm "${view[@]}" 2> split-$p.log || fail "$input, P = $p: exit $?"

@@ -61,6 +61,13 @@ check radius bare.ply --radius 0.6 --curvature
 check fromlas bare.las --curvature
 check colour colour.las
 check finite nan.ply
+# Text: each rank's first pass counts the rows (and settles the columns), then every pass
+# reads the rank's own rows; a CSV with a header and a PTS of two count blocks.
+"$lucent" convert bare.ply -o ascii.ply --ascii -q
+{ echo "x,y,z,r,g,b,part"; sed '1,/^end_header/d' ascii.ply | tr ' ' ','; } > bare.csv
+sed '1,/^end_header/d' ascii.ply | awk 'NR == 1 { print 25000 } NR == 25001 { print 35000 } { print $1, $2, $3, $7, $4, $5, $6 }' > bare.pts
+check csv bare.csv
+check pts bare.pts --radius 0.6
 grep -q "dropped 5 points" finite-3.txt || fail "nan.ply: not 5 points dropped: $(cat finite-3.txt)"
 # Each rank's slabs out of core within its --memory (per rank: 16 bytes a point of its
 # records, 32 MiB fixed, 6 MiB for the normals in flight, the rest for a slab at 72 bytes a

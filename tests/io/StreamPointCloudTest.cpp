@@ -13,6 +13,7 @@
 #include "lucent/io/LasFormat.h"
 #include "lucent/io/LasReader.h"
 #include "lucent/io/ReadPointCloud.h"
+#include "lucent/io/TextReaders.h"
 #include "lucent/io/laz/LazChunkReader.h"
 
 namespace lucent::io {
@@ -305,19 +306,31 @@ TEST(StreamPointCloud, TextBlocksAreTheWholeRead) {
             EXPECT_LE(Red(read->rgba[700001 - 1]), 1);
         }
 
-        // A record range: the whole read's rows [first, end).
-        ReadOptions range;
-        range.firstRecord = 262143, range.endRecord = 600000;
-        std::uint64_t next = range.firstRecord;
-        auto ranged = StreamPointCloud(path, range, [&](const PointCloud& block, std::uint64_t at) -> Result<void> {
-            EXPECT_EQ(at, next);
-            for (std::size_t i = 0; i < block.Size(); ++i)
-                if (block.x[i] != read->x[at + i] || block.rgba[i] != read->rgba[at + i]) return Fail("row differs");
-            next += block.Size();
-            return {};
-        });
-        ASSERT_TRUE(ranged) << ranged.error();
-        EXPECT_EQ(next, 600000u);
+        // Record ranges: the whole read's rows [first, end), from the first line (before
+        // the first mark at row 2^18), from a mark itself, and from the row after a mark
+        // (PTS: in the colour block, whose 7 columns the mark keeps).
+        auto rows = TextRowCount(path);
+        ASSERT_TRUE(rows) << rows.error();
+        EXPECT_EQ(*rows, 700001u);
+        for (const auto [first, end] : {std::pair<std::uint64_t, std::uint64_t>{262143, 600000}, {262144, 300000},
+                                        {300000, 700001}, {650000, 650001}}) {
+            SCOPED_TRACE(first);
+            ReadOptions range;
+            range.firstRecord = first, range.endRecord = end;
+            std::uint64_t next = first;
+            auto ranged = StreamPointCloud(path, range, [&](const PointCloud& block, std::uint64_t at) -> Result<void> {
+                EXPECT_EQ(at, next);
+                EXPECT_EQ(block.origin, read->origin);
+                for (std::size_t i = 0; i < block.Size(); ++i)
+                    if (block.x[i] != read->x[at + i] || block.rgba[i] != read->rgba[at + i] ||
+                        block.attributes.back().As<float>()[i] != read->attributes.back().As<float>()[at + i])
+                        return Fail("row " + std::to_string(at + i) + " differs");
+                next += block.Size();
+                return {};
+            });
+            ASSERT_TRUE(ranged) << ranged.error();
+            EXPECT_EQ(next, end);
+        }
     }
 }
 

@@ -58,11 +58,26 @@ bool IsComment(std::string_view line) {
     return line.empty() || line[0] == '#' || line.substr(0, 2) == "//";
 }
 
+// Where a read in blocks may start instead of at the first line (a rank's or a pass's
+// record range): after `rows` rows, at byte `offset` and line `lineNumber`, with the
+// columns in force there.
+struct TextMark {
+    std::uint64_t rows = 0;
+    std::size_t offset = 0, lineNumber = 0;
+    TextColumns layout;
+};
+// A mark every this many rows (the blocks' size, so a range starts at most a block early).
+constexpr std::uint64_t kMarkRows = std::uint64_t(1) << 18;
+
 // The columns a whole text file gives (those its in-core read ends with), so that a read
-// in blocks can give every block all of them from its first row.
+// in blocks can give every block all of them from its first row; and its rows, origin
+// and marks, so that a read of a record range can start near it.
 struct TextSchema {
     bool colour = false, normals = false, sixteenBitColour = false;
     std::vector<std::string> attributes;  // in the order the read creates them
+    std::uint64_t rows = 0;
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    std::vector<TextMark> marks;  // by rows, one per kMarkRows
 };
 
 // Fills the cloud one line at a time. Columns that the layout names are created up
@@ -87,9 +102,20 @@ public:
         streamedAttributes_ = schema.attributes.size();
     }
     TextSchema Schema() const {
-        TextSchema schema{rgbaColumn_, normalColumn_, sixteenBit_, {}};
+        TextSchema schema{rgbaColumn_, normalColumn_, sixteenBit_, {}, rows_, cloud_.origin, marks_};
         for (const auto& a : cloud_.attributes) schema.attributes.push_back(a.name);
         return schema;
+    }
+    // Discover: after each row, where the next line starts; a mark every kMarkRows rows.
+    void AfterRow(std::size_t offset, std::size_t lineNumber) {
+        if (mode_ == Mode::Discover && rows_ % kMarkRows == 0) marks_.push_back({rows_, offset, lineNumber, layout_});
+    }
+    // Stream: carry on from `mark` as if the rows before it had been read (the block is
+    // empty); the origin is the file's.
+    Result<void> Resume(const TextMark& mark, const Eigen::Vector3d& origin) {
+        rows_ = mark.rows;
+        cloud_.origin = origin, originSet_ = true;
+        return SetColumns(mark.layout);
     }
     // Rows added so far (in every block).
     std::uint64_t Rows() const { return rows_; }
@@ -102,6 +128,7 @@ public:
 
     Result<void> SetColumns(const TextColumns& layout) {
         roles_.clear();
+        layout_ = layout;
         bool have[3] = {}, rgb[3] = {}, normal[3] = {};
         for (const auto& c : layout.columns) {
             Slot slot{c.role, 0};
@@ -264,6 +291,8 @@ private:
     PointCloud& cloud_;
     const std::string& name_;
     std::vector<Slot> roles_;
+    TextColumns layout_;           // the one roles_ came from
+    std::vector<TextMark> marks_;  // Discover
     std::array<double, kMaxFields> values_{};
     std::array<double, 16> transform_{};
     std::vector<std::pair<std::size_t, std::size_t>> colourRows_;  // [begin, end) rows whose colour this sink read
@@ -340,7 +369,16 @@ struct BlockOut {
     std::uint64_t first, end;
     std::size_t blockRows;
     std::function<void(std::size_t)> passed;  // after each block, with the bytes read so far
+    const TextSchema* schema = nullptr;       // its marks let the read start near `first`
     bool done = false;             // row `end` was reached: the read stops
+
+    // The last mark at or before row `first`, or none (start at the first line).
+    const TextMark* StartMark() const {
+        if (!schema || first == 0) return nullptr;
+        const auto& marks = schema->marks;
+        auto after = std::upper_bound(marks.begin(), marks.end(), first, [](std::uint64_t r, const TextMark& m) { return r < m.rows; });
+        return after == marks.begin() ? nullptr : &*(after - 1);
+    }
 
     // After each row the sink took.
     Result<void> AfterRow(RowSink& sink, PointCloud& block, std::size_t offset) {
@@ -420,6 +458,10 @@ Result<void> DecodePtsRows(std::span<const std::uint8_t> bytes, const std::strin
     std::uint64_t promised = 0;   // count line of the current block
     std::uint64_t blockStart = 0; // rows when the block began
     bool inBlock = false;
+    if (const TextMark* mark = out ? out->StartMark() : nullptr) {
+        text.Seek(mark->offset, mark->lineNumber);
+        LUCENT_TRY(sink.Resume(*mark, out->schema->origin));
+    }
     auto closeBlock = [&] {
         const std::uint64_t got = sink.Rows() - blockStart;
         if (inBlock && got != promised && !out)
@@ -451,6 +493,7 @@ Result<void> DecodePtsRows(std::span<const std::uint8_t> bytes, const std::strin
             LUCENT_TRY(bad.Skip(ok.error(), sink.Rows()));
             continue;
         }
+        sink.AfterRow(text.Offset(), text.LineNumber());
         if (out) LUCENT_TRY(out->AfterRow(sink, cloud, text.Offset()));
         ReportRows(options, name, text, sink.Rows());
     }
@@ -555,6 +598,11 @@ Result<void> DecodeXyzRows(std::span<const std::uint8_t> bytes, const std::strin
     MalformedLines bad(name, options);
     std::string_view line, fields[kMaxFields + 1];
     bool configured = false, firstLine = true;
+    if (const TextMark* mark = out ? out->StartMark() : nullptr) {
+        text.Seek(mark->offset, mark->lineNumber);
+        LUCENT_TRY(sink.Resume(*mark, out->schema->origin));
+        configured = true, firstLine = false;
+    }
     while (!(out && out->done) && text.NextLine(line)) {
         // CloudCompare names the columns in a comment: "//X,Y,Z,R,G,B".
         if (!configured && !columns && Trim(line).substr(0, 2) == "//") {
@@ -602,6 +650,7 @@ Result<void> DecodeXyzRows(std::span<const std::uint8_t> bytes, const std::strin
             LUCENT_TRY(bad.Skip(ok.error(), sink.Rows()));
             continue;
         }
+        sink.AfterRow(text.Offset(), text.LineNumber());
         if (out) LUCENT_TRY(out->AfterRow(sink, cloud, text.Offset()));
         ReportRows(options, name, text, sink.Rows());
     }
@@ -685,9 +734,20 @@ Result<TextSchema> SchemaOf(const std::filesystem::path& path, std::span<const s
 
 }  // namespace
 
+namespace {
+TextFormat FormatOf(const std::filesystem::path& path) { return LowerExtension(path) == ".pts" ? TextFormat::Pts : TextFormat::Xyz; }
+}  // namespace
+
+Result<std::uint64_t> TextRowCount(const std::filesystem::path& path, const ReadOptions& options) {
+    auto file = MappedFile::Open(path);
+    if (!file) return Fail(file.error());
+    auto schema = SchemaOf(path, AsUnsigned(file->Bytes()), FormatOf(path), options);
+    if (!schema) return Fail(schema.error());
+    return schema->rows;
+}
+
 Result<void> StreamText(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit) {
-    const std::string ext = LowerExtension(path);
-    const TextFormat format = ext == ".pts" ? TextFormat::Pts : TextFormat::Xyz;
+    const TextFormat format = FormatOf(path);
     auto file = MappedFile::Open(path);
     if (!file) return Fail(file.error());
     const auto bytes = AsUnsigned(file->Bytes());
@@ -699,7 +759,7 @@ Result<void> StreamText(const std::filesystem::path& path, const ReadOptions& op
     sink.Stream(*schema);
     // About 8 MiB of columns a block, as the binary readers give.
     constexpr std::size_t kBlockRows = std::size_t(1) << 18;
-    BlockOut out{visit, options.firstRecord, options.endRecord, kBlockRows, {}};
+    BlockOut out{visit, options.firstRecord, options.endRecord, kBlockRows, {}, &*schema};
     std::size_t released = 0;  // the mapped bytes read are dropped (MADV_DONTNEED), as by the binary readers
     out.passed = [&](std::size_t offset) {
         file->Release(released, offset - released);

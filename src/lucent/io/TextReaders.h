@@ -61,7 +61,11 @@ Result<PointCloud> ReadXyzColumns(const std::filesystem::path& path, const ReadO
 // settle the columns and the colour depth (a value above 255 anywhere makes all colour
 // 16-bit), and fails or warns as the whole read would; it is done once per file and
 // process. Then each pass hands the rows on in blocks.
+// The first pass also marks where every 2^18th row starts, so a record range (a rank's
+// share, ReadOptions::firstRecord) starts at most that many rows early.
 Result<void> StreamText(const std::filesystem::path& path, const ReadOptions& options, const BlockVisitor& visit);
+// The rows StreamText numbers (the records of its ranges): its first pass counts them.
+Result<std::uint64_t> TextRowCount(const std::filesystem::path& path, const ReadOptions& options = {});
 
 Result<PointCloud> DecodePts(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options);
 Result<PointCloud> DecodePtx(std::span<const std::uint8_t> bytes, const std::string& name, const ReadOptions& options);

@@ -122,12 +122,14 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
                                                          const RankGroup* ranks) {
     if (const std::string scope = NormalsOutOfCoreScope({&input, 1}, output, options); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
-    const bool split = SplitsAcrossRanks(input, plan.points, ranks);
+    // The records, counted (a text file's by its first pass, which the passes make anyway).
+    const Result<std::uint64_t> counted = CountRecords({&input, 1}, job);
+    if (ranks) LUCENT_TRY(ranks->Agree(counted ? Result<void>() : Result<void>(Fail(counted.error()))));
+    if (!counted) return Fail(counted.error());
+    const std::uint64_t records = *counted;
+    const bool split = SplitsAcrossRanks(records, ranks);
     if (split && io::LowerExtension(output) != ".ply")
         return Fail(fmt::format("{}: out of core on {} ranks writes a .ply output today", output.string(), ranks->Count()));
-    if (ranks && ranks->Count() > 1 && !RecordsCountedAhead(input))
-        return Fail(fmt::format("{}: out of core on {} ranks reads PLY, LAS or LAZ (a text file's records are not counted "
-                                "ahead; lucent convert it first)", input.string(), ranks->Count()));
     if (ranks && ranks->Count() > 1 && !split)
         return Fail(fmt::format("{}: out of core on {} ranks needs at least {} points a rank", input.string(),
                                 ranks->Count(), kRecordsPerRankToSplit));
@@ -157,8 +159,8 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     LUCENT_TRY(group.Agree(KeepPositionsWhereRoom(in, plan, job)));  // for the slabs' passes
     // The count and samples in one pass; the histogram comes with the radius sample's
     // pass, or with the samples when the radius is given (on ranks: a pass of its own).
-    auto passed = split ? SummariseAndSampleOnRanks(in, plan.points, false, group, plan.tempFolder)
-                        : SummariseAndSample(in, plan.points, false, options.radius != 0);
+    auto passed = split ? SummariseAndSampleOnRanks(in, records, false, group, plan.tempFolder)
+                        : SummariseAndSample(in, records, false, options.radius != 0);
     if (!passed) return Fail(passed.error());  // agreed on ranks
     const CloudSummary& c = passed->first;
     Samples* samples = &passed->second;
@@ -171,7 +173,7 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     if (c.points == 0) return Fail(input.string() + ": no points");
     if (split)
         job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", P,
-                             plan.points / std::uint64_t(P), plan.points,
+                             records / std::uint64_t(P), records,
                              in.PositionsKept() ? ", then the positions were shared" : ""));
 
     // The radius and the grid's cell size as EstimateNormals chooses them (every rank alike).

@@ -10,6 +10,7 @@
 #include "lucent/index/KthDistanceNearQueries.h"
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/LasReader.h"
+#include "lucent/io/TextReaders.h"
 
 namespace lucent::pipelines {
 namespace {
@@ -330,6 +331,23 @@ Result<void> InputPasses::PositionsFile::Read(std::uint64_t first, PointCloud& b
 bool RecordsCountedAhead(const std::filesystem::path& input) {
     const std::string ext = io::LowerExtension(input);
     return ext == ".ply" || ext == ".las" || ext == ".laz";
+}
+
+Result<std::uint64_t> CountRecords(std::span<const std::filesystem::path> inputs, const JobControl& job) {
+    std::uint64_t records = 0;
+    for (const auto& input : inputs) {
+        if (RecordsCountedAhead(input)) {
+            records += EstimatePointCount({&input, 1});
+            continue;
+        }
+        io::ReadOptions options;
+        options.warn = [&](std::string_view w) { job.Warn(w); };
+        options.progress = [&](std::string_view stage, double f) { ReportProgress(job.progress, stage, f); };
+        auto rows = io::TextRowCount(input, options);
+        if (!rows) return Fail(rows.error());
+        records += *rows;
+    }
+    return records;
 }
 
 Result<void> KeepPositionsWhereRoom(InputPasses& in, const MemoryPlan& plan, const JobControl& job) {

@@ -73,6 +73,7 @@ public:
         std::size_t input = 0;
         const double inputs = double(inputs_.size());
         options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, (double(input) + f) / inputs); };
+        options.warn = [&](std::string_view w) { job_.Warn(w); };  // a text file's first pass warns, once
         options.firstRecord = firstRecord_, options.endRecord = endRecord_;
         std::uint64_t nextId = firstId_;  // the finite points'
         std::uint64_t nextKept = 0;       // the points the clip keeps
@@ -274,14 +275,18 @@ private:
 
 // Below this many records a rank, every rank reads the whole file (the split gains nothing).
 inline constexpr std::uint64_t kRecordsPerRankToSplit = 4096;
-// Whether the file's header counts its records (binary PLY, LAS, LAZ), so that ranks can
-// split them before reading; a text file's count is only an estimate from its size.
+// Whether the file's header counts its records (binary PLY, LAS, LAZ); a text file's
+// count from its size (EstimatePointCount) is only an estimate.
 bool RecordsCountedAhead(const std::filesystem::path& input);
-// Whether `input`, of `records`, is split across `ranks` by records (more than one rank,
-// a counted file, enough records each).
-inline bool SplitsAcrossRanks(const std::filesystem::path& input, std::uint64_t records, const RankGroup* ranks) {
-    return ranks && ranks->Count() > 1 && RecordsCountedAhead(input) &&
-           records >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
+// The records the passes over `inputs` number: the headers' counts (binary PLY, LAS,
+// LAZ), and a text file's rows, which its first pass counts (parsing every line, once a
+// process: the first pass a read in blocks makes anyway). A record range (a rank's
+// share) of a text file then starts near its first row (io::StreamText's marks).
+Result<std::uint64_t> CountRecords(std::span<const std::filesystem::path> inputs, const JobControl& job = {});
+// Whether `records` (CountRecords) are split across `ranks`: more than one rank, enough
+// records each.
+inline bool SplitsAcrossRanks(std::uint64_t records, const RankGroup* ranks) {
+    return ranks && ranks->Count() > 1 && records >= kRecordsPerRankToSplit * std::uint64_t(ranks->Count());
 }
 
 // KeepPositions in the plan's temporary folder where it has room for them (a note says

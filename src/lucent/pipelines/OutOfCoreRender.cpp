@@ -88,7 +88,6 @@ constexpr std::uint64_t kPeekRecords = 50000;
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
     if (std::string scope = OutOfScope(inputs, request); !scope.empty()) return scope;
     if (inputs.size() > 1) return std::string("one input file");
-    if (!RecordsCountedAhead(inputs[0])) return std::string("a PLY, LAS or LAZ input (a text file's records are not counted ahead)");
     if (request.clip.Active()) return std::string("no clip");
     if (request.tileSize) return std::string("an image of one tile (no print tiles)");
     if (auto opened = io::MappedFile::Open(inputs[0]); !opened) return Fail(opened.error());
@@ -173,8 +172,13 @@ Result<ShareResult> RenderOutOfCoreParts(std::span<const std::filesystem::path> 
         return Fail("out of core: takes " + scope + " today");
     if (share.end <= 0) share = {0, request.repeat};
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
-    // Ranks read their own records for the count and samples (a small file: all of it).
-    const bool split = SplitsAcrossRanks(input, plan.points, ranks);
+    // The records, counted (a text file's by its first pass, which the passes make anyway);
+    // ranks read their own records for the count and samples (a small file: all of it).
+    const Result<std::uint64_t> recordCount = CountRecords(inputs, job);
+    if (ranks) LUCENT_TRY(ranks->Agree(recordCount ? Result<void>() : Result<void>(Fail(recordCount.error()))));
+    if (!recordCount) return Fail(recordCount.error());
+    const std::uint64_t records = *recordCount;
+    const bool split = SplitsAcrossRanks(records, ranks);
     ShareResult result;
     // The photo first: a bad one fails before the passes. Only its fitted pixels are
     // kept, or for a print the photo itself (each tile fits its own region).
@@ -214,8 +218,8 @@ Result<ShareResult> RenderOutOfCoreParts(std::span<const std::filesystem::path> 
     // The count, bounds and samples in one pass; the density's histogram comes with the
     // radius sample's pass.
     const bool surfaceSample = !givenUp || lightNeedsOrientations;
-    auto passed = split ? SummariseAndSampleOnRanks(in, plan.points, surfaceSample, *ranks, plan.tempFolder)
-                        : SummariseAndSample(in, plan.points, surfaceSample, false);
+    auto passed = split ? SummariseAndSampleOnRanks(in, records, surfaceSample, *ranks, plan.tempFolder)
+                        : SummariseAndSample(in, records, surfaceSample, false);
     if (!passed) return Fail(passed.error());
     // As the in-core render says it (on ranks: the sum of what each rank's records dropped).
     std::uint64_t dropped = in.Dropped();
@@ -223,7 +227,7 @@ Result<ShareResult> RenderOutOfCoreParts(std::span<const std::filesystem::path> 
     if (dropped) job.Warn(fmt::format("dropped {} points with NaN or infinite coordinates", dropped));
     if (split)
         job.Note(fmt::format("out of core on {} ranks: each counted and sampled about {} of the {} records{}", ranks->Count(),
-                             plan.points / std::uint64_t(ranks->Count()), plan.points,
+                             records / std::uint64_t(ranks->Count()), records,
                              in.PositionsKept() ? ", then the positions were shared" : ""));
     // The collective steps below (the radius, the density's tiles) agree on every rank's
     // outcome first, so no rank waits for one that failed.
