@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,7 +74,10 @@ public:
         std::size_t input = 0;
         const double inputs = double(inputs_.size());
         options.progress = [&](std::string_view, double f) { ReportProgress(job_.progress, stage, (double(input) + f) / inputs); };
-        options.warn = [&](std::string_view w) { job_.Warn(w); };  // a text file's first pass warns, once
+        // A reader's warnings, once each as the in-core read says them (not once a pass).
+        options.warn = [&](std::string_view w) {
+            if (warned_.insert(std::string(w)).second) job_.Warn(w);
+        };
         options.firstRecord = firstRecord_, options.endRecord = endRecord_;
         std::uint64_t nextId = firstId_;  // the finite points'
         std::uint64_t nextKept = 0;       // the points the clip keeps
@@ -269,6 +273,7 @@ private:
     std::uint64_t clipped_ = 0;
     std::uint64_t peakAnonymous_ = 0;
     int passes_ = 0;
+    std::set<std::string> warned_;
     double seconds_ = 0;
     std::uint64_t dropped_ = 0, lastDropped_ = 0;
 };
