@@ -16,6 +16,7 @@
 #include "lucent/io/FilePaths.h"
 #include "lucent/io/ImageFile.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/NormalsFirst.h"
 #include "lucent/pipelines/OutOfCoreRender.h"
 #include "lucent/pipelines/Scene.h"
 #include "lucent/pipelines/TiledPrint.h"
@@ -65,9 +66,13 @@ int Run(const RenderArgs& a) {
     // cloud; any other keeps the whole cloud on every rank (and must fit in core).
     const Result<std::string> notStreamed =
         ranks.mpi ? pipelines::StreamedShareScope(a.inputs, *request) : std::string("one process");
+    // A file without normals that the ranks can split: its normals first, split across the
+    // ranks into a temporary PLY, which they then stream.
+    const bool normalsFirst = ranks.mpi && notStreamed && *notStreamed == "normals in the file" && !request->tileSize &&
+                              a.inputs.size() == 1 && pipelines::NormalsFirstOnRanks(a.inputs[0], &WorldRanks());
     // One rank holds the cloud as the plain program does, unless it must run out of core.
     const bool streamedOnRanks = ranks.mpi && (ranks.count > 1 || (plan && plan->outOfCore)) && !request->tileSize &&
-                                 notStreamed && notStreamed->empty();
+                                 notStreamed && (notStreamed->empty() || normalsFirst);
     Result<void> planned = !plan          ? Fail(plan.error())
                            : !notStreamed ? Fail(notStreamed.error())
                                           : PlanFitsRanks(plan->outOfCore && !streamedOnRanks, pipelines::Describe(*plan),
@@ -76,7 +81,7 @@ int Run(const RenderArgs& a) {
         planned = Fail("--tile-size: a print in tiles runs as one process (not under mpirun yet)");
     if (auto ok = Agree(planned); !ok) return ReportError(ok.error());
     // Every rank on the same path, or their collective calls would not pair up.
-    if (auto ok = AgreeOnFingerprint(streamedOnRanks, true, "the ranks read different clouds"); !ok)
+    if (auto ok = AgreeOnFingerprint(std::uint64_t(streamedOnRanks) + std::uint64_t(normalsFirst), true, "the ranks read different clouds"); !ok)
         return ReportError(ok.error());
     const ProgressFn progress = TerminalProgress(a.quiet);
     pipelines::JobControl job;
@@ -109,8 +114,16 @@ int Run(const RenderArgs& a) {
     }
     if (streamedOnRanks) {
         if (plan->outOfCore) job.Note(pipelines::Describe(*plan));
-        auto result = RenderStreamedOnRanks(a.inputs.front(), *request, *plan, job);
-        if (!result) return ReportError(FlagError(result.error()));
+        std::optional<pipelines::RenderResult> result;
+        const auto render = [&](const std::filesystem::path& input) -> Result<void> {
+            auto rendered = RenderStreamedOnRanks(input, *request, *plan, job);
+            if (!rendered) return Fail(rendered.error());
+            result = std::move(*rendered);
+            return {};
+        };
+        auto rendered = normalsFirst ? pipelines::WithNormalsFirst(a.inputs.front(), *request, *plan, job, render, &WorldRanks())
+                                     : render(a.inputs.front());
+        if (!rendered) return ReportError(FlagError(rendered.error()));
         if (auto written = Agree(ranks.Root() ? writeImage(*result) : Result<void>()); !written)
             return ReportError(written.error());
     } else if (request->tileSize) {

@@ -30,11 +30,23 @@ for input in normals bare; do
   cmp $input.png $input-2.png || fail "$input: the PNG of P = 2 differs from one process"
 done
 [ "$(grep -c 'warning: the cloud has no normals' bare-3.log)" -eq 1 ] || fail "the normals warning is not said once: $(cat bare-3.log)"
-# With normals in the file the ranks stream it and hold only their draws; without, each
-# holds the whole cloud (as one rank does, like the plain program, unless out of core).
+# With normals in the file the ranks stream it and hold only their draws; without, they
+# first split its normals into a temporary PLY (removed after), then stream that; one rank
+# holds the whole cloud as the plain program does (unless out of core), and so do ranks
+# given a LAS file without normals (their PLY of its points would have another origin).
 grep -q "every rank streams the input and keeps only the points drawn in its subsets" normals-2.log ||
   fail "normals.ply was not streamed on ranks: $(cat normals-2.log)"
-grep -q "every rank prepares the whole cloud" bare-2.log || fail "bare.ply did not take the whole-cloud path: $(cat bare-2.log)"
+for p in 2 3; do
+  grep -q "warning: the cloud has no normals: estimated them on $p ranks" bare-$p.log &&
+    grep -q "every rank streams the input" bare-$p.log || fail "bare.ply, P = $p: not normals first, then streamed: $(cat bare-$p.log)"
+done
+grep -q "every rank prepares the whole cloud" bare-1.log || fail "bare.ply, P = 1: not the whole-cloud path: $(cat bare-1.log)"
+ls -A | grep -q "lucent-normals" && fail "a temporary normals file was left: $(ls -A | grep lucent-normals)"
+"$lucent" convert bare.ply -o bare.las -q
+"$lucent" render bare.las -o bare-las.pfm "${view[@]}" -q
+on 2 render bare.las -o bare-las-2.pfm "${view[@]}" 2> bare-las-2.log || fail "bare.las, P = 2: exit $?"
+cmp bare-las.pfm bare-las-2.pfm || fail "bare.las: the PFM of P = 2 differs from one process"
+grep -q "every rank prepares the whole cloud" bare-las-2.log || fail "bare.las did not take the whole-cloud path: $(cat bare-las-2.log)"
 # Ranks read their own records for the count and samples: binary PLY, LAS and LAZ, and a
 # PLY with non-finite points (ids by the finite counts, samples drawn again).
 "$lucent" convert normals.ply -o normals.las -q
@@ -117,9 +129,11 @@ grep -q '^lucent: the ranks read different clouds or chose different radii' radi
 status=0; on 2 normals bad.ply -o bad-n.ply 2> badn.log || status=$?
 [ $status -ne 0 ] && [ $status -ne 124 ] || fail "normals of a bad input exited $status"
 grep -q '^lucent: bad.ply: not a ply file' badn.log || fail "normals: no message: $(cat badn.log)"
-# A render that must run out of core without normals in the file (every rank would hold
-# the whole cloud): refused before any work.
-status=0; on 2 render bare.ply -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
+# Out of core without normals in the file: a PLY's normals first, split, then streamed;
+# a LAS (every rank would hold the whole cloud) refused before any work.
+on 2 render bare.ply -o oc.pfm "${view[@]}" --out-of-core -q || fail "bare.ply out of core on 2 ranks: exit $?"
+cmp bare.pfm oc.pfm || fail "bare.ply out of core on 2 ranks: the PFM differs from one process"
+status=0; on 2 render bare.las -o oc.png "${view[@]}" --out-of-core -q 2> oc.log || status=$?
 [ $status -ne 0 ] && grep -q "under mpirun this job holds the whole cloud on every rank (ranks stream a job that takes normals in the file)" oc.log ||
   fail "out of core on ranks: $(cat oc.log)"
 # Not split yet: a print in tiles, refused with its flag.

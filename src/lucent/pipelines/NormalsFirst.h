@@ -8,6 +8,7 @@
 
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/MemoryBudget.h"
+#include "lucent/pipelines/RankGroup.h"
 #include "lucent/pipelines/RenderPipeline.h"
 
 namespace lucent::pipelines {
@@ -20,8 +21,17 @@ Result<bool> FileHasNormals(const std::filesystem::path& input);
 // input is LAS or LAZ, whose positions, origin and offsets, it keeps; else PLY, whose
 // reader chooses the origin as the text and PLY readers do), calls render(that file),
 // and removes the file on every way out.
+// With `ranks` (collective; NormalsFirstOnRanks holds): the ranks split the normals as
+// EstimateNormalsOutOfCore does on ranks, into one temporary PLY (rank 0's, beside the
+// output or in --temp, where every rank can read it), which render then streams.
 Result<void> WithNormalsFirst(const std::filesystem::path& input, const RenderRequest& request, const MemoryPlan& plan,
                               const JobControl& job,
-                              const std::function<Result<void>(const std::filesystem::path&)>& render);
+                              const std::function<Result<void>(const std::filesystem::path&)>& render,
+                              const RankGroup* ranks = nullptr);
+
+// Whether ranks can split the normals of `input` for a render (WithNormalsFirst with
+// ranks): two or more ranks, a PLY or text file (ranks write normals as PLY only, and a
+// PLY of a LAS file's points has another origin, so another image), enough records each.
+bool NormalsFirstOnRanks(const std::filesystem::path& input, const RankGroup* ranks);
 
 }  // namespace lucent::pipelines
