@@ -41,6 +41,12 @@ for p in 2 3; do
     grep -q "every rank streams the input" bare-$p.log || fail "bare.ply, P = $p: not normals first, then streamed: $(cat bare-$p.log)"
 done
 grep -q "every rank prepares the whole cloud" bare-1.log || fail "bare.ply, P = 1: not the whole-cloud path: $(cat bare-1.log)"
+# A render that reads no normals (no shading, a given up) streams a file without them.
+"$lucent" render bare.ply -o flat.pfm "${view[@]}" --no-shading --up 0,0,1 -q
+on 2 render bare.ply -o flat-2.pfm "${view[@]}" --no-shading --up 0,0,1 2> flat-2.log || fail "flat, P = 2: exit $?"
+cmp flat.pfm flat-2.pfm || fail "flat: the PFM of P = 2 differs from one process"
+grep -q "every rank streams the input" flat-2.log && ! grep -q "no normals" flat-2.log ||
+  fail "flat: not streamed without normals: $(cat flat-2.log)"
 ls -A | grep -q "lucent-normals" && fail "a temporary normals file was left: $(ls -A | grep lucent-normals)"
 "$lucent" convert bare.ply -o bare.las -q
 "$lucent" render bare.las -o bare-las.pfm "${view[@]}" -q
