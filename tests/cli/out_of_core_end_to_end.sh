@@ -173,6 +173,16 @@ if "$lucent" render building.ply -o none.png $view --memory 2M 2> err.txt; then 
 [ "$(wc -l < err.txt)" -eq 1 ] || fail "expected one error line: $(cat err.txt)"
 grep -q "need at least" err.txt || fail "unclear error: $(cat err.txt)"
 [ ! -e none.png ] || fail "an output was written"
+# A subset too large for the budget (opacity 0.9 draws most points in every subset):
+# the error says how much would do, and that much does.
+if "$lucent" render building.ply -o none.pfm --size 320x240 --opacity 0.9 --out-of-core --memory 40M 2> err.txt; then
+  fail "one subset should not fit 40M"; fi
+need=$(sed -n 's/.*give more memory (at least \([0-9]*\) MiB).*/\1/p' err.txt)
+[ -n "$need" ] || fail "no amount to give: $(cat err.txt)"
+"$lucent" render building.ply -o need.pfm --size 320x240 --opacity 0.9 --out-of-core --memory ${need}M -q ||
+  fail "--memory ${need}M, as the error asked, failed"
+"$lucent" render building.ply -o need_in.pfm --size 320x240 --opacity 0.9 -q
+cmp -s need.pfm need_in.pfm || fail "--memory ${need}M: the image differs from the in-core one"
 # Out of scope: said so.
 if "$lucent" render building.ply -o none.png $view --out-of-core --memory 40M --edges 2> err.txt; then
   fail "edges out of core should be refused"; fi

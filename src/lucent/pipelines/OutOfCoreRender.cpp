@@ -543,18 +543,24 @@ Result<ShareResult> RenderOutOfCoreParts(std::span<const std::filesystem::path> 
     // across tile edges), or at natural density the layer rasterizer's frame per thread.
     const int drawThreads = threads > 0 ? threads : omp_get_max_threads();
     const double layerFrames = double(drawThreads) * double(render_cpu::LayerRasterizer::FrameBytes(std::size_t(pixels), !r.bgImage.empty()));
+    double largestGroupBytes = 0;  // of the last grouping tried: what the error below asks for
     const auto groupFits = [&](double bufferBytes, double points) {
         const double batch = std::min(points, double(render_cpu::TiledRasterizer::kDefaultBatchDraws));
-        return bufferBytes + std::max(batch * kBinnedDrawBytes, layerFrames) <= double(groupWorking);
+        const double bytes = bufferBytes + std::max(batch * kBinnedDrawBytes, layerFrames);
+        largestGroupBytes = std::max(largestGroupBytes, bytes);
+        return bytes <= double(groupWorking);
     };
     // The fewest groups (a power of two, up to the share's subsets) whose every group fits.
     const int shareSubsets = share.end - share.begin;
     const auto fewestGroups = [&](auto&& fits) -> Result<int> {
         for (int groups = 1;; groups = std::min(2 * groups, shareSubsets)) {
+            largestGroupBytes = 0;
             if (fits(groups)) return groups;
             if (groups >= shareSubsets)
-                return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more memory",
-                                        FormatBytes(plan.budget)));
+                return Fail(fmt::format("out of core: one subset holds more points than --memory {} allows; give more "
+                                        "memory (at least {})",
+                                        FormatBytes(plan.budget),
+                                        FormatBytes(groupReserved + std::uint64_t(std::ceil(largestGroupBytes)))));
         }
     };
     std::vector<std::uint64_t> groupPoints;
