@@ -1,7 +1,10 @@
 #include "lucent/core/RecycledMemory.h"
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+
+#include <sys/mman.h>
 
 #include <gtest/gtest.h>
 
@@ -58,4 +61,27 @@ TEST(RecycledMemory, LargeVectorsReuseEachOthersPages) {
 }
 
 }  // namespace
+// Fresh memory faulted in by all threads: every whole page inside the range is resident
+// afterwards (mincore), its zeros kept, and the bytes at the range's ragged ends, which
+// share pages with whatever lies beside it, are left alone.
+TEST(RecycledMemory, PrefaultInParallelFaultsTheRangesPagesInAndChangesNothing) {
+    if (std::getenv("LUCENT_NO_PREFAULT")) GTEST_SKIP() << "LUCENT_NO_PREFAULT is set";
+    constexpr std::size_t kBytes = std::size_t(96) << 20, kPage = 4096;
+    auto* p = static_cast<unsigned char*>(::mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+    ASSERT_NE(p, MAP_FAILED);
+    p[0] = 0x5A, p[kBytes - 1] = 0xA5;  // their pages are resident, the rest not yet
+    std::vector<unsigned char> resident(kBytes / kPage);
+    ASSERT_EQ(::mincore(p, kBytes, resident.data()), 0);
+    std::size_t before = 0;
+    for (unsigned char r : resident) before += r & 1;
+    EXPECT_LT(before, resident.size() / 2);
+    PrefaultInParallel(p + 1, kBytes - 2);
+    ASSERT_EQ(::mincore(p, kBytes, resident.data()), 0);
+    for (std::size_t page = 1; page + 1 < resident.size(); ++page) ASSERT_TRUE(resident[page] & 1) << "page " << page;
+    EXPECT_EQ(p[0], 0x5A);
+    EXPECT_EQ(p[kBytes - 1], 0xA5);
+    for (std::size_t at = 1; at + 1 < kBytes; at += 65521) ASSERT_EQ(p[at], 0) << at;
+    ::munmap(p, kBytes);
+}
+
 }  // namespace lucent

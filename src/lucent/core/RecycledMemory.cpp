@@ -1,7 +1,9 @@
 #include "lucent/core/RecycledMemory.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <omp.h>
 #include <mutex>
 #include <new>
 #include <unordered_map>
@@ -37,6 +39,35 @@ Recycler& TheRecycler() {
     static Recycler* recycler = new Recycler;  // never destroyed: blocks may be freed at exit
     return *recycler;
 }
+
+// Below this, faulting in parallel gains less than starting the threads costs.
+constexpr std::size_t kPrefaultFrom = std::size_t(64) << 20;
+
+}  // namespace
+
+void PrefaultInParallel(void* at, std::size_t bytes) {
+    static const bool enabled = !std::getenv("LUCENT_NO_PREFAULT");
+    if (!enabled || bytes < kPrefaultFrom || omp_in_parallel()) return;
+    // Only whole pages inside the range: the partial ones at its ends may be another
+    // object's.
+    constexpr std::uintptr_t kPage = 4096;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(at) + kPage - 1) & ~(kPage - 1);
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(at) + bytes) & ~(kPage - 1);
+    if (end <= begin) return;
+    const auto chunks = std::int64_t((end - begin + kHugePage - 1) / kHugePage);
+#pragma omp parallel for schedule(dynamic, 8)
+    for (std::int64_t i = 0; i < chunks; ++i) {
+        char* chunk = reinterpret_cast<char*>(begin + std::uintptr_t(i) * kHugePage);
+        const std::size_t length = std::min<std::size_t>(kHugePage, end - reinterpret_cast<std::uintptr_t>(chunk));
+#if defined(MADV_POPULATE_WRITE)
+        if (::madvise(chunk, length, MADV_POPULATE_WRITE) == 0) continue;
+#endif
+        // Older kernels: a write to each page (fresh pages read 0, so 0 changes nothing).
+        for (std::size_t b = 0; b < length; b += kPage) *static_cast<volatile char*>(chunk + b) = 0;
+    }
+}
+
+namespace {
 
 // An inaccessible 2 MiB-aligned range of `bytes`, to fill.
 char* Reserve(std::size_t bytes) {
@@ -92,6 +123,7 @@ void* AllocateRecycled(std::size_t bytes) {
 #if defined(MADV_HUGEPAGE)
     ::madvise(block, size, MADV_HUGEPAGE);  // advice only: failure changes nothing
 #endif
+    PrefaultInParallel(block + filled, size - filled);
     std::lock_guard lock(r.mutex);
     r.pieces[block] = std::move(parts);
     return block;

@@ -28,4 +28,13 @@ void ReleaseRecycledMemory();
 // Bytes kept now (for tests and reports).
 std::size_t RecycledBytes();
 
+// Faults the whole pages of [at, at + bytes) in with every OpenMP thread at once (64 MiB
+// and more, outside a parallel region), for fresh memory that a serial loop would touch
+// first (a resize, a scatter, a sort pass). Here the host provides memory on first touch
+// (the balloon driver hands freed pages back within seconds): a fresh 2 GiB took 0.44-0.58
+// GB/s from one thread, 0.86-1.06 GB/s from two. LUCENT_NO_PREFAULT=1 turns it off (to
+// measure). Fresh memory keeps its zeros (kernels without MADV_POPULATE_WRITE get a zero
+// written to each page).
+void PrefaultInParallel(void* at, std::size_t bytes);
+
 }  // namespace lucent

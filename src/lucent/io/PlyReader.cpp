@@ -16,6 +16,7 @@
 
 #include <omp.h>
 
+#include "lucent/core/RecycledMemory.h"
 #include "lucent/io/MappedFile.h"
 #include "lucent/io/PlyFormat.h"
 
@@ -338,6 +339,8 @@ void ReserveColumn(std::vector<T>& column, std::size_t n) {
     const auto end = (reinterpret_cast<std::uintptr_t>(column.data() + column.capacity())) & ~(kHuge - 1);
     if (column.empty() && end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #endif
+    // The resize after this touches the column first, on one thread: fault it in on all.
+    if (column.empty()) PrefaultInParallel(column.data(), column.capacity() * sizeof(T));
 }
 
 void ReserveColumns(PointCloud& cloud, const VertexLayout& layout, std::size_t n) {
