@@ -80,7 +80,6 @@ std::string OnRanks(int threads) {
                        threads == 1 ? "" : "s");
 }
 
-// One process out of core, or (onRanks) the ranks splitting the file between them.
 // Whether ranks split the input's records (a text file's counted by its first pass, which
 // the passes reuse; one that cannot be read fails in them).
 bool SplitsOnRanks(std::span<const std::filesystem::path> inputs) {
@@ -88,6 +87,7 @@ bool SplitsOnRanks(std::span<const std::filesystem::path> inputs) {
     return records && pipelines::SplitsAcrossRanks(*records, &WorldRanks());
 }
 
+// One process out of core, or (onRanks) the ranks splitting the file between them.
 int RunOutOfCore(const NormalsArgs& args, const index::NormalOptions& options, const pipelines::MemoryPlan& plan,
                  const ProgressFn& progress, std::chrono::steady_clock::time_point start, bool onRanks) {
     pipelines::JobControl job;

@@ -123,8 +123,7 @@ Result<OutOfCoreNormalsSummary> EstimateNormalsOutOfCore(const std::filesystem::
     if (const std::string scope = NormalsOutOfCoreScope({&input, 1}, output, options); !scope.empty())
         return Fail("out of core: takes " + scope + " today");
     // The records, counted (a text file's by its first pass, which the passes make anyway).
-    const Result<std::uint64_t> counted = CountRecords({&input, 1}, job);
-    if (ranks) LUCENT_TRY(ranks->Agree(counted ? Result<void>() : Result<void>(Fail(counted.error()))));
+    const Result<std::uint64_t> counted = CountRecords({&input, 1}, job, ranks);  // agreed on ranks
     if (!counted) return Fail(counted.error());
     const std::uint64_t records = *counted;
     const bool split = SplitsAcrossRanks(records, ranks);

@@ -333,8 +333,10 @@ bool RecordsCountedAhead(const std::filesystem::path& input) {
     return ext == ".ply" || ext == ".las" || ext == ".laz";
 }
 
-Result<std::uint64_t> CountRecords(std::span<const std::filesystem::path> inputs, const JobControl& job) {
+Result<std::uint64_t> CountRecords(std::span<const std::filesystem::path> inputs, const JobControl& job,
+                                   const RankGroup* ranks) {
     std::uint64_t records = 0;
+    Result<void> counted;
     for (const auto& input : inputs) {
         if (RecordsCountedAhead(input)) {
             records += EstimatePointCount({&input, 1});
@@ -344,9 +346,14 @@ Result<std::uint64_t> CountRecords(std::span<const std::filesystem::path> inputs
         options.warn = [&](std::string_view w) { job.Warn(w); };
         options.progress = [&](std::string_view stage, double f) { ReportProgress(job.progress, stage, f); };
         auto rows = io::TextRowCount(input, options);
-        if (!rows) return Fail(rows.error());
+        if (!rows) {
+            counted = Fail(rows.error());
+            break;
+        }
         records += *rows;
     }
+    if (ranks) counted = ranks->Agree(counted);
+    if (!counted) return Fail(counted.error());
     return records;
 }
 

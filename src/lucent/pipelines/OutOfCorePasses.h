@@ -287,7 +287,9 @@ bool RecordsCountedAhead(const std::filesystem::path& input);
 // LAZ), and a text file's rows, which its first pass counts (parsing every line, once a
 // process: the first pass a read in blocks makes anyway). A record range (a rank's
 // share) of a text file then starts near its first row (io::StreamText's marks).
-Result<std::uint64_t> CountRecords(std::span<const std::filesystem::path> inputs, const JobControl& job = {});
+// With `ranks` (collective) every rank gets the lowest failing rank's error.
+Result<std::uint64_t> CountRecords(std::span<const std::filesystem::path> inputs, const JobControl& job = {},
+                                   const RankGroup* ranks = nullptr);
 // Whether `records` (CountRecords) are split across `ranks`: more than one rank, enough
 // records each.
 inline bool SplitsAcrossRanks(std::uint64_t records, const RankGroup* ranks) {

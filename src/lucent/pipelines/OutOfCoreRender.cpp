@@ -174,8 +174,7 @@ Result<ShareResult> RenderOutOfCoreParts(std::span<const std::filesystem::path> 
     const bool wholeRender = share.begin == 0 && share.end == request.repeat;
     // The records, counted (a text file's by its first pass, which the passes make anyway);
     // ranks read their own records for the count and samples (a small file: all of it).
-    const Result<std::uint64_t> recordCount = CountRecords(inputs, job);
-    if (ranks) LUCENT_TRY(ranks->Agree(recordCount ? Result<void>() : Result<void>(Fail(recordCount.error()))));
+    const Result<std::uint64_t> recordCount = CountRecords(inputs, job, ranks);  // agreed on ranks
     if (!recordCount) return Fail(recordCount.error());
     const std::uint64_t records = *recordCount;
     const bool split = SplitsAcrossRanks(records, ranks);
