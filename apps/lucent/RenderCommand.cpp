@@ -114,16 +114,10 @@ int Run(const RenderArgs& a) {
     }
     if (streamedOnRanks) {
         if (plan->outOfCore) job.Note(pipelines::Describe(*plan));
-        std::optional<pipelines::RenderResult> result;
-        const auto render = [&](const std::filesystem::path& input) -> Result<void> {
-            auto rendered = RenderStreamedOnRanks(input, *request, *plan, job);
-            if (!rendered) return Fail(rendered.error());
-            result = std::move(*rendered);
-            return {};
-        };
-        auto rendered = normalsFirst ? pipelines::WithNormalsFirst(a.inputs.front(), *request, *plan, job, render, &WorldRanks())
-                                     : render(a.inputs.front());
-        if (!rendered) return ReportError(FlagError(rendered.error()));
+        const auto render = [&](const std::filesystem::path& input) { return RenderStreamedOnRanks(input, *request, *plan, job); };
+        auto result = normalsFirst ? pipelines::WithNormalsFirstReturning(a.inputs.front(), *request, *plan, job, render, &WorldRanks())
+                                   : render(a.inputs.front());
+        if (!result) return ReportError(FlagError(result.error()));
         if (auto written = Agree(ranks.Root() ? writeImage(*result) : Result<void>()); !written)
             return ReportError(written.error());
     } else if (request->tileSize) {

@@ -46,6 +46,13 @@ Result<bool> FileHasNormals(const std::filesystem::path& input) {
     return any && normals;
 }
 
+Result<bool> NeedsNormalsFirst(std::span<const std::filesystem::path> inputs, const RenderRequest& request) {
+    if (inputs.size() != 1 || !RenderReadsNormals(request)) return false;
+    auto hasNormals = FileHasNormals(inputs[0]);
+    if (!hasNormals) return Fail(hasNormals.error());
+    return !*hasNormals;
+}
+
 Result<void> WithNormalsFirst(const std::filesystem::path& input, const RenderRequest& request, const MemoryPlan& plan,
                               const JobControl& job,
                               const std::function<Result<void>(const std::filesystem::path&)>& render,

@@ -128,20 +128,12 @@ Result<RenderResult> RenderOutOfCore(std::span<const std::filesystem::path> inpu
                                      const MemoryPlan& plan, const JobControl& job) {
     // One input without normals gets them first, as `lucent normals` writes them (several
     // would need the normals of the merged scene: the share below says they are missing).
-    if (inputs.size() == 1 && RenderReadsNormals(request)) {
-        auto hasNormals = FileHasNormals(inputs[0]);
-        if (!hasNormals) return Fail(hasNormals.error());
-        if (!*hasNormals) {
-            std::optional<RenderResult> rendered;
-            LUCENT_TRY(WithNormalsFirst(inputs[0], request, plan, job, [&](const std::filesystem::path& withNormals) -> Result<void> {
-                auto r = RenderOutOfCore(withNormals, request, plan, job);
-                if (!r) return Fail(r.error());
-                rendered = std::move(*r);
-                return {};
-            }));
-            return std::move(*rendered);
-        }
-    }
+    const Result<bool> normalsFirst = NeedsNormalsFirst(inputs, request);
+    if (!normalsFirst) return Fail(normalsFirst.error());
+    if (*normalsFirst)
+        return WithNormalsFirstReturning(inputs[0], request, plan, job, [&](const std::filesystem::path& withNormals) {
+            return RenderOutOfCore(withNormals, request, plan, job);
+        });
     auto share = RenderOutOfCoreShare(inputs, request, plan, {0, request.repeat}, job);
     if (!share) return Fail(share.error());
     RenderResult result{spbr::Resolve(share->sums, share->report.resolved.background, request.threads, share->photo.get()),
@@ -751,29 +743,32 @@ Result<ShareResult> RenderOutOfCoreShare(std::span<const std::filesystem::path> 
     return RenderOutOfCoreParts(inputs, request, plan, share, job, ranks, nullptr);
 }
 
+namespace {
+
+// The print of inputs that have the normals it needs.
+Result<TiledPrintReport> PrintInTiles(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
+                                      const MemoryPlan& plan, const std::filesystem::path& png, const JobControl& job,
+                                      const std::function<Result<void>(const RenderReport&)>& beforeRendering) {
+    PrintTo print{png, beforeRendering, {}};
+    auto parts = RenderOutOfCoreParts(inputs, request, plan, {0, request.repeat}, job, nullptr, &print);
+    if (!parts) return Fail(parts.error());
+    return std::move(print.report);
+}
+
+}  // namespace
+
 Result<TiledPrintReport> RenderOutOfCoreTiledPrint(std::span<const std::filesystem::path> inputs, const RenderRequest& request,
                                                    const MemoryPlan& plan, const std::filesystem::path& png,
                                                    const JobControl& job,
                                                    const std::function<Result<void>(const RenderReport&)>& beforeRendering) {
     if (!request.tileSize) return Fail("tile_size: a tiled print needs a tile size");
-    if (inputs.size() == 1 && RenderReadsNormals(request)) {  // as RenderOutOfCore does
-        auto hasNormals = FileHasNormals(inputs[0]);
-        if (!hasNormals) return Fail(hasNormals.error());
-        if (!*hasNormals) {
-            std::optional<TiledPrintReport> printed;
-            LUCENT_TRY(WithNormalsFirst(inputs[0], request, plan, job, [&](const std::filesystem::path& withNormals) -> Result<void> {
-                auto r = RenderOutOfCoreTiledPrint({&withNormals, 1}, request, plan, png, job, beforeRendering);
-                if (!r) return Fail(r.error());
-                printed = std::move(*r);
-                return {};
-            }));
-            return std::move(*printed);
-        }
-    }
-    PrintTo print{png, beforeRendering, {}};
-    auto parts = RenderOutOfCoreParts(inputs, request, plan, {0, request.repeat}, job, nullptr, &print);
-    if (!parts) return Fail(parts.error());
-    return std::move(print.report);
+    const Result<bool> normalsFirst = NeedsNormalsFirst(inputs, request);  // as RenderOutOfCore does
+    if (!normalsFirst) return Fail(normalsFirst.error());
+    if (*normalsFirst)
+        return WithNormalsFirstReturning(inputs[0], request, plan, job, [&](const std::filesystem::path& withNormals) {
+            return PrintInTiles({&withNormals, 1}, request, plan, png, job, beforeRendering);
+        });
+    return PrintInTiles(inputs, request, plan, png, job, beforeRendering);
 }
 
 }  // namespace lucent::pipelines
