@@ -68,7 +68,7 @@ int Run(const RenderArgs& a) {
         ranks.mpi ? pipelines::StreamedShareScope(a.inputs, *request) : std::string("one process");
     // A file without normals that the ranks can split: its normals first, split across the
     // ranks into a temporary PLY, which they then stream.
-    const bool normalsFirst = ranks.mpi && notStreamed && *notStreamed == "normals in the file" && !request->tileSize &&
+    const bool normalsFirst = ranks.mpi && notStreamed && *notStreamed == pipelines::kScopeNormalsInFile && !request->tileSize &&
                               a.inputs.size() == 1 && pipelines::NormalsFirstOnRanks(a.inputs[0], &WorldRanks());
     // One rank holds the cloud as the plain program does, unless it must run out of core.
     const bool streamedOnRanks = ranks.mpi && (ranks.count > 1 || (plan && plan->outOfCore)) && !request->tileSize &&

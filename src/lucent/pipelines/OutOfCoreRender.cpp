@@ -103,7 +103,7 @@ Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> in
         return Fail("peeked");
     });
     if (peeked) return std::string("points in the file");
-    if (!normals && RenderReadsNormals(request)) return std::string("normals in the file");
+    if (!normals && RenderReadsNormals(request)) return std::string(kScopeNormalsInFile);
     return std::string();
 }
 

@@ -43,6 +43,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "lucent/core/Result.h"
 #include "lucent/pipelines/MemoryBudget.h"
@@ -82,6 +83,9 @@ Result<TiledPrintReport> RenderOutOfCoreTiledPrint(std::span<const std::filesyst
 // when it does: the out-of-core scope, and a file with normals and no colour rule it
 // cannot draw. Reads the file's first block only; fails where the file cannot be opened.
 Result<std::string> StreamedShareScope(std::span<const std::filesystem::path> inputs, const RenderRequest& request);
+// StreamedShareScope's answer where the job is in scope but for the normals the file lacks
+// (a job the ranks may take after estimating them: NormalsFirst.h).
+inline constexpr std::string_view kScopeNormalsInFile = "normals in the file";
 
 // The same passes for a share of the subsets (an MPI rank's, pipelines/SubsetShares.h):
 // the integer sums of the share's subsets only, and the report (storedSplats, draws and
