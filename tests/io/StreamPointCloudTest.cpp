@@ -42,6 +42,23 @@ PointCloud ScanLikeCloud(std::size_t n) {
     return cloud;
 }
 
+// Every column of `got` equals the whole read's (`want`), attributes by name and order.
+void ExpectSameCloud(const PointCloud& got, const PointCloud& want) {
+    EXPECT_EQ(got.origin, want.origin);
+    EXPECT_EQ(got.x, want.x);
+    EXPECT_EQ(got.y, want.y);
+    EXPECT_EQ(got.z, want.z);
+    EXPECT_EQ(got.rgba, want.rgba);
+    EXPECT_EQ(got.nx, want.nx);
+    EXPECT_EQ(got.ny, want.ny);
+    EXPECT_EQ(got.nz, want.nz);
+    ASSERT_EQ(got.attributes.size(), want.attributes.size());
+    for (std::size_t a = 0; a < want.attributes.size(); ++a) {
+        EXPECT_EQ(got.attributes[a].name, want.attributes[a].name);
+        EXPECT_TRUE(got.attributes[a].values == want.attributes[a].values) << want.attributes[a].name;
+    }
+}
+
 PointCloud Concatenate(const fs::path& path, std::size_t& blocks) {
     PointCloud all;
     blocks = 0;
@@ -199,18 +216,7 @@ TEST(StreamPointCloud, BlocksConcatenatedAreTheWholeRead) {
         std::size_t blocks = 0;
         const PointCloud streamed = Concatenate(path, blocks);
         EXPECT_GT(blocks, 1u);  // the file was read in parts
-        EXPECT_EQ(streamed.origin, whole->origin);
-        EXPECT_EQ(streamed.x, whole->x);
-        EXPECT_EQ(streamed.y, whole->y);
-        EXPECT_EQ(streamed.z, whole->z);
-        EXPECT_EQ(streamed.rgba, whole->rgba);
-        EXPECT_EQ(streamed.nx, whole->nx);
-        EXPECT_EQ(streamed.nz, whole->nz);
-        ASSERT_EQ(streamed.attributes.size(), whole->attributes.size());
-        for (std::size_t a = 0; a < whole->attributes.size(); ++a) {
-            EXPECT_EQ(streamed.attributes[a].name, whole->attributes[a].name);
-            EXPECT_TRUE(streamed.attributes[a].values == whole->attributes[a].values) << whole->attributes[a].name;
-        }
+        ExpectSameCloud(streamed, *whole);
         EXPECT_FALSE(StreamPointCloud(path, {}, [](const PointCloud&, std::uint64_t) -> Result<void> {
             return Fail("stop");
         }));  // the visitor's failure ends the pass
@@ -287,17 +293,7 @@ TEST(StreamPointCloud, TextBlocksAreTheWholeRead) {
             });
             ASSERT_TRUE(streamed) << streamed.error();
             EXPECT_GT(blocks, 1u);
-            EXPECT_EQ(all.origin, read->origin);
-            EXPECT_EQ(all.x, read->x);
-            EXPECT_EQ(all.y, read->y);
-            EXPECT_EQ(all.z, read->z);
-            EXPECT_EQ(all.rgba, read->rgba);
-            EXPECT_EQ(all.nx, read->nx);
-            ASSERT_EQ(all.attributes.size(), read->attributes.size());
-            for (std::size_t a = 0; a < read->attributes.size(); ++a) {
-                EXPECT_EQ(all.attributes[a].name, read->attributes[a].name);
-                EXPECT_TRUE(all.attributes[a].values == read->attributes[a].values) << read->attributes[a].name;
-            }
+            ExpectSameCloud(all, *read);
         }
         EXPECT_EQ(streamWarnings, wholeWarnings);
         EXPECT_FALSE(wholeWarnings.empty());  // the malformed line (and for PTS the 16-bit colour)
@@ -312,7 +308,7 @@ TEST(StreamPointCloud, TextBlocksAreTheWholeRead) {
         auto rows = TextRowCount(path);
         ASSERT_TRUE(rows) << rows.error();
         EXPECT_EQ(*rows, 700001u);
-        for (const auto [first, end] : {std::pair<std::uint64_t, std::uint64_t>{262143, 600000}, {262144, 300000},
+        for (const auto& [first, end] : {std::pair<std::uint64_t, std::uint64_t>{262143, 600000}, {262144, 300000},
                                         {300000, 700001}, {650000, 650001}}) {
             SCOPED_TRACE(first);
             ReadOptions range;
