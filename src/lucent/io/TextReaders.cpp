@@ -732,10 +732,8 @@ Result<TextSchema> SchemaOf(const std::filesystem::path& path, std::span<const s
     return schema;
 }
 
-}  // namespace
-
-namespace {
 TextFormat FormatOf(const std::filesystem::path& path) { return LowerExtension(path) == ".pts" ? TextFormat::Pts : TextFormat::Xyz; }
+
 }  // namespace
 
 Result<std::uint64_t> TextRowCount(const std::filesystem::path& path, const ReadOptions& options) {
